@@ -1,0 +1,1 @@
+//! Hopf points, exceptional points and d eta/d sigma (STUB: being written).

@@ -1,0 +1,35 @@
+//! # follower
+//!
+//! Verifies the numerics of *Effect of fluid elasticity on the emergence of
+//! oscillations in an active elastic filament* (Link, Guy, Thomases, Arratia).
+//!
+//! A planar elastic filament, clamped at `s = 0`, is pushed at its free tip by a
+//! follower force `sigma`. Linearised about the straight state, small deflections
+//! `y(s) e^{eta t}` in a viscous fluid solve `L y = eta y` with
+//! `L = -d^4/ds^4 - sigma d^2/ds^2` and `y(0) = y'(0) = y''(1) = y'''(1) = 0`
+//! (paper eqs. lin_eq1-3, vis_eig_prob). The straight filament loses stability at a
+//! Hopf point `sigma0 ~ 37.7`, `eta = ±i omega0`, `omega0 ~ 191`.
+//!
+//! In a linearly viscoelastic fluid (viscosity ratio `beta`, relaxation time
+//! `lambda`) the eigenvalues `eta_ve` follow algebraically from the viscous ones
+//! through `eta_v = (1-beta) eta_ve/(lambda eta_ve + 1) + beta eta_ve` (eq. ve_eig_val),
+//! so the whole viscoelastic analysis rests on the viscous spectrum computed here.
+//!
+//! Modules:
+//! - [`problem`]: parameters, validation, errors;
+//! - [`spectrum`]: ordering and pairing conventions;
+//! - [`methods`]: independent discretisations (`fd2`, `fd4`, `cheb`, `shoot`);
+//! - [`reference`]: the characteristic equation in arbitrary precision;
+//! - [`critical`]: Hopf points, exceptional points, `d eta/d sigma`;
+//! - [`claims`]: the paper's claims and their verdicts (`follower check`).
+
+pub mod critical;
+pub mod methods;
+pub mod problem;
+pub mod reference;
+pub mod spectrum;
+
+pub use methods::{Method, MethodKind};
+pub use num_complex::Complex64 as C64;
+pub use problem::{Error, Result};
+pub use spectrum::Spectrum;

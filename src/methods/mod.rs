@@ -1,0 +1,164 @@
+//! Independent discretisations of `L = -d^4/ds^4 - sigma d^2/ds^2` with
+//! `y(0) = y'(0) = y''(1) = y'''(1) = 0`, behind one small interface.
+//!
+//! The modules share nothing numerical: each builds its own operator (or
+//! characteristic function) from the equations, so that a bug in one shows up as
+//! disagreement with the others.
+//!
+//! | method | what it discretises | convergence |
+//! |---|---|---|
+//! | `fd2`, `fd4` ([`finite_difference`]) | centred differences on a uniform grid, ghost points | algebraic, order 2 / 4 |
+//! | `cheb` ([`chebyshev`]) | collocation at Chebyshev–Lobatto points, boundary rows eliminated | geometric |
+//! | `shoot` ([`shooting`]) | the 2x2 characteristic determinant `D(eta, sigma)` from the fundamental matrix | exact equation, roundoff only |
+
+pub mod chebyshev;
+pub mod finite_difference;
+pub mod shooting;
+
+use crate::problem::{Error, Result};
+use crate::spectrum::Spectrum;
+use num_complex::Complex64 as C64;
+use serde::Serialize;
+use std::fmt;
+use std::str::FromStr;
+
+/// How a method's discretisation error falls with its resolution.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Convergence {
+    /// error ~ C N^-order
+    Algebraic { order: f64 },
+    /// error ~ C rho^-N
+    Geometric,
+    /// No discretisation error: the exact characteristic equation, roundoff only.
+    Exact,
+}
+
+/// One eigenvalue followed in `sigma`: its value and `d eta / d sigma`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tracked {
+    pub eta: C64,
+    pub deta_dsigma: C64,
+}
+
+/// The common interface: a spectrum at a given sigma, the resolution, the name.
+pub trait Method: Send + Sync {
+    /// Short name as used on the command line (`fd2`, `fd4`, `cheb`, `shoot`).
+    fn name(&self) -> &'static str;
+    /// Resolution (grid intervals, polynomial degree), `None` for shooting.
+    fn resolution(&self) -> Option<usize>;
+    /// How the discretisation error falls with the resolution.
+    fn convergence(&self) -> Convergence;
+    /// The `count` leading eigenvalues at `sigma` (sorted per [`crate::spectrum`]).
+    fn spectrum(&self, sigma: f64, count: usize) -> Result<Spectrum>;
+    /// The method's eigenvalue nearest `guess` at `sigma`, with `d eta/d sigma`
+    /// (for matrix methods by first-order perturbation with the left eigenvector,
+    /// `eta' = w^H A_1 v / w^H v` where `A(sigma) = A_0 + sigma A_1`; for shooting
+    /// by implicit differentiation, `eta' = -D_sigma / D_eta`).
+    fn eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked>;
+    /// The same method at another resolution (for error estimates by comparison).
+    /// Methods without a resolution return a copy of themselves.
+    fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>>;
+}
+
+/// The methods the CLI knows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MethodKind {
+    Shoot,
+    Cheb,
+    Fd2,
+    Fd4,
+}
+
+impl MethodKind {
+    pub const ALL: [MethodKind; 4] = [MethodKind::Shoot, MethodKind::Cheb, MethodKind::Fd4, MethodKind::Fd2];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            MethodKind::Shoot => "shoot",
+            MethodKind::Cheb => "cheb",
+            MethodKind::Fd2 => "fd2",
+            MethodKind::Fd4 => "fd4",
+        }
+    }
+
+    /// The default resolution: what reaches the method's best accuracy on the
+    /// Hopf point without waste (see each module for the measurement behind it).
+    pub fn default_resolution(self) -> Option<usize> {
+        match self {
+            MethodKind::Shoot => None,
+            MethodKind::Cheb => Some(chebyshev::DEFAULT_N),
+            MethodKind::Fd2 => Some(finite_difference::DEFAULT_N_FD2),
+            MethodKind::Fd4 => Some(finite_difference::DEFAULT_N_FD4),
+        }
+    }
+
+    /// Builds the method at resolution `n` (default if `None`).
+    pub fn build(self, n: Option<usize>) -> Result<Box<dyn Method>> {
+        let n_or_default = n.or(self.default_resolution());
+        Ok(match self {
+            MethodKind::Shoot => {
+                if let Some(n) = n {
+                    return Err(Error::InvalidResolution {
+                        method: "shoot",
+                        n,
+                        reason: "shooting solves the exact characteristic equation and takes no resolution".into(),
+                    });
+                }
+                Box::new(shooting::Shooting::default())
+            }
+            MethodKind::Cheb => Box::new(chebyshev::Chebyshev::new(n_or_default.unwrap())?),
+            MethodKind::Fd2 => Box::new(finite_difference::FiniteDifference::new(
+                finite_difference::Order::Second,
+                n_or_default.unwrap(),
+            )?),
+            MethodKind::Fd4 => Box::new(finite_difference::FiniteDifference::new(
+                finite_difference::Order::Fourth,
+                n_or_default.unwrap(),
+            )?),
+        })
+    }
+}
+
+impl fmt::Display for MethodKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for MethodKind {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "shoot" => Ok(MethodKind::Shoot),
+            "cheb" => Ok(MethodKind::Cheb),
+            "fd2" => Ok(MethodKind::Fd2),
+            "fd4" => Ok(MethodKind::Fd4),
+            other => Err(format!("unknown method '{other}' (expected shoot, cheb, fd2 or fd4)")),
+        }
+    }
+}
+
+/// Checks the requested eigenvalue count against what a method resolves.
+pub fn validate_count(method: &'static str, count: usize, available: usize) -> Result<()> {
+    if count == 0 {
+        return Err(Error::TooManyEigenvalues {
+            method,
+            requested: 0,
+            available,
+        })
+        .map_err(|_| Error::InvalidParameter {
+            name: "count",
+            value: 0.0,
+            reason: "must be at least 1".into(),
+        });
+    }
+    if count > available {
+        return Err(Error::TooManyEigenvalues {
+            method,
+            requested: count,
+            available,
+        });
+    }
+    Ok(())
+}

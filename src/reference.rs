@@ -1,0 +1,1 @@
+//! The characteristic equation in arbitrary precision (STUB: being written).

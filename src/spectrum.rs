@@ -1,0 +1,128 @@
+//! The one place where spectral conventions are defined.
+//!
+//! - eigenvalues are sorted by real part, descending ("leading" = largest real part);
+//! - the operator is real, so non-real eigenvalues come in conjugate pairs; both
+//!   members are listed, the one with `im >= 0` first;
+//! - a Hopf frequency `omega` is the positive imaginary part at the crossing.
+
+use num_complex::Complex64 as C64;
+use serde::Serialize;
+
+/// Relative size of an imaginary part below which an eigenvalue counts as real.
+/// Matrix eigensolvers return real eigenvalues of real matrices exactly real, but
+/// shooting or complex arithmetic leaves ~1e-12 relative residue.
+pub const REAL_TOLERANCE: f64 = 1e-9;
+
+/// The leading part of the spectrum of L at one follower force, with its provenance.
+#[derive(Debug, Clone, Serialize)]
+pub struct Spectrum {
+    pub sigma: f64,
+    pub method: String,
+    pub n: Option<usize>,
+    /// Sorted by the conventions above.
+    #[serde(serialize_with = "serialize_complex_list")]
+    pub eigenvalues: Vec<C64>,
+}
+
+impl Spectrum {
+    /// Builds a spectrum from eigenvalues in any order: snaps near-real values to
+    /// the real axis, sorts by the conventions, keeps the leading `count`
+    /// (never splitting a conjugate pair unless `count` forces it).
+    pub fn new(sigma: f64, method: &str, n: Option<usize>, values: Vec<C64>, count: usize) -> Self {
+        let mut eigenvalues = sort_leading(values);
+        eigenvalues.truncate(count);
+        Spectrum {
+            sigma,
+            method: method.to_string(),
+            n,
+            eigenvalues,
+        }
+    }
+
+    /// The eigenvalue with the largest real part (im >= 0 member of a pair).
+    pub fn leading(&self) -> Option<C64> {
+        self.eigenvalues.first().copied()
+    }
+
+    /// Eigenvalues with `im >= 0` only: one representative per conjugate pair.
+    pub fn upper(&self) -> Vec<C64> {
+        self.eigenvalues.iter().copied().filter(|z| z.im >= 0.0).collect()
+    }
+}
+
+/// True when `z` is real within [`REAL_TOLERANCE`] relative to its modulus.
+pub fn is_real(z: C64) -> bool {
+    z.im.abs() <= REAL_TOLERANCE * z.norm().max(1.0)
+}
+
+/// Sorts by real part descending; members of a conjugate pair (equal real part
+/// up to rounding) are ordered with `im >= 0` first. Near-real values become real.
+pub fn sort_leading(values: Vec<C64>) -> Vec<C64> {
+    let mut v: Vec<C64> = values
+        .into_iter()
+        .map(|z| if is_real(z) { C64::new(z.re, 0.0) } else { z })
+        .collect();
+    v.sort_by(|a, b| {
+        let scale = a.norm().max(b.norm()).max(1.0);
+        if (a.re - b.re).abs() <= 1e-10 * scale {
+            b.im.partial_cmp(&a.im).unwrap_or(std::cmp::Ordering::Equal)
+        } else {
+            b.re.partial_cmp(&a.re).unwrap_or(std::cmp::Ordering::Equal)
+        }
+    });
+    // A pair (x+iy, x-iy) with y > 0 must appear with the upper member first even if
+    // rounding put the lower one slightly ahead; the comparator above already does
+    // this for |dx| within tolerance, which is how conjugates differ.
+    v
+}
+
+/// The upper members of a sorted list and their conjugates, re-sorted: turns a
+/// list of `im >= 0` representatives into the full conjugate-closed spectrum.
+pub fn close_under_conjugation(upper: &[C64]) -> Vec<C64> {
+    let mut all = Vec::with_capacity(2 * upper.len());
+    for &z in upper {
+        if is_real(z) {
+            all.push(C64::new(z.re, 0.0));
+        } else {
+            all.push(C64::new(z.re, z.im.abs()));
+            all.push(C64::new(z.re, -z.im.abs()));
+        }
+    }
+    sort_leading(all)
+}
+
+/// Serialises complex numbers as `[re, im]`.
+pub fn serialize_complex_list<S: serde::Serializer>(v: &[C64], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(v.len()))?;
+    for z in v {
+        seq.serialize_element(&[z.re, z.im])?;
+    }
+    seq.end()
+}
+
+/// Serialises one complex number as `[re, im]`.
+pub fn serialize_complex<S: serde::Serializer>(z: &C64, s: S) -> Result<S::Ok, S::Error> {
+    use serde::Serialize;
+    [z.re, z.im].serialize(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_are_listed_upper_first_and_sorted_by_real_part() {
+        let v = vec![
+            C64::new(-5.0, 0.0),
+            C64::new(1.0, -3.0),
+            C64::new(1.0, 3.0),
+            C64::new(2.0, 1e-14),
+        ];
+        let s = sort_leading(v);
+        assert_eq!(s[0], C64::new(2.0, 0.0));
+        assert_eq!(s[1], C64::new(1.0, 3.0));
+        assert_eq!(s[2], C64::new(1.0, -3.0));
+        assert_eq!(s[3], C64::new(-5.0, 0.0));
+    }
+}
