@@ -1,0 +1,239 @@
+//! The characteristic determinant `D(eta, sigma)` from the fundamental matrix.
+//!
+//! With `Y = (y, y', y'', y''')`, `y'''' + sigma y'' + eta y = 0` is `Y' = A Y`,
+//! `A = [[0,1,0,0],[0,0,1,0],[0,0,0,1],[-eta,0,-sigma,0]]`, and `Phi = expm(A)` maps
+//! `Y(0)` to `Y(1)`. The clamped conditions leave `Y(0) = c2 e2 + c3 e3` (0-based); the
+//! free end `y''(1) = y'''(1) = 0` has a non-trivial solution iff
+//! `D = Phi_22 Phi_33 - Phi_23 Phi_32 = 0`. `D` is entire in `eta`. Unlike a closed
+//! form in the roots of `r^4 + sigma r^2 + eta = 0`, the fundamental matrix has no
+//! trouble where roots coincide (at `eta = sigma^2/4`, at `eta = 0`).
+//!
+//! Two formulations:
+//! - [`Formulation::Compound`] (default): `D` is the `(23, 23)` entry of
+//!   `expm(A^(2))`, with `A^(2)` the 6x6 second additive compound of `A`
+//!   (`d/ds (u ^ v) = A u ^ v + u ^ A v`). It grows like `e^(r1 + r2)`, as `D` does.
+//! - [`Formulation::FundamentalMatrix`]: the 2x2 minor of `expm(A)`. Both columns are
+//!   dominated by the fastest exponential `e^(r1)`, so the minor cancels and loses
+//!   about `e^(r1 - r2)` in relative accuracy: at `|eta| ~ 5e5` no digit is left.
+//!   Kept to show that failure.
+
+use super::jet::Ring;
+use crate::problem::{Error, Result};
+
+/// Norm bound on the scaled matrix before the Taylor series is summed.
+const THETA: f64 = 0.5;
+/// Taylor terms: `THETA^(M+1)/(M+1)! = 7e-19`, below double rounding.
+const TAYLOR_TERMS: usize = 15;
+
+type Mat<T, const N: usize> = [[T; N]; N];
+
+/// How `D` is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Formulation {
+    /// The 2x2 minor propagated as a 2-form (second compound matrix).
+    #[default]
+    Compound,
+    /// The 2x2 minor of the 4x4 fundamental matrix (cancels at large |eta|).
+    FundamentalMatrix,
+}
+
+fn matmul<T: Ring, const N: usize>(a: &Mat<T, N>, b: &Mat<T, N>) -> Mat<T, N> {
+    let mut c = [[T::zero(); N]; N];
+    for i in 0..N {
+        for k in 0..N {
+            let aik = a[i][k];
+            for j in 0..N {
+                c[i][j] = c[i][j] + aik * b[k][j];
+            }
+        }
+    }
+    c
+}
+
+fn identity<T: Ring, const N: usize>() -> Mat<T, N> {
+    let mut m = [[T::zero(); N]; N];
+    for (i, row) in m.iter_mut().enumerate() {
+        row[i] = T::one();
+    }
+    m
+}
+
+/// The number of squarings `expm` uses for a matrix of 1-norm `norm`.
+fn squarings(norm: f64) -> i32 {
+    if norm > THETA {
+        (norm / THETA).log2().ceil() as i32
+    } else {
+        0
+    }
+}
+
+/// `expm(A)` by scaling and squaring with a Taylor series, in any jet ring.
+/// The number of squarings follows from the 1-norm of the value part.
+pub fn expm<T: Ring, const N: usize>(a: &Mat<T, N>) -> Result<Mat<T, N>> {
+    let norm = (0..N)
+        .map(|j| (0..N).map(|i| a[i][j].value().norm()).sum::<f64>())
+        .fold(0.0_f64, f64::max);
+    if !norm.is_finite() {
+        return Err(Error::Overflow("non-finite entry in the companion matrix".into()));
+    }
+    let s = squarings(norm);
+    let factor = 0.5_f64.powi(s);
+    let mut b = *a;
+    for row in b.iter_mut() {
+        for x in row.iter_mut() {
+            *x = x.scale(factor);
+        }
+    }
+    // Horner: I + B (I + B/2 (I + B/3 (...)))
+    let mut e = identity::<T, N>();
+    for k in (1..=TAYLOR_TERMS).rev() {
+        let mut t = matmul(&b, &e);
+        for row in t.iter_mut() {
+            for x in row.iter_mut() {
+                *x = x.scale(1.0 / k as f64);
+            }
+        }
+        for (i, row) in t.iter_mut().enumerate() {
+            row[i] = row[i] + T::one();
+        }
+        e = t;
+    }
+    for _ in 0..s {
+        e = matmul(&e, &e);
+    }
+    if e.iter().flatten().all(|x| x.is_finite()) {
+        Ok(e)
+    } else {
+        Err(Error::Overflow(format!(
+            "fundamental matrix overflows double precision (||A||_1 = {norm:e}); \
+             |eta| this large is out of reach of the shooting method"
+        )))
+    }
+}
+
+/// The companion matrix of `y'''' + sigma y'' + eta y = 0`.
+fn companion<T: Ring>(eta: T, sigma: T) -> Mat<T, 4> {
+    let (z, o) = (T::zero(), T::one());
+    [[z, o, z, z], [z, z, o, z], [z, z, z, o], [z - eta, z, z - sigma, z]]
+}
+
+/// Index pairs `i < j` of the 2-forms `e_i ^ e_j`, in the order used by the compound.
+const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+
+fn pair_index(i: usize, j: usize) -> usize {
+    PAIRS.iter().position(|&p| p == (i, j)).expect("i < j < 4")
+}
+
+/// The second additive compound: `A^(2) (e_k ^ e_l) = A e_k ^ e_l + e_k ^ A e_l`.
+fn second_compound<T: Ring>(a: &Mat<T, 4>) -> Mat<T, 6> {
+    let mut c = [[T::zero(); 6]; 6];
+    for (col, &(k, l)) in PAIRS.iter().enumerate() {
+        for m in 0..4 {
+            // a_mk e_m ^ e_l and a_ml e_k ^ e_m, with e_p ^ e_q = -e_q ^ e_p.
+            for (coef, p, q) in [(a[m][k], m, l), (a[m][l], k, m)] {
+                if p < q {
+                    let r = pair_index(p, q);
+                    c[r][col] = c[r][col] + coef;
+                } else if p > q {
+                    let r = pair_index(q, p);
+                    c[r][col] = c[r][col] - coef;
+                }
+            }
+        }
+    }
+    c
+}
+
+/// `D` as a jet, and the rounding level of its value: entries of the exponential
+/// carry errors ~ (squarings + terms) eps times the largest entry it holds.
+pub struct Determinant<T> {
+    pub d: T,
+    pub roundoff: f64,
+}
+
+/// `D(eta, sigma)` in the jet ring of the arguments (seed `eta`, `sigma` as jets).
+pub fn determinant<T: Ring>(eta: T, sigma: T, formulation: Formulation) -> Result<Determinant<T>> {
+    let a = companion(eta, sigma);
+    let norm = (eta.value().norm() + 1.0).max(sigma.value().norm() + 1.0);
+    let steps = (squarings(2.0 * norm) + TAYLOR_TERMS as i32) as f64;
+    let (d, big) = match formulation {
+        Formulation::Compound => {
+            let e = expm(&second_compound(&a))?;
+            let big = e.iter().flatten().map(|x| x.value().norm()).fold(0.0_f64, f64::max);
+            (e[5][5], big)
+        }
+        Formulation::FundamentalMatrix => {
+            let phi = expm(&a)?;
+            let big = phi.iter().flatten().map(|x| x.value().norm()).fold(0.0_f64, f64::max);
+            (phi[2][2] * phi[3][3] - phi[2][3] * phi[3][2], big * big)
+        }
+    };
+    let roundoff = 4.0 * steps * f64::EPSILON * big;
+    if !d.is_finite() || !roundoff.is_finite() {
+        return Err(Error::Overflow("characteristic determinant overflows".into()));
+    }
+    Ok(Determinant { d, roundoff })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::jet::Jet2;
+    use super::*;
+    use num_complex::Complex64 as C64;
+
+    /// At sigma = 0 the determinant has the closed form
+    /// D = (1 + cos k cosh k)/2 with eta = -k^4 (cantilever).
+    #[test]
+    fn determinant_at_zero_force_is_the_cantilever_closed_form() {
+        for &k in &[0.7_f64, 1.875, 3.1, 4.69, 6.0, 12.0] {
+            let eta = C64::new(-k.powi(4), 0.0);
+            let det = determinant(eta, C64::new(0.0, 0.0), Formulation::Compound).unwrap();
+            let closed = 0.5 * (1.0 + k.cos() * k.cosh());
+            // The determinant's own rounding estimate must cover the true error.
+            assert!(
+                (det.d - closed).norm() <= det.roundoff,
+                "k = {k}: {} vs {closed} (roundoff {:e})",
+                det.d,
+                det.roundoff
+            );
+        }
+    }
+
+    /// Both formulations agree where the minor does not cancel; far out the naive
+    /// one has lost every digit while the compound one keeps them.
+    #[test]
+    fn compound_and_fundamental_matrix_agree_at_moderate_eta() {
+        let (eta, sigma) = (C64::new(-50.0, 180.0), C64::new(37.7, 0.0));
+        let a = determinant(eta, sigma, Formulation::Compound).unwrap();
+        let b = determinant(eta, sigma, Formulation::FundamentalMatrix).unwrap();
+        assert!((a.d - b.d).norm() <= a.roundoff + b.roundoff);
+        let far = C64::new(0.0, -5.0e5);
+        let a = determinant(far, sigma, Formulation::Compound).unwrap();
+        let b = determinant(far, sigma, Formulation::FundamentalMatrix).unwrap();
+        assert!(a.d.norm() > 100.0 * a.roundoff, "compound keeps digits at |eta| = 5e5");
+        assert!(b.roundoff > b.d.norm(), "the 4x4 minor has cancelled to noise");
+    }
+
+    /// The jet derivatives agree with central difference quotients of the value.
+    #[test]
+    fn jet_derivatives_match_difference_quotients() {
+        let (eta, sigma) = (C64::new(3.0, 190.0), 37.0);
+        let j = determinant(Jet2::eta(eta), Jet2::sigma(C64::new(sigma, 0.0)), Formulation::Compound)
+            .unwrap()
+            .d;
+        let f = |e: C64, s: f64| determinant(e, C64::new(s, 0.0), Formulation::Compound).unwrap().d;
+        let h = 1e-4;
+        let de = (f(eta + h, sigma) - f(eta - h, sigma)) / (2.0 * h);
+        let ds = (f(eta, sigma + h) - f(eta, sigma - h)) / (2.0 * h);
+        // Second difference: truncation ~h^2, cancellation ~eps/h^2.
+        let h2 = 1e-2;
+        let dee = (f(eta + h2, sigma) - 2.0 * f(eta, sigma) + f(eta - h2, sigma)) / (h2 * h2);
+        let des = (f(eta + h2, sigma + h2) - f(eta + h2, sigma - h2) - f(eta - h2, sigma + h2)
+            + f(eta - h2, sigma - h2))
+            / (4.0 * h2 * h2);
+        assert!((j.c[1] - de).norm() < 1e-6 * j.c[1].norm());
+        assert!((j.c[2] - ds).norm() < 1e-6 * j.c[2].norm());
+        assert!((2.0 * j.c[3] - dee).norm() < 1e-3 * dee.norm());
+        assert!((j.c[4] - des).norm() < 1e-3 * des.norm());
+    }
+}

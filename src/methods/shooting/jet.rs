@@ -1,0 +1,192 @@
+//! Truncated Taylor jets in `(eta, sigma)`, so that one matrix exponential carries
+//! `D`, its first derivatives and the second derivatives the exceptional point needs.
+//!
+//! Scaling-and-squaring evaluates a polynomial in the entries of `A(eta, sigma)` with
+//! ring operations only; carried out in a ring of truncated jets it returns the jet of
+//! that polynomial, whose derivatives approximate those of `expm` as well as its
+//! value does (the approximation is analytic and uniform near the point).
+
+use num_complex::Complex64 as C64;
+use std::ops::{Add, Mul, Sub};
+
+/// The ring operations the matrix exponential needs.
+pub trait Ring: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+    fn zero() -> Self;
+    fn one() -> Self;
+    /// Multiplication by a real scalar.
+    fn scale(self, s: f64) -> Self;
+    /// The value part (order-0 coefficient).
+    fn value(self) -> C64;
+    fn is_finite(self) -> bool;
+}
+
+impl Ring for C64 {
+    fn zero() -> Self {
+        C64::new(0.0, 0.0)
+    }
+    fn one() -> Self {
+        C64::new(1.0, 0.0)
+    }
+    fn scale(self, s: f64) -> Self {
+        self * s
+    }
+    fn value(self) -> C64 {
+        self
+    }
+    fn is_finite(self) -> bool {
+        self.re.is_finite() && self.im.is_finite()
+    }
+}
+
+/// First-order jet in `eta` only: `f + f_eta d_eta`. Cheap; enough for Newton
+/// on eigenvalues and for step control along argument-principle contours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jet1 {
+    pub v: C64,
+    pub e: C64,
+}
+
+impl Jet1 {
+    pub fn variable(v: C64) -> Self {
+        Jet1 { v, e: C64::new(1.0, 0.0) }
+    }
+    pub fn constant(v: C64) -> Self {
+        Jet1 { v, e: C64::new(0.0, 0.0) }
+    }
+}
+
+impl Add for Jet1 {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Jet1 { v: self.v + o.v, e: self.e + o.e }
+    }
+}
+impl Sub for Jet1 {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        Jet1 { v: self.v - o.v, e: self.e - o.e }
+    }
+}
+impl Mul for Jet1 {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        Jet1 { v: self.v * o.v, e: self.v * o.e + self.e * o.v }
+    }
+}
+impl Ring for Jet1 {
+    fn zero() -> Self {
+        Jet1::constant(C64::new(0.0, 0.0))
+    }
+    fn one() -> Self {
+        Jet1::constant(C64::new(1.0, 0.0))
+    }
+    fn scale(self, s: f64) -> Self {
+        Jet1 { v: self.v * s, e: self.e * s }
+    }
+    fn value(self) -> C64 {
+        self.v
+    }
+    fn is_finite(self) -> bool {
+        self.v.is_finite() && self.e.is_finite()
+    }
+}
+
+/// Second-order jet in `(eta, sigma)`: Taylor coefficients of
+/// `1, de, ds, de^2, de ds, ds^2` (so `f_ee = 2 c[3]`, `f_es = c[4]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jet2 {
+    pub c: [C64; 6],
+}
+
+impl Jet2 {
+    pub fn constant(v: C64) -> Self {
+        let z = C64::new(0.0, 0.0);
+        Jet2 { c: [v, z, z, z, z, z] }
+    }
+    /// `v + de` (the variable eta).
+    pub fn eta(v: C64) -> Self {
+        let mut j = Jet2::constant(v);
+        j.c[1] = C64::new(1.0, 0.0);
+        j
+    }
+    /// `v + ds` (the variable sigma).
+    pub fn sigma(v: C64) -> Self {
+        let mut j = Jet2::constant(v);
+        j.c[2] = C64::new(1.0, 0.0);
+        j
+    }
+}
+
+impl Add for Jet2 {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        let mut c = self.c;
+        for (x, y) in c.iter_mut().zip(o.c) {
+            *x += y;
+        }
+        Jet2 { c }
+    }
+}
+impl Sub for Jet2 {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        let mut c = self.c;
+        for (x, y) in c.iter_mut().zip(o.c) {
+            *x -= y;
+        }
+        Jet2 { c }
+    }
+}
+impl Mul for Jet2 {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        let (a, b) = (self.c, o.c);
+        Jet2 {
+            c: [
+                a[0] * b[0],
+                a[0] * b[1] + a[1] * b[0],
+                a[0] * b[2] + a[2] * b[0],
+                a[0] * b[3] + a[1] * b[1] + a[3] * b[0],
+                a[0] * b[4] + a[1] * b[2] + a[2] * b[1] + a[4] * b[0],
+                a[0] * b[5] + a[2] * b[2] + a[5] * b[0],
+            ],
+        }
+    }
+}
+impl Ring for Jet2 {
+    fn zero() -> Self {
+        Jet2::constant(C64::new(0.0, 0.0))
+    }
+    fn one() -> Self {
+        Jet2::constant(C64::new(1.0, 0.0))
+    }
+    fn scale(self, s: f64) -> Self {
+        let mut c = self.c;
+        for x in c.iter_mut() {
+            *x *= s;
+        }
+        Jet2 { c }
+    }
+    fn value(self) -> C64 {
+        self.c[0]
+    }
+    fn is_finite(self) -> bool {
+        self.c.iter().all(|z| z.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jet2_product_rule_matches_closed_form() {
+        // f = eta^2 sigma at (2, 3): f_e = 2 eta sigma = 12, f_s = eta^2 = 4,
+        // f_ee = 2 sigma = 6 (coefficient 3), f_es = 2 eta = 4.
+        let e = Jet2::eta(C64::new(2.0, 0.0));
+        let s = Jet2::sigma(C64::new(3.0, 0.0));
+        let f = e * e * s;
+        let re: Vec<f64> = f.c.iter().map(|z| z.re).collect();
+        assert_eq!(re, vec![12.0, 12.0, 4.0, 3.0, 4.0, 0.0]);
+    }
+}

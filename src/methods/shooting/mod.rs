@@ -1,0 +1,494 @@
+//! Shooting: the eigenvalues of `L` as zeros of the characteristic determinant.
+//!
+//! `D(eta, sigma)` ([`characteristic`]) vanishes exactly at the eigenvalues; there is no
+//! discretisation error, only rounding in the fundamental matrix. Eigenvalues are found
+//! by complex Newton with analytic derivatives ([`jet`]), and the argument principle
+//! ([`contour`]) counts the zeros in a rectangle so that completeness is certified:
+//! every eigenvalue with `Re eta >= -R` lies in the rectangle of [`enclosure`], which
+//! follows from the numerical range of `L`:
+//!
+//! for `||y|| = 1`, `eta = -||y''||^2 + sigma ||y'||^2 - sigma y'(1) conj(y(1))`, and the
+//! clamped end gives `||y'|| <= (1 + sqrt 2) ||y''||^(1/2)`,
+//! `|y'(1) y(1)| <= 2 (1 + sqrt 2) ||y''||`. Hence
+//! `Re eta <= -Y^2 + c Y` with `Y = ||y''||`, `c = (3 + 2 sqrt 2 + 2 + 2 sqrt 2) sigma`,
+//! so `Re eta <= c^2/4`, and `|Im eta| <= 2 (1 + sqrt 2) sigma Y` with
+//! `Y <= c/2 + sqrt(c^2/4 + R)` whenever `Re eta >= -R`.
+
+pub mod characteristic;
+pub mod contour;
+pub mod jet;
+
+use self::characteristic::{determinant, Formulation};
+use self::contour::{count_zeros, Rect, Sample};
+use self::jet::{Jet1, Jet2};
+use super::{Convergence, Method, Tracked};
+use crate::problem::{validate_sigma, Error, Result};
+use crate::spectrum::{close_under_conjugation, Spectrum};
+use num_complex::Complex64 as C64;
+use std::f64::consts::{PI, SQRT_2};
+
+/// `c / sigma` in the enclosure: `(1 + sqrt 2)^2 + 2 (1 + sqrt 2)`.
+const RANGE_C: f64 = 3.0 + 2.0 * SQRT_2 + 2.0 + 2.0 * SQRT_2;
+/// `|Im eta| <= RANGE_IM sigma ||y''||`.
+const RANGE_IM: f64 = 2.0 * (1.0 + SQRT_2);
+/// Most eigenvalues the shooting spectrum returns: past ~60 modes `|eta| ~ 1e8`
+/// and the search box's contour costs more than the answer is worth.
+pub const MAX_COUNT: usize = 60;
+
+/// Tuning of the Newton iterations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShootingOptions {
+    /// Newton stops when the step is below `tolerance * max(1, |eta|)`
+    /// (or the residual is at the rounding level of `D`).
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for ShootingOptions {
+    fn default() -> Self {
+        ShootingOptions {
+            tolerance: 1e-15,
+            max_iterations: 60,
+        }
+    }
+}
+
+/// The shooting method.
+#[derive(Debug, Clone, Default)]
+pub struct Shooting {
+    pub options: ShootingOptions,
+    pub formulation: Formulation,
+}
+
+/// `D` and the derivatives the critical-point equations need, at one point.
+#[derive(Debug, Clone, Copy)]
+pub struct Derivatives {
+    pub d: C64,
+    pub d_eta: C64,
+    pub d_sigma: C64,
+    pub d_eta_eta: C64,
+    pub d_eta_sigma: C64,
+    pub roundoff: f64,
+}
+
+/// A zero of `D` found by Newton.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Root {
+    pub eta: C64,
+    /// Rounding-limited uncertainty `roundoff(D)/|D_eta|` plus the last step.
+    pub uncertainty: f64,
+    pub iterations: usize,
+}
+
+/// A Hopf point solved directly: `D(i omega, sigma) = 0` with `sigma, omega` real.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HopfSolution {
+    pub sigma: f64,
+    pub omega: f64,
+    /// `d eta/d sigma = -D_sigma/D_eta` at the point.
+    pub deta_dsigma: C64,
+    /// Rounding-limited uncertainties of sigma and omega (`|J^-1| roundoff(D)`).
+    pub sigma_uncertainty: f64,
+    pub omega_uncertainty: f64,
+    pub iterations: usize,
+}
+
+/// An exceptional point solved directly: `D = D_eta = 0` with `eta, sigma` real.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExceptionalSolution {
+    pub sigma: f64,
+    pub eta: f64,
+    pub sigma_uncertainty: f64,
+    pub eta_uncertainty: f64,
+    pub iterations: usize,
+}
+
+/// Roots `k` of the cantilever equation `1 + cos k cosh k = 0`, by Newton on
+/// `cos k + 1/cosh k` (bounded, unlike the product) from `(n - 1/2) pi`.
+pub fn cantilever_wavenumbers(count: usize) -> Vec<f64> {
+    (1..=count)
+        .map(|n| {
+            let mut k = (n as f64 - 0.5) * PI;
+            for _ in 0..50 {
+                let f = k.cos() + 1.0 / k.cosh();
+                let df = -k.sin() - k.tanh() / k.cosh();
+                let step = f / df;
+                k -= step;
+                if step.abs() < 1e-16 * k {
+                    break;
+                }
+            }
+            k
+        })
+        .collect()
+}
+
+/// The rectangle that holds every eigenvalue with `Re eta >= -r` (module docs).
+pub fn enclosure(sigma: f64, r: f64) -> Rect {
+    let c = RANGE_C * sigma;
+    let y_max = 0.5 * c + (0.25 * c * c + r.max(0.0)).sqrt();
+    let h = RANGE_IM * sigma * y_max;
+    Rect {
+        re0: -r,
+        re1: 0.25 * c * c + 1.0,
+        im0: -(h + 1.0),
+        im1: h + 1.0,
+    }
+}
+
+/// The rectangle that holds every eigenvalue with `Re eta >= 0`, left edge on the
+/// imaginary axis.
+pub fn unstable_enclosure(sigma: f64) -> Rect {
+    Rect { re0: 0.0, ..enclosure(sigma, 0.0) }
+}
+
+fn no_convergence(what: &str, iterations: usize, residual: f64, start: C64) -> Error {
+    Error::NoConvergence {
+        what: what.into(),
+        iterations,
+        residual,
+        start: format!("{start}"),
+    }
+}
+
+impl Shooting {
+    pub fn new(options: ShootingOptions) -> Result<Self> {
+        if !(options.tolerance.is_finite() && options.tolerance > 0.0 && options.tolerance < 1e-2) {
+            return Err(Error::InvalidParameter {
+                name: "tolerance",
+                value: options.tolerance,
+                reason: "Newton tolerance must lie in (0, 1e-2)".into(),
+            });
+        }
+        Ok(Shooting { options, formulation: Formulation::default() })
+    }
+
+    /// `D` and `D_eta` at `(eta, sigma)`.
+    pub fn sample(&self, eta: C64, sigma: f64) -> Result<Sample> {
+        let det = determinant(Jet1::variable(eta), Jet1::constant(C64::new(sigma, 0.0)), self.formulation)?;
+        Ok(Sample {
+            d: det.d.v,
+            d_eta: det.d.e,
+            roundoff: det.roundoff,
+        })
+    }
+
+    /// `D` with first and second derivatives at `(eta, sigma)`.
+    pub fn derivatives(&self, eta: C64, sigma: f64) -> Result<Derivatives> {
+        let det = determinant(Jet2::eta(eta), Jet2::sigma(C64::new(sigma, 0.0)), self.formulation)?;
+        let c = det.d.c;
+        Ok(Derivatives {
+            d: c[0],
+            d_eta: c[1],
+            d_sigma: c[2],
+            d_eta_eta: 2.0 * c[3],
+            d_eta_sigma: c[4],
+            roundoff: det.roundoff,
+        })
+    }
+
+    /// Complex Newton on `D(., sigma)` from `guess`.
+    pub fn newton(&self, sigma: f64, guess: C64) -> Result<Root> {
+        let mut eta = guess;
+        let mut last_step = f64::INFINITY;
+        for it in 1..=self.options.max_iterations {
+            let s = self
+                .sample(eta, sigma)
+                .map_err(|e| no_convergence(&format!("Newton on D(eta, {sigma}) ({e})"), it, f64::NAN, guess))?;
+            let floor = s.roundoff / s.d_eta.norm();
+            if s.d.norm() <= s.roundoff {
+                return Ok(Root { eta, uncertainty: floor + last_step.min(floor), iterations: it });
+            }
+            let step = s.d / s.d_eta;
+            if !step.re.is_finite() || !step.im.is_finite() {
+                return Err(no_convergence("Newton on D (zero derivative)", it, s.d.norm(), guess));
+            }
+            eta -= step;
+            let tol = self.options.tolerance * eta.norm().max(1.0);
+            if step.norm() <= tol.max(floor) {
+                return Ok(Root { eta, uncertainty: floor + step.norm(), iterations: it });
+            }
+            last_step = step.norm();
+        }
+        Err(no_convergence(
+            &format!("Newton on D(eta, sigma = {sigma})"),
+            self.options.max_iterations,
+            last_step,
+            guess,
+        ))
+    }
+
+    /// Number of zeros of `D(., sigma)` inside `rect`.
+    pub fn count_in(&self, sigma: f64, rect: &Rect) -> Result<i64> {
+        let f = |z: C64| self.sample(z, sigma);
+        Ok(count_zeros(&f, rect)?.0)
+    }
+
+    /// The number of eigenvalues with `Re eta > 0`, certified by the argument
+    /// principle over [`unstable_enclosure`]. Fails at a crossing (zero on the contour).
+    pub fn count_unstable(&self, sigma: f64) -> Result<i64> {
+        validate_sigma(sigma)?;
+        self.count_in(sigma, &unstable_enclosure(sigma))
+    }
+
+    /// All zeros inside `rect`, given their number `n`, by recursive bisection of the
+    /// rectangle with a count on each piece and Newton once a piece holds one zero.
+    fn isolate(&self, sigma: f64, rect: Rect, n: i64, depth: usize, out: &mut Vec<C64>) -> Result<()> {
+        if n <= 0 {
+            return Ok(());
+        }
+        let center = rect.center();
+        if n == 1 {
+            if let Ok(root) = self.newton(sigma, center) {
+                if rect.contains(root.eta) {
+                    out.push(root.eta);
+                    return Ok(());
+                }
+            }
+        }
+        let size = rect.width().max(rect.height());
+        if depth > 80 || size <= 1e-9 * center.norm().max(1.0) {
+            // A cluster (a double root at an exceptional point): Newton converges
+            // linearly to it; report it with its multiplicity.
+            let eta = self.newton(sigma, center).map(|r| r.eta).unwrap_or(center);
+            out.extend(std::iter::repeat_n(eta, n as usize));
+            return Ok(());
+        }
+        // Off-centre cuts keep the real axis (where real eigenvalues sit) off the cuts.
+        for t in [0.5123, 0.4571, 0.5437, 0.3917] {
+            let (a, b) = rect.split(t);
+            if let Ok(na) = self.count_in(sigma, &a) {
+                self.isolate(sigma, a, na, depth + 1, out)?;
+                return self.isolate(sigma, b, n - na, depth + 1, out);
+            }
+        }
+        Err(no_convergence("isolating zeros of D (every cut met a zero)", depth, size, center))
+    }
+
+    /// Newton from seeds near where eigenvalues are expected: the cantilever values
+    /// shifted by `sigma k^2`, and complex points between neighbours (pairs born at
+    /// exceptional points). Fast; completeness is checked afterwards.
+    fn seeded_roots(&self, sigma: f64, count: usize) -> Vec<C64> {
+        let ks = cantilever_wavenumbers(count + 6);
+        let centres: Vec<f64> = ks.iter().map(|k| -k.powi(4) + sigma * k * k).collect();
+        let mut seeds: Vec<C64> = centres.iter().map(|&x| C64::new(x, 0.0)).collect();
+        for w in centres.windows(2) {
+            let mid = 0.5 * (w[0] + w[1]);
+            let gap = (w[0] - w[1]).abs();
+            for f in [0.1, 0.5, 1.0] {
+                seeds.push(C64::new(mid, f * gap));
+            }
+        }
+        seeds.push(C64::new(0.0, 4.0 * sigma * sigma + 1.0));
+        let mut roots: Vec<C64> = Vec::new();
+        for seed in seeds {
+            if let Ok(root) = self.newton(sigma, seed) {
+                let z = if root.eta.im < 0.0 { root.eta.conj() } else { root.eta };
+                if !roots.iter().any(|r| (r - z).norm() <= 1e-8 * z.norm().max(1.0)) {
+                    roots.push(z);
+                }
+            }
+        }
+        roots
+    }
+}
+
+impl Method for Shooting {
+    fn name(&self) -> &'static str {
+        "shoot"
+    }
+    fn resolution(&self) -> Option<usize> {
+        None
+    }
+    fn convergence(&self) -> Convergence {
+        Convergence::Exact
+    }
+
+    /// The leading `count` eigenvalues, certified complete: Newton from seeds, then
+    /// the argument principle over the enclosure of `Re eta >= -R` (R between the
+    /// last kept and the next eigenvalue) must count exactly the roots found; if not,
+    /// the rectangle is searched exhaustively by bisection.
+    fn spectrum(&self, sigma: f64, count: usize) -> Result<Spectrum> {
+        validate_sigma(sigma)?;
+        super::validate_count("shoot", count, MAX_COUNT)?;
+        let upper = self.seeded_roots(sigma, count);
+        let mut all = close_under_conjugation(&upper);
+        // R midway between the count-th eigenvalue and the next one with smaller real part.
+        let cut = all
+            .get(count.saturating_sub(1))
+            .and_then(|kth| all.iter().find(|z| z.re < kth.re - 1e-9 * kth.norm().max(1.0)).map(|next| (kth.re, next.re)));
+        let certified = match cut {
+            Some((a, b)) => {
+                let r = -0.5 * (a + b);
+                let rect = enclosure(sigma, r);
+                let inside = all.iter().filter(|z| rect.contains(**z)).count() as i64;
+                match self.count_in(sigma, &rect) {
+                    Ok(n) if n == inside => true,
+                    Ok(n) => {
+                        let mut found = Vec::new();
+                        self.isolate(sigma, rect, n, 0, &mut found)?;
+                        all = crate::spectrum::sort_leading(found);
+                        true
+                    }
+                    Err(_) => false,
+                }
+            }
+            None => false,
+        };
+        if !certified || all.len() < count {
+            return Err(no_convergence(
+                &format!("shooting spectrum at sigma = {sigma}: could not certify the leading {count} eigenvalues"),
+                0,
+                f64::NAN,
+                C64::new(0.0, 0.0),
+            ));
+        }
+        Ok(Spectrum::new(sigma, "shoot", None, all, count))
+    }
+
+    fn eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
+        validate_sigma(sigma)?;
+        if !(guess.re.is_finite() && guess.im.is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: "guess",
+                value: f64::NAN,
+                reason: "eigenvalue guess must be finite".into(),
+            });
+        }
+        let root = self.newton(sigma, guess)?;
+        let d = self.derivatives(root.eta, sigma)?;
+        Ok(Tracked {
+            eta: root.eta,
+            deta_dsigma: -d.d_sigma / d.d_eta,
+        })
+    }
+
+    fn with_resolution(&self, _n: usize) -> Result<Box<dyn Method>> {
+        Ok(Box::new(self.clone()))
+    }
+}
+
+/// Solves the real 2x2 system `J x = r`.
+fn solve2(j: [[f64; 2]; 2], r: [f64; 2]) -> Option<[f64; 2]> {
+    let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    Some([(r[0] * j[1][1] - r[1] * j[0][1]) / det, (j[0][0] * r[1] - j[1][0] * r[0]) / det])
+}
+
+/// `max_i sum_j |J^-1_ij|`: how much a residual perturbation moves the solution.
+fn inverse_norm(j: [[f64; 2]; 2]) -> f64 {
+    let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+    ((j[1][1].abs() + j[0][1].abs()).max(j[1][0].abs() + j[0][0].abs())) / det.abs()
+}
+
+impl Shooting {
+    /// The Hopf point near the seed, by Newton on `Re, Im D(i omega, sigma) = 0`
+    /// (`d/d sigma = D_sigma`, `d/d omega = i D_eta`).
+    pub fn hopf_point(&self, sigma_seed: f64, omega_seed: f64) -> Result<HopfSolution> {
+        let (mut sigma, mut omega) = (validate_sigma(sigma_seed)?, crate::problem::finite("omega", omega_seed)?);
+        let start = C64::new(sigma_seed, omega_seed);
+        for it in 1..=self.options.max_iterations {
+            validate_sigma(sigma).map_err(|_| no_convergence("Hopf Newton left sigma's range", it, sigma, start))?;
+            let d = self.derivatives(C64::new(0.0, omega), sigma)?;
+            let i_de = C64::i() * d.d_eta;
+            let j = [[d.d_sigma.re, i_de.re], [d.d_sigma.im, i_de.im]];
+            let step = solve2(j, [d.d.re, d.d.im])
+                .ok_or_else(|| no_convergence("Hopf Newton (singular Jacobian)", it, d.d.norm(), start))?;
+            sigma -= step[0];
+            omega -= step[1];
+            let done = d.d.norm() <= d.roundoff
+                || (step[0].abs() <= self.options.tolerance * sigma.abs() && step[1].abs() <= self.options.tolerance * omega.abs());
+            if done {
+                let d = self.derivatives(C64::new(0.0, omega), sigma)?;
+                let i_de = C64::i() * d.d_eta;
+                let bound = inverse_norm([[d.d_sigma.re, i_de.re], [d.d_sigma.im, i_de.im]]) * d.roundoff;
+                return Ok(HopfSolution {
+                    sigma,
+                    omega,
+                    deta_dsigma: -d.d_sigma / d.d_eta,
+                    sigma_uncertainty: bound + step[0].abs(),
+                    omega_uncertainty: bound + step[1].abs(),
+                    iterations: it,
+                });
+            }
+        }
+        Err(no_convergence("Hopf Newton", self.options.max_iterations, f64::NAN, start))
+    }
+
+    /// The exceptional point near the seed: `D = D_eta = 0` for real `(eta, sigma)`.
+    pub fn exceptional_point(&self, sigma_seed: f64, eta_seed: f64) -> Result<ExceptionalSolution> {
+        let (mut sigma, mut eta) = (validate_sigma(sigma_seed)?, crate::problem::finite("eta", eta_seed)?);
+        let start = C64::new(sigma_seed, eta_seed);
+        for it in 1..=self.options.max_iterations {
+            validate_sigma(sigma).map_err(|_| no_convergence("exceptional-point Newton left sigma's range", it, sigma, start))?;
+            let d = self.derivatives(C64::new(eta, 0.0), sigma)?;
+            let j = [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]];
+            let step = solve2(j, [d.d.re, d.d_eta.re])
+                .ok_or_else(|| no_convergence("exceptional-point Newton (singular Jacobian)", it, d.d.norm(), start))?;
+            eta -= step[0];
+            sigma -= step[1];
+            if step[0].abs() <= self.options.tolerance * 10.0 * eta.abs().max(1.0)
+                && step[1].abs() <= self.options.tolerance * 10.0 * sigma.abs().max(1.0)
+            {
+                let d = self.derivatives(C64::new(eta, 0.0), sigma)?;
+                let j = [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]];
+                // Rounding in D_eta is ~ roundoff(D) * |D_eta_eta| / |D_eta|-ish; bound by the
+                // same residual level relative to each equation's scale.
+                let bound = inverse_norm(j) * d.roundoff * (1.0 + d.d_eta_eta.norm() / d.d_eta_sigma.norm().max(1e-300));
+                return Ok(ExceptionalSolution {
+                    sigma,
+                    eta,
+                    sigma_uncertainty: bound.min(sigma.abs()) + step[1].abs(),
+                    eta_uncertainty: bound.min(eta.abs()) + step[0].abs(),
+                    iterations: it,
+                });
+            }
+        }
+        Err(no_convergence("exceptional-point Newton", self.options.max_iterations, f64::NAN, start))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_force_spectrum_is_the_cantilever_closed_form() {
+        // Closed form: eta_n = -k_n^4 with 1 + cos k cosh k = 0.
+        let s = Shooting::default().spectrum(0.0, 5).unwrap();
+        for (eta, k) in s.eigenvalues.iter().zip(cantilever_wavenumbers(5)) {
+            let exact = -k.powi(4);
+            assert!((eta - exact).norm() <= 1e-13 * exact.abs(), "{eta} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn hopf_point_rounds_to_the_papers_printed_values() {
+        // Paper: sigma0 ~ 37.7, omega0 ~ 191 (seeded from the printed values).
+        let h = Shooting::default().hopf_point(37.7, 191.0).unwrap();
+        assert_eq!((h.sigma * 10.0).round() / 10.0, 37.7);
+        assert_eq!(h.omega.round(), 191.0);
+    }
+
+    #[test]
+    fn exactly_one_unstable_pair_between_the_two_crossings() {
+        // Paper: "for sigma0 < sigma < 174.6 there is only the single pair".
+        let sh = Shooting::default();
+        assert_eq!(sh.count_unstable(30.0).unwrap(), 0);
+        assert_eq!(sh.count_unstable(100.0).unwrap(), 2);
+        assert_eq!(sh.count_unstable(180.0).unwrap(), 4);
+    }
+
+    #[test]
+    fn bad_input_is_an_error_not_a_panic() {
+        let sh = Shooting::default();
+        assert!(sh.spectrum(f64::NAN, 4).is_err());
+        assert!(sh.spectrum(10.0, 0).is_err());
+        assert!(sh.spectrum(10.0, MAX_COUNT + 1).is_err());
+        assert!(sh.hopf_point(f64::INFINITY, 191.0).is_err());
+        assert!(sh.eigenvalue_near(10.0, C64::new(f64::NAN, 0.0)).is_err());
+        assert!(Shooting::new(ShootingOptions { tolerance: -1.0, max_iterations: 5 }).is_err());
+    }
+}
