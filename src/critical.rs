@@ -1,1 +1,365 @@
-//! Hopf points, exceptional points and d eta/d sigma (STUB: being written).
+//! Critical points of the viscous spectrum, for any method.
+//!
+//! - **Hopf point**: a conjugate pair crosses `Re eta = 0`; there `eta = i omega`.
+//! - **Exceptional point**: two real eigenvalues merge into a complex pair (or a pair
+//!   splits into two reals); the eigenvalue is double and defective there.
+//! - `d eta / d sigma = a + b i` at each Hopf point (paper eq. linearization_etaV).
+//!
+//! A scan over a sigma grid finds where such events happen (a sign change of the real
+//! part of a pair; a complex eigenvalue whose nearest neighbour one step earlier was
+//! real, or the reverse). Each event is then polished by solving its defining equation
+//! with the method itself ([`Method::polish_hopf`], [`Method::polish_exceptional`]):
+//! by default `Re eta(sigma) = 0` by Newton with `eta'` from [`Method::eigenvalue_near`],
+//! and `(eta_1 - eta_2)^2 = 0` by safeguarded secant. The squared gap is used because
+//! it is analytic through the exceptional point and well conditioned (`O(eps)` error),
+//! while each eigenvalue alone is only `O(sqrt eps)` accurate there. Shooting
+//! overrides both with direct Newton on `D(i omega, sigma) = 0` and `D = D_eta = 0`.
+
+use crate::methods::{Convergence, Method};
+use crate::problem::{validate_sigma_range, Error, Result};
+use crate::spectrum::{is_real, serialize_complex};
+use num_complex::Complex64 as C64;
+use serde::Serialize;
+
+/// A Hopf point: `eta = ±i omega` at `sigma`, with `d eta/d sigma` there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HopfPoint {
+    pub sigma: f64,
+    pub omega: f64,
+    #[serde(serialize_with = "serialize_complex")]
+    pub deta_dsigma: C64,
+    /// Error estimates (see [`estimate_errors`]); `None` until estimated.
+    pub sigma_error: Option<f64>,
+    pub omega_error: Option<f64>,
+}
+
+/// Direction of an exceptional point as sigma increases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Merge {
+    /// Two real eigenvalues become a complex pair.
+    RealToComplex,
+    /// A complex pair becomes two real eigenvalues.
+    ComplexToReal,
+}
+
+/// An exceptional point: a double real eigenvalue `eta` at `sigma`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ExceptionalPoint {
+    pub sigma: f64,
+    pub eta: f64,
+    pub merge: Merge,
+    pub sigma_error: Option<f64>,
+    pub eta_error: Option<f64>,
+}
+
+/// How the scan looks for events.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScanOptions {
+    pub sigma_min: f64,
+    pub sigma_max: f64,
+    /// Grid step; events closer together than this can be missed.
+    pub step: f64,
+    /// Eigenvalues followed at each grid point (events among the leading
+    /// `count - 2` are reported; the last two guard the window's edge).
+    pub count: usize,
+}
+
+impl Default for ScanOptions {
+    fn default() -> Self {
+        ScanOptions {
+            sigma_min: 0.0,
+            sigma_max: 200.0,
+            step: 1.0,
+            count: 8,
+        }
+    }
+}
+
+/// Every critical point a method finds in a range.
+#[derive(Debug, Clone, Serialize)]
+pub struct CriticalPoints {
+    pub method: String,
+    pub n: Option<usize>,
+    pub hopf: Vec<HopfPoint>,
+    pub exceptional: Vec<ExceptionalPoint>,
+    pub sigma_min: f64,
+    pub sigma_max: f64,
+    pub scan_step: f64,
+    /// How the error estimates were obtained.
+    pub error_estimate: String,
+}
+
+fn no_convergence(what: &str, iterations: usize, residual: f64, start: String) -> Error {
+    Error::NoConvergence {
+        what: what.into(),
+        iterations,
+        residual,
+        start,
+    }
+}
+
+/// Newton on `Re eta(sigma) = 0`, following the eigenvalue near `i omega_seed`.
+pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, omega_seed: f64) -> Result<HopfPoint> {
+    let mut sigma = sigma_seed;
+    let mut guess = C64::new(0.0, omega_seed);
+    for it in 1..=40 {
+        let t = method.eigenvalue_near(sigma, guess)?;
+        let slope = t.deta_dsigma.re;
+        if slope == 0.0 || !slope.is_finite() {
+            return Err(no_convergence("Hopf Newton (Re eta' = 0)", it, t.eta.re, format!("sigma = {sigma_seed}")));
+        }
+        let step = t.eta.re / slope;
+        sigma -= step;
+        guess = t.eta - t.deta_dsigma * step;
+        if step.abs() <= 1e-14 * sigma.abs().max(1.0) {
+            let t = method.eigenvalue_near(sigma, guess)?;
+            return Ok(HopfPoint {
+                sigma,
+                omega: t.eta.im.abs(),
+                deta_dsigma: if t.eta.im < 0.0 { t.deta_dsigma.conj() } else { t.deta_dsigma },
+                sigma_error: None,
+                omega_error: None,
+            });
+        }
+    }
+    Err(no_convergence("Hopf Newton on Re eta(sigma)", 40, f64::NAN, format!("sigma = {sigma_seed}, omega = {omega_seed}")))
+}
+
+/// The two eigenvalues of the method's spectrum nearest `eta`.
+fn nearest_pair<M: Method + ?Sized>(method: &M, sigma: f64, eta: f64, count: usize) -> Result<(C64, C64)> {
+    let s = method.spectrum(sigma, count)?;
+    let mut v = s.eigenvalues.clone();
+    v.sort_by(|a, b| (a - eta).norm().total_cmp(&(b - eta).norm()));
+    match v.as_slice() {
+        [a, b, ..] => Ok((*a, *b)),
+        _ => Err(Error::TooManyEigenvalues {
+            method: method.name(),
+            requested: 2,
+            available: v.len(),
+        }),
+    }
+}
+
+/// `(eta_1 - eta_2)^2 = 0` on a bracket by the Illinois variant of regula falsi.
+pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
+    method: &M,
+    bracket: (f64, f64),
+    eta_guess: f64,
+    count: usize,
+) -> Result<ExceptionalPoint> {
+    let gap2 = |sigma: f64, eta: f64| -> Result<(f64, f64)> {
+        let (a, b) = nearest_pair(method, sigma, eta, count)?;
+        Ok((((a - b) * (a - b)).re, 0.5 * (a + b).re))
+    };
+    let (mut lo, mut hi) = bracket;
+    let (mut f_lo, mut eta) = gap2(lo, eta_guess)?;
+    let (mut f_hi, e_hi) = gap2(hi, eta_guess)?;
+    if f_lo * f_hi > 0.0 {
+        return Err(no_convergence(
+            "exceptional point: the squared gap does not change sign on the bracket",
+            0,
+            f_lo,
+            format!("[{lo}, {hi}]"),
+        ));
+    }
+    let merge = if f_lo > 0.0 { Merge::RealToComplex } else { Merge::ComplexToReal };
+    eta = 0.5 * (eta + e_hi);
+    let mut side = 0i8;
+    for _ in 0..200 {
+        let mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        let (f_mid, e_mid) = gap2(mid, eta)?;
+        eta = e_mid;
+        if (hi - lo).abs() <= 1e-13 * mid.abs().max(1.0) || f_mid == 0.0 {
+            return Ok(ExceptionalPoint { sigma: mid, eta, merge, sigma_error: None, eta_error: None });
+        }
+        if f_mid * f_hi < 0.0 {
+            lo = hi;
+            f_lo = f_hi;
+            hi = mid;
+            f_hi = f_mid;
+            if side == 1 {
+                f_lo *= 0.5;
+            }
+            side = 1;
+        } else {
+            hi = mid;
+            f_hi = f_mid;
+            f_lo *= 0.5;
+            side = -1;
+        }
+        let (a, b) = (lo.min(hi), lo.max(hi));
+        if b - a <= 1e-13 * b.abs().max(1.0) {
+            return Ok(ExceptionalPoint { sigma: mid, eta, merge, sigma_error: None, eta_error: None });
+        }
+    }
+    Err(no_convergence("exceptional point (regula falsi)", 200, f64::NAN, format!("{bracket:?}")))
+}
+
+/// An event seen between two grid points, before polishing.
+#[derive(Debug, Clone, Copy)]
+enum Event {
+    Hopf { sigma: f64, omega: f64 },
+    Exceptional { bracket: (f64, f64), eta: f64 },
+}
+
+/// Events between two consecutive spectra (upper representatives, sorted).
+fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize) -> Vec<Event> {
+    let nearest = |z: C64, list: &[C64]| -> Option<C64> {
+        list.iter().copied().min_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()))
+    };
+    let mut events = Vec::new();
+    let upper = |v: &[C64]| -> Vec<C64> { v.iter().take(watched).copied().filter(|z| z.im >= 0.0).collect() };
+    let (u0, u1) = (upper(e0), upper(e1));
+    for &z1 in &u1 {
+        let Some(z0) = nearest(z1, &u0) else { continue };
+        let complex = (!is_real(z0), !is_real(z1));
+        if complex == (true, true) && (z0.re > 0.0) != (z1.re > 0.0) {
+            let t = z0.re / (z0.re - z1.re);
+            events.push(Event::Hopf {
+                sigma: s0 + t * (s1 - s0),
+                omega: z0.im + t * (z1.im - z0.im),
+            });
+        }
+        if complex == (false, true) {
+            events.push(Event::Exceptional { bracket: (s0, s1), eta: z1.re });
+        }
+    }
+    for &z0 in &u0 {
+        let Some(z1) = nearest(z0, &u1) else { continue };
+        if !is_real(z0) && is_real(z1) {
+            events.push(Event::Exceptional { bracket: (s0, s1), eta: z0.re });
+        }
+    }
+    events
+}
+
+/// Scans `[sigma_min, sigma_max]` and polishes every Hopf and exceptional point.
+pub fn find_critical(method: &dyn Method, options: &ScanOptions) -> Result<CriticalPoints> {
+    let (lo, hi) = validate_sigma_range(options.sigma_min, options.sigma_max)?;
+    if !(options.step.is_finite() && options.step > 0.0 && options.step <= hi - lo) {
+        return Err(Error::InvalidParameter {
+            name: "step",
+            value: options.step,
+            reason: format!("must lie in (0, {}]", hi - lo),
+        });
+    }
+    if options.count < 4 {
+        return Err(Error::InvalidParameter {
+            name: "count",
+            value: options.count as f64,
+            reason: "the scan needs at least 4 eigenvalues".into(),
+        });
+    }
+    let steps = ((hi - lo) / options.step).ceil() as usize;
+    let grid: Vec<f64> = (0..=steps).map(|i| (lo + i as f64 * options.step).min(hi)).collect();
+    let mut previous: Option<(f64, Vec<C64>)> = None;
+    let mut hopf = Vec::new();
+    let mut exceptional = Vec::new();
+    for &sigma in &grid {
+        let spectrum = method.spectrum(sigma, options.count)?;
+        if let Some((s0, e0)) = &previous {
+            for event in events_between(*s0, e0, sigma, &spectrum.eigenvalues, options.count - 2) {
+                match event {
+                    Event::Hopf { sigma, omega } => hopf.push(method.polish_hopf(sigma, omega)?),
+                    Event::Exceptional { bracket, eta } => {
+                        exceptional.push(method.polish_exceptional(bracket, eta, options.count)?)
+                    }
+                }
+            }
+        }
+        previous = Some((sigma, spectrum.eigenvalues));
+    }
+    hopf.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
+    exceptional.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
+    Ok(CriticalPoints {
+        method: method.name().to_string(),
+        n: method.resolution(),
+        hopf,
+        exceptional,
+        sigma_min: lo,
+        sigma_max: hi,
+        scan_step: options.step,
+        error_estimate: "none".into(),
+    })
+}
+
+/// The resolution a method is compared with for its error estimate, and the factor
+/// that turns the difference into an estimate for the finer one.
+fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
+    let n = method.resolution()?;
+    match method.convergence() {
+        Convergence::Algebraic { order } => {
+            let coarse = n / 2;
+            let factor = 1.0 / (2f64.powf(order) - 1.0);
+            Some((coarse, factor, format!("Richardson: |v(N) - v(N/2)| / (2^{order} - 1) with N = {n}")))
+        }
+        Convergence::Geometric => {
+            let coarse = n * 3 / 4;
+            Some((coarse, 1.0, format!("|v(N) - v(3N/4)| with N = {n} (bounds the finer error when convergence is geometric)")))
+        }
+        Convergence::Exact => None,
+    }
+}
+
+/// Fills in the error estimates of matrix methods by re-polishing each point at a
+/// companion resolution from the fine point (no second scan). Shooting keeps its
+/// rounding-level estimates.
+pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Result<()> {
+    let Some((coarse_n, factor, how)) = companion_resolution(method) else {
+        return Ok(());
+    };
+    let coarse = method.with_resolution(coarse_n)?;
+    for h in points.hopf.iter_mut() {
+        let c = coarse.polish_hopf(h.sigma, h.omega)?;
+        h.sigma_error = Some(factor * (h.sigma - c.sigma).abs());
+        h.omega_error = Some(factor * (h.omega - c.omega).abs());
+    }
+    for e in points.exceptional.iter_mut() {
+        let width = 1e-3 * e.sigma.abs().max(1.0);
+        let mut bracket = (e.sigma - width, e.sigma + width);
+        let mut c = coarse.polish_exceptional(bracket, e.eta, 8);
+        for _ in 0..6 {
+            if c.is_ok() {
+                break;
+            }
+            bracket = (bracket.0 - 4.0 * width, bracket.1 + 4.0 * width);
+            c = coarse.polish_exceptional(bracket, e.eta, 8);
+        }
+        let c = c?;
+        e.sigma_error = Some(factor * (e.sigma - c.sigma).abs());
+        e.eta_error = Some(factor * (e.eta - c.eta).abs());
+    }
+    points.error_estimate = how;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::methods::shooting::Shooting;
+
+    #[test]
+    fn shooting_finds_two_hopf_and_two_exceptional_points_below_200() {
+        // Paper: sigma0 ~ 37.7 (omega0 ~ 191) and the second crossing at 174.6;
+        // Beck's flutter load ~ 20.05 is the first exceptional point.
+        let c = find_critical(&Shooting::default(), &ScanOptions::default()).unwrap();
+        assert_eq!(c.hopf.len(), 2);
+        assert_eq!((c.hopf[0].sigma * 10.0).round() / 10.0, 37.7);
+        assert_eq!(c.hopf[0].omega.round(), 191.0);
+        assert_eq!((c.hopf[1].sigma * 10.0).round() / 10.0, 174.6);
+        assert!(!c.exceptional.is_empty());
+        assert_eq!((c.exceptional[0].sigma * 100.0).round() / 100.0, 20.05);
+    }
+
+    #[test]
+    fn scan_rejects_bad_ranges() {
+        let sh = Shooting::default();
+        let bad = ScanOptions { sigma_max: f64::NAN, ..Default::default() };
+        assert!(find_critical(&sh, &bad).is_err());
+        let bad = ScanOptions { step: 0.0, ..Default::default() };
+        assert!(find_critical(&sh, &bad).is_err());
+        let bad = ScanOptions { sigma_min: 50.0, sigma_max: 10.0, ..Default::default() };
+        assert!(find_critical(&sh, &bad).is_err());
+    }
+}

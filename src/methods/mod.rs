@@ -15,6 +15,7 @@ pub mod chebyshev;
 pub mod finite_difference;
 pub mod shooting;
 
+use crate::critical::{self, ExceptionalPoint, HopfPoint};
 use crate::problem::{Error, Result};
 use crate::spectrum::Spectrum;
 use num_complex::Complex64 as C64;
@@ -58,6 +59,16 @@ pub trait Method: Send + Sync {
     /// The same method at another resolution (for error estimates by comparison).
     /// Methods without a resolution return a copy of themselves.
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>>;
+    /// The Hopf point near a seed, polished with this method's own equations
+    /// (default: Newton on `Re eta(sigma) = 0` along [`Method::eigenvalue_near`]).
+    fn polish_hopf(&self, sigma: f64, omega: f64) -> Result<HopfPoint> {
+        critical::polish_hopf_by_tracking(self, sigma, omega)
+    }
+    /// The exceptional point in a sigma bracket near a real eigenvalue
+    /// (default: the squared gap of the nearest pair, by regula falsi).
+    fn polish_exceptional(&self, bracket: (f64, f64), eta: f64, count: usize) -> Result<ExceptionalPoint> {
+        critical::polish_exceptional_by_discriminant(self, bracket, eta, count)
+    }
 }
 
 /// The methods the CLI knows.

@@ -22,6 +22,7 @@ use self::characteristic::{determinant, Formulation};
 use self::contour::{count_zeros, Rect, Sample};
 use self::jet::{Jet1, Jet2};
 use super::{Convergence, Method, Tracked};
+use crate::critical::{ExceptionalPoint, HopfPoint, Merge};
 use crate::problem::{validate_sigma, Error, Result};
 use crate::spectrum::{close_under_conjugation, Spectrum};
 use num_complex::Complex64 as C64;
@@ -267,19 +268,22 @@ impl Shooting {
 
     /// Newton from seeds near where eigenvalues are expected: the cantilever values
     /// shifted by `sigma k^2`, and complex points between neighbours (pairs born at
-    /// exceptional points). Fast; completeness is checked afterwards.
-    fn seeded_roots(&self, sigma: f64, count: usize) -> Vec<C64> {
-        let ks = cantilever_wavenumbers(count + 6);
+    /// exceptional points; `thorough` seeds more of them). Fast; completeness is
+    /// checked afterwards by the argument principle.
+    fn seeded_roots(&self, sigma: f64, count: usize, thorough: bool) -> Vec<C64> {
+        let ks = cantilever_wavenumbers(count + 4);
         let centres: Vec<f64> = ks.iter().map(|k| -k.powi(4) + sigma * k * k).collect();
         let mut seeds: Vec<C64> = centres.iter().map(|&x| C64::new(x, 0.0)).collect();
-        for w in centres.windows(2) {
+        let (pairs, fractions): (usize, &[f64]) = if thorough {
+            (centres.len() - 1, &[0.1, 0.5, 1.0])
+        } else {
+            (count.div_ceil(2).min(centres.len() - 1), &[0.5])
+        };
+        for w in centres.windows(2).take(pairs) {
             let mid = 0.5 * (w[0] + w[1]);
             let gap = (w[0] - w[1]).abs();
-            for f in [0.1, 0.5, 1.0] {
-                seeds.push(C64::new(mid, f * gap));
-            }
+            seeds.extend(fractions.iter().map(|f| C64::new(mid, f * gap)));
         }
-        seeds.push(C64::new(0.0, 4.0 * sigma * sigma + 1.0));
         let mut roots: Vec<C64> = Vec::new();
         for seed in seeds {
             if let Ok(root) = self.newton(sigma, seed) {
@@ -290,6 +294,32 @@ impl Shooting {
             }
         }
         roots
+    }
+
+    /// The seeded roots, if the argument principle confirms that they are all the
+    /// eigenvalues with real part above a cut past the `count`-th one.
+    fn certified_roots(&self, sigma: f64, count: usize, thorough: bool) -> Result<Option<Vec<C64>>> {
+        let all = close_under_conjugation(&self.seeded_roots(sigma, count, thorough));
+        // The cut R sits midway between the count-th eigenvalue and the next one
+        // with a smaller real part.
+        let Some(kth) = all.get(count.saturating_sub(1)) else {
+            return Ok(None);
+        };
+        let Some(next) = all.iter().find(|z| z.re < kth.re - 1e-9 * kth.norm().max(1.0)) else {
+            return Ok(None);
+        };
+        let rect = enclosure(sigma, -0.5 * (kth.re + next.re));
+        let inside = all.iter().filter(|z| rect.contains(**z)).count() as i64;
+        let n = self.count_in(sigma, &rect)?;
+        if n == inside {
+            return Ok(Some(all));
+        }
+        if !thorough {
+            return Ok(None);
+        }
+        let mut found = Vec::new();
+        self.isolate(sigma, rect, n, 0, &mut found)?;
+        Ok(Some(found))
     }
 }
 
@@ -307,35 +337,16 @@ impl Method for Shooting {
     /// The leading `count` eigenvalues, certified complete: Newton from seeds, then
     /// the argument principle over the enclosure of `Re eta >= -R` (R between the
     /// last kept and the next eigenvalue) must count exactly the roots found; if not,
-    /// the rectangle is searched exhaustively by bisection.
+    /// more seeds, and last the rectangle is searched exhaustively by bisection.
     fn spectrum(&self, sigma: f64, count: usize) -> Result<Spectrum> {
         validate_sigma(sigma)?;
         super::validate_count("shoot", count, MAX_COUNT)?;
-        let upper = self.seeded_roots(sigma, count);
-        let mut all = close_under_conjugation(&upper);
-        // R midway between the count-th eigenvalue and the next one with smaller real part.
-        let cut = all
-            .get(count.saturating_sub(1))
-            .and_then(|kth| all.iter().find(|z| z.re < kth.re - 1e-9 * kth.norm().max(1.0)).map(|next| (kth.re, next.re)));
-        let certified = match cut {
-            Some((a, b)) => {
-                let r = -0.5 * (a + b);
-                let rect = enclosure(sigma, r);
-                let inside = all.iter().filter(|z| rect.contains(**z)).count() as i64;
-                match self.count_in(sigma, &rect) {
-                    Ok(n) if n == inside => true,
-                    Ok(n) => {
-                        let mut found = Vec::new();
-                        self.isolate(sigma, rect, n, 0, &mut found)?;
-                        all = crate::spectrum::sort_leading(found);
-                        true
-                    }
-                    Err(_) => false,
-                }
-            }
-            None => false,
+        let quick = self.certified_roots(sigma, count, false).ok().flatten();
+        let roots = match quick {
+            Some(r) => r,
+            None => self.certified_roots(sigma, count, true)?.unwrap_or_default(),
         };
-        if !certified || all.len() < count {
+        if roots.len() < count {
             return Err(no_convergence(
                 &format!("shooting spectrum at sigma = {sigma}: could not certify the leading {count} eigenvalues"),
                 0,
@@ -343,7 +354,7 @@ impl Method for Shooting {
                 C64::new(0.0, 0.0),
             ));
         }
-        Ok(Spectrum::new(sigma, "shoot", None, all, count))
+        Ok(Spectrum::new(sigma, "shoot", None, roots, count))
     }
 
     fn eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
@@ -365,6 +376,39 @@ impl Method for Shooting {
 
     fn with_resolution(&self, _n: usize) -> Result<Box<dyn Method>> {
         Ok(Box::new(self.clone()))
+    }
+
+    /// Direct Newton on `D(i omega, sigma) = 0`; errors are the rounding bounds.
+    fn polish_hopf(&self, sigma: f64, omega: f64) -> Result<HopfPoint> {
+        let h = self.hopf_point(sigma, omega)?;
+        Ok(HopfPoint {
+            sigma: h.sigma,
+            omega: h.omega,
+            deta_dsigma: h.deta_dsigma,
+            sigma_error: Some(h.sigma_uncertainty),
+            omega_error: Some(h.omega_uncertainty),
+        })
+    }
+
+    /// Direct Newton on `D = D_eta = 0` from the bracket's midpoint.
+    fn polish_exceptional(&self, bracket: (f64, f64), eta: f64, _count: usize) -> Result<ExceptionalPoint> {
+        let e = self.exceptional_point(0.5 * (bracket.0 + bracket.1), eta)?;
+        // Which way the pair goes: is the eigenvalue nearest the merger real just below it?
+        let below = self.spectrum(bracket.0.min(e.sigma - 1e-6 * e.sigma.max(1.0)).max(0.0), 8)?;
+        let nearest = below
+            .eigenvalues
+            .iter()
+            .min_by(|a, b| (*a - e.eta).norm().total_cmp(&(*b - e.eta).norm()))
+            .copied()
+            .unwrap_or_default();
+        let merge = if crate::spectrum::is_real(nearest) { Merge::RealToComplex } else { Merge::ComplexToReal };
+        Ok(ExceptionalPoint {
+            sigma: e.sigma,
+            eta: e.eta,
+            merge,
+            sigma_error: Some(e.sigma_uncertainty),
+            eta_error: Some(e.eta_uncertainty),
+        })
     }
 }
 
