@@ -107,7 +107,12 @@ pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, 
         let t = method.eigenvalue_near(sigma, guess)?;
         let slope = t.deta_dsigma.re;
         if slope == 0.0 || !slope.is_finite() {
-            return Err(no_convergence("Hopf Newton (Re eta' = 0)", it, t.eta.re, format!("sigma = {sigma_seed}")));
+            return Err(no_convergence(
+                "Hopf Newton (Re eta' = 0)",
+                it,
+                t.eta.re,
+                format!("sigma = {sigma_seed}"),
+            ));
         }
         let step = t.eta.re / slope;
         sigma -= step;
@@ -117,13 +122,22 @@ pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, 
             return Ok(HopfPoint {
                 sigma,
                 omega: t.eta.im.abs(),
-                deta_dsigma: if t.eta.im < 0.0 { t.deta_dsigma.conj() } else { t.deta_dsigma },
+                deta_dsigma: if t.eta.im < 0.0 {
+                    t.deta_dsigma.conj()
+                } else {
+                    t.deta_dsigma
+                },
                 sigma_error: None,
                 omega_error: None,
             });
         }
     }
-    Err(no_convergence("Hopf Newton on Re eta(sigma)", 40, f64::NAN, format!("sigma = {sigma_seed}, omega = {omega_seed}")))
+    Err(no_convergence(
+        "Hopf Newton on Re eta(sigma)",
+        40,
+        f64::NAN,
+        format!("sigma = {sigma_seed}, omega = {omega_seed}"),
+    ))
 }
 
 /// The two eigenvalues of the method's spectrum nearest `eta`.
@@ -163,7 +177,11 @@ pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
             format!("[{lo}, {hi}]"),
         ));
     }
-    let merge = if f_lo > 0.0 { Merge::RealToComplex } else { Merge::ComplexToReal };
+    let merge = if f_lo > 0.0 {
+        Merge::RealToComplex
+    } else {
+        Merge::ComplexToReal
+    };
     eta = 0.5 * (eta + e_hi);
     let mut side = 0i8;
     for _ in 0..200 {
@@ -171,7 +189,13 @@ pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
         let (f_mid, e_mid) = gap2(mid, eta)?;
         eta = e_mid;
         if (hi - lo).abs() <= 1e-13 * mid.abs().max(1.0) || f_mid == 0.0 {
-            return Ok(ExceptionalPoint { sigma: mid, eta, merge, sigma_error: None, eta_error: None });
+            return Ok(ExceptionalPoint {
+                sigma: mid,
+                eta,
+                merge,
+                sigma_error: None,
+                eta_error: None,
+            });
         }
         if f_mid * f_hi < 0.0 {
             lo = hi;
@@ -190,10 +214,21 @@ pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
         }
         let (a, b) = (lo.min(hi), lo.max(hi));
         if b - a <= 1e-13 * b.abs().max(1.0) {
-            return Ok(ExceptionalPoint { sigma: mid, eta, merge, sigma_error: None, eta_error: None });
+            return Ok(ExceptionalPoint {
+                sigma: mid,
+                eta,
+                merge,
+                sigma_error: None,
+                eta_error: None,
+            });
         }
     }
-    Err(no_convergence("exceptional point (regula falsi)", 200, f64::NAN, format!("{bracket:?}")))
+    Err(no_convergence(
+        "exceptional point (regula falsi)",
+        200,
+        f64::NAN,
+        format!("{bracket:?}"),
+    ))
 }
 
 /// An event seen between two grid points, before polishing.
@@ -206,7 +241,9 @@ enum Event {
 /// Events between two consecutive spectra (upper representatives, sorted).
 fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize) -> Vec<Event> {
     let nearest = |z: C64, list: &[C64]| -> Option<C64> {
-        list.iter().copied().min_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()))
+        list.iter()
+            .copied()
+            .min_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()))
     };
     let mut events = Vec::new();
     let upper = |v: &[C64]| -> Vec<C64> { v.iter().take(watched).copied().filter(|z| z.im >= 0.0).collect() };
@@ -222,13 +259,19 @@ fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize) -> V
             });
         }
         if complex == (false, true) {
-            events.push(Event::Exceptional { bracket: (s0, s1), eta: z1.re });
+            events.push(Event::Exceptional {
+                bracket: (s0, s1),
+                eta: z1.re,
+            });
         }
     }
     for &z0 in &u0 {
         let Some(z1) = nearest(z0, &u1) else { continue };
         if !is_real(z0) && is_real(z1) {
-            events.push(Event::Exceptional { bracket: (s0, s1), eta: z0.re });
+            events.push(Event::Exceptional {
+                bracket: (s0, s1),
+                eta: z0.re,
+            });
         }
     }
     events
@@ -292,11 +335,19 @@ fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
         Convergence::Algebraic { order } => {
             let coarse = n / 2;
             let factor = 1.0 / (2f64.powf(order) - 1.0);
-            Some((coarse, factor, format!("Richardson: |v(N) - v(N/2)| / (2^{order} - 1) with N = {n}")))
+            Some((
+                coarse,
+                factor,
+                format!("Richardson: |v(N) - v(N/2)| / (2^{order} - 1) with N = {n}"),
+            ))
         }
         Convergence::Geometric => {
             let coarse = n * 3 / 4;
-            Some((coarse, 1.0, format!("|v(N) - v(3N/4)| with N = {n} (bounds the finer error when convergence is geometric)")))
+            Some((
+                coarse,
+                1.0,
+                format!("|v(N) - v(3N/4)| with N = {n} (bounds the finer error when convergence is geometric)"),
+            ))
         }
         Convergence::Exact => None,
     }
@@ -355,11 +406,21 @@ mod tests {
     #[test]
     fn scan_rejects_bad_ranges() {
         let sh = Shooting::default();
-        let bad = ScanOptions { sigma_max: f64::NAN, ..Default::default() };
+        let bad = ScanOptions {
+            sigma_max: f64::NAN,
+            ..Default::default()
+        };
         assert!(find_critical(&sh, &bad).is_err());
-        let bad = ScanOptions { step: 0.0, ..Default::default() };
+        let bad = ScanOptions {
+            step: 0.0,
+            ..Default::default()
+        };
         assert!(find_critical(&sh, &bad).is_err());
-        let bad = ScanOptions { sigma_min: 50.0, sigma_max: 10.0, ..Default::default() };
+        let bad = ScanOptions {
+            sigma_min: 50.0,
+            sigma_max: 10.0,
+            ..Default::default()
+        };
         assert!(find_critical(&sh, &bad).is_err());
     }
 }

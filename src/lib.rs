@@ -23,10 +23,12 @@
 //! - [`critical`]: Hopf points, exceptional points, `d eta/d sigma`;
 //! - [`claims`]: the paper's claims and their verdicts (`follower check`).
 
+pub mod claims;
 pub mod critical;
 pub mod methods;
 pub mod problem;
 pub mod reference;
+pub mod report;
 pub mod spectrum;
 
 pub use methods::{Method, MethodKind};

@@ -101,8 +101,7 @@ where
             points.push((z, eval(z)?));
         }
         // Depth-first over segments, left to right.
-        let mut stack: Vec<((C64, Sample), (C64, Sample))> =
-            points.windows(2).rev().map(|w| (w[0], w[1])).collect();
+        let mut stack: Vec<((C64, Sample), (C64, Sample))> = points.windows(2).rev().map(|w| (w[0], w[1])).collect();
         while let Some(((za, fa), (zb, fb))) = stack.pop() {
             let dz = zb - za;
             let pa = fa.d_eta / fa.d * dz;
@@ -149,15 +148,34 @@ mod tests {
     /// A polynomial with known zeros: the count is exact, whatever the rectangle.
     #[test]
     fn counts_zeros_of_a_polynomial() {
-        let zeros = [C64::new(1.0, 1.0), C64::new(1.0, -1.0), C64::new(-3.0, 0.0), C64::new(0.2, 0.1)];
+        let zeros = [
+            C64::new(1.0, 1.0),
+            C64::new(1.0, -1.0),
+            C64::new(-3.0, 0.0),
+            C64::new(0.2, 0.1),
+        ];
         let f = |z: C64| -> Result<Sample> {
             let d: C64 = zeros.iter().map(|&r| z - r).product();
             let d_eta: C64 = zeros.iter().map(|&r| d / (z - r)).sum();
-            Ok(Sample { d, d_eta, roundoff: 1e-15 })
+            Ok(Sample {
+                d,
+                d_eta,
+                roundoff: 1e-15,
+            })
         };
-        let r = Rect { re0: -0.5, re1: 2.0, im0: -2.0, im1: 2.5 };
+        let r = Rect {
+            re0: -0.5,
+            re1: 2.0,
+            im0: -2.0,
+            im1: 2.5,
+        };
         assert_eq!(count_zeros(&f, &r).unwrap().0, 3);
-        let all = Rect { re0: -10.0, re1: 10.0, im0: -10.0, im1: 10.0 };
+        let all = Rect {
+            re0: -10.0,
+            re1: 10.0,
+            im0: -10.0,
+            im1: 10.0,
+        };
         assert_eq!(count_zeros(&f, &all).unwrap().0, 4);
     }
 }

@@ -48,29 +48,44 @@ pub struct Jet1 {
 
 impl Jet1 {
     pub fn variable(v: C64) -> Self {
-        Jet1 { v, e: C64::new(1.0, 0.0) }
+        Jet1 {
+            v,
+            e: C64::new(1.0, 0.0),
+        }
     }
     pub fn constant(v: C64) -> Self {
-        Jet1 { v, e: C64::new(0.0, 0.0) }
+        Jet1 {
+            v,
+            e: C64::new(0.0, 0.0),
+        }
     }
 }
 
 impl Add for Jet1 {
     type Output = Self;
     fn add(self, o: Self) -> Self {
-        Jet1 { v: self.v + o.v, e: self.e + o.e }
+        Jet1 {
+            v: self.v + o.v,
+            e: self.e + o.e,
+        }
     }
 }
 impl Sub for Jet1 {
     type Output = Self;
     fn sub(self, o: Self) -> Self {
-        Jet1 { v: self.v - o.v, e: self.e - o.e }
+        Jet1 {
+            v: self.v - o.v,
+            e: self.e - o.e,
+        }
     }
 }
 impl Mul for Jet1 {
     type Output = Self;
     fn mul(self, o: Self) -> Self {
-        Jet1 { v: self.v * o.v, e: self.v * o.e + self.e * o.v }
+        Jet1 {
+            v: self.v * o.v,
+            e: self.v * o.e + self.e * o.v,
+        }
     }
 }
 impl Ring for Jet1 {
@@ -81,7 +96,10 @@ impl Ring for Jet1 {
         Jet1::constant(C64::new(1.0, 0.0))
     }
     fn scale(self, s: f64) -> Self {
-        Jet1 { v: self.v * s, e: self.e * s }
+        Jet1 {
+            v: self.v * s,
+            e: self.e * s,
+        }
     }
     fn value(self) -> C64 {
         self.v

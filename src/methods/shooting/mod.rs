@@ -140,7 +140,10 @@ pub fn enclosure(sigma: f64, r: f64) -> Rect {
 /// The rectangle that holds every eigenvalue with `Re eta >= 0`, left edge on the
 /// imaginary axis.
 pub fn unstable_enclosure(sigma: f64) -> Rect {
-    Rect { re0: 0.0, ..enclosure(sigma, 0.0) }
+    Rect {
+        re0: 0.0,
+        ..enclosure(sigma, 0.0)
+    }
 }
 
 fn no_convergence(what: &str, iterations: usize, residual: f64, start: C64) -> Error {
@@ -161,12 +164,19 @@ impl Shooting {
                 reason: "Newton tolerance must lie in (0, 1e-2)".into(),
             });
         }
-        Ok(Shooting { options, formulation: Formulation::default() })
+        Ok(Shooting {
+            options,
+            formulation: Formulation::default(),
+        })
     }
 
     /// `D` and `D_eta` at `(eta, sigma)`.
     pub fn sample(&self, eta: C64, sigma: f64) -> Result<Sample> {
-        let det = determinant(Jet1::variable(eta), Jet1::constant(C64::new(sigma, 0.0)), self.formulation)?;
+        let det = determinant(
+            Jet1::variable(eta),
+            Jet1::constant(C64::new(sigma, 0.0)),
+            self.formulation,
+        )?;
         Ok(Sample {
             d: det.d.v,
             d_eta: det.d.e,
@@ -198,7 +208,11 @@ impl Shooting {
                 .map_err(|e| no_convergence(&format!("Newton on D(eta, {sigma}) ({e})"), it, f64::NAN, guess))?;
             let floor = s.roundoff / s.d_eta.norm();
             if s.d.norm() <= s.roundoff {
-                return Ok(Root { eta, uncertainty: floor + last_step.min(floor), iterations: it });
+                return Ok(Root {
+                    eta,
+                    uncertainty: floor + last_step.min(floor),
+                    iterations: it,
+                });
             }
             let step = s.d / s.d_eta;
             if !step.re.is_finite() || !step.im.is_finite() {
@@ -207,7 +221,11 @@ impl Shooting {
             eta -= step;
             let tol = self.options.tolerance * eta.norm().max(1.0);
             if step.norm() <= tol.max(floor) {
-                return Ok(Root { eta, uncertainty: floor + step.norm(), iterations: it });
+                return Ok(Root {
+                    eta,
+                    uncertainty: floor + step.norm(),
+                    iterations: it,
+                });
             }
             last_step = step.norm();
         }
@@ -263,7 +281,12 @@ impl Shooting {
                 return self.isolate(sigma, b, n - na, depth + 1, out);
             }
         }
-        Err(no_convergence("isolating zeros of D (every cut met a zero)", depth, size, center))
+        Err(no_convergence(
+            "isolating zeros of D (every cut met a zero)",
+            depth,
+            size,
+            center,
+        ))
     }
 
     /// Newton from seeds near where eigenvalues are expected: the cantilever values
@@ -401,7 +424,11 @@ impl Method for Shooting {
             .min_by(|a, b| (*a - e.eta).norm().total_cmp(&(*b - e.eta).norm()))
             .copied()
             .unwrap_or_default();
-        let merge = if crate::spectrum::is_real(nearest) { Merge::RealToComplex } else { Merge::ComplexToReal };
+        let merge = if crate::spectrum::is_real(nearest) {
+            Merge::RealToComplex
+        } else {
+            Merge::ComplexToReal
+        };
         Ok(ExceptionalPoint {
             sigma: e.sigma,
             eta: e.eta,
@@ -418,7 +445,10 @@ fn solve2(j: [[f64; 2]; 2], r: [f64; 2]) -> Option<[f64; 2]> {
     if det == 0.0 || !det.is_finite() {
         return None;
     }
-    Some([(r[0] * j[1][1] - r[1] * j[0][1]) / det, (j[0][0] * r[1] - j[1][0] * r[0]) / det])
+    Some([
+        (r[0] * j[1][1] - r[1] * j[0][1]) / det,
+        (j[0][0] * r[1] - j[1][0] * r[0]) / det,
+    ])
 }
 
 /// `max_i sum_j |J^-1_ij|`: how much a residual perturbation moves the solution.
@@ -431,7 +461,10 @@ impl Shooting {
     /// The Hopf point near the seed, by Newton on `Re, Im D(i omega, sigma) = 0`
     /// (`d/d sigma = D_sigma`, `d/d omega = i D_eta`).
     pub fn hopf_point(&self, sigma_seed: f64, omega_seed: f64) -> Result<HopfSolution> {
-        let (mut sigma, mut omega) = (validate_sigma(sigma_seed)?, crate::problem::finite("omega", omega_seed)?);
+        let (mut sigma, mut omega) = (
+            validate_sigma(sigma_seed)?,
+            crate::problem::finite("omega", omega_seed)?,
+        );
         let start = C64::new(sigma_seed, omega_seed);
         for it in 1..=self.options.max_iterations {
             validate_sigma(sigma).map_err(|_| no_convergence("Hopf Newton left sigma's range", it, sigma, start))?;
@@ -443,7 +476,8 @@ impl Shooting {
             sigma -= step[0];
             omega -= step[1];
             let done = d.d.norm() <= d.roundoff
-                || (step[0].abs() <= self.options.tolerance * sigma.abs() && step[1].abs() <= self.options.tolerance * omega.abs());
+                || (step[0].abs() <= self.options.tolerance * sigma.abs()
+                    && step[1].abs() <= self.options.tolerance * omega.abs());
             if done {
                 let d = self.derivatives(C64::new(0.0, omega), sigma)?;
                 let i_de = C64::i() * d.d_eta;
@@ -458,7 +492,12 @@ impl Shooting {
                 });
             }
         }
-        Err(no_convergence("Hopf Newton", self.options.max_iterations, f64::NAN, start))
+        Err(no_convergence(
+            "Hopf Newton",
+            self.options.max_iterations,
+            f64::NAN,
+            start,
+        ))
     }
 
     /// The exceptional point near the seed: `D = D_eta = 0` for real `(eta, sigma)`.
@@ -466,7 +505,8 @@ impl Shooting {
         let (mut sigma, mut eta) = (validate_sigma(sigma_seed)?, crate::problem::finite("eta", eta_seed)?);
         let start = C64::new(sigma_seed, eta_seed);
         for it in 1..=self.options.max_iterations {
-            validate_sigma(sigma).map_err(|_| no_convergence("exceptional-point Newton left sigma's range", it, sigma, start))?;
+            validate_sigma(sigma)
+                .map_err(|_| no_convergence("exceptional-point Newton left sigma's range", it, sigma, start))?;
             let d = self.derivatives(C64::new(eta, 0.0), sigma)?;
             let j = [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]];
             let step = solve2(j, [d.d.re, d.d_eta.re])
@@ -480,7 +520,8 @@ impl Shooting {
                 let j = [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]];
                 // Rounding in D_eta is ~ roundoff(D) * |D_eta_eta| / |D_eta|-ish; bound by the
                 // same residual level relative to each equation's scale.
-                let bound = inverse_norm(j) * d.roundoff * (1.0 + d.d_eta_eta.norm() / d.d_eta_sigma.norm().max(1e-300));
+                let bound =
+                    inverse_norm(j) * d.roundoff * (1.0 + d.d_eta_eta.norm() / d.d_eta_sigma.norm().max(1e-300));
                 return Ok(ExceptionalSolution {
                     sigma,
                     eta,
@@ -490,7 +531,12 @@ impl Shooting {
                 });
             }
         }
-        Err(no_convergence("exceptional-point Newton", self.options.max_iterations, f64::NAN, start))
+        Err(no_convergence(
+            "exceptional-point Newton",
+            self.options.max_iterations,
+            f64::NAN,
+            start,
+        ))
     }
 }
 
@@ -533,6 +579,10 @@ mod tests {
         assert!(sh.spectrum(10.0, MAX_COUNT + 1).is_err());
         assert!(sh.hopf_point(f64::INFINITY, 191.0).is_err());
         assert!(sh.eigenvalue_near(10.0, C64::new(f64::NAN, 0.0)).is_err());
-        assert!(Shooting::new(ShootingOptions { tolerance: -1.0, max_iterations: 5 }).is_err());
+        assert!(Shooting::new(ShootingOptions {
+            tolerance: -1.0,
+            max_iterations: 5
+        })
+        .is_err());
     }
 }

@@ -1,1 +1,0 @@
-//! The characteristic equation in arbitrary precision (STUB: being written).
