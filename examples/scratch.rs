@@ -1,29 +1,43 @@
 use follower::methods::shooting::Shooting;
-use follower::Method;
+use follower::C64;
 fn main() {
     let sh = Shooting::default();
-    for s in [0.0, 20.0, 25.0, 40.0, 127.0, 130.0, 180.0, 200.0] {
-        let t = std::time::Instant::now();
-        let sp = sh.spectrum(s, 8);
-        let dt = t.elapsed().as_secs_f64();
-        match sp {
-            Ok(sp) => println!(
-                "{s} {:.3}ms {:?}",
-                dt * 1e3,
-                sp.eigenvalues
-                    .iter()
-                    .map(|z| format!("{:.4}{:+.4}i", z.re, z.im))
-                    .collect::<Vec<_>>()
-            ),
-            Err(e) => println!("{s} err {e}"),
-        }
+    let refs = follower::reference::embedded().unwrap();
+    for h in &refs.hopf {
+        let d = sh.derivatives(C64::new(0.0, h.omega.approx), h.sigma.approx).unwrap();
+        println!(
+            "hopf |D|={:e} roundoff={:e} |D_e|={:e} |D_s|={:e}",
+            d.d.norm(),
+            d.roundoff,
+            d.d_eta.norm(),
+            d.d_sigma.norm()
+        );
+        let s = sh.hopf_point(h.sigma.approx * 1.001, h.omega.approx * 0.999).unwrap();
+        println!(
+            "  shoot err sigma {:e} omega {:e}  est {:e} {:e}",
+            (s.sigma - h.sigma.approx) / h.sigma.approx,
+            (s.omega - h.omega.approx) / h.omega.approx,
+            s.sigma_uncertainty,
+            s.omega_uncertainty
+        );
     }
-    let h = sh.hopf_point(37.7, 191.0).unwrap();
-    println!("{h:?}");
-    let h = sh.hopf_point(174.6, 1512.0).unwrap();
-    println!("{h:?}");
-    let e = sh.exceptional_point(20.05, -120.0).unwrap();
-    println!("{e:?}");
-    let e = sh.exceptional_point(127.0, -1400.0).unwrap();
-    println!("{e:?}");
+    for e in &refs.exceptional {
+        let d = sh.derivatives(C64::new(e.eta.approx, 0.0), e.sigma.approx).unwrap();
+        println!(
+            "ep |D|={:e} |De|={:e} roundoff={:e}",
+            d.d.norm(),
+            d.d_eta.norm(),
+            d.roundoff
+        );
+        let s = sh
+            .exceptional_point(e.sigma.approx * 1.001, e.eta.approx * 0.999)
+            .unwrap();
+        println!(
+            "  shoot err sigma {:e} eta {:e} est {:e} {:e}",
+            (s.sigma - e.sigma.approx) / e.sigma.approx,
+            (s.eta - e.eta.approx) / e.eta.approx,
+            s.sigma_uncertainty,
+            s.eta_uncertainty
+        );
+    }
 }

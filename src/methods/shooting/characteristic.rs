@@ -19,6 +19,7 @@
 
 use super::jet::Ring;
 use crate::problem::{Error, Result};
+use num_complex::Complex64 as C64;
 
 /// Norm bound on the scaled matrix before the Taylor series is summed.
 const THETA: f64 = 0.5;
@@ -145,41 +146,54 @@ fn second_compound<T: Ring>(a: &Mat<T, 4>) -> Mat<T, 6> {
 }
 
 /// `D` as a jet, and the rounding level of its value: entries of the exponential
-/// carry errors ~ (squarings + terms) eps times the largest entry it holds.
+/// carry errors of a few eps times the largest entry it holds.
 pub struct Determinant<T> {
     pub d: T,
     pub roundoff: f64,
+    /// The same for the `d/d eta` part of the jet.
+    pub roundoff_eta: f64,
 }
 
 /// `D(eta, sigma)` in the jet ring of the arguments (seed `eta`, `sigma` as jets).
 pub fn determinant<T: Ring>(eta: T, sigma: T, formulation: Formulation) -> Result<Determinant<T>> {
     let a = companion(eta, sigma);
-    let norm = (eta.value().norm() + 1.0).max(sigma.value().norm() + 1.0);
-    let steps = (squarings(2.0 * norm) + TAYLOR_TERMS as i32) as f64;
-    let (d, big) = match formulation {
+    let largest = |v: &mut dyn Iterator<Item = C64>| v.map(|x| x.norm()).fold(0.0_f64, f64::max);
+    let (d, big, big_eta) = match formulation {
         Formulation::Compound => {
             let e = expm(&second_compound(&a))?;
-            let big = e.iter().flatten().map(|x| x.value().norm()).fold(0.0_f64, f64::max);
-            (e[5][5], big)
+            let big = largest(&mut e.iter().flatten().map(|x| x.value()));
+            let big_eta = largest(&mut e.iter().flatten().map(|x| x.eta_part()));
+            (e[5][5], big, big_eta)
         }
         Formulation::FundamentalMatrix => {
             let phi = expm(&a)?;
-            let big = phi.iter().flatten().map(|x| x.value().norm()).fold(0.0_f64, f64::max);
-            (phi[2][2] * phi[3][3] - phi[2][3] * phi[3][2], big * big)
+            let big = largest(&mut phi.iter().flatten().map(|x| x.value()));
+            let big_eta = largest(&mut phi.iter().flatten().map(|x| x.eta_part()));
+            (
+                phi[2][2] * phi[3][3] - phi[2][3] * phi[3][2],
+                big * big,
+                2.0 * big * big_eta,
+            )
         }
     };
-    let roundoff = 4.0 * steps * f64::EPSILON * big;
+    // Measured against the 256-bit reference: |D| at the exact Hopf point and
+    // exceptional points is 0.5-1 eps * big; four times that is the noise level used.
+    let roundoff = 4.0 * f64::EPSILON * big;
+    let roundoff_eta = 4.0 * f64::EPSILON * big_eta;
     if !d.is_finite() || !roundoff.is_finite() {
         return Err(Error::Overflow("characteristic determinant overflows".into()));
     }
-    Ok(Determinant { d, roundoff })
+    Ok(Determinant {
+        d,
+        roundoff,
+        roundoff_eta,
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::jet::Jet2;
     use super::*;
-    use num_complex::Complex64 as C64;
 
     /// At sigma = 0 the determinant has the closed form
     /// D = (1 + cos k cosh k)/2 with eta = -k^4 (cantilever).

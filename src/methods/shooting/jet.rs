@@ -17,6 +17,8 @@ pub trait Ring: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     fn scale(self, s: f64) -> Self;
     /// The value part (order-0 coefficient).
     fn value(self) -> C64;
+    /// The `d/d eta` coefficient (zero for plain numbers).
+    fn eta_part(self) -> C64;
     fn is_finite(self) -> bool;
 }
 
@@ -32,6 +34,9 @@ impl Ring for C64 {
     }
     fn value(self) -> C64 {
         self
+    }
+    fn eta_part(self) -> C64 {
+        C64::new(0.0, 0.0)
     }
     fn is_finite(self) -> bool {
         self.re.is_finite() && self.im.is_finite()
@@ -103,6 +108,9 @@ impl Ring for Jet1 {
     }
     fn value(self) -> C64 {
         self.v
+    }
+    fn eta_part(self) -> C64 {
+        self.e
     }
     fn is_finite(self) -> bool {
         self.v.is_finite() && self.e.is_finite()
@@ -187,6 +195,9 @@ impl Ring for Jet2 {
     }
     fn value(self) -> C64 {
         self.c[0]
+    }
+    fn eta_part(self) -> C64 {
+        self.c[1]
     }
     fn is_finite(self) -> bool {
         self.c.iter().all(|z| z.is_finite())

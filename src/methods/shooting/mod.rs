@@ -70,6 +70,7 @@ pub struct Derivatives {
     pub d_eta_eta: C64,
     pub d_eta_sigma: C64,
     pub roundoff: f64,
+    pub roundoff_eta: f64,
 }
 
 /// A zero of `D` found by Newton.
@@ -195,6 +196,7 @@ impl Shooting {
             d_eta_eta: 2.0 * c[3],
             d_eta_sigma: c[4],
             roundoff: det.roundoff,
+            roundoff_eta: det.roundoff_eta,
         })
     }
 
@@ -451,92 +453,104 @@ fn solve2(j: [[f64; 2]; 2], r: [f64; 2]) -> Option<[f64; 2]> {
     ])
 }
 
-/// `max_i sum_j |J^-1_ij|`: how much a residual perturbation moves the solution.
-fn inverse_norm(j: [[f64; 2]; 2]) -> f64 {
-    let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-    ((j[1][1].abs() + j[0][1].abs()).max(j[1][0].abs() + j[0][0].abs())) / det.abs()
+/// One evaluation for [`newton2`]: `F(x)`, its Jacobian, and the rounding level of
+/// each component of `F`.
+type Residual2 = ([f64; 2], [[f64; 2]; 2], [f64; 2]);
+
+/// Newton in two real unknowns. Returns the solution, its rounding-limited
+/// uncertainty `|J^-1| noise(F)` (componentwise) plus the last step, and the
+/// iterations used.
+fn newton2<F>(
+    mut x: [f64; 2],
+    tolerance: f64,
+    max_iterations: usize,
+    what: &str,
+    residual: F,
+) -> Result<([f64; 2], [f64; 2], usize)>
+where
+    F: Fn([f64; 2]) -> Result<Residual2>,
+{
+    let start = C64::new(x[0], x[1]);
+    for it in 1..=max_iterations {
+        let (f, j, noise) = residual(x)?;
+        let step = solve2(j, f)
+            .ok_or_else(|| no_convergence(&format!("{what} (singular Jacobian)"), it, f[0].hypot(f[1]), start))?;
+        x = [x[0] - step[0], x[1] - step[1]];
+        let small = |k: usize| step[k].abs() <= tolerance * x[k].abs().max(1.0);
+        if small(0) && small(1) {
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            let inv = [[j[1][1] / det, -j[0][1] / det], [-j[1][0] / det, j[0][0] / det]];
+            let bound = |k: usize| inv[k][0].abs() * noise[0] + inv[k][1].abs() * noise[1] + step[k].abs();
+            return Ok((x, [bound(0), bound(1)], it));
+        }
+        if !(x[0].is_finite() && x[1].is_finite()) {
+            break;
+        }
+    }
+    Err(no_convergence(what, max_iterations, f64::NAN, start))
 }
 
 impl Shooting {
     /// The Hopf point near the seed, by Newton on `Re, Im D(i omega, sigma) = 0`
     /// (`d/d sigma = D_sigma`, `d/d omega = i D_eta`).
     pub fn hopf_point(&self, sigma_seed: f64, omega_seed: f64) -> Result<HopfSolution> {
-        let (mut sigma, mut omega) = (
-            validate_sigma(sigma_seed)?,
-            crate::problem::finite("omega", omega_seed)?,
-        );
-        let start = C64::new(sigma_seed, omega_seed);
-        for it in 1..=self.options.max_iterations {
-            validate_sigma(sigma).map_err(|_| no_convergence("Hopf Newton left sigma's range", it, sigma, start))?;
-            let d = self.derivatives(C64::new(0.0, omega), sigma)?;
+        validate_sigma(sigma_seed)?;
+        crate::problem::finite("omega", omega_seed)?;
+        let residual = |x: [f64; 2]| -> Result<Residual2> {
+            validate_sigma(x[0])?;
+            let d = self.derivatives(C64::new(0.0, x[1]), x[0])?;
             let i_de = C64::i() * d.d_eta;
-            let j = [[d.d_sigma.re, i_de.re], [d.d_sigma.im, i_de.im]];
-            let step = solve2(j, [d.d.re, d.d.im])
-                .ok_or_else(|| no_convergence("Hopf Newton (singular Jacobian)", it, d.d.norm(), start))?;
-            sigma -= step[0];
-            omega -= step[1];
-            let done = d.d.norm() <= d.roundoff
-                || (step[0].abs() <= self.options.tolerance * sigma.abs()
-                    && step[1].abs() <= self.options.tolerance * omega.abs());
-            if done {
-                let d = self.derivatives(C64::new(0.0, omega), sigma)?;
-                let i_de = C64::i() * d.d_eta;
-                let bound = inverse_norm([[d.d_sigma.re, i_de.re], [d.d_sigma.im, i_de.im]]) * d.roundoff;
-                return Ok(HopfSolution {
-                    sigma,
-                    omega,
-                    deta_dsigma: -d.d_sigma / d.d_eta,
-                    sigma_uncertainty: bound + step[0].abs(),
-                    omega_uncertainty: bound + step[1].abs(),
-                    iterations: it,
-                });
-            }
-        }
-        Err(no_convergence(
-            "Hopf Newton",
+            Ok((
+                [d.d.re, d.d.im],
+                [[d.d_sigma.re, i_de.re], [d.d_sigma.im, i_de.im]],
+                [d.roundoff, d.roundoff],
+            ))
+        };
+        let (x, noise, iterations) = newton2(
+            [sigma_seed, omega_seed],
+            self.options.tolerance,
             self.options.max_iterations,
-            f64::NAN,
-            start,
-        ))
+            "Hopf Newton on D(i omega, sigma) = 0",
+            residual,
+        )?;
+        let d = self.derivatives(C64::new(0.0, x[1]), x[0])?;
+        Ok(HopfSolution {
+            sigma: x[0],
+            omega: x[1],
+            deta_dsigma: -d.d_sigma / d.d_eta,
+            sigma_uncertainty: noise[0],
+            omega_uncertainty: noise[1],
+            iterations,
+        })
     }
 
     /// The exceptional point near the seed: `D = D_eta = 0` for real `(eta, sigma)`.
     pub fn exceptional_point(&self, sigma_seed: f64, eta_seed: f64) -> Result<ExceptionalSolution> {
-        let (mut sigma, mut eta) = (validate_sigma(sigma_seed)?, crate::problem::finite("eta", eta_seed)?);
-        let start = C64::new(sigma_seed, eta_seed);
-        for it in 1..=self.options.max_iterations {
-            validate_sigma(sigma)
-                .map_err(|_| no_convergence("exceptional-point Newton left sigma's range", it, sigma, start))?;
-            let d = self.derivatives(C64::new(eta, 0.0), sigma)?;
-            let j = [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]];
-            let step = solve2(j, [d.d.re, d.d_eta.re])
-                .ok_or_else(|| no_convergence("exceptional-point Newton (singular Jacobian)", it, d.d.norm(), start))?;
-            eta -= step[0];
-            sigma -= step[1];
-            if step[0].abs() <= self.options.tolerance * 10.0 * eta.abs().max(1.0)
-                && step[1].abs() <= self.options.tolerance * 10.0 * sigma.abs().max(1.0)
-            {
-                let d = self.derivatives(C64::new(eta, 0.0), sigma)?;
-                let j = [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]];
-                // Rounding in D_eta is ~ roundoff(D) * |D_eta_eta| / |D_eta|-ish; bound by the
-                // same residual level relative to each equation's scale.
-                let bound =
-                    inverse_norm(j) * d.roundoff * (1.0 + d.d_eta_eta.norm() / d.d_eta_sigma.norm().max(1e-300));
-                return Ok(ExceptionalSolution {
-                    sigma,
-                    eta,
-                    sigma_uncertainty: bound.min(sigma.abs()) + step[1].abs(),
-                    eta_uncertainty: bound.min(eta.abs()) + step[0].abs(),
-                    iterations: it,
-                });
-            }
-        }
-        Err(no_convergence(
-            "exceptional-point Newton",
+        validate_sigma(sigma_seed)?;
+        crate::problem::finite("eta", eta_seed)?;
+        let residual = |x: [f64; 2]| -> Result<Residual2> {
+            validate_sigma(x[1])?;
+            let d = self.derivatives(C64::new(x[0], 0.0), x[1])?;
+            Ok((
+                [d.d.re, d.d_eta.re],
+                [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]],
+                [d.roundoff, d.roundoff_eta],
+            ))
+        };
+        let (x, noise, iterations) = newton2(
+            [eta_seed, sigma_seed],
+            10.0 * self.options.tolerance,
             self.options.max_iterations,
-            f64::NAN,
-            start,
-        ))
+            "exceptional-point Newton on D = D_eta = 0",
+            residual,
+        )?;
+        Ok(ExceptionalSolution {
+            sigma: x[1],
+            eta: x[0],
+            sigma_uncertainty: noise[1],
+            eta_uncertainty: noise[0],
+            iterations,
+        })
     }
 }
 
