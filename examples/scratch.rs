@@ -41,3 +41,5 @@ fn main() {
         );
     }
 }
+#[allow(dead_code)]
+fn x() {}

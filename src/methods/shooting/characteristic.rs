@@ -14,8 +14,10 @@
 //!   (`d/ds (u ^ v) = A u ^ v + u ^ A v`). It grows like `e^(r1 + r2)`, as `D` does.
 //! - [`Formulation::FundamentalMatrix`]: the 2x2 minor of `expm(A)`. Both columns are
 //!   dominated by the fastest exponential `e^(r1)`, so the minor cancels and loses
-//!   about `e^(r1 - r2)` in relative accuracy: at `|eta| ~ 5e5` no digit is left.
-//!   Kept to show that failure.
+//!   about `e^(r1 - r2)` in relative accuracy. Measured against the 256-bit reference
+//!   at `sigma = 37.7` on the negative real axis (where the eigenvalues are):
+//!   relative error 4e-12 at `eta = -1e4`, 1e-3 at `-1e6`, none left at `-1e7`; the
+//!   compound form stays at 6e-13, 6e-11, 1e-9. Kept to show that failure.
 
 use super::jet::Ring;
 use crate::problem::{Error, Result};
@@ -213,19 +215,25 @@ mod tests {
         }
     }
 
-    /// Both formulations agree where the minor does not cancel; far out the naive
-    /// one has lost every digit while the compound one keeps them.
+    /// Both formulations agree where the minor does not cancel; far out on the
+    /// negative real axis the naive one has lost every digit while the compound one
+    /// keeps most. Truth: the independent 256-bit implementation in `reference`.
     #[test]
-    fn compound_and_fundamental_matrix_agree_at_moderate_eta() {
-        let (eta, sigma) = (C64::new(-50.0, 180.0), C64::new(37.7, 0.0));
-        let a = determinant(eta, sigma, Formulation::Compound).unwrap();
-        let b = determinant(eta, sigma, Formulation::FundamentalMatrix).unwrap();
-        assert!((a.d - b.d).norm() <= a.roundoff + b.roundoff);
-        let far = C64::new(0.0, -5.0e5);
-        let a = determinant(far, sigma, Formulation::Compound).unwrap();
-        let b = determinant(far, sigma, Formulation::FundamentalMatrix).unwrap();
-        assert!(a.d.norm() > 100.0 * a.roundoff, "compound keeps digits at |eta| = 5e5");
-        assert!(b.roundoff > b.d.norm(), "the 4x4 minor has cancelled to noise");
+    fn compound_keeps_digits_where_the_fundamental_matrix_minor_cancels() {
+        let sigma = 37.7;
+        let eval = |eta: C64| {
+            let truth = crate::reference::determinant(eta, sigma, 256).unwrap().d;
+            let a = determinant(eta, C64::new(sigma, 0.0), Formulation::Compound).unwrap();
+            let b = determinant(eta, C64::new(sigma, 0.0), Formulation::FundamentalMatrix).unwrap();
+            (truth, a, b)
+        };
+        let (truth, a, b) = eval(C64::new(-50.0, 180.0));
+        assert!((a.d - truth).norm() <= a.roundoff);
+        assert!((b.d - truth).norm() <= b.roundoff);
+        let (truth, a, b) = eval(C64::new(-1.0e7, 0.0));
+        assert!((a.d - truth).norm() <= a.roundoff, "the rounding estimate covers the error");
+        assert!((a.d - truth).norm() <= 1e-6 * truth.norm(), "compound keeps 6 digits at eta = -1e7");
+        assert!((b.d - truth).norm() >= truth.norm(), "the 4x4 minor has no digit left");
     }
 
     /// The jet derivatives agree with central difference quotients of the value.
