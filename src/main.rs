@@ -22,7 +22,7 @@ struct Cli {
 enum Command {
     /// The leading eigenvalues of L = -d^4/ds^4 - sigma d^2/ds^2 at one sigma.
     Spectrum {
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         sigma: f64,
         #[arg(long, default_value = "cheb")]
         method: MethodKind,
@@ -40,9 +40,9 @@ enum Command {
         method: MethodKind,
         #[arg(long)]
         n: Option<usize>,
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         sigma_min: f64,
-        #[arg(long, default_value_t = 200.0)]
+        #[arg(long, default_value_t = 200.0, allow_hyphen_values = true)]
         sigma_max: f64,
         /// Scan step in sigma (events closer than this may be missed).
         #[arg(long, default_value_t = 1.0)]

@@ -1,0 +1,77 @@
+//! The binary: bad input gives a clear message and a non-zero exit, never a panic;
+//! the JSON contracts hold.
+
+use std::process::Command;
+
+fn follower(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_follower")).args(args).output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn fails_cleanly(args: &[&str], expect: &str) {
+    let (ok, _, err) = follower(args);
+    assert!(!ok, "{args:?} should fail");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert!(err.to_lowercase().contains(expect), "{args:?}: '{err}' lacks '{expect}'");
+}
+
+#[test]
+fn bad_sigma_is_rejected() {
+    fails_cleanly(&["spectrum", "--sigma", "nan"], "sigma");
+    fails_cleanly(&["spectrum", "--sigma", "inf"], "sigma");
+    fails_cleanly(&["spectrum", "--sigma", "-3"], "sigma");
+    fails_cleanly(&["spectrum", "--sigma", "abc"], "invalid value");
+}
+
+#[test]
+fn bad_resolution_and_count_are_rejected() {
+    for method in ["fd2", "fd4", "cheb"] {
+        fails_cleanly(&["spectrum", "--sigma", "10", "--method", method, "--n", "2"], "resolution");
+    }
+    fails_cleanly(&["spectrum", "--sigma", "10", "--method", "shoot", "--n", "50"], "resolution");
+    fails_cleanly(&["spectrum", "--sigma", "10", "--method", "cheb", "--n", "20", "--count", "500"], "eigenvalues");
+    fails_cleanly(&["spectrum", "--sigma", "10", "--count", "0"], "count");
+    fails_cleanly(&["spectrum", "--sigma", "10", "--method", "magic"], "unknown method");
+}
+
+#[test]
+fn bad_critical_range_is_rejected() {
+    fails_cleanly(&["critical", "--sigma-max", "nan"], "sigma");
+    fails_cleanly(&["critical", "--sigma-min", "50", "--sigma-max", "10"], "sigma");
+    fails_cleanly(&["critical", "--step", "0"], "step");
+}
+
+#[test]
+fn spectrum_json_follows_the_contract() {
+    let (ok, out, err) = follower(&["spectrum", "--sigma", "40", "--method", "shoot", "--count", "4", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["sigma"], 40.0);
+    assert_eq!(v["method"], "shoot");
+    assert!(v["n"].is_null());
+    let eig = v["eigenvalues"].as_array().unwrap();
+    assert_eq!(eig.len(), 4);
+    let re: Vec<f64> = eig.iter().map(|z| z[0].as_f64().unwrap()).collect();
+    assert!(re.windows(2).all(|w| w[0] >= w[1]), "sorted by real part descending");
+    // At sigma = 40 the leading pair is unstable: upper member first.
+    assert!(eig[0][1].as_f64().unwrap() > 0.0 && eig[1][1].as_f64().unwrap() < 0.0);
+}
+
+#[test]
+fn critical_json_follows_the_contract() {
+    let (ok, out, err) = follower(&["critical", "--method", "shoot", "--sigma-max", "60", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["method"], "shoot");
+    let hopf = v["hopf"].as_array().unwrap();
+    assert_eq!(hopf.len(), 1);
+    assert!(hopf[0]["sigma"].is_f64() && hopf[0]["omega"].is_f64());
+    assert_eq!(hopf[0]["deta_dsigma"].as_array().unwrap().len(), 2);
+    let ep = v["exceptional"].as_array().unwrap();
+    assert_eq!(ep.len(), 1);
+    assert!(ep[0]["sigma"].is_f64() && ep[0]["eta"].is_f64());
+}
