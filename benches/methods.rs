@@ -14,7 +14,9 @@ fn spectrum(c: &mut Criterion) {
     group.sample_size(20);
     for kind in MethodKind::ALL {
         let method = kind.build(None).unwrap();
-        group.bench_function(kind.name(), |b| b.iter(|| method.spectrum(black_box(SIGMA0), 6).unwrap()));
+        group.bench_function(kind.name(), |b| {
+            b.iter(|| method.spectrum(black_box(SIGMA0), 6).unwrap())
+        });
     }
     group.finish();
 }
@@ -24,7 +26,9 @@ fn hopf_polish(c: &mut Criterion) {
     group.sample_size(20);
     for kind in MethodKind::ALL {
         let method = kind.build(None).unwrap();
-        group.bench_function(kind.name(), |b| b.iter(|| method.polish_hopf(black_box(SIGMA0), OMEGA0).unwrap()));
+        group.bench_function(kind.name(), |b| {
+            b.iter(|| method.polish_hopf(black_box(SIGMA0), OMEGA0).unwrap())
+        });
     }
     group.finish();
 }

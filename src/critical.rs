@@ -328,7 +328,7 @@ pub fn find_critical(method: &dyn Method, options: &ScanOptions) -> Result<Criti
 }
 
 /// The resolution a method is compared with for its error estimate, and the factor
-/// that turns the difference into an estimate for the finer one.
+/// that turns the difference into an estimate of the error at the method's own N.
 fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
     let n = method.resolution()?;
     match method.convergence() {
@@ -342,25 +342,31 @@ fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
             ))
         }
         Convergence::Geometric => {
-            let coarse = n * 3 / 4;
+            // With geometric convergence the finer value is far more accurate, so the
+            // difference estimates the error of the value at N itself.
+            let finer = n + (n / 4).max(4);
             Some((
-                coarse,
+                finer,
                 1.0,
-                format!("|v(N) - v(3N/4)| with N = {n} (bounds the finer error when convergence is geometric)"),
+                format!("|v(N) - v({finer})| with N = {n} (geometric convergence: the difference is the error at N)"),
             ))
         }
         Convergence::Exact => None,
     }
 }
 
+/// Eigenvalues searched for the merging pair when re-polishing an exceptional point:
+/// in [0, 200] both mergers happen among the leading six.
+const EXCEPTIONAL_COUNT: usize = 6;
+
 /// Fills in the error estimates of matrix methods by re-polishing each point at a
-/// companion resolution from the fine point (no second scan). Shooting keeps its
+/// companion resolution from the point found (no second scan). Shooting keeps its
 /// rounding-level estimates.
 pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Result<()> {
-    let Some((coarse_n, factor, how)) = companion_resolution(method) else {
+    let Some((companion_n, factor, how)) = companion_resolution(method) else {
         return Ok(());
     };
-    let coarse = method.with_resolution(coarse_n)?;
+    let coarse = method.with_resolution(companion_n)?;
     for h in points.hopf.iter_mut() {
         let c = coarse.polish_hopf(h.sigma, h.omega)?;
         h.sigma_error = Some(factor * (h.sigma - c.sigma).abs());
@@ -369,13 +375,13 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     for e in points.exceptional.iter_mut() {
         let width = 1e-3 * e.sigma.abs().max(1.0);
         let mut bracket = (e.sigma - width, e.sigma + width);
-        let mut c = coarse.polish_exceptional(bracket, e.eta, 8);
+        let mut c = coarse.polish_exceptional(bracket, e.eta, EXCEPTIONAL_COUNT);
         for _ in 0..6 {
             if c.is_ok() {
                 break;
             }
             bracket = (bracket.0 - 4.0 * width, bracket.1 + 4.0 * width);
-            c = coarse.polish_exceptional(bracket, e.eta, 8);
+            c = coarse.polish_exceptional(bracket, e.eta, EXCEPTIONAL_COUNT);
         }
         let c = c?;
         e.sigma_error = Some(factor * (e.sigma - c.sigma).abs());

@@ -4,7 +4,10 @@
 use std::process::Command;
 
 fn follower(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_follower")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_follower"))
+        .args(args)
+        .output()
+        .unwrap();
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -16,7 +19,10 @@ fn fails_cleanly(args: &[&str], expect: &str) {
     let (ok, _, err) = follower(args);
     assert!(!ok, "{args:?} should fail");
     assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    assert!(err.to_lowercase().contains(expect), "{args:?}: '{err}' lacks '{expect}'");
+    assert!(
+        err.to_lowercase().contains(expect),
+        "{args:?}: '{err}' lacks '{expect}'"
+    );
 }
 
 #[test]
@@ -30,10 +36,21 @@ fn bad_sigma_is_rejected() {
 #[test]
 fn bad_resolution_and_count_are_rejected() {
     for method in ["fd2", "fd4", "cheb"] {
-        fails_cleanly(&["spectrum", "--sigma", "10", "--method", method, "--n", "2"], "resolution");
+        fails_cleanly(
+            &["spectrum", "--sigma", "10", "--method", method, "--n", "2"],
+            "resolution",
+        );
     }
-    fails_cleanly(&["spectrum", "--sigma", "10", "--method", "shoot", "--n", "50"], "resolution");
-    fails_cleanly(&["spectrum", "--sigma", "10", "--method", "cheb", "--n", "20", "--count", "500"], "eigenvalues");
+    fails_cleanly(
+        &["spectrum", "--sigma", "10", "--method", "shoot", "--n", "50"],
+        "resolution",
+    );
+    fails_cleanly(
+        &[
+            "spectrum", "--sigma", "10", "--method", "cheb", "--n", "20", "--count", "500",
+        ],
+        "eigenvalues",
+    );
     fails_cleanly(&["spectrum", "--sigma", "10", "--count", "0"], "count");
     fails_cleanly(&["spectrum", "--sigma", "10", "--method", "magic"], "unknown method");
 }
@@ -47,7 +64,9 @@ fn bad_critical_range_is_rejected() {
 
 #[test]
 fn spectrum_json_follows_the_contract() {
-    let (ok, out, err) = follower(&["spectrum", "--sigma", "40", "--method", "shoot", "--count", "4", "--json"]);
+    let (ok, out, err) = follower(&[
+        "spectrum", "--sigma", "40", "--method", "shoot", "--count", "4", "--json",
+    ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["sigma"], 40.0);

@@ -28,7 +28,13 @@ fn covered(value: f64, estimate: Option<f64>, truth: f64) -> bool {
 fn every_method_finds_the_same_two_hopf_and_two_exceptional_points() {
     for c in all() {
         assert_eq!(c.hopf.len(), 2, "{}: Hopf points {:?}", c.method, c.hopf);
-        assert_eq!(c.exceptional.len(), 2, "{}: exceptional points {:?}", c.method, c.exceptional);
+        assert_eq!(
+            c.exceptional.len(),
+            2,
+            "{}: exceptional points {:?}",
+            c.method,
+            c.exceptional
+        );
     }
 }
 
@@ -37,8 +43,22 @@ fn hopf_points_agree_with_the_reference_within_each_methods_error_estimate() {
     let refs = embedded().unwrap();
     for c in all() {
         for (h, r) in c.hopf.iter().zip(&refs.hopf) {
-            assert!(covered(h.sigma, h.sigma_error, r.sigma.approx), "{}: sigma {} ± {:?} vs {}", c.method, h.sigma, h.sigma_error, r.sigma.decimal);
-            assert!(covered(h.omega, h.omega_error, r.omega.approx), "{}: omega {} ± {:?} vs {}", c.method, h.omega, h.omega_error, r.omega.decimal);
+            assert!(
+                covered(h.sigma, h.sigma_error, r.sigma.approx),
+                "{}: sigma {} ± {:?} vs {}",
+                c.method,
+                h.sigma,
+                h.sigma_error,
+                r.sigma.decimal
+            );
+            assert!(
+                covered(h.omega, h.omega_error, r.omega.approx),
+                "{}: omega {} ± {:?} vs {}",
+                c.method,
+                h.omega,
+                h.omega_error,
+                r.omega.decimal
+            );
         }
     }
 }
@@ -48,8 +68,22 @@ fn exceptional_points_agree_with_the_reference_within_each_methods_error_estimat
     let refs = embedded().unwrap();
     for c in all() {
         for (e, r) in c.exceptional.iter().zip(&refs.exceptional) {
-            assert!(covered(e.sigma, e.sigma_error, r.sigma.approx), "{}: sigma {} ± {:?} vs {}", c.method, e.sigma, e.sigma_error, r.sigma.decimal);
-            assert!(covered(e.eta, e.eta_error, r.eta.approx), "{}: eta {} ± {:?} vs {}", c.method, e.eta, e.eta_error, r.eta.decimal);
+            assert!(
+                covered(e.sigma, e.sigma_error, r.sigma.approx),
+                "{}: sigma {} ± {:?} vs {}",
+                c.method,
+                e.sigma,
+                e.sigma_error,
+                r.sigma.decimal
+            );
+            assert!(
+                covered(e.eta, e.eta_error, r.eta.approx),
+                "{}: eta {} ± {:?} vs {}",
+                c.method,
+                e.eta,
+                e.eta_error,
+                r.eta.decimal
+            );
         }
     }
 }
@@ -86,7 +120,11 @@ fn deta_dsigma_by_adjoint_perturbation_matches_implicit_differentiation() {
             "fd4" => 1e-6,
             _ => 1e-3,
         };
-        assert!(((d.re - a) / a).abs() < tol && ((d.im - b) / b).abs() < tol, "{}: {d} vs {a} + {b} i", c.method);
+        assert!(
+            ((d.re - a) / a).abs() < tol && ((d.im - b) / b).abs() < tol,
+            "{}: {d} vs {a} + {b} i",
+            c.method
+        );
     }
 }
 

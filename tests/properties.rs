@@ -43,13 +43,19 @@ fn characteristic_determinant_vanishes_at_matrix_eigenvalues() {
     fn prop(x: u16) -> TestResult {
         let sigma = sigma_of(x);
         let sh = Shooting::default();
-        for (kind, tol) in [(MethodKind::Cheb, 1e-9), (MethodKind::Fd4, 1e-5), (MethodKind::Fd2, 1e-3)] {
+        for (kind, tol) in [
+            (MethodKind::Cheb, 1e-9),
+            (MethodKind::Fd4, 1e-5),
+            (MethodKind::Fd2, 1e-3),
+        ] {
             let s = kind.build(None).unwrap().spectrum(sigma, 4).unwrap();
             for &eta in &s.eigenvalues {
                 let d = sh.sample(eta, sigma).unwrap();
                 let distance = (d.d / d.d_eta).norm();
                 if distance > tol * eta.norm().max(1.0) {
-                    return TestResult::error(format!("{kind} at sigma = {sigma}: eta = {eta} is {distance:e} from a zero of D"));
+                    return TestResult::error(format!(
+                        "{kind} at sigma = {sigma}: eta = {eta} is {distance:e} from a zero of D"
+                    ));
                 }
             }
         }
@@ -72,7 +78,10 @@ fn finite_difference_error_falls_as_n_grows() {
             let (e1, e2) = (err(n1), err(2 * n1));
             // Past the roundoff floor the error no longer falls: stop at 1e-11 relative.
             if e2 >= e1 && e1 > 1e-11 * truth.norm() {
-                return TestResult::error(format!("{kind} at sigma = {sigma}: error {e1:e} at N = {n1}, {e2:e} at N = {}", 2 * n1));
+                return TestResult::error(format!(
+                    "{kind} at sigma = {sigma}: error {e1:e} at N = {n1}, {e2:e} at N = {}",
+                    2 * n1
+                ));
             }
         }
         TestResult::passed()

@@ -18,8 +18,18 @@ fn shooting_hopf_points_agree_with_the_reference_to_1e_14() {
     for h in &refs.hopf {
         // Seed 0.1% off so Newton has work to do.
         let s = sh.hopf_point(h.sigma.approx * 1.001, h.omega.approx * 0.999).unwrap();
-        assert!(rel(s.sigma, h.sigma.approx) < 5e-14, "sigma {} vs {}", s.sigma, h.sigma.decimal);
-        assert!(rel(s.omega, h.omega.approx) < 5e-14, "omega {} vs {}", s.omega, h.omega.decimal);
+        assert!(
+            rel(s.sigma, h.sigma.approx) < 5e-14,
+            "sigma {} vs {}",
+            s.sigma,
+            h.sigma.decimal
+        );
+        assert!(
+            rel(s.omega, h.omega.approx) < 5e-14,
+            "omega {} vs {}",
+            s.omega,
+            h.omega.decimal
+        );
         assert!((s.sigma - h.sigma.approx).abs() <= s.sigma_uncertainty);
         assert!((s.omega - h.omega.approx).abs() <= s.omega_uncertainty);
         assert!(rel(s.deta_dsigma.re, h.a.approx) < 1e-12);
@@ -33,8 +43,15 @@ fn shooting_exceptional_points_agree_with_the_reference() {
     let sh = Shooting::default();
     assert_eq!(refs.exceptional.len(), 2, "two exceptional points below sigma = 200");
     for e in &refs.exceptional {
-        let s = sh.exceptional_point(e.sigma.approx * 1.001, e.eta.approx * 0.999).unwrap();
-        assert!(rel(s.sigma, e.sigma.approx) < 5e-14, "sigma {} vs {}", s.sigma, e.sigma.decimal);
+        let s = sh
+            .exceptional_point(e.sigma.approx * 1.001, e.eta.approx * 0.999)
+            .unwrap();
+        assert!(
+            rel(s.sigma, e.sigma.approx) < 5e-14,
+            "sigma {} vs {}",
+            s.sigma,
+            e.sigma.decimal
+        );
         // The double eigenvalue is less well determined than sigma (D_eta vanishes there).
         assert!(rel(s.eta, e.eta.approx) < 5e-13, "eta {} vs {}", s.eta, e.eta.decimal);
         assert!((s.sigma - e.sigma.approx).abs() <= s.sigma_uncertainty);

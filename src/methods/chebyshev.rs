@@ -1,19 +1,456 @@
-//! Chebyshev collocation on Lobatto points (STUB: being written).
-use super::{Convergence, Method, Tracked};
-use crate::problem::{Error, Result};
-use crate::spectrum::Spectrum;
+//! Chebyshev collocation at Chebyshev–Lobatto points, in the *integrated*
+//! (fourth-derivative) formulation, whose boundary conditions are built into the
+//! basis.
+//!
+//! # Construction
+//!
+//! Nodes `x_j = cos(pi j / N)`, `j = 0..N`, mapped to `s_j = (1 + x_j)/2`. The
+//! unknowns are the nodal values `u_j = y''''(s_j)`; `u` is the degree-`N`
+//! interpolant `u(s) = sum_k a_k T_k(2s - 1)`, and `y` is *defined* from it by four
+//! exact integrations whose four constants are the four boundary conditions:
+//!
+//! ```text
+//! y'''(s) = -int_s^1 u,      y''(s) = -int_s^1 y''',      (y''(1) = y'''(1) = 0)
+//! y'(s)   =  int_0^s y'',    y(s)   =  int_0^s y',        (y(0) = y'(0) = 0)
+//! ```
+//!
+//! so `y` is a polynomial of degree `N + 4` that satisfies all four conditions
+//! exactly for every `u`. With the (N+1)x(N+1) matrices `J0: u -> y(s_j)` and
+//! `J2: u -> y''(s_j)`, collocating `-y'''' - sigma y'' = eta y` at all `N + 1`
+//! Lobatto points gives the pencil
+//!
+//! ```text
+//! A(sigma) u = eta B u,   A(sigma) = A0 + sigma A1,   A0 = -I,   A1 = -J2,   B = J0,
+//! ```
+//!
+//! linear in `sigma` exactly (the boundary elimination does not involve `sigma`).
+//! `J0`, `J2` are assembled as products of well-conditioned maps: values ->
+//! Chebyshev coefficients (the DCT-I, norm O(1)), the coefficient recurrence
+//! `int T_k = T_{k+1}/(2(k+1)) - T_{k-1}/(2(k-1))` (norm <= 1), the endpoint
+//! constants (`T_k(+-1) = (+-1)^k`), and evaluation `T_k(x_j) = cos(pi jk/N)` with
+//! `jk` reduced mod `2N`. No differentiation matrix appears anywhere.
+//!
+//! # Why this and not row replacement or elimination with `D^4`
+//!
+//! Both textbook variants carry `D^4` (entries ~ `N^8`) into the eigenproblem: the
+//! eigensolver's backward error `eps ||A||` then grows like `N^8` and the computed
+//! Hopf eigenvalue degrades past N ~ 20 (the peers' error ~ N^6.7, spurious modes
+//! with Re ~ 1e10). Here every matrix is an integral operator of norm O(1)
+//! (`||J0||_2 = 0.098 .. 0.094`, `||J2||_2 = 0.35 .. 0.34` for N = 16 .. 200), so
+//! nothing grows with `N`. We solve the
+//! inverted standard problem `M u = mu u`, `M = A(sigma)^{-1} B`, `mu = 1/eta`
+//! (`A` is `-(I + sigma J2)`, `J2` discretises a Volterra operator, so `A` is
+//! invertible and well conditioned for moderate `sigma`): the leading eigenvalues
+//! (small `|eta|`) are the *dominant* `mu`, which a backward-stable dense
+//! eigensolver delivers with relative error ~ `eps * ||M|| / |mu|`, i.e. a few
+//! `eps`, independent of `N`. (A real Hessenberg QR on `M` was measured as
+//! accurate as QZ on the pencil `(A, B)`, and 1.6x (N = 16) to 3x (N = 100)
+//! faster.)
+//!
+//! The row of `B` at `s = 0` is zero (`y(0) = 0`), so `M` has one exact zero
+//! eigenvalue (`eta = infinity`, the constraint `y''''(0) + sigma y''(0) = 0`); it
+//! is computed as ~ `eps ||M||` and is discarded as the smallest `|mu|`.
+//!
+//! # Accuracy (measured, release build)
+//!
+//! Relative error of the Hopf eigenvalue `i omega0` at `sigma0` against a
+//! 40-digit characteristic-determinant solution (development only), from the
+//! dense eigenvalues (`spectrum`) and from [`Method::eigenvalue_near`]:
+//!
+//! | N | 10 | 12 | 14 | 16 | 20 | 24 | 32 | 50 | 100 | 150 | 200 |
+//! |---|---|---|---|---|---|---|---|---|---|---|---|
+//! | dense | 1.2e-8 | 1.3e-10 | 9.5e-13 | 1.0e-14 | 3.7e-15 | 5.6e-15 | 2.6e-15 | 4.3e-15 | 2.2e-15 | 1.5e-15 | 1.1e-15 |
+//! | near | 1.2e-8 | 1.3e-10 | 9.5e-13 | 6.3e-15 | 7.8e-16 | 5.9e-16 | 1.6e-16 | 6.4e-16 | 4.8e-16 | 3.3e-16 | 1.0e-15 |
+//!
+//! Geometric convergence to N ~ 16, then a flat floor of a few `eps` up to
+//! N = 200 (the `sigma = 0` eigenvalue `-k1^4` behaves the same, <= 2e-15). The
+//! floor is the dense eigensolver's backward error `~ p(N) eps ||M||`: here
+//! `||M|| ~ |mu_1|` does not grow with `N` and the eigenvalue's condition number
+//! is ~1.5, so the floor does not grow either. For a non-dominant eigenvalue
+//! `eta_j` the absolute error of `mu_j` is the same `~ eps |mu_1|`, so its relative
+//! error is `~ eps |eta_j / eta_1|` (e.g. 1e-13 for the second Hopf pair,
+//! `|eta| ~ 1508`, at `sigma ~ 174.6`). `eigenvalue_near` removes that factor: its
+//! two-sided Rayleigh quotient `w^H A v / w^H B v` on the pencil has a backward
+//! error relative to `||A|| + |eta| ||B||`, giving ~1e-16 .. 1e-15 for any
+//! eigenvalue of moderate condition.
+//!
+//! # Trusted eigenvalues (no spurious modes)
+//!
+//! `spectrum` reports an eigenvalue of the degree-`N` problem only if the same
+//! construction at `N' = N - max(2, N/5)` has one within relative distance
+//! [`AGREEMENT_TOL`], and only the longest *prefix* (in leading order) of such
+//! eigenvalues, so an unresolved mode with a large real part ends the list
+//! rather than leaving a hole in it. More than that prefix is
+//! `Error::TooManyEigenvalues`.
+
+use super::{validate_count, Convergence, Method, Tracked};
+use crate::problem::{finite, validate_sigma, Error, Result};
+use crate::spectrum::{sort_leading, Spectrum};
+use faer::linalg::solvers::Solve;
+use faer::Mat;
 use num_complex::Complex64 as C64;
+use std::f64::consts::PI;
 
-pub const DEFAULT_N: usize = 40;
+/// Default polynomial degree `N` (`N + 1` Lobatto points). The Hopf eigenvalue
+/// alone reaches the floor at N = 16 (1e-14 dense, 6e-15 by `eigenvalue_near`),
+/// but there only 4 eigenvalues pass the agreement test at `sigma0`. N = 24 is
+/// the smallest N with margin for the paper's range: at least 8 trusted
+/// eigenvalues at every `sigma` in `[0, 200]` (N = 21..23 give 6 or 7), and the
+/// second Hopf pair (`sigma ~ 174.6`) at 6e-14. Cost: ~0.2 ms per
+/// `spectrum(sigma0, 6)`.
+pub const DEFAULT_N: usize = 24;
 
+/// Smallest accepted `N`. The construction itself works for any `N >= 1`, but
+/// `spectrum` needs the companion `N' = N - 2` to resolve at least the leading
+/// mode: at N = 8 (N' = 6) one eigenvalue is trusted at `sigma = 0`.
+pub const MIN_N: usize = 8;
+
+/// Largest accepted `N`: dense `O(N^3)` work (31 ms per spectrum at N = 200,
+/// so seconds at 1000) and nothing to gain past the floor, reached at N ~ 16.
+pub const MAX_N: usize = 1000;
+
+/// Relative agreement between resolutions `N` and `N'` required to trust an
+/// eigenvalue. Resolved eigenvalues agree to the floor (few eps relative for the
+/// leading ones, `eps |eta_j / eta_1|` for higher ones) except near an
+/// exceptional point, where two eigenvalues coalesce into a Jordan block and the
+/// error is `O(sqrt(eps))` ~ 1e-8 times a modest constant (measured up to ~1e-7 at
+/// sigma = 20.0509536, N = 24 .. 150); 1e-6 admits those. An unresolved mode's
+/// disagreement falls geometrically as N grows, so the threshold mainly decides
+/// at which N it joins the trusted list: a trusted value is verified to 1e-6 and,
+/// converging geometrically, is in practice far more accurate (<= 2e-9 relative
+/// to N = 200 over the paper's range).
+pub const AGREEMENT_TOL: f64 = 1e-6;
+
+/// Relative gap below which two eigenvalues are treated as a coalescing pair
+/// (distance from an exceptional point `|sigma - sigma_ep|` ~ 1e-6 relative):
+/// such a pair is trusted if its mean agrees between resolutions to
+/// `1e-3 AGREEMENT_TOL` (the mean of a Jordan pair is `O(eps)` conditioned).
+const CLUSTER_GAP: f64 = 1e-3;
+
+/// Inverse-iteration sweeps from the caller's guess before falling back to a
+/// full eigendecomposition (convergence factor |eta1-g|/|eta2-g| <= 0.6 suffices).
+const MAX_SWEEPS: usize = 60;
+
+/// Backward-error tolerance of inverse iteration, relative to
+/// `||A||_F + |eta| ||B||_F`: a few hundred `eps` (LU backward error ~ N eps).
+const BACKWARD_TOL: f64 = 1e-13;
+
+/// The two integration matrices of one resolution.
+#[derive(Debug, Clone)]
+struct Pencil {
+    n: usize,
+    /// `J0`: nodal `y''''` -> nodal `y` (row `s = 0` exactly zero).
+    j0: Mat<f64>,
+    /// `J2`: nodal `y''''` -> nodal `y''` (row `s = 1` exactly zero).
+    j2: Mat<f64>,
+    /// `||B||_F`, `||J2||_F` for backward-error tests.
+    j0_norm: f64,
+    j2_norm: f64,
+}
+
+/// `cos(pi m / n)`, with `m` reduced mod `2n` so the argument stays in `[0, 2 pi)`.
+fn cos_pi_frac(m: usize, n: usize) -> f64 {
+    let m = m % (2 * n);
+    (PI * m as f64 / n as f64).cos()
+}
+
+/// Antiderivative in `s` (`ds = dx/2`) of Chebyshev series in `x` stored as the
+/// rows of `a` (one series per column); constant term left zero:
+/// `b_k = (c_{k-1} a_{k-1} - a_{k+1}) / (4k)`, `c_0 = 2`, `c_k = 1` otherwise.
+fn integrate(a: &Mat<f64>) -> Mat<f64> {
+    let (l, m) = (a.nrows(), a.ncols());
+    let get = |k: usize, col: usize| if k < l { a[(k, col)] } else { 0.0 };
+    Mat::from_fn(l + 1, m, |k, col| {
+        if k == 0 {
+            0.0
+        } else {
+            let c = if k == 1 { 2.0 } else { 1.0 };
+            (c * get(k - 1, col) - get(k + 1, col)) / (4.0 * k as f64)
+        }
+    })
+}
+
+/// Sets the constant terms so that each series vanishes at `x = +1` (`s = 1`) or
+/// at `x = -1` (`s = 0`), using `T_k(1) = 1`, `T_k(-1) = (-1)^k`.
+fn vanish_at(b: &mut Mat<f64>, plus_one: bool) {
+    for col in 0..b.ncols() {
+        let value: f64 = (0..b.nrows())
+            .map(|k| {
+                if plus_one || k % 2 == 0 {
+                    b[(k, col)]
+                } else {
+                    -b[(k, col)]
+                }
+            })
+            .sum();
+        b[(0, col)] -= value;
+    }
+}
+
+/// Values at the `n + 1` Lobatto points of the series stored in `c`.
+fn evaluate(c: &Mat<f64>, n: usize) -> Mat<f64> {
+    let t = Mat::from_fn(n + 1, c.nrows(), |j, k| cos_pi_frac(j * k, n));
+    &t * c
+}
+
+fn frobenius(a: &Mat<f64>) -> f64 {
+    let mut s = 0.0;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            s += a[(i, j)] * a[(i, j)];
+        }
+    }
+    s.sqrt()
+}
+
+impl Pencil {
+    fn new(n: usize) -> Pencil {
+        // Nodal values -> coefficients: a_k = 2/(N c_k) sum_j u_j cos(pi jk/N) / c_j,
+        // c_0 = c_N = 2, else 1.
+        let weight = |i: usize| if i == 0 || i == n { 2.0 } else { 1.0 };
+        let a = Mat::from_fn(n + 1, n + 1, |k, j| {
+            2.0 / (n as f64 * weight(k) * weight(j)) * cos_pi_frac(j * k, n)
+        });
+        let mut c3 = integrate(&a); // y''' = -int_s^1 u
+        vanish_at(&mut c3, true);
+        let mut c2 = integrate(&c3); // y'' = -int_s^1 y'''
+        vanish_at(&mut c2, true);
+        let mut c1 = integrate(&c2); // y' = int_0^s y''
+        vanish_at(&mut c1, false);
+        let mut c0 = integrate(&c1); // y = int_0^s y'
+        vanish_at(&mut c0, false);
+        let mut j2 = evaluate(&c2, n);
+        let mut j0 = evaluate(&c0, n);
+        // The boundary values are zero by construction; make them exactly zero
+        // (x_0 = 1 is s = 1, x_N = -1 is s = 0).
+        for col in 0..=n {
+            j2[(0, col)] = 0.0;
+            j0[(n, col)] = 0.0;
+        }
+        let (j0_norm, j2_norm) = (frobenius(&j0), frobenius(&j2));
+        Pencil {
+            n,
+            j0,
+            j2,
+            j0_norm,
+            j2_norm,
+        }
+    }
+
+    /// `A(sigma) = A0 + sigma A1 = -I - sigma J2`.
+    fn a(&self, sigma: f64) -> Mat<f64> {
+        let m = self.n + 1;
+        Mat::from_fn(m, m, |i, j| {
+            let identity = if i == j { 1.0 } else { 0.0 };
+            -identity - sigma * self.j2[(i, j)]
+        })
+    }
+
+    /// All `N` finite eigenvalues `eta = 1/mu` of `M = A^{-1} B`, unsorted (the
+    /// exact zero `mu` from the `s = 0` row is dropped as the smallest `|mu|`).
+    fn eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
+        let m = self.a(sigma).partial_piv_lu().solve(&self.j0);
+        let mut mu = m
+            .eigenvalues()
+            .map_err(|e| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e:?}", self.n)))?;
+        let smallest = (0..mu.len())
+            .min_by(|&i, &j| mu[i].norm().total_cmp(&mu[j].norm()))
+            .ok_or_else(|| Error::LinearAlgebra("cheb: empty spectrum".into()))?;
+        mu.swap_remove(smallest);
+        let eta: Vec<C64> = mu.into_iter().map(|z| z.inv()).collect();
+        if eta.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+            return Err(Error::LinearAlgebra(format!(
+                "cheb: singular A^-1 B at N = {}, sigma = {sigma}",
+                self.n
+            )));
+        }
+        Ok(eta)
+    }
+
+    /// `A x` for real `A` and complex `x`.
+    fn a_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
+        let m = self.n + 1;
+        (0..m)
+            .map(|i| -x[i] - sigma * (0..m).map(|j| x[j] * self.j2[(i, j)]).sum::<C64>())
+            .collect()
+    }
+
+    /// `A^T x`.
+    fn at_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
+        let m = self.n + 1;
+        (0..m)
+            .map(|i| -x[i] - sigma * (0..m).map(|j| x[j] * self.j2[(j, i)]).sum::<C64>())
+            .collect()
+    }
+
+    /// `M x` (or `M^T x`) for a real matrix `M`.
+    fn real_times(mat: &Mat<f64>, x: &[C64], transpose: bool) -> Vec<C64> {
+        let m = x.len();
+        (0..m)
+            .map(|i| {
+                (0..m)
+                    .map(|j| x[j] * if transpose { mat[(j, i)] } else { mat[(i, j)] })
+                    .sum::<C64>()
+            })
+            .collect()
+    }
+
+    /// Two-sided inverse iteration with one complex LU of `A - g B` (`g = shift`):
+    /// `v <- (A - g B)^{-1} B v`, `w <- (A - g B)^{-H} B^T w`, with the estimate
+    /// `eta = g + v^H v / v^H x` (`x = v/(eta - g)` for an eigenvector), until both
+    /// backward errors `||(A - eta B) v|| / ((||A|| + |eta| ||B||) ||v||)` and the
+    /// same for `w^H` are below [`BACKWARD_TOL`] on two consecutive sweeps.
+    /// `Ok(Err(residual))` when it does not converge in `sweeps`.
+    fn inverse_iteration(&self, sigma: f64, shift: C64, sweeps: usize) -> Result<std::result::Result<Triple, f64>> {
+        let m = self.n + 1;
+        let k = Mat::<C64>::from_fn(m, m, |i, j| {
+            let identity = if i == j { 1.0 } else { 0.0 };
+            C64::new(-identity - sigma * self.j2[(i, j)], 0.0) - shift * self.j0[(i, j)]
+        });
+        let lu = k.partial_piv_lu();
+        let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
+        // Deterministic complex start vectors with components along every mode.
+        let mut v: Vec<C64> = (0..m).map(|j| C64::new(1.0, 0.3 + j as f64 / m as f64)).collect();
+        let mut w = v.clone();
+        normalise(&mut v);
+        normalise(&mut w);
+        let mut converged_sweeps = 0;
+        let mut residual = f64::INFINITY;
+        for _ in 0..sweeps {
+            let bv = Self::real_times(&self.j0, &v, false);
+            let btw = Self::real_times(&self.j0, &w, true);
+            let mut x = Mat::<C64>::from_fn(m, 1, |i, _| bv[i]);
+            lu.solve_in_place(&mut x);
+            let mut y = Mat::<C64>::from_fn(m, 1, |i, _| btw[i]);
+            lu.solve_adjoint_in_place(&mut y);
+            let x: Vec<C64> = (0..m).map(|i| x[(i, 0)]).collect();
+            let y: Vec<C64> = (0..m).map(|i| y[(i, 0)]).collect();
+            if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                return Err(Error::LinearAlgebra(format!(
+                    "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
+                )));
+            }
+            let eta = shift + dot(&v, &x).inv();
+            v = x;
+            w = y;
+            normalise(&mut v);
+            normalise(&mut w);
+            let scale = a_norm + eta.norm() * self.j0_norm;
+            let bv = Self::real_times(&self.j0, &v, false);
+            let av = self.a_times(sigma, &v);
+            let right = norm(av.iter().zip(&bv).map(|(a, b)| a - eta * b));
+            let btw = Self::real_times(&self.j0, &w, true);
+            let atw = self.at_times(sigma, &w);
+            let left = norm(atw.iter().zip(&btw).map(|(a, b)| a - eta.conj() * b));
+            residual = right.max(left) / scale;
+            if residual <= BACKWARD_TOL {
+                converged_sweeps += 1;
+                if converged_sweeps == 2 {
+                    return Ok(Ok(Triple { v, w }));
+                }
+            } else {
+                converged_sweeps = 0;
+            }
+        }
+        Ok(Err(residual))
+    }
+}
+
+/// Right and left eigenvectors, unit 2-norm.
+struct Triple {
+    v: Vec<C64>,
+    w: Vec<C64>,
+}
+
+/// Euclidean norm.
+fn norm(x: impl Iterator<Item = C64>) -> f64 {
+    x.map(|z| z.norm_sqr()).sum::<f64>().sqrt()
+}
+
+/// `x^H y`.
+fn dot(x: &[C64], y: &[C64]) -> C64 {
+    x.iter().zip(y).map(|(a, b)| a.conj() * b).sum()
+}
+
+fn normalise(x: &mut [C64]) {
+    let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    for z in x.iter_mut() {
+        *z /= norm;
+    }
+}
+
+/// Chebyshev–Lobatto collocation of degree `N` (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct Chebyshev {
     n: usize,
+    fine: Pencil,
+    /// The companion resolution `N' = N - max(2, N/5)` for the agreement test.
+    coarse: Pencil,
 }
 
 impl Chebyshev {
+    /// The method at degree `n` (`n + 1` Lobatto points), `MIN_N <= n <= MAX_N`.
     pub fn new(n: usize) -> Result<Self> {
-        Ok(Chebyshev { n })
+        if !(MIN_N..=MAX_N).contains(&n) {
+            return Err(Error::InvalidResolution {
+                method: "cheb",
+                n,
+                reason: format!(
+                    "must lie in [{MIN_N}, {MAX_N}]: below, the agreement test at N - 2 cannot \
+                     resolve a mode; above, dense O(N^3) work with nothing to gain past the floor \
+                     (reached at N ~ 16)"
+                ),
+            });
+        }
+        Ok(Chebyshev {
+            n,
+            fine: Pencil::new(n),
+            coarse: Pencil::new(Self::companion(n)),
+        })
+    }
+
+    /// `N' = N - max(2, N/5)`.
+    fn companion(n: usize) -> usize {
+        n - (n / 5).max(2)
+    }
+
+    /// The trusted eigenvalues at `sigma`, sorted by [`sort_leading`].
+    ///
+    /// An eigenvalue `eta` at `N` *agrees* if some `eta'` at `N'` has
+    /// `|eta - eta'| <= AGREEMENT_TOL * max(|eta|, 1)`. With geometric convergence
+    /// the difference bounds the error at `N'`, and the error at `N` is smaller
+    /// still, so every reported eigenvalue is verified to `AGREEMENT_TOL` (and in
+    /// practice lies at the floor). Trusted = the longest *prefix* of agreeing
+    /// eigenvalues in leading order: an unresolved mode with a large real part
+    /// (at large `sigma` the leading pair has the largest `|eta|`) stops the list
+    /// instead of being skipped, so the list never has a hole. A true eigenvalue
+    /// missing from the discrete spectrum altogether would have a wavenumber `k`
+    /// beyond the grid's, hence `Re eta ~ -(k^4 - sigma k^2)` far below the list.
+    /// Checked against N = 200 on `0 <= sigma <= 200` (step 0.5) for
+    /// N = 16, 20, 24, 40, 100: every trusted list is the leading part of the
+    /// N = 200 one (worst relative difference 2e-9).
+    fn trusted(&self, sigma: f64) -> Result<Vec<C64>> {
+        let fine = self.fine.eigenvalues(sigma)?;
+        let coarse = self.coarse.eigenvalues(sigma)?;
+        let nearest_two = |z: C64, list: &[C64]| -> (C64, C64) {
+            let mut v: Vec<C64> = list.to_vec();
+            v.sort_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()));
+            (v[0], v.get(1).copied().unwrap_or(v[0]))
+        };
+        let agrees = |z: &C64| {
+            let scale = z.norm().max(1.0);
+            let (c0, c1) = nearest_two(*z, &coarse);
+            if (z - c0).norm() <= AGREEMENT_TOL * scale {
+                return true;
+            }
+            // Near an exceptional point each member of the coalescing pair is only
+            // O(sqrt eps) accurate, but the pair's mean is O(eps) accurate: accept a
+            // close pair whose mean agrees with the coarse pair's mean.
+            let (_, partner) = nearest_two(*z, &fine);
+            let close = (z - partner).norm() <= CLUSTER_GAP * scale && (c0 - c1).norm() <= CLUSTER_GAP * scale;
+            close && (0.5 * (z + partner) - 0.5 * (c0 + c1)).norm() <= AGREEMENT_TOL * 1e-3 * scale
+        };
+        Ok(sort_leading(fine.clone()).into_iter().take_while(agrees).collect())
     }
 }
 
@@ -27,13 +464,289 @@ impl Method for Chebyshev {
     fn convergence(&self) -> Convergence {
         Convergence::Geometric
     }
-    fn spectrum(&self, _sigma: f64, _count: usize) -> Result<Spectrum> {
-        Err(Error::LinearAlgebra("cheb not yet implemented".into()))
+
+    /// The `count` leading trusted eigenvalues (see the module documentation);
+    /// `Error::TooManyEigenvalues` if fewer are trusted.
+    fn spectrum(&self, sigma: f64, count: usize) -> Result<Spectrum> {
+        validate_sigma(sigma)?;
+        if count == 0 {
+            // The count is checked before any work.
+            validate_count("cheb", 0, 0)?;
+        }
+        let trusted = self.trusted(sigma)?;
+        validate_count("cheb", count, trusted.len())?;
+        Ok(Spectrum::new(sigma, "cheb", Some(self.n), trusted, count))
     }
-    fn eigenvalue_near(&self, _sigma: f64, _guess: C64) -> Result<Tracked> {
-        Err(Error::LinearAlgebra("cheb not yet implemented".into()))
+
+    /// Inverse iteration from `guess` (fast path, the Newton use); if that does not
+    /// converge in 60 sweeps (guess nearly equidistant from two eigenvalues,
+    /// e.g. a real guess and a conjugate pair) the nearest eigenvalue is taken from
+    /// the full spectrum (ties: the `im >= 0` member) and refined the same way.
+    /// Then `eta = w^H A v / w^H B v` (two-sided Rayleigh quotient) and
+    /// `eta' = w^H A1 v / w^H B v` with `A1 = -J2`: differentiate `A v = eta B v`
+    /// and multiply by the left eigenvector, `w^H (A - eta B) = 0`.
+    fn eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
+        validate_sigma(sigma)?;
+        finite("guess (real part)", guess.re)?;
+        finite("guess (imaginary part)", guess.im)?;
+        let p = &self.fine;
+        // Fast path; a singular `A - g B` means `guess` is an eigenvalue to
+        // roundoff, which the fallback handles.
+        let mut outcome = p
+            .inverse_iteration(sigma, guess, MAX_SWEEPS)
+            .unwrap_or(Err(f64::INFINITY));
+        let mut start = guess;
+        if outcome.is_err() {
+            let nearest = p
+                .eigenvalues(sigma)?
+                .into_iter()
+                .min_by(|a, b| {
+                    let (da, db) = ((a - guess).norm(), (b - guess).norm());
+                    if (da - db).abs() <= 1e-12 * da.max(db) {
+                        b.im.total_cmp(&a.im)
+                    } else {
+                        da.total_cmp(&db)
+                    }
+                })
+                .ok_or_else(|| Error::LinearAlgebra("cheb: empty spectrum".into()))?;
+            // Just off the eigenvalue (relative 1e-10, far inside its isolation
+            // from the others) so that the LU is not exactly singular.
+            start = nearest + C64::new(1e-10, 1e-10) * nearest.norm().max(1.0);
+            outcome = p.inverse_iteration(sigma, start, MAX_SWEEPS)?;
+        }
+        let Triple { v, w } = outcome.map_err(|residual| Error::NoConvergence {
+            what: format!("cheb two-sided inverse iteration (N = {}, sigma = {sigma})", self.n),
+            iterations: MAX_SWEEPS,
+            residual,
+            start: format!("{start}"),
+        })?;
+        let bv = Pencil::real_times(&p.j0, &v, false);
+        let av = p.a_times(sigma, &v);
+        let j2v = Pencil::real_times(&p.j2, &v, false);
+        let wbv = dot(&w, &bv);
+        if wbv.norm() <= 1e3 * f64::EPSILON * p.j0_norm {
+            return Err(Error::LinearAlgebra(format!(
+                "cheb: w^H B v = {wbv:e} at sigma = {sigma}: defective eigenvalue (exceptional point), \
+                 d eta/d sigma is unbounded"
+            )));
+        }
+        let eta = dot(&w, &av) / wbv;
+        let deta_dsigma = -dot(&w, &j2v) / wbv;
+        Ok(Tracked { eta, deta_dsigma })
     }
+
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
         Ok(Box::new(Chebyshev::new(n)?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Roots of the clamped-free frequency equation `1 + cos k cosh k = 0`,
+    /// written `cos k + 1/cosh k = 0`, by bisection on `[(j-1) pi, j pi]`.
+    fn beam_k(j: usize) -> f64 {
+        let f = |k: f64| k.cos() + 1.0 / k.cosh();
+        let (mut lo, mut hi) = ((j - 1) as f64 * PI, j as f64 * PI);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if (f(mid) > 0.0) == (f(lo) > 0.0) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    fn beam_eta(j: usize) -> f64 {
+        -beam_k(j).powi(4)
+    }
+
+    fn rel(a: C64, b: C64) -> f64 {
+        (a - b).norm() / b.norm()
+    }
+
+    /// Raw discrete eigenvalue nearest `target` (no trust filter).
+    fn raw_nearest(n: usize, sigma: f64, target: C64) -> C64 {
+        Pencil::new(n)
+            .eigenvalues(sigma)
+            .unwrap()
+            .into_iter()
+            .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))
+            .unwrap()
+    }
+
+    #[test]
+    fn sigma_zero_reproduces_minus_k4_for_the_first_four_modes() {
+        let c = Chebyshev::new(DEFAULT_N).unwrap();
+        let s = c.spectrum(0.0, 4).unwrap();
+        assert_eq!(s.eigenvalues.len(), 4);
+        for (j, z) in s.eigenvalues.iter().enumerate() {
+            let exact = C64::new(beam_eta(j + 1), 0.0);
+            assert_eq!(z.im, 0.0, "mode {} should be real: {z}", j + 1);
+            assert!(rel(*z, exact) < 1e-12, "mode {}: {z} vs {exact}", j + 1);
+            let near = c.eigenvalue_near(0.0, exact * 1.01).unwrap();
+            assert!(rel(near.eta, exact) < 1e-12, "near, mode {}: {}", j + 1, near.eta);
+        }
+    }
+
+    /// Geometric decay, then a flat floor. Floor bound for mode `j`:
+    /// `1e-13 * |eta_j / eta_1|` (1e-13 ~ 450 eps). The dense eigensolver's
+    /// backward error is `p(N) eps ||M||` with `p(N)` a modest polynomial; here
+    /// `||M|| ~ |mu_1| = 1/|eta_1|` independently of N (integral operators) and
+    /// the condition number is ~1 (self-adjoint at sigma = 0), so the absolute
+    /// error of `mu_j` is ~ `eps / |eta_1|` and the relative error of
+    /// `eta_j = 1/mu_j` ~ `eps |eta_j / eta_1|`, for every N.
+    #[test]
+    fn error_falls_geometrically_and_stays_at_the_floor_up_to_n_150() {
+        for j in [1, 4] {
+            let exact = C64::new(beam_eta(j), 0.0);
+            let floor = 1e-13 * beam_eta(j) / beam_eta(1);
+            let err = |n: usize| rel(raw_nearest(n, 0.0, exact), exact);
+            // Geometric phase: every +2 in N gains a factor >= 4 until the floor.
+            let mut previous = err(4);
+            let mut n = 6;
+            while previous > floor {
+                let e = err(n);
+                assert!(
+                    e <= (previous / 4.0).max(floor),
+                    "mode {j}, N = {n}: {e:e} after {previous:e}"
+                );
+                previous = e;
+                n += 2;
+            }
+            assert!(n <= 30, "mode {j} reached the floor only at N = {n}");
+            for n in (n..=150).step_by(3) {
+                let e = err(n);
+                assert!(
+                    e < floor,
+                    "mode {j}, N = {n}: error {e:e} above the floor bound {floor:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn no_spurious_modes_at_n_150() {
+        let c = Chebyshev::new(150).unwrap();
+        let s = c.spectrum(0.0, 10).unwrap();
+        for (j, z) in s.eigenvalues.iter().enumerate() {
+            let exact = C64::new(beam_eta(j + 1), 0.0);
+            assert_eq!(z.im, 0.0);
+            assert!(rel(*z, exact) < 1e-10, "mode {}: {z} vs {exact}", j + 1);
+        }
+        assert!(rel(s.leading().unwrap(), C64::new(beam_eta(1), 0.0)) < 1e-13);
+        // The raw spectrum too: no eigenvalue to the right of the first mode.
+        let raw = Pencil::new(150).eigenvalues(0.0).unwrap();
+        assert!(raw.iter().all(|z| z.re <= beam_eta(1) * (1.0 - 1e-12)));
+    }
+
+    #[test]
+    fn conjugate_pairs_at_sigma_40() {
+        let c = Chebyshev::new(DEFAULT_N).unwrap();
+        let s = c.spectrum(40.0, 6).unwrap();
+        let e = &s.eigenvalues;
+        assert!(
+            e[0].im > 0.0 && e[0].re > 0.0,
+            "past the Hopf point the leading pair is unstable: {}",
+            e[0]
+        );
+        assert_eq!(e[1], e[0].conj());
+        let mut i = 0;
+        while i < e.len() {
+            if e[i].im != 0.0 {
+                assert!(e[i].im > 0.0);
+                if i + 1 < e.len() {
+                    assert_eq!(e[i + 1], e[i].conj());
+                }
+                i += 2;
+            } else {
+                i += 1;
+            }
+        }
+    }
+
+    /// Centred quotient `q(h) = (eta(s+h) - eta(s-h)) / 2h`: truncation
+    /// `~ h^2 |d3 eta / d sigma3| / 6`, estimated by `|q(h) - q(2h)| / 3`; roundoff
+    /// `~ delta / h` with `delta ~ 1e-14 |eta|` (10x the measured ~1e-15).
+    #[test]
+    fn derivative_agrees_with_centred_difference_quotient() {
+        let c = Chebyshev::new(DEFAULT_N).unwrap();
+        for (sigma, guess) in [
+            (5.0, C64::new(beam_eta(1), 0.0)),
+            (37.7, C64::new(0.0, 191.0)),
+            (100.0, C64::new(1000.0, 500.0)),
+        ] {
+            let t = c.eigenvalue_near(sigma, guess).unwrap();
+            let at = |s: f64| c.eigenvalue_near(s, t.eta).unwrap().eta;
+            let h = 1e-3;
+            let q = |h: f64| (at(sigma + h) - at(sigma - h)) / (2.0 * h);
+            let (q1, q2) = (q(h), q(2.0 * h));
+            let bound = 2.0 * (q1 - q2).norm() / 3.0 + 1e-14 * t.eta.norm() / h;
+            let err = (t.deta_dsigma - q1).norm();
+            println!("sigma {sigma}: eta' {} err {err:.2e} bound {bound:.2e}", t.deta_dsigma);
+            assert!(
+                err <= bound,
+                "sigma = {sigma}: eta' = {} vs q = {q1}, err {err:e}, bound {bound:e}",
+                t.deta_dsigma
+            );
+        }
+    }
+
+    #[test]
+    fn eigenvalue_near_breaks_a_conjugate_tie_upward() {
+        // A real guess is equidistant from both members of the Hopf pair: the
+        // fast path cannot converge, the fallback picks the im > 0 member.
+        let c = Chebyshev::new(DEFAULT_N).unwrap();
+        let t = c.eigenvalue_near(37.7, C64::new(0.0, 0.0)).unwrap();
+        let lead = c.spectrum(37.7, 2).unwrap().leading().unwrap();
+        assert!(t.eta.im > 0.0);
+        assert!(rel(t.eta, lead) < 1e-13, "{} vs {lead}", t.eta);
+    }
+
+    #[test]
+    fn leading_six_at_default_n_match_n_100_on_the_paper_range() {
+        let c = Chebyshev::new(DEFAULT_N).unwrap();
+        let r = Chebyshev::new(100).unwrap();
+        for sigma in [0.0, 10.0, 20.0509536, 30.0, 37.7, 60.0, 100.0, 141.0, 174.6, 200.0] {
+            let a = c.spectrum(sigma, 6).unwrap().eigenvalues;
+            let b = r.spectrum(sigma, 6).unwrap().eigenvalues;
+            for (x, y) in a.iter().zip(&b) {
+                assert!(rel(*x, *y) <= AGREEMENT_TOL, "sigma = {sigma}: {x} vs {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_errors_not_panics() {
+        for n in [0, MIN_N - 1, MAX_N + 1] {
+            assert!(
+                matches!(Chebyshev::new(n), Err(Error::InvalidResolution { .. })),
+                "n = {n}"
+            );
+        }
+        let c = Chebyshev::new(DEFAULT_N).unwrap();
+        assert!(c.with_resolution(3).is_err());
+        assert!(matches!(c.spectrum(1.0, 0), Err(Error::InvalidParameter { .. })));
+        assert!(matches!(c.spectrum(1.0, 1000), Err(Error::TooManyEigenvalues { .. })));
+        for sigma in [f64::NAN, f64::INFINITY, -1.0, 2.0 * crate::problem::SIGMA_MAX] {
+            assert!(matches!(c.spectrum(sigma, 1), Err(Error::InvalidParameter { .. })));
+            assert!(matches!(
+                c.eigenvalue_near(sigma, C64::new(0.0, 1.0)),
+                Err(Error::InvalidParameter { .. })
+            ));
+        }
+        assert!(matches!(
+            c.eigenvalue_near(1.0, C64::new(f64::NAN, 0.0)),
+            Err(Error::InvalidParameter { .. })
+        ));
+        // Far beyond the resolution: an honest refusal, not unverified values.
+        let small = Chebyshev::new(MIN_N).unwrap();
+        assert!(matches!(
+            small.spectrum(crate::problem::SIGMA_MAX, 1),
+            Err(Error::TooManyEigenvalues { .. })
+        ));
     }
 }

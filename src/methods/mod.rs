@@ -8,7 +8,7 @@
 //! | method | what it discretises | convergence |
 //! |---|---|---|
 //! | `fd2`, `fd4` ([`finite_difference`]) | centred differences on a uniform grid, ghost points | algebraic, order 2 / 4 |
-//! | `cheb` ([`chebyshev`]) | collocation at Chebyshev–Lobatto points, boundary rows eliminated | geometric |
+//! | `cheb` ([`chebyshev`]) | collocation at Chebyshev–Lobatto points on y'''', boundary conditions built into the integrated basis | geometric |
 //! | `shoot` ([`shooting`]) | the 2x2 characteristic determinant `D(eta, sigma)` from the fundamental matrix | exact equation, roundoff only |
 
 pub mod chebyshev;

@@ -231,8 +231,14 @@ mod tests {
         assert!((a.d - truth).norm() <= a.roundoff);
         assert!((b.d - truth).norm() <= b.roundoff);
         let (truth, a, b) = eval(C64::new(-1.0e7, 0.0));
-        assert!((a.d - truth).norm() <= a.roundoff, "the rounding estimate covers the error");
-        assert!((a.d - truth).norm() <= 1e-6 * truth.norm(), "compound keeps 6 digits at eta = -1e7");
+        assert!(
+            (a.d - truth).norm() <= a.roundoff,
+            "the rounding estimate covers the error"
+        );
+        assert!(
+            (a.d - truth).norm() <= 1e-6 * truth.norm(),
+            "compound keeps 6 digits at eta = -1e7"
+        );
         assert!((b.d - truth).norm() >= truth.norm(), "the 4x4 minor has no digit left");
     }
 
