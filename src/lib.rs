@@ -30,6 +30,7 @@ pub mod problem;
 pub mod reference;
 pub mod report;
 pub mod spectrum;
+pub mod study;
 
 pub use methods::{Method, MethodKind};
 pub use num_complex::Complex64 as C64;

@@ -1,0 +1,1 @@
+//! SVG charts (STUB: being written).

@@ -1,0 +1,6 @@
+//! Reports: terminal tables ([`table`]) and SVG charts ([`chart`]).
+
+pub mod chart;
+pub mod table;
+
+pub use table::{claims_table, critical_table, spectrum_table};

@@ -1,0 +1,1 @@
+//! Convergence analysis of a resolution ladder (STUB: being written).

@@ -1,0 +1,2 @@
+//! Convergence and work-precision studies (STUB: being written).
+pub mod convergence;
