@@ -1,24 +1,14 @@
-use follower::critical::*;
-use follower::methods::MethodKind;
+use follower::methods::shooting::{Shooting, enclosure};
+use follower::Method;
 fn main() {
-    let m = MethodKind::Cheb.build(None).unwrap();
-    let c = find_critical(m.as_ref(), &ScanOptions::default()).unwrap();
-    let fine = m.with_resolution(30).unwrap();
-    for h in &c.hopf {
-        println!(
-            "hopf {:?}",
-            fine.polish_hopf(h.sigma, h.omega)
-                .map(|x| x.sigma)
-                .map_err(|e| e.to_string())
-        );
-    }
-    for e in &c.exceptional {
-        let w = 1e-3 * e.sigma;
-        println!(
-            "ep {:?}",
-            fine.polish_exceptional((e.sigma - w, e.sigma + w), e.eta, 6)
-                .map(|x| x.sigma)
-                .map_err(|e| e.to_string())
-        );
+    let sh = Shooting::default();
+    for s in [0.0, 0.5, 37.7, 150.0] {
+        let t = std::time::Instant::now();
+        for _ in 0..5 { sh.spectrum(s, 6).unwrap(); }
+        let dt = t.elapsed().as_secs_f64() / 5.0;
+        let t = std::time::Instant::now();
+        let r = enclosure(s, 2e4);
+        let n = sh.count_in(s, &r);
+        println!("sigma {s}: spectrum {:.2} ms; count over {:?} = {:?} in {:.2} ms", dt * 1e3, r, n, t.elapsed().as_secs_f64() * 1e3);
     }
 }

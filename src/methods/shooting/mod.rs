@@ -129,7 +129,9 @@ pub fn cantilever_wavenumbers(count: usize) -> Vec<f64> {
 pub fn enclosure(sigma: f64, r: f64) -> Rect {
     let c = RANGE_C * sigma;
     let y_max = 0.5 * c + (0.25 * c * c + r.max(0.0)).sqrt();
-    let h = RANGE_IM * sigma * y_max;
+    // Any taller box is as good (its left edge still cuts at Re = -r); a minimum
+    // height keeps the contour away from the real eigenvalues when sigma -> 0.
+    let h = (RANGE_IM * sigma * y_max).max(0.25 * r.max(0.0));
     Rect {
         re0: -r,
         re1: 0.25 * c * c + 1.0,
