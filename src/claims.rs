@@ -48,8 +48,11 @@ pub struct MethodValue {
 
 impl MethodValue {
     pub fn display(&self) -> String {
-        let err = self.error.map_or(String::new(), |e| format!(" ±{e:.0e}"));
-        format!("{:.10}{err}", self.value)
+        match self.error {
+            Some(e) => format!("{:.10} ±{e:.0e}", self.value),
+            None if self.value.fract() == 0.0 => format!("{}", self.value),
+            None => format!("{:.10}", self.value),
+        }
     }
 }
 
@@ -110,7 +113,7 @@ fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<CriticalPo
         .iter()
         .map(|e| {
             let w = 0.5;
-            method.polish_exceptional((e.sigma - w, e.sigma + w), e.eta, 8)
+            method.polish_exceptional((e.sigma - w, e.sigma + w), e.eta, 4)
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(CriticalPoints {
@@ -199,11 +202,11 @@ fn single_unstable_pair(sigma0: f64, sigma1: f64) -> Result<Verdict> {
         id: "single_unstable_pair".into(),
         claim: "for sigma0 < sigma < 174.6 there is only the single pair of eigenvalues with positive real part".into(),
         location: "Sec. 3.2, Fig. viscous_eig(c)".into(),
-        printed: "1 pair".into(),
+        printed: "1 (pair)".into(),
         values: vec![MethodValue {
             method: "shoot".into(),
             n: None,
-            value: 2.0,
+            value: if holds { 1.0 } else { f64::NAN },
             error: None,
             holds,
         }],

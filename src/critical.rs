@@ -100,10 +100,15 @@ fn no_convergence(what: &str, iterations: usize, residual: f64, start: String) -
 }
 
 /// Newton on `Re eta(sigma) = 0`, following the eigenvalue near `i omega_seed`.
+/// Stops when the step is at roundoff (1e-14 relative) or, at a method's noise floor,
+/// when the step stops shrinking while already below 1e-7 relative (the
+/// discretisation noise of fd2 at large N is ~1e-9 relative).
 pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, omega_seed: f64) -> Result<HopfPoint> {
+    const MAX_ITERATIONS: usize = 40;
     let mut sigma = sigma_seed;
     let mut guess = C64::new(0.0, omega_seed);
-    for it in 1..=40 {
+    let mut previous = f64::INFINITY;
+    for it in 1..=MAX_ITERATIONS {
         let t = method.eigenvalue_near(sigma, guess)?;
         let slope = t.deta_dsigma.re;
         if slope == 0.0 || !slope.is_finite() {
@@ -117,7 +122,10 @@ pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, 
         let step = t.eta.re / slope;
         sigma -= step;
         guess = t.eta - t.deta_dsigma * step;
-        if step.abs() <= 1e-14 * sigma.abs().max(1.0) {
+        let scale = sigma.abs().max(1.0);
+        let converged = step.abs() <= 1e-14 * scale;
+        let stagnated = step.abs() <= 1e-7 * scale && step.abs() >= 0.5 * previous;
+        if converged || stagnated {
             let t = method.eigenvalue_near(sigma, guess)?;
             return Ok(HopfPoint {
                 sigma,
@@ -131,11 +139,12 @@ pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, 
                 omega_error: None,
             });
         }
+        previous = step.abs();
     }
     Err(no_convergence(
         "Hopf Newton on Re eta(sigma)",
-        40,
-        f64::NAN,
+        MAX_ITERATIONS,
+        previous,
         format!("sigma = {sigma_seed}, omega = {omega_seed}"),
     ))
 }
@@ -155,19 +164,25 @@ fn nearest_pair<M: Method + ?Sized>(method: &M, sigma: f64, eta: f64, count: usi
     }
 }
 
-/// `(eta_1 - eta_2)^2 = 0` on a bracket by the Illinois variant of regula falsi.
+/// `(eta_1 - eta_2)^2 = 0` on a bracket by the Illinois variant of regula falsi,
+/// with a bisection step whenever the bracket fails to halve (so it always
+/// terminates, also on a method's noise floor). Stops when the bracket is below
+/// 1e-12 relative or the squared gap is below the noise of the pair (1e-12 |eta|^2:
+/// the eigenvalues of the finest fd2 carry ~1e-7 relative discretisation error but
+/// their gap is far smoother).
 pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
     method: &M,
     bracket: (f64, f64),
     eta_guess: f64,
     count: usize,
 ) -> Result<ExceptionalPoint> {
+    const MAX_ITERATIONS: usize = 100;
     let gap2 = |sigma: f64, eta: f64| -> Result<(f64, f64)> {
         let (a, b) = nearest_pair(method, sigma, eta, count)?;
         Ok((((a - b) * (a - b)).re, 0.5 * (a + b).re))
     };
     let (mut lo, mut hi) = bracket;
-    let (mut f_lo, mut eta) = gap2(lo, eta_guess)?;
+    let (mut f_lo, e_lo) = gap2(lo, eta_guess)?;
     let (mut f_hi, e_hi) = gap2(hi, eta_guess)?;
     if f_lo * f_hi > 0.0 {
         return Err(no_convergence(
@@ -182,53 +197,82 @@ pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
     } else {
         Merge::ComplexToReal
     };
-    eta = 0.5 * (eta + e_hi);
-    let mut side = 0i8;
-    for _ in 0..200 {
-        let mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    let mut eta = 0.5 * (e_lo + e_hi);
+    let mut retained = 0u8; // how often the same end was kept in a row
+    for _ in 0..MAX_ITERATIONS {
+        let width = hi - lo;
+        let mut mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        if retained >= 2 || !mid.is_finite() || mid <= lo || mid >= hi {
+            mid = 0.5 * (lo + hi);
+            retained = 0;
+        }
         let (f_mid, e_mid) = gap2(mid, eta)?;
         eta = e_mid;
-        if (hi - lo).abs() <= 1e-13 * mid.abs().max(1.0) || f_mid == 0.0 {
+        let noise = 1e-12 * eta * eta;
+        if width <= 1e-12 * mid.abs().max(1.0) || f_mid.abs() <= noise {
+            let (sigma_noise, eta_noise) = noise_at_root(&gap2, mid, eta)?;
             return Ok(ExceptionalPoint {
                 sigma: mid,
                 eta,
                 merge,
-                sigma_error: None,
-                eta_error: None,
+                sigma_error: Some(sigma_noise),
+                eta_error: Some(eta_noise),
             });
         }
-        if f_mid * f_hi < 0.0 {
-            lo = hi;
-            f_lo = f_hi;
-            hi = mid;
-            f_hi = f_mid;
-            if side == 1 {
-                f_lo *= 0.5;
-            }
-            side = 1;
+        if (f_mid > 0.0) == (f_lo > 0.0) {
+            lo = mid;
+            f_lo = f_mid;
+            f_hi *= 0.5;
         } else {
             hi = mid;
             f_hi = f_mid;
             f_lo *= 0.5;
-            side = -1;
         }
-        let (a, b) = (lo.min(hi), lo.max(hi));
-        if b - a <= 1e-13 * b.abs().max(1.0) {
-            return Ok(ExceptionalPoint {
-                sigma: mid,
-                eta,
-                merge,
-                sigma_error: None,
-                eta_error: None,
-            });
+        retained += 1;
+        if hi - lo < 0.5 * width {
+            retained = 0;
         }
     }
     Err(no_convergence(
         "exceptional point (regula falsi)",
-        200,
+        MAX_ITERATIONS,
         f64::NAN,
         format!("{bracket:?}"),
     ))
+}
+
+/// The noise a method's eigenvalues put on the exceptional point. The squared gap
+/// and the pair's mean are smooth (linear to ~1e-10 relative) on `sigma* ± 2e-5 sigma*`,
+/// so the scatter of five samples about their least-squares lines is rounding noise:
+/// for matrix methods it grows like `eps ||A||` (~N^4 for finite differences), the
+/// conditioning of a nearly defective pair. Returns twice the RMS scatter mapped to
+/// sigma (through the gap's slope) and to eta.
+fn noise_at_root<F>(gap2: &F, sigma: f64, eta: f64) -> Result<(f64, f64)>
+where
+    F: Fn(f64, f64) -> Result<(f64, f64)>,
+{
+    let delta = 1e-5 * sigma.abs().max(1.0);
+    let xs: Vec<f64> = (-2..=2).map(|j| j as f64 * delta).collect();
+    let samples = xs.iter().map(|x| gap2(sigma + x, eta)).collect::<Result<Vec<_>>>()?;
+    let fit = |ys: &[f64]| -> (f64, f64) {
+        let n = ys.len() as f64;
+        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+        let slope = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>() / sxx;
+        let rms = (xs
+            .iter()
+            .zip(ys)
+            .map(|(x, y)| (y - my - slope * (x - mx)).powi(2))
+            .sum::<f64>()
+            / (n - 2.0))
+            .sqrt();
+        (slope, rms)
+    };
+    let gaps: Vec<f64> = samples.iter().map(|s| s.0).collect();
+    let means: Vec<f64> = samples.iter().map(|s| s.1).collect();
+    let (slope, gap_rms) = fit(&gaps);
+    let (_, mean_rms) = fit(&means);
+    Ok((2.0 * gap_rms / slope.abs(), 2.0 * mean_rms))
 }
 
 /// An event seen between two grid points, before polishing.
@@ -356,12 +400,12 @@ fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
 }
 
 /// Eigenvalues searched for the merging pair when re-polishing an exceptional point:
-/// in [0, 200] both mergers happen among the leading six.
-const EXCEPTIONAL_COUNT: usize = 6;
+/// in [0, 200] both mergers happen among the leading four.
+const EXCEPTIONAL_COUNT: usize = 4;
 
 /// Fills in the error estimates of matrix methods by re-polishing each point at a
-/// companion resolution from the point found (no second scan). Shooting keeps its
-/// rounding-level estimates.
+/// companion resolution from the point found (no second scan), added to any noise
+/// estimate the polish measured. Shooting keeps its rounding-level estimates.
 pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Result<()> {
     let Some((companion_n, factor, how)) = companion_resolution(method) else {
         return Ok(());
@@ -369,8 +413,8 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     let coarse = method.with_resolution(companion_n)?;
     for h in points.hopf.iter_mut() {
         let c = coarse.polish_hopf(h.sigma, h.omega)?;
-        h.sigma_error = Some(factor * (h.sigma - c.sigma).abs());
-        h.omega_error = Some(factor * (h.omega - c.omega).abs());
+        h.sigma_error = Some(factor * (h.sigma - c.sigma).abs() + h.sigma_error.unwrap_or(0.0));
+        h.omega_error = Some(factor * (h.omega - c.omega).abs() + h.omega_error.unwrap_or(0.0));
     }
     for e in points.exceptional.iter_mut() {
         let width = 1e-3 * e.sigma.abs().max(1.0);
@@ -384,8 +428,9 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
             c = coarse.polish_exceptional(bracket, e.eta, EXCEPTIONAL_COUNT);
         }
         let c = c?;
-        e.sigma_error = Some(factor * (e.sigma - c.sigma).abs());
-        e.eta_error = Some(factor * (e.eta - c.eta).abs());
+        // The discretisation estimate plus the noise measured at the point itself.
+        e.sigma_error = Some(factor * (e.sigma - c.sigma).abs() + e.sigma_error.unwrap_or(0.0));
+        e.eta_error = Some(factor * (e.eta - c.eta).abs() + e.eta_error.unwrap_or(0.0));
     }
     points.error_estimate = how;
     Ok(())

@@ -4,7 +4,7 @@
 
 use follower::methods::shooting::Shooting;
 use follower::methods::MethodKind;
-use follower::C64;
+use follower::{Method, C64};
 use quickcheck::{QuickCheck, TestResult};
 
 /// A follower force in [0, 200] from a random integer.

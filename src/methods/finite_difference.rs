@@ -1,11 +1,106 @@
-//! Centred finite differences of order 2 and 4 on a uniform grid (STUB: being written).
-use super::{Convergence, Method, Tracked};
-use crate::problem::{Error, Result};
-use crate::spectrum::Spectrum;
+//! Centred finite differences of order 2 (`fd2`, the paper's choice) and 4 (`fd4`)
+//! for `L y = -y'''' - sigma y'' = eta y`, `y(0) = y'(0) = y''(1) = y'''(1) = 0`.
+//!
+//! # Grid and unknowns
+//! `s_j = j h`, `h = 1/N`; `y_0 = 0` is imposed, the unknowns are `y_1 .. y_N`, so
+//! the matrix `A(sigma) = A_0 + sigma A_1` is `N x N`, real and banded, with
+//! `A_0 = -D_4` and `A_1 = -D_2` (boundary conditions folded in).
+//!
+//! # Interior stencils
+//! With the central second difference `δ² y_j = y_{j+1} - 2 y_j + y_{j-1}`:
+//! - fd2: `D_4 = h^-4 δ⁴`, `D_2 = h^-2 δ²` (truncation `h²/6 y^(6)`, `h²/12 y^(4)`);
+//! - fd4: `D_4 = h^-4 (δ⁴ - δ⁶/6)`, i.e. `(-1, 12, -39, 56, -39, 12, -1)/(6h⁴)`, and
+//!   `D_2 = h^-2 (δ² - δ⁴/12)`, i.e. `(-1, 16, -30, 16, -1)/(12h²)` (truncation `O(h⁴)`).
+//!
+//! # Boundary closures: ghost points
+//! Rows near the ends reach past the grid; those ghost values are eliminated through
+//! linear conditions, so every row is the interior stencil applied to the grid
+//! function extended by its ghosts.
+//! - fd2 (second-order centred conditions):
+//!   `y_{-1} = y_1` (`y'(0) = 0`); `y_{N+1} - 2y_N + y_{N-1} = 0` (`y''(1) = 0`);
+//!   `y_{N+2} - 2y_{N+1} + 2y_{N-1} - y_{N-2} = 0` (`y'''(1) = 0`).
+//! - fd4 (three ghosts left, four right): the conditions in sixth-order centred form,
+//!   `-y_{-3} + 9y_{-2} - 45y_{-1} + 45y_1 - 9y_2 + y_3 = 0` (`60 h y'(0) = 0`),
+//!   `2y_{N-3} - 27y_{N-2} + 270y_{N-1} - 490y_N + 270y_{N+1} - 27y_{N+2} + 2y_{N+3} = 0`
+//!   (`180 h² y''(1) = 0`),
+//!   `-7y_{N-4} + 72y_{N-3} - 338y_{N-2} + 488y_{N-1} - 488y_{N+1} + 338y_{N+2} - 72y_{N+3} + 7y_{N+4} = 0`
+//!   (`240 h³ y'''(1) = 0`), closed by extrapolation `Δ⁸ y = 0` on the outermost
+//!   windows (`y_{-3..5}`, `y_{-2..6}`; `y_{N-4..N+4}`, `y_{N-5..N+3}`).
+//!
+//!   Why these: with fourth-order conditions and `Δ⁶`/`Δ⁷` extrapolation the observed
+//!   order on the Hopf eigenvalue falls to 3 (the free end is the sensitive one: its
+//!   adjoint eigenfunction does not vanish there); `Δ⁹` extrapolation creates spurious
+//!   eigenvalues with `Re eta ~ 1e7 .. 1e11`. The chosen closure gives order 4 with
+//!   an error constant within 5% of the interior stencils' own (`~ 43/N⁴` relative at
+//!   `sigma0`) and no spurious modes (dense spectra checked for `N = 12 .. 200`,
+//!   `0 <= sigma <= 1e4`).
+//!
+//! # Roundoff, and why eigenvalues are evaluated by nested differences
+//! The entries of `A` are `~N⁴`, and a factorisation of the Toeplitz-like interior
+//! commits the *same* rounding in every row: eigenvalues taken from an LU of `A`
+//! (shift-invert Krylov, or a dense eigensolver) carry an error `~ eps ||A||`, which
+//! for fd4 dominates the truncation error from `N ~ 220` (floor ~3e-8, short of the
+//! required 1e-8) and for fd2 from `N ~ 1600` (2e-6). The eigenvalue is therefore
+//! evaluated as the two-sided Rayleigh quotient `eta = u^T A v / u^T v` with `A v`
+//! computed by nested differences `δ²(δ²(...))` of the ghost-extended vector
+//! (differences of neighbouring, nearly equal values are exact in floating point;
+//! the right-end ghosts enter only through their departure from the line through
+//! `y_{N-1}, y_N`, never as `O(|y|)` values). The LU only supplies `u` and `v`,
+//! whose errors enter `eta` to second order. This moves the floor to ~1e-11 at
+//! `N ~ 1500` (fd4) and ~1e-7 at `N ~ 10⁴` (fd2).
+//!
+//! # Eigensolvers
+//! - `N <= 150`: dense eigenvalues of `A` (faer), then each reported eigenvalue is
+//!   polished by two-sided inverse iteration;
+//! - larger `N`: Krylov–Schur ([`partial_eigen`]) on `(A - s I)^{-1}` with a real
+//!   sparse LU, then the same polishing with a complex sparse LU of `A - eta I`.
+//!
+//! The leading (largest real part) set is certified by an energy estimate, see
+//! [`leading_set_is_certified`].
+
+use super::{validate_count, Convergence, Method, Tracked};
+use crate::problem::{validate_sigma, Error, Result};
+use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::solvers::Solve;
+use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
+use faer::matrix_free::LinOp;
+use faer::sparse::linalg::solvers::Lu;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, MatMut, MatRef, Par};
 use num_complex::Complex64 as C64;
 
-pub const DEFAULT_N_FD2: usize = 2000;
-pub const DEFAULT_N_FD4: usize = 400;
+/// fd2 resolution. Relative error of the Hopf eigenvalue at `sigma0` is `6.65/N²`
+/// (measured, release build: 1.04e-5 at 800, 2.60e-6 at 1600, 1.60e-7 at 6400);
+/// from `N ~ 12800` roundoff in the shift-invert vectors takes over (`spectrum`
+/// 5e-7 at 12800, erratic 1e-7 .. 4e-6 beyond), so 6400 is the most accurate
+/// resolution before the floor.
+pub const DEFAULT_N_FD2: usize = 6400;
+/// fd4 resolution. Error `43/N⁴` relative at the Hopf point (2.6e-8 at 200,
+/// 1.0e-10 at 800, 1.1e-11 at 1400); the floor (~1e-11) sets in at 1400-1600 and
+/// the error grows past 2000 (3e-10 at 2400, 9e-8 at 6400).
+pub const DEFAULT_N_FD4: usize = 1400;
+
+/// Smallest fd2 resolution: the closures at the two ends then involve disjoint
+/// unknowns (`y_1` on the left, `y_{N-2..N}` on the right).
+pub const MIN_N_FD2: usize = 4;
+/// Smallest fd4 resolution: disjoint closures (`y_{1..6}` left, `y_{N-5..N}` right).
+pub const MIN_N_FD4: usize = 12;
+/// Largest fd2 resolution: past the floor the error grows (4e-5 at 25600, 1e-3 at
+/// 51200, no convergence at 1e5), so larger N only buys worse answers.
+pub const MAX_N_FD2: usize = 32_768;
+/// Largest fd4 resolution (same reason; 9e-8 at 6400).
+pub const MAX_N_FD4: usize = 8_192;
+
+/// Factor on sigma in the disc bound of [`leading_set_is_certified`].
+const REGION_SAFETY: f64 = 1.25;
+/// Up to this size a dense eigensolve is cheaper than shift-invert Krylov.
+const DENSE_MAX_N: usize = 150;
+/// Inverse-iteration steps before giving up.
+const MAX_INVERSE_ITERATIONS: usize = 60;
+/// Inverse iteration re-factors at the current Rayleigh quotient every this many
+/// steps (at most twice) when a poor guess makes the fixed-shift rate slow.
+const REFACTOR_EVERY: usize = 10;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Order {
@@ -13,16 +108,617 @@ pub enum Order {
     Fourth,
 }
 
+/// A ghost value as a combination of unknowns, `(k, c)`: at the left end
+/// `y_ghost = sum c y_{k}`, at the right end `y_ghost = sum c y_{N-k}`.
+type GhostRow = Vec<(usize, f64)>;
+
+/// A linear condition `sum_t c_t y_{b+t} = 0` at boundary point `b` (0 or N).
+type Condition = Vec<(i64, f64)>;
+
 #[derive(Debug, Clone)]
 pub struct FiniteDifference {
     order: Order,
     n: usize,
+    /// Coefficient of `δ⁶` in `h⁴ D_4 = δ⁴ - c6 δ⁶`.
+    c6: f64,
+    /// Coefficient of `δ⁴` in `h² D_2 = δ² - c4 δ⁴`.
+    c4: f64,
+    /// Stencil half-width (2 or 3).
+    width: usize,
+    /// Ghosts `y_{-1}, y_{-2}, ...` in terms of `y_1, y_2, ...` (k = index).
+    left: Vec<GhostRow>,
+    /// Ghosts `y_{N+1}, y_{N+2}, ...` in terms of `y_N, y_{N-1}, ...` (k = N - index).
+    right: Vec<GhostRow>,
+    /// `y_{N+g} - y_N - g (y_N - y_{N-1}) = sum_i gamma_i δ²y_{N-i}` (`i >= 1`) for the
+    /// right ghosts, `(i, gamma)`: the ghost rows reproduce linear functions, and with
+    /// `z = y -` that line, `z_{N-k} = sum_{i<k} (k-i) δ²y_{N-i}`, so
+    /// `gamma_i = sum_{k>i} (k-i) c_k`.
+    right_curvature: Vec<GhostRow>,
 }
 
 impl FiniteDifference {
+    /// The scheme of `order` on `n` intervals (`MIN_N_FD* <= n <= MAX_N_FD*`).
     pub fn new(order: Order, n: usize) -> Result<Self> {
-        Ok(FiniteDifference { order, n })
+        let (name, lo, hi) = match order {
+            Order::Second => ("fd2", MIN_N_FD2, MAX_N_FD2),
+            Order::Fourth => ("fd4", MIN_N_FD4, MAX_N_FD4),
+        };
+        if n < lo || n > hi {
+            return Err(Error::InvalidResolution {
+                method: name,
+                n,
+                reason: format!(
+                    "must lie in [{lo}, {hi}]: below, the boundary closures overlap; above, roundoff (~eps N^4) swamps the discretisation"
+                ),
+            });
+        }
+        let (c6, c4, width, left_conds, left_ghosts, right_conds, right_ghosts) = match order {
+            Order::Second => (
+                0.0,
+                0.0,
+                2,
+                vec![vec![(1, 1.0), (-1, -1.0)]],
+                vec![-1],
+                vec![
+                    vec![(1, 1.0), (0, -2.0), (-1, 1.0)],
+                    vec![(2, 1.0), (1, -2.0), (-1, 2.0), (-2, -1.0)],
+                ],
+                vec![1, 2],
+            ),
+            Order::Fourth => {
+                let d1 = [-1.0, 9.0, -45.0, 0.0, 45.0, -9.0, 1.0];
+                let d2 = [2.0, -27.0, 270.0, -490.0, 270.0, -27.0, 2.0];
+                let d3 = [-7.0, 72.0, -338.0, 488.0, 0.0, -488.0, 338.0, -72.0, 7.0];
+                let centred = |w: &[f64]| -> Condition {
+                    let half = (w.len() / 2) as i64;
+                    w.iter().enumerate().map(|(i, &c)| (i as i64 - half, c)).collect()
+                };
+                (
+                    1.0 / 6.0,
+                    1.0 / 12.0,
+                    3,
+                    vec![centred(&d1), forward_difference(8, -3), forward_difference(8, -2)],
+                    vec![-1, -2, -3],
+                    vec![
+                        centred(&d2),
+                        centred(&d3),
+                        forward_difference(8, -4),
+                        forward_difference(8, -5),
+                    ],
+                    vec![1, 2, 3, 4],
+                )
+            }
+        };
+        // Left: offsets t >= 1 are y_t; right: offsets t <= 0 are y_{N+t}, k = -t.
+        let left = eliminate_ghosts(&left_conds, &left_ghosts, |t| (t >= 1).then_some(t as usize))?;
+        let right = eliminate_ghosts(&right_conds, &right_ghosts, |t| (t <= 0).then_some((-t) as usize))?;
+        let right_curvature = right
+            .iter()
+            .map(|row| {
+                let kmax = row.iter().map(|&(k, _)| k).max().unwrap_or(0);
+                (1..kmax)
+                    .map(|i| {
+                        (
+                            i,
+                            row.iter()
+                                .filter(|&&(k, _)| k > i)
+                                .map(|&(k, c)| (k - i) as f64 * c)
+                                .sum::<f64>(),
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        Ok(FiniteDifference {
+            order,
+            n,
+            c6,
+            c4,
+            width,
+            left,
+            right,
+            right_curvature,
+        })
     }
+
+    /// `h⁴ D_4` and `h² D_2` stencils over offsets `-width ..= width`.
+    fn stencils(&self) -> (Vec<f64>, Vec<f64>) {
+        match self.order {
+            Order::Second => (vec![1.0, -4.0, 6.0, -4.0, 1.0], vec![0.0, 1.0, -2.0, 1.0, 0.0]),
+            Order::Fourth => (
+                vec![-1.0 / 6.0, 2.0, -13.0 / 2.0, 28.0 / 3.0, -13.0 / 2.0, 2.0, -1.0 / 6.0],
+                vec![0.0, -1.0 / 12.0, 4.0 / 3.0, -5.0 / 2.0, 4.0 / 3.0, -1.0 / 12.0, 0.0],
+            ),
+        }
+    }
+
+    /// Entries `(row, col, A_0, A_1)` of the folded operator, rows and columns 0-based
+    /// (unknown `y_j` is index `j - 1`), one entry per position.
+    fn entries(&self) -> Vec<(usize, usize, f64, f64)> {
+        let n = self.n;
+        let w = self.width as i64;
+        let (d4, d2) = self.stencils();
+        let (h4, h2) = ((n as f64).powi(4), (n as f64).powi(2));
+        let mut out = Vec::with_capacity(n * (2 * self.width + 1) + 64);
+        let mut row: Vec<(usize, f64, f64)> = Vec::new();
+        for j in 1..=n as i64 {
+            row.clear();
+            let mut add = |col: usize, a0: f64, a1: f64| {
+                if let Some(e) = row.iter_mut().find(|e| e.0 == col) {
+                    e.1 += a0;
+                    e.2 += a1;
+                } else {
+                    row.push((col, a0, a1));
+                }
+            };
+            for o in -w..=w {
+                let (a0, a1) = (-d4[(o + w) as usize] * h4, -d2[(o + w) as usize] * h2);
+                let t = j + o;
+                if t >= 1 && t <= n as i64 {
+                    add(t as usize, a0, a1);
+                } else if t < 0 {
+                    for &(k, c) in &self.left[(-t - 1) as usize] {
+                        add(k, a0 * c, a1 * c);
+                    }
+                } else if t > n as i64 {
+                    for &(k, c) in &self.right[(t - n as i64 - 1) as usize] {
+                        if k < n {
+                            add(n - k, a0 * c, a1 * c);
+                        }
+                    }
+                }
+            }
+            out.extend(row.iter().map(|&(c, a0, a1)| (j as usize - 1, c - 1, a0, a1)));
+        }
+        out
+    }
+
+    /// `||A(sigma)||_inf`, the scale of the LU's backward error.
+    fn norm_inf(&self, sigma: f64) -> f64 {
+        let mut rows = vec![0.0f64; self.n];
+        for (r, _, a0, a1) in self.entries() {
+            rows[r] += (a0 + sigma * a1).abs();
+        }
+        rows.into_iter().fold(0.0, f64::max)
+    }
+
+    /// `(A_0 v, A_1 v)` by nested differences of the ghost-extended vector: each
+    /// level `δ²` subtracts neighbours of nearly equal size, which is exact in
+    /// floating point, so the result is accurate relative to `|A v|`, not `|A||v|`.
+    fn apply(&self, v: &[C64]) -> (Vec<C64>, Vec<C64>) {
+        let n = self.n;
+        let w = self.width;
+        let gl = self.left.len();
+        // First differences dd[p] = y_{p+1-gl} - y_{p-gl}, p = 0 .. gl + n + gr - 1.
+        let mut y = vec![C64::new(0.0, 0.0); gl + n + 1];
+        y[gl + 1..].copy_from_slice(v);
+        for (g, rowc) in self.left.iter().enumerate() {
+            y[gl - 1 - g] = rowc.iter().map(|&(k, c)| v[k - 1] * c).sum();
+        }
+        let dd: Vec<C64> = y.windows(2).map(|p| p[1] - p[0]).collect();
+        let delta1 = |x: &[C64]| -> Vec<C64> { x.windows(2).map(|p| p[1] - p[0]).collect() };
+        // s2[q] = δ² y at index q + 1 - gl; the interior part first.
+        let mut s2 = delta1(&dd);
+        // Right ghosts through their departure from the line through y_{N-1}, y_N,
+        // `Z_g = y_{N+g} - y_N - g (y_N - y_{N-1}) = sum_i gamma_i δ²y_{N-i}`: only
+        // O(h²|y''|) quantities enter, never the O(|y|) ghost values, so the
+        // boundary rows are as accurate as the interior ones.
+        let at = |s2: &[C64], j: usize| s2[j + gl - 1];
+        let z: Vec<C64> = self
+            .right_curvature
+            .iter()
+            .map(|row| row.iter().map(|&(i, g)| at(&s2, n - i) * g).sum())
+            .collect();
+        for g in 0..z.len() {
+            let zm = if g >= 1 { z[g - 1] } else { C64::new(0.0, 0.0) };
+            let zmm = if g >= 2 { z[g - 2] } else { C64::new(0.0, 0.0) };
+            s2.push(z[g] - zm * 2.0 + zmm);
+        }
+        let delta2 = |x: &[C64]| -> Vec<C64> { delta1(&delta1(x)) };
+        // s2[i] is δ² at y-index i+1, s4[i] at i+2, s6[i] at i+3.
+        let s4 = delta2(&s2);
+        let s6 = if w == 3 { delta2(&s4) } else { Vec::new() };
+        let (h4, h2) = ((n as f64).powi(4), (n as f64).powi(2));
+        let mut a0v = Vec::with_capacity(n);
+        let mut a1v = Vec::with_capacity(n);
+        for j in 1..=n {
+            let i = gl + j;
+            let (d4, d2) = if w == 3 {
+                (s4[i - 2] - s6[i - 3] * self.c6, s2[i - 1] - s4[i - 2] * self.c4)
+            } else {
+                (s4[i - 2], s2[i - 1])
+            };
+            a0v.push(-d4 * h4);
+            a1v.push(-d2 * h2);
+        }
+        (a0v, a1v)
+    }
+
+    fn sparse<T: Copy + faer::traits::ComplexField>(
+        &self,
+        entries: &[(usize, usize, T)],
+    ) -> Result<SparseColMat<usize, T>> {
+        let triplets: Vec<Triplet<usize, usize, T>> = entries.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
+        SparseColMat::try_new_from_triplets(self.n, self.n, &triplets)
+            .map_err(|e| Error::LinearAlgebra(format!("{} sparse assembly: {e:?}", self.name())))
+    }
+
+    /// Complex sparse LU of `A(sigma) - shift I`.
+    fn complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
+        let entries: Vec<(usize, usize, C64)> = self
+            .entries()
+            .into_iter()
+            .map(|(r, c, a0, a1)| {
+                let a = C64::new(a0 + sigma * a1, 0.0);
+                (r, c, if r == c { a - shift } else { a })
+            })
+            .collect();
+        self.sparse(&with_diagonal(entries, self.n, -shift))?
+            .sp_lu()
+            .map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
+    }
+
+    /// Real sparse LU of `A(sigma) - shift I`.
+    fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
+        let entries: Vec<(usize, usize, f64)> = self
+            .entries()
+            .into_iter()
+            .map(|(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
+            .collect();
+        self.sparse(&with_diagonal(entries, self.n, -shift))?
+            .sp_lu()
+            .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
+    }
+
+    /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
+    /// Rayleigh quotient if convergence is slow): `v <- (A - gI)^{-1} v`,
+    /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
+    /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
+    fn inverse_iteration(&self, sigma: f64, guess: C64) -> Result<Tracked> {
+        let n = self.n;
+        let mut shift = guess;
+        let mut lu = self.complex_lu(sigma, shift)?;
+        let norm_a = self.norm_inf(sigma);
+        let mut v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
+        let mut u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
+        let mut eta = guess;
+        let mut previous_step = f64::INFINITY;
+        let mut refactors = 0;
+        let mut step = f64::INFINITY;
+        for iteration in 1..=MAX_INVERSE_ITERATIONS {
+            solve(&lu, &mut v, false)?;
+            solve(&lu, &mut u, true)?;
+            let (a0v, a1v) = self.apply(&v);
+            let uv = dot(&u, &v);
+            let ua1v = dot(&u, &a1v);
+            let next = (dot(&u, &a0v) + ua1v * sigma) / uv;
+            if !(next.re.is_finite() && next.im.is_finite()) {
+                return Err(Error::LinearAlgebra(format!(
+                    "{}: inverse iteration at shift {shift} produced a non-finite Rayleigh quotient (u^T v = {uv})",
+                    self.name()
+                )));
+            }
+            step = (next - eta).norm();
+            eta = next;
+            let scale = eta.norm().max(1.0);
+            let converged = step <= 1e-14 * scale;
+            // Fixed point of the rounded iteration: steps stop shrinking while the
+            // residual is at the LU's backward error (~eps ||A||); a slow but genuine
+            // convergence from a poor guess keeps a large residual.
+            let residual = a0v
+                .iter()
+                .zip(&a1v)
+                .zip(&v)
+                .map(|((a, b), x)| (a + b * sigma - eta * x).norm_sqr())
+                .sum::<f64>()
+                .sqrt();
+            let stagnated = iteration >= 4
+                && step >= 0.5 * previous_step
+                && step <= 1e-6 * scale
+                && residual <= 1e3 * f64::EPSILON * norm_a;
+            if iteration >= 2 && (converged || stagnated) {
+                return Ok(Tracked {
+                    eta,
+                    deta_dsigma: ua1v / uv,
+                });
+            }
+            if iteration % REFACTOR_EVERY == 0 && refactors < 2 {
+                shift = eta;
+                lu = self.complex_lu(sigma, shift)?;
+                refactors += 1;
+            }
+            previous_step = step;
+        }
+        Err(Error::NoConvergence {
+            what: format!("{} two-sided inverse iteration (N = {n}, sigma = {sigma})", self.name()),
+            iterations: MAX_INVERSE_ITERATIONS,
+            residual: step / eta.norm().max(1.0),
+            start: format!("guess {guess}, last shift {shift}"),
+        })
+    }
+
+    /// All eigenvalues by a dense eigensolver (small N only).
+    fn dense_eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
+        let mut a = Mat::<f64>::zeros(self.n, self.n);
+        for (r, c, a0, a1) in self.entries() {
+            a[(r, c)] = a0 + sigma * a1;
+        }
+        a.eigenvalues()
+            .map_err(|e| Error::LinearAlgebra(format!("{} dense eigenvalues: {e:?}", self.name())))
+    }
+
+    /// At least the `count` leading eigenvalues by shift-invert Krylov–Schur around
+    /// `s = sigma²/4` (the largest real part any eigenvalue can have), enlarging the
+    /// computed set until [`leading_set_is_certified`] holds.
+    fn shift_invert_eigenvalues(&self, sigma: f64, count: usize) -> Result<Vec<C64>> {
+        let n = self.n;
+        let mut shift = sigma * sigma / 4.0;
+        let mut lu = None;
+        for _ in 0..3 {
+            match self.real_lu(sigma, shift) {
+                Ok(f) => {
+                    lu = Some(f);
+                    break;
+                }
+                Err(_) => shift = shift * (1.0 + 1e-3) + 1.0,
+            }
+        }
+        let op = ShiftInvert {
+            lu: lu.ok_or_else(|| {
+                Error::LinearAlgebra(format!("{}: LU of A - sI failed near s = {shift}", self.name()))
+            })?,
+            n,
+        };
+        let v0 = faer::Col::<f64>::from_fn(n, |i| seed_real(i, 0x2545_f491_4f6c_dd1d));
+        // |mu| scale for the (absolute) Ritz residual tolerance.
+        let mut x = Mat::<f64>::from_fn(n, 1, |i, _| v0[i]);
+        for _ in 0..3 {
+            let nrm = x.norm_l2();
+            x = Mat::from_fn(n, 1, |i, _| x[(i, 0)] / nrm);
+            op.lu.solve_in_place(x.as_mut());
+        }
+        let mu_scale = x.norm_l2();
+        let cap = n / 2;
+        let mut m = (count + 2).min(cap);
+        loop {
+            let params = PartialEigenParams {
+                min_dim: (2 * m).max(32).min(n),
+                max_dim: (4 * m).max(64).min(n),
+                ..Default::default()
+            };
+            let mut vecs = Mat::<C64>::zeros(n, m);
+            let mut mus = vec![C64::new(0.0, 0.0); m];
+            let mut mem = MemBuffer::new(partial_eigen_scratch(&op, m, Par::Seq, params));
+            let info = partial_eigen(
+                vecs.as_mut(),
+                &mut mus,
+                &op,
+                v0.as_ref(),
+                1e-12 * mu_scale,
+                Par::Seq,
+                MemStack::new(&mut mem),
+                params,
+            );
+            let got = info.n_converged_eigen.min(m);
+            let values: Vec<C64> = mus[..got]
+                .iter()
+                .filter(|mu| mu.norm() > 0.0)
+                .map(|&mu| C64::new(shift, 0.0) + mu.inv())
+                .collect();
+            if got + 1 >= m && leading_set_is_certified(&values, shift, sigma, count) {
+                return Ok(values);
+            }
+            if m >= cap {
+                return Err(Error::NoConvergence {
+                    what: format!(
+                        "{} shift-invert Krylov-Schur: leading {count} eigenvalues not certified (N = {n}, sigma = {sigma})",
+                        self.name()
+                    ),
+                    iterations: m,
+                    residual: f64::NAN,
+                    start: format!("shift {shift}, {got} of {m} eigenvalues converged"),
+                });
+            }
+            m = (2 * m).min(cap);
+        }
+    }
+
+    /// Polishes the leading `count` of `values` (upper members; conjugates follow)
+    /// by inverse iteration. A polish that fails or jumps to another eigenvalue
+    /// keeps the solver's value.
+    fn polished(&self, sigma: f64, values: Vec<C64>, count: usize) -> Vec<C64> {
+        let all = sort_leading(values);
+        let mut upper: Vec<C64> = Vec::new();
+        for &z in all.iter().take(count) {
+            let z = if z.im < 0.0 { z.conj() } else { z };
+            if !upper.iter().any(|u| (u - z).norm() <= 1e-8 * z.norm().max(1.0)) {
+                upper.push(z);
+            }
+        }
+        // The polish must stay closer to z than half the distance to any other
+        // computed eigenvalue (z's conjugate is the same pair); the solver's own
+        // error (~eps N⁴, from the LU) is far below that.
+        let separation = |z: C64| {
+            let tiny = 1e-12 * z.norm().max(1.0);
+            all.iter()
+                .filter(|w| (*w - z).norm() > tiny && (w.conj() - z).norm() > tiny)
+                .map(|w| (w - z).norm())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let refined: Vec<C64> = upper
+            .iter()
+            .map(|&z| match self.inverse_iteration(sigma, z) {
+                Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
+                _ => z,
+            })
+            .collect();
+        close_under_conjugation(&refined)
+    }
+}
+
+/// Can the `count` leading eigenvalues be read off `values`, the eigenvalues of
+/// `A` nearest to the real shift `s >= 0` (every other one lies at distance
+/// `>= r = max |z - s|`)?
+///
+/// For `L y = eta y`, `||y|| = 1`, integrating by parts with the boundary
+/// conditions gives `eta = -||y''||² - sigma ∫ y'' ȳ`, and `|∫ y'' ȳ| <= ||y''||`, so
+/// with `t = ||y''||`: `|eta + t²| <= sigma t`. Every eigenvalue lies in a disc
+/// `D(-t², sigma t)`, hence `Re eta <= sigma²/4`; those with `Re eta >= x` have
+/// `t <= t_x = (sigma + sqrt(sigma² - 4x))/2` and `|eta - s| <= t_x² + s + sigma t_x`.
+/// If that bound is below `r`, with `x` the `count`-th largest real part found, no
+/// eigenvalue outside `values` can be among the leading `count`. Resolved discrete
+/// spectra obey the same bound; under-resolved fd4 spectra (`sqrt(sigma) ~ N`)
+/// overshoot `sigma²/4` by up to ~6%, so the discs are taken with
+/// `REGION_SAFETY * sigma` (checked against dense spectra in the tests).
+fn leading_set_is_certified(values: &[C64], s: f64, sigma: f64, count: usize) -> bool {
+    let sigma = REGION_SAFETY * sigma;
+    if values.len() <= count {
+        return false;
+    }
+    let sorted = sort_leading(values.to_vec());
+    let x = sorted[count - 1].re;
+    let r = values.iter().map(|z| (z - s).norm()).fold(0.0, f64::max);
+    let disc = sigma * sigma - 4.0 * x;
+    if disc < 0.0 {
+        return true;
+    }
+    let t = 0.5 * (sigma + disc.sqrt());
+    t * t + s + sigma * t < r * (1.0 - 1e-9)
+}
+
+/// Solves the ghost conditions for the ghost values in terms of the unknowns.
+/// `unknown(t)` maps an offset to an unknown's `k`, or `None` for `y_0 = 0`.
+fn eliminate_ghosts(
+    conds: &[Condition],
+    ghosts: &[i64],
+    unknown: impl Fn(i64) -> Option<usize>,
+) -> Result<Vec<GhostRow>> {
+    let g = ghosts.len();
+    let kmax = conds
+        .iter()
+        .flatten()
+        .filter(|(t, _)| !ghosts.contains(t))
+        .filter_map(|&(t, _)| unknown(t))
+        .max()
+        .unwrap_or(0);
+    let m = Mat::<f64>::from_fn(g, g, |r, c| {
+        conds[r].iter().filter(|(t, _)| *t == ghosts[c]).map(|(_, v)| v).sum()
+    });
+    let rhs = Mat::<f64>::from_fn(g, kmax + 1, |r, k| {
+        -conds[r]
+            .iter()
+            .filter(|(t, _)| !ghosts.contains(t) && unknown(*t) == Some(k))
+            .map(|(_, v)| v)
+            .sum::<f64>()
+    });
+    let x = m.partial_piv_lu().solve(&rhs);
+    let rows: Vec<GhostRow> = (0..g)
+        .map(|gi| {
+            (0..=kmax)
+                .filter(|&k| x[(gi, k)] != 0.0)
+                .map(|k| (k, x[(gi, k)]))
+                .collect()
+        })
+        .collect();
+    if rows.iter().flatten().any(|(_, c)| !c.is_finite()) {
+        return Err(Error::LinearAlgebra("ghost-point conditions are singular".into()));
+    }
+    Ok(rows)
+}
+
+/// `Δ^m` over `y_{j0 .. j0+m}`: `sum_k (-1)^(m-k) C(m,k) y_{j0+k}`.
+fn forward_difference(m: usize, j0: i64) -> Condition {
+    let mut c = 1.0;
+    (0..=m)
+        .map(|k| {
+            if k > 0 {
+                c = c * (m + 1 - k) as f64 / k as f64;
+            }
+            let sign = if (m - k).is_multiple_of(2) { 1.0 } else { -1.0 };
+            (j0 + k as i64, sign * c)
+        })
+        .collect()
+}
+
+/// Adds `value` on the diagonal positions missing from `entries` (so a shift
+/// reaches every row even where `A` has a structural zero on the diagonal).
+fn with_diagonal<T: Copy>(mut entries: Vec<(usize, usize, T)>, n: usize, value: T) -> Vec<(usize, usize, T)> {
+    let mut has = vec![false; n];
+    for &(r, c, _) in &entries {
+        if r == c {
+            has[r] = true;
+        }
+    }
+    entries.extend((0..n).filter(|&i| !has[i]).map(|i| (i, i, value)));
+    entries
+}
+
+/// `(A - sI)^{-1}` as an operator for the Krylov–Schur eigensolver.
+#[derive(Debug)]
+struct ShiftInvert {
+    lu: Lu<usize, f64>,
+    n: usize,
+}
+
+impl LinOp<f64> for ShiftInvert {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.n
+    }
+    fn ncols(&self) -> usize {
+        self.n
+    }
+    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        out.copy_from(rhs);
+        self.lu.solve_in_place(out);
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
+        self.apply(out, rhs, par, stack);
+    }
+}
+
+/// `x <- M^{-1} x` (or `M^{-T} x`), then `x <- x/||x||`.
+fn solve(lu: &Lu<usize, C64>, x: &mut [C64], transpose: bool) -> Result<()> {
+    let n = x.len();
+    let mut m = Mat::<C64>::from_fn(n, 1, |i, _| x[i]);
+    if transpose {
+        lu.solve_transpose_in_place(m.as_mut());
+    } else {
+        lu.solve_in_place(m.as_mut());
+    }
+    let norm = (0..n).map(|i| m[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(Error::LinearAlgebra(format!(
+            "sparse LU solve gave a vector of norm {norm}"
+        )));
+    }
+    for (i, xi) in x.iter_mut().enumerate() {
+        *xi = m[(i, 0)] / norm;
+    }
+    Ok(())
+}
+
+/// Bilinear `u^T v` (no conjugation).
+fn dot(u: &[C64], v: &[C64]) -> C64 {
+    u.iter().zip(v).map(|(a, b)| a * b).sum()
+}
+
+/// Deterministic pseudo-random entry in `[-1, 1)` (splitmix64 of `i` and `seed`).
+fn seed_real(i: usize, seed: u64) -> f64 {
+    let mut z = seed.wrapping_add((i as u64 + 1).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+/// Deterministic complex starting vector (no eigenvector is orthogonal to it in practice).
+fn seed_vector(n: usize, seed: u64) -> Vec<C64> {
+    (0..n)
+        .map(|i| C64::new(seed_real(2 * i, seed), seed_real(2 * i + 1, seed)))
+        .collect()
 }
 
 impl Method for FiniteDifference {
@@ -43,13 +739,356 @@ impl Method for FiniteDifference {
             },
         }
     }
-    fn spectrum(&self, _sigma: f64, _count: usize) -> Result<Spectrum> {
-        Err(Error::LinearAlgebra("fd not yet implemented".into()))
+    /// The `count` leading eigenvalues; `count <= N/4`, the modes with at least
+    /// eight grid intervals per wavelength (mode k has wavelength ~ 2/(k - 1/2)).
+    fn spectrum(&self, sigma: f64, count: usize) -> Result<Spectrum> {
+        let sigma = validate_sigma(sigma)?;
+        validate_count(self.name(), count, self.n / 4)?;
+        let values = if self.n <= DENSE_MAX_N {
+            self.dense_eigenvalues(sigma)?
+        } else {
+            self.shift_invert_eigenvalues(sigma, count)?
+        };
+        let values = self.polished(sigma, values, count);
+        Ok(Spectrum::new(sigma, self.name(), Some(self.n), values, count))
     }
-    fn eigenvalue_near(&self, _sigma: f64, _guess: C64) -> Result<Tracked> {
-        Err(Error::LinearAlgebra("fd not yet implemented".into()))
+    fn eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
+        let sigma = validate_sigma(sigma)?;
+        if !(guess.re.is_finite() && guess.im.is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: "guess",
+                value: if guess.re.is_finite() { guess.im } else { guess.re },
+                reason: "must be a finite complex number".into(),
+            });
+        }
+        self.inverse_iteration(sigma, guess)
     }
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
         Ok(Box::new(FiniteDifference::new(self.order, n)?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Roots of `1 + cos k cosh k = 0` by bisection (the sigma = 0 eigenvalues are `-k⁴`).
+    fn clamped_free_k(brackets: &[(f64, f64)]) -> Vec<f64> {
+        let f = |k: f64| 1.0 + k.cos() * k.cosh();
+        brackets
+            .iter()
+            .map(|&(mut a, mut b)| {
+                assert!(f(a) * f(b) < 0.0);
+                for _ in 0..200 {
+                    let m = 0.5 * (a + b);
+                    if f(a) * f(m) <= 0.0 {
+                        b = m;
+                    } else {
+                        a = m;
+                    }
+                }
+                0.5 * (a + b)
+            })
+            .collect()
+    }
+
+    fn observed_order(coarse: f64, fine: f64) -> f64 {
+        (coarse / fine).log2()
+    }
+
+    fn check_sigma0_order(order: Order, ns: [usize; 3], expected: f64) {
+        let ks = clamped_free_k(&[(1.5, 2.5), (4.0, 5.0), (7.5, 8.5)]);
+        let errors: Vec<Vec<f64>> = ns
+            .iter()
+            .map(|&n| {
+                let s = FiniteDifference::new(order, n).unwrap().spectrum(0.0, 3).unwrap();
+                s.eigenvalues
+                    .iter()
+                    .zip(&ks)
+                    .map(|(z, k)| {
+                        let exact = -k.powi(4);
+                        assert_eq!(z.im, 0.0, "sigma = 0 eigenvalues are real");
+                        (z.re - exact).abs() / exact.abs()
+                    })
+                    .collect()
+            })
+            .collect();
+        for mode in 0..3 {
+            for w in 0..2 {
+                let p = observed_order(errors[w][mode], errors[w + 1][mode]);
+                assert!(
+                    (p - expected).abs() <= 0.2,
+                    "{order:?} mode {mode}: order {p} between N = {} and {} (errors {:?})",
+                    ns[w],
+                    ns[w + 1],
+                    errors
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn fd2_sigma_zero_reproduces_minus_k4_at_second_order() {
+        // 160 takes the shift-invert path, the others the dense one.
+        check_sigma0_order(Order::Second, [40, 80, 160], 2.0);
+    }
+
+    #[test]
+    fn fd4_sigma_zero_reproduces_minus_k4_at_fourth_order() {
+        check_sigma0_order(Order::Fourth, [40, 80, 160], 4.0);
+    }
+
+    /// Order from three resolutions without a reference: `|eta_N - eta_2N| / |eta_2N - eta_4N|`.
+    fn self_convergence_order(order: Order, ns: [usize; 3], sigma: f64, guess: C64) -> f64 {
+        let eta: Vec<C64> = ns
+            .iter()
+            .map(|&n| {
+                FiniteDifference::new(order, n)
+                    .unwrap()
+                    .eigenvalue_near(sigma, guess)
+                    .unwrap()
+                    .eta
+            })
+            .collect();
+        observed_order((eta[0] - eta[1]).norm(), (eta[1] - eta[2]).norm())
+    }
+
+    #[test]
+    fn fd2_converges_at_second_order_near_the_hopf_point() {
+        let p = self_convergence_order(Order::Second, [100, 200, 400], 37.7, C64::new(0.0, 191.0));
+        assert!((p - 2.0).abs() <= 0.1, "observed order {p}");
+    }
+
+    #[test]
+    fn fd4_converges_at_fourth_order_near_the_hopf_point() {
+        let p = self_convergence_order(Order::Fourth, [40, 80, 160], 37.7, C64::new(0.0, 191.0));
+        assert!((p - 4.0).abs() <= 0.2, "observed order {p}");
+    }
+
+    #[test]
+    fn spectrum_at_sigma_40_comes_in_conjugate_pairs_with_an_unstable_leading_pair() {
+        for (order, n) in [
+            (Order::Second, 60),
+            (Order::Second, 400),
+            (Order::Fourth, 60),
+            (Order::Fourth, 200),
+        ] {
+            let s = FiniteDifference::new(order, n).unwrap().spectrum(40.0, 6).unwrap();
+            assert_eq!(s.eigenvalues.len(), 6);
+            for z in &s.eigenvalues {
+                if z.im != 0.0 {
+                    assert!(
+                        s.eigenvalues.iter().any(|w| *w == z.conj()),
+                        "{order:?} N = {n}: {z} has no conjugate in {:?}",
+                        s.eigenvalues
+                    );
+                }
+            }
+            let lead = s.leading().unwrap();
+            assert!(lead.re > 0.0 && lead.im > 0.0, "{order:?} N = {n}: leading {lead}");
+        }
+    }
+
+    #[test]
+    fn eigenvalue_near_derivative_matches_a_centred_difference_quotient() {
+        for (order, n) in [(Order::Second, 300), (Order::Fourth, 120)] {
+            let fd = FiniteDifference::new(order, n).unwrap();
+            for (sigma, guess) in [
+                (30.0, C64::new(-150.0, 150.0)),
+                (37.7, C64::new(0.0, 191.0)),
+                (100.0, C64::new(-3000.0, 0.0)),
+            ] {
+                let t = fd.eigenvalue_near(sigma, guess).unwrap();
+                let quotient = |d: f64| {
+                    let p = fd.eigenvalue_near(sigma + d, t.eta).unwrap().eta;
+                    let m = fd.eigenvalue_near(sigma - d, t.eta).unwrap().eta;
+                    (p - m) / (2.0 * d)
+                };
+                let d = 1e-3;
+                let (q1, q2) = (quotient(d), quotient(2.0 * d));
+                // Truncation O(d²): q(d) - q(2d) ~ -3 err(d); roundoff ~ eps|eta|/d.
+                let own_error = (q1 - q2).norm() / 3.0 + 1e-12 * t.eta.norm() / d;
+                assert!(
+                    (t.deta_dsigma - q1).norm() <= 2.0 * own_error,
+                    "{order:?} sigma {sigma}: eta' = {} vs quotient {q1} (own error {own_error:e})",
+                    t.deta_dsigma
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn shift_invert_agrees_with_the_dense_spectrum() {
+        for order in [Order::Second, Order::Fourth] {
+            let fd = FiniteDifference::new(order, 120).unwrap();
+            for sigma in [0.0, 20.0, 40.0, 175.0, 1000.0] {
+                let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
+                let sparse = fd.polished(sigma, fd.shift_invert_eigenvalues(sigma, 6).unwrap(), 6);
+                for k in 0..6 {
+                    let tol = 1e-10 * dense[k].norm().max(1.0);
+                    assert!(
+                        (dense[k] - sparse[k]).norm() <= tol,
+                        "{order:?} sigma {sigma} #{k}: dense {} shift-invert {}",
+                        dense[k],
+                        sparse[k]
+                    );
+                }
+            }
+        }
+    }
+
+    /// The certificate in [`leading_set_is_certified`] needs every discrete
+    /// eigenvalue inside `D(-t², REGION_SAFETY sigma t)` for some `t >= 0`
+    /// (`D(-t², sigma t)` for the continuous L), resolved or not.
+    #[test]
+    fn every_discrete_eigenvalue_obeys_the_energy_bound() {
+        for order in [Order::Second, Order::Fourth] {
+            for n in [12, 25, 48, 100] {
+                let fd = FiniteDifference::new(order, n).unwrap();
+                for sigma in [0.0, 20.05, 37.7, 174.6, 1000.0, 1.0e4] {
+                    let sig = REGION_SAFETY * sigma;
+                    for z in fd.dense_eigenvalues(sigma).unwrap() {
+                        // |z + τ|² <= sig² τ for some τ = t² >= 0: a quadratic in τ.
+                        let tau = (0.5 * sig * sig - z.re).max(0.0);
+                        let g = (z.re + tau).powi(2) + z.im * z.im - sig * sig * tau;
+                        assert!(
+                            g <= 1e-9 * z.norm_sqr(),
+                            "{order:?} N {n} sigma {sigma}: {z} lies outside the discs"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_errors_not_panics() {
+        use Error::*;
+        assert!(matches!(
+            FiniteDifference::new(Order::Second, MIN_N_FD2 - 1),
+            Err(InvalidResolution { .. })
+        ));
+        assert!(matches!(
+            FiniteDifference::new(Order::Fourth, MIN_N_FD4 - 1),
+            Err(InvalidResolution { .. })
+        ));
+        assert!(matches!(
+            FiniteDifference::new(Order::Second, 1_000_000_000),
+            Err(InvalidResolution { .. })
+        ));
+        assert!(matches!(
+            FiniteDifference::new(Order::Fourth, MAX_N_FD4 + 1),
+            Err(InvalidResolution { .. })
+        ));
+        for (order, n) in [(Order::Second, MIN_N_FD2), (Order::Fourth, MIN_N_FD4)] {
+            let fd = FiniteDifference::new(order, n).unwrap();
+            assert!(fd.spectrum(37.7, n / 4).is_ok(), "{order:?} at its minimum N");
+            assert!(fd.with_resolution(n - 1).is_err());
+        }
+        let fd = FiniteDifference::new(Order::Fourth, 40).unwrap();
+        for sigma in [f64::NAN, f64::INFINITY, -1.0, 2.0e4] {
+            assert!(matches!(
+                fd.spectrum(sigma, 3),
+                Err(InvalidParameter { name: "sigma", .. })
+            ));
+            assert!(matches!(
+                fd.eigenvalue_near(sigma, C64::new(0.0, 1.0)),
+                Err(InvalidParameter { .. })
+            ));
+        }
+        assert!(matches!(
+            fd.spectrum(10.0, 0),
+            Err(InvalidParameter { name: "count", .. })
+        ));
+        assert!(matches!(
+            fd.spectrum(10.0, 11),
+            Err(TooManyEigenvalues {
+                requested: 11,
+                available: 10,
+                ..
+            })
+        ));
+        assert!(matches!(
+            fd.eigenvalue_near(10.0, C64::new(f64::NAN, 0.0)),
+            Err(InvalidParameter { name: "guess", .. })
+        ));
+    }
+
+    /// Development measurement (not a check): error of the Hopf eigenvalue against
+    /// a reference given in the environment, `FD_REF_SIGMA0`, `FD_REF_OMEGA0`.
+    /// `cargo test --release --lib finite_difference::tests::measure -- --ignored --nocapture`
+    #[test]
+    fn nested_differences_apply_the_assembled_matrix() {
+        for (order, n) in [(Order::Second, 20), (Order::Fourth, 30)] {
+            let fd = FiniteDifference::new(order, n).unwrap();
+            let v = seed_vector(n, 7);
+            let (a0v, a1v) = fd.apply(&v);
+            let mut m0 = vec![C64::new(0.0, 0.0); n];
+            let mut m1 = vec![C64::new(0.0, 0.0); n];
+            let mut scale = vec![0.0f64; n];
+            for (r, c, a0, a1) in fd.entries() {
+                m0[r] += v[c] * a0;
+                m1[r] += v[c] * a1;
+                scale[r] += a0.abs() * v[c].norm();
+            }
+            for r in 0..n {
+                assert!(
+                    (a0v[r] - m0[r]).norm() <= 1e-13 * scale[r],
+                    "{order:?} row {r}: {} vs {}",
+                    a0v[r],
+                    m0[r]
+                );
+                assert!(
+                    (a1v[r] - m1[r]).norm() <= 1e-13 * scale[r],
+                    "{order:?} row {r}: {} vs {}",
+                    a1v[r],
+                    m1[r]
+                );
+            }
+        }
+    }
+
+    #[test]
+    #[ignore]
+    fn measure_hopf_error_against_reference() {
+        let (Ok(s0), Ok(w0)) = (std::env::var("FD_REF_SIGMA0"), std::env::var("FD_REF_OMEGA0")) else {
+            eprintln!("set FD_REF_SIGMA0 and FD_REF_OMEGA0");
+            return;
+        };
+        let (s0, w0): (f64, f64) = (s0.parse().unwrap(), w0.parse().unwrap());
+        let target = C64::new(0.0, w0);
+        for (order, ns) in [
+            (Order::Second, vec![400, 800, 1600, 3200, 6400, 12800, 16384, 20000]),
+            (
+                Order::Fourth,
+                vec![
+                    50, 100, 200, 300, 400, 600, 800, 1000, 1200, 1400, 1600, 2000, 2400, 3200, 6400,
+                ],
+            ),
+        ] {
+            let mut prev: Option<f64> = None;
+            for n in ns {
+                let fd = FiniteDifference::new(order, n).unwrap();
+                let near = fd.eigenvalue_near(s0, target).unwrap().eta;
+                let e = (near - target).norm() / w0;
+                let s = fd.spectrum(s0, 6).unwrap();
+                let es = (s.leading().unwrap() - target).norm() / w0;
+                let mut times: Vec<f64> = (0..5)
+                    .map(|_| {
+                        let t = std::time::Instant::now();
+                        fd.spectrum(s0, 6).unwrap();
+                        t.elapsed().as_secs_f64()
+                    })
+                    .collect();
+                times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+                let p = prev.map(|q| format!("{:.2}", (q / e).ln())).unwrap_or_default();
+                println!(
+                    "{} N={n:6} near {e:.3e}  spectrum {es:.3e}  ln-ratio {p}  spectrum(σ0,6) median {:.2e} s",
+                    fd.name(),
+                    times[2]
+                );
+                prev = Some(e);
+            }
+        }
     }
 }

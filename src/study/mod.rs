@@ -1,2 +1,3 @@
 //! Convergence and work-precision studies (STUB: being written).
 pub mod convergence;
+pub mod quantity;

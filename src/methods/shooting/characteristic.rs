@@ -131,9 +131,9 @@ fn pair_index(i: usize, j: usize) -> usize {
 fn second_compound<T: Ring>(a: &Mat<T, 4>) -> Mat<T, 6> {
     let mut c = [[T::zero(); 6]; 6];
     for (col, &(k, l)) in PAIRS.iter().enumerate() {
-        for m in 0..4 {
+        for (m, row) in a.iter().enumerate() {
             // a_mk e_m ^ e_l and a_ml e_k ^ e_m, with e_p ^ e_q = -e_q ^ e_p.
-            for (coef, p, q) in [(a[m][k], m, l), (a[m][l], k, m)] {
+            for (coef, p, q) in [(row[k], m, l), (row[l], k, m)] {
                 if p < q {
                     let r = pair_index(p, q);
                     c[r][col] = c[r][col] + coef;

@@ -1,0 +1,228 @@
+//! The quantities a study measures, how each method computes them, and their
+//! reference values.
+//!
+//! Critical-point quantities are polished from the paper's printed values (37.7,
+//! 191 for the Hopf point; 174.6 for the second crossing; 20.05 for Beck's
+//! exceptional point): the seed only selects which root a method's Newton finds.
+//! References come from the 256-bit characteristic equation
+//! (verification/references.toml), or, for an eigenvalue at a given sigma, from the
+//! same equation solved on demand.
+
+use crate::methods::shooting::{Shooting, ShootingOptions};
+use crate::methods::{Method, MethodKind};
+use crate::problem::{validate_sigma, Error, Result};
+use crate::reference::{self, ReferenceOptions};
+use serde::Serialize;
+use std::fmt;
+use std::str::FromStr;
+
+/// The second Hopf crossing's frequency seed (the paper prints only its sigma):
+/// omega ~ 1508, located by every method's scan (`follower critical`).
+const SECOND_OMEGA_SEED: f64 = 1508.0;
+/// Beck's exceptional point: sigma ~ 20.05 and the double eigenvalue ~ -121.
+const BECK_SEED: (f64, f64) = (20.05, -121.0);
+
+/// Real or imaginary part of a complex eigenvalue.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Part {
+    Re,
+    Im,
+}
+
+/// A measurable number.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Quantity {
+    /// The Hopf point's follower force (paper: ~ 37.7).
+    Sigma0,
+    /// The Hopf frequency (paper: ~ 191).
+    Omega0,
+    /// The second crossing (paper: 174.6).
+    SecondCrossing,
+    /// `a = Re d eta/d sigma` at the Hopf point.
+    A,
+    /// `b = Im d eta/d sigma` at the Hopf point.
+    B,
+    /// Beck's exceptional point (sigma ~ 20.05).
+    Exceptional,
+    /// A part of the `k`-th eigenvalue (1-based, leading first) at a given sigma.
+    Eigenvalue { k: usize, sigma: f64, part: Part },
+}
+
+impl Quantity {
+    /// The quantities of the standard studies (`follower verify`).
+    pub const STANDARD: [Quantity; 6] = [
+        Quantity::Sigma0,
+        Quantity::Omega0,
+        Quantity::SecondCrossing,
+        Quantity::A,
+        Quantity::B,
+        Quantity::Exceptional,
+    ];
+
+    /// Validates an eigenvalue quantity's parameters.
+    pub fn eigenvalue(k: usize, sigma: f64, part: Part) -> Result<Quantity> {
+        validate_sigma(sigma)?;
+        if k == 0 || k > 20 {
+            return Err(Error::InvalidParameter {
+                name: "k",
+                value: k as f64,
+                reason: "eigenvalue index must lie in 1..=20".into(),
+            });
+        }
+        Ok(Quantity::Eigenvalue { k, sigma, part })
+    }
+
+    /// The method's value of this quantity.
+    pub fn compute(&self, method: &dyn Method) -> Result<f64> {
+        let refs = reference::embedded()?;
+        let first = &refs.hopf[0];
+        Ok(match *self {
+            Quantity::Sigma0 => method.polish_hopf(37.7, 191.0)?.sigma,
+            Quantity::Omega0 => method.polish_hopf(37.7, 191.0)?.omega,
+            Quantity::SecondCrossing => method.polish_hopf(174.6, SECOND_OMEGA_SEED)?.sigma,
+            Quantity::A => method.polish_hopf(37.7, 191.0)?.deta_dsigma.re,
+            Quantity::B => method.polish_hopf(37.7, 191.0)?.deta_dsigma.im,
+            Quantity::Exceptional => {
+                let w = 0.5;
+                method
+                    .polish_exceptional((BECK_SEED.0 - w, BECK_SEED.0 + w), BECK_SEED.1, 6)?
+                    .sigma
+            }
+            Quantity::Eigenvalue { k, sigma, part } => {
+                let eta = method.spectrum(sigma, k)?.eigenvalues[k - 1];
+                let _ = first;
+                match part {
+                    Part::Re => eta.re,
+                    Part::Im => eta.im,
+                }
+            }
+        })
+    }
+
+    /// The 256-bit reference value.
+    pub fn reference(&self) -> Result<f64> {
+        let refs = reference::embedded()?;
+        let hopf = |i: usize| {
+            refs.hopf
+                .get(i)
+                .ok_or_else(|| Error::Io(format!("references.toml has no Hopf point {}", i + 1)))
+        };
+        Ok(match *self {
+            Quantity::Sigma0 => hopf(0)?.sigma.approx,
+            Quantity::Omega0 => hopf(0)?.omega.approx,
+            Quantity::SecondCrossing => hopf(1)?.sigma.approx,
+            Quantity::A => hopf(0)?.a.approx,
+            Quantity::B => hopf(0)?.b.approx,
+            Quantity::Exceptional => {
+                refs.exceptional
+                    .first()
+                    .ok_or_else(|| Error::Io("references.toml has no exceptional point".into()))?
+                    .sigma
+                    .approx
+            }
+            Quantity::Eigenvalue { k, sigma, part } => {
+                let seed = Shooting::default().spectrum(sigma, k)?.eigenvalues[k - 1];
+                let r = reference::eigenvalue(sigma, seed, &ReferenceOptions::default())?;
+                match part {
+                    Part::Re => r.re.approx,
+                    Part::Im => r.im.approx,
+                }
+            }
+        })
+    }
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Quantity::Sigma0 => f.write_str("sigma0"),
+            Quantity::Omega0 => f.write_str("omega0"),
+            Quantity::SecondCrossing => f.write_str("second-crossing"),
+            Quantity::A => f.write_str("a"),
+            Quantity::B => f.write_str("b"),
+            Quantity::Exceptional => f.write_str("exceptional"),
+            Quantity::Eigenvalue { k, sigma, part } => {
+                let p = match part {
+                    Part::Re => "re",
+                    Part::Im => "im",
+                };
+                write!(f, "eigenvalue-{k}-{p}@{sigma}")
+            }
+        }
+    }
+}
+
+impl FromStr for Quantity {
+    type Err = String;
+    /// `sigma0`, `omega0`, `second-crossing`, `a`, `b`, `exceptional`, or
+    /// `eigenvalue-K-re@SIGMA` / `eigenvalue-K-im@SIGMA`.
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "sigma0" => Ok(Quantity::Sigma0),
+            "omega0" => Ok(Quantity::Omega0),
+            "second-crossing" | "sigma1" => Ok(Quantity::SecondCrossing),
+            "a" => Ok(Quantity::A),
+            "b" => Ok(Quantity::B),
+            "exceptional" => Ok(Quantity::Exceptional),
+            other => {
+                let bad = || {
+                    format!(
+                        "unknown quantity '{other}' (expected sigma0, omega0, second-crossing, a, b, exceptional, \
+                         or eigenvalue-K-re@SIGMA / eigenvalue-K-im@SIGMA)"
+                    )
+                };
+                let rest = other.strip_prefix("eigenvalue-").ok_or_else(bad)?;
+                let (head, sigma) = rest.split_once('@').ok_or_else(bad)?;
+                let (k, part) = head.split_once('-').ok_or_else(bad)?;
+                let k: usize = k.parse().map_err(|_| bad())?;
+                let part = match part {
+                    "re" => Part::Re,
+                    "im" => Part::Im,
+                    _ => return Err(bad()),
+                };
+                let sigma: f64 = sigma.parse().map_err(|_| bad())?;
+                Quantity::eigenvalue(k, sigma, part).map_err(|e| e.to_string())
+            }
+        }
+    }
+}
+
+/// A method at rung `n` of a ladder. For shooting the rung is the Newton tolerance
+/// `10^-n` (its only accuracy knob); for the others the resolution.
+pub fn method_at(kind: MethodKind, n: usize) -> Result<Box<dyn Method>> {
+    match kind {
+        MethodKind::Shoot => {
+            let tolerance = 10f64.powi(-(n.min(300) as i32));
+            Ok(Box::new(Shooting::new(ShootingOptions {
+                tolerance,
+                ..Default::default()
+            })?))
+        }
+        _ => kind.build(Some(n)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantity_names_round_trip() {
+        for q in Quantity::STANDARD {
+            assert_eq!(q.to_string().parse::<Quantity>().unwrap(), q);
+        }
+        let e: Quantity = "eigenvalue-2-im@40".parse().unwrap();
+        assert_eq!(
+            e,
+            Quantity::Eigenvalue {
+                k: 2,
+                sigma: 40.0,
+                part: Part::Im
+            }
+        );
+        assert!("eigenvalue-0-re@40".parse::<Quantity>().is_err());
+        assert!("eigenvalue-1-re@nan".parse::<Quantity>().is_err());
+        assert!("magic".parse::<Quantity>().is_err());
+    }
+}
