@@ -1,0 +1,106 @@
+//! Work-precision: error against the median wall time of one computation.
+//!
+//! Each computation is repeated until the timing is stable (at least
+//! [`MIN_REPEATS`] runs and [`MIN_SECONDS`] in total, at most [`MAX_REPEATS`]); the
+//! median is reported with the spread `(p90 - p10) / median`. Timings depend on the
+//! machine and its load: they are labelled with the machine wherever they are written.
+
+use crate::methods::MethodKind;
+use crate::problem::Result;
+use crate::study::quantity::{method_at, Quantity};
+use serde::Serialize;
+use std::time::Instant;
+
+pub const MIN_REPEATS: usize = 5;
+pub const MAX_REPEATS: usize = 200;
+pub const MIN_SECONDS: f64 = 0.2;
+
+/// One method at one resolution.
+#[derive(Debug, Clone, Serialize)]
+pub struct WorkRow {
+    pub method: String,
+    pub n: Option<usize>,
+    pub value: f64,
+    /// `|value - reference|`.
+    pub error: f64,
+    /// Median seconds of one computation of the quantity (method construction included).
+    pub seconds: f64,
+    /// `(p90 - p10) / median` of the repeated timings.
+    pub spread: f64,
+    pub repeats: usize,
+}
+
+/// A work-precision study of one quantity.
+#[derive(Debug, Clone, Serialize)]
+pub struct WorkPrecision {
+    pub quantity: String,
+    pub reference: f64,
+    pub machine: String,
+    pub rows: Vec<WorkRow>,
+}
+
+/// Median and relative p10-p90 spread of repeated runs of `f`, and the count.
+pub fn time_median<T>(mut f: impl FnMut() -> Result<T>) -> Result<(f64, f64, usize)> {
+    let mut times = Vec::new();
+    let start = Instant::now();
+    while times.len() < MIN_REPEATS || (start.elapsed().as_secs_f64() < MIN_SECONDS && times.len() < MAX_REPEATS) {
+        let t = Instant::now();
+        std::hint::black_box(f()?);
+        times.push(t.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    let q = |p: f64| times[((times.len() - 1) as f64 * p).round() as usize];
+    let median = q(0.5);
+    let spread = if median > 0.0 { (q(0.9) - q(0.1)) / median } else { 0.0 };
+    Ok((median, spread, times.len()))
+}
+
+/// A short description of this machine (CPU model and core count) for labels.
+pub fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    format!("{cpu}, {cores} cores, {} {}", std::env::consts::OS, std::env::consts::ARCH)
+}
+
+/// Times every `(method, n)` on `quantity`; `progress` is called after each row.
+pub fn run(quantity: Quantity, plan: &[(MethodKind, Vec<usize>)], mut progress: impl FnMut()) -> Result<WorkPrecision> {
+    let reference = quantity.reference()?;
+    let mut rows = Vec::new();
+    for (kind, ladder) in plan {
+        for &n in ladder {
+            let value = quantity.compute(method_at(*kind, n)?.as_ref())?;
+            let (seconds, spread, repeats) = time_median(|| quantity.compute(method_at(*kind, n)?.as_ref()))?;
+            rows.push(WorkRow {
+                method: kind.name().into(),
+                n: (*kind != MethodKind::Shoot).then_some(n),
+                value,
+                error: (value - reference).abs(),
+                seconds,
+                spread,
+                repeats,
+            });
+            progress();
+        }
+    }
+    Ok(WorkPrecision { quantity: quantity.to_string(), reference, machine: machine(), rows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn timing_repeats_at_least_the_minimum_and_reports_a_finite_spread() {
+        let mut calls = 0;
+        let (median, spread, repeats) = time_median(|| {
+            calls += 1;
+            Ok((0..1000).sum::<u64>())
+        })
+        .unwrap();
+        assert!(repeats >= MIN_REPEATS && calls == repeats);
+        assert!(median >= 0.0 && spread.is_finite());
+    }
+}
