@@ -101,8 +101,8 @@ fn no_convergence(what: &str, iterations: usize, residual: f64, start: String) -
 
 /// Newton on `Re eta(sigma) = 0`, following the eigenvalue near `i omega_seed`.
 /// Stops when the step is at roundoff (1e-14 relative) or, at a method's noise floor,
-/// when the step stops shrinking while already below 1e-7 relative (the
-/// discretisation noise of fd2 at large N is ~1e-9 relative).
+/// when the step stops shrinking while already below 1e-4 relative (fd2 past its
+/// floor, N ~ 25600, carries noise ~1e-6 relative).
 pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, omega_seed: f64) -> Result<HopfPoint> {
     const MAX_ITERATIONS: usize = 40;
     let mut sigma = sigma_seed;
@@ -124,9 +124,12 @@ pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, 
         guess = t.eta - t.deta_dsigma * step;
         let scale = sigma.abs().max(1.0);
         let converged = step.abs() <= 1e-14 * scale;
-        let stagnated = step.abs() <= 1e-7 * scale && step.abs() >= 0.5 * previous;
+        let stagnated = step.abs() <= 1e-4 * scale && step.abs() >= 0.5 * previous;
         if converged || stagnated {
             let t = method.eigenvalue_near(sigma, guess)?;
+            // At a noise floor the last step is the size of the noise: keep it as
+            // an error term (estimate_errors adds the discretisation estimate).
+            let noise = if converged { None } else { Some(step.abs()) };
             return Ok(HopfPoint {
                 sigma,
                 omega: t.eta.im.abs(),
@@ -135,8 +138,8 @@ pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, 
                 } else {
                     t.deta_dsigma
                 },
-                sigma_error: None,
-                omega_error: None,
+                sigma_error: noise,
+                omega_error: noise.map(|n| n * t.deta_dsigma.im.abs()),
             });
         }
         previous = step.abs();

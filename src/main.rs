@@ -3,7 +3,12 @@
 use clap::{Parser, Subcommand};
 use follower::critical::{estimate_errors, find_critical, ScanOptions};
 use follower::methods::MethodKind;
+use follower::report::chart::{work_precision_chart, Series};
+use follower::study::quantity::{Cache, Quantity};
+use follower::study::{self, verify, workprecision};
 use follower::{claims, reference, report, Error};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -54,6 +59,39 @@ enum Command {
     Check {
         #[arg(long)]
         json: bool,
+    },
+    /// A convergence study of one quantity for one method over a resolution ladder.
+    Converge {
+        #[arg(long)]
+        method: MethodKind,
+        /// sigma0, omega0, second-crossing, a, b, exceptional, eigenvalue-K-re@SIGMA, eigenvalue-K-im@SIGMA
+        #[arg(long)]
+        quantity: Quantity,
+        /// Comma-separated resolutions (shooting: Newton tolerance exponents); default per method.
+        #[arg(long, value_delimiter = ',')]
+        ladder: Option<Vec<usize>>,
+        /// Analyse by self-convergence (Richardson, GCI) instead of against the 256-bit reference.
+        #[arg(long)]
+        no_reference: bool,
+        #[arg(long)]
+        json: bool,
+        /// Write the error-against-N chart as SVG.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Error against median wall time for every method at several resolutions.
+    Workprecision {
+        #[arg(long)]
+        quantity: Quantity,
+        #[arg(long)]
+        json: bool,
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Runs the standard studies and writes REPORT.md and figures/.
+    Verify {
+        #[arg(long, default_value = "verification")]
+        out: PathBuf,
     },
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference {
@@ -119,6 +157,84 @@ fn run(cli: Cli) -> Result<(), Error> {
                 print!("{}", report::claims_table(&verdicts));
             }
         }
+        Command::Converge {
+            method,
+            quantity,
+            ladder,
+            no_reference,
+            json,
+            plot,
+        } => {
+            let ladder = ladder.unwrap_or_else(|| study::default_ladder(method));
+            let reference = if no_reference {
+                None
+            } else {
+                Some(quantity.reference()?)
+            };
+            let bar = progress_bar(ladder.len(), json);
+            let s = study::converge(method, quantity, &ladder, reference, &mut Cache::default(), || {
+                bar.inc(1)
+            })?;
+            bar.finish_and_clear();
+            if let Some(path) = plot {
+                study::chart(&format!("{quantity}: {method}"), &[&s]).write(&path)?;
+            }
+            if json {
+                println!("{}", serde_json::to_string_pretty(&s).expect("study serialises"));
+            } else {
+                print!("{}", s.to_markdown());
+            }
+        }
+        Command::Workprecision { quantity, json, plot } => {
+            let plan = verify::work_plan();
+            let bar = progress_bar(plan.iter().map(|p| p.1.len()).sum(), json);
+            let w = workprecision::run(quantity, &plan, || bar.inc(1))?;
+            bar.finish_and_clear();
+            if let Some(path) = plot {
+                let series = MethodKind::ALL
+                    .iter()
+                    .map(|k| {
+                        let pts = w
+                            .rows
+                            .iter()
+                            .filter(|r| r.method == k.name())
+                            .map(|r| (r.seconds, r.error))
+                            .collect();
+                        Series::new(k.name(), pts)
+                    })
+                    .collect();
+                work_precision_chart(format!("work-precision: {quantity}"), series, true).write(&path)?;
+            }
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&w).expect("work-precision serialises")
+                );
+            } else {
+                println!("machine: {}", w.machine);
+                for r in &w.rows {
+                    println!(
+                        "{:6} N = {:>6}  error {:.2e}  {:.3e} s  (spread {:.2}, {} runs)",
+                        r.method,
+                        r.n.map_or("-".into(), |n| n.to_string()),
+                        r.error,
+                        r.seconds,
+                        r.spread,
+                        r.repeats
+                    );
+                }
+            }
+        }
+        Command::Verify { out } => {
+            let bar = progress_bar(0, false);
+            let v = verify::run(|done, total| {
+                bar.set_length(total as u64);
+                bar.set_position(done as u64);
+            })?;
+            bar.finish_and_clear();
+            verify::write(&v, &out)?;
+            println!("wrote {}", out.join("REPORT.md").display());
+        }
         Command::Reference { out, bits } => {
             let refs = reference::compute_from_scan(bits)?;
             if let Some(dir) = out.parent() {
@@ -131,7 +247,21 @@ fn run(cli: Cli) -> Result<(), Error> {
     Ok(())
 }
 
+/// A progress bar on a terminal; hidden with --json or when stderr is not a terminal.
+fn progress_bar(len: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::hidden());
+    }
+    let bar = ProgressBar::new(len as u64);
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise} / ~{eta}]") {
+        bar.set_style(style);
+    }
+    bar
+}
+
 fn main() -> ExitCode {
+    // One thread in faer: the same inputs give the same bits whatever the core count.
+    faer::set_global_parallelism(faer::Par::Seq);
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

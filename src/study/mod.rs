@@ -1,4 +1,83 @@
-//! Convergence and work-precision studies (STUB: being written).
+//! Convergence and work-precision studies.
+//!
+//! - [`convergence`]: the analysis of a resolution ladder (observed orders, fitted
+//!   order or geometric rate, roundoff floor, Richardson and GCI);
+//! - [`quantity`]: what is measured and its reference value;
+//! - [`workprecision`]: error against median wall time;
+//! - [`verify`]: the standard studies written to verification/REPORT.md.
+
 pub mod convergence;
 pub mod quantity;
+pub mod verify;
 pub mod workprecision;
+
+use crate::methods::{Convergence, MethodKind};
+use crate::problem::Result;
+use crate::report::chart::{convergence_chart, Axes, Chart, ReferenceSlope, Series};
+use convergence::{analyse, ConvergenceStudy, KindHint};
+use quantity::{Cache, Quantity};
+
+/// The default ladder of a method: from coarse to past its roundoff floor (fd2's
+/// floor is near N = 12800, fd4's near 1500, cheb's reached by N = 16). For shooting
+/// the rung is the Newton tolerance exponent (`10^-n`).
+pub fn default_ladder(kind: MethodKind) -> Vec<usize> {
+    match kind {
+        MethodKind::Fd2 => vec![25, 50, 100, 200, 400, 800, 1600, 3200, 6400, 12800, 25600],
+        MethodKind::Fd4 => vec![12, 16, 24, 32, 48, 64, 100, 200, 400, 800, 1400, 2400, 4800],
+        MethodKind::Cheb => vec![8, 10, 12, 14, 16, 18, 20, 24, 28, 32, 40, 48, 64, 96, 128],
+        MethodKind::Shoot => (1..=15).collect(),
+    }
+}
+
+/// What the harness is told about a method's convergence.
+pub fn kind_hint(kind: MethodKind) -> KindHint {
+    match kind.build(None).map(|m| m.convergence()) {
+        Ok(Convergence::Algebraic { .. }) => KindHint::Algebraic,
+        Ok(Convergence::Geometric) => KindHint::Geometric,
+        _ => KindHint::Auto,
+    }
+}
+
+/// Runs the ladder and analyses it against the reference (or by self-convergence
+/// when `reference` is `None`). `progress` is called after each rung.
+pub fn converge(
+    kind: MethodKind,
+    quantity: Quantity,
+    ladder: &[usize],
+    reference: Option<f64>,
+    cache: &mut Cache,
+    mut progress: impl FnMut(),
+) -> Result<ConvergenceStudy> {
+    let mut rungs = Vec::with_capacity(ladder.len());
+    for &n in ladder {
+        rungs.push((n, cache.value(kind, n, quantity)?));
+        progress();
+    }
+    analyse(kind.name(), &quantity.to_string(), &rungs, reference, kind_hint(kind))
+}
+
+/// Error against N for one or more studies of the same quantity: log-log with
+/// reference slopes for algebraic methods, semi-log for geometric ones.
+pub fn chart(title: &str, studies: &[&ConvergenceStudy]) -> Chart {
+    let geometric = studies.iter().all(|s| s.kind == convergence::Kind::Geometric);
+    let series = studies
+        .iter()
+        .map(|s| {
+            let points = s.rows.iter().filter_map(|r| r.error.map(|e| (r.n as f64, e))).collect();
+            Series::new(s.method.clone(), points)
+        })
+        .collect();
+    let slopes = if geometric {
+        studies
+            .iter()
+            .filter_map(|s| s.rate.map(ReferenceSlope::geometric))
+            .collect()
+    } else {
+        studies
+            .iter()
+            .filter_map(|s| s.fitted_order.map(|p| ReferenceSlope::algebraic(p.round())))
+            .collect()
+    };
+    let axes = if geometric { Axes::SemiLogY } else { Axes::LogLog };
+    convergence_chart(title, axes, series, slopes)
+}

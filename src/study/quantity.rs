@@ -8,11 +8,13 @@
 //! (verification/references.toml), or, for an eigenvalue at a given sigma, from the
 //! same equation solved on demand.
 
+use crate::critical::{ExceptionalPoint, HopfPoint};
 use crate::methods::shooting::{Shooting, ShootingOptions};
 use crate::methods::{Method, MethodKind};
 use crate::problem::{validate_sigma, Error, Result};
 use crate::reference::{self, ReferenceOptions};
 use serde::Serialize;
+use std::collections::HashMap;
 use std::fmt;
 use std::str::FromStr;
 
@@ -75,23 +77,40 @@ impl Quantity {
 
     /// The method's value of this quantity.
     pub fn compute(&self, method: &dyn Method) -> Result<f64> {
-        let refs = reference::embedded()?;
-        let first = &refs.hopf[0];
+        self.compute_with(method, &mut |_, f| f())
+    }
+
+    /// Same, with the Hopf / exceptional polish routed through `memo(key, solve)` so
+    /// that a cache can share one polish between sigma0, omega0, a and b.
+    fn compute_with(
+        &self,
+        method: &dyn Method,
+        memo: &mut Memo,
+    ) -> Result<f64> {
+        let first = || method.polish_hopf(37.7, 191.0).map(Polished::Hopf);
+        let second = || method.polish_hopf(174.6, SECOND_OMEGA_SEED).map(Polished::Hopf);
+        let beck = || {
+            let w = 0.5;
+            method
+                .polish_exceptional((BECK_SEED.0 - w, BECK_SEED.0 + w), BECK_SEED.1, 4)
+                .map(Polished::Exceptional)
+        };
+        let hopf = |p: Polished| match p {
+            Polished::Hopf(h) => h,
+            Polished::Exceptional(_) => unreachable!("key 0 and 1 hold Hopf points"),
+        };
         Ok(match *self {
-            Quantity::Sigma0 => method.polish_hopf(37.7, 191.0)?.sigma,
-            Quantity::Omega0 => method.polish_hopf(37.7, 191.0)?.omega,
-            Quantity::SecondCrossing => method.polish_hopf(174.6, SECOND_OMEGA_SEED)?.sigma,
-            Quantity::A => method.polish_hopf(37.7, 191.0)?.deta_dsigma.re,
-            Quantity::B => method.polish_hopf(37.7, 191.0)?.deta_dsigma.im,
-            Quantity::Exceptional => {
-                let w = 0.5;
-                method
-                    .polish_exceptional((BECK_SEED.0 - w, BECK_SEED.0 + w), BECK_SEED.1, 6)?
-                    .sigma
-            }
+            Quantity::Sigma0 => hopf(memo(0, &first)?).sigma,
+            Quantity::Omega0 => hopf(memo(0, &first)?).omega,
+            Quantity::A => hopf(memo(0, &first)?).deta_dsigma.re,
+            Quantity::B => hopf(memo(0, &first)?).deta_dsigma.im,
+            Quantity::SecondCrossing => hopf(memo(1, &second)?).sigma,
+            Quantity::Exceptional => match memo(2, &beck)? {
+                Polished::Exceptional(e) => e.sigma,
+                Polished::Hopf(_) => unreachable!("key 2 holds the exceptional point"),
+            },
             Quantity::Eigenvalue { k, sigma, part } => {
                 let eta = method.spectrum(sigma, k)?.eigenvalues[k - 1];
-                let _ = first;
                 match part {
                     Part::Re => eta.re,
                     Part::Im => eta.im,
@@ -185,6 +204,39 @@ impl FromStr for Quantity {
                 Quantity::eigenvalue(k, sigma, part).map_err(|e| e.to_string())
             }
         }
+    }
+}
+
+/// Routes a polish through a cache: `memo(key, solve)` returns the cached point for
+/// `key` or runs `solve`.
+type Memo<'a> = dyn FnMut(u8, &dyn Fn() -> Result<Polished>) -> Result<Polished> + 'a;
+
+/// A polished critical point, as cached.
+#[derive(Debug, Clone, Copy)]
+pub enum Polished {
+    Hopf(HopfPoint),
+    Exceptional(ExceptionalPoint),
+}
+
+/// Shares one polish per (method, rung, point) between the quantities derived from it.
+#[derive(Default)]
+pub struct Cache {
+    points: HashMap<(MethodKind, usize, u8), Polished>,
+}
+
+impl Cache {
+    /// The value of `quantity` for `kind` at rung `n`.
+    pub fn value(&mut self, kind: MethodKind, n: usize, quantity: Quantity) -> Result<f64> {
+        let method = method_at(kind, n)?;
+        let points = &mut self.points;
+        quantity.compute_with(method.as_ref(), &mut |key, solve| {
+            if let Some(p) = points.get(&(kind, n, key)) {
+                return Ok(*p);
+            }
+            let p = solve()?;
+            points.insert((kind, n, key), p);
+            Ok(p)
+        })
     }
 }
 

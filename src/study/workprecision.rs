@@ -59,10 +59,18 @@ pub fn time_median<T>(mut f: impl FnMut() -> Result<T>) -> Result<(f64, f64, usi
 pub fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    format!("{cpu}, {cores} cores, {} {}", std::env::consts::OS, std::env::consts::ARCH)
+    format!(
+        "{cpu}, {cores} cores, {} {}",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
 }
 
 /// Times every `(method, n)` on `quantity`; `progress` is called after each row.
@@ -85,7 +93,12 @@ pub fn run(quantity: Quantity, plan: &[(MethodKind, Vec<usize>)], mut progress: 
             progress();
         }
     }
-    Ok(WorkPrecision { quantity: quantity.to_string(), reference, machine: machine(), rows })
+    Ok(WorkPrecision {
+        quantity: quantity.to_string(),
+        reference,
+        machine: machine(),
+        rows,
+    })
 }
 
 #[cfg(test)]
