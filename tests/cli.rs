@@ -94,3 +94,54 @@ fn critical_json_follows_the_contract() {
     assert_eq!(ep.len(), 1);
     assert!(ep[0]["sigma"].is_f64() && ep[0]["eta"].is_f64());
 }
+
+#[test]
+fn converge_json_follows_the_contract() {
+    let (ok, out, err) = follower(&[
+        "converge",
+        "--method",
+        "fd4",
+        "--quantity",
+        "sigma0",
+        "--ladder",
+        "50,100,200,400",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["method"], "fd4");
+    assert_eq!(v["quantity"], "sigma0");
+    assert!(v["reference"].is_f64());
+    assert_eq!(v["kind"], "algebraic");
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for r in rows {
+        assert!(r["n"].is_u64() && r["value"].is_f64() && r["error"].is_f64());
+    }
+    assert!(rows[0]["order"].is_null() && rows[1]["order"].is_f64());
+    assert!(v["fitted_order"].is_f64());
+}
+
+#[test]
+fn converge_rejects_bad_ladders_and_quantities() {
+    fails_cleanly(
+        &[
+            "converge",
+            "--method",
+            "fd2",
+            "--quantity",
+            "sigma0",
+            "--ladder",
+            "100,50",
+        ],
+        "increas",
+    );
+    fails_cleanly(
+        &["converge", "--method", "fd2", "--quantity", "sigma0", "--ladder", "2,4"],
+        "resolution",
+    );
+    fails_cleanly(
+        &["converge", "--method", "fd2", "--quantity", "nonsense"],
+        "unknown quantity",
+    );
+}

@@ -25,7 +25,7 @@ pub fn default_ladder(kind: MethodKind) -> Vec<usize> {
         MethodKind::Fd2 => vec![25, 50, 100, 200, 400, 800, 1600, 3200, 6400, 12800, 25600],
         MethodKind::Fd4 => vec![12, 16, 24, 32, 48, 64, 100, 200, 400, 800, 1400, 2400, 4800],
         MethodKind::Cheb => vec![8, 10, 12, 14, 16, 18, 20, 24, 28, 32, 40, 48, 64, 96, 128],
-        MethodKind::Shoot => (1..=15).collect(),
+        MethodKind::Shoot => (2..=15).collect(),
     }
 }
 

@@ -82,11 +82,7 @@ impl Quantity {
 
     /// Same, with the Hopf / exceptional polish routed through `memo(key, solve)` so
     /// that a cache can share one polish between sigma0, omega0, a and b.
-    fn compute_with(
-        &self,
-        method: &dyn Method,
-        memo: &mut Memo,
-    ) -> Result<f64> {
+    fn compute_with(&self, method: &dyn Method, memo: &mut Memo) -> Result<f64> {
         let first = || method.polish_hopf(37.7, 191.0).map(Polished::Hopf);
         let second = || method.polish_hopf(174.6, SECOND_OMEGA_SEED).map(Polished::Hopf);
         let beck = || {
