@@ -21,7 +21,14 @@
 //! - [`methods`]: independent discretisations (`fd2`, `fd4`, `cheb`, `shoot`);
 //! - [`reference`]: the characteristic equation in arbitrary precision;
 //! - [`critical`]: Hopf points, exceptional points, `d eta/d sigma`;
-//! - [`claims`]: the paper's claims and their verdicts (`follower check`).
+//! - [`claims`]: the paper's claims and their verdicts (`follower check`);
+//! - [`study`]: convergence and work-precision studies (`follower converge`, `verify`);
+//! - [`report`]: terminal tables and SVG charts.
+
+#![doc = ""]
+#![doc = "## README (its library example is compiled and run as a doc test)"]
+#![doc = ""]
+#![doc = include_str!("../README.md")]
 
 pub mod claims;
 pub mod critical;

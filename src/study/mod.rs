@@ -12,7 +12,7 @@ pub mod verify;
 pub mod workprecision;
 
 use crate::methods::{Convergence, MethodKind};
-use crate::problem::Result;
+use crate::problem::{Error, Result};
 use crate::report::chart::{convergence_chart, Axes, Chart, ReferenceSlope, Series};
 use convergence::{analyse, ConvergenceStudy, KindHint};
 use quantity::{Cache, Quantity};
@@ -25,7 +25,7 @@ pub fn default_ladder(kind: MethodKind) -> Vec<usize> {
         MethodKind::Fd2 => vec![25, 50, 100, 200, 400, 800, 1600, 3200, 6400, 12800, 25600],
         MethodKind::Fd4 => vec![12, 16, 24, 32, 48, 64, 100, 200, 400, 800, 1400, 2400, 4800],
         MethodKind::Cheb => vec![8, 10, 12, 14, 16, 18, 20, 24, 28, 32, 40, 48, 64, 96, 128],
-        MethodKind::Shoot => (2..=15).collect(),
+        MethodKind::Shoot => (3..=15).collect(),
     }
 }
 
@@ -49,11 +49,20 @@ pub fn converge(
     mut progress: impl FnMut(),
 ) -> Result<ConvergenceStudy> {
     let mut rungs = Vec::with_capacity(ladder.len());
+    let mut failed = Vec::new();
     for &n in ladder {
-        rungs.push((n, cache.value(kind, n, quantity)?));
+        // A rung where the method cannot deliver the quantity (too coarse to resolve
+        // the eigenvalues involved) is reported, not fatal; bad input still is.
+        match cache.value(kind, n, quantity) {
+            Ok(v) => rungs.push((n, v)),
+            Err(e @ (Error::InvalidParameter { .. } | Error::InvalidResolution { .. })) => return Err(e),
+            Err(e) => failed.push(format!("n = {n}: no value ({e})")),
+        }
         progress();
     }
-    analyse(kind.name(), &quantity.to_string(), &rungs, reference, kind_hint(kind))
+    let mut study = analyse(kind.name(), &quantity.to_string(), &rungs, reference, kind_hint(kind))?;
+    study.notes.extend(failed);
+    Ok(study)
 }
 
 /// Error against N for one or more studies of the same quantity: log-log with

@@ -35,12 +35,34 @@ pub fn standard_quantities() -> Vec<Quantity> {
 /// Work-precision plan: each method's ladder up to just past its floor.
 pub fn work_plan() -> Vec<(MethodKind, Vec<usize>)> {
     vec![
-        (MethodKind::Shoot, vec![2, 4, 6, 8, 10, 12, 14, 15]),
+        (MethodKind::Shoot, vec![3, 4, 6, 8, 10, 12, 14, 15]),
         (MethodKind::Cheb, vec![8, 10, 12, 14, 16, 20, 24, 32]),
         (MethodKind::Fd4, vec![16, 32, 64, 100, 200, 400, 800, 1400]),
         (MethodKind::Fd2, vec![50, 100, 200, 400, 800, 1600, 3200, 6400]),
     ]
 }
+
+/// Why each method stops improving (the mechanisms; the numbers are in the tables).
+const WHERE_METHODS_STOP: &str = "## Where each method stops improving, and why
+
+- **fd2, fd4**: the matrix entries grow like N^4, so rounding in the discrete eigenvalue grows like eps N^4
+  times a constant while the truncation error falls like N^-2 (N^-4); the two meet at the floor (fd2 near
+  N = 12800, fd4 near N = 1400-1600). Past it the error grows. The eigenvalue is taken as a two-sided Rayleigh
+  quotient with the operator applied by exact differencing, which lowers the constant (without it fd4 stalls
+  at 3e-8 near N = 220).
+- **cheb**: the unknowns are the fourth derivative at the Lobatto points and y is obtained by exact spectral
+  integration with the boundary conditions as integration constants, so every matrix has norm O(1): the
+  floor is the dense eigensolver's backward error, a few eps, reached by N = 16-20 and flat up to N = 200
+  (textbook collocation with an assembled D^4, entries ~N^8, stalls near 1e-10 and then grows).
+- **shoot**: no discretisation; the floor is the rounding of D, about 4 eps times the largest entry of the
+  6x6 compound exponential, mapped through the Newton Jacobian. The 4x4 fundamental-matrix minor would cancel
+  catastrophically for large |eta| on the negative real axis (no digit left at eta = -1e7).
+- **exceptional point**: the eigenvalues of a nearly defective pair are only O(sqrt(eps ||A||)) accurate, so
+  matrix methods polish the squared gap (eta_1 - eta_2)^2, which is O(eps ||A||) accurate; with ||A|| ~ N^4 the
+  finite-difference floor on the exceptional point sits far above their Hopf-point floor (fd4 about 2e-10
+  relative near N = 400, fd2 about 1e-6 near N = 1600; see the exceptional tables). Shooting solves
+  D = D_eta = 0 directly and keeps ~1e-14.
+";
 
 /// Everything `verify` computed.
 pub struct Verification {
@@ -136,6 +158,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
         "\nFor shooting the rung N is the Newton tolerance 10^-N: Newton converges quadratically, so the error \
          drops to the rounding floor within a few rungs.\n"
     );
+    let _ = writeln!(md, "{WHERE_METHODS_STOP}");
     let quantities: Vec<String> = {
         let mut q: Vec<String> = v.studies.iter().map(|s| s.quantity.clone()).collect();
         q.dedup();
@@ -153,7 +176,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
             let _ = writeln!(md, "![{q} {suffix} ({what})](figures/{name})\n");
         }
         for s in group {
-            let _ = writeln!(md, "### {} on {}\n\n{}\n", s.method, q, s.to_markdown());
+            let _ = writeln!(md, "{}\n", s.to_markdown());
         }
     }
     // Work-precision: the only machine-dependent part.
@@ -162,7 +185,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
     let _ = writeln!(
         md,
         "Machine: {}. Median wall time of one computation of {} (method construction included), repeated until \
-         stable; spread = (p90 - p10)/median.\n",
+         stable; spread = (p90 - p10)/median. For shoot, N is the Newton tolerance exponent (10^-N).\n",
         w.machine, w.quantity
     );
     let _ = writeln!(md, "![work-precision](figures/workprecision-{}.svg)\n", w.quantity);
@@ -181,6 +204,28 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
             r.spread,
             r.repeats
         );
+    }
+    let _ = writeln!(
+        md,
+        "\nCheapest computation reaching a relative error on {}:\n",
+        w.quantity
+    );
+    let _ = writeln!(
+        md,
+        "| method | 1e-6: N | seconds | 1e-10: N | seconds |\n|---|---|---|---|---|"
+    );
+    for kind in MethodKind::ALL {
+        let cheapest = |target: f64| {
+            w.rows
+                .iter()
+                .filter(|r| r.method == kind.name() && r.error <= target * w.reference.abs())
+                .min_by(|a, b| a.seconds.total_cmp(&b.seconds))
+                .map_or(("not reached".to_string(), "-".to_string()), |r| {
+                    (r.n.map_or("-".into(), |n| n.to_string()), format!("{:.2e}", r.seconds))
+                })
+        };
+        let (a, b) = (cheapest(1e-6), cheapest(1e-10));
+        let _ = writeln!(md, "| {} | {} | {} | {} | {} |", kind.name(), a.0, a.1, b.0, b.1);
     }
     let mut series: Vec<Series> = Vec::new();
     for kind in MethodKind::ALL {

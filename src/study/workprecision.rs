@@ -83,7 +83,8 @@ pub fn run(quantity: Quantity, plan: &[(MethodKind, Vec<usize>)], mut progress: 
             let (seconds, spread, repeats) = time_median(|| quantity.compute(method_at(*kind, n)?.as_ref()))?;
             rows.push(WorkRow {
                 method: kind.name().into(),
-                n: (*kind != MethodKind::Shoot).then_some(n),
+                // For shooting the rung is the Newton tolerance exponent (10^-n).
+                n: Some(n),
                 value,
                 error: (value - reference).abs(),
                 seconds,

@@ -421,7 +421,9 @@ impl Method for Shooting {
     fn polish_exceptional(&self, bracket: (f64, f64), eta: f64, _count: usize) -> Result<ExceptionalPoint> {
         let e = self.exceptional_point(0.5 * (bracket.0 + bracket.1), eta)?;
         // Which way the pair goes: is the eigenvalue nearest the merger real just below it?
-        let below = self.spectrum(bracket.0.min(e.sigma - 1e-6 * e.sigma.max(1.0)).max(0.0), 8)?;
+        // (At full tolerance: a loose Newton tolerance from a study ladder must not
+        // decide this.)
+        let below = Shooting::default().spectrum(bracket.0.min(e.sigma - 1e-6 * e.sigma.max(1.0)).max(0.0), 8)?;
         let nearest = below
             .eigenvalues
             .iter()
