@@ -3,7 +3,6 @@
 use clap::{Parser, Subcommand};
 use follower::critical::{estimate_errors, find_critical, ScanOptions};
 use follower::methods::MethodKind;
-use follower::report::chart::{work_precision_chart, Series};
 use follower::study::quantity::{Cache, Quantity};
 use follower::study::{self, verify, workprecision};
 use follower::{claims, reference, report, Error};
@@ -191,19 +190,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let w = workprecision::run(quantity, &plan, || bar.inc(1))?;
             bar.finish_and_clear();
             if let Some(path) = plot {
-                let series = MethodKind::ALL
-                    .iter()
-                    .map(|k| {
-                        let pts = w
-                            .rows
-                            .iter()
-                            .filter(|r| r.method == k.name())
-                            .map(|r| (r.seconds, r.error))
-                            .collect();
-                        Series::new(k.name(), pts)
-                    })
-                    .collect();
-                work_precision_chart(format!("work-precision: {quantity}"), series, true).write(&path)?;
+                w.chart().write(&path)?;
             }
             if json {
                 println!(

@@ -11,7 +11,6 @@ use super::workprecision::{self, WorkPrecision};
 use super::{chart, converge, default_ladder};
 use crate::methods::MethodKind;
 use crate::problem::{Error, Result};
-use crate::report::chart::{work_precision_chart, Series};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -227,17 +226,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
         let (a, b) = (cheapest(1e-6), cheapest(1e-10));
         let _ = writeln!(md, "| {} | {} | {} | {} | {} |", kind.name(), a.0, a.1, b.0, b.1);
     }
-    let mut series: Vec<Series> = Vec::new();
-    for kind in MethodKind::ALL {
-        let points = w
-            .rows
-            .iter()
-            .filter(|r| r.method == kind.name())
-            .map(|r| (r.seconds, r.error))
-            .collect();
-        series.push(Series::new(kind.name(), points));
-    }
-    work_precision_chart(format!("work-precision: {} ({})", w.quantity, w.machine), series, true)
+    w.chart()
         .write(&figures.join(format!("workprecision-{}.svg", w.quantity)))?;
     let report = out.join("REPORT.md");
     std::fs::write(&report, md).map_err(|e| io(&report, e))?;

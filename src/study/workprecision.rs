@@ -7,6 +7,7 @@
 
 use crate::methods::MethodKind;
 use crate::problem::Result;
+use crate::report::chart::{work_precision_chart, Chart, Series};
 use crate::study::quantity::{method_at, Quantity};
 use serde::Serialize;
 use std::time::Instant;
@@ -37,6 +38,29 @@ pub struct WorkPrecision {
     pub reference: f64,
     pub machine: String,
     pub rows: Vec<WorkRow>,
+}
+
+impl WorkPrecision {
+    /// Error against median time, one line per method, Pareto front marked.
+    pub fn chart(&self) -> Chart {
+        let series = MethodKind::ALL
+            .iter()
+            .map(|k| {
+                let points = self
+                    .rows
+                    .iter()
+                    .filter(|r| r.method == k.name())
+                    .map(|r| (r.seconds, r.error))
+                    .collect();
+                Series::new(k.name(), points)
+            })
+            .collect();
+        work_precision_chart(
+            format!("work-precision: {} ({})", self.quantity, self.machine),
+            series,
+            true,
+        )
+    }
 }
 
 /// Median and relative p10-p90 spread of repeated runs of `f`, and the count.
