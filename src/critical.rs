@@ -16,7 +16,7 @@
 //! overrides both with direct Newton on `D(i omega, sigma) = 0` and `D = D_eta = 0`.
 
 use crate::methods::{Convergence, Method};
-use crate::problem::{validate_sigma_range, Error, Result};
+use crate::problem::{no_convergence, validate_sigma_range, Error, Result};
 use crate::spectrum::{is_real, serialize_complex};
 use num_complex::Complex64 as C64;
 use serde::Serialize;
@@ -88,15 +88,6 @@ pub struct CriticalPoints {
     pub scan_step: f64,
     /// How the error estimates were obtained.
     pub error_estimate: String,
-}
-
-fn no_convergence(what: &str, iterations: usize, residual: f64, start: String) -> Error {
-    Error::NoConvergence {
-        what: what.into(),
-        iterations,
-        residual,
-        start,
-    }
 }
 
 /// Newton on `Re eta(sigma) = 0`, following the eigenvalue near `i omega_seed`.

@@ -58,6 +58,17 @@ pub enum Error {
 
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// The error of an iteration that stopped short: what it solved, how far it got,
+/// and where it started.
+pub fn no_convergence(what: &str, iterations: usize, residual: f64, start: impl std::fmt::Display) -> Error {
+    Error::NoConvergence {
+        what: what.into(),
+        iterations,
+        residual,
+        start: start.to_string(),
+    }
+}
+
 /// Checks that `value` is finite.
 pub fn finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {

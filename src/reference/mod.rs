@@ -55,7 +55,7 @@
 
 mod hp;
 
-use crate::problem::{finite, validate_sigma, Error, Result};
+use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
 use crate::C64;
 use hp::{characteristic, reprec, to_f64, Cx, Order, Real};
 use serde::{Deserialize, Serialize};
@@ -245,15 +245,6 @@ fn tolerance(bits: usize) -> f64 {
     2f64.powi(-((bits - bits / 8) as i32))
 }
 
-fn no_convergence(what: &str, iterations: usize, residual: f64, start: String) -> Error {
-    Error::NoConvergence {
-        what: what.into(),
-        iterations,
-        residual,
-        start,
-    }
-}
-
 /// Result of one Newton run.
 struct Run {
     /// Unknowns at the solution.
@@ -281,12 +272,7 @@ fn hopf_run(sigma: Real, omega: Real, bits: usize, max_it: usize, start: &str) -
         let (j00, j01, j10, j11) = (&der.d_sigma.re, &dw.re, &der.d_sigma.im, &dw.im);
         let det = j00 * j11 - j01 * j10;
         if absf(&det) == 0.0 {
-            return Err(no_convergence(
-                "Hopf Newton (singular Jacobian)",
-                it,
-                last_res,
-                start.into(),
-            ));
+            return Err(no_convergence("Hopf Newton (singular Jacobian)", it, last_res, start));
         }
         let ds = (&der.d.re * j11 - j01 * &der.d.im) / &det;
         let dwv = (j00 * &der.d.im - j10 * &der.d.re) / &det;
@@ -294,7 +280,7 @@ fn hopf_run(sigma: Real, omega: Real, bits: usize, max_it: usize, start: &str) -
         w -= &dwv;
         let step = rel_step(&ds, &s).max(rel_step(&dwv, &w));
         if !step.is_finite() || absf(&s) > 1e8 || absf(&w) > 1e12 {
-            return Err(no_convergence("Hopf Newton (diverged)", it, last_res, start.into()));
+            return Err(no_convergence("Hopf Newton (diverged)", it, last_res, start));
         }
         if step <= tol {
             let eta = Cx::new(hp::zero(bits), w.clone());
@@ -316,7 +302,7 @@ fn hopf_run(sigma: Real, omega: Real, bits: usize, max_it: usize, start: &str) -
             });
         }
     }
-    Err(no_convergence("Hopf Newton", max_it, last_res, start.into()))
+    Err(no_convergence("Hopf Newton", max_it, last_res, start))
 }
 
 /// Newton for an exceptional point from `(sigma, eta)` (both real) at `bits`.
@@ -335,7 +321,7 @@ fn exceptional_run(sigma: Real, eta: Real, bits: usize, max_it: usize, start: &s
                 "exceptional-point Newton (singular Jacobian)",
                 it,
                 last_res,
-                start.into(),
+                start,
             ));
         }
         let ds = (f0 * j11 - j01 * f1) / &det;
@@ -348,7 +334,7 @@ fn exceptional_run(sigma: Real, eta: Real, bits: usize, max_it: usize, start: &s
                 "exceptional-point Newton (diverged)",
                 it,
                 last_res,
-                start.into(),
+                start,
             ));
         }
         if step <= tol {
@@ -363,12 +349,7 @@ fn exceptional_run(sigma: Real, eta: Real, bits: usize, max_it: usize, start: &s
             });
         }
     }
-    Err(no_convergence(
-        "exceptional-point Newton",
-        max_it,
-        last_res,
-        start.into(),
-    ))
+    Err(no_convergence("exceptional-point Newton", max_it, last_res, start))
 }
 
 /// Newton for one complex eigenvalue `eta` at fixed (high-precision) `sigma`.
@@ -380,24 +361,14 @@ fn eigenvalue_run(sigma: &Real, eta: Cx, bits: usize, max_it: usize, start: &str
         let der = characteristic(&e, sigma, bits, Order::First)?;
         last_res = der.d.mag();
         if der.d_eta.mag() == 0.0 {
-            return Err(no_convergence(
-                "eigenvalue Newton (D_eta = 0)",
-                it,
-                last_res,
-                start.into(),
-            ));
+            return Err(no_convergence("eigenvalue Newton (D_eta = 0)", it, last_res, start));
         }
         let de = der.d.div(&der.d_eta);
         e = e.sub(&de);
         let scale = e.mag().max(1.0);
         let step = de.mag() / scale;
         if !step.is_finite() || scale > 1e14 {
-            return Err(no_convergence(
-                "eigenvalue Newton (diverged)",
-                it,
-                last_res,
-                start.into(),
-            ));
+            return Err(no_convergence("eigenvalue Newton (diverged)", it, last_res, start));
         }
         if step <= tol {
             let der = characteristic(&e, sigma, bits, Order::Value)?;
@@ -411,7 +382,7 @@ fn eigenvalue_run(sigma: &Real, eta: Cx, bits: usize, max_it: usize, start: &str
             });
         }
     }
-    Err(no_convergence("eigenvalue Newton", max_it, last_res, start.into()))
+    Err(no_convergence("eigenvalue Newton", max_it, last_res, start))
 }
 
 /// Decimal string of `x` with `digits` significant digits.

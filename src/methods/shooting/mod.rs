@@ -23,7 +23,7 @@ use self::contour::{count_zeros, Rect, Sample};
 use self::jet::{Jet1, Jet2};
 use super::{Convergence, Method, Tracked};
 use crate::critical::{ExceptionalPoint, HopfPoint, Merge};
-use crate::problem::{validate_sigma, Error, Result};
+use crate::problem::{no_convergence, validate_sigma, Error, Result};
 use crate::spectrum::{close_under_conjugation, Spectrum};
 use num_complex::Complex64 as C64;
 use std::f64::consts::{PI, SQRT_2};
@@ -146,15 +146,6 @@ pub fn unstable_enclosure(sigma: f64) -> Rect {
     Rect {
         re0: 0.0,
         ..enclosure(sigma, 0.0)
-    }
-}
-
-fn no_convergence(what: &str, iterations: usize, residual: f64, start: C64) -> Error {
-    Error::NoConvergence {
-        what: what.into(),
-        iterations,
-        residual,
-        start: format!("{start}"),
     }
 }
 
