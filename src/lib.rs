@@ -38,6 +38,7 @@ pub mod reference;
 pub mod report;
 pub mod spectrum;
 pub mod study;
+pub mod viscoelastic;
 
 pub use methods::{Method, MethodKind};
 pub use num_complex::Complex64 as C64;
