@@ -30,6 +30,7 @@
 #![doc = ""]
 #![doc = include_str!("../README.md")]
 
+pub mod asymptotics;
 pub mod claims;
 pub mod critical;
 pub mod methods;

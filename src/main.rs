@@ -5,6 +5,7 @@ use follower::critical::{estimate_errors, find_critical, ScanOptions};
 use follower::methods::MethodKind;
 use follower::study::quantity::{Cache, Quantity};
 use follower::study::{self, verify, workprecision};
+use follower::viscoelastic::{fixed_force_from, leading_viscous, ViscousBranch, ViscousCritical};
 use follower::{claims, reference, report, Error};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -91,6 +92,40 @@ enum Command {
     Verify {
         #[arg(long, default_value = "verification")]
         out: PathBuf,
+    },
+    /// The viscoelastic bifurcation curve sigma_c(lambda) for one beta, with its peak and folds.
+    Bifurcation {
+        #[arg(long, allow_hyphen_values = true)]
+        beta: f64,
+        #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
+        lam_w0_max: f64,
+        #[arg(long, default_value_t = 200)]
+        points: usize,
+        #[arg(long, conflicts_with = "csv")]
+        json: bool,
+        #[arg(long)]
+        csv: bool,
+    },
+    /// The viscoelastic frequency at a fixed follower force, against the viscous one.
+    Frequency {
+        #[arg(long, allow_hyphen_values = true)]
+        beta: f64,
+        #[arg(long, allow_hyphen_values = true)]
+        sigma_over_sigma0: f64,
+        #[arg(long, allow_hyphen_values = true)]
+        lam_w0: f64,
+        /// Allow sigma at or above the second crossing (174.6), where a second pair is unstable.
+        #[arg(long)]
+        beyond_second_crossing: bool,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The paper's asymptotic formulas next to the numerical curve for one beta.
+    Asymptotics {
+        #[arg(long, allow_hyphen_values = true)]
+        beta: f64,
+        #[arg(long)]
+        json: bool,
     },
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference {
@@ -221,6 +256,80 @@ fn run(cli: Cli) -> Result<(), Error> {
             bar.finish_and_clear();
             verify::write(&v, &out)?;
             println!("wrote {}", out.join("REPORT.md").display());
+        }
+        Command::Bifurcation {
+            beta,
+            lam_w0_max,
+            points,
+            json,
+            csv,
+        } => {
+            let curve = ViscousBranch::default_branch()?.curve(beta, lam_w0_max, points)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&curve).expect("curve serialises"));
+            } else if csv {
+                println!("branch,lam,lam_w0,sigma,sigma_over_sigma0,omega,omega_over_omega0,de");
+                for (i, b) in curve.branches.iter().enumerate() {
+                    for p in b {
+                        println!(
+                            "{i},{},{},{},{},{},{},{}",
+                            p.lam, p.lam_w0, p.sigma, p.sigma_over_sigma0, p.omega, p.omega_over_omega0, p.de
+                        );
+                    }
+                }
+            } else {
+                print!("{}", report::bifurcation_table(&curve));
+            }
+        }
+        Command::Frequency {
+            beta,
+            sigma_over_sigma0,
+            lam_w0,
+            beyond_second_crossing,
+            json,
+        } => {
+            let c = ViscousCritical::from_references()?;
+            let sigma = sigma_over_sigma0 * c.sigma0;
+            let f = if sigma >= c.sigma1 || sigma < c.sigma0 {
+                if sigma >= c.sigma1 && !beyond_second_crossing {
+                    return Err(Error::InvalidParameter {
+                        name: "sigma-over-sigma0",
+                        value: sigma_over_sigma0,
+                        reason: format!(
+                            "sigma = {sigma:.4} is at or above the second crossing {:.4}: a second pair is unstable there (pass --beyond-second-crossing to follow the leading pair anyway)",
+                            c.sigma1
+                        ),
+                    });
+                }
+                fixed_force_from(c, leading_viscous(sigma)?, beta, sigma, lam_w0)?
+            } else {
+                ViscousBranch::default_branch()?.fixed_force(beta, sigma, lam_w0)?
+            };
+            if json {
+                println!("{}", serde_json::to_string_pretty(&f).expect("frequency serialises"));
+            } else {
+                println!(
+                    "beta = {beta}, sigma/sigma0 = {sigma_over_sigma0}, lambda omega0 = {lam_w0}:\n  eta_v = {:.10} {:+.10} i, eta_ve = {:.10} {:+.10} i\n  omega_ve/omega_v = {:.10}, omega_ve/omega0 = {:.10}, {}",
+                    f.eta_v.re,
+                    f.eta_v.im,
+                    f.eta_ve.re,
+                    f.eta_ve.im,
+                    f.omega_ratio,
+                    f.omega_over_omega0,
+                    if f.unstable { "unstable (beating)" } else { "stable (at rest)" }
+                );
+            }
+        }
+        Command::Asymptotics { beta, json } => {
+            let table = follower::asymptotics::compare(beta)?;
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&table).expect("asymptotics serialise")
+                );
+            } else {
+                print!("{}", report::asymptotics_table(&table));
+            }
         }
         Command::Reference { out, bits } => {
             let refs = reference::compute_from_scan(bits)?;

@@ -393,13 +393,36 @@ impl ViscousBranch {
     /// `d lambda / d De` along the curve (zero at a fold in lambda):
     /// `lambda = De/omega`, `omega = y(sigma)/h(De)`, `sigma'(De) = g'(De)/r'(sigma)`.
     fn dlam_dde(&self, beta: f64, de: f64) -> Result<f64> {
+        let (omega, domega) = self.omega_along(beta, de)?;
+        Ok((omega - de * domega) / (omega * omega))
+    }
+
+    /// `omega` and `d omega/d De` along the curve.
+    fn omega_along(&self, beta: f64, de: f64) -> Result<(f64, f64)> {
         let sigma = self.sigma_for_ratio(g(beta, de).0)?;
         let (_, dr, eta, d) = self.ratio(sigma)?;
         let ds = g(beta, de).1 / dr;
         let (hv, hd) = h(beta, de);
-        let omega = eta.im / hv;
-        let domega = d.im * ds / hv - eta.im * hd / (hv * hv);
-        Ok((omega - de * domega) / (omega * omega))
+        Ok((eta.im / hv, d.im * ds / hv - eta.im * hd / (hv * hv)))
+    }
+
+    /// The maximum of the emergent frequency along the curve (`d omega/d De = 0`),
+    /// bracketed on a log grid in De and polished; `None` if omega is monotone.
+    pub fn frequency_peak(&self, beta: f64, de_grid: &[f64]) -> Result<Option<BifurcationPoint>> {
+        let mut prev: Option<(f64, f64)> = None;
+        for &de in de_grid {
+            let f = self.omega_along(beta, de)?.1;
+            if let Some((d0, f0)) = prev {
+                if f0 > 0.0 && f <= 0.0 {
+                    let root = bisect_secant(|x| Ok(self.omega_along(beta, x)?.1), d0, de, f0, f)?;
+                    let sigma = self.sigma_for_ratio(g(beta, root).0)?;
+                    let omega = self.eval(sigma)?.0.im / h(beta, root).0;
+                    return Ok(Some(self.point(sigma, omega, root)));
+                }
+            }
+            prev = Some((de, f));
+        }
+        Ok(None)
     }
 
     /// The maximum critical force: `De = 1/sqrt(beta)` exactly (module docs).
@@ -600,11 +623,24 @@ pub struct FixedForce {
 }
 
 impl ViscousBranch {
-    /// `omega_ve/omega_v` at `sigma`, `lambda omega0`, `beta`.
+    /// `omega_ve/omega_v` at `sigma`, `lambda omega0`, `beta` (sigma on the branch).
     pub fn fixed_force(&self, beta: f64, sigma: f64, lam_w0: f64) -> Result<FixedForce> {
-        let c = self.critical;
-        let fluid = Fluid::new(beta, lam_w0 / c.omega0)?;
-        let (eta_v, _) = self.eval(sigma)?;
+        fixed_force_from(self.critical, self.eval(sigma)?.0, beta, sigma, lam_w0)
+    }
+}
+
+/// The leading viscous eigenvalue (`im >= 0` member) at any sigma, from one `cheb`
+/// spectrum: for a single force no interpolant is needed.
+pub fn leading_viscous(sigma: f64) -> Result<C64> {
+    let s = MethodKind::Cheb.build(None)?.spectrum(validate_sigma(sigma)?, 1)?;
+    let eta = s.eigenvalues[0];
+    Ok(C64::new(eta.re, eta.im.abs()))
+}
+
+/// The fixed-force frequency from a given viscous eigenvalue.
+pub fn fixed_force_from(c: ViscousCritical, eta_v: C64, beta: f64, sigma: f64, lam_w0: f64) -> Result<FixedForce> {
+    {
+        let fluid = Fluid::new(beta, finite("lam-w0", lam_w0)? / c.omega0)?;
         let eta_ve = fluid.to_viscoelastic(eta_v).physical;
         Ok(FixedForce {
             beta,
@@ -631,11 +667,21 @@ mod tests {
             let f = Fluid::new(beta, lambda).unwrap();
             let eta_v = C64::new(17.1, 203.4);
             let roots = f.to_viscoelastic(eta_v);
+            // The physical root maps back (the forward map is well conditioned there).
+            let back = f.to_viscous(roots.physical);
+            assert!(
+                (back - eta_v).norm() <= 1e-12 * eta_v.norm(),
+                "beta {beta}, lambda {lambda}: {back}"
+            );
+            // Both roots solve the quadratic to rounding relative to its terms (the
+            // forward map cancels at the second root, ~ -1/(beta lambda)).
             for z in [Some(roots.physical), roots.second].into_iter().flatten() {
-                let back = f.to_viscous(z);
+                let terms = [beta * lambda * z * z, z, -lambda * eta_v * z, -eta_v];
+                let residual: C64 = terms.iter().sum();
+                let scale: f64 = terms.iter().map(|t| t.norm()).sum();
                 assert!(
-                    (back - eta_v).norm() <= 1e-12 * eta_v.norm(),
-                    "beta {beta}, lambda {lambda}: {back}"
+                    residual.norm() <= 1e-14 * scale,
+                    "beta {beta}, lambda {lambda}: root {z}"
                 );
             }
         }

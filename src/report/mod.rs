@@ -3,4 +3,4 @@
 pub mod chart;
 pub mod table;
 
-pub use table::{claims_table, critical_table, spectrum_table};
+pub use table::{asymptotics_table, bifurcation_table, claims_table, critical_table, spectrum_table};

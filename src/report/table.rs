@@ -99,3 +99,73 @@ pub fn claims_table(verdicts: &[Verdict]) -> String {
     }
     format!("{t}\n{notes}")
 }
+
+/// The bifurcation curve: peak, folds, then every branch.
+pub fn bifurcation_table(c: &crate::viscoelastic::BifurcationCurve) -> String {
+    let mut out = format!(
+        "beta = {}: peak sigma/sigma0 = {:.10} at lambda omega0 = {:.10} (De = {:.10}, omega/omega0 = {:.10})\n",
+        c.beta, c.peak.sigma_over_sigma0, c.peak.lam_w0, c.peak.de, c.peak.omega_over_omega0
+    );
+    for f in &c.folds {
+        out.push_str(&format!(
+            "fold in lambda: lambda omega0 = {:.10}, sigma/sigma0 = {:.10}\n",
+            f.lam_w0, f.sigma_over_sigma0
+        ));
+    }
+    out.push_str(&format!("viscous eigenvalue: {} (tail {:.1e})\n", c.viscous, c.tail));
+    for (i, b) in c.branches.iter().enumerate() {
+        let mut t = table(vec!["lambda omega0", "sigma/sigma0", "omega/omega0", "De"]);
+        for p in b {
+            t.add_row(vec![
+                format!("{:.6e}", p.lam_w0),
+                format!("{:.10}", p.sigma_over_sigma0),
+                format!("{:.10}", p.omega_over_omega0),
+                format!("{:.6e}", p.de),
+            ]);
+        }
+        out.push_str(&format!("branch {}\n{t}\n", i + 1));
+    }
+    out
+}
+
+/// The asymptotic formulas against the numerical curve.
+pub fn asymptotics_table(a: &crate::asymptotics::Comparison) -> String {
+    let mut t = table(vec![
+        "lambda omega0",
+        "sigma/sigma0",
+        "asymptotic",
+        "omega/omega0",
+        "asymptotic",
+    ]);
+    for r in a.rows.iter().step_by(4) {
+        t.add_row(vec![
+            format!("{:.4e}", r.lam_w0),
+            format!("{:.8}", r.sigma_over_sigma0),
+            format!("{:.8}", r.sigma_over_sigma0_asym),
+            format!("{:.8}", r.omega_over_omega0),
+            format!("{:.8}", r.omega_over_omega0_asym),
+        ]);
+    }
+    let fp = a.frequency_peak.map_or("none (monotone)".to_string(), |p| {
+        format!("lambda omega0 = {:.6}", p.lam_w0)
+    });
+    format!(
+        "beta = {}\n{t}\nforce peak: numerical lambda omega0 = {:.6} (sigma/sigma0 = {:.8}); formula 1 ({:.8})\n\
+         frequency peak: numerical {fp}; formula {:.6}\n\
+         large lambda: omega/omega0 = {:.8} at the largest lambda; limit 1/beta = {:.8}\n\
+         two-Hopf interval upper end: printed 1 + (1-beta)/(2 a sigma0) = {:.8}; formula peak 1 + (1-beta) omega0/(2 a sigma0) = {:.8}; numerical peak {:.8}\n\
+         max |error| of the formulas over the curve: sigma/sigma0 {:.3e}, omega/omega0 {:.3e}\n",
+        a.beta,
+        a.force_peak.lam_w0,
+        a.force_peak.sigma_over_sigma0,
+        a.force_peak_asym.1,
+        a.frequency_peak_asym_lam_w0,
+        a.omega_large_lambda,
+        a.omega_large_lambda_limit,
+        a.two_hopf_printed,
+        a.two_hopf_formula_peak,
+        a.two_hopf_numerical,
+        a.max_sigma_error,
+        a.max_omega_error
+    )
+}
