@@ -6,16 +6,22 @@
 //! timestamps, no randomness, no hash-map iteration order).
 //!
 //! Conventions:
+//! - **Axes** ([`Axes`]): log-log, semi-log in y or in x, or linear.
 //! - **Log axes** show whole decades as major ticks labelled `1e-12` style (plain
-//!   `1`, `10`, `100`, `1000` when every label of the axis is one of those; at most
+//!   `0.01`, `0.1`, `1`, .., `1000` when every label of the axis is one of those; at most
 //!   about nine labels, thinned to every 2nd/3rd.. decade beyond), with light minor grid lines at 2..9 times each decade. The range
 //!   is padded a little around the data; when the data spans less than about one
 //!   decade it is widened to whole decades, so a single point or all-equal values
 //!   still give a readable axis.
-//! - **Zeros and bad values.** On a log axis an error of exactly `0` (the roundoff
+//! - **Linear axes** get 1-2-5 steps with 5 to 8 labelled ticks where such a step
+//!   exists (else the count nearest that), labels with a fixed number of decimals
+//!   (`0.0`, `0.5`, `1.0`), or `2.5e-6` style when all ticks are below 1e-3 or
+//!   reach 1e6; minor grid lines halfway between.
+//! - **Zeros and bad values.** On a log y axis an error of exactly `0` (the roundoff
 //!   floor) is *clamped* to [`ZERO_FLOOR`] = 1e-17 and drawn with a hollow marker;
 //!   a legend note says so. Negative or non-finite values (and, on a log x axis,
-//!   non-positive x) are *dropped*; the legend notes how many.
+//!   non-positive x) are *dropped*; the legend notes how many. On a linear axis
+//!   every finite value is kept.
 //! - **Colours** come from a fixed palette (Tableau 10, as in matplotlib) by series
 //!   index, cycling after ten; marker shapes cycle too, so lines stay distinguishable
 //!   in grey scale.
@@ -25,6 +31,14 @@
 //!   whose observed rate (least-squares fit of its unclamped points) is closest to
 //!   it: it passes a factor [`SLOPE_OFFSET`] = 2 above that series' first point (the
 //!   one of smallest x) and runs to the series' last x, clipped to the plot.
+//!   They need a log y axis: on [`Axes::SemiLogX`] / [`Axes::Linear`] they are an
+//!   error.
+//! - **Series styles** ([`SeriesStyle`]): line with markers (default), line only,
+//!   or markers only (highlighted points, drawn a little larger, on top of every
+//!   line). [`Series::with_color`] overrides the palette colour.
+//! - **Vertical lines** ([`Chart::vlines`]) are light-grey dashes across the plot,
+//!   under the data, each labelled above the plot frame (in up to three rows when
+//!   labels would overlap).
 //! - Points of a series are connected in the order given (for a work-precision
 //!   diagram: the order of the resolutions, not sorted by time).
 //! - The legend sits in its own column right of the plot, so it never hides data.
@@ -56,6 +70,8 @@ const PALETTE: [(u8, u8, u8); 10] = [
     (0x17, 0xbe, 0xcf),
 ];
 
+/// Marker radius in pixels (marker-only series: one more).
+const MARKER_R: i32 = 4;
 const FONT: &str = "sans-serif";
 const TITLE_SIZE: u32 = 22;
 const AXIS_DESC_SIZE: u32 = 17;
@@ -68,6 +84,15 @@ const SLOPE_COLOR: RGBColor = RGBColor(0x44, 0x44, 0x44);
 const DASH_TAG: RGBColor = RGBColor(0x44, 0x44, 0x45);
 const DASH_TAG_ATTR: &str = "stroke=\"#444445\"";
 const DASH_ATTR: &str = "stroke=\"#444444\" stroke-dasharray=\"9 6\"";
+/// Vertical guide lines: drawn in this tag colour, rewritten to a lighter grey dash.
+const VLINE_TAG: RGBColor = RGBColor(0x99, 0x99, 0x9a);
+const VLINE_TAG_ATTR: &str = "stroke=\"#99999A\"";
+const VLINE_ATTR: &str = "stroke=\"#999999\" stroke-dasharray=\"6 4\"";
+const VLINE_TEXT: RGBColor = RGBColor(0x55, 0x55, 0x55);
+/// Height of one row of vertical-line labels above the plot.
+const VLINE_ROW_H: u32 = TICK_SIZE + 4;
+/// At most this many rows of vertical-line labels (later ones overlap the last row).
+const VLINE_MAX_ROWS: usize = 3;
 const GRID_MAJOR: RGBColor = RGBColor(0xd8, 0xd8, 0xd8);
 const GRID_MINOR: RGBColor = RGBColor(0xf0, 0xf0, 0xf0);
 
@@ -77,19 +102,47 @@ pub fn series_color(index: usize) -> RGBColor {
     RGBColor(r, g, b)
 }
 
-/// One method: a line with markers.
+/// How a [`Series`] is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeriesStyle {
+    /// Points connected by a line, no markers (a single point still gets its marker).
+    Line,
+    /// Markers only, no connecting line: highlighted points on top of curves.
+    Markers,
+    /// A line with a marker at every point.
+    #[default]
+    LineAndMarkers,
+}
+
+/// One method (or curve, or set of highlighted points).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
+    pub style: SeriesStyle,
+    /// Overrides the palette colour of the series' index (e.g. red highlight dots).
+    pub color: Option<RGBColor>,
 }
 
 impl Series {
+    /// A line with markers, coloured by its index in the chart.
     pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Series {
             label: label.into(),
             points,
+            style: SeriesStyle::LineAndMarkers,
+            color: None,
         }
+    }
+
+    pub fn with_style(mut self, style: SeriesStyle) -> Self {
+        self.style = style;
+        self
+    }
+
+    pub fn with_color(mut self, color: RGBColor) -> Self {
+        self.color = Some(color);
+        self
     }
 }
 
@@ -120,7 +173,7 @@ impl ReferenceSlope {
     }
 }
 
-/// Axis scales. The y axis is logarithmic in both.
+/// Axis scales.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Axes {
     /// log x, log y: algebraic convergence, work-precision.
@@ -128,6 +181,22 @@ pub enum Axes {
     LogLog,
     /// linear x, log y: geometric convergence.
     SemiLogY,
+    /// log x, linear y: e.g. a quantity against a parameter spanning decades.
+    SemiLogX,
+    /// linear x, linear y.
+    Linear,
+}
+
+impl Axes {
+    /// Whether the x axis is logarithmic.
+    pub fn log_x(self) -> bool {
+        matches!(self, Axes::LogLog | Axes::SemiLogX)
+    }
+
+    /// Whether the y axis is logarithmic.
+    pub fn log_y(self) -> bool {
+        matches!(self, Axes::LogLog | Axes::SemiLogY)
+    }
 }
 
 /// A chart, rendered by [`Chart::to_svg`].
@@ -144,6 +213,11 @@ pub struct Chart {
     /// Highlight the Pareto front of all points (see [`pareto_front`]) as a wide
     /// translucent band under the series.
     pub mark_pareto: bool,
+    /// Vertical guide lines `(x, label)`, dashed grey across the plot, each labelled
+    /// above the plot frame (e.g. fold locations). They widen the x range to
+    /// include them; on a log x axis those at `x <= 0` (and any non-finite) are
+    /// omitted with a legend note.
+    pub vlines: Vec<(f64, String)>,
 }
 
 impl Default for Chart {
@@ -157,6 +231,7 @@ impl Default for Chart {
             slopes: Vec::new(),
             size: (900, 600),
             mark_pareto: false,
+            vlines: Vec::new(),
         }
     }
 }
@@ -192,6 +267,25 @@ pub fn work_precision_chart(title: impl Into<String>, series: Vec<Series>, mark_
         series,
         slopes: Vec::new(),
         mark_pareto,
+        ..Chart::default()
+    }
+}
+
+/// A general chart of curves: `series` on `axes` (no reference slopes, no Pareto
+/// front; set [`Chart::vlines`] and friends on the result as needed).
+pub fn line_chart(
+    title: impl Into<String>,
+    x_label: impl Into<String>,
+    y_label: impl Into<String>,
+    axes: Axes,
+    series: Vec<Series>,
+) -> Chart {
+    Chart {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        axes,
+        series,
         ..Chart::default()
     }
 }
@@ -240,7 +334,7 @@ struct Prepared {
 }
 
 fn prepare(chart: &Chart) -> Prepared {
-    let log_x = chart.axes == Axes::LogLog;
+    let (log_x, log_y) = (chart.axes.log_x(), chart.axes.log_y());
     let mut clamped = 0;
     let mut dropped = 0;
     let series = chart
@@ -255,7 +349,9 @@ fn prepare(chart: &Chart) -> Prepared {
                     } else {
                         x.is_finite().then_some(x)
                     };
-                    let py = if y == 0.0 {
+                    let py = if !log_y {
+                        y.is_finite().then_some((y, false))
+                    } else if y == 0.0 {
                         Some((ZERO_FLOOR.log10(), true))
                     } else {
                         (y.is_finite() && y > 0.0).then(|| (y.log10(), false))
@@ -290,6 +386,8 @@ struct AxisSpec {
     log: bool,
     /// Decimals of linear tick labels.
     decimals: usize,
+    /// Linear tick labels as `2.5e-6` (all ticks tiny or huge).
+    scientific: bool,
 }
 
 fn log_axis(values: impl Iterator<Item = f64>, default: (f64, f64)) -> AxisSpec {
@@ -330,45 +428,80 @@ fn log_axis(values: impl Iterator<Item = f64>, default: (f64, f64)) -> AxisSpec 
         minor,
         log: true,
         decimals: 0,
+        scientific: false,
     }
 }
 
+/// `n * 10^e` as the f64 nearest to that decimal (both operands exact for the
+/// magnitudes that occur, and IEEE division/multiplication round correctly), so
+/// tick values print without float noise.
+fn decimal(n: i64, e: i32) -> f64 {
+    if e >= 0 {
+        n as f64 * 10f64.powi(e)
+    } else {
+        n as f64 / 10f64.powi(-e)
+    }
+}
+
+/// Linear axis: a little padding around the data, then a 1-2-5 step giving 5 to 8
+/// labelled ticks where possible (else the count closest to that), minor grid
+/// lines halfway between.
 fn linear_axis(values: impl Iterator<Item = f64>, default: (f64, f64)) -> AxisSpec {
     let (min, max) = min_max(values).unwrap_or(default);
     let span = max - min;
     let pad = if span > 0.0 {
         0.05 * span
+    } else if min == 0.0 {
+        1.0
+    } else if min.abs() < 1.0 {
+        0.1 * min.abs()
     } else {
         (0.1 * min.abs()).max(1.0)
     };
     let (lo, hi) = (min - pad, max + pad);
-    let raw = (hi - lo) / 6.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|&s| s >= raw * (1.0 - 1e-12))
-        .unwrap_or(10.0 * mag);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
-    let major: Vec<f64> = (first..=last).map(|k| k as f64 * step).collect();
-    let minor: Vec<f64> = (first - 1..=last)
-        .map(|k| (k as f64 + 0.5) * step)
-        .filter(|&v| v >= lo && v <= hi)
-        .collect();
-    let decimals = if step >= 1.0 {
-        0
-    } else {
-        (-step.log10().floor()) as usize
-    };
-    AxisSpec {
+    let mut spec = AxisSpec {
         lo,
         hi,
-        major,
-        minor,
+        major: Vec::new(),
+        minor: Vec::new(),
         log: false,
-        decimals,
+        decimals: 0,
+        scientific: false,
+    };
+    if !(hi - lo).is_finite() || hi <= lo {
+        return spec;
     }
+    // Candidate steps m * 10^e around (hi - lo) / 6, smallest first.
+    let e0 = ((hi - lo) / 6.0).log10().floor() as i32;
+    let ticks = |m: i64, e: i32| -> (i64, i64) {
+        let step = decimal(m, e);
+        ((lo / step).ceil() as i64, (hi / step).floor() as i64)
+    };
+    // Prefer 5..=8 ticks, then a count close to 6.5; ties go to the larger step
+    // (fewer, less crowded labels).
+    let mut best: Option<(i64, i32, (bool, f64))> = None;
+    for e in e0 - 1..=e0 + 2 {
+        for m in [1, 2, 5] {
+            let (first, last) = ticks(m, e);
+            let count = (last - first + 1) as f64;
+            let key = (!(5.0..=8.0).contains(&count), (count - 6.5).abs());
+            if best.is_none_or(|(_, _, b)| key <= b) {
+                best = Some((m, e, key));
+            }
+        }
+    }
+    let Some((m, e, _)) = best else { return spec };
+    let (first, last) = ticks(m, e);
+    spec.major = (first..=last).map(|k| decimal(k * m, e)).collect();
+    // Halfway points: (2k + 1) m / 2 * 10^e = (2k + 1) * 5m * 10^(e - 1).
+    spec.minor = (first - 1..=last)
+        .map(|k| decimal((2 * k + 1) * 5 * m, e - 1))
+        .filter(|&v| v >= lo && v <= hi)
+        .collect();
+    spec.decimals = (-e).max(0) as usize;
+    let biggest = spec.major.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    spec.scientific = biggest >= 1e6 || (biggest > 0.0 && biggest < 1e-3);
+    spec
 }
 
 /// An [`AxisSpec`] as a plotters coordinate: linear map of `[lo, hi]`, major
@@ -411,11 +544,17 @@ impl AxisSpec {
     fn label(&self, v: f64) -> String {
         if self.log {
             let e = v.round() as i64;
-            let plain = self.major.iter().all(|&m| (0.0..=3.0).contains(&m));
+            let plain = self.major.iter().all(|&m| (-2.0..=3.0).contains(&m));
             if plain {
-                format!("{}", 10i64.pow(e.clamp(0, 3) as u32))
+                format!("{}", decimal(1, e.clamp(-2, 3) as i32))
             } else {
                 format!("1e{e}")
+            }
+        } else if self.scientific {
+            if v == 0.0 {
+                "0".into()
+            } else {
+                format!("{v:e}")
             }
         } else {
             let s = format!("{:.*}", self.decimals, v);
@@ -548,8 +687,8 @@ fn draw_marker<DB: DrawingBackend>(
     c: (i32, i32),
     color: RGBColor,
     filled: bool,
+    r: i32,
 ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let r = 4;
     let stroke = color.stroke_width(2);
     match m {
         Marker::Circle => {
@@ -572,6 +711,60 @@ fn draw_marker<DB: DrawingBackend>(
             }
         }
     }
+}
+
+/// Rate of a reference slope in plot coordinates (`None`: invalid order, or no
+/// log y axis).
+fn slope_rate(axes: Axes, order: f64) -> Option<f64> {
+    match axes {
+        Axes::LogLog => order.is_finite().then_some(order),
+        Axes::SemiLogY => (order.is_finite() && order > 0.0).then(|| order.log10()),
+        Axes::SemiLogX | Axes::Linear => None,
+    }
+}
+
+/// A vertical-line label placed above the plot frame.
+struct VLineLabel {
+    text: String,
+    /// Pixel x the text is centred on.
+    center: i32,
+    /// 0 = the row nearest the frame.
+    row: usize,
+}
+
+/// Labels centred on their lines (kept inside the image), in the lowest row where
+/// they do not overlap an earlier label; lines are taken left to right.
+fn layout_vline_labels(
+    vlines: &[(f64, &str)],
+    x_axis: &AxisSpec,
+    frame_x0: i32,
+    frame_w: i32,
+    image_w: i32,
+) -> Vec<VLineLabel> {
+    let mut order: Vec<usize> = (0..vlines.len()).filter(|&i| !vlines[i].1.is_empty()).collect();
+    order.sort_by(|&a, &b| vlines[a].0.total_cmp(&vlines[b].0).then(a.cmp(&b)));
+    let mut row_end: Vec<i32> = Vec::new();
+    let mut out = Vec::new();
+    for i in order {
+        let (x, label) = vlines[i];
+        let text = fit_text(label, (frame_w as u32 / 2).max(60), TICK_SIZE);
+        let tw = text_width(&text, TICK_SIZE) as i32;
+        let cx = frame_x0 + KeyedAxis(x_axis).map(&x, (0, frame_w));
+        let left = (cx - tw / 2).clamp(2, (image_w - tw - 2).max(2));
+        let center = left + tw / 2;
+        let row = row_end
+            .iter()
+            .position(|&end| left > end + 8)
+            .unwrap_or(row_end.len())
+            .min(VLINE_MAX_ROWS - 1);
+        if row == row_end.len() {
+            row_end.push(left + tw);
+        } else {
+            row_end[row] = row_end[row].max(left + tw);
+        }
+        out.push(VLineLabel { text, center, row });
+    }
+    out
 }
 
 /// Legend entry kinds.
@@ -612,22 +805,42 @@ impl Chart {
     /// Render to an SVG document (deterministic: same chart, same bytes).
     pub fn to_svg(&self) -> Result<String> {
         for s in &self.slopes {
-            let ok = s.order.is_finite() && (self.axes == Axes::LogLog || s.order > 0.0);
-            if !ok {
+            if slope_rate(self.axes, s.order).is_none() {
                 return Err(Error::InvalidParameter {
                     name: "reference slope order",
                     value: s.order,
-                    reason: "must be finite (and a base rho > 0 on semi-log axes)".into(),
+                    reason: "must be finite (and a base rho > 0 on semi-log axes); \
+                             reference slopes need a log y axis (LogLog or SemiLogY)"
+                        .into(),
                 });
             }
         }
         let prepared = prepare(self);
         let all = || prepared.series.iter().flatten();
-        let x_axis = match self.axes {
-            Axes::LogLog => log_axis(all().map(|p| p.x), (0.0, 3.0)),
-            Axes::SemiLogY => linear_axis(all().map(|p| p.x), (0.0, 100.0)),
+        // Vertical guides in plot coordinates, with their labels.
+        let vlines: Vec<(f64, &str)> = self
+            .vlines
+            .iter()
+            .filter_map(|(x, label)| {
+                let px = if self.axes.log_x() {
+                    (x.is_finite() && *x > 0.0).then(|| x.log10())
+                } else {
+                    x.is_finite().then_some(*x)
+                };
+                px.map(|px| (px, label.as_str()))
+            })
+            .collect();
+        let xs = || all().map(|p| p.x).chain(vlines.iter().map(|v| v.0));
+        let x_axis = if self.axes.log_x() {
+            log_axis(xs(), (0.0, 3.0))
+        } else {
+            linear_axis(xs(), (0.0, 100.0))
         };
-        let y_axis = log_axis(all().map(|p| p.y), (-16.0, 0.0));
+        let y_axis = if self.axes.log_y() {
+            log_axis(all().map(|p| p.y), (-16.0, 0.0))
+        } else {
+            linear_axis(all().map(|p| p.y), (0.0, 1.0))
+        };
 
         // Legend entries.
         let mut legend = Vec::new();
@@ -649,13 +862,18 @@ impl Chart {
             legend.push(LegendEntry::ClampNote);
         }
         if prepared.dropped > 0 {
-            let what = if self.axes == Axes::LogLog {
-                "x or y not positive, or not finite"
-            } else {
-                "y negative or not finite"
+            let what = match self.axes {
+                Axes::LogLog => "x or y not positive, or not finite",
+                Axes::SemiLogY => "y negative or not finite",
+                Axes::SemiLogX => "x not positive, or not finite",
+                Axes::Linear => "not finite",
             };
             legend.push(LegendEntry::Note(format!("{} point(s) omitted", prepared.dropped)));
             legend.push(LegendEntry::Note(format!("({what})")));
+        }
+        if vlines.len() < self.vlines.len() {
+            let n = self.vlines.len() - vlines.len();
+            legend.push(LegendEntry::Note(format!("{n} vertical line(s) omitted")));
         }
         let clamp_note = format!("hollow: error = 0, at {ZERO_FLOOR:e}");
         let entry_text = |e: &LegendEntry| -> String {
@@ -704,13 +922,21 @@ impl Chart {
                 .map(|&v| text_width(&y_axis.label(v), TICK_SIZE))
                 .max()
                 .unwrap_or(0);
+            let y_area_w = y_label_w + AXIS_DESC_SIZE + 20;
+            // Vertical-line labels go above the plot frame, in rows so they do not
+            // overlap; the frame's pixel span is known before building the chart.
+            let (margin_left, margin_right) = (10u32, 16u32);
+            let frame_x0 = plot_area.get_base_pixel().0 + (margin_left + y_area_w) as i32;
+            let frame_w = (plot_area.dim_in_pixel().0 as i32 - (margin_left + margin_right + y_area_w) as i32).max(1);
+            let vlabels = layout_vline_labels(&vlines, &x_axis, frame_x0, frame_w, w as i32);
+            let rows = vlabels.iter().map(|l| l.row + 1).max().unwrap_or(0) as u32;
             let mut chart = ChartBuilder::on(&plot_area)
-                .margin_top(6)
-                .margin_right(16)
-                .margin_left(10)
+                .margin_top(6 + rows * VLINE_ROW_H)
+                .margin_right(margin_right)
+                .margin_left(margin_left)
                 .margin_bottom(8)
                 .x_label_area_size(TICK_SIZE + AXIS_DESC_SIZE + 22)
-                .y_label_area_size(y_label_w + AXIS_DESC_SIZE + 20)
+                .y_label_area_size(y_area_w)
                 .build_cartesian_2d(x_range, y_range)
                 .map_err(render_error)?;
             let x_fmt = |v: &f64| x_axis.label(*v);
@@ -729,6 +955,28 @@ impl Chart {
                 .draw()
                 .map_err(render_error)?;
 
+            // Vertical guides, under the data.
+            for &(x, _) in &vlines {
+                chart
+                    .draw_series(LineSeries::new(
+                        [(x, y_axis.lo), (x, y_axis.hi)],
+                        VLINE_TAG.stroke_width(2),
+                    ))
+                    .map_err(render_error)?;
+            }
+            let vlabel_style = TextStyle::from((FONT, TICK_SIZE).into_font())
+                .pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Bottom,
+                ))
+                .color(&VLINE_TEXT);
+            let frame_top = chart.backend_coord(&(x_axis.lo, y_axis.hi)).1;
+            for l in &vlabels {
+                let y = frame_top - 3 - l.row as i32 * VLINE_ROW_H as i32;
+                root.draw(&Text::new(l.text.clone(), (l.center, y), vlabel_style.clone()))
+                    .map_err(render_error)?;
+            }
+
             // Pareto band, under everything else.
             if self.mark_pareto {
                 let pts: Vec<(f64, f64)> = all().map(|p| (p.x, p.y)).collect();
@@ -746,9 +994,8 @@ impl Chart {
 
             // Reference slopes.
             for s in &self.slopes {
-                let rate = match self.axes {
-                    Axes::LogLog => s.order,
-                    Axes::SemiLogY => s.order.log10(),
+                let Some(rate) = slope_rate(self.axes, s.order) else {
+                    continue;
                 };
                 if let Some(seg) = guide_line(rate, &prepared).and_then(|g| clip_guide(&g, &x_axis, &y_axis)) {
                     chart
@@ -759,19 +1006,25 @@ impl Chart {
 
             // Series: lines, then markers on top (in pixel space, on the root area).
             for (i, pts) in prepared.series.iter().enumerate() {
-                let color = series_color(i);
-                if pts.len() >= 2 {
+                if pts.len() >= 2 && self.series[i].style != SeriesStyle::Markers {
                     chart
-                        .draw_series(LineSeries::new(pts.iter().map(|p| (p.x, p.y)), color.stroke_width(2)))
+                        .draw_series(LineSeries::new(
+                            pts.iter().map(|p| (p.x, p.y)),
+                            self.color_of(i).stroke_width(2),
+                        ))
                         .map_err(render_error)?;
                 }
             }
             for (i, pts) in prepared.series.iter().enumerate() {
-                let color = series_color(i);
+                if self.series[i].style == SeriesStyle::Line && pts.len() >= 2 {
+                    continue;
+                }
+                let color = self.color_of(i);
                 let m = MARKERS[i % MARKERS.len()];
+                let r = self.marker_radius(i);
                 for p in pts {
                     let c = chart.backend_coord(&(p.x, p.y));
-                    draw_marker(&root, m, c, color, !p.clamped).map_err(render_error)?;
+                    draw_marker(&root, m, c, color, !p.clamped, r).map_err(render_error)?;
                 }
             }
 
@@ -792,12 +1045,17 @@ impl Chart {
                 let text_pos = (x1 + 8, y);
                 match e {
                     LegendEntry::Series(i, _) => {
-                        let color = series_color(*i);
-                        legend_area
-                            .draw(&PathElement::new(vec![(x0, y), (x1, y)], color.stroke_width(2)))
-                            .map_err(render_error)?;
-                        draw_marker(&root, MARKERS[i % MARKERS.len()], (ox + xm, oy + y), color, true)
-                            .map_err(render_error)?;
+                        let color = self.color_of(*i);
+                        let style = self.series[*i].style;
+                        if style != SeriesStyle::Markers {
+                            legend_area
+                                .draw(&PathElement::new(vec![(x0, y), (x1, y)], color.stroke_width(2)))
+                                .map_err(render_error)?;
+                        }
+                        if style != SeriesStyle::Line {
+                            let (m, r) = (MARKERS[i % MARKERS.len()], self.marker_radius(*i));
+                            draw_marker(&root, m, (ox + xm, oy + y), color, true, r).map_err(render_error)?;
+                        }
                     }
                     LegendEntry::Slope(_) => {
                         legend_area
@@ -813,7 +1071,7 @@ impl Chart {
                             .map_err(render_error)?;
                     }
                     LegendEntry::ClampNote => {
-                        draw_marker(&root, Marker::Circle, (ox + xm, oy + y), SLOPE_COLOR, false)
+                        draw_marker(&root, Marker::Circle, (ox + xm, oy + y), SLOPE_COLOR, false, MARKER_R)
                             .map_err(render_error)?;
                     }
                     LegendEntry::Note(_) => {}
@@ -838,7 +1096,23 @@ impl Chart {
             }
             root.present().map_err(render_error)?;
         }
-        Ok(svg.replace(DASH_TAG_ATTR, DASH_ATTR))
+        Ok(svg
+            .replace(DASH_TAG_ATTR, DASH_ATTR)
+            .replace(VLINE_TAG_ATTR, VLINE_ATTR))
+    }
+
+    /// Marker radius of series `i`: highlight points (marker-only) a little larger.
+    fn marker_radius(&self, i: usize) -> i32 {
+        if self.series[i].style == SeriesStyle::Markers {
+            MARKER_R + 1
+        } else {
+            MARKER_R
+        }
+    }
+
+    /// Colour of series `i`: its override, else the palette's.
+    fn color_of(&self, i: usize) -> RGBColor {
+        self.series[i].color.unwrap_or_else(|| series_color(i))
     }
 
     /// Render and write to `path`, creating parent directories.
@@ -975,7 +1249,7 @@ mod tests {
 
     #[test]
     fn empty_single_and_equal_do_not_panic() {
-        for axes in [Axes::LogLog, Axes::SemiLogY] {
+        for axes in [Axes::LogLog, Axes::SemiLogY, Axes::SemiLogX, Axes::Linear] {
             let cases = vec![
                 vec![],
                 vec![Series::new("empty", vec![])],
@@ -985,7 +1259,11 @@ mod tests {
                 vec![Series::new("bad", vec![(f64::INFINITY, -1.0)])],
             ];
             for series in cases {
-                let slopes = vec![ReferenceSlope::new(2.0, "guide")];
+                let slopes = if axes.log_y() {
+                    vec![ReferenceSlope::new(2.0, "guide")]
+                } else {
+                    vec![]
+                };
                 let c = convergence_chart("edge", axes, series.clone(), slopes);
                 let svg = c.to_svg().unwrap();
                 assert!(svg.starts_with("<svg"));
@@ -1060,11 +1338,218 @@ mod tests {
         std::fs::remove_file(&file).unwrap();
     }
 
+    /// SemiLogX: two curves against lambda*omega0, highlighted fold points, fold lines.
+    fn semilogx_demo() -> Chart {
+        let xs: Vec<f64> = (0..=200).map(|k| 10f64.powf(-2.0 + 4.0 * k as f64 / 200.0)).collect();
+        let f = |x: f64| 1.0 + 0.8 * (x.log10() * 1.3).sin() - 0.1 * x.log10();
+        let g = |x: f64| 0.4 * (1.0 + x.log10()).tanh() - 0.3;
+        let folds = [0.3, 8.0];
+        let mut c = line_chart(
+            "Eigenvalue branches against lambda*omega0",
+            "lambda*omega0",
+            "Re eta",
+            Axes::SemiLogX,
+            vec![
+                Series::new("branch 1", xs.iter().map(|&x| (x, f(x))).collect()).with_style(SeriesStyle::Line),
+                Series::new("branch 2", xs.iter().map(|&x| (x, g(x))).collect()).with_style(SeriesStyle::Line),
+                Series::new(
+                    "folds and crossing",
+                    vec![(folds[0], f(folds[0])), (folds[1], f(folds[1])), (1.0, g(1.0))],
+                )
+                .with_style(SeriesStyle::Markers)
+                .with_color(series_color(3)),
+            ],
+        );
+        c.vlines = vec![
+            (folds[0], "fold A, lambda*omega0 = 0.3".into()),
+            (folds[1], "fold B, lambda*omega0 = 8".into()),
+        ];
+        c
+    }
+
+    #[test]
+    fn new_axes_deterministic() {
+        for axes in [Axes::SemiLogX, Axes::Linear] {
+            let mk = || {
+                let mut c = semilogx_demo();
+                c.axes = axes;
+                c.to_svg().unwrap()
+            };
+            assert_eq!(mk(), mk());
+        }
+    }
+
+    #[test]
+    fn linear_ticks_are_clean_decimals() {
+        let ranges = [
+            (0.0, 1.0),
+            (0.1, 0.7),
+            (-0.3, 0.3),
+            (0.0, 0.33),
+            (1.0, 48.0),
+            (-7.3, 12.9),
+            (1e-9, 7e-9),
+            (2.5e6, 9.1e6),
+            (100.0, 100.2),
+            (0.987, 1.013),
+            (5.0, 5.0),
+            (0.0, 0.0),
+            (-1e-4, 3e-4),
+        ];
+        for (a, b) in ranges {
+            let ax = linear_axis([a, b].into_iter(), (0.0, 1.0));
+            let n = ax.major.len();
+            assert!((4..=9).contains(&n), "{a}..{b}: {n} ticks {:?}", ax.major);
+            for &v in &ax.major {
+                assert!(v >= ax.lo && v <= ax.hi);
+                let l = ax.label(v);
+                assert!(l.len() <= 8, "{a}..{b}: label {l:?}");
+                assert!(!l.contains("0000") && !l.contains("9999"), "{a}..{b}: label {l:?}");
+                let parsed: f64 = l.parse().unwrap();
+                assert!((parsed - v).abs() <= 1e-9 * v.abs().max(1e-300), "{l} vs {v}");
+            }
+            let labels: Vec<String> = ax.major.iter().map(|&v| ax.label(v)).collect();
+            let mut dedup = labels.clone();
+            dedup.dedup();
+            assert_eq!(dedup, labels, "{a}..{b}: repeated labels");
+        }
+        let ax = linear_axis([0.0, 0.7].into_iter(), (0.0, 1.0));
+        let labels: Vec<String> = ax.major.iter().map(|&v| ax.label(v)).collect();
+        assert_eq!(labels, ["0.0", "0.1", "0.2", "0.3", "0.4", "0.5", "0.6", "0.7"]);
+        let svg = line_chart(
+            "lin",
+            "x",
+            "y",
+            Axes::Linear,
+            vec![Series::new("s", vec![(0.0, 0.1), (0.3, 0.2), (0.6, 0.35)])],
+        )
+        .to_svg()
+        .unwrap();
+        let texts = text_elements(&svg);
+        assert!(texts.iter().any(|t| t == "0.3"), "{texts:?}");
+        assert!(!svg.contains("0000000"), "float noise in labels");
+        // Log axes within 0.01..1000 are labelled plainly.
+        let log = log_axis([-2.0, 2.0].into_iter(), (0.0, 1.0));
+        let labels: Vec<String> = log.major.iter().map(|&v| log.label(v)).collect();
+        assert_eq!(labels, ["0.01", "0.1", "1", "10", "100"]);
+    }
+
+    #[test]
+    fn semilogx_drops_non_positive_x_linear_keeps_finite() {
+        let series = vec![Series::new(
+            "s",
+            vec![(0.0, 1.0), (-1.0, 2.0), (1.0, -3.0), (10.0, 0.0), (100.0, f64::NAN)],
+        )];
+        let c = line_chart("semilogx", "x", "y", Axes::SemiLogX, series.clone());
+        let p = prepare(&c);
+        assert_eq!(p.series[0].len(), 2);
+        assert_eq!((p.dropped, p.clamped), (3, 0));
+        assert_eq!(p.series[0][0].x, 0.0); // log10(1)
+        assert_eq!(p.series[0][0].y, -3.0); // y stays linear, negatives kept
+        let texts = text_elements(&c.to_svg().unwrap());
+        assert!(texts.iter().any(|t| t == "3 point(s) omitted"), "{texts:?}");
+        assert!(
+            texts.iter().any(|t| t == "(x not positive, or not finite)"),
+            "{texts:?}"
+        );
+        assert!(!texts.iter().any(|t| t.starts_with("hollow")), "{texts:?}");
+        let lin = line_chart("lin", "x", "y", Axes::Linear, series);
+        let p = prepare(&lin);
+        assert_eq!((p.series[0].len(), p.dropped), (4, 1));
+        // Reference slopes need a log y axis.
+        let mut bad = lin.clone();
+        bad.slopes = vec![ReferenceSlope::algebraic(2.0)];
+        assert!(matches!(bad.to_svg(), Err(Error::InvalidParameter { .. })));
+        // Edge cases on the new axes do not panic.
+        for axes in [Axes::SemiLogX, Axes::Linear] {
+            for pts in [
+                vec![],
+                vec![(3.0, 5.0)],
+                vec![(3.0, 0.0), (3.0, 0.0)],
+                vec![(1e300, -1e300)],
+            ] {
+                let mut c = line_chart("e", "x", "y", axes, vec![Series::new("s", pts)]);
+                c.vlines = vec![(-1.0, "neg".into()), (f64::NAN, "nan".into())];
+                let svg = c.to_svg().unwrap();
+                assert!(!svg.contains("NaN") && !svg.contains("inf"));
+            }
+        }
+    }
+
+    #[test]
+    fn marker_only_series_has_no_polyline() {
+        let color = "#D62728";
+        let pts = vec![(1.0, 2.0), (2.0, 3.0), (3.0, 1.0)];
+        let markers = Series::new("dots", pts.clone())
+            .with_style(SeriesStyle::Markers)
+            .with_color(series_color(3));
+        let svg = line_chart("m", "x", "y", Axes::Linear, vec![markers]).to_svg().unwrap();
+        let polylines_in = |svg: &str| {
+            svg.split('<')
+                .filter(|e| e.starts_with("polyline") && e.to_uppercase().contains(color))
+                .count()
+        };
+        assert_eq!(polylines_in(&svg), 0, "{svg}");
+        // Filled circles: three points and the legend sample.
+        assert_eq!(
+            svg.split('<')
+                .filter(|e| e.starts_with("circle") && e.to_uppercase().contains(color))
+                .count(),
+            4
+        );
+        // The same series as a line: a polyline in the plot and one in the legend.
+        let line = Series::new("line", pts).with_color(series_color(3));
+        let svg = line_chart("m", "x", "y", Axes::Linear, vec![line]).to_svg().unwrap();
+        assert_eq!(polylines_in(&svg), 2);
+    }
+
+    #[test]
+    fn vlines_are_drawn_dashed_and_labelled() {
+        let c = semilogx_demo();
+        let svg = c.to_svg().unwrap();
+        let texts = text_elements(&svg);
+        for want in [
+            "fold A, lambda*omega0 = 0.3",
+            "fold B, lambda*omega0 = 8",
+            "0.01",
+            "100",
+            "branch 1",
+        ] {
+            assert!(texts.iter().any(|t| t == want), "missing {want} in {texts:?}");
+        }
+        assert_eq!(svg.matches(VLINE_ATTR).count(), 2);
+        assert!(!svg.contains("#99999A"));
+        // A vline outside the data widens the x range; one at x <= 0 on a log axis is noted.
+        let mut wide = c.clone();
+        wide.vlines = vec![(1e4, "far".into()), (0.0, "zero".into())];
+        let svg = wide.to_svg().unwrap();
+        let texts = text_elements(&svg);
+        assert!(texts.iter().any(|t| t == "1e4"), "{texts:?}");
+        assert!(texts.iter().any(|t| t == "1 vertical line(s) omitted"), "{texts:?}");
+        assert!(!texts.iter().any(|t| t == "zero"), "{texts:?}");
+        // Close vlines: labels go to separate rows (distinct y).
+        let mut close = c.clone();
+        close.vlines = vec![(1.0, "first long label".into()), (1.1, "second long label".into())];
+        let svg = close.to_svg().unwrap();
+        let ys: Vec<&str> = svg
+            .split("<text")
+            .filter(|t| t.contains("long label"))
+            .filter_map(|t| t.split("y=\"").nth(1)?.split('"').next())
+            .collect();
+        assert_eq!(ys.len(), 2);
+        assert_ne!(ys[0], ys[1]);
+    }
+
     /// Writes demo charts to /tmp for looking at (`cargo test chart -- --ignored`).
     #[test]
     #[ignore]
     fn demo_svgs() {
         algebraic_demo().write(Path::new("/tmp/chart_demo.svg")).unwrap();
+        semilogx_demo().write(Path::new("/tmp/chart2_demo.svg")).unwrap();
+        let mut lin = semilogx_demo();
+        lin.axes = Axes::Linear;
+        lin.title = "Linear axes".into();
+        lin.write(Path::new("/tmp/chart2_demo_linear.svg")).unwrap();
         let pts: Vec<(f64, f64)> = (1..=12)
             .map(|k| (4.0 * k as f64, if k > 9 { 0.0 } else { 1.8f64.powi(-4 * k) }))
             .collect();
