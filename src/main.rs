@@ -127,6 +127,11 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Redraws the paper's figures of Sec. 3 and 4.1 from the linear analysis (SVG + CSV).
+    Figures {
+        #[arg(long, default_value = "verification/paper_figures")]
+        out: PathBuf,
+    },
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference {
         #[arg(long, default_value = "verification/references.toml")]
@@ -329,6 +334,11 @@ fn run(cli: Cli) -> Result<(), Error> {
                 );
             } else {
                 print!("{}", report::asymptotics_table(&table));
+            }
+        }
+        Command::Figures { out } => {
+            for f in follower::figures::write_all(&out)? {
+                println!("wrote {}", out.join(f).display());
             }
         }
         Command::Reference { out, bits } => {

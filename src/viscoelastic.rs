@@ -301,7 +301,7 @@ impl ViscousBranch {
                 a = s;
             }
             let mut next = s - f / dr;
-            if !(next > a && next < b) || !next.is_finite() {
+            if !(next > a && next < b && next.is_finite()) {
                 next = 0.5 * (a + b);
             }
             if (next - s).abs() <= 1e-15 * s || b - a <= 1e-15 * s {
@@ -425,6 +425,27 @@ impl ViscousBranch {
         Ok(None)
     }
 
+    /// The bifurcation points at a fixed force: `g(De) = r(sigma)` is the quadratic
+    /// `beta r De^2 - (1-beta) De + r = 0`, with roots (smaller one without
+    /// cancellation as `c/q`) whose product is `1/beta`. None above the peak, one
+    /// (double) at it, two below it (the two-Hopf interval of Sec. 3.3.2).
+    pub fn points_at_sigma(&self, beta: f64, sigma: f64) -> Result<Vec<BifurcationPoint>> {
+        validate_beta(beta)?;
+        let (r, _, eta, _) = self.ratio(sigma)?;
+        let (a, b, c) = (beta * r, -(1.0 - beta), r);
+        let disc = b * b - 4.0 * a * c;
+        if disc < 0.0 || r <= 0.0 {
+            return Ok(Vec::new());
+        }
+        let q = -0.5 * (b - disc.sqrt());
+        let mut des = vec![c / q, q / a];
+        des.dedup();
+        Ok(des
+            .into_iter()
+            .map(|de| self.point(sigma, eta.im / h(beta, de).0, de))
+            .collect())
+    }
+
     /// The maximum critical force: `De = 1/sqrt(beta)` exactly (module docs).
     pub fn peak(&self, beta: f64) -> Result<BifurcationPoint> {
         self.point_at_de(beta, 1.0 / beta.sqrt())
@@ -463,7 +484,7 @@ impl ViscousBranch {
             });
         }
         finite("lam-w0-max", lam_w0_max)?;
-        if lam_w0_max <= 0.0 || points < 8 || points > 100_000 {
+        if lam_w0_max <= 0.0 || !(8..=100_000).contains(&points) {
             return Err(Error::InvalidParameter {
                 name: "points",
                 value: points as f64,

@@ -145,3 +145,72 @@ fn converge_rejects_bad_ladders_and_quantities() {
         "unknown quantity",
     );
 }
+
+#[test]
+fn bifurcation_json_follows_the_contract() {
+    let (ok, out, err) = follower(&["bifurcation", "--beta", "0.1", "--points", "40", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["beta"], 0.1);
+    let branches = v["branches"].as_array().unwrap();
+    assert_eq!(branches.len(), 3, "beta = 0.1 folds twice in lambda");
+    for key in [
+        "lam",
+        "lam_w0",
+        "sigma",
+        "sigma_over_sigma0",
+        "omega",
+        "omega_over_omega0",
+        "de",
+    ] {
+        assert!(branches[0][0][key].is_f64(), "{key}");
+    }
+    for key in ["lam_w0", "sigma_over_sigma0", "omega_over_omega0", "de"] {
+        assert!(v["peak"][key].is_f64(), "{key}");
+    }
+    assert_eq!(v["folds"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn bad_viscoelastic_input_is_rejected() {
+    fails_cleanly(&["bifurcation", "--beta", "0"], "beta");
+    fails_cleanly(&["bifurcation", "--beta", "1.2"], "beta");
+    fails_cleanly(&["bifurcation", "--beta", "nan"], "beta");
+    fails_cleanly(
+        &[
+            "frequency",
+            "--beta",
+            "0.5",
+            "--sigma-over-sigma0",
+            "5",
+            "--lam-w0",
+            "1",
+        ],
+        "second crossing",
+    );
+    fails_cleanly(
+        &[
+            "frequency",
+            "--beta",
+            "0.5",
+            "--sigma-over-sigma0",
+            "1.1",
+            "--lam-w0",
+            "-1",
+        ],
+        "lambda",
+    );
+    fails_cleanly(&["asymptotics", "--beta", "-0.5"], "beta");
+    let (ok, out, _) = follower(&[
+        "frequency",
+        "--beta",
+        "0.5",
+        "--sigma-over-sigma0",
+        "5",
+        "--lam-w0",
+        "1",
+        "--beyond-second-crossing",
+        "--json",
+    ]);
+    assert!(ok && out.contains("omega_ratio"));
+}

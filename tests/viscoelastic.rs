@@ -254,3 +254,20 @@ fn bad_viscoelastic_input_is_an_error() {
     assert!(direct_bifurcation(Fluid::new(0.5, 0.01).unwrap(), f64::NAN, 191.0).is_err());
     let _ = C64::new(0.0, 0.0);
 }
+
+#[test]
+fn two_bifurcation_points_at_1_01_sigma0_for_beta_0_95() {
+    // Paper Fig. asym_sigma_freq: "the two red dots mark the bifurcation points ... for
+    // sigma = 1.01 sigma0"; the higher relaxation time has the higher frequency.
+    let c = branch().critical;
+    let dots = branch().points_at_sigma(0.95, 1.01 * c.sigma0).unwrap();
+    assert_eq!(dots.len(), 2);
+    assert!(dots[0].lam < dots[1].lam && dots[0].omega < dots[1].omega);
+    for p in &dots {
+        let (s, w) = direct_bifurcation(Fluid::new(0.95, p.lam).unwrap(), p.sigma, p.omega).unwrap();
+        assert!(((s - p.sigma) / p.sigma).abs() < 1e-9 && ((w - p.omega) / p.omega).abs() < 1e-9);
+    }
+    // Above the peak there is none.
+    let top = branch().peak(0.95).unwrap().sigma;
+    assert!(branch().points_at_sigma(0.95, 1.001 * top).unwrap().is_empty());
+}
