@@ -15,7 +15,7 @@
 //! while each eigenvalue alone is only `O(sqrt eps)` accurate there. Shooting
 //! overrides both with direct Newton on `D(i omega, sigma) = 0` and `D = D_eta = 0`.
 
-use crate::methods::{Convergence, Method};
+use crate::methods::{Convergence, Method, MethodKind};
 use crate::problem::{no_convergence, validate_sigma_range, Error, Result};
 use crate::spectrum::{is_real, serialize_complex};
 use num_complex::Complex64 as C64;
@@ -428,6 +428,54 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     }
     points.error_estimate = how;
     Ok(())
+}
+
+/// The critical points of every method: shooting and Chebyshev scan the sigma range
+/// themselves; the finite-difference methods are polished from Chebyshev's points
+/// (a scan at their default N would cost seconds and find the same events). Each
+/// value is the method's own: the seed only selects which root its Newton finds.
+pub fn critical_points_all_methods() -> Result<Vec<CriticalPoints>> {
+    let scan = ScanOptions::default();
+    let mut out = Vec::new();
+    let mut cheb_points = None;
+    for kind in MethodKind::ALL {
+        let method = kind.build(None)?;
+        let mut points = match (kind, &cheb_points) {
+            (MethodKind::Fd2 | MethodKind::Fd4, Some(seeds)) => polish_from(method.as_ref(), seeds)?,
+            _ => find_critical(method.as_ref(), &scan)?,
+        };
+        estimate_errors(method.as_ref(), &mut points)?;
+        if kind == MethodKind::Cheb {
+            cheb_points = Some(points.clone());
+        }
+        out.push(points);
+    }
+    Ok(out)
+}
+
+/// Re-polishes another method's critical points with `method`.
+fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<CriticalPoints> {
+    let hopf = seeds
+        .hopf
+        .iter()
+        .map(|h| method.polish_hopf(h.sigma, h.omega))
+        .collect::<Result<Vec<_>>>()?;
+    let exceptional = seeds
+        .exceptional
+        .iter()
+        .map(|e| {
+            let w = 0.5;
+            method.polish_exceptional((e.sigma - w, e.sigma + w), e.eta, 4)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(CriticalPoints {
+        method: method.name().into(),
+        n: method.resolution(),
+        hopf,
+        exceptional,
+        error_estimate: "none".into(),
+        ..seeds.clone()
+    })
 }
 
 #[cfg(test)]

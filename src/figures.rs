@@ -49,6 +49,65 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
         Ok(())
     };
 
+    // Fig. viscous_eig (a, b, c): one cheb spectrum per sigma on [0, 200].
+    let cheb = crate::methods::MethodKind::Cheb.build(None)?;
+    let (mut re, mut im, mut real_pts, mut pair_pts) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for i in 0..=400 {
+        let sigma = 0.5 * i as f64;
+        let e = cheb.spectrum(sigma, 4)?.eigenvalues;
+        re.push((sigma, e[0].re));
+        im.push((sigma, e[0].im.abs()));
+        for z in e.iter().filter(|z| z.im >= 0.0) {
+            if z.im == 0.0 {
+                real_pts.push((sigma, z.re));
+            } else {
+                pair_pts.push((sigma, z.re));
+            }
+        }
+    }
+    let shoot = crate::methods::shooting::Shooting::default();
+    let hopf = [shoot.hopf_point(37.7, 191.0)?, shoot.hopf_point(174.6, 1508.0)?];
+    save(
+        "viscous_eig_a.svg",
+        line_chart(
+            "Re of the leading viscous eigenvalue",
+            "sigma",
+            "Re eta_v",
+            Axes::Linear,
+            vec![Series::new("cheb N = 24", re).with_style(SeriesStyle::Line)],
+        ),
+    )?;
+    save(
+        "viscous_eig_b.svg",
+        line_chart(
+            "Im of the leading viscous eigenvalue",
+            "sigma",
+            "Im eta_v",
+            Axes::Linear,
+            vec![Series::new("cheb N = 24", im).with_style(SeriesStyle::Line)],
+        ),
+    )?;
+    save(
+        "viscous_eig_c.svg",
+        line_chart(
+            "Re of the four leading viscous eigenvalues",
+            "sigma",
+            "Re eta_v",
+            Axes::Linear,
+            vec![
+                Series::new("real eigenvalues", real_pts)
+                    .with_style(SeriesStyle::Markers)
+                    .with_color(RGBColor(0x1f, 0x77, 0xb4)),
+                Series::new("complex pairs", pair_pts)
+                    .with_style(SeriesStyle::Markers)
+                    .with_color(RGBColor(0x22, 0x22, 0x22)),
+                Series::new("Re changes sign (Hopf)", hopf.iter().map(|h| (h.sigma, 0.0)).collect())
+                    .with_style(SeriesStyle::Markers)
+                    .with_color(RED),
+            ],
+        ),
+    )?;
+
     // Fig. asym_sigma_freq: beta = 0.95, numerical against asymptotic, and the two
     // bifurcation points at sigma = 1.01 sigma0 (two roots De of g(De) = r(sigma)).
     let beta = 0.95;
@@ -251,5 +310,41 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
         write_text(&out.join(&name), &csv)?;
         files.push(name);
     }
+    write_text(&out.join("GALLERY.md"), &gallery(&files))?;
+    files.push("GALLERY.md".into());
     Ok(files)
+}
+
+/// The paper's caption (abridged) for each regenerated figure.
+const CAPTIONS: &[(&str, &str)] = &[
+    ("viscous_eig_a", "Fig. viscous_eig (a): real part of the eigenvalue with largest real part for a viscous fluid as a function of sigma."),
+    ("viscous_eig_b", "Fig. viscous_eig (b): imaginary part of the eigenvalue with largest real part."),
+    ("viscous_eig_c", "Fig. viscous_eig (c): real part of the four eigenvalues with largest real parts; real eigenvalues and complex pairs distinguished, red dots where the real part changes sign."),
+    ("asym_sigma_freq_a", "Fig. asym_sigma_freq (a): asymptotic and numerical critical follower force against the relaxation time for beta = 0.95; red dots: the bifurcation points for sigma = 1.01 sigma0."),
+    ("asym_sigma_freq_b", "Fig. asym_sigma_freq (b): the emergent frequency at the bifurcation, same parameters."),
+    ("bif_loc", "Fig. bif_loc: location of the bifurcation in the sigma - lambda omega0 plane for beta = 0.1, 0.2, ..., 0.9."),
+    ("bif_loc_inset", "Fig. bif_loc, inset: beta = 0.1; between the dashed lines there are three bifurcation points."),
+    ("bif_freq_de_and_de0_sigma_beta0.5", "Fig. bif_freq_de_and_de0 (a): bifurcation location for beta = 0.5 against lambda omega0 (red) and De (blue)."),
+    ("bif_freq_de_and_de0_omega_beta0.5", "Fig. bif_freq_de_and_de0 (b): frequency at the bifurcation for beta = 0.5."),
+    ("bif_freq_de_and_de0_sigma_beta0.1", "Fig. bif_freq_de_and_de0 (c): bifurcation location for beta = 0.1."),
+    ("bif_freq_de_and_de0_omega_beta0.1", "Fig. bif_freq_de_and_de0 (d): frequency at the bifurcation for beta = 0.1."),
+    ("fig_vbeta_a", "Fig. fig_vbeta (a): emergent frequency against lambda omega0 for beta >= 0.5 at a force 1% above each beta's maximum critical force. Panels (b, c), the colour fields, are the CSV files fig_vbeta_field_beta*.csv."),
+    ("secondroot", "Fig. secondroot (b, d): lambda times the real part of the second viscoelastic root at sigma = 2 sigma0 for beta = 0.9 and 0.1. Panels (a, c) are secondroot_field_beta*.csv."),
+];
+
+/// A markdown page showing each figure beside its caption.
+fn gallery(files: &[String]) -> String {
+    let mut md = String::from("# Figures of the linear analysis\n\nRegenerated by `follower figures`; captions from the paper (abridged).\n\n");
+    for (stem, caption) in CAPTIONS {
+        let name = format!("{stem}.svg");
+        if files.contains(&name) {
+            md.push_str(&format!("## {stem}\n\n![{stem}]({name})\n\n{caption}\n\n"));
+        }
+    }
+    let csvs: Vec<&String> = files.iter().filter(|f| f.ends_with(".csv")).collect();
+    md.push_str("## Data (colour fields)\n\n");
+    for f in csvs {
+        md.push_str(&format!("- [{f}]({f})\n"));
+    }
+    md
 }

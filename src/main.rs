@@ -59,6 +59,12 @@ enum Command {
     Check {
         #[arg(long)]
         json: bool,
+        /// Write the markdown report (paper_checks/REPORT.md is the committed one).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Comma-separated claim ids to check (default: all).
+        #[arg(long, value_delimiter = ',')]
+        only: Option<Vec<String>>,
     },
     /// A convergence study of one quantity for one method over a resolution ladder.
     Converge {
@@ -142,7 +148,7 @@ enum Command {
     },
 }
 
-fn run(cli: Cli) -> Result<(), Error> {
+fn run(cli: Cli) -> Result<ExitCode, Error> {
     match cli.command {
         Command::Spectrum {
             sigma,
@@ -185,15 +191,24 @@ fn run(cli: Cli) -> Result<(), Error> {
                 print!("{}", report::critical_table(&points));
             }
         }
-        Command::Check { json } => {
-            let verdicts = claims::check_all()?;
+        Command::Check {
+            json,
+            report: path,
+            only,
+        } => {
+            let report = claims::check(only.as_deref())?;
+            if let Some(path) = path {
+                std::fs::write(&path, report.to_markdown())
+                    .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+            }
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&verdicts).expect("verdicts serialise")
-                );
+                println!("{}", serde_json::to_string_pretty(&report).expect("report serialises"));
             } else {
-                print!("{}", report::claims_table(&verdicts));
+                print!("{}", report::claims_table(&report));
+            }
+            if report.summary.not_reproduced > 0 {
+                eprintln!("{} claim(s) not reproduced", report.summary.not_reproduced);
+                return Ok(ExitCode::FAILURE);
             }
         }
         Command::Converge {
@@ -350,7 +365,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             println!("wrote {}", out.display());
         }
     }
-    Ok(())
+    Ok(ExitCode::SUCCESS)
 }
 
 /// A progress bar on a terminal; hidden with --json or when stderr is not a terminal.
@@ -369,7 +384,7 @@ fn main() -> ExitCode {
     // One thread in faer: the same inputs give the same bits whatever the core count.
     faer::set_global_parallelism(faer::Par::Seq);
     match run(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE

@@ -2,7 +2,7 @@
 //! references (verification/references.toml) on every critical point below
 //! sigma = 200, and on the closed-form cantilever spectrum at sigma = 0.
 
-use follower::claims::critical_points_all_methods;
+use follower::critical::critical_points_all_methods;
 use follower::critical::CriticalPoints;
 use follower::methods::shooting::cantilever_wavenumbers;
 use follower::methods::MethodKind;

@@ -1,6 +1,5 @@
 //! Plain-text tables for the terminal (JSON goes straight through serde).
 
-use crate::claims::Verdict;
 use crate::critical::CriticalPoints;
 use crate::spectrum::Spectrum;
 use comfy_table::{presets::UTF8_BORDERS_ONLY, Table};
@@ -65,39 +64,29 @@ pub fn critical_table(c: &CriticalPoints) -> String {
     )
 }
 
-/// Claim, printed value, each method's value, verdict.
-pub fn claims_table(verdicts: &[Verdict]) -> String {
-    let mut methods: Vec<String> = Vec::new();
-    for v in verdicts {
-        for m in &v.values {
-            if !methods.contains(&m.method) {
-                methods.push(m.method.clone());
-            }
+/// Claim, printed, computed, verdict.
+pub fn claims_table(report: &crate::claims::Report) -> String {
+    let clip = |text: &str, n: usize| {
+        if text.chars().count() > n {
+            text.chars().take(n - 3).collect::<String>() + "..."
+        } else {
+            text.to_string()
         }
+    };
+    let mut t = table(vec!["id", "printed", "computed", "verdict"]);
+    for c in &report.claims {
+        t.add_row(vec![
+            c.id.clone(),
+            clip(&c.printed, 32),
+            clip(&c.computed, 64),
+            c.verdict.to_string(),
+        ]);
     }
-    let mut header = vec!["claim".to_string(), "printed".to_string()];
-    header.extend(methods.iter().cloned());
-    header.push("verdict".into());
-    let mut t = Table::new();
-    t.load_preset(UTF8_BORDERS_ONLY).set_header(header);
-    for v in verdicts {
-        let mut row = vec![format!("{} ({})", v.id, v.location), v.printed.clone()];
-        for m in &methods {
-            row.push(
-                v.values
-                    .iter()
-                    .find(|x| &x.method == m)
-                    .map_or("-".into(), |x| x.display()),
-            );
-        }
-        row.push(v.status.to_string());
-        t.add_row(row);
-    }
-    let mut notes = String::new();
-    for v in verdicts {
-        notes.push_str(&format!("- {}: \"{}\" — {}\n", v.id, v.claim, v.note));
-    }
-    format!("{t}\n{notes}")
+    let s = report.summary;
+    format!(
+        "{t}\n{} reproduced, {} errata, {} not reproduced, {} pending (details: paper_checks/REPORT.md)\n",
+        s.reproduced, s.erratum, s.not_reproduced, s.pending
+    )
 }
 
 /// The bifurcation curve: peak, folds, then every branch.

@@ -1,0 +1,73 @@
+//! Every claim of paper_checks/claims.toml is run; a verdict that differs from the
+//! one recorded there (after a careful check of the paper) fails, so a regression
+//! cannot hide. The verdict logic itself is in src/claims.rs.
+
+use follower::claims::{check, specs, Status};
+use std::process::Command;
+
+#[test]
+fn every_claim_reaches_its_recorded_verdict() {
+    let report = check(None).unwrap();
+    assert_eq!(report.claims.len(), specs().unwrap().len());
+    let changed: Vec<String> = report
+        .claims
+        .iter()
+        .filter(|c| c.verdict != c.expected)
+        .map(|c| {
+            format!(
+                "{}: {} (recorded {}) — {}; {}",
+                c.id, c.verdict, c.expected, c.computed, c.note
+            )
+        })
+        .collect();
+    assert!(changed.is_empty(), "verdicts changed:\n{}", changed.join("\n"));
+    assert_eq!(report.summary.not_reproduced, 0);
+    // At least two printed statements do not survive a careful check.
+    assert!(report.summary.erratum >= 2);
+    // Every computed verdict names its methods, unless it is pending.
+    assert!(report
+        .claims
+        .iter()
+        .all(|c| c.verdict == Status::Pending || !c.methods.is_empty()));
+}
+
+#[test]
+fn check_json_follows_the_contract_and_exits_zero() {
+    let out = Command::new(env!("CARGO_BIN_EXE_follower"))
+        .args(["check", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let claims = v["claims"].as_array().unwrap();
+    for c in claims {
+        for key in ["id", "location", "quote", "printed", "computed", "verdict"] {
+            assert!(c[key].is_string(), "{key}");
+        }
+        assert!(c["methods"].is_array());
+        let verdict = c["verdict"].as_str().unwrap();
+        assert!(["reproduced", "erratum", "not_reproduced", "pending"].contains(&verdict));
+    }
+    let s = &v["summary"];
+    let total: u64 = ["reproduced", "erratum", "not_reproduced", "pending"]
+        .iter()
+        .map(|k| s[k].as_u64().unwrap())
+        .sum();
+    assert_eq!(total as usize, claims.len());
+}
+
+#[test]
+fn check_only_selects_and_rejects_unknown_ids() {
+    let out = Command::new(env!("CARGO_BIN_EXE_follower"))
+        .args(["check", "--only", "sigma0,omega0", "--json"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["claims"].as_array().unwrap().len(), 2);
+    let out = Command::new(env!("CARGO_BIN_EXE_follower"))
+        .args(["check", "--only", "no_such_claim"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown claim"));
+}
