@@ -11,6 +11,7 @@
 
 use crate::asymptotics::Asymptotics;
 use crate::critical::HopfPoint;
+use crate::experiments::{is_non_monotonic, Rheology};
 use crate::methods::shooting::Shooting;
 use crate::methods::{Method, MethodKind};
 use crate::problem::{Error, Result};
@@ -184,6 +185,10 @@ impl Sample {
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     }
 }
+
+/// The k_b/L^4 panels of SI Figs. fig_vcc_lsa_*: 0.1, 0.25 and 2 are printed, the
+/// values in between assumed.
+const KB_OVER_L4: [f64; 5] = [0.1, 0.25, 0.5, 1.0, 2.0];
 
 /// Size of the random samples of the theorem claims.
 const PROPERTY_CASES: usize = 2000;
@@ -480,6 +485,48 @@ fn run_scene(spec: &ClaimSpec, ctx: &Context) -> Result<Outcome> {
                 worst = worst.max((motor - asym.omega_small_polymer(beta, l)?).abs() / c.omega0);
             }
             outcome(worst <= 1e-15, format!("|SI F at z = 0 - eq. omega_asym_small_beta| <= {worst:.1e} omega0 on 200 random (beta, lambda omega0)"), &["closed forms"], "identical expressions at z = 0".into())
+        }
+        "lsa_vs_viscosity" => {
+            let b = ctx.branch()?;
+            let r = Rheology::default();
+            let (mut exceptions, mut cases) = (Vec::new(), 0);
+            for kb in KB_OVER_L4 {
+                for k in 0..6 {
+                    let s = 1.25 + 0.25 * k as f64;
+                    cases += 1;
+                    let sweep = r.sweep(b, kb, s)?;
+                    if !is_non_monotonic(&sweep) {
+                        let rest = sweep.iter().filter(|p| !p.unstable).count();
+                        exceptions.push(format!(
+                            "(k_b/L^4 = {kb}, sigma/sigma0 = {s}: at rest for {rest} of 81 concentrations)"
+                        ));
+                    }
+                }
+            }
+            // "All but the smallest": every exception has the smallest k_b/L^4 or sigma/sigma0 of its row.
+            let ok = exceptions.len() < cases / 4
+                && exceptions
+                    .iter()
+                    .all(|e| e.contains("k_b/L^4 = 0.1,") || e.contains("sigma/sigma0 = 1.25"));
+            outcome(
+                ok,
+                format!("{} of {cases} parameter pairs non-monotonic; exceptions: {}", cases - exceptions.len(), exceptions.join(", ")),
+                &[BRANCH, "SI B concentration model"],
+                format!("ASSUMED (not printed): mu_s = 1 mPa s (water), k_b/L^4 in mPa so that lambda(c) = tau k_b/(L^4 (mu_s + mu_p)) is dimensionless, panels k_b/L^4 = {KB_OVER_L4:?}; c = 0 ... 80 ppm; non-monotonic = an interior minimum then a rise, beating at every c"),
+            )
+        }
+        "ve_over_newtonian" => {
+            let b = ctx.branch()?;
+            let sweep = Rheology::default().sweep(b, 0.25, 1.5)?;
+            let ratios: Vec<f64> = sweep.iter().map(|p| p.ve_over_newtonian).collect();
+            let rising = ratios.windows(2).all(|w| w[1] > w[0]);
+            let last_step = ratios[80] - ratios[79];
+            outcome(
+                rising && last_step > 0.0,
+                format!("omega_VE/omega_N from 1 to {:.4} at De = {:.2} (c = 80 ppm), still rising ({last_step:.1e} per ppm); its lambda -> infinity value 1/beta(c) itself grows with c", ratios[80], sweep[80].de),
+                &[BRANCH, "SI B concentration model"],
+                "sigma/sigma0 = 1.5, k_b/L^4 = 0.25 as in the paper; ASSUMED mu_s = 1 mPa s".into(),
+            )
         }
         "pending" => Outcome {
             computed: "-".into(),

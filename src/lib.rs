@@ -33,6 +33,7 @@
 pub mod asymptotics;
 pub mod claims;
 pub mod critical;
+pub mod experiments;
 pub mod figures;
 pub mod methods;
 pub mod problem;
