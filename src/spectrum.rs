@@ -55,24 +55,34 @@ pub fn is_real(z: C64) -> bool {
     z.im.abs() <= REAL_TOLERANCE * z.norm().max(1.0)
 }
 
-/// Sorts by real part descending; members of a conjugate pair (equal real part
-/// up to rounding) are ordered with `im >= 0` first. Near-real values become real.
+/// Sorts by real part descending, members of a conjugate pair with `im >= 0`
+/// first. Near-real values become real, and near-conjugate partners (eigensolvers
+/// polish the two members separately) are made exact conjugates of the upper one,
+/// so that the order is a total order on (re, im) and pairs stay adjacent.
 pub fn sort_leading(values: Vec<C64>) -> Vec<C64> {
     let mut v: Vec<C64> = values
         .into_iter()
         .map(|z| if is_real(z) { C64::new(z.re, 0.0) } else { z })
         .collect();
-    v.sort_by(|a, b| {
-        let scale = a.norm().max(b.norm()).max(1.0);
-        if (a.re - b.re).abs() <= 1e-10 * scale {
-            b.im.partial_cmp(&a.im).unwrap_or(std::cmp::Ordering::Equal)
-        } else {
-            b.re.partial_cmp(&a.re).unwrap_or(std::cmp::Ordering::Equal)
+    let n = v.len();
+    let mut paired = vec![false; n];
+    for i in 0..n {
+        if v[i].im <= 0.0 || paired[i] {
+            continue;
         }
-    });
-    // A pair (x+iy, x-iy) with y > 0 must appear with the upper member first even if
-    // rounding put the lower one slightly ahead; the comparator above already does
-    // this for |dx| within tolerance, which is how conjugates differ.
+        let scale = v[i].norm().max(1.0);
+        let partner = (0..n)
+            .filter(|&j| !paired[j] && v[j].im < 0.0)
+            .min_by(|&a, &b| (v[a] - v[i].conj()).norm().total_cmp(&(v[b] - v[i].conj()).norm()));
+        if let Some(j) = partner {
+            if (v[j] - v[i].conj()).norm() <= 1e-10 * scale {
+                v[j] = v[i].conj();
+                paired[i] = true;
+                paired[j] = true;
+            }
+        }
+    }
+    v.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
     v
 }
 

@@ -153,12 +153,7 @@ impl FromStr for MethodKind {
 /// Checks the requested eigenvalue count against what a method resolves.
 pub fn validate_count(method: &'static str, count: usize, available: usize) -> Result<()> {
     if count == 0 {
-        return Err(Error::TooManyEigenvalues {
-            method,
-            requested: 0,
-            available,
-        })
-        .map_err(|_| Error::InvalidParameter {
+        return Err(Error::InvalidParameter {
             name: "count",
             value: 0.0,
             reason: "must be at least 1".into(),
