@@ -170,14 +170,13 @@ pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
     eta_guess: f64,
     count: usize,
 ) -> Result<ExceptionalPoint> {
-    const MAX_ITERATIONS: usize = 100;
     let gap2 = |sigma: f64, eta: f64| -> Result<(f64, f64)> {
         let (a, b) = nearest_pair(method, sigma, eta, count)?;
         Ok((((a - b) * (a - b)).re, 0.5 * (a + b).re))
     };
-    let (mut lo, mut hi) = bracket;
-    let (mut f_lo, e_lo) = gap2(lo, eta_guess)?;
-    let (mut f_hi, e_hi) = gap2(hi, eta_guess)?;
+    let (lo, hi) = bracket;
+    let (f_lo, e_lo) = gap2(lo, eta_guess)?;
+    let (f_hi, e_hi) = gap2(hi, eta_guess)?;
     if f_lo * f_hi > 0.0 {
         return Err(no_convergence(
             "exceptional point: the squared gap does not change sign on the bracket",
@@ -192,47 +191,26 @@ pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
         Merge::ComplexToReal
     };
     let mut eta = 0.5 * (e_lo + e_hi);
-    let mut retained = 0u8; // how often the same end was kept in a row
-    for _ in 0..MAX_ITERATIONS {
-        let width = hi - lo;
-        let mut mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-        if retained >= 2 || !mid.is_finite() || mid <= lo || mid >= hi {
-            mid = 0.5 * (lo + hi);
-            retained = 0;
-        }
-        let (f_mid, e_mid) = gap2(mid, eta)?;
-        eta = e_mid;
-        let noise = 1e-12 * eta * eta;
-        if width <= 1e-12 * mid.abs().max(1.0) || f_mid.abs() <= noise {
-            let (sigma_noise, eta_noise) = noise_at_root(&gap2, mid, eta)?;
-            return Ok(ExceptionalPoint {
-                sigma: mid,
-                eta,
-                merge,
-                sigma_error: Some(sigma_noise),
-                eta_error: Some(eta_noise),
-            });
-        }
-        if (f_mid > 0.0) == (f_lo > 0.0) {
-            lo = mid;
-            f_lo = f_mid;
-            f_hi *= 0.5;
-        } else {
-            hi = mid;
-            f_hi = f_mid;
-            f_lo *= 0.5;
-        }
-        retained += 1;
-        if hi - lo < 0.5 * width {
-            retained = 0;
-        }
-    }
-    Err(no_convergence(
-        "exceptional point (regula falsi)",
-        MAX_ITERATIONS,
-        f64::NAN,
-        format!("{bracket:?}"),
-    ))
+    let (sigma, eta) = crate::roots::illinois(
+        |sigma| {
+            let (f, e) = gap2(sigma, eta)?;
+            eta = e;
+            Ok((f, e))
+        },
+        (lo, hi),
+        (f_lo, f_hi),
+        1e-12,
+        |f, e| f.abs() <= 1e-12 * e * e,
+        "exceptional point (regula falsi on the squared gap)",
+    )?;
+    let (sigma_noise, eta_noise) = noise_at_root(&gap2, sigma, eta)?;
+    Ok(ExceptionalPoint {
+        sigma,
+        eta,
+        merge,
+        sigma_error: Some(sigma_noise),
+        eta_error: Some(eta_noise),
+    })
 }
 
 /// The noise a method's eigenvalues put on the exceptional point. The squared gap

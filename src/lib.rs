@@ -39,6 +39,7 @@ pub mod methods;
 pub mod problem;
 pub mod reference;
 pub mod report;
+pub mod roots;
 pub mod spectrum;
 pub mod study;
 pub mod viscoelastic;

@@ -530,38 +530,17 @@ impl ViscousBranch {
     }
 }
 
-/// Root of `f` on a sign-changing bracket: secant steps kept inside the bracket,
-/// bisection when they leave it; stops at 1e-14 relative.
-fn bisect_secant(f: impl Fn(f64) -> Result<f64>, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> Result<f64> {
-    for _ in 0..200 {
-        let mut x = b - fb * (b - a) / (fb - fa);
-        if !(x > a.min(b) && x < a.max(b)) {
-            x = 0.5 * (a + b);
-        }
-        let fx = f(x)?;
-        if fx == 0.0 || (b - a).abs() <= 1e-14 * x.abs() {
-            return Ok(x);
-        }
-        if (fx > 0.0) == (fa > 0.0) {
-            a = x;
-            fa = fx;
-            // Illinois: halve the retained end's value to avoid one-sided stalls.
-            fb *= 0.5;
-        } else {
-            b = x;
-            fb = fx;
-            fa *= 0.5;
-        }
-        if (b - a).abs() <= 1e-14 * b.abs() {
-            return Ok(0.5 * (a + b));
-        }
-    }
-    Err(no_convergence(
-        "fold in lambda (d lambda/d De = 0)",
-        200,
-        f64::NAN,
-        format!("[{a}, {b}]"),
-    ))
+/// Root of `f` on a sign-changing bracket ([`crate::roots::illinois`], 1e-14 relative).
+fn bisect_secant(f: impl Fn(f64) -> Result<f64>, a: f64, b: f64, fa: f64, fb: f64) -> Result<f64> {
+    let (x, _) = crate::roots::illinois(
+        |x| Ok((f(x)?, ())),
+        (a, b),
+        (fa, fb),
+        1e-14,
+        |_, _| false,
+        "root on a De bracket",
+    )?;
+    Ok(x)
 }
 
 /// The bifurcation curve of one beta.
