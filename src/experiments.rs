@@ -141,3 +141,36 @@ pub fn is_non_monotonic(sweep: &[Prediction]) -> bool {
         .fold(f64::NEG_INFINITY, f64::max);
     imin > 0 && imin < sweep.len() - 1 && later_max - min > 1e-6 && sweep.iter().all(|p| p.unstable)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_concentration_is_the_newtonian_reference() {
+        let b = ViscousBranch::default_branch().unwrap();
+        let p = Rheology::default().predict(&b, 0.0, 0.25, 1.5).unwrap();
+        assert_eq!((p.beta, p.lam), (1.0, 0.0));
+        assert!((p.omega_ratio - 1.0).abs() < 1e-14 && (p.ve_over_newtonian - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn newtonian_ratio_is_inverse_total_viscosity_with_unit_solvent() {
+        // With mu_s = 1 the paper's omega_N(c)/omega_N(0) = (mu_s + mu_p)^-1.
+        let b = ViscousBranch::default_branch().unwrap();
+        let p = Rheology::default().predict(&b, 40.0, 0.25, 1.5).unwrap();
+        assert!((p.newtonian_ratio - 1.0 / p.total_viscosity).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_rheology_is_an_error() {
+        let b = ViscousBranch::default_branch().unwrap();
+        let bad = Rheology {
+            mu_s: 0.0,
+            ..Default::default()
+        };
+        assert!(bad.predict(&b, 10.0, 0.25, 1.5).is_err());
+        assert!(Rheology::default().predict(&b, -1.0, 0.25, 1.5).is_err());
+        assert!(Rheology::default().predict(&b, 10.0, f64::NAN, 1.5).is_err());
+    }
+}
