@@ -40,6 +40,7 @@ pub mod problem;
 pub mod reference;
 pub mod report;
 pub mod roots;
+pub mod simulate;
 pub mod spectrum;
 pub mod study;
 pub mod viscoelastic;

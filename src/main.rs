@@ -3,9 +3,10 @@
 use clap::{Parser, Subcommand};
 use follower::critical::{estimate_errors, find_critical, ScanOptions};
 use follower::methods::MethodKind;
+use follower::simulate::{Scheme, SimulationOptions};
 use follower::study::quantity::{Cache, Quantity};
 use follower::study::{self, verify, workprecision};
-use follower::viscoelastic::{fixed_force_from, leading_viscous, ViscousBranch, ViscousCritical};
+use follower::viscoelastic::{fixed_force_from, leading_viscous, Fluid, ViscousBranch, ViscousCritical};
 use follower::{claims, reference, report, Error};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -137,6 +138,44 @@ enum Command {
     Figures {
         #[arg(long, default_value = "verification/paper_figures")]
         out: PathBuf,
+    },
+    /// The nonlinear filament of SI Sec. A: linear-phase eigenvalue or settled beat.
+    Simulate {
+        #[arg(
+            long,
+            allow_hyphen_values = true,
+            conflicts_with = "sigma_over_sigma0",
+            required_unless_present = "sigma_over_sigma0"
+        )]
+        sigma: Option<f64>,
+        #[arg(long, allow_hyphen_values = true)]
+        sigma_over_sigma0: Option<f64>,
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+        beta: f64,
+        #[arg(long, allow_hyphen_values = true, conflicts_with = "lam_w0")]
+        lam: Option<f64>,
+        #[arg(long, allow_hyphen_values = true)]
+        lam_w0: Option<f64>,
+        #[arg(long, default_value_t = 100)]
+        ns: usize,
+        #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
+        dt: f64,
+        #[arg(long, default_value_t = 1e4, allow_hyphen_values = true)]
+        ks: f64,
+        /// be (backward Euler) or bdf2
+        #[arg(long, default_value = "be")]
+        scheme: String,
+        /// Periods recorded after the beat has settled (beat mode).
+        #[arg(long, default_value_t = 10)]
+        periods: usize,
+        /// Linear phase: a 1e-9 perturbation, the fitted eigenvalue against the linear analysis.
+        #[arg(long)]
+        linear: bool,
+        #[arg(long)]
+        json: bool,
+        /// Tip trajectory as CSV (t, x, y).
+        #[arg(long)]
+        csv: Option<PathBuf>,
     },
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference {
@@ -354,6 +393,59 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Figures { out } => {
             for f in follower::figures::write_all(&out)? {
                 println!("wrote {}", out.join(f).display());
+            }
+        }
+        Command::Simulate {
+            sigma,
+            sigma_over_sigma0,
+            beta,
+            lam,
+            lam_w0,
+            ns,
+            dt,
+            ks,
+            scheme,
+            periods,
+            linear,
+            json,
+            csv,
+        } => {
+            let c = ViscousCritical::from_references()?;
+            let sigma = sigma.unwrap_or_else(|| sigma_over_sigma0.unwrap_or(f64::NAN) * c.sigma0);
+            let lam = lam.unwrap_or_else(|| lam_w0.unwrap_or(0.0) / c.omega0);
+            let scheme = match scheme.as_str() {
+                "be" => Scheme::BackwardEuler,
+                "bdf2" => Scheme::Bdf2,
+                other => {
+                    return Err(Error::InvalidParameter {
+                        name: "scheme",
+                        value: f64::NAN,
+                        reason: format!("unknown scheme '{other}' (expected be or bdf2)"),
+                    })
+                }
+            };
+            let options = SimulationOptions {
+                ns,
+                dt,
+                ks,
+                scheme,
+                ..Default::default()
+            };
+            let result = follower::simulate::scene::run(sigma, Fluid::new(beta, lam)?, options, linear, periods)?;
+            if let Some(path) = csv {
+                let mut text = String::from("t,x,y\n");
+                for (t, p) in result.trajectory.times.iter().zip(&result.trajectory.tip) {
+                    text.push_str(&format!("{t},{},{}\n", p[0], p[1]));
+                }
+                std::fs::write(&path, text).map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+            }
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&result.summary).expect("summary serialises")
+                );
+            } else {
+                println!("{}", result.summary.describe());
             }
         }
         Command::Reference { out, bits } => {

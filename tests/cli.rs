@@ -214,3 +214,30 @@ fn bad_viscoelastic_input_is_rejected() {
     ]);
     assert!(ok && out.contains("omega_ratio"));
 }
+
+#[test]
+fn simulate_linear_phase_reports_the_eigenvalue_next_to_the_linear_one() {
+    let (ok, out, err) = follower(&[
+        "simulate",
+        "--sigma-over-sigma0",
+        "1.3",
+        "--ns",
+        "20",
+        "--dt",
+        "1e-4",
+        "--linear",
+        "--scheme",
+        "bdf2",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["mode"], "linear");
+    // Coarse N_s = 20: within a few percent of the linear analysis (the module's tests
+    // measure the convergence in N_s, dt and k_s).
+    assert!(v["relative_difference"].as_f64().unwrap() < 0.05);
+    fails_cleanly(&["simulate", "--sigma", "nan"], "sigma");
+    fails_cleanly(&["simulate", "--sigma", "40", "--dt", "-1"], "dt");
+    fails_cleanly(&["simulate", "--sigma", "40", "--scheme", "rk4"], "scheme");
+    fails_cleanly(&["simulate", "--sigma", "40", "--beta", "2"], "beta");
+}

@@ -1,0 +1,495 @@
+//! Time-dependent simulation of the discrete filament (paper eqs. model1-model2,
+//! bc2-bc3; SI Sec. A, "Numerical Methods").
+//!
+//! The SI's form of the model,
+//! `beta C(X) X_t = F(X) + F^p`, `lambda F^p_t + F^p = -(1 - beta) C(X) X_t`,
+//! is discretised in space as in the `mechanics` submodule (discrete curvature and stretching
+//! penalty, forces as densities, follower force at the tip) and in time by a
+//! fully implicit linear multistep method: backward Euler (the SI's choice) or BDF2.
+//!
+//! # Elimination of the polymer force
+//! Both equations use the same difference quotient `D u = (alpha0 u^{n+1} + alpha1 u^n
+//! + alpha2 u^{n-1})/dt` (BE: `1, -1, 0`; BDF2: `3/2, -2, 1/2`), so with
+//! `h = alpha1 F^p^n + alpha2 F^p^{n-1}` and `a = lambda alpha0/dt`,
+//! `F^p^{n+1} = [-(1-beta) C V - lambda h/dt]/(1 + a)`, `V = D X`, and the step is the
+//! nonlinear system `gamma C(X) V = f(X) + q` for `X^{n+1}`, with
+//! `gamma = beta + (1-beta)/(1+a)` and `q = -(lambda/dt) h/(1+a)`. `lambda = 0` gives
+//! `gamma = 1`, `q = 0` (viscous, whatever `beta`). BDF2 starts with one BE step.
+//!
+//! # Newton
+//! Newton's method with the analytic banded Jacobian (`mechanics::Model::jacobian`),
+//! assembled as sparse triplets and factorised by faer's sparse LU; the pattern is fixed,
+//! so the symbolic factorisation is computed once and reused. The predictor is `X^n`
+//! (BE) or `2X^n - X^{n-1}` (BDF2). Converged when `|G|_inf <= newton_tol * scale`
+//! with `scale = max(1, sigma, |f|_inf, |gamma C V|_inf)`, or when a Newton update is
+//! below `1e-14 (1 + |X|_inf)` (round-off stagnation: the cancellation in the discrete
+//! `X_ssss` and in the stiff penalty sets a residual floor growing like `ds^-3`). At
+//! least one update is always made: in the linear phase the transverse forces of a tiny
+//! perturbation lie far below the force scale, and a predictor accepted untouched would
+//! keep its extrapolation error. Otherwise, after `newton_max_iter` iterations,
+//! `Error::NoConvergence`. Typically 3 updates per step.
+//!
+//! # Initial state
+//! Fluid at rest, `F^p = 0`. The straight part is pre-compressed to the equilibrium
+//! strain `e = -sigma/(k_s + sigma)` of the penalty under the tip force (so that no
+//! axial transient is excited); the first segment (`X_0`, `X_1`) is clamped at length `ds`.
+//! [`InitialShape::Parabola`] adds `y = A ((s - ds)/(1 - ds))^2` at nodes `j >= 1`:
+//! zero at the clamp, `A` at the tip, not an eigenfunction (its other modes decay).
+//!
+//! # What the linear phase reproduces (tests)
+//! Linearised about the compressed state (strain `e`), the discrete model is, as
+//! `ds -> 0`, `gamma y_t = -B y_ssss - sigma y_ss` with `B = (1+e)^2` in material
+//! coordinates and the continuum free-end conditions, so its leading eigenvalue is
+//! `B eta_v(sigma/B)` (the "penalised" eigenvalue), which differs from the inextensible
+//! `eta_v(sigma)` by `O(sigma/k_s)` (1.3e-2 relative at `sigma = 1.3 sigma0`, `k_s = 1e4`).
+//! With [`TipControl::FullSegment`] the measured eigenvalue converges to the penalised
+//! one like `ds^2` (1.5e-2, 3.4e-3, 7.1e-4 at `ns = 20, 40, 80`); with
+//! [`TipControl::HalfSegment`] only like `ds` (5.0e-2, 2.8e-2, 1.5e-2 against `eta_v` at `k_s = 1e6`), so
+//! `FullSegment` (tip gradient and follower force both divided by `ds`) is the default.
+
+mod analysis;
+pub(crate) mod mechanics;
+pub mod scene;
+#[cfg(test)]
+mod tests;
+
+pub use analysis::{fit_growth, settled_beat, Beat, GrowthFit};
+
+use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
+use crate::viscoelastic::Fluid;
+use faer::prelude::*;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, Triplet};
+use mechanics::{Model, StepData};
+use serde::Serialize;
+
+/// `R = (1/2)(ln(2L/a) + 1/2)/(ln(2L/a) - 1/2)` with `L = 10`, `a = 0.15` (SI Sec. A):
+/// 0.61378...; the SI rounds it to 0.6138, the default here.
+pub fn drag_ratio_si() -> f64 {
+    let l = (2.0f64 * 10.0 / 0.15).ln();
+    0.5 * (l + 0.5) / (l - 0.5)
+}
+
+/// Time-stepping scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Scheme {
+    /// Backward Euler (first order; the SI's scheme).
+    BackwardEuler,
+    /// BDF2 (second order), first step by backward Euler.
+    Bdf2,
+}
+
+/// Control length of the tip node, which divides both the energy gradient and the
+/// follower (point) force there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum TipControl {
+    /// `ds/2`: the tip node owns half a segment (the lumped-mass, trapezoidal weight).
+    HalfSegment,
+    /// `ds`: every node weighted alike.
+    FullSegment,
+}
+
+/// Discretisation options. Defaults as in the SI: `ns = 100`, `dt = 1e-5`,
+/// `ks = 1e4`, `R = 0.6138`, backward Euler.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SimulationOptions {
+    /// Number of segments (`>= 8`).
+    pub ns: usize,
+    /// Time step.
+    pub dt: f64,
+    /// Stretching penalty `k_s`.
+    pub ks: f64,
+    /// Drag ratio `R` (tangential/normal).
+    pub r: f64,
+    pub scheme: Scheme,
+    pub tip: TipControl,
+    /// Newton residual tolerance relative to the force scale.
+    pub newton_tol: f64,
+    pub newton_max_iter: usize,
+    /// Record full shapes in [`Simulation::run`].
+    pub store_shapes: bool,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        SimulationOptions {
+            ns: 100,
+            dt: 1e-5,
+            ks: 1e4,
+            r: 0.6138,
+            scheme: Scheme::BackwardEuler,
+            tip: TipControl::FullSegment,
+            newton_tol: 1e-10,
+            newton_max_iter: 20,
+            store_shapes: false,
+        }
+    }
+}
+
+fn positive(name: &'static str, value: f64) -> Result<f64> {
+    finite(name, value)?;
+    if value <= 0.0 {
+        return Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: "must be positive".into(),
+        });
+    }
+    Ok(value)
+}
+
+impl SimulationOptions {
+    pub fn validate(&self) -> Result<()> {
+        if self.ns < 8 || self.ns > 100_000 {
+            return Err(Error::InvalidResolution {
+                method: "simulate",
+                n: self.ns,
+                reason: "the number of segments must lie in [8, 100000]".into(),
+            });
+        }
+        positive("dt", self.dt)?;
+        positive("ks", self.ks)?;
+        positive("R", self.r)?;
+        positive("newton-tol", self.newton_tol)?;
+        if self.newton_max_iter == 0 {
+            return Err(Error::InvalidParameter {
+                name: "newton-max-iter",
+                value: 0.0,
+                reason: "at least one Newton iteration".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The initial shape.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InitialShape {
+    /// Pre-compressed straight filament plus `y = amplitude ((s - ds)/(1 - ds))^2`.
+    Parabola { amplitude: f64 },
+    /// All `ns + 1` nodes given (`X_0 = (0,0)`, `X_1 = (ds,0)` are enforced, not read).
+    Nodes(Vec<[f64; 2]>),
+}
+
+/// A recorded run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Trajectory {
+    pub times: Vec<f64>,
+    /// Tip position `X_N` at each recorded time.
+    pub tip: Vec<[f64; 2]>,
+    /// Full shapes at each recorded time, if asked for.
+    pub shapes: Option<Vec<Vec<[f64; 2]>>>,
+    /// Newton iterations over the run.
+    pub newton_iterations: usize,
+    pub steps: usize,
+}
+
+impl Trajectory {
+    /// The tip's transverse displacement `y_N(t)`.
+    pub fn tip_y(&self) -> Vec<f64> {
+        self.tip.iter().map(|p| p[1]).collect()
+    }
+}
+
+/// A filament in time.
+pub struct Simulation {
+    model: Model,
+    fluid: Fluid,
+    options: SimulationOptions,
+    /// `X^n`, `X^{n-1}` (all nodes).
+    x: Vec<[f64; 2]>,
+    x_prev: Option<Vec<[f64; 2]>>,
+    /// `F^p^n`, `F^p^{n-1}` (densities, all nodes; fixed ones 0).
+    fp: Vec<[f64; 2]>,
+    fp_prev: Vec<[f64; 2]>,
+    time: f64,
+    steps: usize,
+    newton_iterations: usize,
+    symbolic: Option<SymbolicLu<usize>>,
+}
+
+impl Simulation {
+    pub fn new(sigma: f64, fluid: Fluid, options: SimulationOptions, initial: InitialShape) -> Result<Simulation> {
+        validate_sigma(sigma)?;
+        options.validate()?;
+        // re-validate the fluid (its fields are public)
+        let fluid = Fluid::new(fluid.beta, fluid.lambda)?;
+        let ns = options.ns;
+        let ds = 1.0 / ns as f64;
+        let model = Model {
+            ns,
+            ds,
+            ks: options.ks,
+            r: options.r,
+            sigma,
+            tip: options.tip,
+        };
+        let x = match initial {
+            InitialShape::Parabola { amplitude } => {
+                finite("amplitude", amplitude)?;
+                if amplitude.abs() > 0.5 {
+                    return Err(Error::InvalidParameter {
+                        name: "amplitude",
+                        value: amplitude,
+                        reason: "the initial perturbation must be small (|A| <= 0.5)".into(),
+                    });
+                }
+                let e = -sigma / (options.ks + sigma);
+                (0..=ns)
+                    .map(|j| {
+                        if j == 0 {
+                            [0.0, 0.0]
+                        } else {
+                            let s = j as f64 * ds;
+                            let xi = ds + (j - 1) as f64 * ds * (1.0 + e);
+                            let z = (s - ds) / (1.0 - ds);
+                            [xi, amplitude * z * z]
+                        }
+                    })
+                    .collect()
+            }
+            InitialShape::Nodes(mut nodes) => {
+                if nodes.len() != ns + 1 {
+                    return Err(Error::InvalidResolution {
+                        method: "simulate initial nodes",
+                        n: nodes.len(),
+                        reason: format!("need ns + 1 = {} nodes", ns + 1),
+                    });
+                }
+                for p in &nodes {
+                    finite("initial node", p[0])?;
+                    finite("initial node", p[1])?;
+                }
+                for w in nodes.windows(2).skip(1) {
+                    if (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) == 0.0 {
+                        return Err(Error::InvalidParameter {
+                            name: "initial node spacing",
+                            value: 0.0,
+                            reason: "two consecutive nodes coincide".into(),
+                        });
+                    }
+                }
+                nodes[0] = [0.0, 0.0];
+                nodes[1] = [ds, 0.0];
+                nodes
+            }
+        };
+        let zero = vec![[0.0; 2]; ns + 1];
+        Ok(Simulation {
+            model,
+            fluid,
+            options,
+            x,
+            x_prev: None,
+            fp: zero.clone(),
+            fp_prev: zero,
+            time: 0.0,
+            steps: 0,
+            newton_iterations: 0,
+            symbolic: None,
+        })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn nodes(&self) -> &[[f64; 2]] {
+        &self.x
+    }
+
+    pub fn tip(&self) -> [f64; 2] {
+        self.x[self.model.ns]
+    }
+
+    /// Polymer force densities `F^p` at the nodes.
+    pub fn polymer_force(&self) -> &[[f64; 2]] {
+        &self.fp
+    }
+
+    pub fn options(&self) -> &SimulationOptions {
+        &self.options
+    }
+
+    /// Newton iterations so far.
+    pub fn newton_iterations(&self) -> usize {
+        self.newton_iterations
+    }
+
+    /// One time step; returns the number of Newton iterations it took.
+    pub fn step(&mut self) -> Result<usize> {
+        let dt = self.options.dt;
+        let n = self.model.ns;
+        let bdf2 = self.options.scheme == Scheme::Bdf2 && self.x_prev.is_some();
+        let (a0, a1, a2) = if bdf2 { (1.5, -2.0, 0.5) } else { (1.0, -1.0, 0.0) };
+        let xp = self.x_prev.as_ref().unwrap_or(&self.x);
+        let hist: Vec<[f64; 2]> = self
+            .x
+            .iter()
+            .zip(xp)
+            .map(|(u, v)| [a1 * u[0] + a2 * v[0], a1 * u[1] + a2 * v[1]])
+            .collect();
+        let (beta, lambda) = (self.fluid.beta, self.fluid.lambda);
+        let a = lambda * a0 / dt;
+        let gamma = beta + (1.0 - beta) / (1.0 + a);
+        let hfp: Vec<[f64; 2]> = self
+            .fp
+            .iter()
+            .zip(&self.fp_prev)
+            .map(|(u, v)| [a1 * u[0] + a2 * v[0], a1 * u[1] + a2 * v[1]])
+            .collect();
+        let q: Vec<[f64; 2]> = hfp
+            .iter()
+            .map(|h| [-(lambda / dt) * h[0] / (1.0 + a), -(lambda / dt) * h[1] / (1.0 + a)])
+            .collect();
+        let mut x: Vec<[f64; 2]> = if bdf2 {
+            self.x
+                .iter()
+                .zip(xp)
+                .map(|(u, v)| [2.0 * u[0] - v[0], 2.0 * u[1] - v[1]])
+                .collect()
+        } else {
+            self.x.clone()
+        };
+        let sd = StepData {
+            alpha0: a0,
+            dt,
+            hist: &hist,
+            gamma,
+            q: &q,
+        };
+        let iterations = self.newton(&mut x, &sd)?;
+        // polymer force at the new level
+        let v = self.model.velocity(&x, &sd);
+        let mut fp_new = vec![[0.0; 2]; n + 1];
+        for i in 2..=n {
+            let cv = self.model.drag(&x, i, v[i]);
+            for d in 0..2 {
+                fp_new[i][d] = (-(1.0 - beta) * cv[d] - lambda * hfp[i][d] / dt) / (1.0 + a);
+            }
+        }
+        self.fp_prev = std::mem::replace(&mut self.fp, fp_new);
+        self.x_prev = Some(std::mem::replace(&mut self.x, x));
+        self.steps += 1;
+        self.time = self.steps as f64 * dt;
+        self.newton_iterations += iterations;
+        Ok(iterations)
+    }
+
+    fn newton(&mut self, x: &mut [[f64; 2]], sd: &StepData) -> Result<usize> {
+        let tol = self.options.newton_tol;
+        let max_iter = self.options.newton_max_iter;
+        let m = 2 * (self.model.ns - 1);
+        let mut last = f64::INFINITY;
+        let mut last_step = f64::INFINITY;
+        for it in 0..max_iter {
+            let (g, scale) = self.model.residual(x, sd);
+            let res = g.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+            if !res.is_finite() {
+                break;
+            }
+            last = res / scale;
+            // at least one Newton update: a predictor already inside the tolerance
+            // (the transverse forces of a tiny perturbation are far below the force
+            // scale) would otherwise be accepted with its O(dt^2) extrapolation error
+            if it > 0 && res <= tol * scale {
+                return Ok(it);
+            }
+            let jac = self.model.jacobian(x, sd);
+            let trip: Vec<Triplet<usize, usize, f64>> = jac
+                .triplets()
+                .into_iter()
+                .map(|(r, c, v)| Triplet::new(r, c, v))
+                .collect();
+            let mat = SparseColMat::<usize, f64>::try_new_from_triplets(m, m, &trip)
+                .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian assembly: {e:?}")))?;
+            if self.symbolic.is_none() {
+                self.symbolic = Some(
+                    SymbolicLu::try_new(mat.symbolic())
+                        .map_err(|e| Error::LinearAlgebra(format!("simulate symbolic LU: {e:?}")))?,
+                );
+            }
+            let sym = self.symbolic.clone().expect("set above");
+            let lu = Lu::try_new_with_symbolic(sym, mat.as_ref())
+                .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian LU: {e:?}")))?;
+            let rhs = Col::<f64>::from_fn(m, |k| g[k]);
+            let delta = lu.solve(&rhs);
+            let mut step = 0.0f64;
+            let mut xmax = 0.0f64;
+            for i in 2..=self.model.ns {
+                for d in 0..2 {
+                    let dv = delta[2 * (i - 2) + d];
+                    x[i][d] -= dv;
+                    step = step.max(dv.abs());
+                    xmax = xmax.max(x[i][d].abs());
+                }
+            }
+            last_step = step;
+            if !step.is_finite() {
+                break;
+            }
+            if step <= 1e-14 * (1.0 + xmax) {
+                return Ok(it + 1);
+            }
+        }
+        Err(no_convergence(
+            &format!(
+                "simulate Newton step {} (t = {:.6e}, dt = {:e}, ns = {}, sigma = {}, last update {:e}, relative residual)",
+                self.steps + 1,
+                self.time,
+                self.options.dt,
+                self.model.ns,
+                self.model.sigma,
+                last_step
+            ),
+            max_iter,
+            last,
+            if self.options.scheme == Scheme::Bdf2 && self.x_prev.is_some() {
+                "BDF2 extrapolation 2X^n - X^(n-1)"
+            } else {
+                "previous state X^n"
+            },
+        ))
+    }
+
+    /// Steps to `t_end` (rounded to whole steps), recording the state at the start and
+    /// every `sample_every` steps (and at the end).
+    pub fn run(&mut self, t_end: f64, sample_every: usize) -> Result<Trajectory> {
+        finite("t_end", t_end)?;
+        if t_end < self.time {
+            return Err(Error::InvalidParameter {
+                name: "t_end",
+                value: t_end,
+                reason: format!("must not precede the current time {}", self.time),
+            });
+        }
+        if sample_every == 0 {
+            return Err(Error::InvalidParameter {
+                name: "sample_every",
+                value: 0.0,
+                reason: "at least 1".into(),
+            });
+        }
+        let steps = ((t_end - self.time) / self.options.dt).round() as usize;
+        let store = self.options.store_shapes;
+        let mut tr = Trajectory {
+            times: vec![self.time],
+            tip: vec![self.tip()],
+            shapes: store.then(|| vec![self.x.clone()]),
+            newton_iterations: 0,
+            steps: 0,
+        };
+        for k in 1..=steps {
+            tr.newton_iterations += self.step()?;
+            tr.steps += 1;
+            if k % sample_every == 0 || k == steps {
+                tr.times.push(self.time);
+                tr.tip.push(self.tip());
+                if let Some(s) = tr.shapes.as_mut() {
+                    s.push(self.x.clone());
+                }
+            }
+        }
+        Ok(tr)
+    }
+}

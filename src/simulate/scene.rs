@@ -1,0 +1,134 @@
+//! The `follower simulate` scene: either the linear phase (a 1e-9 perturbation, the
+//! fitted eigenvalue next to the linear analysis) or a settled beat (frequency and
+//! tip amplitude next to the linear frequency).
+
+use super::analysis::{fit_growth, settled_beat};
+use super::{InitialShape, Simulation, SimulationOptions, Trajectory};
+use crate::problem::Result;
+use crate::spectrum::serialize_complex;
+use crate::viscoelastic::{leading_viscous, Fluid};
+use num_complex::Complex64 as C64;
+use serde::Serialize;
+
+/// What a simulation measured, with the linear prediction beside it.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimulationSummary {
+    pub sigma: f64,
+    pub beta: f64,
+    pub lam: f64,
+    pub ns: usize,
+    pub dt: f64,
+    pub ks: f64,
+    pub scheme: String,
+    pub mode: String,
+    /// The linear analysis: the physical viscoelastic eigenvalue of the leading mode.
+    #[serde(serialize_with = "serialize_complex")]
+    pub linear_eta: C64,
+    /// Linear mode: the fitted growth rate + i frequency, its relative difference from
+    /// `linear_eta`, and the fit's relative residual.
+    #[serde(serialize_with = "serialize_option_complex")]
+    pub fitted_eta: Option<C64>,
+    pub relative_difference: Option<f64>,
+    pub fit_residual: Option<f64>,
+    /// Beat mode: emergent angular frequency, tip amplitude, period spread.
+    pub omega: Option<f64>,
+    pub amplitude: Option<f64>,
+    pub period_spread: Option<f64>,
+    pub steps: usize,
+    pub newton_iterations: usize,
+}
+
+fn serialize_option_complex<S: serde::Serializer>(z: &Option<C64>, s: S) -> std::result::Result<S::Ok, S::Error> {
+    match z {
+        Some(z) => serialize_complex(z, s),
+        None => s.serialize_none(),
+    }
+}
+
+impl SimulationSummary {
+    pub fn describe(&self) -> String {
+        let head = format!(
+            "sigma = {:.6}, beta = {}, lambda = {:.6e}; N_s = {}, dt = {:e}, k_s = {:e}, {}",
+            self.sigma, self.beta, self.lam, self.ns, self.dt, self.ks, self.scheme
+        );
+        let lin = format!(
+            "linear analysis: eta = {:.6} {:+.6} i",
+            self.linear_eta.re, self.linear_eta.im
+        );
+        match (self.fitted_eta, self.omega) {
+            (Some(e), _) => format!(
+                "{head}\n{lin}\nsimulation (linear phase): eta = {:.6} {:+.6} i, relative difference {:.2e} (fit residual {:.1e}); \
+                 the penalty shortening ~ sigma/k_s limits the agreement",
+                e.re,
+                e.im,
+                self.relative_difference.unwrap_or(f64::NAN),
+                self.fit_residual.unwrap_or(f64::NAN)
+            ),
+            (None, Some(w)) => format!(
+                "{head}\n{lin}\nsimulation (settled beat): omega = {w:.6} (linear {:.6}), tip amplitude {:.6}, period spread {:.1e}",
+                self.linear_eta.im,
+                self.amplitude.unwrap_or(f64::NAN),
+                self.period_spread.unwrap_or(f64::NAN)
+            ),
+            _ => head,
+        }
+    }
+}
+
+/// A simulation result: the summary and the tip trajectory.
+pub struct SceneResult {
+    pub summary: SimulationSummary,
+    pub trajectory: Trajectory,
+}
+
+/// Runs the scene. The time window follows the linear period `2 pi/Im eta`.
+pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, periods: usize) -> Result<SceneResult> {
+    options.validate()?;
+    let eta_v = leading_viscous(sigma)?;
+    let linear_eta = fluid.to_viscoelastic(eta_v).physical;
+    let period = 2.0 * std::f64::consts::PI / linear_eta.im.abs().max(1.0);
+    let amplitude = if linear { 1e-9 } else { 1e-3 };
+    let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude })?;
+    let sample_every = ((period / 64.0) / options.dt).floor().max(1.0) as usize;
+    let mut summary = SimulationSummary {
+        sigma,
+        beta: fluid.beta,
+        lam: fluid.lambda,
+        ns: options.ns,
+        dt: options.dt,
+        ks: options.ks,
+        scheme: format!("{:?}", options.scheme),
+        mode: if linear { "linear".into() } else { "beat".into() },
+        linear_eta,
+        fitted_eta: None,
+        relative_difference: None,
+        fit_residual: None,
+        omega: None,
+        amplitude: None,
+        period_spread: None,
+        steps: 0,
+        newton_iterations: 0,
+    };
+    let trajectory = if linear {
+        // Skip the first period (transient of the parabola), fit the next six.
+        let t = sim.run(7.0 * period, sample_every)?;
+        // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
+        let fit = fit_growth(&t.times, &t.tip_y(), period, 6.9 * period)?;
+        summary.fitted_eta = Some(fit.eta);
+        summary.relative_difference = Some((fit.eta - linear_eta).norm() / linear_eta.norm());
+        summary.fit_residual = Some(fit.relative_residual);
+        t
+    } else {
+        // Growth from 1e-3 to saturation takes ~ln(1e3)/Re eta; then the recorded periods.
+        let settle = (7.0 / linear_eta.re.max(1e-3)).min(2000.0 * period);
+        let t = sim.run(settle + (periods as f64 + 1.0) * period, sample_every)?;
+        let beat = settled_beat(&t.times, &t.tip_y(), periods)?;
+        summary.omega = Some(beat.omega);
+        summary.amplitude = Some(beat.amplitude);
+        summary.period_spread = Some(beat.period_spread);
+        t
+    };
+    summary.steps = trajectory.steps;
+    summary.newton_iterations = trajectory.newton_iterations;
+    Ok(SceneResult { summary, trajectory })
+}

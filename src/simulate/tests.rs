@@ -1,0 +1,383 @@
+// 2x2 block algebra reads best with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
+use super::mechanics::{Model, StepData};
+use super::*;
+use crate::viscoelastic::leading_viscous;
+use num_complex::Complex64 as C64;
+
+const SIGMA0: f64 = 37.6954308403186;
+const OMEGA0: f64 = 191.258635765253;
+
+/// Deterministic pseudo-random numbers in [-1, 1).
+fn lcg(state: &mut u64) -> f64 {
+    *state = state
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+}
+
+#[test]
+fn jacobian_matches_finite_differences() {
+    let ns = 10;
+    let ds = 1.0 / ns as f64;
+    for tip in [TipControl::HalfSegment, TipControl::FullSegment] {
+        let model = Model {
+            ns,
+            ds,
+            ks: 300.0,
+            r: 0.6138,
+            sigma: 50.0,
+            tip,
+        };
+        let mut st = 7u64;
+        // a bent, stretched random state
+        let x: Vec<[f64; 2]> = (0..=ns)
+            .map(|j| {
+                if j < 2 {
+                    [j as f64 * ds, 0.0]
+                } else {
+                    let s = j as f64 * ds;
+                    [s + 0.02 * lcg(&mut st), 0.3 * s * s + 0.02 * lcg(&mut st)]
+                }
+            })
+            .collect();
+        let hist: Vec<[f64; 2]> = x
+            .iter()
+            .map(|p| [-2.0 * p[0] + 0.01 * lcg(&mut st), -2.0 * p[1] + 0.01 * lcg(&mut st)])
+            .collect();
+        let q: Vec<[f64; 2]> = (0..=ns).map(|_| [lcg(&mut st), lcg(&mut st)]).collect();
+        let sd = StepData {
+            alpha0: 1.5,
+            dt: 1e-3,
+            hist: &hist,
+            gamma: 0.7,
+            q: &q,
+        };
+        let jac = model.jacobian(&x, &sd).dense();
+        let m = 2 * (ns - 1);
+        let mut worst = 0.0f64;
+        let jmax = jac.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+        for col in 0..m {
+            let (node, d) = (2 + col / 2, col % 2);
+            let h = 1e-6;
+            let mut xp = x.clone();
+            xp[node][d] += h;
+            let mut xm = x.clone();
+            xm[node][d] -= h;
+            let (gp, _) = model.residual(&xp, &sd);
+            let (gm, _) = model.residual(&xm, &sd);
+            for row in 0..m {
+                let fd = (gp[row] - gm[row]) / (2.0 * h);
+                worst = worst.max((fd - jac[row][col]).abs() / jmax);
+            }
+        }
+        assert!(
+            worst < 1e-8,
+            "{tip:?}: Jacobian vs central differences, worst {worst:e} (relative to max entry {jmax:e})"
+        );
+    }
+}
+
+fn linear_eta(sigma: f64, fluid: Fluid, opt: SimulationOptions, t_from: f64, t_to: f64) -> GrowthFit {
+    let mut sim = Simulation::new(sigma, fluid, opt, InitialShape::Parabola { amplitude: 1e-9 }).unwrap();
+    let every = ((2e-4 / opt.dt).round() as usize).max(1);
+    let tr = sim.run(t_to, every).unwrap();
+    fit_growth(&tr.times, &tr.tip_y(), t_from, t_to).unwrap()
+}
+
+/// The leading eigenvalue of the penalised model's linearisation: uniformly compressed by
+/// `e = -sigma/(k_s + sigma)`, the bending stiffness per material length is `B = (1+e)^2`
+/// while the tip force and the tension stay `sigma`, so `eta = B eta_v(sigma/B)`.
+fn penalised_viscous(sigma: f64, ks: f64) -> C64 {
+    let e = -sigma / (ks + sigma);
+    let b = (1.0 + e) * (1.0 + e);
+    b * leading_viscous(sigma / b).unwrap()
+}
+
+/// The table of the report: `cargo test --release --lib simulate::tests::eigenvalue_table -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn eigenvalue_table() {
+    let sigma = 1.3 * SIGMA0;
+    let ev = leading_viscous(sigma).unwrap();
+    println!("eta_v {ev}");
+    for (beta, lw) in [(1.0, 0.0), (0.5, 1.0)] {
+        let fluid = Fluid::new(beta, lw / OMEGA0).unwrap();
+        let ve = fluid.to_viscoelastic(ev).physical;
+        let vp = fluid.to_viscoelastic(penalised_viscous(sigma, 1e4)).physical;
+        println!("beta {beta}: eta {ve}, penalised {vp}");
+        for (ns, dt) in [(20, 2e-5), (40, 2e-5), (80, 2e-5), (80, 1e-5), (100, 1e-5)] {
+            for scheme in [Scheme::BackwardEuler, Scheme::Bdf2] {
+                let opt = SimulationOptions {
+                    ns,
+                    dt,
+                    scheme,
+                    ..Default::default()
+                };
+                let t0 = std::time::Instant::now();
+                let f = linear_eta(sigma, fluid, opt, 0.02, 0.1);
+                println!(
+                    "{scheme:?} ns {ns} dt {dt:e}: {:.4} rel {:.3e} penalised rel {:.3e} res {:.1e} ({:.2}s)",
+                    f.eta,
+                    (f.eta - ve).norm() / ve.norm(),
+                    (f.eta - vp).norm() / vp.norm(),
+                    f.relative_residual,
+                    t0.elapsed().as_secs_f64()
+                );
+            }
+        }
+    }
+}
+
+fn rel(a: C64, b: C64) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+/// Viscous, sigma = 1.3 sigma0: BDF2 at dt = 2e-5 (time error ~ (|eta| dt)^2 ~ 3e-5, below
+/// the spatial error at these ns). Against the penalised model's eigenvalue the error
+/// falls like ds^2; against the inextensible `leading_viscous` it stalls at the
+/// O(sigma/k_s) shift of the penalty (~1.3e-2 at k_s = 1e4).
+#[test]
+fn linear_phase_matches_viscous_eigenvalue() {
+    let sigma = 1.3 * SIGMA0;
+    let fluid = Fluid::new(1.0, 0.0).unwrap();
+    let exact = leading_viscous(sigma).unwrap();
+    let pen = penalised_viscous(sigma, 1e4);
+    let mut errs = Vec::new();
+    for ns in [20, 40, 80] {
+        let opt = SimulationOptions {
+            ns,
+            dt: 2e-5,
+            scheme: Scheme::Bdf2,
+            ..Default::default()
+        };
+        let f = linear_eta(sigma, fluid, opt, 0.02, 0.1);
+        assert!(
+            f.relative_residual < 1e-8,
+            "ns {ns}: fit residual {:e}",
+            f.relative_residual
+        );
+        println!(
+            "ns {ns}: eta {:.4}, vs eta_v {:.3e}, vs penalised {:.3e}",
+            f.eta,
+            rel(f.eta, exact),
+            rel(f.eta, pen)
+        );
+        errs.push((rel(f.eta, pen), rel(f.eta, exact)));
+    }
+    assert!(errs[0].0 > errs[1].0 && errs[1].0 > errs[2].0, "{errs:?}");
+    assert!(errs[0].0 / errs[2].0 > 8.0, "second order in ds expected: {errs:?}");
+    assert!(errs[2].0 < 1.5e-3, "{errs:?}");
+    assert!(errs[2].1 < 2e-2, "{errs:?}");
+}
+
+/// beta = 0.5, lambda omega0 = 1 at sigma = 1.3 sigma0 against the map of the viscous
+/// eigenvalue (`Fluid::to_viscoelastic`).
+#[test]
+fn linear_phase_matches_viscoelastic_eigenvalue() {
+    let sigma = 1.3 * SIGMA0;
+    let fluid = Fluid::new(0.5, 1.0 / OMEGA0).unwrap();
+    let exact = fluid.to_viscoelastic(leading_viscous(sigma).unwrap()).physical;
+    let pen = fluid.to_viscoelastic(penalised_viscous(sigma, 1e4)).physical;
+    let mut errs = Vec::new();
+    for ns in [40, 80] {
+        let opt = SimulationOptions {
+            ns,
+            dt: 2e-5,
+            scheme: Scheme::Bdf2,
+            ..Default::default()
+        };
+        let f = linear_eta(sigma, fluid, opt, 0.02, 0.1);
+        println!(
+            "ve ns {ns}: eta {:.4} (exact {exact:.4}), vs exact {:.3e}, vs penalised {:.3e}",
+            f.eta,
+            rel(f.eta, exact),
+            rel(f.eta, pen)
+        );
+        errs.push((rel(f.eta, pen), rel(f.eta, exact)));
+    }
+    assert!(errs[1].0 < errs[0].0 && errs[1].0 < 2e-3, "{errs:?}");
+    assert!(errs[1].1 < 2.5e-2, "{errs:?}");
+}
+
+/// Below onset a perturbation decays, above it grows (coarse: ns = 20, dt = 1e-4, BDF2;
+/// only the sign and the rough rate matter here).
+#[test]
+fn decays_below_onset_grows_above() {
+    let fluid = Fluid::new(1.0, 0.0).unwrap();
+    let opt = SimulationOptions {
+        ns: 20,
+        dt: 1e-4,
+        scheme: Scheme::Bdf2,
+        ..Default::default()
+    };
+    for (ratio, grows) in [(0.9, false), (1.3, true)] {
+        let sigma = ratio * SIGMA0;
+        let f = linear_eta(sigma, fluid, opt, 0.02, 0.15);
+        let pen = penalised_viscous(sigma, 1e4);
+        println!("sigma/sigma0 = {ratio}: eta {:.3} (penalised eta_v {pen:.3})", f.eta);
+        assert_eq!(f.eta.re > 0.0, grows, "{ratio}: {}", f.eta);
+        assert!(rel(f.eta, pen) < 3e-2, "{ratio}: {} vs {pen}", f.eta);
+    }
+}
+
+/// Observed order in dt of the linear-phase eigenvalue at fixed ns = 20, from successive
+/// differences at dt = 4e-4, 2e-4, 1e-4 (the spatial error cancels).
+#[test]
+fn time_orders_be_one_bdf2_two() {
+    let sigma = 1.3 * SIGMA0;
+    let fluid = Fluid::new(0.5, 1.0 / OMEGA0).unwrap();
+    for (scheme, expect) in [(Scheme::BackwardEuler, 1.0), (Scheme::Bdf2, 2.0)] {
+        let etas: Vec<C64> = [4e-4, 2e-4, 1e-4]
+            .iter()
+            .map(|&dt| {
+                linear_eta(
+                    sigma,
+                    fluid,
+                    SimulationOptions {
+                        ns: 20,
+                        dt,
+                        scheme,
+                        ..Default::default()
+                    },
+                    0.02,
+                    0.1,
+                )
+                .eta
+            })
+            .collect();
+        let p = ((etas[0] - etas[1]).norm() / (etas[1] - etas[2]).norm()).log2();
+        println!("{scheme:?}: etas {etas:.4?}, observed order {p:.3}");
+        assert!((p - expect).abs() < 0.2, "{scheme:?}: order {p}");
+    }
+}
+
+#[test]
+fn fits_recover_synthetic_signals() {
+    let times: Vec<f64> = (0..2000).map(|k| k as f64 * 1e-4).collect();
+    let y: Vec<f64> = times
+        .iter()
+        .map(|t| 3e-7 * (-5.0 * t).exp() * (100.0 * t + 0.4).cos())
+        .collect();
+    let f = fit_growth(&times, &y, 0.01, 0.19).unwrap();
+    assert!(rel(f.eta, C64::new(-5.0, 100.0)) < 1e-9, "{f:?}");
+    let y: Vec<f64> = times.iter().map(|t| 0.01 + 0.3 * (150.0 * t).sin()).collect();
+    let b = settled_beat(&times, &y, 3).unwrap();
+    assert!(
+        (b.omega / 150.0 - 1.0).abs() < 1e-4 && (b.amplitude / 0.3 - 1.0).abs() < 1e-3,
+        "{b:?}"
+    );
+}
+
+/// A settled beat above onset (coarse ns = 20, dt = 1e-4, from a finite perturbation):
+/// periodic to < 1e-3 over the last periods, with a finite amplitude.
+#[test]
+fn settled_beat_above_onset() {
+    let sigma = 1.3 * SIGMA0;
+    let opt = SimulationOptions {
+        ns: 20,
+        dt: 1e-4,
+        scheme: Scheme::Bdf2,
+        ..Default::default()
+    };
+    let mut sim = Simulation::new(
+        sigma,
+        Fluid::new(1.0, 0.0).unwrap(),
+        opt,
+        InitialShape::Parabola { amplitude: 0.05 },
+    )
+    .unwrap();
+    let tr = sim.run(0.8, 1).unwrap();
+    let b = settled_beat(&tr.times, &tr.tip_y(), 5).unwrap();
+    let lin = penalised_viscous(sigma, 1e4).im;
+    println!(
+        "beat: {b:?}, linear omega {lin:.2}, Newton iterations/step {:.2}",
+        tr.newton_iterations as f64 / tr.steps as f64
+    );
+    assert!(b.period_spread < 1e-3, "{b:?}");
+    assert!(b.amplitude > 0.05 && b.amplitude < 1.0, "{b:?}");
+    assert!(b.omega > 0.5 * lin && b.omega < 1.5 * lin, "{b:?}");
+}
+
+/// Cost per step at the SI's resolution (ns = 100, dt = 1e-5, BE), printed.
+#[test]
+fn cost_per_step_at_si_resolution() {
+    let mut sim = Simulation::new(
+        1.3 * SIGMA0,
+        Fluid::new(0.5, 1.0 / OMEGA0).unwrap(),
+        SimulationOptions {
+            store_shapes: true,
+            ..Default::default()
+        },
+        InitialShape::Parabola { amplitude: 1e-3 },
+    )
+    .unwrap();
+    let t0 = std::time::Instant::now();
+    let tr = sim.run(300.0 * 1e-5, 100).unwrap();
+    let per = t0.elapsed().as_secs_f64() / tr.steps as f64;
+    println!(
+        "ns = 100: {:.1} us per step, {:.2} Newton iterations per step",
+        per * 1e6,
+        tr.newton_iterations as f64 / tr.steps as f64
+    );
+    assert_eq!(tr.steps, 300);
+    assert_eq!(tr.shapes.as_ref().map(|s| s.len()), Some(tr.times.len()));
+    assert_eq!(tr.times.len(), 4);
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let f = Fluid::new(1.0, 0.0).unwrap();
+    let ok = SimulationOptions::default();
+    let shape = || InitialShape::Parabola { amplitude: 1e-6 };
+    let bad_opts = [
+        SimulationOptions { ns: 4, ..ok },
+        SimulationOptions { dt: 0.0, ..ok },
+        SimulationOptions { dt: f64::NAN, ..ok },
+        SimulationOptions {
+            dt: f64::INFINITY,
+            ..ok
+        },
+        SimulationOptions { ks: -1.0, ..ok },
+        SimulationOptions { r: 0.0, ..ok },
+        SimulationOptions {
+            newton_max_iter: 0,
+            ..ok
+        },
+    ];
+    for o in bad_opts {
+        assert!(Simulation::new(40.0, f, o, shape()).is_err(), "{o:?}");
+    }
+    for s in [-1.0, f64::NAN, f64::INFINITY] {
+        assert!(Simulation::new(s, f, ok, shape()).is_err());
+    }
+    for (beta, lambda) in [(0.0, 0.1), (1.5, 0.1), (f64::NAN, 0.1), (0.5, -1.0), (0.5, f64::NAN)] {
+        assert!(Fluid::new(beta, lambda).is_err());
+        assert!(Simulation::new(40.0, Fluid { beta, lambda }, ok, shape()).is_err());
+    }
+    assert!(Simulation::new(40.0, f, ok, InitialShape::Parabola { amplitude: f64::NAN }).is_err());
+    assert!(Simulation::new(40.0, f, ok, InitialShape::Nodes(vec![[0.0, 0.0]; 5])).is_err());
+    let coarse = SimulationOptions { ns: 10, ..ok };
+    let mut sim = Simulation::new(40.0, f, coarse, shape()).unwrap();
+    assert!(sim.run(f64::NAN, 1).is_err());
+    assert!(sim.run(1e-3, 0).is_err());
+    assert!(sim.run(-1.0, 1).is_err());
+    // Newton starved of iterations: NoConvergence, not a panic
+    let starved = SimulationOptions {
+        ns: 10,
+        dt: 1e-3,
+        newton_max_iter: 1,
+        newton_tol: 1e-14,
+        ..ok
+    };
+    let mut sim = Simulation::new(40.0, f, starved, InitialShape::Parabola { amplitude: 0.3 }).unwrap();
+    assert!(matches!(sim.step(), Err(Error::NoConvergence { .. })));
+    // measurements
+    let t: Vec<f64> = (0..100).map(|k| k as f64).collect();
+    assert!(fit_growth(&t, &vec![0.0; 100], 0.0, 99.0).is_err());
+    assert!(fit_growth(&t, &vec![1.0; 99], 0.0, 99.0).is_err());
+    assert!(fit_growth(&t, &t, 5.0, 1.0).is_err());
+    assert!(settled_beat(&t, &vec![1.0; 100], 3).is_err());
+    assert!(settled_beat(&t, &t, 0).is_err());
+}
