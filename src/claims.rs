@@ -15,6 +15,8 @@ use crate::experiments::{is_non_monotonic, Rheology};
 use crate::methods::shooting::Shooting;
 use crate::methods::{Method, MethodKind};
 use crate::problem::{Error, Result};
+use crate::simulate::scene::amplitude_scaling;
+use crate::simulate::{Scheme, SimulationOptions};
 use crate::study::convergence::{analyse, KindHint};
 use crate::viscoelastic::{direct_bifurcation, Fluid, ViscousBranch};
 use serde::{Deserialize, Serialize};
@@ -526,6 +528,28 @@ fn run_scene(spec: &ClaimSpec, ctx: &Context) -> Result<Outcome> {
                 format!("omega_VE/omega_N from 1 to {:.4} at De = {:.2} (c = 80 ppm), still rising ({last_step:.1e} per ppm); its lambda -> infinity value 1/beta(c) itself grows with c", ratios[80], sweep[80].de),
                 &[BRANCH, "SI B concentration model"],
                 "sigma/sigma0 = 1.5, k_b/L^4 = 0.25 as in the paper; ASSUMED mu_s = 1 mPa s".into(),
+            )
+        }
+        "amplitude_scaling" => {
+            // The cheapest simulation that settles an exponent at one decimal: N_s = 12,
+            // dt = 2e-4, BDF2, three forces above the discrete model's own onset.
+            let options = SimulationOptions {
+                ns: 12,
+                dt: 2e-4,
+                scheme: Scheme::Bdf2,
+                ..Default::default()
+            };
+            let a = amplitude_scaling(Fluid::new(1.0, 0.0)?, options, &[0.02, 0.04, 0.08], 3)?;
+            outcome(
+                rounds_to_printed(a.exponent, printed),
+                format!(
+                    "fitted exponent {:.4} (tip amplitudes {} at sigma/sigma_c - 1 = 0.02, 0.04, 0.08; discrete onset sigma_c = {:.4})",
+                    a.exponent,
+                    a.runs.iter().map(|r| format!("{:.4}", r.1)).collect::<Vec<_>>().join(", "),
+                    a.sigma_c
+                ),
+                &["nonlinear simulation N_s = 12, dt = 2e-4, BDF2 (viscous)"],
+                "sigma_c of the discrete model from its fitted linear growth rate (the penalty and the coarse grid move it off sigma0); tests/simulation.rs repeats this at N_s = 20".into(),
             )
         }
         "pending" => Outcome {

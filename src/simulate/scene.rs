@@ -132,3 +132,75 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
     summary.newton_iterations = trajectory.newton_iterations;
     Ok(SceneResult { summary, trajectory })
 }
+
+/// Near-onset scaling of the settled beat (Sec. 4.2: the amplitude of a Hopf
+/// bifurcation grows like `(sigma - sigma_c)^(1/2)`).
+#[derive(Debug, Clone, Serialize)]
+pub struct AmplitudeScaling {
+    /// The discrete model's own onset: the zero of the fitted linear growth rate,
+    /// interpolated between two forces around sigma0 (the penalty moves it off sigma0).
+    pub sigma_c: f64,
+    /// `(sigma/sigma_c - 1, tip amplitude, beat frequency)` per run.
+    pub runs: Vec<(f64, f64, f64)>,
+    /// Least-squares slope of ln amplitude against ln(sigma - sigma_c).
+    pub exponent: f64,
+}
+
+/// Settled amplitudes at `sigma_c (1 + eps)` for each `eps`; each run starts near its
+/// expected amplitude to shorten the approach to the limit cycle.
+pub fn amplitude_scaling(
+    fluid: Fluid,
+    options: SimulationOptions,
+    eps: &[f64],
+    periods: usize,
+) -> Result<AmplitudeScaling> {
+    options.validate()?;
+    let sigma0 = crate::viscoelastic::ViscousCritical::from_references()?.sigma0;
+    let growth = |sigma: f64| -> Result<f64> {
+        let eta = fluid.to_viscoelastic(leading_viscous(sigma)?).physical;
+        let period = 2.0 * std::f64::consts::PI / eta.im;
+        let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude: 1e-9 })?;
+        let every = ((period / 64.0) / options.dt).floor().max(1.0) as usize;
+        let t = sim.run(5.0 * period, every)?;
+        Ok(fit_growth(&t.times, &t.tip_y(), period, 4.9 * period)?.eta.re)
+    };
+    let (s1, s2) = (0.98 * sigma0, 1.04 * sigma0);
+    let (g1, g2) = (growth(s1)?, growth(s2)?);
+    let sigma_c = s1 - g1 * (s2 - s1) / (g2 - g1);
+    let mut runs = Vec::new();
+    for &e in eps {
+        let sigma = sigma_c * (1.0 + e);
+        let eta = fluid.to_viscoelastic(leading_viscous(sigma)?).physical;
+        let period = 2.0 * std::f64::consts::PI / eta.im;
+        let mut sim = Simulation::new(
+            sigma,
+            fluid,
+            options,
+            InitialShape::Parabola {
+                amplitude: (1.5 * e.sqrt()).min(0.4),
+            },
+        )?;
+        // Relaxation to the limit cycle at rate ~2r, r the discrete model's own linear
+        // growth rate (interpolated; the continuum's can still be negative here): six
+        // e-folds, then the record.
+        let r = (g2 - g1) / (s2 - s1) * (sigma - sigma_c);
+        let settle = 3.0 / r;
+        let every = ((period / 64.0) / options.dt).floor().max(1.0) as usize;
+        let t = sim.run(settle + (periods as f64 + 1.0) * period, every)?;
+        let beat = settled_beat(&t.times, &t.tip_y(), periods)?;
+        runs.push((e, beat.amplitude, beat.omega));
+    }
+    let pts: Vec<(f64, f64)> = runs.iter().map(|r| ((r.0 * sigma_c).ln(), r.1.ln())).collect();
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let exponent =
+        pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    Ok(AmplitudeScaling {
+        sigma_c,
+        runs,
+        exponent,
+    })
+}

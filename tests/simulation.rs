@@ -1,0 +1,27 @@
+//! The nonlinear filament near onset: the settled amplitude follows the Hopf normal
+//! form, amplitude ~ (sigma - sigma_c)^(1/2) (paper Sec. 4.2), with sigma_c the
+//! discrete model's own onset.
+
+use follower::simulate::scene::amplitude_scaling;
+use follower::simulate::{Scheme, SimulationOptions};
+use follower::viscoelastic::Fluid;
+
+#[test]
+fn settled_amplitude_grows_like_the_square_root_of_the_distance_to_onset() {
+    let options = SimulationOptions {
+        ns: 20,
+        dt: 1e-4,
+        scheme: Scheme::Bdf2,
+        ..Default::default()
+    };
+    let a = amplitude_scaling(Fluid::new(1.0, 0.0).unwrap(), options, &[0.01, 0.02, 0.04, 0.08], 4).unwrap();
+    // Normal form: exponent 1/2 plus O(sigma - sigma_c) corrections over the range.
+    assert!((a.exponent - 0.5).abs() < 0.02, "exponent {}", a.exponent);
+    // The beat frequency rises with the force, from near the linear Hopf frequency.
+    assert!(a.runs.windows(2).all(|w| w[1].2 > w[0].2));
+    assert!(
+        (a.runs[0].2 / 191.2586 - 1.0).abs() < 0.03,
+        "omega near onset {}",
+        a.runs[0].2
+    );
+}
