@@ -25,3 +25,26 @@ fn settled_amplitude_grows_like_the_square_root_of_the_distance_to_onset() {
         a.runs[0].2
     );
 }
+
+#[test]
+fn extrapolated_linear_phase_reproduces_the_linear_eigenvalue_to_1e_4() {
+    // Viscous and viscoelastic: Richardson in 1/k_s (k_s = 1e5, 1e6) and in ds^2
+    // (N_s = 20, 40) at dt = 2e-5 (BDF2), against the linear analysis.
+    use follower::simulate::scene::linear_phase_extrapolated;
+    use follower::viscoelastic::leading_viscous;
+    let sigma = 1.3 * 37.69543084031858;
+    let options = SimulationOptions {
+        ns: 20,
+        dt: 2e-5,
+        ks: 1e5,
+        scheme: Scheme::Bdf2,
+        ..Default::default()
+    };
+    for (beta, lam_w0) in [(1.0, 0.0), (0.5, 1.0)] {
+        let fluid = Fluid::new(beta, lam_w0 / 191.25863576525311).unwrap();
+        let linear = fluid.to_viscoelastic(leading_viscous(sigma).unwrap()).physical;
+        let simulated = linear_phase_extrapolated(sigma, fluid, options).unwrap();
+        let rel = (simulated - linear).norm() / linear.norm();
+        assert!(rel < 1e-4, "beta {beta}: {simulated} vs {linear} ({rel:e})");
+    }
+}

@@ -204,3 +204,25 @@ pub fn amplitude_scaling(
         exponent,
     })
 }
+
+/// The linear-phase eigenvalue of the simulation at one resolution (a 1e-9
+/// perturbation, fitted on periods 1 to 5).
+pub fn linear_phase(sigma: f64, fluid: Fluid, options: SimulationOptions) -> Result<C64> {
+    let eta = fluid.to_viscoelastic(leading_viscous(sigma)?).physical;
+    let period = 2.0 * std::f64::consts::PI / eta.im.abs().max(1.0);
+    let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude: 1e-9 })?;
+    let every = ((period / 64.0) / options.dt).floor().max(1.0) as usize;
+    let t = sim.run(5.0 * period, every)?;
+    Ok(fit_growth(&t.times, &t.tip_y(), period, 4.9 * period)?.eta)
+}
+
+/// The linear phase extrapolated to an inextensible, continuous filament: the
+/// penalty error is linear in `1/k_s` (shortening ~ sigma/k_s) and the grid error
+/// quadratic in `ds`, so two Richardson steps on `k_s = k, 10k` and `N_s = n, 2n`
+/// remove both (the time error of BDF2 at the given dt is left, and says so).
+pub fn linear_phase_extrapolated(sigma: f64, fluid: Fluid, options: SimulationOptions) -> Result<C64> {
+    let at = |ns: usize, ks: f64| linear_phase(sigma, fluid, SimulationOptions { ns, ks, ..options });
+    let (n, k) = (options.ns, options.ks);
+    let no_penalty = |ns: usize| -> Result<C64> { Ok((10.0 * at(ns, 10.0 * k)? - at(ns, k)?) / 9.0) };
+    Ok((4.0 * no_penalty(2 * n)? - no_penalty(n)?) / 3.0)
+}
