@@ -32,7 +32,8 @@ fn extrapolated_linear_phase_reproduces_the_linear_eigenvalue_to_1e_4() {
     // (N_s = 20, 40) at dt = 2e-5 (BDF2), against the linear analysis.
     use follower::simulate::scene::linear_phase_extrapolated;
     use follower::viscoelastic::leading_viscous;
-    let sigma = 1.3 * 37.69543084031858;
+    let c = follower::viscoelastic::ViscousCritical::from_references().unwrap();
+    let sigma = 1.3 * c.sigma0;
     let options = SimulationOptions {
         ns: 20,
         dt: 2e-5,
@@ -41,7 +42,7 @@ fn extrapolated_linear_phase_reproduces_the_linear_eigenvalue_to_1e_4() {
         ..Default::default()
     };
     for (beta, lam_w0) in [(1.0, 0.0), (0.5, 1.0)] {
-        let fluid = Fluid::new(beta, lam_w0 / 191.25863576525311).unwrap();
+        let fluid = Fluid::new(beta, lam_w0 / c.omega0).unwrap();
         let linear = fluid.to_viscoelastic(leading_viscous(sigma).unwrap()).physical;
         let simulated = linear_phase_extrapolated(sigma, fluid, options).unwrap();
         let rel = (simulated - linear).norm() / linear.norm();
