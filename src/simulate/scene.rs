@@ -10,6 +10,9 @@ use crate::viscoelastic::{leading_viscous, Fluid};
 use num_complex::Complex64 as C64;
 use serde::Serialize;
 
+/// Most time steps a beat run may take before it is refused (~20 min at N_s = 100).
+pub const MAX_BEAT_STEPS: f64 = 5e6;
+
 /// What a simulation measured, with the linear prediction beside it.
 #[derive(Debug, Clone, Serialize)]
 pub struct SimulationSummary {
@@ -120,7 +123,30 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
         t
     } else {
         // Growth from 1e-3 to saturation takes ~ln(1e3)/Re eta; then the recorded periods.
-        let settle = (7.0 / linear_eta.re.max(1e-3)).min(2000.0 * period);
+        if linear_eta.re <= 0.0 {
+            return Err(crate::problem::Error::InvalidParameter {
+                name: "sigma",
+                value: sigma,
+                reason: format!(
+                    "the rest state is linearly stable here (Re eta = {:.4}): there is no beat to settle; use --linear \
+                     for the decay rate",
+                    linear_eta.re
+                ),
+            });
+        }
+        let settle = 7.0 / linear_eta.re;
+        let steps = (settle + (periods as f64 + 1.0) * period) / options.dt;
+        if steps > MAX_BEAT_STEPS {
+            return Err(crate::problem::Error::InvalidParameter {
+                name: "dt",
+                value: options.dt,
+                reason: format!(
+                    "settling the beat needs ~{steps:.1e} steps (growth rate {:.3} this close to onset); the limit is \
+                     {MAX_BEAT_STEPS:e}: raise dt or move away from onset",
+                    linear_eta.re
+                ),
+            });
+        }
         let t = sim.run(settle + (periods as f64 + 1.0) * period, sample_every)?;
         let beat = settled_beat(&t.times, &t.tip_y(), periods)?;
         summary.omega = Some(beat.omega);
