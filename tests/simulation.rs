@@ -49,3 +49,24 @@ fn extrapolated_linear_phase_reproduces_the_linear_eigenvalue_to_1e_4() {
         assert!(rel < 1e-4, "beta {beta}: {simulated} vs {linear} ({rel:e})");
     }
 }
+
+#[test]
+fn settled_shape_tends_to_the_eigenfunction_of_l_near_onset() {
+    // Paper Sec. 4.2: near the bifurcation the shape is the eigenfunction of L.
+    // The misfit (after the best complex scaling) falls as sigma -> sigma0.
+    use follower::simulate::scene::shape_misfit;
+    let c = follower::viscoelastic::ViscousCritical::from_references().unwrap();
+    let options = SimulationOptions {
+        ns: 20,
+        dt: 1e-4,
+        scheme: Scheme::Bdf2,
+        ..Default::default()
+    };
+    let misfit = |r: f64| shape_misfit(r * c.sigma0, Fluid::new(1.0, 0.0).unwrap(), options, 3).unwrap();
+    let (near, mid, far) = (misfit(1.02), misfit(1.1), misfit(1.3));
+    assert!(near < mid && mid < far, "{near} {mid} {far}");
+    assert!(
+        near < 0.04,
+        "near onset the shape is the eigenfunction to the grid's accuracy: {near}"
+    );
+}

@@ -252,3 +252,45 @@ pub fn linear_phase_extrapolated(sigma: f64, fluid: Fluid, options: SimulationOp
     let no_penalty = |ns: usize| -> Result<C64> { Ok((10.0 * at(ns, 10.0 * k)? - at(ns, k)?) / 9.0) };
     Ok((4.0 * no_penalty(2 * n)? - no_penalty(n)?) / 3.0)
 }
+
+/// The settled beat's shape against the eigenfunction of `L` (Sec. 4.2: near the
+/// bifurcation the shape is the eigenfunction, whatever the fluid). The transverse
+/// displacement of each node over the last `periods` periods is projected on
+/// `e^{-i omega t}` (omega the measured beat frequency); the misfit is
+/// `min_alpha ||Y - alpha phi|| / ||Y||` with `phi` the leading eigenfunction at the
+/// nodes' material positions.
+pub fn shape_misfit(sigma: f64, fluid: Fluid, options: SimulationOptions, periods: usize) -> Result<f64> {
+    let options = SimulationOptions {
+        store_shapes: true,
+        ..options
+    };
+    let result = run(sigma, fluid, options, false, periods)?;
+    let omega = result.summary.omega.expect("beat mode measures omega");
+    let t = &result.trajectory;
+    let shapes = t.shapes.as_ref().expect("shapes stored");
+    let t_end = *t.times.last().expect("non-empty");
+    let window = periods as f64 * 2.0 * std::f64::consts::PI / omega;
+    let ns = options.ns;
+    let mut amplitude = vec![C64::new(0.0, 0.0); ns + 1];
+    for (k, (&time, shape)) in t.times.iter().zip(shapes).enumerate().skip(1) {
+        if time < t_end - window || k + 1 == t.times.len() {
+            continue;
+        }
+        let phase = C64::from_polar(1.0, -omega * time);
+        for (a, node) in amplitude.iter_mut().zip(shape) {
+            *a += node[1] * phase;
+        }
+    }
+    let s: Vec<f64> = (0..=ns).map(|j| j as f64 / ns as f64).collect();
+    let phi = crate::methods::shooting::characteristic::eigenfunction(leading_viscous(sigma)?, sigma, &s)?;
+    let dot = |u: &[C64], v: &[C64]| -> C64 { u.iter().zip(v).map(|(a, b)| a.conj() * b).sum() };
+    let alpha = dot(&phi, &amplitude) / dot(&phi, &phi);
+    let residual: f64 = amplitude
+        .iter()
+        .zip(&phi)
+        .map(|(y, p)| (y - alpha * p).norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    let norm: f64 = amplitude.iter().map(|y| y.norm_sqr()).sum::<f64>().sqrt();
+    Ok(residual / norm)
+}

@@ -120,6 +120,41 @@ fn companion<T: Ring>(eta: T, sigma: T) -> Mat<T, 4> {
     [[z, o, z, z], [z, z, o, z], [z, z, z, o], [z - eta, z, z - sigma, z]]
 }
 
+/// The eigenfunction of `L` for an eigenvalue `eta` at the points `s`, normalised to
+/// `y(1) = 1`: `y(s) = [Phi(s) (c2 e2 + c3 e3)]_0` with `(c2, c3)` in the null space of
+/// the free-end block of `Phi(1)` (the clamped end is built in). The 4x4 fundamental
+/// matrix is accurate for the leading modes (|eta| up to ~1e4), where it is used.
+pub fn eigenfunction(eta: C64, sigma: f64, s: &[f64]) -> Result<Vec<C64>> {
+    let a = |scale: f64| {
+        let mut m = companion(eta, C64::new(sigma, 0.0));
+        for row in m.iter_mut() {
+            for x in row.iter_mut() {
+                *x *= scale;
+            }
+        }
+        m
+    };
+    let phi = expm(&a(1.0))?;
+    // Null vector of [[Phi22, Phi23], [Phi32, Phi33]]: take the better-scaled row.
+    let (r0, r1) = ([phi[2][2], phi[2][3]], [phi[3][2], phi[3][3]]);
+    let row = if r0[0].norm() + r0[1].norm() >= r1[0].norm() + r1[1].norm() {
+        r0
+    } else {
+        r1
+    };
+    let (c2, c3) = (row[1], -row[0]);
+    let mut y = Vec::with_capacity(s.len());
+    for &si in s {
+        let p = expm(&a(si))?;
+        y.push(p[0][2] * c2 + p[0][3] * c3);
+    }
+    let tip = phi[0][2] * c2 + phi[0][3] * c3;
+    if tip.norm() == 0.0 {
+        return Err(Error::Overflow("eigenfunction vanishes at the tip".into()));
+    }
+    Ok(y.into_iter().map(|v| v / tip).collect())
+}
+
 /// Index pairs `i < j` of the 2-forms `e_i ^ e_j`, in the order used by the compound.
 const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
 
