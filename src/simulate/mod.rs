@@ -48,6 +48,7 @@
 //! `FullSegment` (tip gradient and follower force both divided by `ds`) is the default.
 
 mod analysis;
+pub mod explicit;
 pub(crate) mod mechanics;
 pub mod scene;
 #[cfg(test)]
