@@ -36,16 +36,11 @@ fn stays_bounded(model: &Model, dt: f64, steps: usize) -> bool {
     let start = 1e-8;
     for _ in 0..steps {
         let f = model.force_density(&x);
-        for i in 2..=n {
-            // C^{-1} f with the node tangent of the drag.
-            let (hi, lo) = if i == n { (i, i - 1) } else { (i + 1, i - 1) };
-            let u = [x[hi][0] - x[lo][0], x[hi][1] - x[lo][1]];
-            let l = u[0].hypot(u[1]);
-            let t = [u[0] / l, u[1] / l];
-            let tf = t[0] * f[i][0] + t[1] * f[i][1];
-            let k = 1.0 / model.r - 1.0;
-            x[i][0] += dt * (f[i][0] + k * t[0] * tf);
-            x[i][1] += dt * (f[i][1] + k * t[1] * tf);
+        // All velocities from the old positions, then the update.
+        let v: Vec<[f64; 2]> = (2..=n).map(|i| model.drag_inverse(&x, i, f[i])).collect();
+        for (i, vi) in (2..=n).zip(v) {
+            x[i][0] += dt * vi[0];
+            x[i][1] += dt * vi[1];
         }
         let dev = x.iter().map(|p| p[1].abs()).fold(0.0, f64::max);
         if !dev.is_finite() || dev > 1e6 * start {

@@ -167,6 +167,17 @@ impl Model {
         [v[0] + (self.r - 1.0) * t[0] * tv, v[1] + (self.r - 1.0) * t[1] * tv]
     }
 
+    /// `C_i^{-1} v = v + (1/R - 1) t (t . v)` at node `i` (for explicit stepping).
+    pub fn drag_inverse(&self, x: &[[f64; 2]], i: usize, v: [f64; 2]) -> [f64; 2] {
+        let (hi, lo) = self.tangent_nodes(i);
+        let u = sub(x[hi], x[lo]);
+        let l = u[0].hypot(u[1]);
+        let t = [u[0] / l, u[1] / l];
+        let tv = t[0] * v[0] + t[1] * v[1];
+        let k = 1.0 / self.r - 1.0;
+        [v[0] + k * t[0] * tv, v[1] + k * t[1] * tv]
+    }
+
     /// `C_i` as a matrix.
     fn drag_matrix(&self, x: &[[f64; 2]], i: usize) -> Block {
         let c0 = self.drag(x, i, [1.0, 0.0]);

@@ -10,6 +10,13 @@ use crate::viscoelastic::{leading_viscous, Fluid};
 use num_complex::Complex64 as C64;
 use serde::Serialize;
 
+/// The linear period `2 pi/|Im eta|` and the recording stride that samples it 64
+/// times (every step if dt is coarser).
+fn period_and_stride(eta: C64, dt: f64) -> (f64, usize) {
+    let period = 2.0 * std::f64::consts::PI / eta.im.abs().max(1.0);
+    (period, ((period / 64.0) / dt).floor().max(1.0) as usize)
+}
+
 /// Most time steps a beat run may take before it is refused (~20 min at N_s = 100).
 pub const MAX_BEAT_STEPS: f64 = 5e6;
 
@@ -89,10 +96,9 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
     options.validate()?;
     let eta_v = leading_viscous(sigma)?;
     let linear_eta = fluid.to_viscoelastic(eta_v).physical;
-    let period = 2.0 * std::f64::consts::PI / linear_eta.im.abs().max(1.0);
+    let (period, sample_every) = period_and_stride(linear_eta, options.dt);
     let amplitude = if linear { 1e-9 } else { 1e-3 };
     let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude })?;
-    let sample_every = ((period / 64.0) / options.dt).floor().max(1.0) as usize;
     let mut summary = SimulationSummary {
         sigma,
         beta: fluid.beta,
@@ -184,9 +190,8 @@ pub fn amplitude_scaling(
     let sigma0 = crate::viscoelastic::ViscousCritical::from_references()?.sigma0;
     let growth = |sigma: f64| -> Result<f64> {
         let eta = fluid.to_viscoelastic(leading_viscous(sigma)?).physical;
-        let period = 2.0 * std::f64::consts::PI / eta.im;
+        let (period, every) = period_and_stride(eta, options.dt);
         let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude: 1e-9 })?;
-        let every = ((period / 64.0) / options.dt).floor().max(1.0) as usize;
         let t = sim.run(5.0 * period, every)?;
         Ok(fit_growth(&t.times, &t.tip_y(), period, 4.9 * period)?.eta.re)
     };
@@ -197,7 +202,7 @@ pub fn amplitude_scaling(
     for &e in eps {
         let sigma = sigma_c * (1.0 + e);
         let eta = fluid.to_viscoelastic(leading_viscous(sigma)?).physical;
-        let period = 2.0 * std::f64::consts::PI / eta.im;
+        let (period, every) = period_and_stride(eta, options.dt);
         let mut sim = Simulation::new(
             sigma,
             fluid,
@@ -211,7 +216,6 @@ pub fn amplitude_scaling(
         // e-folds, then the record.
         let r = (g2 - g1) / (s2 - s1) * (sigma - sigma_c);
         let settle = 3.0 / r;
-        let every = ((period / 64.0) / options.dt).floor().max(1.0) as usize;
         let t = sim.run(settle + (periods as f64 + 1.0) * period, every)?;
         let beat = settled_beat(&t.times, &t.tip_y(), periods)?;
         runs.push((e, beat.amplitude, beat.omega));
@@ -235,9 +239,8 @@ pub fn amplitude_scaling(
 /// perturbation, fitted on periods 1 to 5).
 pub fn linear_phase(sigma: f64, fluid: Fluid, options: SimulationOptions) -> Result<C64> {
     let eta = fluid.to_viscoelastic(leading_viscous(sigma)?).physical;
-    let period = 2.0 * std::f64::consts::PI / eta.im.abs().max(1.0);
+    let (period, every) = period_and_stride(eta, options.dt);
     let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude: 1e-9 })?;
-    let every = ((period / 64.0) / options.dt).floor().max(1.0) as usize;
     let t = sim.run(5.0 * period, every)?;
     Ok(fit_growth(&t.times, &t.tip_y(), period, 4.9 * period)?.eta)
 }
