@@ -772,17 +772,7 @@ fn three_points(ctx: &Context) -> Result<Outcome> {
             "expected two folds".into(),
         ));
     }
-    let three = curve
-        .branches
-        .iter()
-        .filter(|br| {
-            let (lo, hi) = br
-                .iter()
-                .fold((f64::INFINITY, 0.0_f64), |(l, h), p| (l.min(p.lam_w0), h.max(p.lam_w0)));
-            lo < 0.23 && 0.23 < hi
-        })
-        .count()
-        == 3;
+    let three = curve.points_at_lam_w0(0.5 * (folds[0] + folds[1])) == 3;
     let (lo_ok, hi_ok) = (
         rounds_to_printed(folds[0], "0.1749"),
         rounds_to_printed(folds[1], "0.2955"),

@@ -556,6 +556,22 @@ pub struct BifurcationCurve {
     pub tail: f64,
 }
 
+impl BifurcationCurve {
+    /// How many bifurcation points the curve has at `lambda omega0 = lam_w0`: the
+    /// branches (monotone in lambda) whose range contains it.
+    pub fn points_at_lam_w0(&self, lam_w0: f64) -> usize {
+        self.branches
+            .iter()
+            .filter(|b| {
+                let (lo, hi) = b
+                    .iter()
+                    .fold((f64::INFINITY, 0.0_f64), |(l, h), p| (l.min(p.lam_w0), h.max(p.lam_w0)));
+                lo < lam_w0 && lam_w0 < hi
+            })
+            .count()
+    }
+}
+
 /// Route (b): the bifurcation at fixed `lambda` by Newton on the shooting determinant
 /// `D(eta_v(i omega), sigma) = 0`, with `eta_v(i omega)` from eq. ve_eig_at_bif and
 /// `d eta_v/d omega = i (beta + (1-beta)/(1 + i lambda omega)^2)`.

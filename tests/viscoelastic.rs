@@ -77,17 +77,9 @@ fn three_bifurcation_points_between_the_folds_at_beta_0_1() {
     // The lower fold is 0.174988: printed 0.1749 is truncated, 0.1750 rounded.
     assert!((folds[0] - 0.1749).abs() < 1e-4, "{}", folds[0]);
     // Inside the interval, every branch crosses lambda omega0 = 0.23 once: three points.
-    let crossings = curve
-        .branches
-        .iter()
-        .filter(|b| {
-            let (lo, hi) = b
-                .iter()
-                .fold((f64::INFINITY, 0.0_f64), |(l, h), p| (l.min(p.lam_w0), h.max(p.lam_w0)));
-            lo < 0.23 && 0.23 < hi
-        })
-        .count();
-    assert_eq!(crossings, 3);
+    assert_eq!(curve.points_at_lam_w0(0.23), 3);
+    assert_eq!(curve.points_at_lam_w0(0.1), 1, "one point below the interval");
+    assert_eq!(curve.points_at_lam_w0(0.5), 1, "one point above it");
 }
 
 #[test]
