@@ -60,7 +60,7 @@ use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
 use crate::viscoelastic::Fluid;
 use faer::prelude::*;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
 use mechanics::{Model, StepData};
 use serde::Serialize;
 
@@ -182,6 +182,8 @@ pub struct Trajectory {
     pub shapes: Option<Vec<Vec<[f64; 2]>>>,
     /// Newton iterations over the run.
     pub newton_iterations: usize,
+    /// Jacobian factorisations during the run.
+    pub factorisations: usize,
     pub steps: usize,
 }
 
@@ -206,7 +208,22 @@ pub struct Simulation {
     time: f64,
     steps: usize,
     newton_iterations: usize,
-    symbolic: Option<SymbolicLu<usize>>,
+    factorisations: usize,
+    pattern: Option<Pattern>,
+    newton_matrix: Option<NewtonMatrix>,
+}
+
+/// The fixed sparsity pattern of the Newton matrix: structure, value order, symbolic LU.
+struct Pattern {
+    symbolic: SymbolicSparseColMat<usize>,
+    order: Argsort<usize>,
+    lu: SymbolicLu<usize>,
+}
+
+/// A factorised Newton matrix and the step coefficients `(alpha0/dt, gamma)` it belongs to.
+struct NewtonMatrix {
+    lu: Lu<usize, f64>,
+    key: (f64, f64),
 }
 
 impl Simulation {
@@ -287,7 +304,9 @@ impl Simulation {
             time: 0.0,
             steps: 0,
             newton_iterations: 0,
-            symbolic: None,
+            factorisations: 0,
+            pattern: None,
+            newton_matrix: None,
         })
     }
 
@@ -315,6 +334,11 @@ impl Simulation {
     /// Newton iterations so far.
     pub fn newton_iterations(&self) -> usize {
         self.newton_iterations
+    }
+
+    /// Jacobian factorisations so far (simplified Newton reuses them across steps).
+    pub fn factorisations(&self) -> usize {
+        self.factorisations
     }
 
     /// One time step; returns the number of Newton iterations it took.
@@ -377,12 +401,48 @@ impl Simulation {
         Ok(iterations)
     }
 
+    /// Factorises the Newton matrix `dG/dX` at `x`. The sparsity pattern is fixed, so
+    /// the symbolic structure, the value order and the symbolic LU are built once.
+    fn factorise(&mut self, x: &[[f64; 2]], sd: &StepData) -> Result<()> {
+        let jac = self.model.jacobian(x, sd);
+        let trip = jac.triplets();
+        if self.pattern.is_none() {
+            let m = 2 * (self.model.ns - 1);
+            let idx: Vec<Pair<usize, usize>> = trip.iter().map(|&(r, c, _)| Pair::new(r, c)).collect();
+            let (symbolic, order) = SymbolicSparseColMat::try_new_from_indices(m, m, &idx)
+                .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian pattern: {e:?}")))?;
+            let lu = SymbolicLu::try_new(symbolic.as_ref())
+                .map_err(|e| Error::LinearAlgebra(format!("simulate symbolic LU: {e:?}")))?;
+            self.pattern = Some(Pattern { symbolic, order, lu });
+        }
+        let pattern = self.pattern.as_ref().expect("set above");
+        let values: Vec<f64> = trip.iter().map(|t| t.2).collect();
+        let mat = SparseColMat::new_from_argsort(pattern.symbolic.clone(), &pattern.order, &values)
+            .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian assembly: {e:?}")))?;
+        let lu = Lu::try_new_with_symbolic(pattern.lu.clone(), mat.as_ref())
+            .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian LU: {e:?}")))?;
+        self.newton_matrix = Some(NewtonMatrix {
+            lu,
+            key: (sd.alpha0 / sd.dt, sd.gamma),
+        });
+        self.factorisations += 1;
+        Ok(())
+    }
+
+    /// Simplified Newton on the step's residual: the factorised Jacobian is kept across
+    /// iterations and steps (it changes by O(dt) per step), and refreshed at the current
+    /// iterate when it is missing, belongs to other step coefficients (`alpha0/dt`,
+    /// `gamma`: the BE start of BDF2), or contracts too slowly (update ratio > 1/4, or
+    /// more than 4 stale updates in a step). A fresh Jacobian is full Newton.
     fn newton(&mut self, x: &mut [[f64; 2]], sd: &StepData) -> Result<usize> {
         let tol = self.options.newton_tol;
         let max_iter = self.options.newton_max_iter;
         let m = 2 * (self.model.ns - 1);
+        let key = (sd.alpha0 / sd.dt, sd.gamma);
         let mut last = f64::INFINITY;
         let mut last_step = f64::INFINITY;
+        let mut fresh = false;
+        let mut stale_updates = 0;
         for it in 0..max_iter {
             let (g, scale) = self.model.residual(x, sd);
             let res = g.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
@@ -396,23 +456,11 @@ impl Simulation {
             if it > 0 && res <= tol * scale {
                 return Ok(it);
             }
-            let jac = self.model.jacobian(x, sd);
-            let trip: Vec<Triplet<usize, usize, f64>> = jac
-                .triplets()
-                .into_iter()
-                .map(|(r, c, v)| Triplet::new(r, c, v))
-                .collect();
-            let mat = SparseColMat::<usize, f64>::try_new_from_triplets(m, m, &trip)
-                .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian assembly: {e:?}")))?;
-            if self.symbolic.is_none() {
-                self.symbolic = Some(
-                    SymbolicLu::try_new(mat.symbolic())
-                        .map_err(|e| Error::LinearAlgebra(format!("simulate symbolic LU: {e:?}")))?,
-                );
+            if self.newton_matrix.as_ref().is_none_or(|nm| nm.key != key) || (!fresh && stale_updates >= 4) {
+                self.factorise(x, sd)?;
+                fresh = true;
             }
-            let sym = self.symbolic.clone().expect("set above");
-            let lu = Lu::try_new_with_symbolic(sym, mat.as_ref())
-                .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian LU: {e:?}")))?;
+            let lu = &self.newton_matrix.as_ref().expect("factorised above").lu;
             let rhs = Col::<f64>::from_fn(m, |k| g[k]);
             let delta = lu.solve(&rhs);
             let mut step = 0.0f64;
@@ -425,13 +473,21 @@ impl Simulation {
                     xmax = xmax.max(x[i][d].abs());
                 }
             }
-            last_step = step;
             if !step.is_finite() {
+                last_step = step;
                 break;
             }
             if step <= 1e-14 * (1.0 + xmax) {
                 return Ok(it + 1);
             }
+            if !fresh {
+                stale_updates += 1;
+                if step > 0.25 * last_step {
+                    // slow contraction: refresh at the current iterate
+                    self.newton_matrix = None;
+                }
+            }
+            last_step = step;
         }
         Err(no_convergence(
             &format!(
@@ -478,8 +534,10 @@ impl Simulation {
             tip: vec![self.tip()],
             shapes: store.then(|| vec![self.x.clone()]),
             newton_iterations: 0,
+            factorisations: 0,
             steps: 0,
         };
+        let factorisations_before = self.factorisations;
         for k in 1..=steps {
             tr.newton_iterations += self.step()?;
             tr.steps += 1;
@@ -491,6 +549,7 @@ impl Simulation {
                 }
             }
         }
+        tr.factorisations = self.factorisations - factorisations_before;
         Ok(tr)
     }
 }

@@ -46,6 +46,7 @@ pub struct SimulationSummary {
     pub period_spread: Option<f64>,
     pub steps: usize,
     pub newton_iterations: usize,
+    pub factorisations: usize,
 }
 
 fn serialize_option_complex<S: serde::Serializer>(z: &Option<C64>, s: S) -> std::result::Result<S::Ok, S::Error> {
@@ -117,6 +118,7 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
         period_spread: None,
         steps: 0,
         newton_iterations: 0,
+        factorisations: 0,
     };
     let trajectory = if linear {
         // Skip the first period (transient of the parabola), fit the next six.
@@ -162,6 +164,7 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
     };
     summary.steps = trajectory.steps;
     summary.newton_iterations = trajectory.newton_iterations;
+    summary.factorisations = trajectory.factorisations;
     Ok(SceneResult { summary, trajectory })
 }
 
