@@ -48,6 +48,7 @@
 //! `FullSegment` (tip gradient and follower force both divided by `ds`) is the default.
 
 mod analysis;
+mod band_lu;
 pub mod explicit;
 pub(crate) mod mechanics;
 pub mod scene;
@@ -58,9 +59,7 @@ pub use analysis::{fit_growth, settled_beat, Beat, GrowthFit};
 
 use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
 use crate::viscoelastic::Fluid;
-use faer::prelude::*;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat};
+use band_lu::BandLu;
 use mechanics::{Model, StepData};
 use serde::Serialize;
 
@@ -209,20 +208,12 @@ pub struct Simulation {
     steps: usize,
     newton_iterations: usize,
     factorisations: usize,
-    pattern: Option<Pattern>,
     newton_matrix: Option<NewtonMatrix>,
-}
-
-/// The fixed sparsity pattern of the Newton matrix: structure, value order, symbolic LU.
-struct Pattern {
-    symbolic: SymbolicSparseColMat<usize>,
-    order: Argsort<usize>,
-    lu: SymbolicLu<usize>,
 }
 
 /// A factorised Newton matrix and the step coefficients `(alpha0/dt, gamma)` it belongs to.
 struct NewtonMatrix {
-    lu: Lu<usize, f64>,
+    lu: BandLu,
     key: (f64, f64),
 }
 
@@ -305,7 +296,6 @@ impl Simulation {
             steps: 0,
             newton_iterations: 0,
             factorisations: 0,
-            pattern: None,
             newton_matrix: None,
         })
     }
@@ -401,26 +391,14 @@ impl Simulation {
         Ok(iterations)
     }
 
-    /// Factorises the Newton matrix `dG/dX` at `x`. The sparsity pattern is fixed, so
-    /// the symbolic structure, the value order and the symbolic LU are built once.
+    /// Factorises the Newton matrix `dG/dX` at `x` (a band matrix, [`BandLu`]).
     fn factorise(&mut self, x: &[[f64; 2]], sd: &StepData) -> Result<()> {
-        let jac = self.model.jacobian(x, sd);
-        let trip = jac.triplets();
-        if self.pattern.is_none() {
-            let m = 2 * (self.model.ns - 1);
-            let idx: Vec<Pair<usize, usize>> = trip.iter().map(|&(r, c, _)| Pair::new(r, c)).collect();
-            let (symbolic, order) = SymbolicSparseColMat::try_new_from_indices(m, m, &idx)
-                .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian pattern: {e:?}")))?;
-            let lu = SymbolicLu::try_new(symbolic.as_ref())
-                .map_err(|e| Error::LinearAlgebra(format!("simulate symbolic LU: {e:?}")))?;
-            self.pattern = Some(Pattern { symbolic, order, lu });
+        let m = 2 * (self.model.ns - 1);
+        let mut lu = BandLu::zeros(m, 5, 5);
+        for (r, c, v) in self.model.jacobian(x, sd).triplets() {
+            lu.add(r, c, v);
         }
-        let pattern = self.pattern.as_ref().expect("set above");
-        let values: Vec<f64> = trip.iter().map(|t| t.2).collect();
-        let mat = SparseColMat::new_from_argsort(pattern.symbolic.clone(), &pattern.order, &values)
-            .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian assembly: {e:?}")))?;
-        let lu = Lu::try_new_with_symbolic(pattern.lu.clone(), mat.as_ref())
-            .map_err(|e| Error::LinearAlgebra(format!("simulate Jacobian LU: {e:?}")))?;
+        lu.factorise()?;
         self.newton_matrix = Some(NewtonMatrix {
             lu,
             key: (sd.alpha0 / sd.dt, sd.gamma),
@@ -429,20 +407,22 @@ impl Simulation {
         Ok(())
     }
 
-    /// Simplified Newton on the step's residual: the factorised Jacobian is kept across
-    /// iterations and steps (it changes by O(dt) per step), and refreshed at the current
-    /// iterate when it is missing, belongs to other step coefficients (`alpha0/dt`,
-    /// `gamma`: the BE start of BDF2), or contracts too slowly (update ratio > 1/4, or
-    /// more than 4 stale updates in a step). A fresh Jacobian is full Newton.
+    /// Simplified Newton on the step's residual. The first update uses the previous
+    /// step's factorisation (its Jacobian is O(dt) old); the Jacobian is then refreshed
+    /// once, at that first iterate, and kept for the remaining (chord) updates unless
+    /// they contract slowly (update ratio > 1/4). A fresh Jacobian every update (full
+    /// Newton) takes the same 3.7 updates per step at `N_s = 100`, `sigma = 1.3 sigma0`,
+    /// with 3.7 factorisations instead of 1; refreshing only on slow contraction takes 5.4
+    /// updates with 0.8 (the stiff penalty rotates with the filament, so an old Jacobian
+    /// contracts poorly). Coefficients `(alpha0/dt, gamma)` that changed (the BE start of
+    /// BDF2) also force a refresh.
     fn newton(&mut self, x: &mut [[f64; 2]], sd: &StepData) -> Result<usize> {
         let tol = self.options.newton_tol;
         let max_iter = self.options.newton_max_iter;
-        let m = 2 * (self.model.ns - 1);
         let key = (sd.alpha0 / sd.dt, sd.gamma);
         let mut last = f64::INFINITY;
         let mut last_step = f64::INFINITY;
-        let mut fresh = false;
-        let mut stale_updates = 0;
+        let mut slow = false;
         for it in 0..max_iter {
             let (g, scale) = self.model.residual(x, sd);
             let res = g.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
@@ -456,13 +436,11 @@ impl Simulation {
             if it > 0 && res <= tol * scale {
                 return Ok(it);
             }
-            if self.newton_matrix.as_ref().is_none_or(|nm| nm.key != key) || (!fresh && stale_updates >= 4) {
+            if it == 1 || slow || self.newton_matrix.as_ref().is_none_or(|nm| nm.key != key) {
                 self.factorise(x, sd)?;
-                fresh = true;
             }
-            let lu = &self.newton_matrix.as_ref().expect("factorised above").lu;
-            let rhs = Col::<f64>::from_fn(m, |k| g[k]);
-            let delta = lu.solve(&rhs);
+            let mut delta = g;
+            self.newton_matrix.as_ref().expect("factorised above").lu.solve_in_place(&mut delta);
             let mut step = 0.0f64;
             let mut xmax = 0.0f64;
             for i in 2..=self.model.ns {
@@ -480,13 +458,8 @@ impl Simulation {
             if step <= 1e-14 * (1.0 + xmax) {
                 return Ok(it + 1);
             }
-            if !fresh {
-                stale_updates += 1;
-                if step > 0.25 * last_step {
-                    // slow contraction: refresh at the current iterate
-                    self.newton_matrix = None;
-                }
-            }
+            // slow contraction of the chord iteration: refresh at the current iterate
+            slow = step > 0.25 * last_step;
             last_step = step;
         }
         Err(no_convergence(
