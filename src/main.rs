@@ -176,6 +176,12 @@ enum Command {
         /// Tip trajectory as CSV (t, x, y).
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// The settled beat's 20 shapes over one period, as SVG.
+        #[arg(long)]
+        plot_shapes: Option<PathBuf>,
+        /// The curvature kymograph (normalised by its maximum) over two periods, as SVG.
+        #[arg(long)]
+        plot_kymograph: Option<PathBuf>,
     },
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference {
@@ -409,6 +415,8 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             linear,
             json,
             csv,
+            plot_shapes,
+            plot_kymograph,
         } => {
             let c = ViscousCritical::from_references()?;
             let sigma = sigma.unwrap_or_else(|| sigma_over_sigma0.unwrap_or(f64::NAN) * c.sigma0);
@@ -439,6 +447,29 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 }
                 std::fs::write(&path, text).map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
             }
+            if plot_shapes.is_some() || plot_kymograph.is_some() {
+                let (Some(shapes), Some(omega)) = (&result.shapes, result.summary.frequency) else {
+                    return Err(Error::InvalidParameter {
+                        name: "plot",
+                        value: f64::NAN,
+                        reason: "shapes and kymograph need a settled beat (not --linear, and the run must settle)"
+                            .into(),
+                    });
+                };
+                let title = format!(
+                    "sigma/sigma0 = {:.3}, beta = {}, lambda omega0 = {:.3}",
+                    sigma / c.sigma0,
+                    beta,
+                    lam * c.omega0
+                );
+                if let Some(path) = plot_shapes {
+                    follower::report::beat::shapes_chart(title.clone(), shapes).write(&path)?;
+                }
+                if let Some(path) = plot_kymograph {
+                    let period = 2.0 * std::f64::consts::PI / omega;
+                    follower::report::beat::kymograph_chart(title, shapes, period).write(&path)?;
+                }
+            }
             if json {
                 println!(
                     "{}",
@@ -446,6 +477,9 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 );
             } else {
                 println!("{}", result.summary.describe());
+            }
+            if !result.summary.settled && !linear {
+                return Ok(ExitCode::FAILURE);
             }
         }
         Command::Reference { out, bits } => {

@@ -42,6 +42,13 @@
 //! - Points of a series are connected in the order given (for a work-precision
 //!   diagram: the order of the resolutions, not sorted by time).
 //! - The legend sits in its own column right of the plot, so it never hides data.
+//! - **Fixed ranges** ([`Chart::x_range`], [`Chart::y_range`]) replace the fitted ones
+//!   exactly; [`Chart::equal_aspect`] shrinks the frame so x and y units match
+//!   (undistorted filament shapes).
+//! - **Heat maps** ([`heat_map`], [`HeatMap`]): one filled rectangle per cell of a
+//!   uniform grid, under everything else, in a diverging blue-white-red map
+//!   ([`diverging_color`], ColorBrewer RdBu) with a colour bar atop the legend; NaN
+//!   cells are grey ([`NAN_COLOR`]).
 
 use std::path::Path;
 
@@ -95,11 +102,37 @@ const VLINE_ROW_H: u32 = TICK_SIZE + 4;
 const VLINE_MAX_ROWS: usize = 3;
 const GRID_MAJOR: RGBColor = RGBColor(0xd8, 0xd8, 0xd8);
 const GRID_MINOR: RGBColor = RGBColor(0xf0, 0xf0, 0xf0);
+/// ColorBrewer RdBu (reversed) ends and shoulders around a pure white centre.
+const DIVERGING: [(u8, u8, u8); 5] = [
+    (0x21, 0x66, 0xac),
+    (0x92, 0xc5, 0xde),
+    (0xff, 0xff, 0xff),
+    (0xf4, 0xa5, 0x82),
+    (0xb2, 0x18, 0x2b),
+];
+/// Heat-map cells whose value is NaN (not a colour of the map).
+pub const NAN_COLOR: RGBColor = RGBColor(0xa0, 0xa0, 0xa0);
+/// Colour-bar width in pixels and the number of strips it is drawn with.
+const BAR_W: i32 = 18;
+const BAR_STEPS: usize = 64;
 
 /// Colour of series `index` (deterministic, cycling through the palette).
 pub fn series_color(index: usize) -> RGBColor {
     let (r, g, b) = PALETTE[index % PALETTE.len()];
     RGBColor(r, g, b)
+}
+
+/// Diverging colour of `t` in [-1, 1] (clamped): blue at -1, white at 0, red at +1,
+/// linear in sRGB between the [`DIVERGING`] stops; NaN is [`NAN_COLOR`].
+pub fn diverging_color(t: f64) -> RGBColor {
+    if t.is_nan() {
+        return NAN_COLOR;
+    }
+    let s = (t.clamp(-1.0, 1.0) + 1.0) * 2.0;
+    let k = (s.floor() as usize).min(3);
+    let (a, b, f) = (DIVERGING[k], DIVERGING[k + 1], s - k as f64);
+    let mix = |p: u8, q: u8| (p as f64 + f * (q as f64 - p as f64)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 /// How a [`Series`] is drawn.
@@ -218,6 +251,28 @@ pub struct Chart {
     /// include them; on a log x axis those at `x <= 0` (and any non-finite) are
     /// omitted with a legend note.
     pub vlines: Vec<(f64, String)>,
+    /// Fixed axis ranges (data units, exactly these, no padding; data outside is not
+    /// clipped). `None`: fitted to the data, or to the heat map's extent.
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    /// One unit spans as many pixels on x as on y (in plot coordinates), the frame
+    /// shrunk and centred to fit: undistorted shapes.
+    pub equal_aspect: bool,
+    /// A colour field drawn under everything else, its colour bar atop the legend.
+    pub heat: Option<HeatMap>,
+}
+
+/// A colour field on a uniform grid: `values[j][i]` fills cell `i` of `values[j].len()`
+/// across `x_range` and `j` of `values.len()` up `y_range` (row 0 at the bottom).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatMap {
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    pub values: Vec<Vec<f64>>,
+    pub value_label: String,
+    /// Values drawn at the colour bar's ends (blue, red), white at the midpoint; a
+    /// signed quantity wants it symmetric, e.g. (-1, 1). Values beyond are clamped.
+    pub value_range: (f64, f64),
 }
 
 impl Default for Chart {
@@ -232,6 +287,10 @@ impl Default for Chart {
             size: (900, 600),
             mark_pareto: false,
             vlines: Vec::new(),
+            x_range: None,
+            y_range: None,
+            equal_aspect: false,
+            heat: None,
         }
     }
 }
@@ -287,6 +346,63 @@ pub fn line_chart(
         axes,
         series,
         ..Chart::default()
+    }
+}
+
+/// A heat map (e.g. a kymograph of normalised curvature) on linear axes spanning
+/// exactly the field's extent; a diverging colour bar sits right of it. Invalid
+/// fields (empty, ragged, bad ranges) are an error of [`Chart::to_svg`].
+pub fn heat_map(
+    title: impl Into<String>,
+    x_label: impl Into<String>,
+    y_label: impl Into<String>,
+    heat: HeatMap,
+) -> Chart {
+    Chart {
+        heat: Some(heat),
+        ..line_chart(title, x_label, y_label, Axes::Linear, Vec::new())
+    }
+}
+
+/// An axis range given in data units: finite, increasing, positive on a log axis.
+fn check_range(name: &'static str, (lo, hi): (f64, f64), log: bool) -> Result<()> {
+    if lo.is_finite() && hi.is_finite() && lo < hi && (!log || lo > 0.0) {
+        return Ok(());
+    }
+    Err(Error::InvalidParameter {
+        name,
+        value: if lo.is_finite() { hi } else { lo },
+        reason: format!("range [{lo}, {hi}] must be finite with lo < hi (and lo > 0 on a log axis)"),
+    })
+}
+
+impl HeatMap {
+    /// Rejects what could not be drawn as a uniform grid on `axes`.
+    fn check(&self, axes: Axes) -> Result<()> {
+        let cols = self.values.first().map_or(0, Vec::len);
+        if cols == 0 {
+            return Err(Error::InvalidParameter {
+                name: "heat map grid size",
+                value: 0.0,
+                reason: "needs at least one row and one column".into(),
+            });
+        }
+        if let Some((j, row)) = self.values.iter().enumerate().find(|(_, r)| r.len() != cols) {
+            return Err(Error::InvalidParameter {
+                name: "heat map row length",
+                value: row.len() as f64,
+                reason: format!("row {j} has {} cells, row 0 has {cols} (ragged grid)", row.len()),
+            });
+        }
+        check_range("heat map x range", self.x_range, axes.log_x())?;
+        check_range("heat map y range", self.y_range, axes.log_y())?;
+        check_range("heat map value range", self.value_range, false)
+    }
+
+    /// Colour of value `v`: [`diverging_color`] of `v` mapped from `value_range` to [-1, 1].
+    fn color(&self, v: f64) -> RGBColor {
+        let (lo, hi) = self.value_range;
+        diverging_color(2.0 * (v - lo) / (hi - lo) - 1.0)
     }
 }
 
@@ -403,6 +519,11 @@ fn log_axis(values: impl Iterator<Item = f64>, default: (f64, f64)) -> AxisSpec 
             hi = lo + 1.0;
         }
     }
+    log_ticks(lo, hi)
+}
+
+/// Decade ticks of a log axis spanning `[lo, hi]` (log10 units).
+fn log_ticks(lo: f64, hi: f64) -> AxisSpec {
     let (first, last) = (lo.ceil() as i64, hi.floor() as i64);
     let decades = (last - first + 1).max(1);
     let step = (decades + 8) / 9; // at most ~9 labels
@@ -432,6 +553,16 @@ fn log_axis(values: impl Iterator<Item = f64>, default: (f64, f64)) -> AxisSpec 
     }
 }
 
+/// Ticks of an axis spanning exactly `[lo, hi]` (plot coordinates); an end within
+/// roundoff of a tick still gets it (`0.6 / 0.2` is `2.9999999999999996`).
+fn fixed_axis(lo: f64, hi: f64, log: bool) -> AxisSpec {
+    let eps = 1e-9 * (hi - lo);
+    let (a, b) = (lo - eps, hi + eps);
+    let mut spec = if log { log_ticks(a, b) } else { linear_ticks(a, b) };
+    (spec.lo, spec.hi) = (lo, hi);
+    spec
+}
+
 /// `n * 10^e` as the f64 nearest to that decimal (both operands exact for the
 /// magnitudes that occur, and IEEE division/multiplication round correctly), so
 /// tick values print without float noise.
@@ -458,7 +589,11 @@ fn linear_axis(values: impl Iterator<Item = f64>, default: (f64, f64)) -> AxisSp
     } else {
         (0.1 * min.abs()).max(1.0)
     };
-    let (lo, hi) = (min - pad, max + pad);
+    linear_ticks(min - pad, max + pad)
+}
+
+/// 1-2-5 ticks of a linear axis spanning exactly `[lo, hi]`.
+fn linear_ticks(lo: f64, hi: f64) -> AxisSpec {
     let mut spec = AxisSpec {
         lo,
         hi,
@@ -767,6 +902,20 @@ fn layout_vline_labels(
     out
 }
 
+/// Pixels `(width, height)` to take off a `w` x `h` frame so one unit of x spans as
+/// many pixels as one of y (the longer side in pixels per unit shrinks).
+fn aspect_padding(x: &AxisSpec, y: &AxisSpec, w: i32, h: i32) -> (u32, u32) {
+    let (sx, sy) = (x.hi - x.lo, y.hi - y.lo);
+    if !(sx > 0.0 && sy > 0.0 && sx.is_finite() && sy.is_finite()) || w < 2 || h < 2 {
+        return (0, 0);
+    }
+    if sx / w as f64 >= sy / h as f64 {
+        (0, (h - (sy * w as f64 / sx).round() as i32).max(0) as u32)
+    } else {
+        ((w - (sx * h as f64 / sy).round() as i32).max(0) as u32, 0)
+    }
+}
+
 /// Legend entry kinds.
 enum LegendEntry {
     Series(usize, String),
@@ -815,6 +964,16 @@ impl Chart {
                 });
             }
         }
+        let (log_x, log_y) = (self.axes.log_x(), self.axes.log_y());
+        if let Some(r) = self.x_range {
+            check_range("x range", r, log_x)?;
+        }
+        if let Some(r) = self.y_range {
+            check_range("y range", r, log_y)?;
+        }
+        if let Some(hm) = &self.heat {
+            hm.check(self.axes)?;
+        }
         let prepared = prepare(self);
         let all = || prepared.series.iter().flatten();
         // Vertical guides in plot coordinates, with their labels.
@@ -831,16 +990,37 @@ impl Chart {
             })
             .collect();
         let xs = || all().map(|p| p.x).chain(vlines.iter().map(|v| v.0));
-        let x_axis = if self.axes.log_x() {
+        // Fixed ranges (else the heat map's extent) are used exactly, without padding.
+        let fixed = |(lo, hi): (f64, f64), log: bool| {
+            if log {
+                fixed_axis(lo.log10(), hi.log10(), true)
+            } else {
+                fixed_axis(lo, hi, false)
+            }
+        };
+        let x_axis = if let Some(r) = self.x_range.or(self.heat.as_ref().map(|h| h.x_range)) {
+            fixed(r, log_x)
+        } else if log_x {
             log_axis(xs(), (0.0, 3.0))
         } else {
             linear_axis(xs(), (0.0, 100.0))
         };
-        let y_axis = if self.axes.log_y() {
+        let y_axis = if let Some(r) = self.y_range.or(self.heat.as_ref().map(|h| h.y_range)) {
+            fixed(r, log_y)
+        } else if log_y {
             log_axis(all().map(|p| p.y), (-16.0, 0.0))
         } else {
             linear_axis(all().map(|p| p.y), (0.0, 1.0))
         };
+        // Colour bar (its ticks span exactly the value range) and whether a NaN swatch is needed.
+        let bar = self
+            .heat
+            .as_ref()
+            .map(|h| (h, fixed_axis(h.value_range.0, h.value_range.1, false)));
+        let has_nan = self
+            .heat
+            .as_ref()
+            .is_some_and(|h| h.values.iter().flatten().any(|v| v.is_nan()));
 
         // Legend entries.
         let mut legend = Vec::new();
@@ -891,6 +1071,10 @@ impl Chart {
             .map(|e| text_width(&entry_text(e), LEGEND_SIZE) + sample_w + 26)
             .max()
             .unwrap_or(0)
+            .max(bar.as_ref().map_or(0, |(h, t)| {
+                let tick_w = t.major.iter().map(|&v| text_width(&t.label(v), TICK_SIZE)).max();
+                (BAR_W as u32 + 12 + tick_w.unwrap_or(0)).max(text_width(&h.value_label, LEGEND_SIZE)) + 16
+            }))
             .min(w * 2 / 5);
 
         let mut svg = String::new();
@@ -925,17 +1109,29 @@ impl Chart {
             let y_area_w = y_label_w + AXIS_DESC_SIZE + 20;
             // Vertical-line labels go above the plot frame, in rows so they do not
             // overlap; the frame's pixel span is known before building the chart.
-            let (margin_left, margin_right) = (10u32, 16u32);
+            let (margin_left, margin_right, margin_top, margin_bottom) = (10u32, 16u32, 6u32, 8u32);
+            let x_area_h = TICK_SIZE + AXIS_DESC_SIZE + 22;
             let frame_x0 = plot_area.get_base_pixel().0 + (margin_left + y_area_w) as i32;
             let frame_w = (plot_area.dim_in_pixel().0 as i32 - (margin_left + margin_right + y_area_w) as i32).max(1);
-            let vlabels = layout_vline_labels(&vlines, &x_axis, frame_x0, frame_w, w as i32);
-            let rows = vlabels.iter().map(|l| l.row + 1).max().unwrap_or(0) as u32;
+            let mut vlabels = layout_vline_labels(&vlines, &x_axis, frame_x0, frame_w, w as i32);
+            let rows_of = |l: &[VLineLabel]| l.iter().map(|l| l.row + 1).max().unwrap_or(0) as u32;
+            // Equal aspect: the frame shrinks by (pad_w, pad_h), centred, and the labels are
+            // laid out again over it (twice, as their rows set the frame's height).
+            let (mut pad_w, mut pad_h) = (0u32, 0u32);
+            for _ in 0..2 * usize::from(self.equal_aspect) {
+                let taken = margin_top + rows_of(&vlabels) * VLINE_ROW_H + margin_bottom + x_area_h;
+                let frame_h = plot_area.dim_in_pixel().1 as i32 - taken as i32;
+                (pad_w, pad_h) = aspect_padding(&x_axis, &y_axis, frame_w, frame_h);
+                let (x0, fw) = (frame_x0 + (pad_w / 2) as i32, frame_w - pad_w as i32);
+                vlabels = layout_vline_labels(&vlines, &x_axis, x0, fw, w as i32);
+            }
+            let rows = rows_of(&vlabels);
             let mut chart = ChartBuilder::on(&plot_area)
-                .margin_top(6 + rows * VLINE_ROW_H)
-                .margin_right(margin_right)
-                .margin_left(margin_left)
-                .margin_bottom(8)
-                .x_label_area_size(TICK_SIZE + AXIS_DESC_SIZE + 22)
+                .margin_top(margin_top + rows * VLINE_ROW_H + pad_h / 2)
+                .margin_right(margin_right + pad_w - pad_w / 2)
+                .margin_left(margin_left + pad_w / 2)
+                .margin_bottom(margin_bottom + pad_h - pad_h / 2)
+                .x_label_area_size(x_area_h)
                 .y_label_area_size(y_area_w)
                 .build_cartesian_2d(x_range, y_range)
                 .map_err(render_error)?;
@@ -954,6 +1150,36 @@ impl Chart {
                 .axis_desc_style((FONT, AXIS_DESC_SIZE))
                 .draw()
                 .map_err(render_error)?;
+
+            // Heat-map cells, under everything else. Each overlaps its right and upper
+            // neighbours (drawn later) by a pixel, so no seams show between cells.
+            if let Some((hm, _)) = &bar {
+                let (ny, nx) = (hm.values.len(), hm.values[0].len());
+                let edges = |(lo, hi): (f64, f64), n: usize, log: bool| {
+                    (0..=n)
+                        .map(move |i| lo + (hi - lo) * i as f64 / n as f64)
+                        .map(move |v| if log { v.log10() } else { v })
+                };
+                let px: Vec<i32> = edges(hm.x_range, nx, log_x)
+                    .map(|x| chart.backend_coord(&(x, y_axis.lo)).0)
+                    .collect();
+                let py: Vec<i32> = edges(hm.y_range, ny, log_y)
+                    .map(|y| chart.backend_coord(&(x_axis.lo, y)).1)
+                    .collect();
+                for (j, row) in hm.values.iter().enumerate() {
+                    for (i, &v) in row.iter().enumerate() {
+                        let corners = [
+                            (px[i], py[j + 1] - i32::from(j + 1 < ny)),
+                            (px[i + 1] + i32::from(i + 1 < nx), py[j]),
+                        ];
+                        root.draw(&Rectangle::new(corners, hm.color(v).filled()))
+                            .map_err(render_error)?;
+                    }
+                }
+                let frame = [(px[0], py[ny]), (px[nx], py[0])];
+                root.draw(&Rectangle::new(frame, BLACK.stroke_width(1)))
+                    .map_err(render_error)?;
+            }
 
             // Vertical guides, under the data.
             for &(x, _) in &vlines {
@@ -1028,8 +1254,8 @@ impl Chart {
                 }
             }
 
-            // Legend column.
-            let (lx, ly0) = (8i32, 10i32);
+            // Legend column: the colour bar (label, strips, ticks, NaN swatch) above the entries.
+            let (lx, mut ly0) = (8i32, 10i32);
             let line_h = LEGEND_SIZE as i32 + 9;
             let text_style = TextStyle::from((FONT, LEGEND_SIZE).into_font())
                 .pos(plotters::style::text_anchor::Pos::new(
@@ -1039,6 +1265,57 @@ impl Chart {
                 .color(&BLACK);
             let note_style = text_style.color(&RGBColor(0x55, 0x55, 0x55));
             let (ox, oy) = legend_area.get_base_pixel();
+            if let Some((hm, ticks)) = &bar {
+                let room = (legend_w as i32 - lx - 6).max(0) as u32;
+                legend_area
+                    .draw(&Text::new(
+                        fit_text(&hm.value_label, room, LEGEND_SIZE),
+                        (lx, ly0),
+                        text_style.clone(),
+                    ))
+                    .map_err(render_error)?;
+                let (top, x1) = (ly0 + line_h, lx + BAR_W);
+                let bar_h = (legend_area.dim_in_pixel().1 as i32 - top - 3 * line_h).clamp(40, 320);
+                let y_at = |f: f64| top + bar_h - (bar_h as f64 * f).round() as i32;
+                for k in 0..BAR_STEPS {
+                    let t = -1.0 + (2 * k + 1) as f64 / BAR_STEPS as f64;
+                    let upper = y_at((k + 1) as f64 / BAR_STEPS as f64) - i32::from(k + 1 < BAR_STEPS);
+                    let strip = [(lx, upper), (x1, y_at(k as f64 / BAR_STEPS as f64))];
+                    legend_area
+                        .draw(&Rectangle::new(strip, diverging_color(t).filled()))
+                        .map_err(render_error)?;
+                }
+                legend_area
+                    .draw(&Rectangle::new([(lx, top), (x1, top + bar_h)], BLACK.stroke_width(1)))
+                    .map_err(render_error)?;
+                let (lo, hi) = hm.value_range;
+                let tick_style = TextStyle::from((FONT, TICK_SIZE).into_font())
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Left,
+                        plotters::style::text_anchor::VPos::Center,
+                    ))
+                    .color(&BLACK);
+                for &v in &ticks.major {
+                    let y = y_at((v - lo) / (hi - lo));
+                    legend_area
+                        .draw(&PathElement::new(vec![(x1, y), (x1 + 4, y)], BLACK.stroke_width(1)))
+                        .map_err(render_error)?;
+                    legend_area
+                        .draw(&Text::new(ticks.label(v), (x1 + 8, y), tick_style.clone()))
+                        .map_err(render_error)?;
+                }
+                ly0 = top + bar_h + line_h;
+                if has_nan {
+                    let swatch = [(lx, ly0 - 6), (lx + 12, ly0 + 6)];
+                    legend_area
+                        .draw(&Rectangle::new(swatch, NAN_COLOR.filled()))
+                        .map_err(render_error)?;
+                    legend_area
+                        .draw(&Text::new("NaN", (lx + 20, ly0), text_style.clone()))
+                        .map_err(render_error)?;
+                    ly0 += line_h;
+                }
+            }
             for (k, e) in legend.iter().enumerate() {
                 let y = ly0 + k as i32 * line_h;
                 let (x0, x1, xm) = (lx, lx + sample_w as i32, lx + sample_w as i32 / 2);
@@ -1540,6 +1817,192 @@ mod tests {
         assert_ne!(ys[0], ys[1]);
     }
 
+    /// A kymograph-like field: a travelling wave of normalised curvature, `rows` x `cols`.
+    fn kymograph(rows: usize, cols: usize) -> HeatMap {
+        let values = (0..rows)
+            .map(|j| {
+                let s = (j as f64 + 0.5) / rows as f64;
+                (0..cols)
+                    .map(|i| {
+                        let t = 2.0 * (i as f64 + 0.5) / cols as f64;
+                        4.0 * s * (1.0 - s) * (2.0 * std::f64::consts::PI * (s - 1.5 * t)).sin()
+                    })
+                    .collect()
+            })
+            .collect();
+        HeatMap {
+            x_range: (0.0, 2.0),
+            y_range: (0.0, 1.0),
+            values,
+            value_label: "kappa / max |kappa|".into(),
+            value_range: (-1.0, 1.0),
+        }
+    }
+
+    /// 20 filament snapshots, x in [0, 1], y in [-0.6, 0.6], on equal axes.
+    fn shapes_demo() -> Chart {
+        let series = (0..20)
+            .map(|k| {
+                let phase = k as f64 / 20.0 * 2.0 * std::f64::consts::PI;
+                let pts = (0..=50)
+                    .map(|i| {
+                        let s = i as f64 / 50.0;
+                        (s, 0.55 * s * s * (3.0 * s - phase).sin())
+                    })
+                    .collect();
+                Series::new(format!("t = {:.2}", k as f64 / 20.0), pts).with_style(SeriesStyle::Line)
+            })
+            .collect();
+        let mut c = line_chart("Filament shapes over one beat", "x", "y", Axes::Linear, series);
+        (c.x_range, c.y_range, c.equal_aspect) = (Some((0.0, 1.0)), Some((-0.6, 0.6)), true);
+        c
+    }
+
+    /// Pixel bounding box `(x0, y0, x1, y1)` of the first polyline in `color` (upper case).
+    fn polyline_bbox(svg: &str, color: &str) -> (i32, i32, i32, i32) {
+        let line = svg
+            .split("<polyline")
+            .find(|e| e.contains(&format!("stroke=\"{color}\"")))
+            .unwrap();
+        let pts = line.split("points=\"").nth(1).unwrap().split('"').next().unwrap();
+        pts.split_whitespace()
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse::<i32>().unwrap(), y.parse::<i32>().unwrap())
+            })
+            .fold((i32::MAX, i32::MAX, i32::MIN, i32::MIN), |b, (x, y)| {
+                (b.0.min(x), b.1.min(y), b.2.max(x), b.3.max(y))
+            })
+    }
+
+    #[test]
+    fn diverging_color_map() {
+        assert_eq!(diverging_color(-1.0), RGBColor(0x21, 0x66, 0xac));
+        assert_eq!(diverging_color(0.0), WHITE);
+        assert_eq!(diverging_color(1.0), RGBColor(0xb2, 0x18, 0x2b));
+        // Blue below zero, red above, clamped beyond the ends, NaN grey.
+        let (b, r) = (diverging_color(-0.5), diverging_color(0.5));
+        assert!(b.2 > b.0 && r.0 > r.2, "{b:?} {r:?}");
+        assert_eq!(diverging_color(-7.0), diverging_color(-1.0));
+        assert_eq!(diverging_color(f64::INFINITY), diverging_color(1.0));
+        assert_eq!(diverging_color(f64::NAN), NAN_COLOR);
+        let hm = HeatMap {
+            value_range: (2.0, 4.0),
+            ..kymograph(1, 1)
+        };
+        assert_eq!(hm.color(2.0), diverging_color(-1.0));
+        assert_eq!(hm.color(3.0), WHITE);
+        assert_eq!(hm.color(4.0), diverging_color(1.0));
+    }
+
+    #[test]
+    fn heat_map_cells_colour_bar_and_determinism() {
+        let mk = || heat_map("kymo", "t", "s", kymograph(12, 30)).to_svg().unwrap();
+        let svg = mk();
+        assert_eq!(svg, mk());
+        assert!(!svg.contains("NaN"));
+        let texts = text_elements(&svg);
+        for want in [
+            "kymo",
+            "t",
+            "s",
+            "kappa / max |kappa|",
+            "-1.0",
+            "-0.5",
+            "0.0",
+            "0.5",
+            "1.0",
+            "2.0",
+        ] {
+            assert!(texts.iter().any(|t| t == want), "missing {want} in {texts:?}");
+        }
+        // One rectangle per cell: a 12 x 30 grid has 359 more than a 1 x 1 one.
+        let rects = |svg: &str| svg.matches("<rect").count();
+        let one = heat_map("kymo", "t", "s", kymograph(1, 1)).to_svg().unwrap();
+        assert_eq!(rects(&svg) - rects(&one), 12 * 30 - 1);
+        // All-NaN grid: every cell grey, plus the legend's NaN swatch.
+        let mut nan = kymograph(3, 4);
+        nan.values = vec![vec![f64::NAN; 4]; 3];
+        let svg = heat_map("nan", "t", "s", nan).to_svg().unwrap();
+        assert_eq!(svg.matches("fill=\"#A0A0A0\"").count(), 3 * 4 + 1);
+        assert!(text_elements(&svg).iter().any(|t| t == "NaN"));
+        // Cells in the map's colours, row 0 at the bottom (larger pixel y).
+        let mut hm = kymograph(2, 3);
+        hm.values = vec![vec![-1.0, -1.0, -1.0], vec![0.0, 1.0, 1.0]];
+        let svg = heat_map("ends", "t", "s", hm).to_svg().unwrap();
+        let cell_y = |fill: &str| -> i32 {
+            let e = svg
+                .split("<rect")
+                .find(|e| e.contains(&format!("fill=\"{fill}\"")))
+                .unwrap();
+            e.split("y=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        };
+        assert!(cell_y("#2166AC") > cell_y("#B2182B"));
+        assert!(svg.contains("fill=\"#FFFFFF\""));
+    }
+
+    #[test]
+    fn heat_map_bad_input_is_an_error() {
+        let bad = |f: &dyn Fn(&mut HeatMap)| {
+            let mut hm = kymograph(4, 5);
+            f(&mut hm);
+            let r = heat_map("bad", "t", "s", hm).to_svg();
+            assert!(matches!(r, Err(Error::InvalidParameter { .. })), "{r:?}");
+        };
+        bad(&|h| h.values.clear());
+        bad(&|h| h.values = vec![vec![]]);
+        bad(&|h| h.values[2].pop().map(drop).unwrap());
+        bad(&|h| h.x_range = (0.0, f64::NAN));
+        bad(&|h| h.y_range = (f64::NEG_INFINITY, 1.0));
+        bad(&|h| h.x_range = (1.0, 1.0));
+        bad(&|h| h.y_range = (1.0, 0.0));
+        bad(&|h| h.value_range = (1.0, 1.0));
+        bad(&|h| h.value_range = (1.0, -1.0));
+        bad(&|h| h.value_range = (-1.0, f64::INFINITY));
+        // Non-positive extent on a log axis; a bad fixed range on a line chart.
+        let mut c = heat_map("log", "t", "s", kymograph(2, 2));
+        c.axes = Axes::SemiLogX;
+        assert!(c.to_svg().is_err());
+        let mut c = shapes_demo();
+        c.y_range = Some((0.6, -0.6));
+        assert!(matches!(c.to_svg(), Err(Error::InvalidParameter { .. })));
+        // Infinite values are clamped to the ends, not an error.
+        let mut hm = kymograph(2, 2);
+        hm.values[0][0] = f64::INFINITY;
+        assert!(heat_map("inf", "t", "s", hm).to_svg().is_ok());
+    }
+
+    #[test]
+    fn shapes_on_fixed_ranges_with_equal_aspect() {
+        let svg = shapes_demo().to_svg().unwrap();
+        assert_eq!(svg, shapes_demo().to_svg().unwrap());
+        let texts = text_elements(&svg);
+        for want in ["t = 0.00", "t = 0.95", "-0.6", "0.6", "0.0", "1.0"] {
+            assert!(texts.iter().any(|t| t == want), "missing {want} in {texts:?}");
+        }
+        // A unit square spans as many pixels across as up, whatever the chart size.
+        for size in [(900, 600), (500, 900)] {
+            let mut c = shapes_demo();
+            c.size = size;
+            c.series = vec![Series::new(
+                "sq",
+                vec![(0.0, -0.5), (1.0, -0.5), (1.0, 0.5), (0.0, 0.5)],
+            )];
+            let (x0, y0, x1, y1) = polyline_bbox(&c.to_svg().unwrap(), "#1F77B4");
+            assert!(((x1 - x0) - (y1 - y0)).abs() <= 1, "{size:?}: {:?}", (x0, y0, x1, y1));
+            c.equal_aspect = false;
+            let (x0, y0, x1, y1) = polyline_bbox(&c.to_svg().unwrap(), "#1F77B4");
+            assert!(((x1 - x0) - (y1 - y0)).abs() > 20, "{size:?}");
+        }
+    }
+
     /// Writes demo charts to /tmp for looking at (`cargo test chart -- --ignored`).
     #[test]
     #[ignore]
@@ -1592,5 +2055,11 @@ mod tests {
         let mut c = convergence_chart("Crowded", Axes::LogLog, series, vec![ReferenceSlope::algebraic(2.0)]);
         c.size = (640, 420);
         c.write(Path::new("/tmp/chart_demo_crowded.svg")).unwrap();
+        let mut hm = kymograph(40, 100);
+        hm.values[20][50] = f64::NAN;
+        heat_map("Curvature kymograph", "t / T", "s / L", hm)
+            .write(Path::new("/tmp/chart_demo_heat.svg"))
+            .unwrap();
+        shapes_demo().write(Path::new("/tmp/chart_demo_shapes.svg")).unwrap();
     }
 }

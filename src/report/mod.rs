@@ -1,5 +1,7 @@
-//! Reports: terminal tables ([`table`]) and SVG charts ([`chart`]).
+//! Reports: terminal tables ([`table`]), SVG charts ([`chart`]) and the charts of a
+//! simulated beat ([`beat`]).
 
+pub mod beat;
 pub mod chart;
 pub mod table;
 

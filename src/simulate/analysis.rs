@@ -163,6 +163,8 @@ pub struct Beat {
     /// Periods used, and the relative spread of the individual periods.
     pub periods: usize,
     pub period_spread: f64,
+    /// The last upward crossing of the mid level (a phase reference).
+    pub last_crossing: f64,
 }
 
 /// Frequency and amplitude of the last `periods` periods of a beating signal, from the
@@ -214,5 +216,125 @@ pub fn settled_beat(times: &[f64], y: &[f64], periods: usize) -> Result<Beat> {
         mean,
         periods,
         period_spread: spread,
+        last_crossing: c[periods],
     })
+}
+
+/// The FFT estimate of a beat's angular frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpectralPeak {
+    pub omega: f64,
+    /// Half the spacing of the zero-padded frequency grid: a bound on the error of the
+    /// interpolated peak for a signal whose fundamental dominates.
+    pub resolution: f64,
+}
+
+/// Angular frequency of the largest spectral peak of the uniformly sampled window
+/// `[t_from, t_to]` (rustfft): the mean removed, a Hann window against leakage, zero
+/// padding to 16x the next power of two, and a parabola through the log-magnitudes of
+/// the peak bin and its neighbours (exact for a Gaussian lobe, close for Hann's).
+/// Independent of the zero crossings: it sees the whole window, not its crossings.
+pub fn fft_frequency(times: &[f64], y: &[f64], t_from: f64, t_to: f64) -> Result<SpectralPeak> {
+    let (i0, n, tau) = window(times, y, t_from, t_to)?;
+    let seg = &y[i0..i0 + n];
+    let mean = seg.iter().sum::<f64>() / n as f64;
+    let len = 64 * n.next_power_of_two();
+    let mut buf: Vec<rustfft::num_complex::Complex<f64>> = vec![rustfft::num_complex::Complex::new(0.0, 0.0); len];
+    for (k, v) in seg.iter().enumerate() {
+        let hann = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / (n - 1) as f64).cos();
+        buf[k].re = (v - mean) * hann;
+    }
+    rustfft::FftPlanner::new().plan_fft_forward(len).process(&mut buf);
+    let mag: Vec<f64> = buf[..len / 2].iter().map(|z| z.norm()).collect();
+    let k = (1..mag.len() - 1)
+        .max_by(|&a, &b| mag[a].total_cmp(&mag[b]))
+        .expect("padded length >= 16");
+    if mag[k] == 0.0 {
+        return Err(bad("signal", 0.0, "constant over the window: no spectral peak"));
+    }
+    let (a, b, c) = (mag[k - 1].ln(), mag[k].ln(), mag[k + 1].ln());
+    let shift = 0.5 * (a - c) / (a - 2.0 * b + c);
+    let bin = 2.0 * std::f64::consts::PI / (len as f64 * tau);
+    Ok(SpectralPeak {
+        omega: (k as f64 + shift) * bin,
+        resolution: 0.5 * bin,
+    })
+}
+
+/// Discrete curvature at the interior nodes `1 .. N-1`: the turning angle between the
+/// adjacent segments over `ds` (geometric, so unaffected by the penalty's small stretch,
+/// unlike the energy's `c_j/ds^3`).
+pub fn curvature(nodes: &[[f64; 2]], ds: f64) -> Vec<f64> {
+    nodes
+        .windows(3)
+        .map(|w| {
+            let a = [w[1][0] - w[0][0], w[1][1] - w[0][1]];
+            let b = [w[2][0] - w[1][0], w[2][1] - w[1][1]];
+            (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]) / ds
+        })
+        .collect()
+}
+
+/// The vertex `(offset, value)` of the parabola through `(-1, a), (0, b), (1, c)`.
+fn parabola_vertex(a: f64, b: f64, c: f64) -> (f64, f64) {
+    let den = a - 2.0 * b + c;
+    if den == 0.0 {
+        return (0.0, b);
+    }
+    let x = (0.5 * (a - c) / den).clamp(-1.0, 1.0);
+    (x, b + 0.25 * (c - a) * x)
+}
+
+/// The largest `|kappa|` over a grid `kappa[time][node]`, refined by parabolas through
+/// the neighbouring samples in time and in arc length (the sampled maximum alone is
+/// low by up to `(pi/samples per period)^2/2`, 1e-3 at 64 per period).
+pub fn peak_of_grid(kappa: &[Vec<f64>]) -> f64 {
+    let mut best = (0, 0, 0.0f64);
+    for (k, row) in kappa.iter().enumerate() {
+        for (j, v) in row.iter().enumerate() {
+            if v.abs() > best.2 {
+                best = (k, j, v.abs());
+            }
+        }
+    }
+    let (k, j, peak) = best;
+    let mut refined = peak;
+    if k > 0 && k + 1 < kappa.len() {
+        refined += parabola_vertex(kappa[k - 1][j].abs(), peak, kappa[k + 1][j].abs()).1 - peak;
+    }
+    let row = &kappa[k];
+    if j > 0 && j + 1 < row.len() {
+        refined += parabola_vertex(row[j - 1].abs(), peak, row[j + 1].abs()).1 - peak;
+    }
+    refined
+}
+
+/// Shapes at time `t` by 4-point Lagrange interpolation in time of uniformly sampled
+/// shapes (error `O(tau^4)`, ~1e-5 of the amplitude at 64 samples per period).
+pub fn interpolate_shape(times: &[f64], shapes: &[Vec<[f64; 2]>], t: f64) -> Result<Vec<[f64; 2]>> {
+    if times.len() != shapes.len() || times.len() < 4 {
+        return Err(bad("shapes", shapes.len() as f64, "need >= 4 shapes with their times"));
+    }
+    if !(t >= times[1] && t <= times[times.len() - 2]) {
+        return Err(bad("snapshot time", t, "outside the interior of the recorded window"));
+    }
+    let k = times.partition_point(|&s| s <= t).clamp(2, times.len() - 2) - 1;
+    let idx = [k - 1, k, k + 1, k + 2];
+    let weight = |m: usize| -> f64 {
+        idx.iter()
+            .filter(|&&q| q != idx[m])
+            .map(|&q| (t - times[q]) / (times[idx[m]] - times[q]))
+            .product()
+    };
+    let w: Vec<f64> = (0..4).map(weight).collect();
+    Ok((0..shapes[k].len())
+        .map(|node| {
+            let mut p = [0.0; 2];
+            for (m, &q) in idx.iter().enumerate() {
+                p[0] += w[m] * shapes[q][node][0];
+                p[1] += w[m] * shapes[q][node][1];
+            }
+            p
+        })
+        .collect())
 }

@@ -102,7 +102,12 @@ impl BandLu {
     /// Solves `A x = b` in place with the factors.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let (m, kl, ku) = (self.m, self.kl, self.ku);
-        assert_eq!(b.len(), m, "band LU: right-hand side of length {} for order {m}", b.len());
+        assert_eq!(
+            b.len(),
+            m,
+            "band LU: right-hand side of length {} for order {m}",
+            b.len()
+        );
         for k in 0..m {
             b.swap(k, self.pivots[k]);
             let bk = b[k];
@@ -139,27 +144,29 @@ mod tests {
             }
         };
         let mut band = BandLu::zeros(m, kl, ku);
-        let dense = Mat::<f64>::from_fn(m, m, |i, c| {
-            if c + kl >= i && c <= i + ku {
-                entry(i, c)
-            } else {
-                0.0
-            }
-        });
+        let dense = Mat::<f64>::from_fn(m, m, |i, c| if c + kl >= i && c <= i + ku { entry(i, c) } else { 0.0 });
         for i in 0..m {
             for c in i.saturating_sub(kl)..=(i + ku).min(m - 1) {
                 band.add(i, c, entry(i, c));
             }
         }
         band.factorise().unwrap();
-        assert!(band.pivots.iter().enumerate().any(|(k, &p)| p != k), "the test should exercise pivoting");
+        assert!(
+            band.pivots.iter().enumerate().any(|(k, &p)| p != k),
+            "the test should exercise pivoting"
+        );
         let rhs: Vec<f64> = (0..m).map(|i| (i as f64 * 0.37).sin()).collect();
         let mut x = rhs.clone();
         band.solve_in_place(&mut x);
         let b = Col::<f64>::from_fn(m, |i| rhs[i]);
         let y = dense.partial_piv_lu().solve(&b);
         for i in 0..m {
-            assert!((x[i] - y[i]).abs() < 1e-11 * (1.0 + y[i].abs()), "{i}: {} vs {}", x[i], y[i]);
+            assert!(
+                (x[i] - y[i]).abs() < 1e-11 * (1.0 + y[i].abs()),
+                "{i}: {} vs {}",
+                x[i],
+                y[i]
+            );
         }
     }
 

@@ -55,7 +55,9 @@ pub mod scene;
 #[cfg(test)]
 mod tests;
 
-pub use analysis::{fit_growth, settled_beat, Beat, GrowthFit};
+pub use analysis::{
+    curvature, fft_frequency, fit_growth, interpolate_shape, peak_of_grid, settled_beat, Beat, GrowthFit, SpectralPeak,
+};
 
 use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
 use crate::viscoelastic::Fluid;
@@ -187,6 +189,20 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// Appends a later run of the same simulation (its first sample repeats this one's last).
+    pub fn append(&mut self, later: Trajectory) {
+        let skip = usize::from(self.times.last() == later.times.first());
+        self.times.extend_from_slice(&later.times[skip..]);
+        self.tip.extend_from_slice(&later.tip[skip..]);
+        match (self.shapes.as_mut(), later.shapes) {
+            (Some(a), Some(b)) => a.extend(b.into_iter().skip(skip)),
+            _ => self.shapes = None,
+        }
+        self.newton_iterations += later.newton_iterations;
+        self.factorisations += later.factorisations;
+        self.steps += later.steps;
+    }
+
     /// The tip's transverse displacement `y_N(t)`.
     pub fn tip_y(&self) -> Vec<f64> {
         self.tip.iter().map(|p| p[1]).collect()
@@ -321,6 +337,11 @@ impl Simulation {
         &self.options
     }
 
+    /// Turns the recording of full shapes in [`Simulation::run`] on or off.
+    pub fn record_shapes(&mut self, on: bool) {
+        self.options.store_shapes = on;
+    }
+
     /// Newton iterations so far.
     pub fn newton_iterations(&self) -> usize {
         self.newton_iterations
@@ -440,7 +461,11 @@ impl Simulation {
                 self.factorise(x, sd)?;
             }
             let mut delta = g;
-            self.newton_matrix.as_ref().expect("factorised above").lu.solve_in_place(&mut delta);
+            self.newton_matrix
+                .as_ref()
+                .expect("factorised above")
+                .lu
+                .solve_in_place(&mut delta);
             let mut step = 0.0f64;
             let mut xmax = 0.0f64;
             for i in 2..=self.model.ns {

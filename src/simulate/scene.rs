@@ -1,24 +1,40 @@
 //! The `follower simulate` scene: either the linear phase (a 1e-9 perturbation, the
-//! fitted eigenvalue next to the linear analysis) or a settled beat (frequency and
-//! tip amplitude next to the linear frequency).
+//! fitted eigenvalue next to the linear analysis) or a settled beat (frequency by zero
+//! crossings and by FFT, tip amplitude, peak curvature, 20 shapes over a period and the
+//! curvature kymograph, next to the linear frequency).
 
-use super::analysis::{fit_growth, settled_beat};
+use super::analysis::{curvature, fft_frequency, fit_growth, interpolate_shape, peak_of_grid, settled_beat};
 use super::{InitialShape, Simulation, SimulationOptions, Trajectory};
-use crate::problem::Result;
+use crate::problem::{Error, Result};
 use crate::spectrum::serialize_complex;
 use crate::viscoelastic::{leading_viscous, Fluid};
 use num_complex::Complex64 as C64;
 use serde::Serialize;
+use std::f64::consts::PI;
 
-/// The linear period `2 pi/|Im eta|` and the recording stride that samples it 64
-/// times (every step if dt is coarser).
+/// Samples recorded per linear period.
+pub const SAMPLES_PER_PERIOD: f64 = 64.0;
+
+/// The linear period `2 pi/|Im eta|` and the recording stride that samples it
+/// [`SAMPLES_PER_PERIOD`] times (every step if dt is coarser).
 fn period_and_stride(eta: C64, dt: f64) -> (f64, usize) {
-    let period = 2.0 * std::f64::consts::PI / eta.im.abs().max(1.0);
-    (period, ((period / 64.0) / dt).floor().max(1.0) as usize)
+    let period = 2.0 * PI / eta.im.abs().max(1.0);
+    (period, ((period / SAMPLES_PER_PERIOD) / dt).floor().max(1.0) as usize)
 }
 
-/// Most time steps a beat run may take before it is refused (~20 min at N_s = 100).
+/// Most time steps a beat run may take before it is refused (~2 min at N_s = 100).
 pub const MAX_BEAT_STEPS: f64 = 5e6;
+
+/// A beat is settled when, over the recorded window, the periods agree to
+/// [`SETTLED_PERIOD_SPREAD`] and the tip amplitudes of the window's two halves to
+/// [`SETTLED_AMPLITUDE_DRIFT`]; otherwise the window is recorded again, at most
+/// [`SETTLE_ATTEMPTS`] times.
+pub const SETTLED_PERIOD_SPREAD: f64 = 5e-3;
+pub const SETTLED_AMPLITUDE_DRIFT: f64 = 1e-3;
+pub const SETTLE_ATTEMPTS: usize = 6;
+
+/// Snapshots of the shape per period.
+pub const SNAPSHOTS: usize = 20;
 
 /// What a simulation measured, with the linear prediction beside it.
 #[derive(Debug, Clone, Serialize)]
@@ -31,22 +47,38 @@ pub struct SimulationSummary {
     pub ks: f64,
     pub scheme: String,
     pub mode: String,
-    /// The linear analysis: the physical viscoelastic eigenvalue of the leading mode.
+    /// The linear stability analysis: the physical viscoelastic eigenvalue of the leading mode.
     #[serde(serialize_with = "serialize_complex")]
-    pub linear_eta: C64,
-    /// Linear mode: the fitted growth rate + i frequency, its relative difference from
-    /// `linear_eta`, and the fit's relative residual.
+    pub lsa_eta: C64,
+    /// Linear mode: the measured growth rate + i angular frequency (Prony fit of the
+    /// tip), its relative difference from `lsa_eta`, and the fit's relative residual.
     #[serde(serialize_with = "serialize_option_complex")]
-    pub fitted_eta: Option<C64>,
+    pub linear_eta: Option<C64>,
     pub relative_difference: Option<f64>,
     pub fit_residual: Option<f64>,
-    /// Beat mode: emergent angular frequency, tip amplitude, period spread.
-    pub omega: Option<f64>,
-    pub amplitude: Option<f64>,
+    /// Beat mode: whether the beat settled (and if not, why).
+    pub settled: bool,
+    pub unsettled_reason: Option<String>,
+    /// Angular frequency from the interpolated upward zero crossings of the tip's
+    /// transverse displacement (null unless settled).
+    pub frequency: Option<f64>,
+    /// The FFT peak of the same window and its resolution bound.
+    pub frequency_fft: Option<f64>,
+    pub frequency_fft_resolution: Option<f64>,
+    /// Half the peak-to-peak transverse tip displacement (units of L).
+    pub tip_amplitude: Option<f64>,
+    /// Largest |curvature| (units of 1/L, turning angle per ds) over the window.
+    pub max_curvature: Option<f64>,
+    /// Largest relative deviation of a period from the mean, and the relative change
+    /// of the amplitude between the window's halves.
     pub period_spread: Option<f64>,
+    pub amplitude_drift: Option<f64>,
+    /// Largest segment strain `|l/ds - 1|` over the window (the penalty's O(sigma/k_s)).
+    pub max_strain: Option<f64>,
     pub steps: usize,
     pub newton_iterations: usize,
     pub factorisations: usize,
+    pub seconds: f64,
 }
 
 fn serialize_option_complex<S: serde::Serializer>(z: &Option<C64>, s: S) -> std::result::Result<S::Ok, S::Error> {
@@ -59,45 +91,172 @@ fn serialize_option_complex<S: serde::Serializer>(z: &Option<C64>, s: S) -> std:
 impl SimulationSummary {
     pub fn describe(&self) -> String {
         let head = format!(
-            "sigma = {:.6}, beta = {}, lambda = {:.6e}; N_s = {}, dt = {:e}, k_s = {:e}, {}",
-            self.sigma, self.beta, self.lam, self.ns, self.dt, self.ks, self.scheme
+            "sigma = {:.6}, beta = {}, lambda = {:.6e}; N_s = {}, dt = {:e}, k_s = {:e}, {}; {} steps in {:.2} s",
+            self.sigma, self.beta, self.lam, self.ns, self.dt, self.ks, self.scheme, self.steps, self.seconds
         );
         let lin = format!(
             "linear analysis: eta = {:.6} {:+.6} i",
-            self.linear_eta.re, self.linear_eta.im
+            self.lsa_eta.re, self.lsa_eta.im
         );
-        match (self.fitted_eta, self.omega) {
-            (Some(e), _) => format!(
+        if let Some(e) = self.linear_eta {
+            return format!(
                 "{head}\n{lin}\nsimulation (linear phase): eta = {:.6} {:+.6} i, relative difference {:.2e} (fit residual {:.1e}); \
                  the penalty shortening ~ sigma/k_s limits the agreement",
                 e.re,
                 e.im,
                 self.relative_difference.unwrap_or(f64::NAN),
                 self.fit_residual.unwrap_or(f64::NAN)
+            );
+        }
+        match (self.frequency, &self.unsettled_reason) {
+            (Some(w), _) => format!(
+                "{head}\n{lin}\nsimulation (settled beat): omega = {w:.6} by zero crossings, {:.6} +- {:.1e} by FFT \
+                 (linear {:.6}); tip amplitude {:.6}; max curvature {:.4}; period spread {:.1e}, amplitude drift {:.1e}, \
+                 max strain {:.1e}",
+                self.frequency_fft.unwrap_or(f64::NAN),
+                self.frequency_fft_resolution.unwrap_or(f64::NAN),
+                self.lsa_eta.im,
+                self.tip_amplitude.unwrap_or(f64::NAN),
+                self.max_curvature.unwrap_or(f64::NAN),
+                self.period_spread.unwrap_or(f64::NAN),
+                self.amplitude_drift.unwrap_or(f64::NAN),
+                self.max_strain.unwrap_or(f64::NAN)
             ),
-            (None, Some(w)) => format!(
-                "{head}\n{lin}\nsimulation (settled beat): omega = {w:.6} (linear {:.6}), tip amplitude {:.6}, period spread {:.1e}",
-                self.linear_eta.im,
-                self.amplitude.unwrap_or(f64::NAN),
-                self.period_spread.unwrap_or(f64::NAN)
-            ),
+            (None, Some(why)) => format!("{head}\n{lin}\nsimulation: NOT SETTLED ({why}); no frequency is reported"),
             _ => head,
         }
     }
 }
 
-/// A simulation result: the summary and the tip trajectory.
+/// One period of the settled beat: shapes at phases `m/20` after an upward zero
+/// crossing of the tip, and the curvature kymograph.
+#[derive(Debug, Clone, Serialize)]
+pub struct BeatShapes {
+    /// `(phase in [0, 1), nodes)` per snapshot, interpolated in time.
+    pub snapshots: Vec<(f64, Vec<[f64; 2]>)>,
+    /// Kymograph over the last two periods: `times` (rows), the interior nodes' arc
+    /// lengths (columns) and the curvature divided by its largest |value| there.
+    pub kymograph_times: Vec<f64>,
+    pub kymograph_s: Vec<f64>,
+    pub kymograph: Vec<Vec<f64>>,
+}
+
+/// A simulation result: the summary, the tip trajectory, and (a settled beat) its shapes.
 pub struct SceneResult {
     pub summary: SimulationSummary,
     pub trajectory: Trajectory,
+    pub shapes: Option<BeatShapes>,
+    /// The settled recorded window, with full shapes.
+    pub window: Option<Trajectory>,
 }
 
-/// Runs the scene. The time window follows the linear period `2 pi/Im eta`.
+fn bad(name: &'static str, value: f64, reason: String) -> Error {
+    Error::InvalidParameter { name, value, reason }
+}
+
+/// Largest `|l/ds - 1|` over the segments after the clamped one.
+fn max_strain(nodes: &[[f64; 2]], ds: f64) -> f64 {
+    nodes
+        .windows(2)
+        .skip(1)
+        .map(|w| ((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) / ds - 1.0).abs())
+        .fold(0.0, f64::max)
+}
+
+/// What one recorded window of a beat measured.
+struct Window {
+    beat: super::Beat,
+    drift: f64,
+}
+
+fn measure_window(rec: &Trajectory, periods: usize) -> Result<Window> {
+    let y = rec.tip_y();
+    let beat = settled_beat(&rec.times, &y, periods)?;
+    let period = 2.0 * PI / beat.omega;
+    let t0 = beat.last_crossing - periods as f64 * period;
+    let half = |a: f64, b: f64| {
+        let (lo, hi) = rec
+            .times
+            .iter()
+            .zip(&y)
+            .filter(|(t, _)| **t >= a && **t <= b)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, v)| {
+                (lo.min(*v), hi.max(*v))
+            });
+        0.5 * (hi - lo)
+    };
+    let mid = t0 + (periods / 2) as f64 * period;
+    let (a1, a2) = (half(t0, mid), half(mid, beat.last_crossing));
+    Ok(Window {
+        beat,
+        drift: (a2 - a1).abs() / a2.max(f64::MIN_POSITIVE),
+    })
+}
+
+/// Shapes and kymograph of the last period(s) of a settled, recorded window.
+fn beat_shapes(rec: &Trajectory, beat: &super::Beat, ds: f64) -> Result<(BeatShapes, f64, f64)> {
+    let shapes = rec.shapes.as_ref().expect("the window records shapes");
+    let period = 2.0 * PI / beat.omega;
+    let t0 = beat.last_crossing - period;
+    let snapshots = (0..SNAPSHOTS)
+        .map(|m| {
+            let phase = m as f64 / SNAPSHOTS as f64;
+            Ok((phase, interpolate_shape(&rec.times, shapes, t0 + phase * period)?))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let window_start = beat.last_crossing - beat.periods as f64 * period;
+    let mut kymo_rows = Vec::new();
+    let mut all_rows = Vec::new();
+    let mut strain = 0.0f64;
+    for (t, shape) in rec.times.iter().zip(shapes) {
+        if *t < window_start || *t > beat.last_crossing {
+            continue;
+        }
+        let k = curvature(shape, ds);
+        strain = strain.max(max_strain(shape, ds));
+        if *t >= beat.last_crossing - 2.0 * period {
+            kymo_rows.push((*t, k.clone()));
+        }
+        all_rows.push(k);
+    }
+    let peak = peak_of_grid(&all_rows);
+    let kymo_peak = kymo_rows
+        .iter()
+        .flat_map(|(_, r)| r.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let n_interior = shapes[0].len() - 2;
+    Ok((
+        BeatShapes {
+            snapshots,
+            kymograph_times: kymo_rows.iter().map(|r| r.0).collect(),
+            kymograph_s: (1..=n_interior).map(|j| j as f64 * ds).collect(),
+            kymograph: kymo_rows
+                .into_iter()
+                .map(|(_, r)| r.into_iter().map(|v| v / kymo_peak).collect())
+                .collect(),
+        },
+        peak,
+        strain,
+    ))
+}
+
+/// Runs the scene. The time window follows the linear period `2 pi/Im eta`. A beat
+/// grows from a 1e-3 parabola for `7/Re eta`, then windows of `periods + 1.5` linear
+/// periods are recorded until one is settled (at most [`SETTLE_ATTEMPTS`]).
 pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, periods: usize) -> Result<SceneResult> {
+    let clock = std::time::Instant::now();
     options.validate()?;
+    if !linear && periods < 2 {
+        return Err(bad(
+            "periods",
+            periods as f64,
+            "a settled beat needs at least 2 recorded periods (the two halves are compared)".into(),
+        ));
+    }
     let eta_v = leading_viscous(sigma)?;
-    let linear_eta = fluid.to_viscoelastic(eta_v).physical;
-    let (period, sample_every) = period_and_stride(linear_eta, options.dt);
+    let lsa_eta = fluid.to_viscoelastic(eta_v).physical;
+    let (period, sample_every) = period_and_stride(lsa_eta, options.dt);
     let amplitude = if linear { 1e-9 } else { 1e-3 };
     let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude })?;
     let mut summary = SimulationSummary {
@@ -109,63 +268,119 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
         ks: options.ks,
         scheme: format!("{:?}", options.scheme),
         mode: if linear { "linear".into() } else { "beat".into() },
-        linear_eta,
-        fitted_eta: None,
+        lsa_eta,
+        linear_eta: None,
         relative_difference: None,
         fit_residual: None,
-        omega: None,
-        amplitude: None,
+        settled: false,
+        unsettled_reason: None,
+        frequency: None,
+        frequency_fft: None,
+        frequency_fft_resolution: None,
+        tip_amplitude: None,
+        max_curvature: None,
         period_spread: None,
+        amplitude_drift: None,
+        max_strain: None,
         steps: 0,
         newton_iterations: 0,
         factorisations: 0,
+        seconds: 0.0,
     };
+    let mut shapes = None;
+    let mut settled_window = None;
     let trajectory = if linear {
         // Skip the first period (transient of the parabola), fit the next six.
         let t = sim.run(7.0 * period, sample_every)?;
         // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
         let fit = fit_growth(&t.times, &t.tip_y(), period, 6.9 * period)?;
-        summary.fitted_eta = Some(fit.eta);
-        summary.relative_difference = Some((fit.eta - linear_eta).norm() / linear_eta.norm());
+        summary.linear_eta = Some(fit.eta);
+        summary.relative_difference = Some((fit.eta - lsa_eta).norm() / lsa_eta.norm());
         summary.fit_residual = Some(fit.relative_residual);
         t
     } else {
-        // Growth from 1e-3 to saturation takes ~ln(1e3)/Re eta; then the recorded periods.
-        if linear_eta.re <= 0.0 {
-            return Err(crate::problem::Error::InvalidParameter {
-                name: "sigma",
-                value: sigma,
-                reason: format!(
+        if lsa_eta.re <= 0.0 {
+            return Err(bad(
+                "sigma",
+                sigma,
+                format!(
                     "the rest state is linearly stable here (Re eta = {:.4}): there is no beat to settle; use --linear \
                      for the decay rate",
-                    linear_eta.re
+                    lsa_eta.re
                 ),
-            });
+            ));
         }
-        let settle = 7.0 / linear_eta.re;
-        let steps = (settle + (periods as f64 + 1.0) * period) / options.dt;
+        // Growth from 1e-3 to saturation takes ~ln(1e3)/Re eta; then the recorded windows.
+        let settle = 7.0 / lsa_eta.re;
+        let window = (periods as f64 + 1.5) * period;
+        let steps = (settle + window) / options.dt;
         if steps > MAX_BEAT_STEPS {
-            return Err(crate::problem::Error::InvalidParameter {
-                name: "dt",
-                value: options.dt,
-                reason: format!(
+            return Err(bad(
+                "dt",
+                options.dt,
+                format!(
                     "settling the beat needs ~{steps:.1e} steps (growth rate {:.3} this close to onset); the limit is \
                      {MAX_BEAT_STEPS:e}: raise dt or move away from onset",
-                    linear_eta.re
+                    lsa_eta.re
                 ),
-            });
+            ));
         }
-        let t = sim.run(settle + (periods as f64 + 1.0) * period, sample_every)?;
-        let beat = settled_beat(&t.times, &t.tip_y(), periods)?;
-        summary.omega = Some(beat.omega);
-        summary.amplitude = Some(beat.amplitude);
-        summary.period_spread = Some(beat.period_spread);
+        sim.record_shapes(false);
+        let mut t = sim.run(settle, sample_every)?;
+        for attempt in 1..=SETTLE_ATTEMPTS {
+            sim.record_shapes(true);
+            let rec = sim.run(sim.time() + window, sample_every)?;
+            let w = measure_window(&rec, periods)?;
+            summary.period_spread = Some(w.beat.period_spread);
+            summary.amplitude_drift = Some(w.drift);
+            let settled = w.beat.period_spread <= SETTLED_PERIOD_SPREAD && w.drift <= SETTLED_AMPLITUDE_DRIFT;
+            if settled {
+                let p = 2.0 * PI / w.beat.omega;
+                let y = rec.tip_y();
+                let fft = fft_frequency(
+                    &rec.times,
+                    &y,
+                    w.beat.last_crossing - periods as f64 * p,
+                    w.beat.last_crossing,
+                )?;
+                let (beat_shapes, peak, strain) = beat_shapes(&rec, &w.beat, 1.0 / options.ns as f64)?;
+                summary.settled = true;
+                summary.frequency = Some(w.beat.omega);
+                summary.frequency_fft = Some(fft.omega);
+                summary.frequency_fft_resolution = Some(fft.resolution);
+                summary.tip_amplitude = Some(w.beat.amplitude);
+                summary.max_curvature = Some(peak);
+                summary.max_strain = Some(strain);
+                shapes = Some(beat_shapes);
+            } else if attempt == SETTLE_ATTEMPTS {
+                summary.unsettled_reason = Some(format!(
+                    "after {attempt} windows of {periods} periods: period spread {:.1e} (limit {SETTLED_PERIOD_SPREAD:e}), \
+                     amplitude drift {:.1e} (limit {SETTLED_AMPLITUDE_DRIFT:e})",
+                    w.beat.period_spread, w.drift
+                ));
+            }
+            if settled {
+                settled_window = Some(rec.clone());
+            }
+            let mut rec = rec;
+            rec.shapes = None;
+            t.append(rec);
+            if settled {
+                break;
+            }
+        }
         t
     };
     summary.steps = trajectory.steps;
     summary.newton_iterations = trajectory.newton_iterations;
     summary.factorisations = trajectory.factorisations;
-    Ok(SceneResult { summary, trajectory })
+    summary.seconds = clock.elapsed().as_secs_f64();
+    Ok(SceneResult {
+        summary,
+        trajectory,
+        shapes,
+        window: settled_window,
+    })
 }
 
 /// Near-onset scaling of the settled beat (Sec. 4.2: the amplitude of a Hopf
@@ -266,14 +481,16 @@ pub fn linear_phase_extrapolated(sigma: f64, fluid: Fluid, options: SimulationOp
 /// `min_alpha ||Y - alpha phi|| / ||Y||` with `phi` the leading eigenfunction at the
 /// nodes' material positions.
 pub fn shape_misfit(sigma: f64, fluid: Fluid, options: SimulationOptions, periods: usize) -> Result<f64> {
-    let options = SimulationOptions {
-        store_shapes: true,
-        ..options
-    };
     let result = run(sigma, fluid, options, false, periods)?;
-    let omega = result.summary.omega.expect("beat mode measures omega");
-    let t = &result.trajectory;
-    let shapes = t.shapes.as_ref().expect("shapes stored");
+    let (Some(omega), Some(t)) = (result.summary.frequency, result.window.as_ref()) else {
+        return Err(crate::problem::no_convergence(
+            "simulate: settled beat for the shape comparison",
+            SETTLE_ATTEMPTS,
+            result.summary.amplitude_drift.unwrap_or(f64::NAN),
+            result.summary.unsettled_reason.unwrap_or_default(),
+        ));
+    };
+    let shapes = t.shapes.as_ref().expect("the settled window records shapes");
     let t_end = *t.times.last().expect("non-empty");
     let window = periods as f64 * 2.0 * std::f64::consts::PI / omega;
     let ns = options.ns;
