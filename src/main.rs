@@ -183,6 +183,40 @@ enum Command {
         #[arg(long)]
         plot_kymograph: Option<PathBuf>,
     },
+    /// The paper's simulation sweeps, in parallel over the cores: `shapes` (Fig.
+    /// fig_shapes: beta = 0.5, sigma/sigma0 = 1.3, over lambda omega0) or `vcc` (Fig.
+    /// fig_vcc: sigma/sigma0 = 1.5, k_b/L^4 = 0.25, over c = 0-80 ppm).
+    SweepSim {
+        /// shapes or vcc
+        scene: String,
+        #[arg(long, default_value_t = 40)]
+        ns: usize,
+        #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
+        dt: f64,
+        #[arg(long, default_value_t = 1e4, allow_hyphen_values = true)]
+        ks: f64,
+        /// be or bdf2
+        #[arg(long, default_value = "bdf2")]
+        scheme: String,
+        #[arg(long, default_value_t = 6)]
+        periods: usize,
+        /// lambda omega0 values of the shapes sweep (the highlights 0, 0.75, 3.5 are added).
+        #[arg(long, value_delimiter = ',', default_value = "0.25,0.5,1,1.5,2,2.5,3,4")]
+        lam_w0: Vec<f64>,
+        /// Concentrations (ppm) of the vcc sweep.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "0,2.5,5,7.5,10,15,20,30,40,50,60,70,80"
+        )]
+        c: Vec<f64>,
+        /// Extrapolate the shapes highlights to k_s -> infinity, ds -> 0 from N_s = N, 2N
+        /// (4 runs each, plus one at the SI's defaults); 0 skips it.
+        #[arg(long, default_value_t = 80)]
+        extrapolate_ns: usize,
+        #[arg(long, default_value = "verification/simulation")]
+        out: PathBuf,
+    },
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference {
         #[arg(long, default_value = "verification/references.toml")]
@@ -421,17 +455,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             let c = ViscousCritical::from_references()?;
             let sigma = sigma.unwrap_or_else(|| sigma_over_sigma0.unwrap_or(f64::NAN) * c.sigma0);
             let lam = lam.unwrap_or_else(|| lam_w0.unwrap_or(0.0) / c.omega0);
-            let scheme = match scheme.as_str() {
-                "be" => Scheme::BackwardEuler,
-                "bdf2" => Scheme::Bdf2,
-                other => {
-                    return Err(Error::InvalidParameter {
-                        name: "scheme",
-                        value: f64::NAN,
-                        reason: format!("unknown scheme '{other}' (expected be or bdf2)"),
-                    })
-                }
-            };
+            let scheme = parse_scheme(&scheme)?;
             let options = SimulationOptions {
                 ns,
                 dt,
@@ -482,6 +506,58 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 return Ok(ExitCode::FAILURE);
             }
         }
+        Command::SweepSim {
+            scene,
+            ns,
+            dt,
+            ks,
+            scheme,
+            periods,
+            lam_w0,
+            c,
+            extrapolate_ns,
+            out,
+        } => {
+            let options = SimulationOptions {
+                ns,
+                dt,
+                ks,
+                scheme: parse_scheme(&scheme)?,
+                ..Default::default()
+            };
+            options.validate()?;
+            let files = match scene.as_str() {
+                "shapes" => {
+                    let runs = lam_w0.len() + 3 + if extrapolate_ns == 0 { 0 } else { 15 };
+                    let bar = progress_bar(runs, false);
+                    let s = follower::simulate::sweeps::shapes_scene(
+                        options,
+                        periods,
+                        &lam_w0,
+                        (extrapolate_ns > 0).then_some(extrapolate_ns),
+                        &|| bar.inc(1),
+                    )?;
+                    bar.finish_and_clear();
+                    follower::report::beat::write_shapes_scene(&s, &out)?
+                }
+                "vcc" => {
+                    let bar = progress_bar(c.len(), false);
+                    let s = follower::simulate::sweeps::vcc_scene(options, periods, &c, &|| bar.inc(1))?;
+                    bar.finish_and_clear();
+                    follower::report::beat::write_vcc_scene(&s, &out)?
+                }
+                other => {
+                    return Err(Error::InvalidParameter {
+                        name: "scene",
+                        value: f64::NAN,
+                        reason: format!("unknown sweep '{other}' (expected shapes or vcc)"),
+                    })
+                }
+            };
+            for f in files {
+                println!("wrote {}", out.join(f).display());
+            }
+        }
         Command::Reference { out, bits } => {
             let refs = reference::compute_from_scan(bits)?;
             if let Some(dir) = out.parent() {
@@ -492,6 +568,18 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn parse_scheme(name: &str) -> Result<Scheme, Error> {
+    match name {
+        "be" => Ok(Scheme::BackwardEuler),
+        "bdf2" => Ok(Scheme::Bdf2),
+        other => Err(Error::InvalidParameter {
+            name: "scheme",
+            value: f64::NAN,
+            reason: format!("unknown scheme '{other}' (expected be or bdf2)"),
+        }),
+    }
 }
 
 /// A progress bar on a terminal; hidden with --json or when stderr is not a terminal.

@@ -2,7 +2,11 @@
 //! kymograph (the panels of the paper's Fig. fig_shapes).
 
 use super::chart::{heat_map, line_chart, series_color, Axes, Chart, HeatMap, Series, SeriesStyle};
-use crate::simulate::scene::BeatShapes;
+use crate::problem::{Error, Result};
+use crate::simulate::scene::{BeatShapes, SimulationSummary};
+use crate::simulate::sweeps::{ShapesScene, VccScene};
+use crate::simulate::SimulationOptions;
+use std::path::Path;
 
 /// The snapshots, undistorted (equal aspect), coloured by phase.
 pub fn shapes_chart(title: impl Into<String>, shapes: &BeatShapes) -> Chart {
@@ -51,4 +55,143 @@ pub fn kymograph_chart(title: impl Into<String>, shapes: &BeatShapes, period: f6
             value_range: (-1.0, 1.0),
         },
     )
+}
+
+/// Writes a Fig. fig_shapes scene: `fig_shapes.json`, the frequency and amplitude
+/// against `lambda omega0` (simulation beside the linear analysis), and each
+/// highlight's shapes and kymograph. Returns the file names.
+pub fn write_shapes_scene(scene: &ShapesScene, out: &Path) -> Result<Vec<String>> {
+    let mut files = vec![write_json(out, "fig_shapes.json", scene)?];
+    let sim = |f: &dyn Fn(&SimulationSummary) -> Option<f64>| -> Vec<(f64, f64)> {
+        scene
+            .sweep
+            .iter()
+            .filter_map(|p| p.simulation.as_ref().and_then(f).map(|v| (p.x, v)))
+            .collect()
+    };
+    let lsa: Vec<(f64, f64)> = scene.sweep.iter().map(|p| (p.x, p.lsa_frequency)).collect();
+    let frequency = line_chart(
+        format!(
+            "beta = {}, sigma/sigma0 = {}: emergent frequency",
+            scene.beta, scene.sigma_over_sigma0
+        ),
+        "lambda omega0",
+        "omega",
+        Axes::Linear,
+        vec![
+            Series::new(resolution_label(scene), sim(&|s| s.frequency)).with_style(SeriesStyle::LineAndMarkers),
+            Series::new("linear stability analysis", lsa).with_style(SeriesStyle::Line),
+        ],
+    );
+    files.push(write_chart(out, "fig_shapes_frequency.svg", &frequency)?);
+    let amplitude = line_chart(
+        format!(
+            "beta = {}, sigma/sigma0 = {}: tip amplitude",
+            scene.beta, scene.sigma_over_sigma0
+        ),
+        "lambda omega0",
+        "tip amplitude / L",
+        Axes::Linear,
+        vec![Series::new(resolution_label(scene), sim(&|s| s.tip_amplitude)).with_style(SeriesStyle::LineAndMarkers)],
+    );
+    files.push(write_chart(out, "fig_shapes_amplitude.svg", &amplitude)?);
+    for h in &scene.highlights {
+        let (Some(shapes), Some(omega)) = (&h.shapes, h.at_resolution.frequency) else {
+            continue;
+        };
+        let title = format!("lambda omega0 = {}: omega = {omega:.1}", h.lam_w0);
+        files.push(write_chart(
+            out,
+            &format!("fig_shapes_shapes_{}.svg", h.lam_w0),
+            &shapes_chart(title.clone(), shapes),
+        )?);
+        let period = 2.0 * std::f64::consts::PI / omega;
+        files.push(write_chart(
+            out,
+            &format!("fig_shapes_kymograph_{}.svg", h.lam_w0),
+            &kymograph_chart(title, shapes, period),
+        )?);
+    }
+    Ok(files)
+}
+
+/// Writes a Fig. fig_vcc scene: `fig_vcc.json`, the frequency ratio against the total
+/// viscosity (panel a, with the Newtonian `1/viscosity`) and `omega_ve/omega_N` against
+/// `De` (panel b), simulation beside the linear analysis (SI Fig. fig_vcc_simlsa).
+pub fn write_vcc_scene(scene: &VccScene, out: &Path) -> Result<Vec<String>> {
+    let mut files = vec![write_json(out, "fig_vcc.json", scene)?];
+    let pts = |f: &dyn Fn(&crate::simulate::sweeps::VccPoint) -> Option<(f64, f64)>| -> Vec<(f64, f64)> {
+        scene.points.iter().filter_map(f).collect()
+    };
+    let label = resolution_label_of(&scene.options, scene.periods);
+    let viscosity = line_chart(
+        format!(
+            "sigma/sigma0 = {}, k_b/L^4 = {}: frequency against viscosity",
+            scene.sigma_over_sigma0, scene.kb_over_l4
+        ),
+        "total viscosity (mPa s, mu_s = 1 assumed)",
+        "omega(c) / omega(0)",
+        Axes::Linear,
+        vec![
+            Series::new(
+                label.clone(),
+                pts(&|p| p.omega_ratio.map(|r| (p.lsa.total_viscosity, r))),
+            )
+            .with_style(SeriesStyle::LineAndMarkers),
+            Series::new(
+                "linear stability analysis",
+                pts(&|p| Some((p.lsa.total_viscosity, p.lsa.omega_ratio))),
+            )
+            .with_style(SeriesStyle::Line),
+            Series::new(
+                "Newtonian, 1/viscosity",
+                pts(&|p| Some((p.lsa.total_viscosity, p.lsa.newtonian_ratio))),
+            )
+            .with_style(SeriesStyle::Line),
+        ],
+    );
+    files.push(write_chart(out, "fig_vcc_viscosity.svg", &viscosity)?);
+    let de = line_chart(
+        format!(
+            "sigma/sigma0 = {}, k_b/L^4 = {}: against Newtonian",
+            scene.sigma_over_sigma0, scene.kb_over_l4
+        ),
+        "De = lambda omega_ve",
+        "omega_ve / omega_N",
+        Axes::Linear,
+        vec![
+            Series::new(label, pts(&|p| p.de.zip(p.ve_over_newtonian))).with_style(SeriesStyle::LineAndMarkers),
+            Series::new(
+                "linear stability analysis",
+                pts(&|p| Some((p.lsa.de, p.lsa.ve_over_newtonian))),
+            )
+            .with_style(SeriesStyle::Line),
+        ],
+    );
+    files.push(write_chart(out, "fig_vcc_de.svg", &de)?);
+    Ok(files)
+}
+
+fn resolution_label(scene: &ShapesScene) -> String {
+    resolution_label_of(&scene.options, scene.periods)
+}
+
+fn resolution_label_of(o: &SimulationOptions, periods: usize) -> String {
+    format!(
+        "simulation (N_s = {}, dt = {:e}, k_s = {:e}, {:?}, {periods} periods)",
+        o.ns, o.dt, o.ks, o.scheme
+    )
+}
+
+fn write_json(out: &Path, name: &str, value: &impl serde::Serialize) -> Result<String> {
+    std::fs::create_dir_all(out).map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+    let text = serde_json::to_string_pretty(value).map_err(|e| Error::Io(format!("{name}: {e}")))?;
+    let path = out.join(name);
+    std::fs::write(&path, text + "\n").map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+    Ok(name.to_string())
+}
+
+fn write_chart(out: &Path, name: &str, chart: &Chart) -> Result<String> {
+    chart.write(&out.join(name))?;
+    Ok(name.to_string())
 }

@@ -275,6 +275,21 @@ pub fn curvature(nodes: &[[f64; 2]], ds: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The SI's discrete curvature (eq. disc_curv, simplified form, as in the bending
+/// energy): `kappa_j = (X_j - X_{j-1}) x (X_{j+1} - X_j)/ds^3`, i.e. the turning angle's
+/// sine times the two segments' stretch `(1 + e)^2` over `ds`: low by ~`2|e|` in a
+/// compressed filament (1.2% at `sigma = 1.3 sigma0`, `k_s = 1e4`).
+pub fn curvature_si(nodes: &[[f64; 2]], ds: f64) -> Vec<f64> {
+    nodes
+        .windows(3)
+        .map(|w| {
+            let a = [w[1][0] - w[0][0], w[1][1] - w[0][1]];
+            let b = [w[2][0] - w[1][0], w[2][1] - w[1][1]];
+            (a[0] * b[1] - a[1] * b[0]) / ds.powi(3)
+        })
+        .collect()
+}
+
 /// The vertex `(offset, value)` of the parabola through `(-1, a), (0, b), (1, c)`.
 fn parabola_vertex(a: f64, b: f64, c: f64) -> (f64, f64) {
     let den = a - 2.0 * b + c;

@@ -111,8 +111,9 @@ impl BandLu {
         for k in 0..m {
             b.swap(k, self.pivots[k]);
             let bk = b[k];
-            for r in k + 1..=(k + kl).min(m - 1) {
-                b[r] -= self.rows[self.at(r, k)] * bk;
+            let last = (k + kl).min(m - 1);
+            for (r, br) in b.iter_mut().enumerate().take(last + 1).skip(k + 1) {
+                *br -= self.rows[self.at(r, k)] * bk;
             }
         }
         for k in (0..m).rev() {

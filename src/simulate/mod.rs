@@ -49,9 +49,11 @@
 
 mod analysis;
 mod band_lu;
+pub mod convergence;
 pub mod explicit;
 pub(crate) mod mechanics;
 pub mod scene;
+pub mod sweeps;
 #[cfg(test)]
 mod tests;
 
@@ -225,6 +227,10 @@ pub struct Simulation {
     newton_iterations: usize,
     factorisations: usize,
     newton_matrix: Option<NewtonMatrix>,
+}
+
+fn x_max(x: &[[f64; 2]]) -> f64 {
+    x.iter().flatten().fold(0.0, |m, v| m.max(v.abs()))
 }
 
 /// A factorised Newton matrix and the step coefficients `(alpha0/dt, gamma)` it belongs to.
@@ -431,12 +437,16 @@ impl Simulation {
     /// Simplified Newton on the step's residual. The first update uses the previous
     /// step's factorisation (its Jacobian is O(dt) old); the Jacobian is then refreshed
     /// once, at that first iterate, and kept for the remaining (chord) updates unless
-    /// they contract slowly (update ratio > 1/4). A fresh Jacobian every update (full
+    /// they contract slowly (update ratio > 1/10, or past the 6th update: a large dt at
+    /// the BE-to-BDF2 switch contracts at 0.23 per chord update). A fresh Jacobian every update (full
     /// Newton) takes the same 3.7 updates per step at `N_s = 100`, `sigma = 1.3 sigma0`,
     /// with 3.7 factorisations instead of 1; refreshing only on slow contraction takes 5.4
     /// updates with 0.8 (the stiff penalty rotates with the filament, so an old Jacobian
     /// contracts poorly). Coefficients `(alpha0/dt, gamma)` that changed (the BE start of
-    /// BDF2) also force a refresh.
+    /// BDF2) also force a refresh. Besides the residual test, the iteration stops at the
+    /// rounding floor: an update below `1e-12 (1 + |X|)` that no longer reduces the
+    /// residual by half (the floor grows like `eps k_s/ds^2`: 2.6e-10 relative at
+    /// `N_s = 12`, `dt = 2e-4`, above the default tolerance). NaN anywhere fails the step.
     fn newton(&mut self, x: &mut [[f64; 2]], sd: &StepData) -> Result<usize> {
         let tol = self.options.newton_tol;
         let max_iter = self.options.newton_max_iter;
@@ -446,11 +456,17 @@ impl Simulation {
         let mut slow = false;
         for it in 0..max_iter {
             let (g, scale) = self.model.residual(x, sd);
-            let res = g.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
-            if !res.is_finite() {
+            // a NaN would slip through f64::max
+            if g.iter().any(|v| !v.is_finite()) || !scale.is_finite() {
+                last = f64::NAN;
                 break;
             }
+            let res = g.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+            let previous = last;
             last = res / scale;
+            if it > 1 && last_step <= 1e-12 * (1.0 + x_max(x)) && last > 0.5 * previous {
+                return Ok(it);
+            }
             // at least one Newton update: a predictor already inside the tolerance
             // (the transverse forces of a tiny perturbation are far below the force
             // scale) would otherwise be accepted with its O(dt^2) extrapolation error
@@ -468,23 +484,25 @@ impl Simulation {
                 .solve_in_place(&mut delta);
             let mut step = 0.0f64;
             let mut xmax = 0.0f64;
+            let mut finite = true;
             for i in 2..=self.model.ns {
                 for d in 0..2 {
                     let dv = delta[2 * (i - 2) + d];
                     x[i][d] -= dv;
+                    finite &= dv.is_finite();
                     step = step.max(dv.abs());
                     xmax = xmax.max(x[i][d].abs());
                 }
             }
-            if !step.is_finite() {
-                last_step = step;
+            if !finite {
+                last_step = f64::NAN;
                 break;
             }
             if step <= 1e-14 * (1.0 + xmax) {
                 return Ok(it + 1);
             }
             // slow contraction of the chord iteration: refresh at the current iterate
-            slow = step > 0.25 * last_step;
+            slow = step > 0.1 * last_step || it >= 6;
             last_step = step;
         }
         Err(no_convergence(

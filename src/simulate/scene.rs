@@ -3,7 +3,9 @@
 //! crossings and by FFT, tip amplitude, peak curvature, 20 shapes over a period and the
 //! curvature kymograph, next to the linear frequency).
 
-use super::analysis::{curvature, fft_frequency, fit_growth, interpolate_shape, peak_of_grid, settled_beat};
+use super::analysis::{
+    curvature, curvature_si, fft_frequency, fit_growth, interpolate_shape, peak_of_grid, settled_beat,
+};
 use super::{InitialShape, Simulation, SimulationOptions, Trajectory};
 use crate::problem::{Error, Result};
 use crate::spectrum::serialize_complex;
@@ -67,8 +69,10 @@ pub struct SimulationSummary {
     pub frequency_fft_resolution: Option<f64>,
     /// Half the peak-to-peak transverse tip displacement (units of L).
     pub tip_amplitude: Option<f64>,
-    /// Largest |curvature| (units of 1/L, turning angle per ds) over the window.
+    /// Largest |curvature| (units of 1/L, turning angle per ds) over the window, and
+    /// the same with the SI's discrete curvature (see [`super::analysis::curvature_si`]).
     pub max_curvature: Option<f64>,
+    pub max_curvature_si: Option<f64>,
     /// Largest relative deviation of a period from the mean, and the relative change
     /// of the amplitude between the window's halves.
     pub period_spread: Option<f64>,
@@ -111,13 +115,14 @@ impl SimulationSummary {
         match (self.frequency, &self.unsettled_reason) {
             (Some(w), _) => format!(
                 "{head}\n{lin}\nsimulation (settled beat): omega = {w:.6} by zero crossings, {:.6} +- {:.1e} by FFT \
-                 (linear {:.6}); tip amplitude {:.6}; max curvature {:.4}; period spread {:.1e}, amplitude drift {:.1e}, \
+                 (linear {:.6}); tip amplitude {:.6}; max curvature {:.4} (SI's discrete form {:.4}); period spread {:.1e}, amplitude drift {:.1e}, \
                  max strain {:.1e}",
                 self.frequency_fft.unwrap_or(f64::NAN),
                 self.frequency_fft_resolution.unwrap_or(f64::NAN),
                 self.lsa_eta.im,
                 self.tip_amplitude.unwrap_or(f64::NAN),
                 self.max_curvature.unwrap_or(f64::NAN),
+                self.max_curvature_si.unwrap_or(f64::NAN),
                 self.period_spread.unwrap_or(f64::NAN),
                 self.amplitude_drift.unwrap_or(f64::NAN),
                 self.max_strain.unwrap_or(f64::NAN)
@@ -194,7 +199,7 @@ fn measure_window(rec: &Trajectory, periods: usize) -> Result<Window> {
 }
 
 /// Shapes and kymograph of the last period(s) of a settled, recorded window.
-fn beat_shapes(rec: &Trajectory, beat: &super::Beat, ds: f64) -> Result<(BeatShapes, f64, f64)> {
+fn beat_shapes(rec: &Trajectory, beat: &super::Beat, ds: f64) -> Result<(BeatShapes, [f64; 2], f64)> {
     let shapes = rec.shapes.as_ref().expect("the window records shapes");
     let period = 2.0 * PI / beat.omega;
     let t0 = beat.last_crossing - period;
@@ -207,6 +212,7 @@ fn beat_shapes(rec: &Trajectory, beat: &super::Beat, ds: f64) -> Result<(BeatSha
     let window_start = beat.last_crossing - beat.periods as f64 * period;
     let mut kymo_rows = Vec::new();
     let mut all_rows = Vec::new();
+    let mut all_rows_si = Vec::new();
     let mut strain = 0.0f64;
     for (t, shape) in rec.times.iter().zip(shapes) {
         if *t < window_start || *t > beat.last_crossing {
@@ -218,8 +224,9 @@ fn beat_shapes(rec: &Trajectory, beat: &super::Beat, ds: f64) -> Result<(BeatSha
             kymo_rows.push((*t, k.clone()));
         }
         all_rows.push(k);
+        all_rows_si.push(curvature_si(shape, ds));
     }
-    let peak = peak_of_grid(&all_rows);
+    let peak = [peak_of_grid(&all_rows), peak_of_grid(&all_rows_si)];
     let kymo_peak = kymo_rows
         .iter()
         .flat_map(|(_, r)| r.iter())
@@ -279,6 +286,7 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
         frequency_fft_resolution: None,
         tip_amplitude: None,
         max_curvature: None,
+        max_curvature_si: None,
         period_spread: None,
         amplitude_drift: None,
         max_strain: None,
@@ -349,7 +357,8 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
                 summary.frequency_fft = Some(fft.omega);
                 summary.frequency_fft_resolution = Some(fft.resolution);
                 summary.tip_amplitude = Some(w.beat.amplitude);
-                summary.max_curvature = Some(peak);
+                summary.max_curvature = Some(peak[0]);
+                summary.max_curvature_si = Some(peak[1]);
                 summary.max_strain = Some(strain);
                 shapes = Some(beat_shapes);
             } else if attempt == SETTLE_ATTEMPTS {
@@ -463,15 +472,29 @@ pub fn linear_phase(sigma: f64, fluid: Fluid, options: SimulationOptions) -> Res
     Ok(fit_growth(&t.times, &t.tip_y(), period, 4.9 * period)?.eta)
 }
 
-/// The linear phase extrapolated to an inextensible, continuous filament: the
+/// Richardson extrapolation to an inextensible (`k_s -> infinity`), continuous
+/// (`ds -> 0`) filament from `q[i][j]` computed at `N_s = n 2^i`, `k_s = k 10^j`: the
 /// penalty error is linear in `1/k_s` (shortening ~ sigma/k_s) and the grid error
-/// quadratic in `ds`, so two Richardson steps on `k_s = k, 10k` and `N_s = n, 2n`
-/// remove both (the time error of BDF2 at the given dt is left, and says so).
+/// quadratic in `ds`. Returns the extrapolated value and the two corrections
+/// (grid, penalty) it applied, a measure of its error (the time error is left).
+pub fn extrapolate_ns_ks<T>(q: [[T; 2]; 2]) -> (T, [T; 2])
+where
+    T: Copy + std::ops::Sub<Output = T> + std::ops::Mul<f64, Output = T> + std::ops::Div<f64, Output = T>,
+{
+    let no_penalty = |row: [T; 2]| (row[1] * 10.0 - row[0]) / 9.0;
+    let (coarse, fine) = (no_penalty(q[0]), no_penalty(q[1]));
+    let value = (fine * 4.0 - coarse) / 3.0;
+    (value, [value - fine, fine - q[1][0]])
+}
+
+/// The linear phase extrapolated by [`extrapolate_ns_ks`] from `N_s = n, 2n` and
+/// `k_s = k, 10k` (the time error of BDF2 at the given dt is left, and says so).
 pub fn linear_phase_extrapolated(sigma: f64, fluid: Fluid, options: SimulationOptions) -> Result<C64> {
-    let at = |ns: usize, ks: f64| linear_phase(sigma, fluid, SimulationOptions { ns, ks, ..options });
-    let (n, k) = (options.ns, options.ks);
-    let no_penalty = |ns: usize| -> Result<C64> { Ok((10.0 * at(ns, 10.0 * k)? - at(ns, k)?) / 9.0) };
-    Ok((4.0 * no_penalty(2 * n)? - no_penalty(n)?) / 3.0)
+    let at = |i: usize, j: usize| {
+        let (ns, ks) = (options.ns << i, options.ks * 10f64.powi(j as i32));
+        linear_phase(sigma, fluid, SimulationOptions { ns, ks, ..options })
+    };
+    Ok(extrapolate_ns_ks([[at(0, 0)?, at(0, 1)?], [at(1, 0)?, at(1, 1)?]]).0)
 }
 
 /// The settled beat's shape against the eigenfunction of `L` (Sec. 4.2: near the
