@@ -23,6 +23,10 @@ use serde::{Deserialize, Serialize};
 use std::cell::OnceCell;
 use std::fmt;
 
+mod simulation;
+
+pub use simulation::{SHAPES_JSON, VCC_JSON};
+
 /// The claims file, embedded.
 pub const CLAIMS_TOML: &str = include_str!("../paper_checks/claims.toml");
 
@@ -251,6 +255,9 @@ fn printed_number(printed: &str, values: &[(&str, f64)]) -> Outcome {
 
 fn run_scene(spec: &ClaimSpec, ctx: &Context) -> Result<Outcome> {
     let printed = spec.printed.as_str();
+    if let Some(o) = simulation::run(&spec.scene, printed)? {
+        return Ok(o);
+    }
     Ok(match spec.scene.as_str() {
         "sigma0" => printed_number(printed, &[(CHEB, ctx.cheb()?[0].sigma), (SHOOT, ctx.shoot()?[0].sigma)]),
         "omega0" => printed_number(printed, &[(CHEB, ctx.cheb()?[0].omega), (SHOOT, ctx.shoot()?[0].omega)]),

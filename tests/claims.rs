@@ -21,7 +21,15 @@ fn every_claim_reaches_its_recorded_verdict() {
         })
         .collect();
     assert!(changed.is_empty(), "verdicts changed:\n{}", changed.join("\n"));
-    assert_eq!(report.summary.not_reproduced, 0);
+    // The one printed statement the project cannot reproduce (the simulated peak
+    // curvatures of Fig. fig_shapes; see its note): recorded, so the count is exact.
+    let not_reproduced: Vec<&str> = report
+        .claims
+        .iter()
+        .filter(|c| c.verdict == Status::NotReproduced)
+        .map(|c| c.id.as_str())
+        .collect();
+    assert_eq!(not_reproduced, ["simulation_peak_curvatures"]);
     // At least two printed statements do not survive a careful check.
     assert!(report.summary.erratum >= 2);
     // Every computed verdict names its methods, unless it is pending.
@@ -32,12 +40,15 @@ fn every_claim_reaches_its_recorded_verdict() {
 }
 
 #[test]
-fn check_json_follows_the_contract_and_exits_zero() {
+fn check_json_follows_the_contract_and_exits_one_on_a_claim_not_reproduced() {
     let out = Command::new(env!("CARGO_BIN_EXE_follower"))
         .args(["check", "--json"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // exit 1 flags the claim not reproduced (README); anything else is a failure of the run
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("1 claim(s) not reproduced"), "{stderr}");
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let claims = v["claims"].as_array().unwrap();
     for c in claims {

@@ -46,6 +46,12 @@
 //! one like `ds^2` (1.5e-2, 3.4e-3, 7.1e-4 at `ns = 20, 40, 80`); with
 //! [`TipControl::HalfSegment`] only like `ds` (5.0e-2, 2.8e-2, 1.5e-2 against `eta_v` at `k_s = 1e6`), so
 //! `FullSegment` (tip gradient and follower force both divided by `ds`) is the default.
+//! The `ds^2` is pre-asymptotic: an `O(ds)` term with a small coefficient sits under it
+//! (the eigenvalue error fits `(-4.8 + 4.0i) ds + (1326 - 1095i) ds^2` on `N_s = 20 ... 320`,
+//! so `ds` dominates beyond `N_s ~ 275`; the settled beat's frequency and amplitude show
+//! the same term, `tests/simulation_convergence.rs`). Its source is not identified: it
+//! persists with `HalfSegment` and with isotropic drag (`R = 1`). At the resolutions used
+//! here (`N_s <= 160`) Richardson in `ds^2` removes the dominant error.
 
 mod analysis;
 mod band_lu;

@@ -1,0 +1,76 @@
+//! The committed simulation scenes (verification/simulation/*.json, read by
+//! `follower check`) are what this code computes: one run of each is repeated at the
+//! committed resolution. This is a staleness guard, not a verification: the
+//! verification of the simulation is in tests/simulation.rs and
+//! tests/simulation_convergence.rs, and of the claims in src/claims/simulation.rs.
+
+use follower::claims::{SHAPES_JSON, VCC_JSON};
+use follower::simulate::scene::run;
+use follower::simulate::{Scheme, SimulationOptions};
+use follower::viscoelastic::{Fluid, ViscousCritical};
+use serde_json::Value;
+
+fn options(scene: &Value) -> SimulationOptions {
+    let o = &scene["options"];
+    SimulationOptions {
+        ns: o["ns"].as_u64().unwrap() as usize,
+        dt: o["dt"].as_f64().unwrap(),
+        ks: o["ks"].as_f64().unwrap(),
+        scheme: match o["scheme"].as_str().unwrap() {
+            "Bdf2" => Scheme::Bdf2,
+            _ => Scheme::BackwardEuler,
+        },
+        ..Default::default()
+    }
+}
+
+fn same(committed: &Value, key: &str, now: Option<f64>) {
+    let c = committed[key].as_f64().unwrap();
+    let n = now.unwrap();
+    assert!((c - n).abs() <= 1e-8 * c.abs(), "{key}: committed {c}, recomputed {n}");
+}
+
+#[test]
+fn committed_shapes_scene_is_current() {
+    let scene: Value = serde_json::from_str(SHAPES_JSON).unwrap();
+    let c = ViscousCritical::from_references().unwrap();
+    // the lambda omega0 = 3.5 run of the sweep (cheap: far from onset)
+    let point = scene["sweep"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["x"] == 3.5)
+        .unwrap();
+    let committed = &point["simulation"];
+    let fluid = Fluid::new(0.5, 3.5 / c.omega0).unwrap();
+    let periods = scene["periods"].as_u64().unwrap() as usize;
+    let now = run(1.3 * c.sigma0, fluid, options(&scene), false, periods)
+        .unwrap()
+        .summary;
+    for (key, v) in [
+        ("frequency", now.frequency),
+        ("tip_amplitude", now.tip_amplitude),
+        ("max_curvature", now.max_curvature),
+    ] {
+        same(committed, key, v);
+    }
+}
+
+#[test]
+fn committed_vcc_scene_is_current() {
+    let scene: Value = serde_json::from_str(VCC_JSON).unwrap();
+    let c = ViscousCritical::from_references().unwrap();
+    let point = scene["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["run"]["x"] == 20.0)
+        .unwrap();
+    let run_v = &point["run"];
+    let fluid = Fluid::new(run_v["beta"].as_f64().unwrap(), run_v["lam"].as_f64().unwrap()).unwrap();
+    let periods = scene["periods"].as_u64().unwrap() as usize;
+    let now = run(1.5 * c.sigma0, fluid, options(&scene), false, periods)
+        .unwrap()
+        .summary;
+    same(&run_v["simulation"], "frequency", now.frequency);
+}
