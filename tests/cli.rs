@@ -240,4 +240,77 @@ fn simulate_linear_phase_reports_the_eigenvalue_next_to_the_linear_one() {
     fails_cleanly(&["simulate", "--sigma", "40", "--dt", "-1"], "dt");
     fails_cleanly(&["simulate", "--sigma", "40", "--scheme", "rk4"], "scheme");
     fails_cleanly(&["simulate", "--sigma", "40", "--beta", "2"], "beta");
+    // the linear fit is next to the linear analysis: both as [re, im]
+    assert!(v["linear_eta"].as_array().unwrap().len() == 2 && v["lsa_eta"].as_array().unwrap().len() == 2);
+    assert!(v["frequency"].is_null() && v["seconds"].as_f64().unwrap() > 0.0);
+}
+
+/// A settled beat: the JSON keys, the two frequency estimates within the FFT
+/// resolution of each other, and the shapes and kymograph written as SVG.
+#[test]
+fn simulate_beat_json_and_plots() {
+    let dir = std::env::temp_dir().join(format!("follower-cli-beat-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (shapes, kymo) = (dir.join("shapes.svg"), dir.join("kymo.svg"));
+    let (ok, out, err) = follower(&[
+        "simulate",
+        "--sigma-over-sigma0",
+        "1.3",
+        "--beta",
+        "0.5",
+        "--lam-w0",
+        "3.5",
+        "--ns",
+        "16",
+        "--dt",
+        "1e-4",
+        "--scheme",
+        "bdf2",
+        "--periods",
+        "4",
+        "--json",
+        "--plot-shapes",
+        shapes.to_str().unwrap(),
+        "--plot-kymograph",
+        kymo.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in ["frequency", "tip_amplitude", "max_curvature", "seconds"] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}: {v}");
+    }
+    assert!(v["linear_eta"].is_null() && v["settled"] == true && v["steps"].as_u64().unwrap() > 0);
+    let (w, f, r) = (
+        v["frequency"].as_f64().unwrap(),
+        v["frequency_fft"].as_f64().unwrap(),
+        v["frequency_fft_resolution"].as_f64().unwrap(),
+    );
+    assert!((w - f).abs() <= r, "{w} {f} {r}");
+    for path in [&shapes, &kymo] {
+        assert!(
+            std::fs::read_to_string(path).unwrap().starts_with("<svg"),
+            "{}",
+            path.display()
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    // plots need a beat; too few periods; unknown sweeps; stable rest state
+    fails_cleanly(
+        &[
+            "simulate",
+            "--sigma-over-sigma0",
+            "1.3",
+            "--ns",
+            "16",
+            "--linear",
+            "--plot-shapes",
+            "x.svg",
+        ],
+        "settled beat",
+    );
+    fails_cleanly(&["simulate", "--sigma-over-sigma0", "1.3", "--periods", "1"], "periods");
+    fails_cleanly(&["simulate", "--sigma-over-sigma0", "0.9", "--ns", "16"], "stable");
+    fails_cleanly(&["sweep-sim", "spirals"], "unknown sweep");
+    fails_cleanly(&["sweep-sim", "shapes", "--ns", "4"], "segments");
+    fails_cleanly(&["sweep-sim", "shapes", "--lam-w0", "nan"], "lam");
 }

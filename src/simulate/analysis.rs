@@ -18,7 +18,7 @@ pub struct GrowthFit {
     pub stride: usize,
 }
 
-fn bad(name: &'static str, value: f64, reason: &str) -> Error {
+fn bad(name: &'static str, value: f64, reason: impl Into<String>) -> Error {
     Error::InvalidParameter {
         name,
         value,
@@ -59,16 +59,180 @@ fn window(times: &[f64], y: &[f64], t_from: f64, t_to: f64) -> Result<(usize, us
     Ok((i0, n, tau))
 }
 
-/// Linear interpolated crossings of `y - level` going upwards.
-fn up_crossings(times: &[f64], y: &[f64], level: f64) -> Vec<f64> {
-    let mut c = Vec::new();
-    for k in 0..y.len().saturating_sub(1) {
-        let (a, b) = (y[k] - level, y[k + 1] - level);
-        if a < 0.0 && b >= 0.0 {
-            c.push(times[k] + (times[k + 1] - times[k]) * a / (a - b));
+/// The Lagrange polynomial through `(nodes[i], values[i])`, evaluated at `u`.
+fn lagrange(u: f64, nodes: &[f64], values: &[f64]) -> f64 {
+    let mut sum = 0.0;
+    for (i, (&xi, &vi)) in nodes.iter().zip(values).enumerate() {
+        let mut w = 1.0;
+        for (j, &xj) in nodes.iter().enumerate() {
+            if j != i {
+                w *= (u - xj) / (xi - xj);
+            }
         }
+        sum += w * vi;
+    }
+    sum
+}
+
+/// Upward crossings of `level` in a uniformly sampled signal, each located as the root
+/// of the cubic through the four samples around it (`k-1 .. k+2` for `y_k < level <=
+/// y_{k+1}`); crossings without two samples on either side are left out.
+pub fn upward_crossings(times: &[f64], y: &[f64], level: f64) -> Vec<f64> {
+    let nodes = [-1.0, 0.0, 1.0, 2.0];
+    let mut c = Vec::new();
+    for k in 1..y.len().saturating_sub(2) {
+        if !(y[k] < level && y[k + 1] >= level) {
+            continue;
+        }
+        let v = [y[k - 1] - level, y[k] - level, y[k + 1] - level, y[k + 2] - level];
+        // bracketed: p(0) < 0 <= p(1); bisection to round-off
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if lagrange(mid, &nodes, &v) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let u = 0.5 * (lo + hi);
+        c.push(times[k] + u * (times[k + 1] - times[k]));
     }
     c
+}
+
+/// The extreme value near the sample `k` (a discrete maximum if `sign = 1`, minimum if
+/// `-1`): the extremum of the quartic through samples `k-2 .. k+2` on `[-1, 1]`
+/// (golden-section search; the quartic is unimodal there for a resolved peak).
+fn refined_extremum(y: &[f64], k: usize, sign: f64) -> f64 {
+    let nodes = [-2.0, -1.0, 0.0, 1.0, 2.0];
+    let v = [
+        sign * y[k - 2],
+        sign * y[k - 1],
+        sign * y[k],
+        sign * y[k + 1],
+        sign * y[k + 2],
+    ];
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (-1.0f64, 1.0f64);
+    for _ in 0..80 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if lagrange(c, &nodes, &v) > lagrange(d, &nodes, &v) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    sign * lagrange(0.5 * (a + b), &nodes, &v).max(v[2])
+}
+
+/// Frequency and amplitude of `periods` whole periods of a beat.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeatWindow {
+    /// `2 pi periods / (c_last - c_first)`, `c` the interpolated upward crossings.
+    pub omega: f64,
+    /// Mean over the periods of half the interpolated peak-to-peak.
+    pub amplitude: f64,
+    /// The same from the largest and smallest samples, unrefined (as
+    /// [`settled_beat`](super::settled_beat) measures it): for comparison.
+    pub sampled_amplitude: f64,
+    pub periods: usize,
+    /// Largest relative deviation of a single period, and of a single period's
+    /// amplitude, from the means (small on a settled beat).
+    pub period_spread: f64,
+    pub amplitude_spread: f64,
+    /// The first and last crossing of the window.
+    pub from: f64,
+    pub to: f64,
+}
+
+/// Equal lengths, >= 8 finite samples, >= 1 period.
+fn check_beat_signal(times: &[f64], y: &[f64], periods: usize) -> Result<()> {
+    if times.len() != y.len() || times.len() < 8 {
+        return Err(bad(
+            "signal length",
+            y.len() as f64,
+            "need equal lengths and >= 8 samples",
+        ));
+    }
+    if periods == 0 {
+        return Err(bad("periods", 0.0, "at least one period"));
+    }
+    if y.iter().chain(times).any(|v| !v.is_finite()) {
+        return Err(bad("signal", f64::NAN, "non-finite sample"));
+    }
+    Ok(())
+}
+
+/// Measures `periods` periods of a uniformly sampled beat, from the upward crossing of
+/// `level` numbered `skip` (0-based) to the one numbered `skip + periods`. Within each
+/// period the largest and smallest samples are refined by [`refined_extremum`].
+pub fn measure_beat(times: &[f64], y: &[f64], level: f64, skip: usize, periods: usize) -> Result<BeatWindow> {
+    check_beat_signal(times, y, periods)?;
+    let c = upward_crossings(times, y, level);
+    if c.len() < skip + periods + 1 {
+        return Err(bad(
+            "crossings",
+            c.len() as f64,
+            format!(
+                "need {} upward crossings (skip {skip}, {periods} periods)",
+                skip + periods + 1
+            ),
+        ));
+    }
+    let c = &c[skip..=skip + periods];
+    let period = (c[periods] - c[0]) / periods as f64;
+    let period_spread = c
+        .windows(2)
+        .map(|p| ((p[1] - p[0]) - period).abs() / period)
+        .fold(0.0f64, f64::max);
+    let mut halves = Vec::with_capacity(periods);
+    let mut sampled = 0.0;
+    for p in c.windows(2) {
+        let inside: Vec<usize> = (0..times.len())
+            .filter(|&k| times[k] >= p[0] && times[k] < p[1])
+            .collect();
+        let (&first, &last) = (
+            inside.first().expect("a period spans samples"),
+            inside.last().expect("a period spans samples"),
+        );
+        let kmax = (first..=last)
+            .max_by(|&a, &b| y[a].total_cmp(&y[b]))
+            .expect("non-empty");
+        let kmin = (first..=last)
+            .min_by(|&a, &b| y[a].total_cmp(&y[b]))
+            .expect("non-empty");
+        if kmax < 2 || kmin < 2 || kmax + 2 >= y.len() || kmin + 2 >= y.len() {
+            return Err(bad("window", kmax as f64, "an extremum lies at the end of the record"));
+        }
+        halves.push(0.5 * (refined_extremum(y, kmax, 1.0) - refined_extremum(y, kmin, -1.0)));
+        sampled += 0.5 * (y[kmax] - y[kmin]) / periods as f64;
+    }
+    let amplitude = halves.iter().sum::<f64>() / periods as f64;
+    let amplitude_spread = halves
+        .iter()
+        .map(|a| (a - amplitude).abs() / amplitude.abs())
+        .fold(0.0f64, f64::max);
+    Ok(BeatWindow {
+        omega: 2.0 * std::f64::consts::PI / period,
+        amplitude,
+        sampled_amplitude: sampled,
+        periods,
+        period_spread,
+        amplitude_spread,
+        from: c[0],
+        to: c[periods],
+    })
+}
+
+/// Largest `|segment length / ds - 1|` over the segments (the first one, clamped at
+/// length `ds`, included).
+pub fn max_strain(nodes: &[[f64; 2]]) -> f64 {
+    let ds = 1.0 / (nodes.len() - 1) as f64;
+    nodes
+        .windows(2)
+        .map(|w| ((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) / ds - 1.0).abs())
+        .fold(0.0f64, f64::max)
 }
 
 /// Least-squares Prony fit of order 2 on the uniformly sampled window
@@ -167,56 +331,33 @@ pub struct Beat {
     pub last_crossing: f64,
 }
 
-/// Frequency and amplitude of the last `periods` periods of a beating signal, from the
-/// linearly interpolated upward crossings of its mid level (`(max + min)/2` over the
-/// last half of the record, so that a small mean offset does not bias the crossings).
+/// Frequency and amplitude of the last `periods` periods of a beating signal: the
+/// upward crossings of its mid level (`(max + min)/2` over the last half of the
+/// record, so that a small mean offset does not bias them) and the extrema, both on
+/// local interpolating polynomials ([`measure_beat`]).
 pub fn settled_beat(times: &[f64], y: &[f64], periods: usize) -> Result<Beat> {
-    if times.len() != y.len() || times.len() < 4 {
-        return Err(bad(
-            "signal length",
-            y.len() as f64,
-            "need equal lengths and >= 4 samples",
-        ));
-    }
-    if periods == 0 {
-        return Err(bad("periods", 0.0, "at least one period"));
-    }
-    if y.iter().chain(times).any(|v| !v.is_finite()) {
-        return Err(bad("signal", f64::NAN, "non-finite sample"));
-    }
+    check_beat_signal(times, y, periods)?;
     let half = &y[y.len() / 2..];
     let (lo, hi) = half
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
     let mean = 0.5 * (lo + hi);
-    let c = up_crossings(times, y, mean);
-    if c.len() < periods + 1 {
+    let n = upward_crossings(times, y, mean).len();
+    if n < periods + 1 {
         return Err(bad(
             "crossings",
-            c.len() as f64,
-            &format!("need {} upward crossings for {periods} periods", periods + 1),
+            n as f64,
+            format!("need {} upward crossings for {periods} periods", periods + 1),
         ));
     }
-    let c = &c[c.len() - periods - 1..];
-    let period = (c[periods] - c[0]) / periods as f64;
-    let spread = c
-        .windows(2)
-        .map(|p| ((p[1] - p[0]) - period).abs() / period)
-        .fold(0.0f64, f64::max);
-    let (mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (k, &tk) in times.iter().enumerate() {
-        if tk >= c[0] && tk <= c[periods] {
-            ymin = ymin.min(y[k]);
-            ymax = ymax.max(y[k]);
-        }
-    }
+    let w = measure_beat(times, y, mean, n - periods - 1, periods)?;
     Ok(Beat {
-        omega: 2.0 * std::f64::consts::PI / period,
-        amplitude: 0.5 * (ymax - ymin),
+        omega: w.omega,
+        amplitude: w.amplitude,
         mean,
         periods,
-        period_spread: spread,
-        last_crossing: c[periods],
+        period_spread: w.period_spread,
+        last_crossing: w.to,
     })
 }
 
@@ -300,9 +441,10 @@ fn parabola_vertex(a: f64, b: f64, c: f64) -> (f64, f64) {
     (x, b + 0.25 * (c - a) * x)
 }
 
-/// The largest `|kappa|` over a grid `kappa[time][node]`, refined by parabolas through
-/// the neighbouring samples in time and in arc length (the sampled maximum alone is
-/// low by up to `(pi/samples per period)^2/2`, 1e-3 at 64 per period).
+/// The largest `|kappa|` over a grid `kappa[time][node]`, refined along time and
+/// along arc length by the extremum of the local quartic ([`refined_extremum`]; a
+/// parabola within two samples of an edge). The sampled maximum alone is low by up to
+/// `(pi/samples per period)^2/2`, 1.2e-3 at 64 per period.
 pub fn peak_of_grid(kappa: &[Vec<f64>]) -> f64 {
     let mut best = (0, 0, 0.0f64);
     for (k, row) in kappa.iter().enumerate() {
@@ -313,15 +455,18 @@ pub fn peak_of_grid(kappa: &[Vec<f64>]) -> f64 {
         }
     }
     let (k, j, peak) = best;
-    let mut refined = peak;
-    if k > 0 && k + 1 < kappa.len() {
-        refined += parabola_vertex(kappa[k - 1][j].abs(), peak, kappa[k + 1][j].abs()).1 - peak;
-    }
-    let row = &kappa[k];
-    if j > 0 && j + 1 < row.len() {
-        refined += parabola_vertex(row[j - 1].abs(), peak, row[j + 1].abs()).1 - peak;
-    }
-    refined
+    let refine = |line: &[f64], i: usize| -> f64 {
+        if i >= 2 && i + 2 < line.len() {
+            refined_extremum(line, i, 1.0)
+        } else if i >= 1 && i + 1 < line.len() {
+            parabola_vertex(line[i - 1], line[i], line[i + 1]).1
+        } else {
+            line[i]
+        }
+    };
+    let column: Vec<f64> = kappa.iter().map(|r| r[j].abs()).collect();
+    let row: Vec<f64> = kappa[k].iter().map(|v| v.abs()).collect();
+    peak + (refine(&column, k) - peak) + (refine(&row, j) - peak)
 }
 
 /// Shapes at time `t` by 4-point Lagrange interpolation in time of uniformly sampled
@@ -334,22 +479,57 @@ pub fn interpolate_shape(times: &[f64], shapes: &[Vec<[f64; 2]>], t: f64) -> Res
         return Err(bad("snapshot time", t, "outside the interior of the recorded window"));
     }
     let k = times.partition_point(|&s| s <= t).clamp(2, times.len() - 2) - 1;
-    let idx = [k - 1, k, k + 1, k + 2];
-    let weight = |m: usize| -> f64 {
-        idx.iter()
-            .filter(|&&q| q != idx[m])
-            .map(|&q| (t - times[q]) / (times[idx[m]] - times[q]))
-            .product()
-    };
-    let w: Vec<f64> = (0..4).map(weight).collect();
+    let nodes = [times[k - 1], times[k], times[k + 1], times[k + 2]];
     Ok((0..shapes[k].len())
         .map(|node| {
-            let mut p = [0.0; 2];
-            for (m, &q) in idx.iter().enumerate() {
-                p[0] += w[m] * shapes[q][node][0];
-                p[1] += w[m] * shapes[q][node][1];
-            }
-            p
+            let at = |d: usize| lagrange(t, &nodes, &[0, 1, 2, 3].map(|m| shapes[k - 1 + m][node][d]));
+            [at(0), at(1)]
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A symmetric beat with odd harmonics, sampled `per` times a period at an
+    /// arbitrary offset: the interpolated measurement is exact to ~(2 pi/per)^4.
+    #[test]
+    fn interpolated_measurement_recovers_a_sampled_signal() {
+        let (w, a) = (246.3f64, 0.5f64);
+        let y = |t: f64| a * (w * t + 0.3).sin() + 0.04 * a * (3.0 * w * t + 1.1).sin();
+        // exact amplitude: extremum of the continuous signal (dense search)
+        let period = 2.0 * std::f64::consts::PI / w;
+        let exact = (0..200_000)
+            .map(|k| y(k as f64 * period / 200_000.0))
+            .fold(0.0f64, f64::max);
+        // a non-integer number of samples per period, so the sample phase drifts
+        for per in [64.37, 256.9] {
+            let h = period / per;
+            let times: Vec<f64> = (0..(8.0 * per) as usize).map(|k| 1.234e-4 + k as f64 * h).collect();
+            let ys: Vec<f64> = times.iter().map(|&t| y(t)).collect();
+            let b = measure_beat(&times, &ys, 0.0, 1, 5).unwrap();
+            let plain = super::super::settled_beat(&times, &ys, 5).unwrap();
+            println!(
+                "{per} samples/period: omega {:.2e}, amplitude {:.2e} (sample-based {:.2e})",
+                b.omega / w - 1.0,
+                b.amplitude / exact - 1.0,
+                plain.amplitude / exact - 1.0
+            );
+            // interpolation errors: cubic O(h^4) for crossings, quartic O(h^5) for extrema
+            let step = 2.0 * std::f64::consts::PI / per;
+            assert!((b.omega / w - 1.0).abs() < step.powi(4), "{b:?}");
+            assert!((b.amplitude / exact - 1.0).abs() < step.powi(5), "{b:?}");
+            assert!(
+                b.period_spread < step.powi(4) && b.amplitude_spread < step.powi(5),
+                "{b:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn strain_of_a_stretched_polygon() {
+        let nodes = [[0.0, 0.0], [0.25, 0.0], [0.5, 0.0], [0.75, 0.0], [1.0 + 0.01, 0.0]];
+        assert!((max_strain(&nodes) - 0.04).abs() < 1e-12);
+    }
 }

@@ -1,15 +1,7 @@
 //! Measurements for convergence studies of the settled beat (`tests/simulation_convergence.rs`).
 //!
-//! [`settled_beat`](super::settled_beat) takes the frequency from linearly interpolated
-//! crossings and the amplitude from the largest and smallest *samples*. Sampled every
-//! step, the latter is off by up to `A (omega h)^2 / 8` (`h` the sampling interval),
-//! depending on where the samples fall relative to the peak: an `O(dt^2)` error that
-//! jitters from one time step to the next, as large as BDF2's truncation error, so it
-//! would spoil an observed order. Here crossings and extrema are located on local
-//! interpolating polynomials (cubic for crossings, quartic for extrema), whose errors
-//! are `O((omega h)^4)` and `O((omega h)^5)`: ~1e-8 relative at 64 samples per period
-//! and ~1e-10 at 256 (unit test below; the coarsest time step of the study samples the
-//! beat 255 times a period), far below the truncation errors measured.
+//! The measurements themselves ([`measure_beat`]: crossings and extrema on local
+//! interpolating polynomials) are in the analysis module, shared with the scenes.
 //!
 //! A run ([`run_beat`]) steps the simulation, records the tip's transverse position at
 //! every step and the largest segment strain, and measures a fixed number of whole
@@ -17,6 +9,7 @@
 //! from the same state at different time steps are measured over the same stretch of
 //! the beat (their windows differ only by the phase error, `O(dt^p)`).
 
+use super::analysis::{max_strain, measure_beat, BeatWindow};
 use super::Simulation;
 use crate::problem::{Error, Result};
 
@@ -26,176 +19,6 @@ fn bad(name: &'static str, value: f64, reason: impl Into<String>) -> Error {
         value,
         reason: reason.into(),
     }
-}
-
-/// The Lagrange polynomial through `(nodes[i], values[i])`, evaluated at `u`.
-fn lagrange(u: f64, nodes: &[f64], values: &[f64]) -> f64 {
-    let mut sum = 0.0;
-    for (i, (&xi, &vi)) in nodes.iter().zip(values).enumerate() {
-        let mut w = 1.0;
-        for (j, &xj) in nodes.iter().enumerate() {
-            if j != i {
-                w *= (u - xj) / (xi - xj);
-            }
-        }
-        sum += w * vi;
-    }
-    sum
-}
-
-/// Upward crossings of `level` in a uniformly sampled signal, each located as the root
-/// of the cubic through the four samples around it (`k-1 .. k+2` for `y_k < level <=
-/// y_{k+1}`); crossings without two samples on either side are left out.
-pub fn upward_crossings(times: &[f64], y: &[f64], level: f64) -> Vec<f64> {
-    let nodes = [-1.0, 0.0, 1.0, 2.0];
-    let mut c = Vec::new();
-    for k in 1..y.len().saturating_sub(2) {
-        if !(y[k] < level && y[k + 1] >= level) {
-            continue;
-        }
-        let v = [y[k - 1] - level, y[k] - level, y[k + 1] - level, y[k + 2] - level];
-        // bracketed: p(0) < 0 <= p(1); bisection to round-off
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if lagrange(mid, &nodes, &v) < 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let u = 0.5 * (lo + hi);
-        c.push(times[k] + u * (times[k + 1] - times[k]));
-    }
-    c
-}
-
-/// The extreme value near the sample `k` (a discrete maximum if `sign = 1`, minimum if
-/// `-1`): the extremum of the quartic through samples `k-2 .. k+2` on `[-1, 1]`
-/// (golden-section search; the quartic is unimodal there for a resolved peak).
-fn refined_extremum(y: &[f64], k: usize, sign: f64) -> f64 {
-    let nodes = [-2.0, -1.0, 0.0, 1.0, 2.0];
-    let v = [
-        sign * y[k - 2],
-        sign * y[k - 1],
-        sign * y[k],
-        sign * y[k + 1],
-        sign * y[k + 2],
-    ];
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (-1.0f64, 1.0f64);
-    for _ in 0..80 {
-        let (c, d) = (b - g * (b - a), a + g * (b - a));
-        if lagrange(c, &nodes, &v) > lagrange(d, &nodes, &v) {
-            b = d;
-        } else {
-            a = c;
-        }
-    }
-    sign * lagrange(0.5 * (a + b), &nodes, &v).max(v[2])
-}
-
-/// Frequency and amplitude of `periods` whole periods of a beat.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BeatWindow {
-    /// `2 pi periods / (c_last - c_first)`, `c` the interpolated upward crossings.
-    pub omega: f64,
-    /// Mean over the periods of half the interpolated peak-to-peak.
-    pub amplitude: f64,
-    /// The same from the largest and smallest samples, unrefined (as
-    /// [`settled_beat`](super::settled_beat) measures it): for comparison.
-    pub sampled_amplitude: f64,
-    pub periods: usize,
-    /// Largest relative deviation of a single period, and of a single period's
-    /// amplitude, from the means (small on a settled beat).
-    pub period_spread: f64,
-    pub amplitude_spread: f64,
-    /// The first and last crossing of the window.
-    pub from: f64,
-    pub to: f64,
-}
-
-/// Measures `periods` periods of a uniformly sampled beat, from the upward crossing of
-/// `level` numbered `skip` (0-based) to the one numbered `skip + periods`. Within each
-/// period the largest and smallest samples are refined by [`refined_extremum`].
-pub fn measure_beat(times: &[f64], y: &[f64], level: f64, skip: usize, periods: usize) -> Result<BeatWindow> {
-    if times.len() != y.len() || times.len() < 8 {
-        return Err(bad(
-            "signal length",
-            y.len() as f64,
-            "need equal lengths and >= 8 samples",
-        ));
-    }
-    if periods == 0 {
-        return Err(bad("periods", 0.0, "at least one period"));
-    }
-    if y.iter().chain(times).any(|v| !v.is_finite()) {
-        return Err(bad("signal", f64::NAN, "non-finite sample"));
-    }
-    let c = upward_crossings(times, y, level);
-    if c.len() < skip + periods + 1 {
-        return Err(bad(
-            "crossings",
-            c.len() as f64,
-            format!(
-                "need {} upward crossings (skip {skip}, {periods} periods)",
-                skip + periods + 1
-            ),
-        ));
-    }
-    let c = &c[skip..=skip + periods];
-    let period = (c[periods] - c[0]) / periods as f64;
-    let period_spread = c
-        .windows(2)
-        .map(|p| ((p[1] - p[0]) - period).abs() / period)
-        .fold(0.0f64, f64::max);
-    let mut halves = Vec::with_capacity(periods);
-    let mut sampled = 0.0;
-    for p in c.windows(2) {
-        let inside: Vec<usize> = (0..times.len())
-            .filter(|&k| times[k] >= p[0] && times[k] < p[1])
-            .collect();
-        let (&first, &last) = (
-            inside.first().expect("a period spans samples"),
-            inside.last().expect("a period spans samples"),
-        );
-        let kmax = (first..=last)
-            .max_by(|&a, &b| y[a].total_cmp(&y[b]))
-            .expect("non-empty");
-        let kmin = (first..=last)
-            .min_by(|&a, &b| y[a].total_cmp(&y[b]))
-            .expect("non-empty");
-        if kmax < 2 || kmin < 2 || kmax + 2 >= y.len() || kmin + 2 >= y.len() {
-            return Err(bad("window", kmax as f64, "an extremum lies at the end of the record"));
-        }
-        halves.push(0.5 * (refined_extremum(y, kmax, 1.0) - refined_extremum(y, kmin, -1.0)));
-        sampled += 0.5 * (y[kmax] - y[kmin]) / periods as f64;
-    }
-    let amplitude = halves.iter().sum::<f64>() / periods as f64;
-    let amplitude_spread = halves
-        .iter()
-        .map(|a| (a - amplitude).abs() / amplitude.abs())
-        .fold(0.0f64, f64::max);
-    Ok(BeatWindow {
-        omega: 2.0 * std::f64::consts::PI / period,
-        amplitude,
-        sampled_amplitude: sampled,
-        periods,
-        period_spread,
-        amplitude_spread,
-        from: c[0],
-        to: c[periods],
-    })
-}
-
-/// Largest `|segment length / ds - 1|` over the segments (the first one, clamped at
-/// length `ds`, included).
-pub fn max_strain(nodes: &[[f64; 2]]) -> f64 {
-    let ds = 1.0 / (nodes.len() - 1) as f64;
-    nodes
-        .windows(2)
-        .map(|w| ((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) / ds - 1.0).abs())
-        .fold(0.0f64, f64::max)
 }
 
 /// The tip's `y`, or an error if the state is not finite (a diverged step must not
@@ -319,45 +142,4 @@ pub fn run_beat(sim: &mut Simulation, t_end: f64, skip: usize, periods: usize) -
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A symmetric beat with odd harmonics, sampled `per` times a period at an
-    /// arbitrary offset: the interpolated measurement is exact to ~(2 pi/per)^4.
-    #[test]
-    fn interpolated_measurement_recovers_a_sampled_signal() {
-        let (w, a) = (246.3f64, 0.5f64);
-        let y = |t: f64| a * (w * t + 0.3).sin() + 0.04 * a * (3.0 * w * t + 1.1).sin();
-        // exact amplitude: extremum of the continuous signal (dense search)
-        let period = 2.0 * std::f64::consts::PI / w;
-        let exact = (0..200_000)
-            .map(|k| y(k as f64 * period / 200_000.0))
-            .fold(0.0f64, f64::max);
-        // a non-integer number of samples per period, so the sample phase drifts
-        for per in [64.37, 256.9] {
-            let h = period / per;
-            let times: Vec<f64> = (0..(8.0 * per) as usize).map(|k| 1.234e-4 + k as f64 * h).collect();
-            let ys: Vec<f64> = times.iter().map(|&t| y(t)).collect();
-            let b = measure_beat(&times, &ys, 0.0, 1, 5).unwrap();
-            let plain = super::super::settled_beat(&times, &ys, 5).unwrap();
-            println!(
-                "{per} samples/period: omega {:.2e}, amplitude {:.2e} (sample-based {:.2e})",
-                b.omega / w - 1.0,
-                b.amplitude / exact - 1.0,
-                plain.amplitude / exact - 1.0
-            );
-            // interpolation errors: cubic O(h^4) for crossings, quartic O(h^5) for extrema
-            let step = 2.0 * std::f64::consts::PI / per;
-            assert!((b.omega / w - 1.0).abs() < step.powi(4), "{b:?}");
-            assert!((b.amplitude / exact - 1.0).abs() < step.powi(5), "{b:?}");
-            assert!(
-                b.period_spread < step.powi(4) && b.amplitude_spread < step.powi(5),
-                "{b:?}"
-            );
-        }
-    }
-
-    #[test]
-    fn strain_of_a_stretched_polygon() {
-        let nodes = [[0.0, 0.0], [0.25, 0.0], [0.5, 0.0], [0.75, 0.0], [1.0 + 0.01, 0.0]];
-        assert!((max_strain(&nodes) - 0.04).abs() < 1e-12);
-    }
 }

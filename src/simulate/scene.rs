@@ -4,7 +4,7 @@
 //! curvature kymograph, next to the linear frequency).
 
 use super::analysis::{
-    curvature, curvature_si, fft_frequency, fit_growth, interpolate_shape, peak_of_grid, settled_beat,
+    curvature, curvature_si, fft_frequency, fit_growth, interpolate_shape, max_strain, peak_of_grid, settled_beat,
 };
 use super::{InitialShape, Simulation, SimulationOptions, Trajectory};
 use crate::problem::{Error, Result};
@@ -159,15 +159,6 @@ fn bad(name: &'static str, value: f64, reason: String) -> Error {
     Error::InvalidParameter { name, value, reason }
 }
 
-/// Largest `|l/ds - 1|` over the segments after the clamped one.
-fn max_strain(nodes: &[[f64; 2]], ds: f64) -> f64 {
-    nodes
-        .windows(2)
-        .skip(1)
-        .map(|w| ((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]) / ds - 1.0).abs())
-        .fold(0.0, f64::max)
-}
-
 /// What one recorded window of a beat measured.
 struct Window {
     beat: super::Beat,
@@ -219,7 +210,7 @@ fn beat_shapes(rec: &Trajectory, beat: &super::Beat, ds: f64) -> Result<(BeatSha
             continue;
         }
         let k = curvature(shape, ds);
-        strain = strain.max(max_strain(shape, ds));
+        strain = strain.max(max_strain(shape));
         if *t >= beat.last_crossing - 2.0 * period {
             kymo_rows.push((*t, k.clone()));
         }

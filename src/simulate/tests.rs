@@ -300,9 +300,10 @@ fn settled_beat_above_onset() {
     assert!(b.omega > 0.5 * lin && b.omega < 1.5 * lin, "{b:?}");
 }
 
-/// Cost per step at the SI's resolution (ns = 100, dt = 1e-5, BE), printed.
+/// A run at the SI's resolution records the state at the start, every `sample_every`
+/// steps, and at the end, shapes included when asked (speed: benches/simulate.rs).
 #[test]
-fn cost_per_step_at_si_resolution() {
+fn run_records_samples_and_shapes() {
     let mut sim = Simulation::new(
         1.3 * SIGMA0,
         Fluid::new(0.5, 1.0 / OMEGA0).unwrap(),
@@ -313,17 +314,98 @@ fn cost_per_step_at_si_resolution() {
         InitialShape::Parabola { amplitude: 1e-3 },
     )
     .unwrap();
-    let t0 = std::time::Instant::now();
     let tr = sim.run(300.0 * 1e-5, 100).unwrap();
-    let per = t0.elapsed().as_secs_f64() / tr.steps as f64;
-    println!(
-        "ns = 100: {:.1} us per step, {:.2} Newton iterations per step",
-        per * 1e6,
-        tr.newton_iterations as f64 / tr.steps as f64
-    );
     assert_eq!(tr.steps, 300);
     assert_eq!(tr.shapes.as_ref().map(|s| s.len()), Some(tr.times.len()));
     assert_eq!(tr.times.len(), 4);
+    assert!(tr.factorisations >= 1 && tr.factorisations <= tr.newton_iterations);
+}
+
+/// A harmonic-rich periodic signal: the FFT peak and the zero crossings give the same
+/// frequency (exactly 150) within the FFT's stated resolution.
+#[test]
+fn fft_and_zero_crossings_agree_on_a_synthetic_beat() {
+    let omega = 150.0;
+    let tau = 2.0 * std::f64::consts::PI / omega / 64.0;
+    let times: Vec<f64> = (0..64 * 12).map(|k| k as f64 * tau).collect();
+    let y: Vec<f64> = times
+        .iter()
+        .map(|t| 0.02 + 0.3 * (omega * t).sin() + 0.08 * (2.0 * omega * t + 0.3).sin())
+        .collect();
+    let b = settled_beat(&times, &y, 10).unwrap();
+    let f = fft_frequency(&times, &y, times[0], times[times.len() - 1]).unwrap();
+    assert!((b.omega - omega).abs() < 1e-3 * omega, "{b:?}");
+    assert!((f.omega - omega).abs() <= f.resolution, "{f:?}");
+    assert!((f.omega - b.omega).abs() <= f.resolution, "{f:?} {b:?}");
+}
+
+/// Nodes on a circle of radius rho, spaced by the arc `ds = rho dtheta`: the turning
+/// angle over ds is 1/rho exactly, and the SI's form is `sin(dtheta) (2 rho
+/// sin(dtheta/2))^2/ds^3` (closed forms).
+#[test]
+fn curvatures_of_a_circle() {
+    let (rho, dtheta) = (0.7, 0.05);
+    let ds = rho * dtheta;
+    let nodes: Vec<[f64; 2]> = (0..12)
+        .map(|k| [rho * (k as f64 * dtheta).sin(), rho * (1.0 - (k as f64 * dtheta).cos())])
+        .collect();
+    let chord = 2.0 * rho * (0.5 * dtheta).sin();
+    for k in curvature(&nodes, ds) {
+        assert!((k - 1.0 / rho).abs() < 1e-12, "{k}");
+    }
+    for k in analysis::curvature_si(&nodes, ds) {
+        let exact = dtheta.sin() * chord * chord / ds.powi(3);
+        assert!((k - exact).abs() < 1e-12, "{k} {exact}");
+    }
+}
+
+/// Cubic motion in time is interpolated exactly; a sampled paraboloid's peak is found
+/// exactly between the samples (both closed forms).
+#[test]
+fn shape_interpolation_and_grid_peak_are_exact_on_polynomials() {
+    let times: Vec<f64> = (0..8).map(|k| 0.1 * k as f64).collect();
+    let shape_at = |t: f64| -> Vec<[f64; 2]> { (0..3).map(|j| [j as f64 + t * t * t, 2.0 * t - t * t]).collect() };
+    let shapes: Vec<Vec<[f64; 2]>> = times.iter().map(|&t| shape_at(t)).collect();
+    let got = interpolate_shape(&times, &shapes, 0.337).unwrap();
+    for (g, e) in got.iter().zip(shape_at(0.337)) {
+        assert!(
+            (g[0] - e[0]).abs() < 1e-13 && (g[1] - e[1]).abs() < 1e-13,
+            "{g:?} {e:?}"
+        );
+    }
+    assert!(interpolate_shape(&times, &shapes, 0.05).is_err());
+    let grid: Vec<Vec<f64>> = (0..7)
+        .map(|k| {
+            (0..9)
+                .map(|j| 2.0 - (k as f64 - 3.3).powi(2) * 0.1 - (j as f64 - 4.6).powi(2) * 0.05)
+                .collect()
+        })
+        .collect();
+    // peak 2 at (3.3, 4.6): each parabola through three samples is exact
+    assert!((peak_of_grid(&grid) - 2.0).abs() < 1e-12, "{}", peak_of_grid(&grid));
+}
+
+/// The scene's two frequency estimates of a simulated beat agree within the FFT's
+/// resolution (issue: "the two must agree").
+#[test]
+fn simulated_beat_fft_agrees_with_zero_crossings() {
+    let opt = SimulationOptions {
+        ns: 16,
+        dt: 1e-4,
+        scheme: Scheme::Bdf2,
+        ..Default::default()
+    };
+    let s = scene::run(1.3 * SIGMA0, Fluid::new(1.0, 0.0).unwrap(), opt, false, 6)
+        .unwrap()
+        .summary;
+    assert!(s.settled, "{s:?}");
+    let (w, f, r) = (
+        s.frequency.unwrap(),
+        s.frequency_fft.unwrap(),
+        s.frequency_fft_resolution.unwrap(),
+    );
+    assert!((w - f).abs() <= r, "zero crossings {w}, FFT {f} +- {r}");
+    assert!(s.max_curvature.unwrap() > 1.0 && s.max_strain.unwrap() < 0.01, "{s:?}");
 }
 
 #[test]
