@@ -138,8 +138,3 @@ pub fn run_beat(sim: &mut Simulation, t_end: f64, skip: usize, periods: usize) -
         newton_iterations,
     })
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-}
