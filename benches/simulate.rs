@@ -8,7 +8,7 @@ use follower::simulate::{InitialShape, Scheme, Simulation, SimulationOptions};
 use follower::viscoelastic::Fluid;
 
 const SIGMA0: f64 = 37.69543084031858;
-const OMEGA0: f64 = 191.25863576525311;
+const OMEGA0: f64 = 191.258635765253;
 
 fn settled(fluid: Fluid, options: SimulationOptions) -> Simulation {
     let mut sim = Simulation::new(1.3 * SIGMA0, fluid, options, InitialShape::Parabola { amplitude: 0.3 }).unwrap();
