@@ -51,6 +51,9 @@ pub enum Error {
     /// matrix at very large |eta|).
     #[error("overflow: {0}")]
     Overflow(String),
+    /// A time-dependent simulation left the regime its model is valid in (a blow-up).
+    #[error("blow-up: {0}")]
+    BlowUp(String),
     /// Input/output failure (files of references, claims).
     #[error("i/o: {0}")]
     Io(String),

@@ -80,6 +80,11 @@ pub fn drag_ratio_si() -> f64 {
     0.5 * (l + 0.5) / (l - 0.5)
 }
 
+/// Largest segment strain `|l/ds - 1|` a step may produce: beyond it the penalty model
+/// (an inextensible filament approximated to O(sigma/k_s)) no longer describes the
+/// filament, and the step is an error ([`Error::BlowUp`]).
+pub const MAX_STRAIN: f64 = 0.25;
+
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Scheme {
@@ -407,6 +412,17 @@ impl Simulation {
             q: &q,
         };
         let iterations = self.newton(&mut x, &sd)?;
+        let strain = analysis::max_strain(&x);
+        if strain > MAX_STRAIN {
+            return Err(Error::BlowUp(format!(
+                "step {} (t = {:.6e}): a segment strained by {strain:.3} (limit {MAX_STRAIN}); the filament has left the \
+                 small-stretch regime of the penalty model (k_s = {:e} too soft for sigma = {}, or an unstable step)",
+                self.steps + 1,
+                self.time + dt,
+                self.options.ks,
+                self.model.sigma
+            )));
+        }
         // polymer force at the new level
         let v = self.model.velocity(&x, &sd);
         let mut fp_new = vec![[0.0; 2]; n + 1];

@@ -408,6 +408,28 @@ fn simulated_beat_fft_agrees_with_zero_crossings() {
     assert!(s.max_curvature.unwrap() > 1.0 && s.max_strain.unwrap() < 0.01, "{s:?}");
 }
 
+/// A penalty too soft for the force (k_s = 20 at sigma = 1.3 sigma0: equilibrium strain
+/// sigma/(k_s + sigma) = 0.71) leaves the small-stretch regime: an error, not a number.
+#[test]
+fn leaving_the_small_stretch_regime_is_a_blow_up_error() {
+    let opt = SimulationOptions {
+        ns: 16,
+        ks: 20.0,
+        ..Default::default()
+    };
+    let mut sim = Simulation::new(
+        1.3 * SIGMA0,
+        Fluid::new(1.0, 0.0).unwrap(),
+        opt,
+        InitialShape::Parabola { amplitude: 0.01 },
+    )
+    .unwrap();
+    match sim.run(1e-3, 10) {
+        Err(Error::BlowUp(m)) => assert!(m.contains("small-stretch"), "{m}"),
+        other => panic!("expected a blow-up error, got {:?}", other.map(|t| t.steps)),
+    }
+}
+
 #[test]
 fn bad_inputs_are_errors() {
     let f = Fluid::new(1.0, 0.0).unwrap();
