@@ -191,7 +191,7 @@ enum Command {
         scene: String,
         #[arg(long, default_value_t = 40)]
         ns: usize,
-        #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true)]
+        #[arg(long, default_value_t = 5e-5, allow_hyphen_values = true)]
         dt: f64,
         #[arg(long, default_value_t = 1e4, allow_hyphen_values = true)]
         ks: f64,

@@ -6,6 +6,16 @@
 //!   curvature, the latter also extrapolated to an inextensible, continuous filament;
 //! - Fig. fig_vcc and SI Fig. fig_vcc_simlsa: `sigma/sigma0 = 1.5`, `k_b/L^4 = 0.25`,
 //!   `c = 0-80` ppm through the concentration model of [`crate::experiments`].
+//!
+//! # Resolution (the coarsest that settles each scene's question)
+//! The claims these sweeps settle are about differences of 2-20% (simulation against
+//! linear analysis, trends over lambda omega0 or c). `follower sweep-sim` defaults to
+//! `N_s = 40`, BDF2, `dt = 5e-5`, `k_s = 1e4`: measured at beta = 0.5, lambda omega0 =
+//! 3.5, the time error of BDF2 at dt = 5e-5 is 2.5e-4 relative in the frequency (1e-3
+//! at 1e-4, 6e-5 at 2.5e-5), the grid error at N_s = 40 ~0.2% (N_s = 80, 160 move the
+//! frequency by +0.12%, +0.02%) and the penalty's ~0.3% (k_s = 1e4 to 1e5). The
+//! printed peak curvatures (three digits) need more: the highlights are extrapolated in
+//! `ds^2` and `1/k_s` from `N_s = 80, 160`, `k_s = 1e4, 1e5` ([`extrapolated_beat`]).
 
 use super::scene::{self, extrapolate_ns_ks, BeatShapes, SimulationSummary};
 use super::SimulationOptions;
