@@ -111,9 +111,11 @@ impl BandLu {
         for k in 0..m {
             b.swap(k, self.pivots[k]);
             let bk = b[k];
+            // L's column k: rows k+1 ..= k+kl, each (w - 1) entries after the previous
             let last = (k + kl).min(m - 1);
-            for (r, br) in b.iter_mut().enumerate().take(last + 1).skip(k + 1) {
-                *br -= self.rows[self.at(r, k)] * bk;
+            let (w, first) = (self.width(), self.at(k, k));
+            for (i, br) in b[k + 1..=last].iter_mut().enumerate() {
+                *br -= self.rows[first + (i + 1) * (w - 1)] * bk;
             }
         }
         for k in (0..m).rev() {

@@ -17,17 +17,22 @@
 //! `gamma = 1`, `q = 0` (viscous, whatever `beta`). BDF2 starts with one BE step.
 //!
 //! # Newton
-//! Newton's method with the analytic banded Jacobian (`mechanics::Model::jacobian`),
-//! assembled as sparse triplets and factorised by faer's sparse LU; the pattern is fixed,
-//! so the symbolic factorisation is computed once and reused. The predictor is `X^n`
-//! (BE) or `2X^n - X^{n-1}` (BDF2). Converged when `|G|_inf <= newton_tol * scale`
-//! with `scale = max(1, sigma, |f|_inf, |gamma C V|_inf)`, or when a Newton update is
-//! below `1e-14 (1 + |X|_inf)` (round-off stagnation: the cancellation in the discrete
-//! `X_ssss` and in the stiff penalty sets a residual floor growing like `ds^-3`). At
-//! least one update is always made: in the linear phase the transverse forces of a tiny
-//! perturbation lie far below the force scale, and a predictor accepted untouched would
-//! keep its extrapolation error. Otherwise, after `newton_max_iter` iterations,
-//! `Error::NoConvergence`. Typically 3 updates per step.
+//! Simplified Newton with the analytic band Jacobian (`mechanics::Model::jacobian`),
+//! factorised by a band LU (`band_lu`) once per step and reused for the chord updates
+//! (see `Simulation::newton` for the refresh rule). The predictor is the linear
+//! extrapolation `2X^n - X^{n-1}` (`X^n` at the first step): its O(dt^2) error takes
+//! 3.0 updates per step at `N_s = 100`, `sigma = 1.3 sigma0`, against 3.65 from `X^n`.
+//! Converged when `|G|_inf <= newton_tol * scale` (default 1e-12) with
+//! `scale = max(1, sigma, |f|_inf, |gamma C V|_inf)`, or at the rounding floor (an
+//! update below `1e-14 (1 + |X|_inf)`, or one below `1e-12 (1 + |X|_inf)` that no longer
+//! halves the residual: the cancellation in the discrete `X_ssss` and in the stiff
+//! penalty sets a floor growing like `k_s/ds^2`). With the former default 1e-10 and the
+//! `X^n` predictor the beat frequency carried a 3.6e-7 relative Newton error; now it
+//! is converged to the floor at no extra cost. At least one update is always made: in
+//! the linear phase the transverse forces of a tiny perturbation lie far below the
+//! force scale, and a predictor accepted untouched would keep its extrapolation error.
+//! Otherwise, after `newton_max_iter` iterations, `Error::NoConvergence`; a non-finite
+//! residual or update fails the step.
 //!
 //! # Initial state
 //! Fluid at rest, `F^p = 0`. The straight part is pre-compressed to the equilibrium
@@ -134,7 +139,7 @@ impl Default for SimulationOptions {
             r: 0.6138,
             scheme: Scheme::BackwardEuler,
             tip: TipControl::FullSegment,
-            newton_tol: 1e-10,
+            newton_tol: 1e-12,
             newton_max_iter: 20,
             store_shapes: false,
         }
@@ -395,7 +400,7 @@ impl Simulation {
             .iter()
             .map(|h| [-(lambda / dt) * h[0] / (1.0 + a), -(lambda / dt) * h[1] / (1.0 + a)])
             .collect();
-        let mut x: Vec<[f64; 2]> = if bdf2 {
+        let mut x: Vec<[f64; 2]> = if self.x_prev.is_some() {
             self.x
                 .iter()
                 .zip(xp)
