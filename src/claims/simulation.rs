@@ -8,6 +8,7 @@
 
 use super::{outcome, Outcome};
 use crate::problem::{Error, Result};
+use crate::viscoelastic::{direct_bifurcation, Fluid, ViscousCritical};
 use serde_json::Value;
 
 pub const SHAPES_JSON: &str = include_str!("../../verification/simulation/fig_shapes.json");
@@ -108,15 +109,36 @@ fn peak_curvatures(printed: &str) -> Result<Outcome> {
                 .join(", ")
         })
         .unwrap_or_default();
+    // How far the middle highlight is from the inextensible onset (linear analysis at
+    // fixed lambda, seeded by the run's own linear frequency).
+    let c = ViscousCritical::from_references()?;
+    let mid = highlights
+        .get(1)
+        .ok_or_else(|| missing("the lambda omega0 = 0.75 highlight"))?;
+    let lam_w0 = num(mid, "lam_w0").ok_or_else(|| missing("lam_w0"))?;
+    let seed = mid["at_resolution"]["lsa_eta"][1].as_f64();
+    let (sigma_c, _) = direct_bifurcation(
+        Fluid::new(0.5, lam_w0 / c.omega0)?,
+        1.3 * c.sigma0,
+        seed.ok_or_else(|| missing("lsa_eta"))?,
+    )?;
+    let margin = 1.3 * c.sigma0 / sigma_c - 1.0;
     Ok(outcome(
         all_ok,
         rows.join("; "),
-        &["nonlinear simulation (BDF2, dt = 1e-5), Richardson in ds^2 and 1/k_s", "committed sweep-sim shapes"],
+        &[
+            &format!("nonlinear simulation ({}), Richardson in ds^2 and 1/k_s", resolution(&scene)),
+            "committed sweep-sim shapes",
+            "route (b) bifurcation point (shoot)",
+        ],
         format!(
             "extrapolated from (N_s, k_s) = {runs} through the squared curvature (linear in the distance to the discrete \
-             onset); lambda omega0 = 0.75 lies 0.2% above the inextensible onset (sigma_c/sigma0 = 1.2970 there), so its \
-             amplitude is set by the O(sigma/k_s) and O(ds^2) shifts of the discrete onset: 1.27 at the SI's k_s = 1e4, \
-             N_s = 100, against ~0.6-0.7 inextensible; the printed 1.15 fits neither"
+             onset); lambda omega0 = {lam_w0} lies {:.2}% above the inextensible onset (sigma_c/sigma0 = {:.4} there), \
+             so its amplitude is set by the O(sigma/k_s) and O(ds^2) shifts of the discrete onset (the penalty's \
+             shortening raises the effective load): the printed value fits neither the SI's own discretisation nor \
+             the inextensible limit",
+            100.0 * margin,
+            sigma_c / c.sigma0
         ),
     ))
 }
