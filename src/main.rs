@@ -217,6 +217,13 @@ enum Command {
         #[arg(long, default_value = "verification/simulation")]
         out: PathBuf,
     },
+    /// The simulation's verification studies (orders in dt and ds, stretching against k_s,
+    /// forward Euler's stability limit, linear phase against the linear analysis, amplitude
+    /// exponent near onset): STUDIES.md and SVG charts.
+    VerifySim {
+        #[arg(long, default_value = "verification/simulation")]
+        out: PathBuf,
+    },
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference {
         #[arg(long, default_value = "verification/references.toml")]
@@ -555,6 +562,12 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 }
             };
             for f in files {
+                println!("wrote {}", out.join(f).display());
+            }
+        }
+        Command::VerifySim { out } => {
+            let studies = follower::simulate::studies::run_all(&|name| eprintln!("running the {name} study"))?;
+            for f in follower::simulate::studies::write(&studies, &out)? {
                 println!("wrote {}", out.join(f).display());
             }
         }

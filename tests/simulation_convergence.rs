@@ -7,6 +7,10 @@
 //! 2. the observed order in ds of the same quantities (BDF2 at a small dt);
 //! 3. the stretching of the penalised filament, `max |segment length/ds - 1| ~ 1/k_s`.
 //!
+//! The studies themselves (runs, ladders, analyses) are library functions in
+//! `follower::simulate::studies`, also reported by `follower verify-sim`
+//! (`verification/simulation/STUDIES.md`); here they are asserted.
+//!
 //! The frequency and amplitude are measured by `follower::simulate::convergence` on the
 //! tip's transverse position sampled at every step, with crossings and extrema located
 //! on interpolating polynomials (errors `O((omega dt)^4)`, ~1e-8 relative at the
@@ -14,65 +18,23 @@
 //! peak-to-peak of `settled_beat` is off by up to `A (omega dt)^2 / 8`, jittering with
 //! the position of the samples: as large as BDF2's own error, so it is only printed.
 //!
-//! Cost: ~1e6 steps at N_s = 12 .. 256 in all; ~5 s in release on two cores (the three
-//! tests run in parallel; the N_s ladder is the longest).
+//! Cost: ~1e6 steps at N_s = 12 .. 256 in all; ~5-7 s in release on two cores (the three
+//! tests run in parallel, and each study spreads its runs over rayon's pool; the N_s
+//! ladder is the longest).
 
-use follower::simulate::convergence::{run_beat, settle_to_tip_maximum, unstretched_parabola, BeatRun};
-use follower::simulate::{InitialShape, Scheme, Simulation, SimulationOptions};
-use follower::study::convergence::{analyse, ConvergenceStudy, KindHint};
-use follower::viscoelastic::Fluid;
+use follower::simulate::convergence::BeatRun;
+use follower::simulate::studies::{self, sigma, SETTLED_AMPLITUDE_SPREAD, SETTLED_PERIOD_SPREAD};
+use follower::study::convergence::ConvergenceStudy;
 
-const SIGMA0: f64 = 37.69543084031858;
-
-fn sigma() -> f64 {
-    1.3 * SIGMA0
-}
-
-fn viscous() -> Fluid {
-    Fluid::new(1.0, 0.0).unwrap()
-}
-
-fn options(ns: usize, dt: f64, scheme: Scheme, ks: f64) -> SimulationOptions {
-    SimulationOptions {
-        ns,
-        dt,
-        ks,
-        scheme,
-        // Generous: the simplified Newton's chord iterations can contract slowly in the
-        // first steps from a new state. The residual tolerance (default 1e-10 of the
-        // force scale), not the count, sets the accuracy.
-        newton_max_iter: 100,
-        ..Default::default()
+/// Every run of a study is on the settled beat (the library refuses others; asserted
+/// here as well, with the same limits: period spread 1e-5, amplitude spread 1e-4).
+fn assert_settled(runs: &[(usize, BeatRun)]) {
+    for (n, run) in runs {
+        assert!(
+            run.beat.period_spread < SETTLED_PERIOD_SPREAD && run.beat.amplitude_spread < SETTLED_AMPLITUDE_SPREAD,
+            "{n}: not settled: {run:?}"
+        );
     }
-}
-
-/// A state on the settled beat: from a 0.05 parabola bent without stretching (the
-/// beat's own amplitude is ~0.5), `t_settle` of the given options, then on to the next
-/// maximum of the tip's `y`. The limit cycle attracts at ~2 Re(eta) ~ 180 (the envelope
-/// settles to 1e-5 within 0.05), so after 0.1 the state is on the cycle to ~1e-8.
-fn settled_state(opts: SimulationOptions, t_settle: f64) -> Vec<[f64; 2]> {
-    let shape = unstretched_parabola(opts.ns, 0.05, sigma(), opts.ks);
-    let mut sim = Simulation::new(sigma(), viscous(), opts, InitialShape::Nodes(shape)).unwrap();
-    settle_to_tip_maximum(&mut sim, t_settle).unwrap()
-}
-
-/// One measured run from `start` to t = 0.17 (6.7 periods), measured over the four whole
-/// periods from the second upward crossing of y = 0 to the sixth. The start is a tip
-/// maximum, so the first crossing comes ~3/4 period after it at every dt, never near
-/// t = 0: the crossings counted, and so the stretch of the beat measured, are the same
-/// on every rung (to within the phase error).
-const RUN: f64 = 0.17;
-const SKIP: usize = 1;
-const PERIODS: usize = 4;
-
-fn beat_from(start: &[[f64; 2]], opts: SimulationOptions) -> BeatRun {
-    let mut sim = Simulation::new(sigma(), viscous(), opts, InitialShape::Nodes(start.to_vec())).unwrap();
-    let run = run_beat(&mut sim, RUN, SKIP, PERIODS).unwrap();
-    assert!(
-        run.beat.period_spread < 1e-5 && run.beat.amplitude_spread < 1e-4,
-        "not settled: {run:?}"
-    );
-    run
 }
 
 fn print_study(s: &ConvergenceStudy) {
@@ -111,39 +73,22 @@ fn print_study(s: &ConvergenceStudy) {
 #[test]
 fn time_step_orders_of_the_settled_beat_be_one_bdf2_two() {
     let t0 = std::time::Instant::now();
-    let ns = 20;
-    let start = settled_state(options(ns, 1.25e-5, Scheme::Bdf2, 1e4), 0.1);
-    let ladder = [1usize, 2, 4, 8, 16];
+    let study = studies::dt_study().unwrap();
     let mut limits = Vec::new();
-    for (scheme, expect) in [(Scheme::BackwardEuler, 1.0), (Scheme::Bdf2, 2.0)] {
-        let runs: Vec<(usize, BeatRun)> = ladder
-            .iter()
-            .map(|&n| (n, beat_from(&start, options(ns, 1e-4 / n as f64, scheme, 1e4))))
-            .collect();
-        for (n, r) in &runs {
+    for (ladder, expect) in study.schemes.iter().zip([1.0, 2.0]) {
+        let scheme = ladder.scheme;
+        assert_settled(&ladder.runs);
+        for (n, r) in &ladder.runs {
             println!(
                 "{scheme:?} dt = 1e-4/{n}: window {:.6}..{:.6}, omega {:.10}, amplitude {:.10} (sampled {:.10})",
                 r.beat.from, r.beat.to, r.beat.omega, r.beat.amplitude, r.beat.sampled_amplitude
             );
         }
-        let name = format!("{scheme:?}");
-        let omega: Vec<(usize, f64)> = runs.iter().map(|(n, r)| (*n, r.beat.omega)).collect();
-        let amplitude: Vec<(usize, f64)> = runs.iter().map(|(n, r)| (*n, r.beat.amplitude)).collect();
-        let sampled: Vec<(usize, f64)> = runs.iter().map(|(n, r)| (*n, r.beat.sampled_amplitude)).collect();
-        let so = analyse(&name, "omega (dt ladder)", &omega, None, KindHint::Algebraic).unwrap();
-        let sa = analyse(
-            &name,
-            "tip amplitude (dt ladder)",
-            &amplitude,
-            None,
-            KindHint::Algebraic,
-        )
-        .unwrap();
-        let ss = analyse(&name, "sampled tip amplitude", &sampled, None, KindHint::Algebraic).unwrap();
-        print_study(&so);
-        print_study(&sa);
-        print_study(&ss);
-        for s in [&so, &sa] {
+        let (so, sa) = (&ladder.omega, &ladder.amplitude);
+        print_study(so);
+        print_study(sa);
+        print_study(&ladder.sampled);
+        for s in [so, sa] {
             let p = s.fitted_order.expect("an order is fitted");
             assert!(
                 (p - expect).abs() < 0.1,
@@ -203,64 +148,43 @@ fn time_step_orders_of_the_settled_beat_be_one_bdf2_two() {
 #[test]
 fn grid_orders_of_the_settled_beat() {
     let t0 = std::time::Instant::now();
-    let ladder = [12usize, 16, 24, 32, 48, 64, 96, 128, 192, 256];
-    let runs: Vec<(usize, BeatRun)> = ladder
-        .iter()
-        .map(|&ns| {
-            let opts = options(ns, 2.5e-5, Scheme::Bdf2, 1e4);
-            (ns, beat_from(&settled_state(opts, 0.1), opts))
-        })
-        .collect();
-    for (ns, r) in &runs {
+    let study = studies::ds_study().unwrap();
+    assert_settled(&study.runs);
+    for (ns, r) in &study.runs {
         println!(
             "N_s {ns}: omega {:.10}, amplitude {:.10}, max strain {:.4e}",
             r.beat.omega, r.beat.amplitude, r.max_strain
         );
     }
-    let omega: Vec<(usize, f64)> = runs.iter().map(|(n, r)| (*n, r.beat.omega)).collect();
-    let amplitude: Vec<(usize, f64)> = runs.iter().map(|(n, r)| (*n, r.beat.amplitude)).collect();
+    for fit in [
+        &study.omega_fit,
+        &study.omega_fit_no_ds,
+        &study.amplitude_fit,
+        &study.amplitude_fit_no_ds,
+    ] {
+        println!("least squares on N_s = {}..{}: {:?}", fit.from, fit.to, fit);
+    }
 
     // Raw omega, N_s = 12 .. 48: order 2 (pre-asymptotic, see above; the local orders
     // rise from 2.05 to 2.09 as the opposite-signed O(ds) term gains weight).
-    let so = analyse("BDF2", "omega (N_s ladder)", &omega[..5], None, KindHint::Algebraic).unwrap();
-    print_study(&so);
+    let so = &study.omega_coarse;
+    print_study(so);
     let p = so.fitted_order.expect("an order is fitted");
     assert!((p - 2.0).abs() < 0.15, "omega: ds order {p} on N_s = 12..48");
-    print_study(&analyse("BDF2", "omega (N_s ladder)", &omega, None, KindHint::Algebraic).unwrap());
+    print_study(&study.omega);
 
     // Raw amplitude: the differences change sign (no monotone convergence, no order).
-    print_study(
-        &analyse(
-            "BDF2",
-            "tip amplitude (N_s ladder)",
-            &amplitude,
-            None,
-            KindHint::Algebraic,
-        )
-        .unwrap(),
-    );
-    let d: Vec<f64> = amplitude.windows(2).map(|w| w[1].1 - w[0].1).collect();
+    print_study(&study.amplitude);
+    let d = &study.amplitude_differences;
     assert!(
         d[0] < 0.0 && d[1] < 0.0 && d[4] > 0.0 && d[5] > 0.0,
         "amplitude differences {d:?}"
     );
 
     // Richardson-combined sequences: order 1.
-    let richardson = |v: &[(usize, f64)], from: usize, to: usize| -> Vec<(usize, f64)> {
-        v.iter()
-            .filter(|(n, _)| *n >= from && *n <= to)
-            .map(|&(n, a)| {
-                let b = v.iter().find(|(m, _)| *m == 2 * n).expect("rung 2 N_s").1;
-                (n, (4.0 * b - a) / 3.0)
-            })
-            .collect()
-    };
-    for (what, seq) in [
-        ("tip amplitude, ds^2 removed", richardson(&amplitude, 12, 128)),
-        ("omega, ds^2 removed", richardson(&omega, 24, 128)),
-    ] {
-        let s = analyse("BDF2", what, &seq, None, KindHint::Algebraic).unwrap();
-        print_study(&s);
+    for s in [&study.amplitude_ds2_removed, &study.omega_ds2_removed] {
+        let what = &s.quantity;
+        print_study(s);
         let p = s.fitted_order.expect("an order is fitted");
         assert!(
             (p - 1.0).abs() < 0.15,
@@ -285,24 +209,24 @@ fn grid_orders_of_the_settled_beat() {
 #[test]
 fn stretching_falls_like_one_over_ks() {
     let t0 = std::time::Instant::now();
-    let mut rungs = Vec::new();
-    let mut ratios = Vec::new();
-    for ks in [1e3, 1e4, 1e5, 1e6] {
-        let opts = options(20, 5e-5, Scheme::Bdf2, ks);
-        let r = beat_from(&settled_state(opts, 0.1), opts);
-        let stat = sigma() / (ks + sigma());
+    let study = studies::ks_study().unwrap();
+    let runs: Vec<(usize, BeatRun)> = study.rungs.iter().map(|r| (r.ks as usize, r.run)).collect();
+    assert_settled(&runs);
+    for r in &study.rungs {
+        let stat = sigma() / (r.ks + sigma());
+        assert_eq!(stat, r.static_strain);
         println!(
-            "k_s {ks:e}: max strain {:.6e}, static sigma/(k_s + sigma) {stat:.6e}, ratio {:.5}; omega {:.6}, amplitude {:.6}",
-            r.max_strain,
-            r.max_strain / stat,
-            r.beat.omega,
-            r.beat.amplitude
+            "k_s {:e}: max strain {:.6e}, static sigma/(k_s + sigma) {stat:.6e}, ratio {:.5}; omega {:.6}, amplitude {:.6}",
+            r.ks,
+            r.run.max_strain,
+            r.ratio,
+            r.run.beat.omega,
+            r.run.beat.amplitude
         );
-        rungs.push((ks as usize, r.max_strain));
-        ratios.push(r.max_strain / stat);
     }
-    let s = analyse("BDF2", "max strain vs k_s", &rungs, Some(0.0), KindHint::Algebraic).unwrap();
-    print_study(&s);
+    let ratios: Vec<f64> = study.rungs.iter().map(|r| r.ratio).collect();
+    let s = &study.strain;
+    print_study(s);
     let p = s.fitted_order.expect("an exponent is fitted");
     assert!((p - 1.0).abs() < 0.05, "strain ~ k_s^-{p}, expected k_s^-1");
     assert_eq!(s.asymptotic_range, Some((1000, 1_000_000)), "{:?}", s.notes);

@@ -1,4 +1,5 @@
-//! Measurements for convergence studies of the settled beat (`tests/simulation_convergence.rs`).
+//! Measurements for convergence studies of the settled beat ([`super::studies`], asserted by
+//! `tests/simulation_convergence.rs`).
 //!
 //! The measurements themselves ([`measure_beat`]: crossings and extrema on local
 //! interpolating polynomials) are in the analysis module, shared with the scenes.

@@ -64,6 +64,7 @@ pub mod convergence;
 pub mod explicit;
 pub(crate) mod mechanics;
 pub mod scene;
+pub mod studies;
 pub mod sweeps;
 #[cfg(test)]
 mod tests;
