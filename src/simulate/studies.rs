@@ -767,6 +767,48 @@ pub fn charts(s: &SimulationStudies) -> Vec<(&'static str, Chart)> {
     c.y_label = "|error| / value (Richardson estimate)".into();
     out.push(("study_dt.svg", c));
 
+    // work against precision: the frequency error (against BDF2's Richardson limit)
+    // against the Newton updates spent, a machine-independent measure of work (a
+    // step's cost is one factorisation plus the updates' residuals and solves, alike
+    // for both schemes)
+    if let Some(reference) =
+        s.dt.schemes
+            .iter()
+            .find(|l| l.scheme == Scheme::Bdf2)
+            .and_then(|l| l.omega.richardson)
+    {
+        let series: Vec<Series> =
+            s.dt.schemes
+                .iter()
+                .map(|l| {
+                    let pts = l
+                        .runs
+                        .iter()
+                        .map(|(_, r)| {
+                            (
+                                r.newton_iterations as f64,
+                                ((r.beat.omega - reference) / reference).abs(),
+                            )
+                        })
+                        .filter(|p| p.1 > 0.0)
+                        .collect();
+                    Series::new(format!("{} omega", scheme_name(l.scheme)), pts)
+                })
+                .collect();
+        let mut c = convergence_chart(
+            format!(
+                "Settled beat, N_s = {}: frequency error against work (dt ladder)",
+                s.dt.ns
+            ),
+            Axes::LogLog,
+            series,
+            vec![ReferenceSlope::new(1.0, "work^-1"), ReferenceSlope::new(2.0, "work^-2")],
+        );
+        c.x_label = "Newton updates over the run".into();
+        c.y_label = "|omega - omega(BDF2, dt -> 0)| / omega".into();
+        out.push(("study_work.svg", c));
+    }
+
     // ds
     let d = &s.ds;
     let against = |v: &[(usize, f64)], limit: f64| -> Vec<(f64, f64)> {
@@ -1055,6 +1097,37 @@ pub fn markdown(s: &SimulationStudies) -> String {
          comparison, not used.\n",
     );
     w(&mut md, "![dt study](study_dt.svg)\n");
+    {
+        // error ratio BE/BDF2 at the same dt (the same work to within the update counts)
+        let by = |sch: Scheme| s.dt.schemes.iter().find(|l| l.scheme == sch);
+        let reference = by(Scheme::Bdf2).and_then(|l| l.omega.richardson);
+        if let (Some(be), Some(bdf2), Some(r)) = (by(Scheme::BackwardEuler), by(Scheme::Bdf2), reference) {
+            let ratios: Vec<String> = be
+                .runs
+                .iter()
+                .zip(&bdf2.runs)
+                .map(|((n, a), (_, b))| {
+                    format!(
+                        "{:.0} at dt = {:.3e} ({} vs {} updates)",
+                        ((a.beat.omega - r) / (b.beat.omega - r)).abs(),
+                        DT_BASE / *n as f64,
+                        a.newton_iterations,
+                        b.newton_iterations
+                    )
+                })
+                .collect();
+            w(
+                &mut md,
+                &format!(
+                    "Work against precision on the same runs: the frequency error against BDF2's Richardson limit, \
+                     against the Newton updates spent (a step costs about the same in both schemes: one band-LU \
+                     factorisation and ~3 chord updates). Backward Euler's error over BDF2's at the same dt: {}.\n\n\
+                     ![work against precision](study_work.svg)\n",
+                    ratios.join(", ")
+                ),
+            );
+        }
+    }
     harness_tables(
         &mut md,
         &[&be.omega, &be.amplitude, &bdf.omega, &bdf.amplitude, &bdf.sampled],
