@@ -22,13 +22,15 @@
 //! (see `Simulation::newton` for the refresh rule). The predictor is the linear
 //! extrapolation `2X^n - X^{n-1}` (`X^n` at the first step): its O(dt^2) error takes
 //! 3.0 updates per step at `N_s = 100`, `sigma = 1.3 sigma0`, against 3.65 from `X^n`.
-//! Converged when `|G|_inf <= newton_tol * scale` (default 1e-12) with
+//! Converged when `|G|_inf <= newton_tol * scale` (default 1e-10) with
 //! `scale = max(1, sigma, |f|_inf, |gamma C V|_inf)`, or at the rounding floor (an
 //! update below `1e-14 (1 + |X|_inf)`, or one below `1e-12 (1 + |X|_inf)` that no longer
 //! halves the residual: the cancellation in the discrete `X_ssss` and in the stiff
-//! penalty sets a floor growing like `k_s/ds^2`). With the former default 1e-10 and the
-//! `X^n` predictor the beat frequency carried a 3.6e-7 relative Newton error; now it
-//! is converged to the floor at no extra cost. At least one update is always made: in
+//! penalty sets a floor growing like `k_s/ds^2`). With the `X^n` predictor the beat
+//! frequency carried a 3.6e-7 relative Newton error at this tolerance; with the
+//! extrapolated one it agrees with a 1e-12 tolerance to 1e-15 (BE, `N_s = 100`,
+//! `dt = 1e-5`) and 2.5e-13 (BDF2, `N_s = 40`, `dt = 5e-5`), which would cost 2.9 ->
+//! 3.9 updates per step at the latter. At least one update is always made: in
 //! the linear phase the transverse forces of a tiny perturbation lie far below the
 //! force scale, and a predictor accepted untouched would keep its extrapolation error.
 //! Otherwise, after `newton_max_iter` iterations, `Error::NoConvergence`; a non-finite
@@ -140,7 +142,7 @@ impl Default for SimulationOptions {
             r: 0.6138,
             scheme: Scheme::BackwardEuler,
             tip: TipControl::FullSegment,
-            newton_tol: 1e-12,
+            newton_tol: 1e-10,
             newton_max_iter: 20,
             store_shapes: false,
         }
