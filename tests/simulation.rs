@@ -65,8 +65,11 @@ fn settled_shape_tends_to_the_eigenfunction_of_l_near_onset() {
     let misfit = |r: f64| shape_misfit(r * c.sigma0, Fluid::new(1.0, 0.0).unwrap(), options, 3).unwrap();
     let (near, mid, far) = (misfit(1.02), misfit(1.1), misfit(1.3));
     assert!(near < mid && mid < far, "{near} {mid} {far}");
+    // With the nodes at their continuum positions (j - 1/2) ds the discrete linear
+    // eigenvector matches phi to 5e-3 at N_s = 20 (falling like ds^2); at 1.02 sigma0
+    // the nonlinearity adds to it (measured 1.2e-2; 3e-2 with the nodes at j ds).
     assert!(
-        near < 0.04,
+        near < 0.02,
         "near onset the shape is the eigenfunction to the grid's accuracy: {near}"
     );
 }

@@ -144,7 +144,7 @@ fn time_step_orders_of_the_settled_beat_be_one_bdf2_two() {
 /// penalised eigenvalue to 1e-3, while a fit without the ds term is 40x worse), so the
 /// "ds^2" of the linear phase measured at N_s = 20, 40, 80 is the same pre-asymptotic
 /// regime. It persists with isotropic drag (R = 1) and with either tip control; its
-/// source in the discrete model is not identified here.
+/// source is the SI's clamp, whose segment is not pre-compressed (src/simulate/mod.rs).
 #[test]
 fn grid_orders_of_the_settled_beat() {
     let t0 = std::time::Instant::now();

@@ -56,9 +56,20 @@
 //! The `ds^2` is pre-asymptotic: an `O(ds)` term with a small coefficient sits under it
 //! (the eigenvalue error fits `(-4.8 + 4.0i) ds + (1326 - 1095i) ds^2` on `N_s = 20 ... 320`,
 //! so `ds` dominates beyond `N_s ~ 275`; the settled beat's frequency and amplitude show
-//! the same term, `tests/simulation_convergence.rs`). Its source is not identified: it
-//! persists with `HalfSegment` and with isotropic drag (`R = 1`). At the resolutions used
-//! here (`N_s <= 160`) Richardson in `ds^2` removes the dominant error.
+//! the same term, `tests/simulation_convergence.rs`). **Its source is the SI's clamp**
+//! (found by a helper from the model's own y-y Jacobian, exact for the linear phase):
+//! the clamped segment `X_0 X_1` keeps length `ds` while every other segment is
+//! compressed to `ds (1 + e)`, so the curvature at node 1, `l_0 y_2/ds^3`, is too large
+//! by `1/(1 + e)` against `l_a l_b = ds^2 (1+e)^2` everywhere else; the filament acts as
+//! if shorter by `2|e| ds`. The ds coefficient equals `2 e d eta/dL` to 0.2% and scales
+//! like `1/k_s` (`-4.82 + 4.18i`, `-0.489 + 0.428i`, `-0.050 + 0.044i` at `k_s = 1e4, 1e5,
+//! 1e6`); pre-compressing the clamped segment, or rescaling the clamp tangent in
+//! `kappa_1` to the current length of segment 1-2, leaves a clean `ds^2` (error x N_s^2
+//! = 1328 - 1145i ... 1322 - 1129i over N_s = 20 ... 160). The model keeps the SI's clamp.
+//! Also: node `j` sits at the continuum's `s = (j - 1/2) ds` (fitted offset 0.4999, the
+//! clamp at the clamped segment's midpoint), so the tip node is at `1 - ds/2`, an O(ds)
+//! offset in the measured tip amplitude (`1.5 y_N - 0.5 y_{N-1}` removes it). At the
+//! resolutions used here (`N_s <= 160`) Richardson in `ds^2` removes the dominant error.
 
 mod analysis;
 mod band_lu;

@@ -493,7 +493,8 @@ pub fn linear_phase_extrapolated(sigma: f64, fluid: Fluid, options: SimulationOp
 /// displacement of each node over the last `periods` periods is projected on
 /// `e^{-i omega t}` (omega the measured beat frequency); the misfit is
 /// `min_alpha ||Y - alpha phi|| / ||Y||` with `phi` the leading eigenfunction at the
-/// nodes' material positions.
+/// nodes' continuum positions `(j - 1/2) ds` (fitted, see the parent module; `j ds`
+/// would add an O(ds) misfit of its own).
 pub fn shape_misfit(sigma: f64, fluid: Fluid, options: SimulationOptions, periods: usize) -> Result<f64> {
     let result = run(sigma, fluid, options, false, periods)?;
     let (Some(omega), Some(t)) = (result.summary.frequency, result.window.as_ref()) else {
@@ -518,7 +519,9 @@ pub fn shape_misfit(sigma: f64, fluid: Fluid, options: SimulationOptions, period
             *a += node[1] * phase;
         }
     }
-    let s: Vec<f64> = (0..=ns).map(|j| j as f64 / ns as f64).collect();
+    // node j sits at the continuum's s = (j - 1/2) ds (the clamp at the clamped
+    // segment's midpoint; node 0 at the clamp itself, where phi = 0 as y_0 = 0)
+    let s: Vec<f64> = (0..=ns).map(|j| (j as f64 - 0.5).max(0.0) / ns as f64).collect();
     let phi = crate::methods::shooting::characteristic::eigenfunction(leading_viscous(sigma)?, sigma, &s)?;
     let dot = |u: &[C64], v: &[C64]| -> C64 { u.iter().zip(v).map(|(a, b)| a.conj() * b).sum() };
     let alpha = dot(&phi, &amplitude) / dot(&phi, &phi);

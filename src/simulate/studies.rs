@@ -1228,8 +1228,11 @@ pub fn markdown(s: &SimulationStudies) -> String {
          converge at order >= 3 for a second-order discretisation, converge at order 1 for both quantities. The same \
          term is in the linear eigenvalue (see `src/simulate/mod.rs`). Exploratory runs recorded in \
          `tests/simulation_convergence.rs` (not repeated here) find it with either tip control (the half-segment \
-         tip has the same limit with a larger ds coefficient) and with isotropic drag (R = 1). **Its source in the \
-         discrete model is not identified.** Practically: at the SI's N_s = 100 the frequency is ~{:.1e} and the \
+         tip has the same limit with a larger ds coefficient) and with isotropic drag (R = 1). **Its source is the \
+         SI's clamp** (`src/simulate/mod.rs`): the clamped segment is not pre-compressed like the others, so the \
+         curvature at node 1 is too large by 1/(1+e) and the filament acts as if shorter by 2|e| ds; the linear \
+         eigenvalue's ds coefficient is 2e d(eta)/dL to 0.2% and scales like 1/k_s. In the amplitude a second O(ds) \
+         part is where it is measured: node N sits at the continuum's s = 1 - ds/2. Practically: at the SI's N_s = 100 the frequency is ~{:.1e} and the \
          amplitude ~{:.1e} (relative) from the ds -> 0 limit, and Richardson in ds^2 alone, as the scenes use it, \
          leaves the O(ds) part (amplitude: (R(48) - limit)/limit = {:+.1e}).\n",
         coef(&d.omega_fit, 1),
