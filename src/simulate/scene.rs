@@ -228,7 +228,8 @@ fn beat_shapes(rec: &Trajectory, beat: &super::Beat, ds: f64) -> Result<(BeatSha
         BeatShapes {
             snapshots,
             kymograph_times: kymo_rows.iter().map(|r| r.0).collect(),
-            kymograph_s: (1..=n_interior).map(|j| j as f64 * ds).collect(),
+            // interior node j at the continuum s = (j - 1/2) ds (parent module)
+            kymograph_s: (1..=n_interior).map(|j| (j as f64 - 0.5) * ds).collect(),
             kymograph: kymo_rows
                 .into_iter()
                 .map(|(_, r)| r.into_iter().map(|v| v / kymo_peak).collect())
