@@ -402,18 +402,20 @@ pub fn fft_frequency(times: &[f64], y: &[f64], t_from: f64, t_to: f64) -> Result
     })
 }
 
+/// `(cross, dot)` of the two segments at each interior node `1 .. N-1`.
+fn segment_products(nodes: &[[f64; 2]]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    nodes.windows(3).map(|w| {
+        let a = [w[1][0] - w[0][0], w[1][1] - w[0][1]];
+        let b = [w[2][0] - w[1][0], w[2][1] - w[1][1]];
+        (a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1])
+    })
+}
+
 /// Discrete curvature at the interior nodes `1 .. N-1`: the turning angle between the
 /// adjacent segments over `ds` (geometric, so unaffected by the penalty's small stretch,
 /// unlike the energy's `c_j/ds^3`).
 pub fn curvature(nodes: &[[f64; 2]], ds: f64) -> Vec<f64> {
-    nodes
-        .windows(3)
-        .map(|w| {
-            let a = [w[1][0] - w[0][0], w[1][1] - w[0][1]];
-            let b = [w[2][0] - w[1][0], w[2][1] - w[1][1]];
-            (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]) / ds
-        })
-        .collect()
+    segment_products(nodes).map(|(c, d)| c.atan2(d) / ds).collect()
 }
 
 /// The SI's discrete curvature (eq. disc_curv, simplified form, as in the bending
@@ -421,14 +423,7 @@ pub fn curvature(nodes: &[[f64; 2]], ds: f64) -> Vec<f64> {
 /// sine times the two segments' stretch `(1 + e)^2` over `ds`: low by ~`2|e|` in a
 /// compressed filament (1.2% at `sigma = 1.3 sigma0`, `k_s = 1e4`).
 pub fn curvature_si(nodes: &[[f64; 2]], ds: f64) -> Vec<f64> {
-    nodes
-        .windows(3)
-        .map(|w| {
-            let a = [w[1][0] - w[0][0], w[1][1] - w[0][1]];
-            let b = [w[2][0] - w[1][0], w[2][1] - w[1][1]];
-            (a[0] * b[1] - a[1] * b[0]) / ds.powi(3)
-        })
-        .collect()
+    segment_products(nodes).map(|(c, _)| c / ds.powi(3)).collect()
 }
 
 /// The vertex `(offset, value)` of the parabola through `(-1, a), (0, b), (1, c)`.

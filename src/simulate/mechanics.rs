@@ -85,6 +85,15 @@ fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [a[0] - b[0], a[1] - b[1]]
 }
 
+/// At interior node `j`, with the segments `a = X_j - X_{j-1}`, `b = X_{j+1} - X_j`:
+/// their cross product `c` (the curvature is `c/ds^3`) and its gradients
+/// `dc/da = (b_y, -b_x)`, `dc/db = (-a_y, a_x)`.
+fn bend_terms(x: &[[f64; 2]], j: usize) -> (f64, [f64; 2], [f64; 2]) {
+    let a = sub(x[j], x[j - 1]);
+    let b = sub(x[j + 1], x[j]);
+    (cross(a, b), [b[1], -b[0]], [-a[1], a[0]])
+}
+
 impl Model {
     /// Control length of node `i` (`2 <= i <= N`).
     pub fn weight(&self, i: usize) -> f64 {
@@ -104,12 +113,7 @@ impl Model {
         let mut f = vec![[0.0; 2]; n + 1];
         let ds5 = self.ds.powi(5);
         for j in 1..n {
-            let a = sub(x[j], x[j - 1]);
-            let b = sub(x[j + 1], x[j]);
-            let c = cross(a, b);
-            // dc/da = (b_y, -b_x), dc/db = (-a_y, a_x)
-            let ga = [b[1], -b[0]];
-            let gb = [-a[1], a[0]];
+            let (c, ga, gb) = bend_terms(x, j);
             let k = c / ds5;
             for d in 0..2 {
                 f[j - 1][d] += k * ga[d];
@@ -246,12 +250,8 @@ impl Model {
         };
         let ds5 = self.ds.powi(5);
         for j in 1..n {
-            let a = sub(x[j], x[j - 1]);
-            let b = sub(x[j + 1], x[j]);
-            let c = cross(a, b);
+            let (c, ga, gb) = bend_terms(x, j);
             // gradient of c w.r.t. (X_{j-1}, X_j, X_{j+1})
-            let ga = [b[1], -b[0]];
-            let gb = [-a[1], a[0]];
             let g = [[-ga[0], -ga[1]], [ga[0] - gb[0], ga[1] - gb[1]], [gb[0], gb[1]]];
             // Hessian of c: c = a^T J b, J = [[0,1],[-1,0]]; d2c/da db = J, d2c/db da = J^T.
             // With a = X_j - X_{j-1}, b = X_{j+1} - X_j: da/dX = (-1, 1, 0), db/dX = (0, -1, 1).
