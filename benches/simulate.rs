@@ -5,13 +5,16 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use follower::simulate::{InitialShape, Scheme, Simulation, SimulationOptions};
-use follower::viscoelastic::Fluid;
-
-const SIGMA0: f64 = 37.69543084031858;
-const OMEGA0: f64 = 191.258635765253;
+use follower::viscoelastic::{Fluid, ViscousCritical};
 
 fn settled(fluid: Fluid, options: SimulationOptions) -> Simulation {
-    let mut sim = Simulation::new(1.3 * SIGMA0, fluid, options, InitialShape::Parabola { amplitude: 0.3 }).unwrap();
+    let mut sim = Simulation::new(
+        1.3 * ViscousCritical::from_references().unwrap().sigma0,
+        fluid,
+        options,
+        InitialShape::Parabola { amplitude: 0.3 },
+    )
+    .unwrap();
     sim.run(0.05, 1000).unwrap();
     sim
 }
@@ -26,7 +29,7 @@ fn steps(c: &mut Criterion) {
         ("viscous_bdf2", Fluid::new(1.0, 0.0).unwrap(), Scheme::Bdf2, 100),
         (
             "beta0.5_lw3.5_be",
-            Fluid::new(0.5, 3.5 / OMEGA0).unwrap(),
+            Fluid::new(0.5, 3.5 / ViscousCritical::from_references().unwrap().omega0).unwrap(),
             Scheme::BackwardEuler,
             100,
         ),

@@ -10,13 +10,14 @@
 //! precision ("~ 37.7" holds if the value rounds to 37.7).
 
 use crate::asymptotics::Asymptotics;
-use crate::critical::HopfPoint;
+use crate::critical::{polish_hopf, HopfPoint, EXCEPTIONAL_SEEDS, HOPF_SEEDS};
 use crate::experiments::{is_non_monotonic, Rheology};
 use crate::methods::shooting::Shooting;
 use crate::methods::{Method, MethodKind};
 use crate::problem::{Error, Result};
 use crate::simulate::scene::amplitude_scaling;
 use crate::simulate::{Scheme, SimulationOptions};
+use crate::stats::SplitMix64;
 use crate::study::convergence::{analyse, KindHint};
 use crate::viscoelastic::{direct_bifurcation, Fluid, ViscousBranch};
 use serde::{Deserialize, Serialize};
@@ -51,7 +52,7 @@ struct ClaimFile {
 
 /// Every claim in the file.
 pub fn specs() -> Result<Vec<ClaimSpec>> {
-    let f: ClaimFile = toml::from_str(CLAIMS_TOML).map_err(|e| Error::Io(format!("paper_checks/claims.toml: {e}")))?;
+    let f: ClaimFile = toml::from_str(CLAIMS_TOML).map_err(|e| Error::data("paper_checks/claims.toml", e))?;
     Ok(f.claim)
 }
 
@@ -149,14 +150,11 @@ const SHOOT: &str = "shoot (characteristic determinant)";
 const BRANCH: &str = "viscous branch: cheb N = 24 Chebyshev interpolant in sigma + eq. ve_eig_val";
 const DIRECT: &str = "direct: Newton on the shooting determinant at fixed lambda";
 
-/// The paper's printed seeds: (37.7, 191) and the second crossing 174.6 (omega ~ 1508).
-const SEEDS: [(f64, f64); 2] = [(37.7, 191.0), (174.6, 1508.0)];
-
 impl Context {
     fn hopf(method: &dyn Method) -> Result<[HopfPoint; 2]> {
         Ok([
-            method.polish_hopf(SEEDS[0].0, SEEDS[0].1)?,
-            method.polish_hopf(SEEDS[1].0, SEEDS[1].1)?,
+            polish_hopf(method, HOPF_SEEDS[0].0, HOPF_SEEDS[0].1)?,
+            polish_hopf(method, HOPF_SEEDS[1].0, HOPF_SEEDS[1].1)?,
         ])
     }
     fn cheb(&self) -> Result<&[HopfPoint; 2]> {
@@ -179,19 +177,6 @@ impl Context {
     }
 }
 
-/// A fixed-seed SplitMix64 stream of uniforms in [0, 1): the same sample every run.
-struct Sample(u64);
-
-impl Sample {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// The k_b/L^4 panels of SI Figs. fig_vcc_lsa_*: 0.1, 0.25 and 2 are printed, the
 /// values in between assumed.
 const KB_OVER_L4: [f64; 5] = [0.1, 0.25, 0.5, 1.0, 2.0];
@@ -200,17 +185,17 @@ const KB_OVER_L4: [f64; 5] = [0.1, 0.25, 0.5, 1.0, 2.0];
 const PROPERTY_CASES: usize = 2000;
 
 /// Random (sigma on the branch, beta in (0, 1), lambda with lambda omega0 in [1e-3, 1e3]).
-fn random_parameters(branch: &ViscousBranch, rng: &mut Sample) -> (f64, f64, f64) {
+fn random_parameters(branch: &ViscousBranch, rng: &mut SplitMix64) -> (f64, f64, f64) {
     let c = branch.critical;
-    let sigma = c.sigma0 + (c.sigma1 - c.sigma0) * rng.next();
-    let beta = 1e-3 + (1.0 - 2e-3) * rng.next();
-    let lam = 10f64.powf(-3.0 + 6.0 * rng.next()) / c.omega0;
+    let sigma = c.sigma0 + (c.sigma1 - c.sigma0) * rng.uniform();
+    let beta = 1e-3 + (1.0 - 2e-3) * rng.uniform();
+    let lam = 10f64.powf(-3.0 + 6.0 * rng.uniform()) / c.omega0;
     (sigma, beta, lam)
 }
 
 /// A property over the random sample: returns the number of violations.
 fn violations(branch: &ViscousBranch, mut check: impl FnMut(f64, f64, f64) -> Result<bool>) -> Result<usize> {
-    let mut rng = Sample(0x5eed);
+    let mut rng = SplitMix64::new(0x5eed);
     let mut bad = 0;
     for _ in 0..PROPERTY_CASES {
         let (s, b, l) = random_parameters(branch, &mut rng);
@@ -274,11 +259,11 @@ fn run_scene(spec: &ClaimSpec, ctx: &Context) -> Result<Outcome> {
                 Ok(!unstable || eta_v.re > 0.0)
             })?;
             // The algebra itself: random eta_ve with Re > 0 map to Re eta_v > 0.
-            let mut rng = Sample(7);
+            let mut rng = SplitMix64::new(7);
             let mut algebra_bad = 0;
             for _ in 0..PROPERTY_CASES {
-                let eta_ve = crate::C64::new(1e3 * rng.next(), 1e4 * (rng.next() - 0.5));
-                let f = Fluid::new(1e-3 + 0.998 * rng.next(), 10f64.powf(-4.0 + 6.0 * rng.next()))?;
+                let eta_ve = crate::C64::new(1e3 * rng.uniform(), 1e4 * (rng.uniform() - 0.5));
+                let f = Fluid::new(1e-3 + 0.998 * rng.uniform(), 10f64.powf(-4.0 + 6.0 * rng.uniform()))?;
                 if f.to_viscous(eta_ve).re <= 0.0 {
                     algebra_bad += 1;
                 }
@@ -291,11 +276,11 @@ fn run_scene(spec: &ClaimSpec, ctx: &Context) -> Result<Outcome> {
         }
         "more_force" => {
             let b = ctx.branch()?;
-            let mut rng = Sample(11);
+            let mut rng = SplitMix64::new(11);
             let mut bad = 0;
             for _ in 0..PROPERTY_CASES {
-                let beta = 0.05 + 0.94 * rng.next();
-                let de = 10f64.powf(-3.0 + 6.0 * rng.next());
+                let beta = 0.05 + 0.94 * rng.uniform();
+                let de = 10f64.powf(-3.0 + 6.0 * rng.uniform());
                 if b.point_at_de(beta, de)?.sigma <= b.critical.sigma0 {
                     bad += 1;
                 }
@@ -485,9 +470,9 @@ fn run_scene(spec: &ClaimSpec, ctx: &Context) -> Result<Outcome> {
             let asym = Asymptotics::new(b.critical);
             let c = b.critical;
             let mut worst: f64 = 0.0;
-            let mut rng = Sample(3);
+            let mut rng = SplitMix64::new(3);
             for _ in 0..200 {
-                let (beta, l) = (0.5 + 0.5 * rng.next(), 10f64.powf(-2.0 + 4.0 * rng.next()));
+                let (beta, l) = (0.5 + 0.5 * rng.uniform(), 10f64.powf(-2.0 + 4.0 * rng.uniform()));
                 // SI F at z = 0 with (a_sigma, b_sigma) = (a, b): (1 - z)^-1 = 1.
                 let z = 0.0;
                 let motor = c.omega0 + (1.0 - beta) * c.omega0 * ((c.b / c.a) * l + l * l) / (1.0 + l * l) / (1.0 - z);
@@ -566,10 +551,10 @@ fn run_scene(spec: &ClaimSpec, ctx: &Context) -> Result<Outcome> {
             note: format!("needs {}", spec.needs.as_deref().unwrap_or("a scene not built yet")),
         },
         other => {
-            return Err(Error::Io(format!(
-                "paper_checks/claims.toml: unknown scene '{other}' for claim {}",
-                spec.id
-            )))
+            return Err(Error::data(
+                "paper_checks/claims.toml",
+                format!("unknown scene '{other}' for claim {}", spec.id),
+            ))
         }
     })
 }
@@ -625,7 +610,9 @@ fn single_unstable_pair(ctx: &Context) -> Result<Outcome> {
 /// complex pair whose real part changes sign once, at sigma0.
 fn viscous_eig_leading(ctx: &Context) -> Result<Outcome> {
     let cheb = MethodKind::Cheb.build(None)?;
-    let ep = Shooting::default().exceptional_point(20.05, -121.0)?.sigma;
+    let ep = Shooting::default()
+        .exceptional_point(EXCEPTIONAL_SEEDS[0].0, EXCEPTIONAL_SEEDS[0].1)?
+        .sigma;
     let s0 = ctx.cheb()?[0].sigma;
     let mut ok = true;
     let mut sign_changes = 0;

@@ -18,8 +18,18 @@
 use crate::methods::{Convergence, Method, MethodKind};
 use crate::problem::{no_convergence, validate_sigma_range, Error, Result};
 use crate::spectrum::{is_real, serialize_complex};
+use crate::stats::line_fit;
 use num_complex::Complex64 as C64;
 use serde::Serialize;
+
+/// The paper's printed Hopf points as Newton seeds `(sigma, omega)`: sigma0 ~ 37.7
+/// with eta_v ~ ±191 i (Sec. 3.2) and the second crossing at 174.6, whose frequency
+/// the paper does not print (~1508, from every method's scan).
+pub const HOPF_SEEDS: [(f64, f64); 2] = [(37.7, 191.0), (174.6, 1508.0)];
+
+/// The exceptional points below 200 as seeds `(sigma, eta)`: Beck's flutter load
+/// ~20.05 with the double eigenvalue ~ -121, and the second merger near 127.8.
+pub const EXCEPTIONAL_SEEDS: [(f64, f64); 2] = [(20.05, -121.0), (127.8, -1373.1)];
 
 /// A Hopf point: `eta = ±i omega` at `sigma`, with `d eta/d sigma` there.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -88,6 +98,24 @@ pub struct CriticalPoints {
     pub scan_step: f64,
     /// How the error estimates were obtained.
     pub error_estimate: String,
+}
+
+/// The Hopf point near the seed `(sigma, omega)`, polished with the method's own
+/// equations: direct Newton on the characteristic function where the method has one,
+/// Newton on `Re eta(sigma) = 0` along [`Method::eigenvalue_near`] otherwise.
+pub fn polish_hopf(method: &dyn Method, sigma: f64, omega: f64) -> Result<HopfPoint> {
+    method.polish_hopf(sigma, omega)
+}
+
+/// The exceptional point in a sigma bracket near the real eigenvalue `eta`
+/// (`count`: eigenvalues searched for the merging pair by matrix methods).
+pub fn polish_exceptional(
+    method: &dyn Method,
+    bracket: (f64, f64),
+    eta: f64,
+    count: usize,
+) -> Result<ExceptionalPoint> {
+    method.polish_exceptional(bracket, eta, count)
 }
 
 /// Newton on `Re eta(sigma) = 0`, following the eigenvalue near `i omega_seed`.
@@ -226,24 +254,14 @@ where
     let delta = 1e-5 * sigma.abs().max(1.0);
     let xs: Vec<f64> = (-2..=2).map(|j| j as f64 * delta).collect();
     let samples = xs.iter().map(|x| gap2(sigma + x, eta)).collect::<Result<Vec<_>>>()?;
-    let fit = |ys: &[f64]| -> (f64, f64) {
-        let n = ys.len() as f64;
-        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-        let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-        let slope = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>() / sxx;
-        let rms = (xs
-            .iter()
-            .zip(ys)
-            .map(|(x, y)| (y - my - slope * (x - mx)).powi(2))
-            .sum::<f64>()
-            / (n - 2.0))
-            .sqrt();
-        (slope, rms)
+    let fit = |ys: &[f64]| -> Result<(f64, f64)> {
+        let f = line_fit(&xs, ys).ok_or_else(|| no_convergence("exceptional point noise fit", 0, f64::NAN, sigma))?;
+        Ok((f.slope, f.residual_std()))
     };
     let gaps: Vec<f64> = samples.iter().map(|s| s.0).collect();
     let means: Vec<f64> = samples.iter().map(|s| s.1).collect();
-    let (slope, gap_rms) = fit(&gaps);
-    let (_, mean_rms) = fit(&means);
+    let (slope, gap_rms) = fit(&gaps)?;
+    let (_, mean_rms) = fit(&means)?;
     Ok((2.0 * gap_rms / slope.abs(), 2.0 * mean_rms))
 }
 

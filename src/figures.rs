@@ -32,12 +32,12 @@ fn curve_series(
 }
 
 fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|e| Error::Io(format!("{}: {e}", path.display())))
+    std::fs::write(path, text).map_err(|e| Error::io(&path, e))
 }
 
 /// Writes every figure under `out`; returns the files written.
 pub fn write_all(out: &Path) -> Result<Vec<String>> {
-    std::fs::create_dir_all(out).map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(&out, e))?;
     let branch = ViscousBranch::default_branch()?;
     let asym = Asymptotics::new(branch.critical);
     let c = branch.critical;
@@ -66,7 +66,8 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
         }
     }
     let shoot = crate::methods::shooting::Shooting::default();
-    let hopf = [shoot.hopf_point(37.7, 191.0)?, shoot.hopf_point(174.6, 1508.0)?];
+    let [(s0, w0), (s1, w1)] = crate::critical::HOPF_SEEDS;
+    let hopf = [shoot.hopf_point(s0, w0)?, shoot.hopf_point(s1, w1)?];
     save(
         "viscous_eig_a.svg",
         line_chart(

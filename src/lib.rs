@@ -42,6 +42,7 @@ pub mod report;
 pub mod roots;
 pub mod simulate;
 pub mod spectrum;
+pub mod stats;
 pub mod study;
 pub mod viscoelastic;
 

@@ -284,8 +284,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         } => {
             let report = claims::check(only.as_deref())?;
             if let Some(path) = path {
-                std::fs::write(&path, report.to_markdown())
-                    .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+                std::fs::write(&path, report.to_markdown()).map_err(|e| Error::io(&path, e))?;
             }
             if json {
                 println!("{}", serde_json::to_string_pretty(&report).expect("report serialises"));
@@ -476,7 +475,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 for (t, p) in result.trajectory.times.iter().zip(&result.trajectory.tip) {
                     text.push_str(&format!("{t},{},{}\n", p[0], p[1]));
                 }
-                std::fs::write(&path, text).map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+                std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
             }
             if plot_shapes.is_some() || plot_kymograph.is_some() {
                 let (Some(shapes), Some(omega)) = (&result.shapes, result.summary.frequency) else {
@@ -574,9 +573,9 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Reference { out, bits } => {
             let refs = reference::compute_from_scan(bits)?;
             if let Some(dir) = out.parent() {
-                std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
+                std::fs::create_dir_all(dir).map_err(|e| Error::io(&dir, e))?;
             }
-            std::fs::write(&out, refs.to_toml()).map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+            std::fs::write(&out, refs.to_toml()).map_err(|e| Error::io(&out, e))?;
             println!("wrote {}", out.display());
         }
     }
@@ -614,7 +613,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::FAILURE
+            ExitCode::from(e.exit_code())
         }
     }
 }

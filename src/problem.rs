@@ -5,6 +5,8 @@
 //! with `y(0) = y'(0) = y''(1) = y'''(1) = 0` (eq. lin_eq3).
 //! `sigma` is the only parameter; every method validates it here.
 
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use thiserror::Error;
 
 /// Largest follower force any method accepts. Past it the leading
@@ -13,31 +15,42 @@ use thiserror::Error;
 pub const SIGMA_MAX: f64 = 1.0e4;
 
 /// What went wrong, and what was tried.
-#[derive(Debug, Error, Clone, PartialEq)]
+///
+/// Parameter names are spelled as on the command line (`sigma`, `lam-w0`, `count`),
+/// so a message reads `invalid --lam-w0 -1: ...` whether the value came from a flag
+/// or from a library call. [`Error::exit_code`] maps each kind to the CLI's exit code.
+#[derive(Debug, Error, Clone)]
 pub enum Error {
-    /// A parameter was NaN, infinite or outside its range.
-    #[error("invalid {name} = {value}: {reason}")]
+    /// A numeric parameter was NaN, infinite or outside its range.
+    #[error("invalid --{name} {}: {reason}", fmt_number(*.value))]
     InvalidParameter {
         name: &'static str,
         value: f64,
         reason: String,
     },
+    /// A text input (a name, a choice, a list) that is not accepted.
+    #[error("invalid --{name} '{value}': {reason}")]
+    InvalidText {
+        name: &'static str,
+        value: String,
+        reason: String,
+    },
     /// A resolution too small for the method (or too large to be useful).
-    #[error("invalid resolution {n} for method {method}: {reason}")]
+    #[error("invalid --n {n} for method {method}: {reason}")]
     InvalidResolution {
         method: &'static str,
         n: usize,
         reason: String,
     },
     /// More eigenvalues asked for than the discretisation has.
-    #[error("asked for {requested} eigenvalues but method {method} at this resolution resolves only {available}")]
+    #[error("--count {requested}: method {method} at this resolution resolves only {available} eigenvalues")]
     TooManyEigenvalues {
         method: &'static str,
         requested: usize,
         available: usize,
     },
     /// An iterative solver stopped without meeting its tolerance.
-    #[error("{what} did not converge after {iterations} iterations (last residual {residual:e}, start {start})")]
+    #[error("{what} did not converge after {iterations} iterations (last residual {}, start {start})", fmt_number(*.residual))]
     NoConvergence {
         what: String,
         iterations: usize,
@@ -54,9 +67,75 @@ pub enum Error {
     /// A time-dependent simulation left the regime its model is valid in (a blow-up).
     #[error("blow-up: {0}")]
     BlowUp(String),
-    /// Input/output failure (files of references, claims).
-    #[error("i/o: {0}")]
-    Io(String),
+    /// Data that does not parse or does not fit its schema (claims, references, results).
+    #[error("{what}: {detail}")]
+    Data { what: String, detail: String },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: Arc<std::io::Error>,
+    },
+}
+
+impl Error {
+    /// An I/O failure on `path`.
+    pub fn io(path: impl AsRef<Path>, source: std::io::Error) -> Error {
+        Error::Io {
+            path: path.as_ref().to_path_buf(),
+            source: Arc::new(source),
+        }
+    }
+
+    /// Data (`what`: a file or a record) that does not parse or fit its schema.
+    pub fn data(what: impl Into<String>, detail: impl std::fmt::Display) -> Error {
+        Error::Data {
+            what: what.into(),
+            detail: detail.to_string(),
+        }
+    }
+
+    /// The CLI's exit code: 2 for bad input or usage (parameters, resolutions, counts,
+    /// unreadable or malformed files), 1 for a computation that did not succeed
+    /// (no convergence, overflow, blow-up, a backend failure).
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::InvalidParameter { .. }
+            | Error::InvalidText { .. }
+            | Error::InvalidResolution { .. }
+            | Error::TooManyEigenvalues { .. }
+            | Error::Data { .. }
+            | Error::Io { .. } => 2,
+            Error::NoConvergence { .. } | Error::LinearAlgebra(_) | Error::Overflow(_) | Error::BlowUp(_) => 1,
+        }
+    }
+}
+
+/// A number as a person reads it: shortest round-trip decimal for moderate
+/// magnitudes, shortest round-trip scientific form otherwise (`1e300`, not 301 digits).
+pub fn fmt_number(value: f64) -> String {
+    let a = value.abs();
+    if value == 0.0 || !value.is_finite() || (1e-4..1e6).contains(&a) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
+/// Writes `contents` to `path`, creating its parent folders.
+pub fn write_file(path: impl AsRef<Path>, contents: impl AsRef<[u8]>) -> Result<()> {
+    let path = path.as_ref();
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    std::fs::write(path, contents).map_err(|e| Error::io(path, e))
+}
+
+/// Creates the folder `dir` (and its parents).
+pub fn create_dir(dir: impl AsRef<Path>) -> Result<()> {
+    let dir = dir.as_ref();
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
 }
 
 pub type Result<T> = std::result::Result<T, Error>;
@@ -117,6 +196,21 @@ pub fn validate_sigma_range(lo: f64, hi: f64) -> Result<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(fmt_number(1e300), "1e300");
+        assert_eq!(fmt_number(-1.0), "-1");
+        assert_eq!(fmt_number(37.7), "37.7");
+        assert_eq!(fmt_number(2.5e-7), "2.5e-7");
+        assert_eq!(fmt_number(f64::NAN), "NaN");
+        let e = validate_sigma(1e300).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "invalid --sigma 1e300: must lie in [0, 10000] (compressive follower force)"
+        );
+        assert_eq!(e.exit_code(), 2);
+    }
 
     #[test]
     fn sigma_rejects_nan_infinity_and_negative() {

@@ -134,16 +134,23 @@ pub struct ViscousCritical {
 }
 
 impl ViscousCritical {
+    /// The one source of the critical values in the crate: the 256-bit references
+    /// (`verification/references.toml`), read once and cached.
     pub fn from_references() -> Result<ViscousCritical> {
-        let r = reference::embedded()?;
-        let (h0, h1) = (&r.hopf[0], &r.hopf[1]);
-        Ok(ViscousCritical {
-            sigma0: h0.sigma.approx,
-            omega0: h0.omega.approx,
-            a: h0.a.approx,
-            b: h0.b.approx,
-            sigma1: h1.sigma.approx,
-        })
+        static CACHE: std::sync::OnceLock<Result<ViscousCritical>> = std::sync::OnceLock::new();
+        CACHE
+            .get_or_init(|| {
+                let r = reference::embedded()?;
+                let (h0, h1) = (&r.hopf[0], &r.hopf[1]);
+                Ok(ViscousCritical {
+                    sigma0: h0.sigma.approx,
+                    omega0: h0.omega.approx,
+                    a: h0.a.approx,
+                    b: h0.b.approx,
+                    sigma1: h1.sigma.approx,
+                })
+            })
+            .clone()
     }
 }
 

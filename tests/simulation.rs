@@ -20,7 +20,13 @@ fn settled_amplitude_grows_like_the_square_root_of_the_distance_to_onset() {
     // The beat frequency rises with the force, from near the linear Hopf frequency.
     assert!(a.runs.windows(2).all(|w| w[1].2 > w[0].2));
     assert!(
-        (a.runs[0].2 / 191.2586 - 1.0).abs() < 0.03,
+        (a.runs[0].2
+            / follower::viscoelastic::ViscousCritical::from_references()
+                .unwrap()
+                .omega0
+            - 1.0)
+            .abs()
+            < 0.03,
         "omega near onset {}",
         a.runs[0].2
     );

@@ -15,7 +15,7 @@ pub const SHAPES_JSON: &str = include_str!("../../verification/simulation/fig_sh
 pub const VCC_JSON: &str = include_str!("../../verification/simulation/fig_vcc.json");
 
 fn parse(text: &str, name: &str) -> Result<Value> {
-    serde_json::from_str(text).map_err(|e| Error::Io(format!("verification/simulation/{name}: {e}")))
+    serde_json::from_str(text).map_err(|e| Error::data(format!("verification/simulation/{name}"), e))
 }
 
 fn num(v: &Value, key: &str) -> Option<f64> {
@@ -23,9 +23,10 @@ fn num(v: &Value, key: &str) -> Option<f64> {
 }
 
 fn missing(what: &str) -> Error {
-    Error::Io(format!(
-        "verification/simulation: missing {what} (regenerate with follower sweep-sim)"
-    ))
+    Error::data(
+        "verification/simulation",
+        format!("missing {what} (regenerate with follower sweep-sim)"),
+    )
 }
 
 /// "N_s = 40, dt = 1e-5, k_s = 1e4, Bdf2, 6 periods" from a scene's `options`.

@@ -707,10 +707,7 @@ fn dot(u: &[C64], v: &[C64]) -> C64 {
 
 /// Deterministic pseudo-random entry in `[-1, 1)` (splitmix64 of `i` and `seed`).
 fn seed_real(i: usize, seed: u64) -> f64 {
-    let mut z = seed.wrapping_add((i as u64 + 1).wrapping_mul(0x9e37_79b9_7f4a_7c15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^= z >> 31;
+    let z = crate::stats::SplitMix64::nth(seed, i as u64);
     (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
 }
 

@@ -595,7 +595,7 @@ impl References {
 
     /// Parses a references file.
     pub fn from_toml(text: &str) -> Result<References> {
-        toml::from_str(text).map_err(|e| Error::Io(format!("references TOML: {e}")))
+        toml::from_str(text).map_err(|e| Error::data("references TOML", e))
     }
 }
 

@@ -712,16 +712,8 @@ fn fmt_num(v: f64) -> String {
 
 /// Least-squares slope of y against x; `None` with fewer than two distinct x.
 fn ls_slope(points: &[PlotPoint]) -> Option<f64> {
-    let pts: Vec<&PlotPoint> = points.iter().filter(|p| !p.clamped).collect();
-    if pts.len() < 2 {
-        return None;
-    }
-    let n = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.x).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.y).sum::<f64>() / n;
-    let sxx: f64 = pts.iter().map(|p| (p.x - mx).powi(2)).sum();
-    let sxy: f64 = pts.iter().map(|p| (p.x - mx) * (p.y - my)).sum();
-    (sxx > 0.0).then(|| sxy / sxx)
+    let (xs, ys): (Vec<f64>, Vec<f64>) = points.iter().filter(|p| !p.clamped).map(|p| (p.x, p.y)).unzip();
+    crate::stats::line_fit(&xs, &ys).map(|f| f.slope)
 }
 
 /// A reference line in plot coordinates, `y = y0 - rate (x - x0)` for x in
@@ -926,7 +918,7 @@ enum LegendEntry {
 }
 
 fn render_error<E: std::fmt::Debug>(e: E) -> Error {
-    Error::Io(format!("rendering chart: {e:?}"))
+    Error::data("rendering chart", format!("{e:?}"))
 }
 
 /// Average glyph width as a fraction of the plotters font size (which the SVG
@@ -1396,9 +1388,9 @@ impl Chart {
     pub fn write(&self, path: &Path) -> Result<()> {
         let svg = self.to_svg()?;
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("creating {}: {e}", dir.display())))?;
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(&dir, e))?;
         }
-        std::fs::write(path, svg).map_err(|e| Error::Io(format!("writing {}: {e}", path.display())))
+        std::fs::write(path, svg).map_err(|e| Error::io(&path, e))
     }
 }
 
@@ -1611,7 +1603,10 @@ mod tests {
         // Writing into a path whose parent is a file fails with Error::Io.
         let file = std::env::temp_dir().join(format!("follower-chart-file-{}", std::process::id()));
         std::fs::write(&file, "x").unwrap();
-        assert!(matches!(algebraic_demo().write(&file.join("x.svg")), Err(Error::Io(_))));
+        assert!(matches!(
+            algebraic_demo().write(&file.join("x.svg")),
+            Err(Error::Io { .. })
+        ));
         std::fs::remove_file(&file).unwrap();
     }
 

@@ -1489,14 +1489,14 @@ pub fn markdown(s: &SimulationStudies) -> String {
 
 /// Writes `STUDIES.md` and the charts into `out`; returns the file names written.
 pub fn write(s: &SimulationStudies, out: &Path) -> Result<Vec<String>> {
-    std::fs::create_dir_all(out).map_err(|e| Error::Io(format!("creating {}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(&out, e))?;
     let mut files = Vec::new();
     for (name, chart) in charts(s) {
         chart.write(&out.join(name))?;
         files.push(name.to_string());
     }
     let path = out.join("STUDIES.md");
-    std::fs::write(&path, markdown(s)).map_err(|e| Error::Io(format!("writing {}: {e}", path.display())))?;
+    std::fs::write(&path, markdown(s)).map_err(|e| Error::io(&path, e))?;
     files.push("STUDIES.md".into());
     Ok(files)
 }

@@ -6,15 +6,9 @@ use super::*;
 use crate::viscoelastic::leading_viscous;
 use num_complex::Complex64 as C64;
 
-const SIGMA0: f64 = 37.6954308403186;
-const OMEGA0: f64 = 191.258635765253;
-
-/// Deterministic pseudo-random numbers in [-1, 1).
-fn lcg(state: &mut u64) -> f64 {
-    *state = state
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+/// The critical values, from the crate's one source (the 256-bit references).
+fn critical() -> crate::viscoelastic::ViscousCritical {
+    crate::viscoelastic::ViscousCritical::from_references().unwrap()
 }
 
 #[test]
@@ -30,7 +24,7 @@ fn jacobian_matches_finite_differences() {
             sigma: 50.0,
             tip,
         };
-        let mut st = 7u64;
+        let mut st = crate::stats::SplitMix64::new(7);
         // a bent, stretched random state
         let x: Vec<[f64; 2]> = (0..=ns)
             .map(|j| {
@@ -38,15 +32,20 @@ fn jacobian_matches_finite_differences() {
                     [j as f64 * ds, 0.0]
                 } else {
                     let s = j as f64 * ds;
-                    [s + 0.02 * lcg(&mut st), 0.3 * s * s + 0.02 * lcg(&mut st)]
+                    [s + 0.02 * st.range(-1.0, 1.0), 0.3 * s * s + 0.02 * st.range(-1.0, 1.0)]
                 }
             })
             .collect();
         let hist: Vec<[f64; 2]> = x
             .iter()
-            .map(|p| [-2.0 * p[0] + 0.01 * lcg(&mut st), -2.0 * p[1] + 0.01 * lcg(&mut st)])
+            .map(|p| {
+                [
+                    -2.0 * p[0] + 0.01 * st.range(-1.0, 1.0),
+                    -2.0 * p[1] + 0.01 * st.range(-1.0, 1.0),
+                ]
+            })
             .collect();
-        let q: Vec<[f64; 2]> = (0..=ns).map(|_| [lcg(&mut st), lcg(&mut st)]).collect();
+        let q: Vec<[f64; 2]> = (0..=ns).map(|_| [st.range(-1.0, 1.0), st.range(-1.0, 1.0)]).collect();
         let sd = StepData {
             alpha0: 1.5,
             dt: 1e-3,
@@ -99,11 +98,11 @@ fn penalised_viscous(sigma: f64, ks: f64) -> C64 {
 #[test]
 #[ignore]
 fn eigenvalue_table() {
-    let sigma = 1.3 * SIGMA0;
+    let sigma = 1.3 * critical().sigma0;
     let ev = leading_viscous(sigma).unwrap();
     println!("eta_v {ev}");
     for (beta, lw) in [(1.0, 0.0), (0.5, 1.0)] {
-        let fluid = Fluid::new(beta, lw / OMEGA0).unwrap();
+        let fluid = Fluid::new(beta, lw / critical().omega0).unwrap();
         let ve = fluid.to_viscoelastic(ev).physical;
         let vp = fluid.to_viscoelastic(penalised_viscous(sigma, 1e4)).physical;
         println!("beta {beta}: eta {ve}, penalised {vp}");
@@ -140,7 +139,7 @@ fn rel(a: C64, b: C64) -> f64 {
 /// O(sigma/k_s) shift of the penalty (~1.3e-2 at k_s = 1e4).
 #[test]
 fn linear_phase_matches_viscous_eigenvalue() {
-    let sigma = 1.3 * SIGMA0;
+    let sigma = 1.3 * critical().sigma0;
     let fluid = Fluid::new(1.0, 0.0).unwrap();
     let exact = leading_viscous(sigma).unwrap();
     let pen = penalised_viscous(sigma, 1e4);
@@ -176,8 +175,8 @@ fn linear_phase_matches_viscous_eigenvalue() {
 /// eigenvalue (`Fluid::to_viscoelastic`).
 #[test]
 fn linear_phase_matches_viscoelastic_eigenvalue() {
-    let sigma = 1.3 * SIGMA0;
-    let fluid = Fluid::new(0.5, 1.0 / OMEGA0).unwrap();
+    let sigma = 1.3 * critical().sigma0;
+    let fluid = Fluid::new(0.5, 1.0 / critical().omega0).unwrap();
     let exact = fluid.to_viscoelastic(leading_viscous(sigma).unwrap()).physical;
     let pen = fluid.to_viscoelastic(penalised_viscous(sigma, 1e4)).physical;
     let mut errs = Vec::new();
@@ -213,7 +212,7 @@ fn decays_below_onset_grows_above() {
         ..Default::default()
     };
     for (ratio, grows) in [(0.9, false), (1.3, true)] {
-        let sigma = ratio * SIGMA0;
+        let sigma = ratio * critical().sigma0;
         let f = linear_eta(sigma, fluid, opt, 0.02, 0.15);
         let pen = penalised_viscous(sigma, 1e4);
         println!("sigma/sigma0 = {ratio}: eta {:.3} (penalised eta_v {pen:.3})", f.eta);
@@ -226,8 +225,8 @@ fn decays_below_onset_grows_above() {
 /// differences at dt = 4e-4, 2e-4, 1e-4 (the spatial error cancels).
 #[test]
 fn time_orders_be_one_bdf2_two() {
-    let sigma = 1.3 * SIGMA0;
-    let fluid = Fluid::new(0.5, 1.0 / OMEGA0).unwrap();
+    let sigma = 1.3 * critical().sigma0;
+    let fluid = Fluid::new(0.5, 1.0 / critical().omega0).unwrap();
     for (scheme, expect) in [(Scheme::BackwardEuler, 1.0), (Scheme::Bdf2, 2.0)] {
         let etas: Vec<C64> = [4e-4, 2e-4, 1e-4]
             .iter()
@@ -274,7 +273,7 @@ fn fits_recover_synthetic_signals() {
 /// periodic to < 1e-3 over the last periods, with a finite amplitude.
 #[test]
 fn settled_beat_above_onset() {
-    let sigma = 1.3 * SIGMA0;
+    let sigma = 1.3 * critical().sigma0;
     let opt = SimulationOptions {
         ns: 20,
         dt: 1e-4,
@@ -305,8 +304,8 @@ fn settled_beat_above_onset() {
 #[test]
 fn run_records_samples_and_shapes() {
     let mut sim = Simulation::new(
-        1.3 * SIGMA0,
-        Fluid::new(0.5, 1.0 / OMEGA0).unwrap(),
+        1.3 * critical().sigma0,
+        Fluid::new(0.5, 1.0 / critical().omega0).unwrap(),
         SimulationOptions {
             store_shapes: true,
             ..Default::default()
@@ -395,7 +394,7 @@ fn simulated_beat_fft_agrees_with_zero_crossings() {
         scheme: Scheme::Bdf2,
         ..Default::default()
     };
-    let s = scene::run(1.3 * SIGMA0, Fluid::new(1.0, 0.0).unwrap(), opt, false, 6)
+    let s = scene::run(1.3 * critical().sigma0, Fluid::new(1.0, 0.0).unwrap(), opt, false, 6)
         .unwrap()
         .summary;
     assert!(s.settled, "{s:?}");
@@ -418,7 +417,7 @@ fn leaving_the_small_stretch_regime_is_a_blow_up_error() {
         ..Default::default()
     };
     let mut sim = Simulation::new(
-        1.3 * SIGMA0,
+        1.3 * critical().sigma0,
         Fluid::new(1.0, 0.0).unwrap(),
         opt,
         InitialShape::Parabola { amplitude: 0.01 },

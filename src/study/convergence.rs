@@ -222,46 +222,12 @@ fn validate(rungs: &[(usize, f64)], reference: Option<f64>) -> Result<()> {
 }
 
 /// Least-squares line `y = slope x + intercept`, with the rms residual.
-struct Fit {
-    slope: f64,
-    rms: f64,
-}
-
-fn least_squares(xs: &[f64], ys: &[f64]) -> Option<Fit> {
-    let k = xs.len();
-    if k < 2 || ys.len() != k {
-        return None;
-    }
-    let mx = xs.iter().sum::<f64>() / k as f64;
-    let my = ys.iter().sum::<f64>() / k as f64;
-    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    if sxx.is_nan() || sxx <= 0.0 {
-        return None;
-    }
-    let slope = sxy / sxx;
-    let intercept = my - slope * mx;
-    let ss: f64 = xs
-        .iter()
-        .zip(ys)
-        .map(|(x, y)| {
-            let r = y - (slope * x + intercept);
-            r * r
-        })
-        .sum();
-    let fit = Fit {
-        slope,
-        rms: (ss / k as f64).sqrt(),
-    };
-    (fit.slope.is_finite() && fit.rms.is_finite()).then_some(fit)
-}
-
 /// Fit of `ln e` vs the kind's coordinate over `idx`; returns the decay slope
 /// (`p` or `ln rho`, positive when converging) and the rms residual.
 fn fit_decay(kind: Kind, ns: &[usize], es: &[f64], idx: std::ops::RangeInclusive<usize>) -> Option<(f64, f64)> {
     let xs: Vec<f64> = idx.clone().map(|i| kind.coordinate(ns[i])).collect();
     let ys: Vec<f64> = idx.map(|i| es[i].ln()).collect();
-    least_squares(&xs, &ys).map(|f| (-f.slope, f.rms))
+    crate::stats::line_fit(&xs, &ys).map(|f| (-f.slope, f.rms()))
 }
 
 /// `s_j` for the step `j-1 -> j` (positive when the error falls).
@@ -826,26 +792,7 @@ mod tests {
     /// Relative noise put on synthetic errors; far below every tolerance it implies.
     const NOISE: f64 = 1e-9;
 
-    /// SplitMix64: a seed from quickcheck fixes the whole synthetic ladder.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        }
-        fn unit(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn range(&mut self, lo: f64, hi: f64) -> f64 {
-            lo + (hi - lo) * self.unit()
-        }
-        fn int(&mut self, lo: usize, hi: usize) -> usize {
-            lo + (self.next() % (hi - lo + 1) as u64) as usize
-        }
-    }
+    use crate::stats::SplitMix64 as Rng;
 
     /// Worst-case change of a least-squares slope when every `y_i` moves by at
     /// most `dy`: `dy * sum|x - mean| / sum (x - mean)^2`.
@@ -879,11 +826,11 @@ mod tests {
     #[test]
     fn fitted_order_recovers_p_of_noisy_power_law_on_random_nonuniform_ladders() {
         fn prop(seed: u64) -> TestResult {
-            let mut g = Rng(seed);
+            let mut g = Rng::new(seed);
             let p = g.range(1.0, 6.0);
             let c = 10f64.powf(g.range(-3.0, 3.0));
-            let m = g.int(4, 10);
-            let mut ns = vec![g.int(4, 40)];
+            let m = g.integer(4, 10);
+            let mut ns = vec![g.integer(4, 40)];
             while ns.len() < m {
                 let last = *ns.last().unwrap() as f64;
                 ns.push((last * g.range(1.05, 2.0)).ceil() as usize);
@@ -914,14 +861,14 @@ mod tests {
     #[test]
     fn fitted_rate_recovers_rho_of_noisy_geometric_sequence() {
         fn prop(seed: u64) -> TestResult {
-            let mut g = Rng(seed);
+            let mut g = Rng::new(seed);
             let rho = g.range(1.2, 4.0);
             let c = 10f64.powf(g.range(-3.0, 3.0));
-            let m = g.int(4, 10);
-            let mut ns = vec![g.int(2, 20)];
+            let m = g.integer(4, 10);
+            let mut ns = vec![g.integer(2, 20)];
             while ns.len() < m {
                 let last = *ns.last().unwrap();
-                ns.push(last + g.int(1, 8));
+                ns.push(last + g.integer(1, 8));
             }
             let rungs: Vec<(usize, f64)> = ns
                 .iter()

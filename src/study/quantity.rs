@@ -8,7 +8,7 @@
 //! (verification/references.toml), or, for an eigenvalue at a given sigma, from the
 //! same equation solved on demand.
 
-use crate::critical::{ExceptionalPoint, HopfPoint};
+use crate::critical::{polish_exceptional, polish_hopf, ExceptionalPoint, HopfPoint, EXCEPTIONAL_SEEDS, HOPF_SEEDS};
 use crate::methods::shooting::{Shooting, ShootingOptions};
 use crate::methods::{Method, MethodKind};
 use crate::problem::{validate_sigma, Error, Result};
@@ -17,12 +17,6 @@ use serde::Serialize;
 use std::collections::HashMap;
 use std::fmt;
 use std::str::FromStr;
-
-/// The second Hopf crossing's frequency seed (the paper prints only its sigma):
-/// omega ~ 1508, located by every method's scan (`follower critical`).
-const SECOND_OMEGA_SEED: f64 = 1508.0;
-/// Beck's exceptional point: sigma ~ 20.05 and the double eigenvalue ~ -121.
-const BECK_SEED: (f64, f64) = (20.05, -121.0);
 
 /// Real or imaginary part of a complex eigenvalue.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -83,13 +77,13 @@ impl Quantity {
     /// Same, with the Hopf / exceptional polish routed through `memo(key, solve)` so
     /// that a cache can share one polish between sigma0, omega0, a and b.
     fn compute_with(&self, method: &dyn Method, memo: &mut Memo) -> Result<f64> {
-        let first = || method.polish_hopf(37.7, 191.0).map(Polished::Hopf);
-        let second = || method.polish_hopf(174.6, SECOND_OMEGA_SEED).map(Polished::Hopf);
+        let [(s0, w0), (s1, w1)] = HOPF_SEEDS;
+        let first = || polish_hopf(method, s0, w0).map(Polished::Hopf);
+        let second = || polish_hopf(method, s1, w1).map(Polished::Hopf);
         let beck = || {
+            let (sigma, eta) = EXCEPTIONAL_SEEDS[0];
             let w = 0.5;
-            method
-                .polish_exceptional((BECK_SEED.0 - w, BECK_SEED.0 + w), BECK_SEED.1, 4)
-                .map(Polished::Exceptional)
+            polish_exceptional(method, (sigma - w, sigma + w), eta, 4).map(Polished::Exceptional)
         };
         let hopf = |p: Polished| match p {
             Polished::Hopf(h) => h,
@@ -121,7 +115,7 @@ impl Quantity {
         let hopf = |i: usize| {
             refs.hopf
                 .get(i)
-                .ok_or_else(|| Error::Io(format!("references.toml has no Hopf point {}", i + 1)))
+                .ok_or_else(|| Error::data("references.toml", format!("no Hopf point {}", i + 1)))
         };
         Ok(match *self {
             Quantity::Sigma0 => hopf(0)?.sigma.approx,
@@ -132,7 +126,7 @@ impl Quantity {
             Quantity::Exceptional => {
                 refs.exceptional
                     .first()
-                    .ok_or_else(|| Error::Io("references.toml has no exceptional point".into()))?
+                    .ok_or_else(|| Error::data("references.toml", "no exceptional point"))?
                     .sigma
                     .approx
             }
