@@ -265,6 +265,52 @@ where
     Ok((2.0 * gap_rms / slope.abs(), 2.0 * mean_rms))
 }
 
+/// A method's leading spectra on a uniform sigma grid: the one scan behind the
+/// critical-point search, the figures of the viscous spectrum and the claims about it.
+#[derive(Debug, Clone)]
+pub struct SpectrumScan {
+    pub method: String,
+    pub n: Option<usize>,
+    /// The grid `lo, lo + step, ..., hi` (the last step may be shorter).
+    pub sigmas: Vec<f64>,
+    /// The `count` leading eigenvalues at each grid point ([`crate::spectrum`] order).
+    pub eigenvalues: Vec<Vec<C64>>,
+}
+
+impl SpectrumScan {
+    /// Computes the `count` leading eigenvalues at every grid point of `[lo, hi]`.
+    pub fn compute(method: &dyn Method, (lo, hi): (f64, f64), step: f64, count: usize) -> Result<SpectrumScan> {
+        let (lo, hi) = validate_sigma_range(lo, hi)?;
+        if !(step.is_finite() && step > 0.0 && step <= hi - lo) {
+            return Err(Error::InvalidParameter {
+                name: "step",
+                value: step,
+                reason: format!("must lie in (0, {}]", hi - lo),
+            });
+        }
+        let steps = ((hi - lo) / step).ceil() as usize;
+        let sigmas: Vec<f64> = (0..=steps).map(|i| (lo + i as f64 * step).min(hi)).collect();
+        let eigenvalues = sigmas
+            .iter()
+            .map(|&sigma| Ok(method.spectrum(sigma, count)?.eigenvalues))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(SpectrumScan {
+            method: method.name().to_string(),
+            n: method.resolution(),
+            sigmas,
+            eigenvalues,
+        })
+    }
+
+    /// `(sigma, eigenvalues)` along the grid.
+    pub fn points(&self) -> impl Iterator<Item = (f64, &[C64])> {
+        self.sigmas
+            .iter()
+            .copied()
+            .zip(self.eigenvalues.iter().map(Vec::as_slice))
+    }
+}
+
 /// An event seen between two grid points, before polishing.
 #[derive(Debug, Clone, Copy)]
 enum Event {
@@ -313,14 +359,6 @@ fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize) -> V
 
 /// Scans `[sigma_min, sigma_max]` and polishes every Hopf and exceptional point.
 pub fn find_critical(method: &dyn Method, options: &ScanOptions) -> Result<CriticalPoints> {
-    let (lo, hi) = validate_sigma_range(options.sigma_min, options.sigma_max)?;
-    if !(options.step.is_finite() && options.step > 0.0 && options.step <= hi - lo) {
-        return Err(Error::InvalidParameter {
-            name: "step",
-            value: options.step,
-            reason: format!("must lie in (0, {}]", hi - lo),
-        });
-    }
     if options.count < 4 {
         return Err(Error::InvalidParameter {
             name: "count",
@@ -328,24 +366,24 @@ pub fn find_critical(method: &dyn Method, options: &ScanOptions) -> Result<Criti
             reason: "the scan needs at least 4 eigenvalues".into(),
         });
     }
-    let steps = ((hi - lo) / options.step).ceil() as usize;
-    let grid: Vec<f64> = (0..=steps).map(|i| (lo + i as f64 * options.step).min(hi)).collect();
-    let mut previous: Option<(f64, Vec<C64>)> = None;
+    let scan = SpectrumScan::compute(
+        method,
+        (options.sigma_min, options.sigma_max),
+        options.step,
+        options.count,
+    )?;
+    let (lo, hi) = (options.sigma_min, options.sigma_max);
     let mut hopf = Vec::new();
     let mut exceptional = Vec::new();
-    for &sigma in &grid {
-        let spectrum = method.spectrum(sigma, options.count)?;
-        if let Some((s0, e0)) = &previous {
-            for event in events_between(*s0, e0, sigma, &spectrum.eigenvalues, options.count - 2) {
-                match event {
-                    Event::Hopf { sigma, omega } => hopf.push(method.polish_hopf(sigma, omega)?),
-                    Event::Exceptional { bracket, eta } => {
-                        exceptional.push(method.polish_exceptional(bracket, eta, options.count)?)
-                    }
+    for (w0, w1) in scan.points().zip(scan.points().skip(1)) {
+        for event in events_between(w0.0, w0.1, w1.0, w1.1, options.count - 2) {
+            match event {
+                Event::Hopf { sigma, omega } => hopf.push(polish_hopf(method, sigma, omega)?),
+                Event::Exceptional { bracket, eta } => {
+                    exceptional.push(polish_exceptional(method, bracket, eta, options.count)?)
                 }
             }
         }
-        previous = Some((sigma, spectrum.eigenvalues));
     }
     hopf.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
     exceptional.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));

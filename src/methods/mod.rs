@@ -71,13 +71,17 @@ pub trait Method: Send + Sync {
     }
 }
 
-/// The methods the CLI knows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+/// The methods the CLI knows (`--method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum MethodKind {
+    /// Shooting: zeros of the exact characteristic determinant (no resolution).
     Shoot,
+    /// Chebyshev collocation in the integrated basis (--n: polynomial degree).
     Cheb,
+    /// Second-order finite differences (--n: grid intervals).
     Fd2,
+    /// Fourth-order finite differences (--n: grid intervals).
     Fd4,
 }
 
