@@ -610,9 +610,10 @@ fn single_unstable_pair(ctx: &Context) -> Result<Outcome> {
 /// complex pair whose real part changes sign once, at sigma0.
 fn viscous_eig_leading(ctx: &Context) -> Result<Outcome> {
     let cheb = MethodKind::Cheb.build(None)?;
-    let ep = Shooting::default()
-        .exceptional_point(EXCEPTIONAL_SEEDS[0].0, EXCEPTIONAL_SEEDS[0].1)?
-        .sigma;
+    let ep = {
+        let (sigma, eta) = EXCEPTIONAL_SEEDS[0];
+        crate::critical::polish_exceptional(&Shooting::default(), (sigma - 0.5, sigma + 0.5), eta, 4)?.sigma
+    };
     let s0 = ctx.cheb()?[0].sigma;
     let mut ok = true;
     let mut sign_changes = 0;

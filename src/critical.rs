@@ -8,15 +8,18 @@
 //! A scan over a sigma grid finds where such events happen (a sign change of the real
 //! part of a pair; a complex eigenvalue whose nearest neighbour one step earlier was
 //! real, or the reverse). Each event is then polished by solving its defining equation
-//! with the method itself ([`Method::polish_hopf`], [`Method::polish_exceptional`]):
-//! by default `Re eta(sigma) = 0` by Newton with `eta'` from [`Method::eigenvalue_near`],
-//! and `(eta_1 - eta_2)^2 = 0` by safeguarded secant. The squared gap is used because
+//! with the method itself ([`polish_hopf`], [`polish_exceptional`]): for matrix methods
+//! `Re eta(sigma) = 0` by Newton with `eta'` from [`Method::eigenvalue_near`], and
+//! `(eta_1 - eta_2)^2 = 0` by safeguarded secant. The squared gap is used because
 //! it is analytic through the exceptional point and well conditioned (`O(eps)` error),
-//! while each eigenvalue alone is only `O(sqrt eps)` accurate there. Shooting
-//! overrides both with direct Newton on `D(i omega, sigma) = 0` and `D = D_eta = 0`.
+//! while each eigenvalue alone is only `O(sqrt eps)` accurate there. A method with a
+//! characteristic function ([`Method::characteristic`], shooting) is polished by direct
+//! Newton on `D(i omega, sigma) = 0` and `D = D_eta = 0` instead. This module owns every
+//! polishing strategy and the types of the critical points; the methods know nothing of them.
 
-use crate::methods::{Convergence, Method, MethodKind};
-use crate::problem::{no_convergence, validate_sigma_range, Error, Result};
+use crate::methods::{Characteristic, Convergence, Method, MethodKind};
+use crate::problem::{finite, no_convergence, validate_sigma, validate_sigma_range, Error, Result};
+use crate::roots::{newton2, Newton2Options, Residual2};
 use crate::spectrum::{is_real, serialize_complex};
 use crate::stats::line_fit;
 use num_complex::Complex64 as C64;
@@ -101,28 +104,127 @@ pub struct CriticalPoints {
 }
 
 /// The Hopf point near the seed `(sigma, omega)`, polished with the method's own
-/// equations: direct Newton on the characteristic function where the method has one,
-/// Newton on `Re eta(sigma) = 0` along [`Method::eigenvalue_near`] otherwise.
+/// equations: direct Newton on the characteristic function where the method has one
+/// ([`hopf_on_characteristic`]), Newton on `Re eta(sigma) = 0` along
+/// [`Method::eigenvalue_near`] otherwise ([`polish_hopf_by_tracking`]).
 pub fn polish_hopf(method: &dyn Method, sigma: f64, omega: f64) -> Result<HopfPoint> {
-    method.polish_hopf(sigma, omega)
+    match method.characteristic() {
+        Some(d) => hopf_on_characteristic(d, sigma, omega),
+        None => polish_hopf_by_tracking(method, sigma, omega),
+    }
 }
 
-/// The exceptional point in a sigma bracket near the real eigenvalue `eta`
-/// (`count`: eigenvalues searched for the merging pair by matrix methods).
+/// The exceptional point in a sigma bracket near the real eigenvalue `eta`: direct
+/// Newton on `D = D_eta = 0` from the bracket's midpoint where the method has a
+/// characteristic function ([`exceptional_on_characteristic`]), the squared gap of the
+/// nearest pair among the `count` leading eigenvalues otherwise
+/// ([`polish_exceptional_by_discriminant`]).
 pub fn polish_exceptional(
     method: &dyn Method,
     bracket: (f64, f64),
     eta: f64,
     count: usize,
 ) -> Result<ExceptionalPoint> {
-    method.polish_exceptional(bracket, eta, count)
+    match method.characteristic() {
+        Some(d) => exceptional_on_characteristic(d, 0.5 * (bracket.0 + bracket.1), eta),
+        None => polish_exceptional_by_discriminant(method, bracket, eta, count),
+    }
+}
+
+/// The Hopf point near the seed by Newton on `Re, Im D(i omega, sigma) = 0`
+/// (`d/d sigma = D_sigma`, `d/d omega = i D_eta`); the errors are the rounding
+/// bounds `|J^-1| roundoff(D)` plus the last step.
+pub fn hopf_on_characteristic(ch: &dyn Characteristic, sigma_seed: f64, omega_seed: f64) -> Result<HopfPoint> {
+    validate_sigma(sigma_seed)?;
+    finite("omega", omega_seed)?;
+    let residual = |x: [f64; 2]| -> Result<Residual2> {
+        validate_sigma(x[0])?;
+        let d = ch.derivatives(C64::new(0.0, x[1]), x[0])?;
+        let i_de = C64::i() * d.d_eta;
+        Ok((
+            [d.d.re, d.d.im],
+            [[d.d_sigma.re, i_de.re], [d.d_sigma.im, i_de.im]],
+            [d.roundoff, d.roundoff],
+        ))
+    };
+    let options = Newton2Options {
+        tolerance: ch.tolerance(),
+        max_iterations: ch.max_iterations(),
+        stop_at_noise: false,
+        stagnation: 0.0,
+    };
+    let solution = newton2(
+        [sigma_seed, omega_seed],
+        options,
+        "Hopf Newton on D(i omega, sigma) = 0",
+        residual,
+    )?;
+    let [sigma, omega] = solution.x;
+    let d = ch.derivatives(C64::new(0.0, omega), sigma)?;
+    Ok(HopfPoint {
+        sigma,
+        omega,
+        deta_dsigma: -d.d_sigma / d.d_eta,
+        sigma_error: Some(solution.uncertainty[0]),
+        omega_error: Some(solution.uncertainty[1]),
+    })
+}
+
+/// The exceptional point near the seed: `D = D_eta = 0` for real `(eta, sigma)` by
+/// Newton (at ten times the characteristic's tolerance: the system is solved at a
+/// double root, where `D_eta` itself carries the rounding of `D`). Which way the pair
+/// goes follows from `D` near the double root, `D ~ D_sigma (sigma - sigma*) +
+/// D_eta_eta (eta - eta*)^2 / 2`: the two roots are real below `sigma*` exactly
+/// when `D_sigma / D_eta_eta > 0`.
+pub fn exceptional_on_characteristic(
+    ch: &dyn Characteristic,
+    sigma_seed: f64,
+    eta_seed: f64,
+) -> Result<ExceptionalPoint> {
+    validate_sigma(sigma_seed)?;
+    finite("eta", eta_seed)?;
+    let residual = |x: [f64; 2]| -> Result<Residual2> {
+        validate_sigma(x[1])?;
+        let d = ch.derivatives(C64::new(x[0], 0.0), x[1])?;
+        Ok((
+            [d.d.re, d.d_eta.re],
+            [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]],
+            [d.roundoff, d.roundoff_eta],
+        ))
+    };
+    let options = Newton2Options {
+        tolerance: 10.0 * ch.tolerance(),
+        max_iterations: ch.max_iterations(),
+        stop_at_noise: false,
+        stagnation: 0.0,
+    };
+    let solution = newton2(
+        [eta_seed, sigma_seed],
+        options,
+        "exceptional-point Newton on D = D_eta = 0",
+        residual,
+    )?;
+    let [eta, sigma] = solution.x;
+    let d = ch.derivatives(C64::new(eta, 0.0), sigma)?;
+    let merge = if (d.d_sigma * d.d_eta_eta.conj()).re > 0.0 {
+        Merge::RealToComplex
+    } else {
+        Merge::ComplexToReal
+    };
+    Ok(ExceptionalPoint {
+        sigma,
+        eta,
+        merge,
+        sigma_error: Some(solution.uncertainty[1]),
+        eta_error: Some(solution.uncertainty[0]),
+    })
 }
 
 /// Newton on `Re eta(sigma) = 0`, following the eigenvalue near `i omega_seed`.
 /// Stops when the step is at roundoff (1e-14 relative) or, at a method's noise floor,
 /// when the step stops shrinking while already below 1e-4 relative (fd2 past its
 /// floor, N ~ 25600, carries noise ~1e-6 relative).
-pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, omega_seed: f64) -> Result<HopfPoint> {
+pub fn polish_hopf_by_tracking(method: &dyn Method, sigma_seed: f64, omega_seed: f64) -> Result<HopfPoint> {
     const MAX_ITERATIONS: usize = 40;
     let mut sigma = sigma_seed;
     let mut guess = C64::new(0.0, omega_seed);
@@ -172,7 +274,7 @@ pub fn polish_hopf_by_tracking<M: Method + ?Sized>(method: &M, sigma_seed: f64, 
 }
 
 /// The two eigenvalues of the method's spectrum nearest `eta`.
-fn nearest_pair<M: Method + ?Sized>(method: &M, sigma: f64, eta: f64, count: usize) -> Result<(C64, C64)> {
+fn nearest_pair(method: &dyn Method, sigma: f64, eta: f64, count: usize) -> Result<(C64, C64)> {
     let s = method.spectrum(sigma, count)?;
     let mut v = s.eigenvalues.clone();
     v.sort_by(|a, b| (a - eta).norm().total_cmp(&(b - eta).norm()));
@@ -192,8 +294,8 @@ fn nearest_pair<M: Method + ?Sized>(method: &M, sigma: f64, eta: f64, count: usi
 /// 1e-12 relative or the squared gap is below the noise of the pair (1e-12 |eta|^2:
 /// the eigenvalues of the finest fd2 carry ~1e-7 relative discretisation error but
 /// their gap is far smoother).
-pub fn polish_exceptional_by_discriminant<M: Method + ?Sized>(
-    method: &M,
+pub fn polish_exceptional_by_discriminant(
+    method: &dyn Method,
     bracket: (f64, f64),
     eta_guess: f64,
     count: usize,
@@ -440,20 +542,20 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     };
     let coarse = method.with_resolution(companion_n)?;
     for h in points.hopf.iter_mut() {
-        let c = coarse.polish_hopf(h.sigma, h.omega)?;
+        let c = polish_hopf(coarse.as_ref(), h.sigma, h.omega)?;
         h.sigma_error = Some(factor * (h.sigma - c.sigma).abs() + h.sigma_error.unwrap_or(0.0));
         h.omega_error = Some(factor * (h.omega - c.omega).abs() + h.omega_error.unwrap_or(0.0));
     }
     for e in points.exceptional.iter_mut() {
         let width = 1e-3 * e.sigma.abs().max(1.0);
         let mut bracket = (e.sigma - width, e.sigma + width);
-        let mut c = coarse.polish_exceptional(bracket, e.eta, EXCEPTIONAL_COUNT);
+        let mut c = polish_exceptional(coarse.as_ref(), bracket, e.eta, EXCEPTIONAL_COUNT);
         for _ in 0..6 {
             if c.is_ok() {
                 break;
             }
             bracket = (bracket.0 - 4.0 * width, bracket.1 + 4.0 * width);
-            c = coarse.polish_exceptional(bracket, e.eta, EXCEPTIONAL_COUNT);
+            c = polish_exceptional(coarse.as_ref(), bracket, e.eta, EXCEPTIONAL_COUNT);
         }
         let c = c?;
         // The discretisation estimate plus the noise measured at the point itself.
@@ -492,14 +594,14 @@ fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<CriticalPo
     let hopf = seeds
         .hopf
         .iter()
-        .map(|h| method.polish_hopf(h.sigma, h.omega))
+        .map(|h| polish_hopf(method, h.sigma, h.omega))
         .collect::<Result<Vec<_>>>()?;
     let exceptional = seeds
         .exceptional
         .iter()
         .map(|e| {
             let w = 0.5;
-            method.polish_exceptional((e.sigma - w, e.sigma + w), e.eta, 4)
+            polish_exceptional(method, (e.sigma - w, e.sigma + w), e.eta, 4)
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(CriticalPoints {
@@ -528,6 +630,69 @@ mod tests {
         assert_eq!((c.hopf[1].sigma * 10.0).round() / 10.0, 174.6);
         assert!(!c.exceptional.is_empty());
         assert_eq!((c.exceptional[0].sigma * 100.0).round() / 100.0, 20.05);
+    }
+
+    /// `D = eta^2 + c (sigma - 1)`: a double root at (sigma, eta) = (1, 0); real roots
+    /// below sigma = 1 for c > 0 (closed form `eta = ±sqrt(c (1 - sigma))`).
+    struct Quadratic(f64);
+    impl Characteristic for Quadratic {
+        fn derivatives(&self, eta: C64, sigma: f64) -> Result<crate::methods::Derivatives> {
+            Ok(crate::methods::Derivatives {
+                d: eta * eta + self.0 * (sigma - 1.0),
+                d_eta: 2.0 * eta,
+                d_sigma: C64::new(self.0, 0.0),
+                d_eta_eta: C64::new(2.0, 0.0),
+                d_eta_sigma: C64::new(0.0, 0.0),
+                roundoff: 1e-16,
+                roundoff_eta: 1e-16,
+            })
+        }
+        fn tolerance(&self) -> f64 {
+            1e-15
+        }
+        fn max_iterations(&self) -> usize {
+            60
+        }
+    }
+
+    #[test]
+    fn merge_direction_follows_the_sign_of_d_sigma_over_d_eta_eta() {
+        for (c, merge) in [(3.0, Merge::RealToComplex), (-3.0, Merge::ComplexToReal)] {
+            let e = exceptional_on_characteristic(&Quadratic(c), 1.2, 0.1).unwrap();
+            assert!((e.sigma - 1.0).abs() < 1e-12 && e.eta.abs() < 1e-6, "{e:?}");
+            assert_eq!(e.merge, merge);
+        }
+    }
+
+    #[test]
+    fn shooting_and_chebyshev_agree_on_every_merge_direction() {
+        // Independent classifications: the sign of D_sigma / D_eta_eta (shoot) and the
+        // sign of the squared gap below the point (cheb). A loose Newton tolerance (as in
+        // a study ladder) must not change the direction.
+        let loose = Shooting::new(crate::methods::shooting::ShootingOptions {
+            tolerance: 1e-8,
+            max_iterations: 60,
+        })
+        .unwrap();
+        let cheb = MethodKind::Cheb.build(None).unwrap();
+        for (sigma, eta) in EXCEPTIONAL_SEEDS {
+            let bracket = (sigma - 0.5, sigma + 0.5);
+            let s = polish_exceptional(&Shooting::default(), bracket, eta, 4).unwrap();
+            let l = polish_exceptional(&loose, bracket, eta, 4).unwrap();
+            let c = polish_exceptional(cheb.as_ref(), bracket, eta, 4).unwrap();
+            assert_eq!(s.merge, c.merge, "at sigma = {sigma}");
+            assert_eq!(l.merge, c.merge, "loose tolerance at sigma = {sigma}");
+            assert!((s.sigma - c.sigma).abs() < 1e-9 * sigma, "{} vs {}", s.sigma, c.sigma);
+        }
+    }
+
+    #[test]
+    fn shooting_hopf_point_rounds_to_the_papers_printed_values() {
+        // Paper: sigma0 ~ 37.7, omega0 ~ 191 (seeded from the printed values).
+        let h = polish_hopf(&Shooting::default(), HOPF_SEEDS[0].0, HOPF_SEEDS[0].1).unwrap();
+        assert_eq!((h.sigma * 10.0).round() / 10.0, 37.7);
+        assert_eq!(h.omega.round(), 191.0);
+        assert!(polish_hopf(&Shooting::default(), f64::INFINITY, 191.0).is_err());
     }
 
     #[test]

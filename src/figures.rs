@@ -67,7 +67,10 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
     }
     let shoot = crate::methods::shooting::Shooting::default();
     let [(s0, w0), (s1, w1)] = crate::critical::HOPF_SEEDS;
-    let hopf = [shoot.hopf_point(s0, w0)?, shoot.hopf_point(s1, w1)?];
+    let hopf = [
+        crate::critical::polish_hopf(&shoot, s0, w0)?,
+        crate::critical::polish_hopf(&shoot, s1, w1)?,
+    ];
     save(
         "viscous_eig_a.svg",
         line_chart(

@@ -26,6 +26,7 @@ use crate::methods::shooting::Shooting;
 use crate::methods::{Method, MethodKind};
 use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
 use crate::reference;
+use crate::roots::{newton2, Newton2Options, Residual2};
 use num_complex::Complex64 as C64;
 use serde::Serialize;
 
@@ -585,45 +586,35 @@ impl BifurcationCurve {
 pub fn direct_bifurcation(fluid: Fluid, sigma_seed: f64, omega_seed: f64) -> Result<(f64, f64)> {
     let sh = Shooting::default();
     let (beta, lambda) = (fluid.beta, fluid.lambda);
-    let (mut sigma, mut omega) = (validate_sigma(sigma_seed)?, finite("omega", omega_seed)?);
-    let mut last_step = f64::INFINITY;
-    for it in 1..=60 {
+    let seed = [validate_sigma(sigma_seed)?, finite("omega", omega_seed)?];
+    let residual = |x: [f64; 2]| -> Result<Residual2> {
+        let (sigma, omega) = (validate_sigma(x[0])?, x[1]);
         let iw = C64::new(0.0, omega);
-        let eta_v = fluid.to_viscous(iw);
         let dv = C64::i() * (beta + (1.0 - beta) / ((1.0 + lambda * iw) * (1.0 + lambda * iw)));
-        let d = sh.derivatives(eta_v, validate_sigma(sigma)?)?;
-        // At the rounding level of D the point is a root: at a fold in lambda the
-        // fixed-lambda Jacobian is singular and further steps would only amplify noise.
-        if d.d.norm() <= d.roundoff {
-            return Ok((sigma, omega));
-        }
+        let d = sh.derivatives(fluid.to_viscous(iw), sigma)?;
         let dw = d.d_eta * dv;
-        let det = d.d_sigma.re * dw.im - dw.re * d.d_sigma.im;
-        if det == 0.0 || !det.is_finite() {
-            return Err(no_convergence(
-                "direct bifurcation (singular Jacobian)",
-                it,
-                d.d.norm(),
-                sigma_seed,
-            ));
-        }
-        let ds = (d.d.re * dw.im - dw.re * d.d.im) / det;
-        let dom = (d.d_sigma.re * d.d.im - d.d.re * d.d_sigma.im) / det;
-        sigma -= ds;
-        omega -= dom;
-        let step = (ds / sigma).abs().max((dom / omega).abs());
-        // Converged at roundoff, or stagnating at the determinant's noise floor.
-        if step <= 1e-15 || (step <= 1e-11 && step >= 0.5 * last_step) {
-            return Ok((sigma, omega));
-        }
-        last_step = step;
-    }
-    Err(no_convergence(
+        Ok((
+            [d.d.re, d.d.im],
+            [[d.d_sigma.re, dw.re], [d.d_sigma.im, dw.im]],
+            [d.roundoff, d.roundoff],
+        ))
+    };
+    // At the rounding level of D the point is a root: at a fold in lambda the
+    // fixed-lambda Jacobian is singular and further steps would only amplify noise;
+    // a step that stops shrinking below 1e-11 is that noise floor too.
+    let options = Newton2Options {
+        tolerance: 1e-15,
+        max_iterations: 60,
+        stop_at_noise: true,
+        stagnation: 1e-11,
+    };
+    let solution = newton2(
+        seed,
+        options,
         "direct bifurcation Newton on D(eta_v(i omega), sigma)",
-        60,
-        f64::NAN,
-        sigma_seed,
-    ))
+        residual,
+    )?;
+    Ok((solution.x[0], solution.x[1]))
 }
 
 /// The frequency at a fixed follower force (paper Sec. 4.1).

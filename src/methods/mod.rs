@@ -15,7 +15,6 @@ pub mod chebyshev;
 pub mod finite_difference;
 pub mod shooting;
 
-use crate::critical::{self, ExceptionalPoint, HopfPoint};
 use crate::problem::{Error, Result};
 use crate::spectrum::Spectrum;
 use num_complex::Complex64 as C64;
@@ -59,16 +58,35 @@ pub trait Method: Send + Sync {
     /// The same method at another resolution (for error estimates by comparison).
     /// Methods without a resolution return a copy of themselves.
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>>;
-    /// The Hopf point near a seed, polished with this method's own equations
-    /// (default: Newton on `Re eta(sigma) = 0` along [`Method::eigenvalue_near`]).
-    fn polish_hopf(&self, sigma: f64, omega: f64) -> Result<HopfPoint> {
-        critical::polish_hopf_by_tracking(self, sigma, omega)
+    /// The method's characteristic function, if it has one (shooting): critical
+    /// points are then solved on `D` directly instead of by tracking eigenvalues.
+    fn characteristic(&self) -> Option<&dyn Characteristic> {
+        None
     }
-    /// The exceptional point in a sigma bracket near a real eigenvalue
-    /// (default: the squared gap of the nearest pair, by regula falsi).
-    fn polish_exceptional(&self, bracket: (f64, f64), eta: f64, count: usize) -> Result<ExceptionalPoint> {
-        critical::polish_exceptional_by_discriminant(self, bracket, eta, count)
-    }
+}
+
+/// `D` and the derivatives the critical-point equations need, at one point
+/// `(eta, sigma)`, with the rounding levels of `D` and `D_eta`.
+#[derive(Debug, Clone, Copy)]
+pub struct Derivatives {
+    pub d: C64,
+    pub d_eta: C64,
+    pub d_sigma: C64,
+    pub d_eta_eta: C64,
+    pub d_eta_sigma: C64,
+    pub roundoff: f64,
+    pub roundoff_eta: f64,
+}
+
+/// A characteristic function `D(eta, sigma)`: analytic in both, zero in `eta` exactly
+/// at the eigenvalues, real for real `(eta, sigma)`.
+pub trait Characteristic: Send + Sync {
+    /// `D` with first and second derivatives at `(eta, sigma)`.
+    fn derivatives(&self, eta: C64, sigma: f64) -> Result<Derivatives>;
+    /// Relative step at which Newton on `D` stops.
+    fn tolerance(&self) -> f64;
+    /// Newton iterations allowed per solve.
+    fn max_iterations(&self) -> usize;
 }
 
 /// The methods the CLI knows (`--method`).

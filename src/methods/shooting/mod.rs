@@ -21,8 +21,7 @@ pub mod jet;
 use self::characteristic::{determinant, Formulation};
 use self::contour::{count_zeros, Rect, Sample};
 use self::jet::{Jet1, Jet2};
-use super::{Convergence, Method, Tracked};
-use crate::critical::{ExceptionalPoint, HopfPoint, Merge};
+use super::{Characteristic, Convergence, Derivatives, Method, Tracked};
 use crate::problem::{no_convergence, validate_sigma, Error, Result};
 use crate::spectrum::{close_under_conjugation, Spectrum};
 use num_complex::Complex64 as C64;
@@ -61,47 +60,12 @@ pub struct Shooting {
     pub formulation: Formulation,
 }
 
-/// `D` and the derivatives the critical-point equations need, at one point.
-#[derive(Debug, Clone, Copy)]
-pub struct Derivatives {
-    pub d: C64,
-    pub d_eta: C64,
-    pub d_sigma: C64,
-    pub d_eta_eta: C64,
-    pub d_eta_sigma: C64,
-    pub roundoff: f64,
-    pub roundoff_eta: f64,
-}
-
 /// A zero of `D` found by Newton.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Root {
     pub eta: C64,
     /// Rounding-limited uncertainty `roundoff(D)/|D_eta|` plus the last step.
     pub uncertainty: f64,
-    pub iterations: usize,
-}
-
-/// A Hopf point solved directly: `D(i omega, sigma) = 0` with `sigma, omega` real.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HopfSolution {
-    pub sigma: f64,
-    pub omega: f64,
-    /// `d eta/d sigma = -D_sigma/D_eta` at the point.
-    pub deta_dsigma: C64,
-    /// Rounding-limited uncertainties of sigma and omega (`|J^-1| roundoff(D)`).
-    pub sigma_uncertainty: f64,
-    pub omega_uncertainty: f64,
-    pub iterations: usize,
-}
-
-/// An exceptional point solved directly: `D = D_eta = 0` with `eta, sigma` real.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ExceptionalSolution {
-    pub sigma: f64,
-    pub eta: f64,
-    pub sigma_uncertainty: f64,
-    pub eta_uncertainty: f64,
     pub iterations: usize,
 }
 
@@ -396,156 +360,20 @@ impl Method for Shooting {
         Ok(Box::new(self.clone()))
     }
 
-    /// Direct Newton on `D(i omega, sigma) = 0`; errors are the rounding bounds.
-    fn polish_hopf(&self, sigma: f64, omega: f64) -> Result<HopfPoint> {
-        let h = self.hopf_point(sigma, omega)?;
-        Ok(HopfPoint {
-            sigma: h.sigma,
-            omega: h.omega,
-            deta_dsigma: h.deta_dsigma,
-            sigma_error: Some(h.sigma_uncertainty),
-            omega_error: Some(h.omega_uncertainty),
-        })
-    }
-
-    /// Direct Newton on `D = D_eta = 0` from the bracket's midpoint.
-    fn polish_exceptional(&self, bracket: (f64, f64), eta: f64, _count: usize) -> Result<ExceptionalPoint> {
-        let e = self.exceptional_point(0.5 * (bracket.0 + bracket.1), eta)?;
-        // Which way the pair goes: is the eigenvalue nearest the merger real just below it?
-        // (At full tolerance: a loose Newton tolerance from a study ladder must not
-        // decide this.)
-        let below = Shooting::default().spectrum(bracket.0.min(e.sigma - 1e-6 * e.sigma.max(1.0)).max(0.0), 8)?;
-        let nearest = below
-            .eigenvalues
-            .iter()
-            .min_by(|a, b| (*a - e.eta).norm().total_cmp(&(*b - e.eta).norm()))
-            .copied()
-            .unwrap_or_default();
-        let merge = if crate::spectrum::is_real(nearest) {
-            Merge::RealToComplex
-        } else {
-            Merge::ComplexToReal
-        };
-        Ok(ExceptionalPoint {
-            sigma: e.sigma,
-            eta: e.eta,
-            merge,
-            sigma_error: Some(e.sigma_uncertainty),
-            eta_error: Some(e.eta_uncertainty),
-        })
+    fn characteristic(&self) -> Option<&dyn Characteristic> {
+        Some(self)
     }
 }
 
-/// Solves the real 2x2 system `J x = r`.
-fn solve2(j: [[f64; 2]; 2], r: [f64; 2]) -> Option<[f64; 2]> {
-    let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-    if det == 0.0 || !det.is_finite() {
-        return None;
+impl Characteristic for Shooting {
+    fn derivatives(&self, eta: C64, sigma: f64) -> Result<Derivatives> {
+        Shooting::derivatives(self, eta, sigma)
     }
-    Some([
-        (r[0] * j[1][1] - r[1] * j[0][1]) / det,
-        (j[0][0] * r[1] - j[1][0] * r[0]) / det,
-    ])
-}
-
-/// One evaluation for [`newton2`]: `F(x)`, its Jacobian, and the rounding level of
-/// each component of `F`.
-type Residual2 = ([f64; 2], [[f64; 2]; 2], [f64; 2]);
-
-/// Newton in two real unknowns. Returns the solution, its rounding-limited
-/// uncertainty `|J^-1| noise(F)` (componentwise) plus the last step, and the
-/// iterations used.
-fn newton2<F>(
-    mut x: [f64; 2],
-    tolerance: f64,
-    max_iterations: usize,
-    what: &str,
-    residual: F,
-) -> Result<([f64; 2], [f64; 2], usize)>
-where
-    F: Fn([f64; 2]) -> Result<Residual2>,
-{
-    let start = C64::new(x[0], x[1]);
-    for it in 1..=max_iterations {
-        let (f, j, noise) = residual(x)?;
-        let step = solve2(j, f)
-            .ok_or_else(|| no_convergence(&format!("{what} (singular Jacobian)"), it, f[0].hypot(f[1]), start))?;
-        x = [x[0] - step[0], x[1] - step[1]];
-        let small = |k: usize| step[k].abs() <= tolerance * x[k].abs().max(1.0);
-        if small(0) && small(1) {
-            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            let inv = [[j[1][1] / det, -j[0][1] / det], [-j[1][0] / det, j[0][0] / det]];
-            let bound = |k: usize| inv[k][0].abs() * noise[0] + inv[k][1].abs() * noise[1] + step[k].abs();
-            return Ok((x, [bound(0), bound(1)], it));
-        }
-        if !(x[0].is_finite() && x[1].is_finite()) {
-            break;
-        }
+    fn tolerance(&self) -> f64 {
+        self.options.tolerance
     }
-    Err(no_convergence(what, max_iterations, f64::NAN, start))
-}
-
-impl Shooting {
-    /// The Hopf point near the seed, by Newton on `Re, Im D(i omega, sigma) = 0`
-    /// (`d/d sigma = D_sigma`, `d/d omega = i D_eta`).
-    pub fn hopf_point(&self, sigma_seed: f64, omega_seed: f64) -> Result<HopfSolution> {
-        validate_sigma(sigma_seed)?;
-        crate::problem::finite("omega", omega_seed)?;
-        let residual = |x: [f64; 2]| -> Result<Residual2> {
-            validate_sigma(x[0])?;
-            let d = self.derivatives(C64::new(0.0, x[1]), x[0])?;
-            let i_de = C64::i() * d.d_eta;
-            Ok((
-                [d.d.re, d.d.im],
-                [[d.d_sigma.re, i_de.re], [d.d_sigma.im, i_de.im]],
-                [d.roundoff, d.roundoff],
-            ))
-        };
-        let (x, noise, iterations) = newton2(
-            [sigma_seed, omega_seed],
-            self.options.tolerance,
-            self.options.max_iterations,
-            "Hopf Newton on D(i omega, sigma) = 0",
-            residual,
-        )?;
-        let d = self.derivatives(C64::new(0.0, x[1]), x[0])?;
-        Ok(HopfSolution {
-            sigma: x[0],
-            omega: x[1],
-            deta_dsigma: -d.d_sigma / d.d_eta,
-            sigma_uncertainty: noise[0],
-            omega_uncertainty: noise[1],
-            iterations,
-        })
-    }
-
-    /// The exceptional point near the seed: `D = D_eta = 0` for real `(eta, sigma)`.
-    pub fn exceptional_point(&self, sigma_seed: f64, eta_seed: f64) -> Result<ExceptionalSolution> {
-        validate_sigma(sigma_seed)?;
-        crate::problem::finite("eta", eta_seed)?;
-        let residual = |x: [f64; 2]| -> Result<Residual2> {
-            validate_sigma(x[1])?;
-            let d = self.derivatives(C64::new(x[0], 0.0), x[1])?;
-            Ok((
-                [d.d.re, d.d_eta.re],
-                [[d.d_eta.re, d.d_sigma.re], [d.d_eta_eta.re, d.d_eta_sigma.re]],
-                [d.roundoff, d.roundoff_eta],
-            ))
-        };
-        let (x, noise, iterations) = newton2(
-            [eta_seed, sigma_seed],
-            10.0 * self.options.tolerance,
-            self.options.max_iterations,
-            "exceptional-point Newton on D = D_eta = 0",
-            residual,
-        )?;
-        Ok(ExceptionalSolution {
-            sigma: x[1],
-            eta: x[0],
-            sigma_uncertainty: noise[1],
-            eta_uncertainty: noise[0],
-            iterations,
-        })
+    fn max_iterations(&self) -> usize {
+        self.options.max_iterations
     }
 }
 
@@ -564,14 +392,6 @@ mod tests {
     }
 
     #[test]
-    fn hopf_point_rounds_to_the_papers_printed_values() {
-        // Paper: sigma0 ~ 37.7, omega0 ~ 191 (seeded from the printed values).
-        let h = Shooting::default().hopf_point(37.7, 191.0).unwrap();
-        assert_eq!((h.sigma * 10.0).round() / 10.0, 37.7);
-        assert_eq!(h.omega.round(), 191.0);
-    }
-
-    #[test]
     fn exactly_one_unstable_pair_between_the_two_crossings() {
         // Paper: "for sigma0 < sigma < 174.6 there is only the single pair".
         let sh = Shooting::default();
@@ -586,7 +406,6 @@ mod tests {
         assert!(sh.spectrum(f64::NAN, 4).is_err());
         assert!(sh.spectrum(10.0, 0).is_err());
         assert!(sh.spectrum(10.0, MAX_COUNT + 1).is_err());
-        assert!(sh.hopf_point(f64::INFINITY, 191.0).is_err());
         assert!(sh.eigenvalue_near(10.0, C64::new(f64::NAN, 0.0)).is_err());
         assert!(Shooting::new(ShootingOptions {
             tolerance: -1.0,
