@@ -87,7 +87,7 @@ use super::{validate_count, Convergence, Method, Tracked};
 use crate::problem::{finite, validate_sigma, Error, Result};
 use crate::spectrum::{sort_leading, Spectrum};
 use faer::linalg::solvers::Solve;
-use faer::Mat;
+use faer::{Col, Mat};
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
 
@@ -193,16 +193,6 @@ fn evaluate(c: &Mat<f64>, n: usize) -> Mat<f64> {
     &t * c
 }
 
-fn frobenius(a: &Mat<f64>) -> f64 {
-    let mut s = 0.0;
-    for j in 0..a.ncols() {
-        for i in 0..a.nrows() {
-            s += a[(i, j)] * a[(i, j)];
-        }
-    }
-    s.sqrt()
-}
-
 impl Pencil {
     fn new(n: usize) -> Pencil {
         // Nodal values -> coefficients: a_k = 2/(N c_k) sum_j u_j cos(pi jk/N) / c_j,
@@ -227,7 +217,7 @@ impl Pencil {
             j2[(0, col)] = 0.0;
             j0[(n, col)] = 0.0;
         }
-        let (j0_norm, j2_norm) = (frobenius(&j0), frobenius(&j2));
+        let (j0_norm, j2_norm) = (j0.norm_l2(), j2.norm_l2());
         Pencil {
             n,
             j0,
@@ -269,30 +259,23 @@ impl Pencil {
 
     /// `A x` for real `A` and complex `x`.
     fn a_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
-        let m = self.n + 1;
-        (0..m)
-            .map(|i| -x[i] - sigma * (0..m).map(|j| x[j] * self.j2[(i, j)]).sum::<C64>())
-            .collect()
+        let j2x = Self::real_times(&self.j2, x, false);
+        x.iter().zip(j2x).map(|(x, y)| -x - sigma * y).collect()
     }
 
     /// `A^T x`.
     fn at_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
-        let m = self.n + 1;
-        (0..m)
-            .map(|i| -x[i] - sigma * (0..m).map(|j| x[j] * self.j2[(j, i)]).sum::<C64>())
-            .collect()
+        let j2tx = Self::real_times(&self.j2, x, true);
+        x.iter().zip(j2tx).map(|(x, y)| -x - sigma * y).collect()
     }
 
-    /// `M x` (or `M^T x`) for a real matrix `M`.
+    /// `M x` (or `M^T x`) for a real matrix `M` and a complex `x`: two real
+    /// matrix-vector products, for the real and the imaginary part.
     fn real_times(mat: &Mat<f64>, x: &[C64], transpose: bool) -> Vec<C64> {
-        let m = x.len();
-        (0..m)
-            .map(|i| {
-                (0..m)
-                    .map(|j| x[j] * if transpose { mat[(j, i)] } else { mat[(i, j)] })
-                    .sum::<C64>()
-            })
-            .collect()
+        let m = if transpose { mat.transpose() } else { mat.as_ref() };
+        let re = m * Col::from_fn(x.len(), |j| x[j].re);
+        let im = m * Col::from_fn(x.len(), |j| x[j].im);
+        (0..m.nrows()).map(|i| C64::new(re[i], im[i])).collect()
     }
 
     /// Two-sided inverse iteration with one complex LU of `A - g B` (`g = shift`):

@@ -105,7 +105,7 @@ mod tests {
     fn forward_euler_limit_follows_the_penalty_then_bending() {
         // Penalty-bound (R ds^2/(2 k_s)) at small N_s, bending-bound (ds^4/8) at large N_s:
         // measured within a factor 2 of the prediction, and the ds^4 slope at large N_s.
-        let r = 0.6138;
+        let r = crate::simulate::DRAG_RATIO_PRINTED;
         let limits: Vec<StabilityLimit> = [16, 32, 128, 256]
             .iter()
             .map(|&n| stability_limit(n, 1e4, r).unwrap())

@@ -92,8 +92,12 @@ use band_lu::BandLu;
 use mechanics::{Model, StepData};
 use serde::Serialize;
 
+/// The drag ratio as the SI prints it (rounded from [`drag_ratio_si`]): the default of
+/// [`SimulationOptions::r`] and the one value used wherever the SI's filament is meant.
+pub const DRAG_RATIO_PRINTED: f64 = 0.6138;
+
 /// `R = (1/2)(ln(2L/a) + 1/2)/(ln(2L/a) - 1/2)` with `L = 10`, `a = 0.15` (SI Sec. A):
-/// 0.61378...; the SI rounds it to 0.6138, the default here.
+/// 0.61378...; the SI rounds it to [`DRAG_RATIO_PRINTED`], the default here.
 pub fn drag_ratio_si() -> f64 {
     let l = (2.0f64 * 10.0 / 0.15).ln();
     0.5 * (l + 0.5) / (l - 0.5)
@@ -150,7 +154,7 @@ impl Default for SimulationOptions {
             ns: 100,
             dt: 1e-5,
             ks: 1e4,
-            r: 0.6138,
+            r: DRAG_RATIO_PRINTED,
             scheme: Scheme::BackwardEuler,
             tip: TipControl::FullSegment,
             newton_tol: 1e-10,

@@ -20,7 +20,7 @@ fn jacobian_matches_finite_differences() {
             ns,
             ds,
             ks: 300.0,
-            r: 0.6138,
+            r: DRAG_RATIO_PRINTED,
             sigma: 50.0,
             tip,
         };
@@ -483,4 +483,10 @@ fn bad_inputs_are_errors() {
     assert!(fit_growth(&t, &t, 5.0, 1.0).is_err());
     assert!(settled_beat(&t, &vec![1.0; 100], 3).is_err());
     assert!(settled_beat(&t, &t, 0).is_err());
+}
+
+#[test]
+fn printed_drag_ratio_is_the_si_formula_rounded_to_its_four_digits() {
+    // SI Sec. A: R = (1/2)(ln(2L/a) + 1/2)/(ln(2L/a) - 1/2), L = 10, a = 0.15, printed 0.6138.
+    assert_eq!((drag_ratio_si() * 1e4).round() / 1e4, DRAG_RATIO_PRINTED);
 }
