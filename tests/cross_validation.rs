@@ -114,11 +114,13 @@ fn deta_dsigma_by_adjoint_perturbation_matches_implicit_differentiation() {
     let (a, b) = (refs.hopf[0].a.approx, refs.hopf[0].b.approx);
     for c in all() {
         let d = c.hopf[0].deta_dsigma;
+        // Ten times the worst relative error of a and b measured at the default
+        // resolutions (2026-12-15): shoot 1.2e-14, cheb 6.0e-16, fd4 1.2e-7, fd2 2.5e-5.
         let tol = match c.method.as_str() {
-            "shoot" => 1e-12,
-            "cheb" => 1e-9,
-            "fd4" => 1e-6,
-            _ => 1e-3,
+            "shoot" => 1.2e-13,
+            "cheb" => 6e-15,
+            "fd4" => 1.2e-6,
+            _ => 2.5e-4,
         };
         assert!(
             ((d.re - a) / a).abs() < tol && ((d.im - b) / b).abs() < tol,
@@ -134,11 +136,14 @@ fn zero_force_reproduces_the_cantilever_eigenvalues() {
     let ks = cantilever_wavenumbers(4);
     for kind in MethodKind::ALL {
         let s = kind.build(None).unwrap().spectrum(0.0, 4).unwrap();
+        // About ten times the worst relative error of the four measured at the default
+        // resolutions (2026-12-15): shoot 0 (exact to the bit; the bound is the rounding of
+        // -k^4), cheb 1.0e-14, fd4 1.1e-10, fd2 7.6e-7.
         let tol = match kind {
-            MethodKind::Shoot => 1e-13,
-            MethodKind::Cheb => 1e-11,
-            MethodKind::Fd4 => 1e-6,
-            MethodKind::Fd2 => 1e-3,
+            MethodKind::Shoot => 1e-15,
+            MethodKind::Cheb => 1e-13,
+            MethodKind::Fd4 => 1.1e-9,
+            MethodKind::Fd2 => 7.6e-6,
         };
         for (eta, k) in s.eigenvalues.iter().zip(&ks) {
             let exact = -k.powi(4);

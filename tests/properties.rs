@@ -43,10 +43,13 @@ fn characteristic_determinant_vanishes_at_matrix_eigenvalues() {
     fn prop(x: u16) -> TestResult {
         let sigma = sigma_of(x);
         let sh = Shooting::default();
+        // Tolerances: ten times the worst relative distance measured over the four
+        // leading eigenvalues on sigma = 0.37, 2.37, ..., 200 at the default resolutions
+        // (2026-12-15): cheb 1.1e-12 (the floor eps |eta_4 / eta_1|), fd4 1.9e-9, fd2 7.5e-6.
         for (kind, tol) in [
-            (MethodKind::Cheb, 1e-9),
-            (MethodKind::Fd4, 1e-5),
-            (MethodKind::Fd2, 1e-3),
+            (MethodKind::Cheb, 1e-11),
+            (MethodKind::Fd4, 2e-8),
+            (MethodKind::Fd2, 8e-5),
         ] {
             let s = kind.build(None).unwrap().spectrum(sigma, 4).unwrap();
             for &eta in &s.eigenvalues {

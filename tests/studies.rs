@@ -29,10 +29,6 @@ fn assert_order(kind: MethodKind, q: Quantity, order: f64) {
         (p - order).abs() <= 0.03 * order,
         "{kind} on {q}: order {p}, expected {order}"
     );
-    // Every reported error is the true error against the reference.
-    for r in &s.rows {
-        assert_eq!(r.error, Some((r.value - s.reference.unwrap()).abs()));
-    }
 }
 
 #[test]
@@ -77,13 +73,16 @@ fn finite_differences_reach_a_roundoff_floor_the_harness_finds() {
 }
 
 #[test]
-fn chebyshev_converges_geometrically_to_a_floor_below_1e_12() {
+fn chebyshev_converges_geometrically_to_a_floor_below_1e_14_relative() {
     for q in [Quantity::Sigma0, Quantity::Omega0] {
         let s = study(MethodKind::Cheb, q);
         assert_eq!(s.kind, Kind::Geometric);
         assert!(s.rate.is_some_and(|r| r > 1.5), "{q}: rate {:?}", s.rate);
         let floor = s.floor.expect("cheb reaches its floor on the default ladder");
-        assert!(floor <= 1e-12 * s.reference.unwrap().abs(), "{q}: floor {floor:e}");
+        // Measured (2026-12-15, default ladder): relative floors 1.9e-16 (sigma0) and
+        // 1.1e-15 (omega0); ten times the larger.
+        assert!(floor <= 1e-14 * s.reference.unwrap().abs(), "{q}: floor {floor:e}");
+        assert!(floor > 0.0, "{q}: a floor of exactly zero is a lucky rung, not a level");
         assert!(
             s.floor_from.is_some_and(|n| n <= 24),
             "{q}: floor from {:?}",

@@ -33,7 +33,8 @@
 //!   reached a floor if an error is exactly zero, if the error minimum lies
 //!   before the finest rung (the finer rungs do not improve on it), or if the
 //!   final step is stalled. The floor starts at the minimum (or first zero) and
-//!   extends back over the stalled steps leading to it; `floor` is the median of
+//!   extends back over the stalled steps leading to it (and over a step into an
+//!   exact zero when the step before it is stalled: a zero on a plateau); `floor` is the median of
 //!   the errors from there up to the minimum (the level reached before any
 //!   growth). Exception: an isolated dip (the error changing sign near a rung)
 //!   is not a floor: the minimum has at least three finer rungs, the last two
@@ -423,8 +424,10 @@ fn detect_floor(kind: Kind, ns: &[usize], es: &[f64], notes: &mut Vec<String>) -
             None => false,
         }
     };
+    // A step into an exact zero has no slope; it belongs to the floor when the step
+    // before it is stalled (a zero met on a plateau is rounding luck, not convergence).
     let walk_back = |mut f: usize| {
-        while f >= 1 && stalled(f) {
+        while f >= 1 && (stalled(f) || (es[f] <= TINY && f >= 2 && stalled(f - 1))) {
             f -= 1;
         }
         f
@@ -821,6 +824,20 @@ mod tests {
             && s.rows
                 .iter()
                 .all(|r| r.value.is_finite() && [r.error, r.order, r.rate].iter().flatten().all(|x| x.is_finite()))
+    }
+
+    #[test]
+    fn an_exact_zero_on_a_plateau_does_not_move_the_floor_to_the_zero() {
+        // Geometric decay 10^-2n to a plateau of ~1e-14 from n = 8, with one rung that
+        // happens to hit the reference exactly (as cheb's sigma0 does at some N): the
+        // floor starts where the plateau does, at its median level, not at the zero.
+        let es = [1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1e-14, 0.7e-14, 1.4e-14, 0.0, 1.4e-14];
+        let rungs: Vec<(usize, f64)> = es.iter().enumerate().map(|(i, e)| (2 * i + 2, *e)).collect();
+        let s = analyse("synthetic", "e", &rungs, Some(0.0), KindHint::Geometric).unwrap();
+        assert_eq!(s.floor_from, Some(12), "{:?}", s.notes);
+        // The level is the median of the errors from the floor's start to the minimum
+        // (module docs): median(1e-14, 0.7e-14, 1.4e-14, 0) = 0.85e-14.
+        assert!(s.floor.is_some_and(|l| (l - 0.85e-14).abs() < 1e-28), "{:?}", s.floor);
     }
 
     #[test]
