@@ -559,6 +559,140 @@ fn select_range(
     }
 }
 
+/// The error sequence a ladder is judged by, and its kind: the distances to the
+/// reference, or (self-convergence) the estimates from successive differences.
+fn ladder_errors(
+    ns: &[usize],
+    vs: &[f64],
+    reference: Option<f64>,
+    kind: KindHint,
+    notes: &mut Vec<String>,
+) -> Result<(Kind, Vec<f64>)> {
+    let m = ns.len();
+    match reference {
+        Some(r) => {
+            let es: Vec<f64> = vs.iter().map(|v| (v - r).abs()).collect();
+            if let Some(i) = es.iter().position(|e| !e.is_finite()) {
+                return Err(invalid(
+                    "value",
+                    vs[i],
+                    format!("difference to the reference {r:e} at n = {} overflows", ns[i]),
+                ));
+            }
+            Ok((choose_kind(kind, ns, &es, "e", notes), es))
+        }
+        None => {
+            let ds: Vec<f64> = (0..m - 1).map(|i| (vs[i + 1] - vs[i]).abs()).collect();
+            if let Some(i) = ds.iter().position(|d| !d.is_finite()) {
+                return Err(invalid(
+                    "value",
+                    vs[i + 1],
+                    format!("difference of the values at n = {} and {} overflows", ns[i], ns[i + 1]),
+                ));
+            }
+            let kind = choose_kind(kind, &ns[..m - 1], &ds, "|v_i - v_(i+1)|", notes);
+            Ok((kind, self_convergence_errors(kind, ns, vs, notes)))
+        }
+    }
+}
+
+/// Richardson extrapolation and the GCI from the last three pre-floor values.
+#[derive(Default)]
+struct Extrapolation {
+    richardson: Option<f64>,
+    gci: Option<f64>,
+    observed_order: Option<f64>,
+    observed_rate: Option<f64>,
+}
+
+/// [`Extrapolation`] from the three rungs before `value_end` (the floor's start, or
+/// the ladder's end), with notes where the rungs disagree with the fitted range.
+fn extrapolate(
+    kind: Kind,
+    ns: &[usize],
+    vs: &[f64],
+    value_end: usize,
+    range: Option<&RangeInfo>,
+    notes: &mut Vec<String>,
+) -> Extrapolation {
+    let mut out = Extrapolation::default();
+    if value_end < 3 {
+        notes.push(format!("Richardson/GCI: need 3 pre-floor rungs, have {value_end}"));
+        return out;
+    }
+    let (a, b, c) = (value_end - 3, value_end - 2, value_end - 1);
+    let Some((t, s)) = three_rung(kind, [ns[a], ns[b], ns[c]], [vs[a], vs[b], vs[c]]) else {
+        notes.push(format!(
+            "Richardson/GCI: no positive three-rung {} from n = {}, {}, {}",
+            kind.slope_word(),
+            ns[a],
+            ns[b],
+            ns[c]
+        ));
+        return out;
+    };
+    let gain = (t * kind.gap(ns[b], ns[c])).exp();
+    let ext = vs[c] + (vs[c] - vs[b]) / (s * gain - 1.0);
+    let u = GCI_SAFETY_FACTOR * (vs[c] - vs[b]).abs() / (gain - 1.0);
+    if !(gain > 1.0 && ext.is_finite() && u.is_finite()) {
+        notes.push("Richardson/GCI: extrapolation overflows (gain too close to 1)".into());
+        return out;
+    }
+    out.richardson = Some(ext);
+    out.gci = Some(u);
+    match kind {
+        Kind::Algebraic => out.observed_order = Some(t),
+        Kind::Geometric => out.observed_rate = Some(t.exp()).filter(|r| r.is_finite()),
+    }
+    if s < 0.0 {
+        notes.push("oscillatory convergence over the Richardson rungs (s = -1)".into());
+    }
+    if let Some(r) = range {
+        if (t - r.slope).abs() > ORDER_TOLERANCE * r.slope {
+            notes.push(format!(
+                "three-rung observed {} differs from the fitted one by more than {:.0}%: Richardson/GCI unreliable",
+                kind.slope_word(),
+                100.0 * ORDER_TOLERANCE
+            ));
+        }
+        if a < r.a || c > r.b + 1 {
+            notes.push(format!(
+                "Richardson rungs n = {}, {}, {} lie partly outside the asymptotic range",
+                ns[a], ns[b], ns[c]
+            ));
+        }
+    }
+    out
+}
+
+/// One row per rung: value, error and the local order (and rate, geometric).
+fn ladder_rows(kind: Kind, ns: &[usize], vs: &[f64], errors: &[f64]) -> Vec<Row> {
+    let me = errors.len();
+    (0..ns.len())
+        .map(|i| {
+            let (order, rate) = if i >= 1 && i < me {
+                let order = local_slope(Kind::Algebraic, ns, errors, i);
+                let rate = match kind {
+                    Kind::Geometric => local_slope(Kind::Geometric, ns, errors, i)
+                        .map(f64::exp)
+                        .filter(|r| r.is_finite()),
+                    Kind::Algebraic => None,
+                };
+                (order, rate)
+            } else {
+                (None, None)
+            };
+            Row {
+                n: ns[i],
+                value: vs[i],
+                error: errors.get(i).copied(),
+                order,
+                rate,
+            }
+        })
+        .collect()
+}
+
 /// Analyses a convergence ladder; see the module documentation for the rules.
 pub fn analyse(
     method: &str,
@@ -570,38 +704,11 @@ pub fn analyse(
     validate(rungs, reference)?;
     let ns: Vec<usize> = rungs.iter().map(|r| r.0).collect();
     let vs: Vec<f64> = rungs.iter().map(|r| r.1).collect();
-    let m = ns.len();
     let mut notes = Vec::new();
-
-    let (kind, errors) = match reference {
-        Some(r) => {
-            let es: Vec<f64> = vs.iter().map(|v| (v - r).abs()).collect();
-            if let Some(i) = es.iter().position(|e| !e.is_finite()) {
-                return Err(invalid(
-                    "value",
-                    vs[i],
-                    format!("difference to the reference {r:e} at n = {} overflows", ns[i]),
-                ));
-            }
-            (choose_kind(kind, &ns, &es, "e", &mut notes), es)
-        }
-        None => {
-            let ds: Vec<f64> = (0..m - 1).map(|i| (vs[i + 1] - vs[i]).abs()).collect();
-            if let Some(i) = ds.iter().position(|d| !d.is_finite()) {
-                return Err(invalid(
-                    "value",
-                    vs[i + 1],
-                    format!("difference of the values at n = {} and {} overflows", ns[i], ns[i + 1]),
-                ));
-            }
-            let kind = choose_kind(kind, &ns[..m - 1], &ds, "|v_i - v_(i+1)|", &mut notes);
-            (kind, self_convergence_errors(kind, &ns, &vs, &mut notes))
-        }
-    };
-    let me = errors.len();
-    let ens = &ns[..me];
+    let (kind, errors) = ladder_errors(&ns, &vs, reference, kind, &mut notes)?;
+    let ens = &ns[..errors.len()];
     let floor = detect_floor(kind, ens, &errors, &mut notes);
-    let pre_end = floor.as_ref().map_or(me, |f| f.start);
+    let pre_end = floor.as_ref().map_or(errors.len(), |f| f.start);
     let (range, range_reason) = select_range(
         kind,
         ens,
@@ -611,7 +718,6 @@ pub fn analyse(
         reference.is_none(),
         &mut notes,
     );
-
     let (fitted_order, rate) = match (&range, kind) {
         (Some(r), Kind::Algebraic) => (Some(r.slope), None),
         (Some(r), Kind::Geometric) => {
@@ -625,89 +731,14 @@ pub fn analyse(
         }
         (None, _) => (None, None),
     };
-
-    // Richardson / GCI from the last three pre-floor values.
     // Without a reference and without a floor the finest value counts as pre-floor.
-    let value_end = floor.as_ref().map_or(m, |f| f.start);
-    let (mut richardson, mut gci, mut observed_order, mut observed_rate) = (None, None, None, None);
-    if value_end >= 3 {
-        let (a, b, c) = (value_end - 3, value_end - 2, value_end - 1);
-        match three_rung(kind, [ns[a], ns[b], ns[c]], [vs[a], vs[b], vs[c]]) {
-            Some((t, s)) => {
-                let gain = (t * kind.gap(ns[b], ns[c])).exp();
-                let ext = vs[c] + (vs[c] - vs[b]) / (s * gain - 1.0);
-                let u = GCI_SAFETY_FACTOR * (vs[c] - vs[b]).abs() / (gain - 1.0);
-                if gain > 1.0 && ext.is_finite() && u.is_finite() {
-                    richardson = Some(ext);
-                    gci = Some(u);
-                    match kind {
-                        Kind::Algebraic => observed_order = Some(t),
-                        Kind::Geometric => observed_rate = Some(t.exp()).filter(|r| r.is_finite()),
-                    }
-                    if s < 0.0 {
-                        notes.push("oscillatory convergence over the Richardson rungs (s = -1)".into());
-                    }
-                    if let Some(r) = &range {
-                        if (t - r.slope).abs() > ORDER_TOLERANCE * r.slope {
-                            notes.push(format!(
-                                "three-rung observed {} differs from the fitted one by more than {:.0}%: Richardson/GCI unreliable",
-                                kind.slope_word(),
-                                100.0 * ORDER_TOLERANCE
-                            ));
-                        }
-                        if a < r.a || c > r.b + 1 {
-                            notes.push(format!(
-                                "Richardson rungs n = {}, {}, {} lie partly outside the asymptotic range",
-                                ns[a], ns[b], ns[c]
-                            ));
-                        }
-                    }
-                } else {
-                    notes.push("Richardson/GCI: extrapolation overflows (gain too close to 1)".into());
-                }
-            }
-            None => notes.push(format!(
-                "Richardson/GCI: no positive three-rung {} from n = {}, {}, {}",
-                kind.slope_word(),
-                ns[a],
-                ns[b],
-                ns[c]
-            )),
-        }
-    } else {
-        notes.push(format!("Richardson/GCI: need 3 pre-floor rungs, have {value_end}"));
-    }
-
-    let rows = (0..m)
-        .map(|i| {
-            let error = errors.get(i).copied();
-            let (order, rate) = if i >= 1 && i < me {
-                let order = local_slope(Kind::Algebraic, &ns, &errors, i);
-                let rate = match kind {
-                    Kind::Geometric => local_slope(Kind::Geometric, &ns, &errors, i)
-                        .map(f64::exp)
-                        .filter(|r| r.is_finite()),
-                    Kind::Algebraic => None,
-                };
-                (order, rate)
-            } else {
-                (None, None)
-            };
-            Row {
-                n: ns[i],
-                value: vs[i],
-                error,
-                order,
-                rate,
-            }
-        })
-        .collect();
-
+    let value_end = floor.as_ref().map_or(ns.len(), |f| f.start);
+    let ext = extrapolate(kind, &ns, &vs, value_end, range.as_ref(), &mut notes);
     Ok(ConvergenceStudy {
         method: method.to_string(),
         quantity: quantity.to_string(),
         reference,
-        rows,
+        rows: ladder_rows(kind, &ns, &vs, &errors),
         kind,
         fitted_order,
         rate,
@@ -715,10 +746,10 @@ pub fn analyse(
         floor_from: floor.as_ref().map(|f| ens[f.start]),
         asymptotic_range: range.as_ref().map(|r| (ens[r.a], ens[r.b])),
         range_reason,
-        richardson,
-        gci,
-        observed_order,
-        observed_rate,
+        richardson: ext.richardson,
+        gci: ext.gci,
+        observed_order: ext.observed_order,
+        observed_rate: ext.observed_rate,
         notes,
     })
 }
