@@ -5,6 +5,7 @@
 
 use super::hp::{self, characteristic, expm_value, Cx, Order, Real};
 use super::*;
+use crate::critical::{EXCEPTIONAL_SEEDS, HOPF_SEEDS};
 use std::time::Instant;
 
 fn opts() -> ReferenceOptions {
@@ -20,7 +21,7 @@ fn rel(x: &Real, y: &Real) -> f64 {
 #[test]
 fn hopf_from_paper_seeds_rounds_to_printed_values() {
     let t = Instant::now();
-    let h = hopf(37.7, 191.0, &opts()).unwrap();
+    let h = hopf(HOPF_SEEDS[0].0, HOPF_SEEDS[0].1, &opts()).unwrap();
     eprintln!("hopf(37.7, 191) in {:.2?}: {h:#?}", t.elapsed());
     // The paper prints sigma0 ~ 37.7 and omega0 ~ 191.
     assert_eq!((h.sigma.approx * 10.0).round() / 10.0, 37.7);
@@ -178,8 +179,8 @@ fn exponential_of_the_nilpotent_case_is_its_finite_taylor_sum() {
 #[test]
 fn exceptional_point_near_becks_load_is_a_merger_of_two_real_eigenvalues() {
     let t = Instant::now();
-    let ep = exceptional(20.05, -121.3, &opts()).unwrap();
-    eprintln!("exceptional(20.05, -121.3) in {:.2?}: {ep:#?}", t.elapsed());
+    let ep = exceptional(EXCEPTIONAL_SEEDS[0].0, EXCEPTIONAL_SEEDS[0].1, &opts()).unwrap();
+    eprintln!("exceptional(20.05, -121) in {:.2?}: {ep:#?}", t.elapsed());
     assert_eq!((ep.sigma.approx * 100.0).round() / 100.0, 20.05);
     assert!(ep.sigma.agreeing_digits >= 30 && ep.eta.agreeing_digits >= 30);
     assert_merger(&ep);
@@ -214,8 +215,8 @@ fn assert_merger(ep: &ExceptionalReference) {
 fn second_hopf_point_and_second_exceptional_point() {
     // The second pair crosses near sigma = 174.6 (seed omega from a scan).
     let t = Instant::now();
-    let h = hopf(174.6, 1508.3, &opts()).unwrap();
-    eprintln!("hopf(174.6, 1508.3) in {:.2?}", t.elapsed());
+    let h = hopf(HOPF_SEEDS[1].0, HOPF_SEEDS[1].1, &opts()).unwrap();
+    eprintln!("hopf(174.6, 1508) in {:.2?}", t.elapsed());
     assert_eq!((h.sigma.approx * 10.0).round() / 10.0, 174.6);
     assert!(h.a.approx > 0.0);
     for v in [&h.sigma, &h.omega, &h.a, &h.b] {
@@ -251,7 +252,7 @@ fn bad_seeds_and_options_are_errors() {
         check_precision_bits: 128,
         ..opts()
     };
-    assert!(hopf(37.7, 191.0, &bad).is_err());
+    assert!(hopf(HOPF_SEEDS[0].0, HOPF_SEEDS[0].1, &bad).is_err());
 }
 
 #[test]
@@ -260,7 +261,7 @@ fn too_few_iterations_report_no_convergence_with_the_seed() {
         max_iterations: 2,
         ..opts()
     };
-    match hopf(37.7, 191.0, &o) {
+    match hopf(HOPF_SEEDS[0].0, HOPF_SEEDS[0].1, &o) {
         Err(Error::NoConvergence { start, .. }) => assert!(start.contains("37.7"), "{start}"),
         other => panic!("expected NoConvergence, got {other:?}"),
     }
@@ -275,8 +276,8 @@ fn references_round_trip_through_toml() {
         ..opts()
     };
     let seeds = Seeds {
-        hopf: vec![(37.7, 191.0)],
-        exceptional: vec![(20.05, -121.3)],
+        hopf: vec![HOPF_SEEDS[0]],
+        exceptional: vec![EXCEPTIONAL_SEEDS[0]],
     };
     let r = compute(&seeds, &o).unwrap();
     let text = r.to_toml();
@@ -303,8 +304,8 @@ fn embedded_references_parse_and_match_the_paper() {
 /// Hopf crossings near sigma 37.7 and 174.6, exceptional points near 20.05 and 127.8.
 fn development_seeds() -> Seeds {
     Seeds {
-        hopf: vec![(37.7, 191.0), (174.6, 1508.3)],
-        exceptional: vec![(20.05, -121.3), (127.8, -1373.1)],
+        hopf: HOPF_SEEDS.to_vec(),
+        exceptional: EXCEPTIONAL_SEEDS.to_vec(),
     }
 }
 
