@@ -40,12 +40,12 @@ pub struct Fluid {
 impl Fluid {
     pub fn new(beta: f64, lambda: f64) -> Result<Fluid> {
         validate_beta(beta)?;
-        finite("lambda", lambda)?;
+        finite("lam", lambda)?;
         if lambda < 0.0 {
             return Err(Error::InvalidParameter {
-                name: "lambda",
+                name: "lam",
                 value: lambda,
-                reason: "relaxation time must be non-negative".into(),
+                reason: "the relaxation time lambda must be non-negative".into(),
             });
         }
         Ok(Fluid { beta, lambda })
@@ -227,9 +227,9 @@ impl ViscousBranch {
                     coefficients,
                     tail,
                     method: format!(
-                        "{} (N = {:?}) at {n} Chebyshev points in sigma on [sigma0, sigma1], interpolated",
+                        "{}{} at {n} Chebyshev points in sigma on [sigma0, sigma1], interpolated",
                         method.name(),
-                        method.resolution()
+                        method.resolution().map_or(String::new(), |r| format!(" N = {r}"))
                     ),
                     critical,
                 });
@@ -491,11 +491,18 @@ impl ViscousBranch {
             });
         }
         finite("lam-w0-max", lam_w0_max)?;
-        if lam_w0_max <= 0.0 || !(8..=100_000).contains(&points) {
+        if lam_w0_max <= 0.0 {
+            return Err(Error::InvalidParameter {
+                name: "lam-w0-max",
+                value: lam_w0_max,
+                reason: "the largest lambda omega0 of the curve must be positive".into(),
+            });
+        }
+        if !(8..=100_000).contains(&points) {
             return Err(Error::InvalidParameter {
                 name: "points",
                 value: points as f64,
-                reason: "need lam-w0-max > 0 and 8 <= points <= 100000".into(),
+                reason: "must lie in [8, 100000]".into(),
             });
         }
         // omega ranges over [omega0, omega(sigma1)/beta], so De = lam omega in
@@ -663,6 +670,13 @@ pub fn leading_viscous(sigma: f64) -> Result<C64> {
 /// The fixed-force frequency from a given viscous eigenvalue.
 pub fn fixed_force_from(c: ViscousCritical, eta_v: C64, beta: f64, sigma: f64, lam_w0: f64) -> Result<FixedForce> {
     {
+        if lam_w0 < 0.0 {
+            return Err(Error::InvalidParameter {
+                name: "lam-w0",
+                value: lam_w0,
+                reason: "the relaxation time lambda omega0 must be non-negative".into(),
+            });
+        }
         let fluid = Fluid::new(beta, finite("lam-w0", lam_w0)? / c.omega0)?;
         let eta_ve = fluid.to_viscoelastic(eta_v).physical;
         Ok(FixedForce {

@@ -17,8 +17,9 @@ fn options(scene: &Value) -> SimulationOptions {
         dt: o["dt"].as_f64().unwrap(),
         ks: o["ks"].as_f64().unwrap(),
         scheme: match o["scheme"].as_str().unwrap() {
-            "Bdf2" => Scheme::Bdf2,
-            _ => Scheme::BackwardEuler,
+            "bdf2" => Scheme::Bdf2,
+            "be" => Scheme::BackwardEuler,
+            other => panic!("unknown scheme '{other}' in the committed scene"),
         },
         ..Default::default()
     }

@@ -2,7 +2,8 @@
 
 use crate::critical::CriticalPoints;
 use crate::spectrum::Spectrum;
-use comfy_table::{presets::UTF8_BORDERS_ONLY, Table};
+use crate::critical::Merge;
+use comfy_table::{presets::UTF8_BORDERS_ONLY, ContentArrangement, Table};
 
 fn table(header: Vec<&str>) -> Table {
     let mut t = Table::new();
@@ -10,8 +11,17 @@ fn table(header: Vec<&str>) -> Table {
     t
 }
 
-fn resolution(n: Option<usize>) -> String {
-    n.map_or("-".into(), |n| format!("N = {n}"))
+/// `cheb N = 24`, or just `shoot` for a method without a resolution.
+fn method_label(method: &str, n: Option<usize>) -> String {
+    n.map_or(method.to_string(), |n| format!("{method} N = {n}"))
+}
+
+/// The merge direction as in the JSON.
+fn merge_name(m: Merge) -> &'static str {
+    match m {
+        Merge::RealToComplex => "real_to_complex",
+        Merge::ComplexToReal => "complex_to_real",
+    }
 }
 
 fn or_dash(x: Option<f64>) -> String {
@@ -28,7 +38,7 @@ pub fn spectrum_table(s: &Spectrum) -> String {
             format!("{:.12e}", z.im),
         ]);
     }
-    format!("sigma = {}, method {} ({})\n{t}\n", s.sigma, s.method, resolution(s.n))
+    format!("sigma = {}, method {}\n{t}\n", s.sigma, method_label(&s.method, s.n))
 }
 
 /// Hopf and exceptional points with their error estimates.
@@ -50,13 +60,12 @@ pub fn critical_table(c: &CriticalPoints) -> String {
             or_dash(p.sigma_error),
             format!("{:.12}", p.eta),
             or_dash(p.eta_error),
-            format!("{:?}", p.merge),
+            merge_name(p.merge).into(),
         ]);
     }
     format!(
-        "method {} ({}), sigma in [{}, {}], scan step {}\nerror estimates: {}\n{h}\n{e}\n",
-        c.method,
-        resolution(c.n),
+        "method {}, sigma in [{}, {}], scan step {}\nerror estimates: {}\n{h}\n{e}\n",
+        method_label(&c.method, c.n),
         c.sigma_min,
         c.sigma_max,
         c.scan_step,
@@ -64,27 +73,56 @@ pub fn critical_table(c: &CriticalPoints) -> String {
     )
 }
 
-/// Claim, printed, computed, verdict.
+/// Longest computed text in the table; the full text is in the report and the JSON.
+const COMPUTED_SHORT: usize = 60;
+/// Longest printed text in the table.
+const PRINTED_SHORT: usize = 32;
+
+/// What the verdicts mean, in one line under the table.
+pub const VERDICT_LEGEND: &str = "verdicts: reproduced = the computed value meets the printed one; erratum = the \
+     printed statement is wrong and its corrected form is reproduced; not_reproduced = the computed value disagrees; \
+     pending = needs a computation that does not exist yet";
+
+/// `text` cut at the last word boundary within `max` characters, with "..." when cut.
+fn clip_words(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(max.saturating_sub(3)).collect();
+    let cut = head.rfind(char::is_whitespace).filter(|&i| i > 0).unwrap_or(head.len());
+    format!("{}...", head[..cut].trim_end_matches([',', ';', ':', ' ']))
+}
+
+/// The short form of a claim's computed value shown in the table.
+fn computed_short(v: &crate::claims::Verdict) -> String {
+    clip_words(&v.computed, COMPUTED_SHORT)
+}
+
+/// Claim, printed, computed (short form), verdict; the columns wrap to the terminal's
+/// width on a terminal, and the table is printed in full otherwise.
 pub fn claims_table(report: &crate::claims::Report) -> String {
-    let clip = |text: &str, n: usize| {
-        if text.chars().count() > n {
-            text.chars().take(n - 3).collect::<String>() + "..."
-        } else {
-            text.to_string()
-        }
-    };
+    claims_table_fitted(report, None)
+}
+
+/// [`claims_table`] fitted to `width` columns (`None`: the terminal's width when there
+/// is one, the full table when there is not).
+pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>) -> String {
     let mut t = table(vec!["id", "printed", "computed", "verdict"]);
+    t.set_content_arrangement(ContentArrangement::Dynamic);
+    if let Some(w) = width {
+        t.set_width(w);
+    }
     for c in &report.claims {
         t.add_row(vec![
             c.id.clone(),
-            clip(&c.printed, 32),
-            clip(&c.computed, 64),
+            clip_words(&c.printed, PRINTED_SHORT),
+            computed_short(c),
             c.verdict.to_string(),
         ]);
     }
     let s = report.summary;
     format!(
-        "{t}\n{} reproduced, {} errata, {} not reproduced, {} pending (details: paper_checks/REPORT.md)\n",
+        "{t}\n{VERDICT_LEGEND}\n{} reproduced, {} errata, {} not reproduced, {} pending (details: paper_checks/REPORT.md)\n",
         s.reproduced, s.erratum, s.not_reproduced, s.pending
     )
 }

@@ -104,13 +104,27 @@ pub fn drag_ratio_si() -> f64 {
 /// filament, and the step is an error ([`Error::BlowUp`]).
 pub const MAX_STRAIN: f64 = 0.25;
 
-/// Time-stepping scheme.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// Time-stepping scheme, named as on the command line (`be`, `bdf2`) in JSON too.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 pub enum Scheme {
     /// Backward Euler (first order; the SI's scheme).
+    #[serde(rename = "be")]
+    #[value(name = "be")]
     BackwardEuler,
     /// BDF2 (second order), first step by backward Euler.
+    #[serde(rename = "bdf2")]
+    #[value(name = "bdf2")]
     Bdf2,
+}
+
+impl Scheme {
+    /// The command-line (and JSON) name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::BackwardEuler => "be",
+            Scheme::Bdf2 => "bdf2",
+        }
+    }
 }
 
 /// Control length of the tip node, which divides both the energy gradient and the
@@ -175,9 +189,9 @@ fn positive(name: &'static str, value: f64) -> Result<f64> {
 impl SimulationOptions {
     pub fn validate(&self) -> Result<()> {
         if self.ns < 8 || self.ns > 100_000 {
-            return Err(Error::InvalidResolution {
-                method: "simulate",
-                n: self.ns,
+            return Err(Error::InvalidParameter {
+                name: "ns",
+                value: self.ns as f64,
                 reason: "the number of segments must lie in [8, 100000]".into(),
             });
         }

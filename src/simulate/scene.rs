@@ -24,6 +24,10 @@ fn period_and_stride(eta: C64, dt: f64) -> (f64, usize) {
     (period, ((period / SAMPLES_PER_PERIOD) / dt).floor().max(1.0) as usize)
 }
 
+/// Fewest time steps per period of the linear beat a run accepts: coarser steps
+/// cannot resolve the oscillation (the dt study runs at 250 to 4000 per period).
+pub const MIN_STEPS_PER_PERIOD: f64 = 16.0;
+
 /// Most time steps a beat run may take before it is refused (~2 min at N_s = 100).
 pub const MAX_BEAT_STEPS: f64 = 5e6;
 
@@ -256,6 +260,16 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
     let eta_v = leading_viscous(sigma)?;
     let lsa_eta = fluid.to_viscoelastic(eta_v).physical;
     let (period, sample_every) = period_and_stride(lsa_eta, options.dt);
+    if options.dt > period / MIN_STEPS_PER_PERIOD {
+        return Err(bad(
+            "dt",
+            options.dt,
+            format!(
+                "must resolve the linear beat: at most its period 2 pi/omega = {:.4e} over {MIN_STEPS_PER_PERIOD}",
+                period
+            ),
+        ));
+    }
     let amplitude = if linear { 1e-9 } else { 1e-3 };
     let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude })?;
     let mut summary = SimulationSummary {
@@ -265,7 +279,7 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
         ns: options.ns,
         dt: options.dt,
         ks: options.ks,
-        scheme: format!("{:?}", options.scheme),
+        scheme: options.scheme.name().into(),
         mode: if linear { "linear".into() } else { "beat".into() },
         lsa_eta,
         linear_eta: None,
@@ -319,8 +333,8 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
                 "dt",
                 options.dt,
                 format!(
-                    "settling the beat needs ~{steps:.1e} steps (growth rate {:.3} this close to onset); the limit is \
-                     {MAX_BEAT_STEPS:e}: raise dt or move away from onset",
+                    "settling the beat and recording {periods} periods needs ~{steps:.1e} steps (growth rate {:.3}); \
+                     the limit is {MAX_BEAT_STEPS:e}: raise --dt, lower --periods or move away from onset",
                     lsa_eta.re
                 ),
             ));

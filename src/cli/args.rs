@@ -1,0 +1,99 @@
+//! Value parsers for the numeric flags: each flag is checked where it enters, so a
+//! message names the flag and the value as typed (`invalid value '-1' for '--lam-w0'`).
+//! Ranges that belong to the model (beta in (0, 1], sigma in [0, SIGMA_MAX]) are the
+//! library's; the parsers repeat them only to stop the value at the flag.
+
+use follower::problem::SIGMA_MAX;
+
+/// Largest `lambda omega0` accepted. Past ~1e150 the quadratic of eq. ve_eig_val
+/// overflows; long before, the result equals its `lambda -> infinity` limit
+/// (omega_ve/omega_v -> 1/beta) to double precision (measured at beta = 0.9:
+/// omega_ve/omega_v to 10 digits from lambda omega0 = 1e6 on).
+pub const LAM_W0_MAX: f64 = 1e12;
+
+/// Largest `lambda` (in units of the viscous relaxation time), the same bound as
+/// [`LAM_W0_MAX`] for omega0 ~ 191.
+pub const LAM_MAX: f64 = 1e10;
+
+/// Smallest time step accepted: at 1e-8 a beat of a few periods already takes
+/// ~1e7 steps, hours at N_s = 100 (the SI uses 1e-5).
+pub const DT_MIN: f64 = 1e-8;
+
+fn number(s: &str) -> Result<f64, String> {
+    let x: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err("must be a finite number".into())
+    }
+}
+
+fn within(s: &str, lo: f64, hi: f64, what: &str) -> Result<f64, String> {
+    let x = number(s)?;
+    if (lo..=hi).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!("{what} must lie in [{lo}, {hi:e}]"))
+    }
+}
+
+/// Any finite number (the library checks the model's range and names the flag).
+pub fn finite(s: &str) -> Result<f64, String> {
+    number(s)
+}
+
+/// A finite number `> 0`.
+pub fn positive(s: &str) -> Result<f64, String> {
+    let x = number(s)?;
+    if x > 0.0 {
+        Ok(x)
+    } else {
+        Err("must be positive".into())
+    }
+}
+
+/// A finite number `>= 0`.
+pub fn non_negative(s: &str) -> Result<f64, String> {
+    let x = number(s)?;
+    if x >= 0.0 {
+        Ok(x)
+    } else {
+        Err("must be non-negative".into())
+    }
+}
+
+/// The follower force: `0 <= sigma <= SIGMA_MAX` (compressive; the paper works below 200).
+pub fn sigma(s: &str) -> Result<f64, String> {
+    within(s, 0.0, SIGMA_MAX, "the compressive follower force sigma")
+}
+
+/// `lambda omega0` in `[0, LAM_W0_MAX]`.
+pub fn lam_w0(s: &str) -> Result<f64, String> {
+    within(s, 0.0, LAM_W0_MAX, "the relaxation time lambda omega0")
+}
+
+/// `lambda` in `[0, LAM_MAX]`.
+pub fn lam(s: &str) -> Result<f64, String> {
+    within(s, 0.0, LAM_MAX, "the relaxation time lambda")
+}
+
+/// A time step in `[DT_MIN, 1]` (the library then asks for 16 steps per period).
+pub fn dt(s: &str) -> Result<f64, String> {
+    within(s, DT_MIN, 1.0, "the time step")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parsers_reject_what_their_flag_cannot_mean() {
+        assert_eq!(finite("nan").unwrap_err(), "must be a finite number");
+        assert_eq!(finite("abc").unwrap_err(), "not a number");
+        assert!(positive("0").is_err() && positive("1e-300").is_ok());
+        assert!(non_negative("-1").is_err() && non_negative("0").is_ok());
+        assert!(sigma("1e300").is_err() && sigma("37.7").is_ok());
+        assert!(lam_w0("1e300").is_err() && lam_w0("4").is_ok());
+        assert!(dt("1e-300").is_err() && dt("1e-5").is_ok());
+    }
+}

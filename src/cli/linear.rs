@@ -1,0 +1,168 @@
+//! The linear analysis: spectrum, critical points, the paper's claims, the references.
+
+use super::{args, emit, emit_json};
+use clap::Args;
+use follower::claims::Status;
+use follower::critical::{estimate_errors, find_critical, ScanOptions};
+use follower::methods::MethodKind;
+use follower::{claims, problem, reference, report, Error};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Most scan points `critical` runs: (sigma-max - sigma-min)/step beyond it is
+/// refused (1e5 cheb spectra take ~30 s, fd2 ones hours).
+const MAX_SCAN_POINTS: f64 = 1e5;
+
+#[derive(Args)]
+pub struct Spectrum {
+    /// Follower force sigma (dimensionless, compressive), in [0, 10000].
+    #[arg(long, allow_hyphen_values = true, value_parser = args::sigma)]
+    sigma: f64,
+    /// Discretisation.
+    #[arg(long, default_value = "cheb")]
+    method: MethodKind,
+    /// Resolution: grid intervals for fd2/fd4, polynomial degree for cheb (none for
+    /// shoot); default per method (see the README's table).
+    #[arg(long)]
+    n: Option<usize>,
+    /// Number of leading eigenvalues (largest real part first), at least 1.
+    #[arg(long, default_value_t = 6)]
+    count: usize,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+impl Spectrum {
+    pub fn run(self) -> Result<ExitCode, Error> {
+        let s = self.method.build(self.n)?.spectrum(self.sigma, self.count)?;
+        if self.json {
+            emit_json(&s)?;
+        } else {
+            emit(&report::spectrum_table(&s))?;
+        }
+        Ok(ExitCode::SUCCESS)
+    }
+}
+
+#[derive(Args)]
+pub struct Critical {
+    /// Discretisation.
+    #[arg(long, default_value = "shoot")]
+    method: MethodKind,
+    /// Resolution (see `spectrum --n`); default per method.
+    #[arg(long)]
+    n: Option<usize>,
+    /// Lower end of the sigma range, in [0, 10000].
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = args::sigma)]
+    sigma_min: f64,
+    /// Upper end of the sigma range, in [0, 10000], above --sigma-min.
+    #[arg(long, default_value_t = 200.0, allow_hyphen_values = true, value_parser = args::sigma)]
+    sigma_max: f64,
+    /// Scan step in sigma, > 0 (events closer than this may be missed); at most 1e5
+    /// scan points over the range.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true, value_parser = args::positive)]
+    step: f64,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    json: bool,
+}
+
+impl Critical {
+    pub fn run(self) -> Result<ExitCode, Error> {
+        problem::validate_sigma_range(self.sigma_min, self.sigma_max)?;
+        let points = (self.sigma_max - self.sigma_min) / self.step;
+        if points > MAX_SCAN_POINTS {
+            return Err(Error::InvalidParameter {
+                name: "step",
+                value: self.step,
+                reason: format!(
+                    "{} scan points over [{}, {}]; at most {MAX_SCAN_POINTS:e} (a step of at least {})",
+                    problem::fmt_number(points.ceil()),
+                    self.sigma_min,
+                    self.sigma_max,
+                    problem::fmt_number((self.sigma_max - self.sigma_min) / MAX_SCAN_POINTS)
+                ),
+            });
+        }
+        let m = self.method.build(self.n)?;
+        let options = ScanOptions {
+            sigma_min: self.sigma_min,
+            sigma_max: self.sigma_max,
+            step: self.step,
+            ..Default::default()
+        };
+        let mut points = find_critical(m.as_ref(), &options)?;
+        estimate_errors(m.as_ref(), &mut points)?;
+        if self.json {
+            emit_json(&points)?;
+        } else {
+            emit(&report::critical_table(&points))?;
+        }
+        Ok(ExitCode::SUCCESS)
+    }
+}
+
+#[derive(Args)]
+pub struct Check {
+    /// Print the verdicts as JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Also write the markdown report to this file (paper_checks/REPORT.md is the committed one).
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Comma-separated claim ids to check (default: all; the ids are in paper_checks/claims.toml).
+    #[arg(long, value_delimiter = ',')]
+    only: Option<Vec<String>>,
+}
+
+impl Check {
+    pub fn run(self) -> Result<ExitCode, Error> {
+        let report = claims::check(self.only.as_deref())?;
+        if let Some(path) = &self.report {
+            problem::write_file(path, report.to_markdown())?;
+        }
+        if self.json {
+            emit_json(&report)?;
+        } else {
+            emit(&report::claims_table(&report))?;
+        }
+        let failed: Vec<&str> = report
+            .claims
+            .iter()
+            .filter(|c| c.verdict == Status::NotReproduced)
+            .map(|c| c.id.as_str())
+            .collect();
+        if failed.is_empty() {
+            return Ok(ExitCode::SUCCESS);
+        }
+        eprintln!(
+            "{} claim(s) not reproduced: {} (details: paper_checks/REPORT.md)",
+            failed.len(),
+            failed.join(", ")
+        );
+        Ok(ExitCode::FAILURE)
+    }
+}
+
+#[derive(Args)]
+pub struct Reference {
+    /// Output TOML file (its folder is created).
+    #[arg(long, default_value = "verification/references.toml")]
+    out: PathBuf,
+    /// Working precision in bits, in [64, 4096].
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(64..=4096))]
+    bits: u32,
+}
+
+impl Reference {
+    pub fn run(self) -> Result<ExitCode, Error> {
+        if let Some(dir) = self.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            problem::create_dir(dir)?;
+        }
+        let refs = reference::compute_from_scan(self.bits)?;
+        problem::write_file(&self.out, refs.to_toml())?;
+        emit(&format!("wrote {}\n", self.out.display()))?;
+        Ok(ExitCode::SUCCESS)
+    }
+}

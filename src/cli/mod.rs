@@ -1,0 +1,116 @@
+//! The command line: parse (every closed set a clap `ValueEnum`, every number checked
+//! at its flag), call the library, print. No numerics here.
+
+mod args;
+mod linear;
+mod nonlinear;
+mod studies;
+mod visco;
+
+use clap::{Parser, Subcommand};
+use follower::Error;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde::Serialize;
+use std::io::{ErrorKind, IsTerminal, Write};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "follower",
+    version,
+    about = "Verifies the numerics of the follower-force filament paper",
+    after_help = "Exit status: 0 success; 1 a claim not reproduced or a computation that did not converge; \
+                  2 bad input or usage."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The leading eigenvalues of L = -d^4/ds^4 - sigma d^2/ds^2 at one sigma.
+    Spectrum(linear::Spectrum),
+    /// Every Hopf and exceptional point in a sigma range, polished, with d eta/d sigma.
+    Critical(linear::Critical),
+    /// Checks the paper's published claims with every method (the main job).
+    Check(linear::Check),
+    /// A convergence study of one quantity for one method over a resolution ladder.
+    Converge(studies::Converge),
+    /// Error against median wall time for every method at several resolutions.
+    Workprecision(studies::Workprecision),
+    /// Runs the standard studies and writes REPORT.md and figures/.
+    Verify(studies::Verify),
+    /// The viscoelastic bifurcation curve sigma_c(lambda) for one beta, with its peak and folds.
+    Bifurcation(visco::Bifurcation),
+    /// The viscoelastic frequency at a fixed follower force, against the viscous one.
+    Frequency(visco::Frequency),
+    /// The paper's asymptotic formulas next to the numerical curve for one beta.
+    Asymptotics(visco::Asymptotics),
+    /// Redraws the paper's figures of Sec. 3 and 4.1 from the linear analysis (SVG + CSV).
+    Figures(visco::Figures),
+    /// The nonlinear filament of SI Sec. A: linear-phase eigenvalue or settled beat.
+    Simulate(nonlinear::Simulate),
+    /// The paper's simulation sweeps, in parallel over the cores (Fig. fig_shapes or fig_vcc).
+    SweepSim(nonlinear::SweepSim),
+    /// The simulation's verification studies (orders in dt and ds, stretching against k_s,
+    /// forward Euler's stability limit, linear phase against the linear analysis, amplitude
+    /// exponent near onset): STUDIES.md and SVG charts.
+    VerifySim(nonlinear::VerifySim),
+    /// Recomputes the arbitrary-precision references and writes them as TOML.
+    Reference(linear::Reference),
+}
+
+/// Runs one subcommand: `Ok(SUCCESS)`, `Ok(FAILURE)` (a claim not reproduced, a beat
+/// that did not settle, said on stderr) or the library's error.
+pub fn run(cli: Cli) -> Result<ExitCode, Error> {
+    match cli.command {
+        Command::Spectrum(a) => a.run(),
+        Command::Critical(a) => a.run(),
+        Command::Check(a) => a.run(),
+        Command::Reference(a) => a.run(),
+        Command::Converge(a) => a.run(),
+        Command::Workprecision(a) => a.run(),
+        Command::Verify(a) => a.run(),
+        Command::Bifurcation(a) => a.run(),
+        Command::Frequency(a) => a.run(),
+        Command::Asymptotics(a) => a.run(),
+        Command::Figures(a) => a.run(),
+        Command::Simulate(a) => a.run(),
+        Command::SweepSim(a) => a.run(),
+        Command::VerifySim(a) => a.run(),
+    }
+}
+
+/// Writes `text` to stdout. A reader that closed the pipe (`| head -1`) wanted no
+/// more: the output ends quietly instead of panicking.
+fn emit(text: &str) -> Result<(), Error> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != ErrorKind::BrokenPipe => Err(Error::io("standard output", e)),
+        _ => Ok(()),
+    }
+}
+
+/// `value` as pretty JSON on stdout.
+fn emit_json<T: Serialize>(value: &T) -> Result<(), Error> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| Error::data("JSON output", e))?;
+    emit(&(text + "\n"))
+}
+
+/// The files a command wrote, one `wrote PATH` line each.
+fn emit_written(dir: &std::path::Path, files: &[String]) -> Result<(), Error> {
+    emit(&files.iter().map(|f| format!("wrote {}\n", dir.join(f).display())).collect::<String>())
+}
+
+/// A progress bar on a terminal; hidden with --json or when stderr is not a terminal.
+fn progress_bar(len: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::hidden());
+    }
+    let bar = ProgressBar::new(len as u64);
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise} / ~{eta}]") {
+        bar.set_style(style);
+    }
+    bar
+}
