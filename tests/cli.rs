@@ -1,13 +1,31 @@
-//! The binary: bad input gives a clear message and a non-zero exit, never a panic;
-//! the JSON contracts hold.
+//! The binary: bad input gives a clear message naming the flag and the value as typed,
+//! and exit 2; a claim not reproduced or a computation that did not converge exits 1;
+//! never a panic; the JSON contracts hold. Every run is in a temporary directory.
 
-use std::process::Command;
+use std::io::{BufRead, BufReader};
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// The temporary directory the binary runs in (one per test process).
+fn workdir() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("follower-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn command(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_follower"));
+    c.args(args).current_dir(workdir());
+    c
+}
+
+fn output(args: &[&str]) -> Output {
+    command(args).output().unwrap()
+}
 
 fn follower(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_follower"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = output(args);
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -25,6 +43,39 @@ fn fails_cleanly(args: &[&str], expect: &str) {
     );
 }
 
+/// Bad input: exit 2, no panic, every `expect` in the message (case as typed), and
+/// no placeholder or 300-digit number in it.
+fn bad_input(args: &[&str], expect: &[&str]) -> String {
+    let out = output(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{args:?} should exit 2: {err}");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    for e in expect {
+        assert!(err.contains(e), "{args:?}: '{err}' lacks '{e}'");
+    }
+    assert!(
+        !err.contains("NaN") || args.contains(&"nan"),
+        "{args:?}: placeholder in '{err}'"
+    );
+    let typed = args.iter().map(|a| longest_digit_run(a)).max().unwrap_or(0);
+    assert!(
+        longest_digit_run(&err) <= typed.max(17),
+        "{args:?}: long number in '{err}'"
+    );
+    err
+}
+
+fn longest_digit_run(s: &str) -> usize {
+    s.split(|c: char| !c.is_ascii_digit()).map(str::len).max().unwrap_or(0)
+}
+
+/// A file where a folder is expected: every write under it fails.
+fn blocker() -> PathBuf {
+    let path = workdir().join("blocker");
+    std::fs::write(&path, "a file, not a folder").unwrap();
+    path
+}
+
 #[test]
 fn bad_sigma_is_rejected() {
     fails_cleanly(&["spectrum", "--sigma", "nan"], "sigma");
@@ -38,12 +89,12 @@ fn bad_resolution_and_count_are_rejected() {
     for method in ["fd2", "fd4", "cheb"] {
         fails_cleanly(
             &["spectrum", "--sigma", "10", "--method", method, "--n", "2"],
-            "resolution",
+            "invalid --n 2",
         );
     }
     fails_cleanly(
         &["spectrum", "--sigma", "10", "--method", "shoot", "--n", "50"],
-        "resolution",
+        "invalid --n 50",
     );
     fails_cleanly(
         &[
@@ -52,7 +103,11 @@ fn bad_resolution_and_count_are_rejected() {
         "eigenvalues",
     );
     fails_cleanly(&["spectrum", "--sigma", "10", "--count", "0"], "count");
-    fails_cleanly(&["spectrum", "--sigma", "10", "--method", "magic"], "unknown method");
+    // MethodKind is a clap ValueEnum: clap lists the accepted values
+    fails_cleanly(
+        &["spectrum", "--sigma", "10", "--method", "magic"],
+        "possible values: shoot, cheb, fd2, fd4",
+    );
 }
 
 #[test]
@@ -138,7 +193,7 @@ fn converge_rejects_bad_ladders_and_quantities() {
     );
     fails_cleanly(
         &["converge", "--method", "fd2", "--quantity", "sigma0", "--ladder", "2,4"],
-        "resolution",
+        "invalid --n 2",
     );
     fails_cleanly(
         &["converge", "--method", "fd2", "--quantity", "nonsense"],
@@ -310,7 +365,313 @@ fn simulate_beat_json_and_plots() {
     );
     fails_cleanly(&["simulate", "--sigma-over-sigma0", "1.3", "--periods", "1"], "periods");
     fails_cleanly(&["simulate", "--sigma-over-sigma0", "0.9", "--ns", "16"], "stable");
-    fails_cleanly(&["sweep-sim", "spirals"], "unknown sweep");
+    fails_cleanly(&["sweep-sim", "spirals"], "possible values: shapes, vcc");
     fails_cleanly(&["sweep-sim", "shapes", "--ns", "4"], "segments");
     fails_cleanly(&["sweep-sim", "shapes", "--lam-w0", "nan"], "lam");
+}
+
+/// Issue 10 item 5: bad input and usage exit 2 (not 1, the code of a failed claim).
+#[test]
+fn bad_input_exits_2() {
+    // The message is claims.rs's (`invalid --only NaN: ...` until it uses Error::InvalidText):
+    // the exit code and the id are checked here; `bad_input` once the NaN has gone.
+    let out = output(&["check", "--only", "nosuch"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.code() == Some(2) && err.contains("--only") && err.contains("'nosuch'"),
+        "{err}"
+    );
+    bad_input(
+        &["simulate", "--sigma", "40", "--scheme", "BE"],
+        &["'BE'", "--scheme", "be, bdf2"],
+    );
+    bad_input(&["spectrum", "--sigma", "1e300"], &["'1e300'", "--sigma", "[0, 10000]"]);
+    bad_input(&["spectrum", "--sigma", "nan"], &["'nan'", "--sigma", "finite"]);
+    bad_input(&["sweep-sim", "spirals"], &["'spirals'", "shapes, vcc"]);
+    bad_input(
+        &["converge", "--method", "fd2", "--quantity", "nonsense"],
+        &["nonsense"],
+    );
+}
+
+/// Issue 10 item 6: each message names the flag and the value as typed, never the
+/// library's converted quantity (lambda from lambda omega0) or an internal name.
+#[test]
+fn messages_name_the_flag_and_value_as_typed() {
+    let lam = [
+        "frequency",
+        "--beta",
+        "0.9",
+        "--sigma-over-sigma0",
+        "1.1",
+        "--lam-w0",
+        "-1",
+    ];
+    let err = bad_input(&lam, &["'-1'", "--lam-w0"]);
+    assert!(!err.contains("0.0052"), "the converted lambda leaks: {err}");
+    bad_input(&["simulate", "--sigma", "40", "--lam-w0", "-1"], &["'-1'", "--lam-w0"]);
+    bad_input(&["simulate", "--sigma", "40", "--lam", "-1"], &["'-1'", "--lam <"]);
+    bad_input(&["simulate", "--sigma", "40", "--dt", "1e300"], &["'1e300'", "--dt"]);
+    bad_input(&["simulate", "--sigma", "40", "--dt", "nan"], &["'nan'", "--dt"]);
+    // a step too coarse for the beat: named by the flag, with the period it must resolve
+    bad_input(&["simulate", "--sigma", "40", "--dt", "1e-2"], &["--dt 0.01", "period"]);
+    bad_input(&["simulate", "--sigma", "40", "--ns", "0"], &["--ns 0", "segments"]);
+    bad_input(&["simulate", "--sigma", "40", "--ks", "0"], &["'0'", "--ks"]);
+    bad_input(&["simulate", "--sigma", "40", "--ks", "1e300"], &["'1e300'", "--ks"]);
+    bad_input(&["simulate", "--sigma", "40", "--beta", "inf"], &["'inf'", "--beta"]);
+    bad_input(
+        &["simulate", "--sigma-over-sigma0", "1e300"],
+        &["--sigma-over-sigma0 1e300"],
+    );
+    bad_input(
+        &["simulate", "--sigma-over-sigma0", "-1"],
+        &["'-1'", "--sigma-over-sigma0"],
+    );
+    bad_input(
+        &["simulate", "--sigma", "40", "--ns", "16", "--periods", "99999999999"],
+        &["99999999999 periods", "--periods"],
+    );
+    bad_input(
+        &["bifurcation", "--beta", "0.1", "--lam-w0-max", "0"],
+        &["--lam-w0-max 0", "positive"],
+    );
+    bad_input(
+        &["bifurcation", "--beta", "0.1", "--lam-w0-max", "-1"],
+        &["'-1'", "--lam-w0-max"],
+    );
+    bad_input(&["bifurcation", "--beta", "0.1", "--points", "0"], &["'0'", "--points"]);
+    bad_input(
+        &["bifurcation", "--beta", "0.1", "--points", "1000000000"],
+        &["--points"],
+    );
+    bad_input(&["bifurcation", "--beta", "1"], &["--beta 1", "Newtonian"]);
+    bad_input(&["asymptotics", "--beta", "nan"], &["'nan'", "--beta"]);
+    bad_input(&["critical", "--step", "1e-300"], &["--step 1e-300", "scan points"]);
+    bad_input(&["critical", "--step", "-1"], &["'-1'", "--step"]);
+    bad_input(&["critical", "--sigma-min", "inf"], &["'inf'", "--sigma-min"]);
+    bad_input(
+        &["critical", "--sigma-min", "50", "--sigma-max", "10"],
+        &["--sigma-max 10"],
+    );
+    let f = [
+        "frequency",
+        "--beta",
+        "0.9",
+        "--sigma-over-sigma0",
+        "1.048",
+        "--lam-w0",
+        "1e300",
+    ];
+    bad_input(&f, &["'1e300'", "--lam-w0"]);
+    bad_input(
+        &[
+            "frequency",
+            "--beta",
+            "0.9",
+            "--sigma-over-sigma0",
+            "1e300",
+            "--lam-w0",
+            "1",
+        ],
+        &["--sigma-over-sigma0 1e300"],
+    );
+    bad_input(&["reference", "--bits", "0"], &["'0'", "--bits"]);
+    bad_input(&["sweep-sim", "vcc", "--c", "-1"], &["'-1'", "--c"]);
+    bad_input(&["sweep-sim", "shapes", "--lam-w0", "1,inf"], &["'inf'", "--lam-w0"]);
+    bad_input(
+        &["sweep-sim", "shapes", "--extrapolate-ns", "4"],
+        &["--extrapolate-ns 4"],
+    );
+    bad_input(&["sweep-sim", "shapes", "--dt", "0"], &["'0'", "--dt"]);
+    // a text input: the path as typed, no numeric placeholder
+    let plots = [
+        "simulate",
+        "--sigma-over-sigma0",
+        "1.3",
+        "--linear",
+        "--plot-kymograph",
+        "k.svg",
+    ];
+    bad_input(&plots, &["--plot-kymograph 'k.svg'", "settled beat"]);
+}
+
+/// Integers too large for their type, or for the method, are exit-2 errors.
+#[test]
+fn huge_integers_are_rejected() {
+    let huge = "99999999999999999999999";
+    bad_input(&["spectrum", "--sigma", "10", "--n", huge], &["--n", "too large"]);
+    bad_input(
+        &["spectrum", "--sigma", "10", "--n", "999999999999"],
+        &["--n 999999999999"],
+    );
+    bad_input(
+        &["spectrum", "--sigma", "10", "--count", "999999999999"],
+        &["--count 999999999999"],
+    );
+    bad_input(
+        &["bifurcation", "--beta", "0.1", "--points", huge],
+        &["--points", "too large"],
+    );
+    bad_input(&["simulate", "--sigma", "40", "--ns", huge], &["--ns", "too large"]);
+    bad_input(&["reference", "--bits", huge], &["--bits"]);
+    let ladder = [
+        "converge",
+        "--method",
+        "fd2",
+        "--quantity",
+        "sigma0",
+        "--ladder",
+        "100,999999999999",
+    ];
+    bad_input(&ladder, &["--n 999999999999"]);
+}
+
+/// An output path that cannot be written is an I/O error with the path, exit 2, and
+/// it comes before the computation, not after it.
+#[test]
+fn unwritable_outputs_name_the_path() {
+    let b = blocker();
+    let under = |f: &str| b.join(f).to_str().unwrap().to_string();
+    bad_input(&["check", "--report", "/"], &["/:"]);
+    bad_input(&["check", "--only", "sigma0", "--report", &under("r.md")], &["blocker"]);
+    for cmd in ["figures", "verify", "verify-sim"] {
+        let start = Instant::now();
+        bad_input(&[cmd, "--out", &under("out")], &["blocker"]);
+        assert!(
+            start.elapsed() < Duration::from_secs(5),
+            "{cmd} computed before failing"
+        );
+    }
+    bad_input(&["sweep-sim", "vcc", "--out", &under("out")], &["blocker"]);
+    bad_input(&["reference", "--out", &under("r.toml")], &["blocker"]);
+    let plot = [
+        "converge",
+        "--method",
+        "fd2",
+        "--quantity",
+        "sigma0",
+        "--ladder",
+        "50,100",
+        "--plot",
+    ];
+    bad_input(&[&plot[..], &[under("c.svg").as_str()]].concat(), &["blocker"]);
+}
+
+/// Below the exceptional point the leading viscous eigenvalue is real: the frequency
+/// comparison says so instead of printing NaN.
+#[test]
+fn frequency_without_oscillation_says_so() {
+    let (ok, out, err) = follower(&[
+        "frequency",
+        "--beta",
+        "0.9",
+        "--sigma-over-sigma0",
+        "0",
+        "--lam-w0",
+        "4",
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("no frequency") && !out.contains("NaN"), "{out}");
+}
+
+/// `| head -1`: the reader closes the pipe; the program ends without a panic.
+#[test]
+fn closed_pipe_is_not_a_panic() {
+    let mut child = command(&["bifurcation", "--beta", "0.1", "--csv", "--points", "5000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("branch,lam,"), "{first}");
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}
+
+/// Forces far beyond the paper's range (a later issue makes them work): a clear
+/// message within seconds, no hang.
+#[test]
+fn large_forces_end_quickly_with_a_message() {
+    let start = Instant::now();
+    bad_input(
+        &["spectrum", "--sigma", "2500", "--count", "6"],
+        &["--count 6", "resolves only"],
+    );
+    let out = output(&["spectrum", "--sigma", "10000", "--method", "shoot", "--count", "2"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "no convergence is exit 1: {err}");
+    assert!(err.contains("did not converge") && !err.contains("panicked"), "{err}");
+    assert!(start.elapsed() < Duration::from_secs(10));
+}
+
+/// Output names match input names: methods with their resolution as `cheb N = 24`,
+/// schemes as `be`/`bdf2`, merge directions as in the JSON.
+#[test]
+fn output_names_match_input_names() {
+    let (ok, out, err) = follower(&[
+        "spectrum", "--sigma", "40", "--method", "cheb", "--n", "24", "--count", "2",
+    ]);
+    assert!(ok && out.contains("method cheb N = 24"), "{out}{err}");
+    let (ok, out, err) = follower(&["critical", "--method", "cheb", "--sigma-max", "60"]);
+    assert!(
+        ok && out.contains("real_to_complex") && !out.contains("RealToComplex"),
+        "{out}{err}"
+    );
+    let (ok, out, err) = follower(&["critical", "--method", "cheb", "--sigma-max", "60", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(ok && v["exceptional"][0]["merge"] == "real_to_complex", "{out}{err}");
+    let (ok, out, err) = follower(&["bifurcation", "--beta", "0.5", "--points", "8"]);
+    assert!(
+        ok && out.contains("cheb N = 24") && !out.contains("Some("),
+        "{out}{err}"
+    );
+    for scheme in ["be", "bdf2"] {
+        let args = [
+            "simulate",
+            "--sigma-over-sigma0",
+            "1.3",
+            "--ns",
+            "16",
+            "--dt",
+            "1e-4",
+            "--linear",
+            "--json",
+            "--scheme",
+            scheme,
+        ];
+        let (ok, out, err) = follower(&args);
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert!(ok && v["scheme"] == scheme, "{out}{err}");
+    }
+}
+
+/// `check`: a legend of the verdicts under the table, and on exit 1 the ids of the
+/// claims not reproduced on stderr (the ids as the JSON gives them).
+#[test]
+fn check_names_the_claims_not_reproduced() {
+    let (_, json, _) = follower(&["check", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let failed: Vec<&str> = v["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["verdict"] == "not_reproduced")
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    let out = output(&["check"]);
+    let (text, err) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(text.contains("erratum = ") && text.contains("pending = "), "{text}");
+    assert!(text.ends_with('\n'));
+    assert_eq!(out.status.code(), Some(if failed.is_empty() { 0 } else { 1 }), "{err}");
+    for id in &failed {
+        assert!(err.contains(id), "{id} not on stderr: {err}");
+    }
 }

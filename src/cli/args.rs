@@ -3,7 +3,7 @@
 //! Ranges that belong to the model (beta in (0, 1], sigma in [0, SIGMA_MAX]) are the
 //! library's; the parsers repeat them only to stop the value at the flag.
 
-use follower::problem::SIGMA_MAX;
+use follower::problem::{fmt_number, SIGMA_MAX};
 
 /// Largest `lambda omega0` accepted. Past ~1e150 the quadratic of eq. ve_eig_val
 /// overflows; long before, the result equals its `lambda -> infinity` limit
@@ -33,7 +33,7 @@ fn within(s: &str, lo: f64, hi: f64, what: &str) -> Result<f64, String> {
     if (lo..=hi).contains(&x) {
         Ok(x)
     } else {
-        Err(format!("{what} must lie in [{lo}, {hi:e}]"))
+        Err(format!("{what} must lie in [{}, {}]", fmt_number(lo), fmt_number(hi)))
     }
 }
 
@@ -80,6 +80,24 @@ pub fn lam(s: &str) -> Result<f64, String> {
 /// A time step in `[DT_MIN, 1]` (the library then asks for 16 steps per period).
 pub fn dt(s: &str) -> Result<f64, String> {
     within(s, DT_MIN, 1.0, "the time step")
+}
+
+/// Largest stretching stiffness `k_s` accepted. Measured at N_s = 16, sigma = 40: the
+/// linear-phase eigenvalue is the same to 6 digits from k_s = 1e8 to 1e12, its fit
+/// residual has grown 1e4-fold at 1e14, and at 1e300 Newton's update is NaN.
+pub const KS_MAX: f64 = 1e12;
+
+/// A stretching stiffness in `(0, KS_MAX]`.
+pub fn ks(s: &str) -> Result<f64, String> {
+    let x = positive(s)?;
+    if x <= KS_MAX {
+        Ok(x)
+    } else {
+        Err(format!(
+            "the stretching stiffness k_s must lie in (0, {}]",
+            fmt_number(KS_MAX)
+        ))
+    }
 }
 
 #[cfg(test)]

@@ -77,8 +77,7 @@ impl Critical {
                 name: "step",
                 value: self.step,
                 reason: format!(
-                    "{} scan points over [{}, {}]; at most {MAX_SCAN_POINTS:e} (a step of at least {})",
-                    problem::fmt_number(points.ceil()),
+                    "{points:.1e} scan points over [{}, {}]; at most {MAX_SCAN_POINTS:e} (a step of at least {})",
                     self.sigma_min,
                     self.sigma_max,
                     problem::fmt_number((self.sigma_max - self.sigma_min) / MAX_SCAN_POINTS)

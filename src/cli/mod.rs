@@ -100,7 +100,12 @@ fn emit_json<T: Serialize>(value: &T) -> Result<(), Error> {
 
 /// The files a command wrote, one `wrote PATH` line each.
 fn emit_written(dir: &std::path::Path, files: &[String]) -> Result<(), Error> {
-    emit(&files.iter().map(|f| format!("wrote {}\n", dir.join(f).display())).collect::<String>())
+    emit(
+        &files
+            .iter()
+            .map(|f| format!("wrote {}\n", dir.join(f).display()))
+            .collect::<String>(),
+    )
 }
 
 /// A progress bar on a terminal; hidden with --json or when stderr is not a terminal.
@@ -113,4 +118,29 @@ fn progress_bar(len: usize, quiet: bool) -> ProgressBar {
         bar.set_style(style);
     }
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cli;
+    use clap::CommandFactory;
+
+    /// Every option of every subcommand says what it means (clap prints bare ones).
+    #[test]
+    fn every_option_has_a_help_line() {
+        let cli = Cli::command();
+        let mut checked = 0;
+        for sub in cli.get_subcommands() {
+            for arg in sub.get_arguments() {
+                let id = arg.get_id().as_str();
+                if id == "help" || id == "version" {
+                    continue;
+                }
+                let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+                assert!(!help.trim().is_empty(), "{} --{id} has no help line", sub.get_name());
+                checked += 1;
+            }
+        }
+        assert!(checked > 50, "{checked} options");
+    }
 }

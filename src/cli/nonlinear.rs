@@ -35,8 +35,8 @@ pub struct Simulate {
     /// Time step (dimensionless), in [1e-8, 1] and at most 1/16 of the beat period.
     #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true, value_parser = args::dt)]
     dt: f64,
-    /// Stretching penalty stiffness k_s (dimensionless), > 0.
-    #[arg(long, default_value_t = 1e4, allow_hyphen_values = true, value_parser = args::positive)]
+    /// Stretching penalty stiffness k_s (dimensionless), in (0, 1e12].
+    #[arg(long, default_value_t = 1e4, allow_hyphen_values = true, value_parser = args::ks)]
     ks: f64,
     /// Time-stepping scheme.
     #[arg(long, value_enum, default_value_t = Scheme::BackwardEuler)]
@@ -67,7 +67,11 @@ impl Simulate {
         if self.linear {
             if let Some(path) = self.plot_shapes.as_ref().or(self.plot_kymograph.as_ref()) {
                 return Err(Error::InvalidText {
-                    name: if self.plot_shapes.is_some() { "plot-shapes" } else { "plot-kymograph" },
+                    name: if self.plot_shapes.is_some() {
+                        "plot-shapes"
+                    } else {
+                        "plot-kymograph"
+                    },
                     value: path.display().to_string(),
                     reason: "shapes and kymograph need a settled beat: drop --linear".into(),
                 });
@@ -158,8 +162,8 @@ pub struct SweepSim {
     /// Time step, in [1e-8, 1] and at most 1/16 of the beat period.
     #[arg(long, default_value_t = 5e-5, allow_hyphen_values = true, value_parser = args::dt)]
     dt: f64,
-    /// Stretching penalty stiffness k_s, > 0.
-    #[arg(long, default_value_t = 1e4, allow_hyphen_values = true, value_parser = args::positive)]
+    /// Stretching penalty stiffness k_s, in (0, 1e12].
+    #[arg(long, default_value_t = 1e4, allow_hyphen_values = true, value_parser = args::ks)]
     ks: f64,
     /// Time-stepping scheme.
     #[arg(long, value_enum, default_value_t = Scheme::Bdf2)]

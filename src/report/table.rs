@@ -1,8 +1,8 @@
 //! Plain-text tables for the terminal (JSON goes straight through serde).
 
 use crate::critical::CriticalPoints;
-use crate::spectrum::Spectrum;
 use crate::critical::Merge;
+use crate::spectrum::Spectrum;
 use comfy_table::{presets::UTF8_BORDERS_ONLY, ContentArrangement, Table};
 
 fn table(header: Vec<&str>) -> Table {
