@@ -6,6 +6,7 @@ use follower::claims::Status;
 use follower::critical::{estimate_errors, find_critical, ScanOptions};
 use follower::methods::MethodKind;
 use follower::{claims, problem, reference, report, Error};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -124,7 +125,7 @@ impl Check {
         if self.json {
             emit_json(&report)?;
         } else {
-            emit(&report::claims_table(&report))?;
+            emit(&report::table::claims_table_fitted(&report, terminal_width()))?;
         }
         let failed: Vec<&str> = report
             .claims
@@ -142,6 +143,15 @@ impl Check {
         );
         Ok(ExitCode::FAILURE)
     }
+}
+
+/// The terminal's width when stdout is one (a fixed 100 columns when it reports none
+/// or an unusable one, as under `script`); `None` when piped: the full table.
+fn terminal_width() -> Option<u16> {
+    if !std::io::stdout().is_terminal() {
+        return None;
+    }
+    Some(comfy_table::Table::new().width().filter(|&w| w >= 60).unwrap_or(100))
 }
 
 #[derive(Args)]

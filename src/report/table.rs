@@ -3,7 +3,7 @@
 use crate::critical::CriticalPoints;
 use crate::critical::Merge;
 use crate::spectrum::Spectrum;
-use comfy_table::{presets::UTF8_BORDERS_ONLY, ContentArrangement, Table};
+use comfy_table::{presets::UTF8_BORDERS_ONLY, ColumnConstraint, ContentArrangement, Table};
 
 fn table(header: Vec<&str>) -> Table {
     let mut t = Table::new();
@@ -79,9 +79,8 @@ const COMPUTED_SHORT: usize = 60;
 const PRINTED_SHORT: usize = 32;
 
 /// What the verdicts mean, in one line under the table.
-pub const VERDICT_LEGEND: &str = "verdicts: reproduced = the computed value meets the printed one; erratum = the \
-     printed statement is wrong and its corrected form is reproduced; not_reproduced = the computed value disagrees; \
-     pending = needs a computation that does not exist yet";
+pub const VERDICT_LEGEND: &str = "reproduced: meets the printed value; erratum: printed statement wrong, its \
+     corrected form reproduced; not_reproduced: disagrees; pending: needs a computation not built yet";
 
 /// `text` cut at the last word boundary within `max` characters, with "..." when cut.
 fn clip_words(text: &str, max: usize) -> String {
@@ -98,19 +97,17 @@ fn computed_short(v: &crate::claims::Verdict) -> String {
     clip_words(&v.computed, COMPUTED_SHORT)
 }
 
-/// Claim, printed, computed (short form), verdict; the columns wrap to the terminal's
-/// width on a terminal, and the table is printed in full otherwise.
+/// Claim, printed, computed (short form), verdict, in full width.
 pub fn claims_table(report: &crate::claims::Report) -> String {
     claims_table_fitted(report, None)
 }
 
-/// [`claims_table`] fitted to `width` columns (`None`: the terminal's width when there
-/// is one, the full table when there is not).
+/// [`claims_table`] with its columns wrapped (at word boundaries) to fit `width`
+/// characters; `None` prints every column in full.
 pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>) -> String {
     let mut t = table(vec!["id", "printed", "computed", "verdict"]);
-    t.set_content_arrangement(ContentArrangement::Dynamic);
     if let Some(w) = width {
-        t.set_width(w);
+        t.set_content_arrangement(ContentArrangement::Dynamic).set_width(w);
     }
     for c in &report.claims {
         t.add_row(vec![
@@ -119,6 +116,12 @@ pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>) -
             computed_short(c),
             c.verdict.to_string(),
         ]);
+    }
+    // ids and verdicts are never wrapped: only the free text gives way
+    for k in [0, 3] {
+        if let Some(col) = t.column_mut(k) {
+            col.set_constraint(ColumnConstraint::ContentWidth);
+        }
     }
     let s = report.summary;
     format!(
@@ -195,4 +198,66 @@ pub fn asymptotics_table(a: &crate::asymptotics::Comparison) -> String {
         a.max_sigma_error,
         a.max_omega_error
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::{Report, Status, Summary, Verdict};
+
+    fn verdict(id: &str, computed: &str, status: Status) -> Verdict {
+        Verdict {
+            id: id.into(),
+            location: String::new(),
+            quote: String::new(),
+            printed: "sigma0 = 37.7 (the onset of beating at the critical force)".into(),
+            computed: computed.into(),
+            verdict: status,
+            methods: vec![],
+            note: String::new(),
+            expected: status,
+        }
+    }
+
+    #[test]
+    fn computed_text_is_cut_at_a_word_boundary() {
+        assert_eq!(clip_words("a short text", 60), "a short text");
+        let long = "omega(c)/omega(0): minimum 0.9316 at c = 5 ppm, 1.1316 at c = 80 ppm, above the linear analysis";
+        let short = clip_words(long, 40);
+        assert!(short.chars().count() <= 40, "{short}");
+        assert!(
+            short.ends_with("...") && long.starts_with(short.trim_end_matches("...")),
+            "{short}"
+        );
+        // the cut falls between words: the next character of the original is a space
+        let kept = short.trim_end_matches("...").len();
+        assert!(long[kept..].starts_with([' ', ',']), "{short}");
+    }
+
+    #[test]
+    fn claims_table_fits_the_width_it_is_given() {
+        let long = "simulation/linear - 1 over lambda omega0: 0: -0.016, 0.25: -0.004, 0.5: 0.012, 1: 0.035";
+        let report = Report {
+            claims: vec![
+                verdict("simulation_frequency_comparison", long, Status::Reproduced),
+                verdict("sigma0", "37.695430840318", Status::Erratum),
+            ],
+            summary: Summary {
+                reproduced: 1,
+                erratum: 1,
+                not_reproduced: 0,
+                pending: 0,
+            },
+        };
+        let text = claims_table_fitted(&report, Some(80));
+        let table_lines: Vec<&str> = text.lines().take_while(|l| !l.starts_with("reproduced:")).collect();
+        assert!(table_lines.len() > 4, "{text}");
+        for line in &table_lines {
+            assert!(line.chars().count() <= 80, "{} wide: {line}", line.chars().count());
+        }
+        assert!(text.contains(VERDICT_LEGEND) && text.ends_with("pending (details: paper_checks/REPORT.md)\n"));
+        // in full width every row is one line
+        let full = claims_table(&report);
+        assert!(full.contains("simulation_frequency_comparison") && full.contains(&clip_words(long, COMPUTED_SHORT)));
+    }
 }
