@@ -104,18 +104,20 @@ impl Simulate {
         } else {
             emit(&format!("{}\n", result.summary.describe()))?;
         }
-        if !self.linear && !(result.summary.settled && drawn) {
-            eprintln!(
-                "the beat did not settle{}",
-                if self.plot_shapes.is_some() || self.plot_kymograph.is_some() {
-                    ": no shapes or kymograph written"
-                } else {
-                    ""
-                }
-            );
-            return Ok(ExitCode::FAILURE);
+        if self.linear || (result.summary.settled && drawn) {
+            return Ok(ExitCode::SUCCESS);
         }
-        Ok(ExitCode::SUCCESS)
+        let plots = self.plot_shapes.is_some() || self.plot_kymograph.is_some();
+        eprintln!(
+            "the beat did not settle{}{}",
+            result
+                .summary
+                .unsettled_reason
+                .as_deref()
+                .map_or(String::new(), |r| format!(" ({r})")),
+            if plots { ": no shapes or kymograph written" } else { "" }
+        );
+        Ok(ExitCode::FAILURE)
     }
 
     /// Writes the requested plots of a settled beat; `false` when a plot was asked
