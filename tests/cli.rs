@@ -668,7 +668,7 @@ fn check_names_the_claims_not_reproduced() {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
     );
-    assert!(text.contains("erratum = ") && text.contains("pending = "), "{text}");
+    assert!(text.contains("erratum: ") && text.contains("pending: "), "{text}");
     assert!(text.ends_with('\n'));
     assert_eq!(out.status.code(), Some(if failed.is_empty() { 0 } else { 1 }), "{err}");
     for id in &failed {
