@@ -1,8 +1,9 @@
 //! Plain-text tables for the terminal (JSON goes straight through serde).
 
 use crate::critical::CriticalPoints;
+use crate::critical::Merge;
 use crate::spectrum::Spectrum;
-use comfy_table::{presets::UTF8_BORDERS_ONLY, Table};
+use comfy_table::{presets::UTF8_BORDERS_ONLY, ColumnConstraint, ContentArrangement, Table};
 
 fn table(header: Vec<&str>) -> Table {
     let mut t = Table::new();
@@ -10,8 +11,17 @@ fn table(header: Vec<&str>) -> Table {
     t
 }
 
-fn resolution(n: Option<usize>) -> String {
-    n.map_or("-".into(), |n| format!("N = {n}"))
+/// `cheb N = 24`, or just `shoot` for a method without a resolution.
+fn method_label(method: &str, n: Option<usize>) -> String {
+    n.map_or(method.to_string(), |n| format!("{method} N = {n}"))
+}
+
+/// The merge direction as in the JSON.
+fn merge_name(m: Merge) -> &'static str {
+    match m {
+        Merge::RealToComplex => "real_to_complex",
+        Merge::ComplexToReal => "complex_to_real",
+    }
 }
 
 fn or_dash(x: Option<f64>) -> String {
@@ -28,7 +38,7 @@ pub fn spectrum_table(s: &Spectrum) -> String {
             format!("{:.12e}", z.im),
         ]);
     }
-    format!("sigma = {}, method {} ({})\n{t}\n", s.sigma, s.method, resolution(s.n))
+    format!("sigma = {}, method {}\n{t}\n", s.sigma, method_label(&s.method, s.n))
 }
 
 /// Hopf and exceptional points with their error estimates.
@@ -50,13 +60,12 @@ pub fn critical_table(c: &CriticalPoints) -> String {
             or_dash(p.sigma_error),
             format!("{:.12}", p.eta),
             or_dash(p.eta_error),
-            format!("{:?}", p.merge),
+            merge_name(p.merge).into(),
         ]);
     }
     format!(
-        "method {} ({}), sigma in [{}, {}], scan step {}\nerror estimates: {}\n{h}\n{e}\n",
-        c.method,
-        resolution(c.n),
+        "method {}, sigma in [{}, {}], scan step {}\nerror estimates: {}\n{h}\n{e}\n",
+        method_label(&c.method, c.n),
         c.sigma_min,
         c.sigma_max,
         c.scan_step,
@@ -64,27 +73,59 @@ pub fn critical_table(c: &CriticalPoints) -> String {
     )
 }
 
-/// Claim, printed, computed, verdict.
+/// Longest computed text in the table; the full text is in the report and the JSON.
+const COMPUTED_SHORT: usize = 60;
+/// Longest printed text in the table.
+const PRINTED_SHORT: usize = 32;
+
+/// What the verdicts mean, in one line under the table.
+pub const VERDICT_LEGEND: &str = "reproduced: meets the printed value; erratum: printed statement wrong, its \
+     corrected form reproduced; not_reproduced: disagrees; pending: needs a computation not built yet";
+
+/// `text` cut at the last word boundary within `max` characters, with "..." when cut.
+fn clip_words(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(max.saturating_sub(3)).collect();
+    let cut = head.rfind(char::is_whitespace).filter(|&i| i > 0).unwrap_or(head.len());
+    format!("{}...", head[..cut].trim_end_matches([',', ';', ':', ' ']))
+}
+
+/// The short form of a claim's computed value shown in the table.
+fn computed_short(v: &crate::claims::Verdict) -> String {
+    clip_words(&v.computed, COMPUTED_SHORT)
+}
+
+/// Claim, printed, computed (short form), verdict, in full width.
 pub fn claims_table(report: &crate::claims::Report) -> String {
-    let clip = |text: &str, n: usize| {
-        if text.chars().count() > n {
-            text.chars().take(n - 3).collect::<String>() + "..."
-        } else {
-            text.to_string()
-        }
-    };
+    claims_table_fitted(report, None)
+}
+
+/// [`claims_table`] with its columns wrapped (at word boundaries) to fit `width`
+/// characters; `None` prints every column in full.
+pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>) -> String {
     let mut t = table(vec!["id", "printed", "computed", "verdict"]);
+    if let Some(w) = width {
+        t.set_content_arrangement(ContentArrangement::Dynamic).set_width(w);
+    }
     for c in &report.claims {
         t.add_row(vec![
             c.id.clone(),
-            clip(&c.printed, 32),
-            clip(&c.computed, 64),
+            clip_words(&c.printed, PRINTED_SHORT),
+            computed_short(c),
             c.verdict.to_string(),
         ]);
     }
+    // ids and verdicts are never wrapped: only the free text gives way
+    for k in [0, 3] {
+        if let Some(col) = t.column_mut(k) {
+            col.set_constraint(ColumnConstraint::ContentWidth);
+        }
+    }
     let s = report.summary;
     format!(
-        "{t}\n{} reproduced, {} errata, {} not reproduced, {} pending (details: paper_checks/REPORT.md)\n",
+        "{t}\n{VERDICT_LEGEND}\n{} reproduced, {} errata, {} not reproduced, {} pending (details: paper_checks/REPORT.md)\n",
         s.reproduced, s.erratum, s.not_reproduced, s.pending
     )
 }
@@ -157,4 +198,66 @@ pub fn asymptotics_table(a: &crate::asymptotics::Comparison) -> String {
         a.max_sigma_error,
         a.max_omega_error
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::{Report, Status, Summary, Verdict};
+
+    fn verdict(id: &str, computed: &str, status: Status) -> Verdict {
+        Verdict {
+            id: id.into(),
+            location: String::new(),
+            quote: String::new(),
+            printed: "sigma0 = 37.7 (the onset of beating at the critical force)".into(),
+            computed: computed.into(),
+            verdict: status,
+            methods: vec![],
+            note: String::new(),
+            expected: status,
+        }
+    }
+
+    #[test]
+    fn computed_text_is_cut_at_a_word_boundary() {
+        assert_eq!(clip_words("a short text", 60), "a short text");
+        let long = "omega(c)/omega(0): minimum 0.9316 at c = 5 ppm, 1.1316 at c = 80 ppm, above the linear analysis";
+        let short = clip_words(long, 40);
+        assert!(short.chars().count() <= 40, "{short}");
+        assert!(
+            short.ends_with("...") && long.starts_with(short.trim_end_matches("...")),
+            "{short}"
+        );
+        // the cut falls between words: the next character of the original is a space
+        let kept = short.trim_end_matches("...").len();
+        assert!(long[kept..].starts_with([' ', ',']), "{short}");
+    }
+
+    #[test]
+    fn claims_table_fits_the_width_it_is_given() {
+        let long = "simulation/linear - 1 over lambda omega0: 0: -0.016, 0.25: -0.004, 0.5: 0.012, 1: 0.035";
+        let report = Report {
+            claims: vec![
+                verdict("simulation_frequency_comparison", long, Status::Reproduced),
+                verdict("sigma0", "37.695430840318", Status::Erratum),
+            ],
+            summary: Summary {
+                reproduced: 1,
+                erratum: 1,
+                not_reproduced: 0,
+                pending: 0,
+            },
+        };
+        let text = claims_table_fitted(&report, Some(80));
+        let table_lines: Vec<&str> = text.lines().take_while(|l| !l.starts_with("reproduced:")).collect();
+        assert!(table_lines.len() > 4, "{text}");
+        for line in &table_lines {
+            assert!(line.chars().count() <= 80, "{} wide: {line}", line.chars().count());
+        }
+        assert!(text.contains(VERDICT_LEGEND) && text.ends_with("pending (details: paper_checks/REPORT.md)\n"));
+        // in full width every row is one line
+        let full = claims_table(&report);
+        assert!(full.contains("simulation_frequency_comparison") && full.contains(&clip_words(long, COMPUTED_SHORT)));
+    }
 }
