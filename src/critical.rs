@@ -18,7 +18,7 @@
 //! polishing strategy and the types of the critical points; the methods know nothing of them.
 
 use crate::methods::{Characteristic, Convergence, Method, MethodKind};
-use crate::problem::{finite, no_convergence, validate_sigma, validate_sigma_range, Error, Result};
+use crate::problem::{finite, fmt_number, no_convergence, validate_sigma, validate_sigma_range, Error, Result};
 use crate::roots::{newton2, Newton2Options, Residual2};
 use crate::spectrum::{is_real, serialize_complex};
 use crate::stats::line_fit;
@@ -55,6 +55,26 @@ pub enum Merge {
     /// A complex pair becomes two real eigenvalues.
     ComplexToReal,
 }
+
+impl Merge {
+    /// The name as in the JSON (`real_to_complex`, `complex_to_real`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Merge::RealToComplex => "real_to_complex",
+            Merge::ComplexToReal => "complex_to_real",
+        }
+    }
+}
+
+impl std::fmt::Display for Merge {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Most grid points a scan takes (a step of 1e-300 would ask for more points than
+/// memory holds; 1e5 points of the default range is a step of 2e-3).
+pub const MAX_SCAN_POINTS: f64 = 1e5;
 
 /// An exceptional point: a double real eigenvalue `eta` at `sigma`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -383,11 +403,16 @@ impl SpectrumScan {
     /// Computes the `count` leading eigenvalues at every grid point of `[lo, hi]`.
     pub fn compute(method: &dyn Method, (lo, hi): (f64, f64), step: f64, count: usize) -> Result<SpectrumScan> {
         let (lo, hi) = validate_sigma_range(lo, hi)?;
-        if !(step.is_finite() && step > 0.0 && step <= hi - lo) {
+        let smallest = (hi - lo) / MAX_SCAN_POINTS;
+        if !(step.is_finite() && step >= smallest && step <= hi - lo) {
             return Err(Error::InvalidParameter {
                 name: "step",
                 value: step,
-                reason: format!("must lie in (0, {}]", hi - lo),
+                reason: format!(
+                    "must lie in [{}, {}] (the range in at most {MAX_SCAN_POINTS:e} steps)",
+                    fmt_number(smallest),
+                    fmt_number(hi - lo)
+                ),
             });
         }
         let steps = ((hi - lo) / step).ceil() as usize;

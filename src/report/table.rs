@@ -1,7 +1,6 @@
 //! Plain-text tables for the terminal (JSON goes straight through serde).
 
 use crate::critical::CriticalPoints;
-use crate::critical::Merge;
 use crate::spectrum::Spectrum;
 use comfy_table::{presets::UTF8_BORDERS_ONLY, ColumnConstraint, ContentArrangement, Table};
 
@@ -14,14 +13,6 @@ fn table(header: Vec<&str>) -> Table {
 /// `cheb N = 24`, or just `shoot` for a method without a resolution.
 fn method_label(method: &str, n: Option<usize>) -> String {
     n.map_or(method.to_string(), |n| format!("{method} N = {n}"))
-}
-
-/// The merge direction as in the JSON.
-fn merge_name(m: Merge) -> &'static str {
-    match m {
-        Merge::RealToComplex => "real_to_complex",
-        Merge::ComplexToReal => "complex_to_real",
-    }
 }
 
 fn or_dash(x: Option<f64>) -> String {
@@ -60,7 +51,7 @@ pub fn critical_table(c: &CriticalPoints) -> String {
             or_dash(p.sigma_error),
             format!("{:.12}", p.eta),
             or_dash(p.eta_error),
-            merge_name(p.merge).into(),
+            p.merge.name().into(),
         ]);
     }
     format!(

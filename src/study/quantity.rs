@@ -191,7 +191,14 @@ impl FromStr for Quantity {
                     _ => return Err(bad()),
                 };
                 let sigma: f64 = sigma.parse().map_err(|_| bad())?;
-                Quantity::eigenvalue(k, sigma, part).map_err(|e| e.to_string())
+                // Said in the terms of the string the user typed (clap quotes it).
+                Quantity::eigenvalue(k, sigma, part).map_err(|e| match e {
+                    Error::InvalidParameter {
+                        name: "sigma", reason, ..
+                    } => format!("the force SIGMA after '@' {reason}"),
+                    Error::InvalidParameter { name: "k", reason, .. } => format!("K = {k}: {reason}"),
+                    e => e.to_string(),
+                })
             }
         }
     }
