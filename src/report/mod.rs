@@ -3,6 +3,7 @@
 
 pub mod beat;
 pub mod chart;
+pub mod simulation_studies;
 pub mod table;
 
 pub use table::{asymptotics_table, bifurcation_table, claims_table, critical_table, spectrum_table};
