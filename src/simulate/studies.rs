@@ -636,3 +636,35 @@ pub fn run_all(progress: &dyn Fn(&str)) -> Result<SimulationStudies> {
         ),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An exact polynomial in ds on the ds ladder's fitted rungs is recovered to the
+    /// rounding of the values: `c_p` to `K eps max|v| / ds_max^p` (the scaled problem's
+    /// error, `K` its amplification, unscaled by `ds_max^p`), with `K = 1e3` (~30 is
+    /// measured with the powers 0..3 on N_s = 48..256), and the residual to `K eps max|v|`.
+    #[test]
+    fn poly_fit_recovers_an_exact_polynomial_in_ds() {
+        let terms = [(0, 248.3), (1, 5.28), (2, -905.0), (3, 53.1)];
+        let rungs: Vec<(usize, f64)> = DS_LADDER
+            .iter()
+            .map(|&n| {
+                let ds = 1.0 / n as f64;
+                (n, terms.iter().map(|&(p, c)| c * ds.powi(p)).sum())
+            })
+            .collect();
+        let fit = poly_fit(&rungs, 48, 256, &[0, 1, 2, 3]).unwrap();
+        let (k, h, v): (f64, f64, f64) = (1e3, 1.0 / 48.0, 248.3);
+        for (&(p, c), &(q, d)) in terms.iter().zip(&fit.terms) {
+            assert_eq!(p, q);
+            let tol = k * f64::EPSILON * v / h.powi(p);
+            assert!((c - d).abs() <= tol, "ds^{p}: {d} against {c} (tolerance {tol:e})");
+        }
+        assert!(fit.rms <= k * f64::EPSILON * v, "rms {:e}", fit.rms);
+        assert_eq!(fit.limit(), fit.coefficient(0).unwrap());
+        // fewer rungs than terms is refused
+        assert!(poly_fit(&rungs, 192, 256, &[0, 1, 2]).is_err());
+    }
+}

@@ -26,7 +26,7 @@ pub fn write(s: &SimulationStudies, out: &Path) -> Result<Vec<String>> {
         chart.write(&out.join(name))?;
         files.push(name.to_string());
     }
-    problem::write_file(&out.join("STUDIES.md"), &markdown(s)?)?;
+    problem::write_file(out.join("STUDIES.md"), markdown(s)?)?;
     files.push("STUDIES.md".into());
     Ok(files)
 }
