@@ -1,7 +1,7 @@
 //! Verification studies of the nonlinear simulation (SI Sec. A), as library functions
-//! returning their numbers; `tests/simulation_convergence.rs` asserts on them and
-//! `follower verify-sim` ([`run_all`], [`write`]) reports them in
-//! `verification/simulation/STUDIES.md` with SVG charts.
+//! returning their numbers as typed results; `tests/simulation_convergence.rs` asserts
+//! on them and `follower verify-sim` ([`run_all`], then `report::simulation_studies`
+//! above this layer) reports them in `verification/simulation/STUDIES.md` with SVG charts.
 //!
 //! On the *settled beat*, the limit cycle at `sigma = 1.3 sigma0` in a viscous fluid:
 //! - [`dt_study`]: the observed order in dt of the beat's angular frequency and tip
