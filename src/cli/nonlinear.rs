@@ -241,7 +241,7 @@ impl VerifySim {
     pub fn run(self) -> Result<ExitCode, Error> {
         problem::create_dir(&self.out)?;
         let s = studies::run_all(&|name| eprintln!("running the {name} study"))?;
-        let files = studies::write(&s, &self.out)?;
+        let files = follower::report::simulation_studies::write(&s, &self.out)?;
         emit_written(&self.out, &files)?;
         Ok(ExitCode::SUCCESS)
     }
