@@ -23,7 +23,7 @@
 //! ladder is the longest).
 
 use follower::simulate::convergence::BeatRun;
-use follower::simulate::studies::{self, sigma, SETTLED_AMPLITUDE_SPREAD, SETTLED_PERIOD_SPREAD};
+use follower::simulate::studies::{self, SETTLED_AMPLITUDE_SPREAD, SETTLED_PERIOD_SPREAD};
 use follower::study::convergence::ConvergenceStudy;
 
 /// Every run of a study is on the settled beat (the library refuses others; asserted
