@@ -301,90 +301,14 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
         factorisations: 0,
         seconds: 0.0,
     };
-    let mut shapes = None;
-    let mut settled_window = None;
-    let trajectory = if linear {
-        // Skip the first period (transient of the parabola), fit the next six.
-        let t = sim.run(7.0 * period, sample_every)?;
-        // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
-        let fit = fit_growth(&t.times, &t.tip_y(), period, 6.9 * period)?;
-        summary.linear_eta = Some(fit.eta);
-        summary.relative_difference = Some((fit.eta - lsa_eta).norm() / lsa_eta.norm());
-        summary.fit_residual = Some(fit.relative_residual);
-        t
+    let (trajectory, shapes, window) = if linear {
+        (
+            record_linear_phase(&mut sim, period, sample_every, &mut summary)?,
+            None,
+            None,
+        )
     } else {
-        if lsa_eta.re <= 0.0 {
-            return Err(bad(
-                "sigma",
-                sigma,
-                format!(
-                    "the rest state is linearly stable here (Re eta = {:.4}): there is no beat to settle; use --linear \
-                     for the decay rate",
-                    lsa_eta.re
-                ),
-            ));
-        }
-        // Growth from 1e-3 to saturation takes ~ln(1e3)/Re eta; then the recorded windows.
-        let settle = 7.0 / lsa_eta.re;
-        let window = (periods as f64 + 1.5) * period;
-        let steps = (settle + window) / options.dt;
-        if steps > MAX_BEAT_STEPS {
-            return Err(bad(
-                "dt",
-                options.dt,
-                format!(
-                    "settling the beat and recording {periods} periods needs ~{steps:.1e} steps (growth rate {:.3}); \
-                     the limit is {MAX_BEAT_STEPS:e}: raise --dt, lower --periods or move away from onset",
-                    lsa_eta.re
-                ),
-            ));
-        }
-        sim.record_shapes(false);
-        let mut t = sim.run(settle, sample_every)?;
-        for attempt in 1..=SETTLE_ATTEMPTS {
-            sim.record_shapes(true);
-            let rec = sim.run(sim.time() + window, sample_every)?;
-            let w = measure_window(&rec, periods)?;
-            summary.period_spread = Some(w.beat.period_spread);
-            summary.amplitude_drift = Some(w.drift);
-            let settled = w.beat.period_spread <= SETTLED_PERIOD_SPREAD && w.drift <= SETTLED_AMPLITUDE_DRIFT;
-            if settled {
-                let p = 2.0 * PI / w.beat.omega;
-                let y = rec.tip_y();
-                let fft = fft_frequency(
-                    &rec.times,
-                    &y,
-                    w.beat.last_crossing - periods as f64 * p,
-                    w.beat.last_crossing,
-                )?;
-                let (beat_shapes, peak, strain) = beat_shapes(&rec, &w.beat, 1.0 / options.ns as f64)?;
-                summary.settled = true;
-                summary.frequency = Some(w.beat.omega);
-                summary.frequency_fft = Some(fft.omega);
-                summary.frequency_fft_resolution = Some(fft.resolution);
-                summary.tip_amplitude = Some(w.beat.amplitude);
-                summary.max_curvature = Some(peak[0]);
-                summary.max_curvature_si = Some(peak[1]);
-                summary.max_strain = Some(strain);
-                shapes = Some(beat_shapes);
-            } else if attempt == SETTLE_ATTEMPTS {
-                summary.unsettled_reason = Some(format!(
-                    "after {attempt} windows of {periods} periods: period spread {:.1e} (limit {SETTLED_PERIOD_SPREAD:e}), \
-                     amplitude drift {:.1e} (limit {SETTLED_AMPLITUDE_DRIFT:e})",
-                    w.beat.period_spread, w.drift
-                ));
-            }
-            if settled {
-                settled_window = Some(rec.clone());
-            }
-            let mut rec = rec;
-            rec.shapes = None;
-            t.append(rec);
-            if settled {
-                break;
-            }
-        }
-        t
+        beat_phase(&mut sim, period, sample_every, periods, &mut summary)?
     };
     summary.steps = trajectory.steps;
     summary.newton_iterations = trajectory.newton_iterations;
@@ -394,8 +318,118 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
         summary,
         trajectory,
         shapes,
-        window: settled_window,
+        window,
     })
+}
+
+/// The linear phase: skip the first period (the transient of the parabola), fit the
+/// growth of the next six to a damped oscillation.
+fn record_linear_phase(
+    sim: &mut Simulation,
+    period: f64,
+    sample_every: usize,
+    summary: &mut SimulationSummary,
+) -> Result<Trajectory> {
+    let t = sim.run(7.0 * period, sample_every)?;
+    // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
+    let fit = fit_growth(&t.times, &t.tip_y(), period, 6.9 * period)?;
+    summary.linear_eta = Some(fit.eta);
+    summary.relative_difference = Some((fit.eta - summary.lsa_eta).norm() / summary.lsa_eta.norm());
+    summary.fit_residual = Some(fit.relative_residual);
+    Ok(t)
+}
+
+/// The settled beat: grow from 1e-3 to saturation, then record windows of `periods`
+/// periods until one is settled ([`SETTLE_ATTEMPTS`] at most), and measure it.
+fn beat_phase(
+    sim: &mut Simulation,
+    period: f64,
+    sample_every: usize,
+    periods: usize,
+    summary: &mut SimulationSummary,
+) -> Result<(Trajectory, Option<BeatShapes>, Option<Trajectory>)> {
+    let (sigma, lsa_eta, dt) = (summary.sigma, summary.lsa_eta, summary.dt);
+    if lsa_eta.re <= 0.0 {
+        return Err(bad(
+            "sigma",
+            sigma,
+            format!(
+                "the rest state is linearly stable here (Re eta = {:.4}): there is no beat to settle; use --linear \
+                 for the decay rate",
+                lsa_eta.re
+            ),
+        ));
+    }
+    // Growth from 1e-3 to saturation takes ~ln(1e3)/Re eta; then the recorded windows.
+    let settle = 7.0 / lsa_eta.re;
+    let window = (periods as f64 + 1.5) * period;
+    let steps = (settle + window) / dt;
+    if steps > MAX_BEAT_STEPS {
+        return Err(bad(
+            "dt",
+            dt,
+            format!(
+                "settling the beat and recording {periods} periods needs ~{steps:.1e} steps (growth rate {:.3}); \
+                 the limit is {MAX_BEAT_STEPS:e}: raise --dt, lower --periods or move away from onset",
+                lsa_eta.re
+            ),
+        ));
+    }
+    sim.record_shapes(false);
+    let mut t = sim.run(settle, sample_every)?;
+    for attempt in 1..=SETTLE_ATTEMPTS {
+        sim.record_shapes(true);
+        let rec = sim.run(sim.time() + window, sample_every)?;
+        let w = measure_window(&rec, periods)?;
+        summary.period_spread = Some(w.beat.period_spread);
+        summary.amplitude_drift = Some(w.drift);
+        if w.beat.period_spread <= SETTLED_PERIOD_SPREAD && w.drift <= SETTLED_AMPLITUDE_DRIFT {
+            let shapes = record_settled_beat(&rec, &w, periods, summary)?;
+            let settled = rec.clone();
+            let mut rec = rec;
+            rec.shapes = None;
+            t.append(rec);
+            return Ok((t, Some(shapes), Some(settled)));
+        }
+        if attempt == SETTLE_ATTEMPTS {
+            summary.unsettled_reason = Some(format!(
+                "after {attempt} windows of {periods} periods: period spread {:.1e} (limit {SETTLED_PERIOD_SPREAD:e}), \
+                 amplitude drift {:.1e} (limit {SETTLED_AMPLITUDE_DRIFT:e})",
+                w.beat.period_spread, w.drift
+            ));
+        }
+        let mut rec = rec;
+        rec.shapes = None;
+        t.append(rec);
+    }
+    Ok((t, None, None))
+}
+
+/// The measurements of a settled window into the summary: frequency by crossings and
+/// by the FFT peak, amplitude, peak curvature and strain; returns the beat's shapes.
+fn record_settled_beat(
+    rec: &Trajectory,
+    w: &Window,
+    periods: usize,
+    summary: &mut SimulationSummary,
+) -> Result<BeatShapes> {
+    let p = 2.0 * PI / w.beat.omega;
+    let fft = fft_frequency(
+        &rec.times,
+        &rec.tip_y(),
+        w.beat.last_crossing - periods as f64 * p,
+        w.beat.last_crossing,
+    )?;
+    let (beat_shapes, peak, strain) = beat_shapes(rec, &w.beat, 1.0 / summary.ns as f64)?;
+    summary.settled = true;
+    summary.frequency = Some(w.beat.omega);
+    summary.frequency_fft = Some(fft.omega);
+    summary.frequency_fft_resolution = Some(fft.resolution);
+    summary.tip_amplitude = Some(w.beat.amplitude);
+    summary.max_curvature = Some(peak[0]);
+    summary.max_curvature_si = Some(peak[1]);
+    summary.max_strain = Some(strain);
+    Ok(beat_shapes)
 }
 
 /// Near-onset scaling of the settled beat (Sec. 4.2: the amplitude of a Hopf
