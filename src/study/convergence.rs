@@ -183,11 +183,14 @@ fn invalid(name: &'static str, value: f64, reason: String) -> Error {
 
 fn validate(rungs: &[(usize, f64)], reference: Option<f64>) -> Result<()> {
     if rungs.len() < 2 {
-        return Err(invalid(
-            "rungs",
-            rungs.len() as f64,
-            "a convergence study needs at least 2 rungs".into(),
-        ));
+        return Err(Error::InvalidText {
+            name: "ladder",
+            value: rungs.iter().map(|r| r.0.to_string()).collect::<Vec<_>>().join(","),
+            reason: format!(
+                "a convergence study needs at least 2 rungs with a value, got {}",
+                rungs.len()
+            ),
+        });
     }
     for (i, &(n, v)) in rungs.iter().enumerate() {
         if n == 0 {

@@ -55,7 +55,15 @@ pub fn converge(
         // the eigenvalues involved) is reported, not fatal; bad input still is.
         match cache.value(kind, n, quantity) {
             Ok(v) => rungs.push((n, v)),
-            Err(e @ (Error::InvalidParameter { .. } | Error::InvalidResolution { .. })) => return Err(e),
+            // A rung is a value of --ladder: say so (the method's own message names --n).
+            Err(Error::InvalidResolution { method, n, reason }) => {
+                return Err(Error::InvalidText {
+                    name: "ladder",
+                    value: n.to_string(),
+                    reason: format!("rung {n} for method {method}: {reason}"),
+                })
+            }
+            Err(e @ (Error::InvalidParameter { .. } | Error::InvalidText { .. })) => return Err(e),
             Err(e) => failed.push(format!("n = {n}: no value ({e})")),
         }
         progress();

@@ -243,10 +243,16 @@ pub fn method_at(kind: MethodKind, n: usize) -> Result<Box<dyn Method>> {
     match kind {
         MethodKind::Shoot => {
             let tolerance = 10f64.powi(-(n.min(300) as i32));
-            Ok(Box::new(Shooting::new(ShootingOptions {
+            let shooting = Shooting::new(ShootingOptions {
                 tolerance,
                 ..Default::default()
-            })?))
+            })
+            .map_err(|_| Error::InvalidText {
+                name: "ladder",
+                value: n.to_string(),
+                reason: format!("shooting's rungs are Newton tolerance exponents (10^-{n}); each must be at least 3"),
+            })?;
+            Ok(Box::new(shooting))
         }
         _ => kind.build(Some(n)),
     }
