@@ -19,10 +19,10 @@
 
 use crate::problem::{finite, Error, Result};
 use crate::viscoelastic::ViscousBranch;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The rheology model and the mechanical parameters of Sec. 4.3.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Rheology {
     /// Solvent viscosity (assumed 1: water, mPa s).
     pub mu_s: f64,
@@ -45,7 +45,7 @@ impl Default for Rheology {
 }
 
 /// One concentration's prediction.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Prediction {
     pub c: f64,
     pub total_viscosity: f64,

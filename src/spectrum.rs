@@ -111,6 +111,18 @@ pub fn serialize_complex_list<S: serde::Serializer>(v: &[C64], s: S) -> Result<S
     seq.end()
 }
 
+/// Reads one complex number written by [`serialize_complex`].
+pub fn deserialize_complex<'de, D: serde::Deserializer<'de>>(d: D) -> Result<C64, D::Error> {
+    let [re, im] = <[f64; 2] as serde::Deserialize>::deserialize(d)?;
+    Ok(C64::new(re, im))
+}
+
+/// Reads an optional complex number (`null` or `[re, im]`).
+pub fn deserialize_option_complex<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<C64>, D::Error> {
+    let z = <Option<[f64; 2]> as serde::Deserialize>::deserialize(d)?;
+    Ok(z.map(|[re, im]| C64::new(re, im)))
+}
+
 /// Serialises one complex number as `[re, im]`.
 pub fn serialize_complex<S: serde::Serializer>(z: &C64, s: S) -> Result<S::Ok, S::Error> {
     use serde::Serialize;

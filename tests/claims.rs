@@ -1,8 +1,9 @@
 //! Every claim of paper_checks/claims.toml is run; a verdict that differs from the
 //! one recorded there (after a careful check of the paper) fails, so a regression
-//! cannot hide. The verdict logic itself is in src/claims.rs.
+//! cannot hide. The rules are in the TOML, the computations in src/claims/scenes.rs;
+//! the committed paper_checks/REPORT.md is what `follower check` writes now.
 
-use follower::claims::{check, specs, Status};
+use follower::claims::{check, specs, Status, SHORT_WIDTH};
 use std::process::Command;
 
 #[test]
@@ -23,13 +24,7 @@ fn every_claim_reaches_its_recorded_verdict() {
     assert!(changed.is_empty(), "verdicts changed:\n{}", changed.join("\n"));
     // The one printed statement the project cannot reproduce (the simulated peak
     // curvatures of Fig. fig_shapes; see its note): recorded, so the count is exact.
-    let not_reproduced: Vec<&str> = report
-        .claims
-        .iter()
-        .filter(|c| c.verdict == Status::NotReproduced)
-        .map(|c| c.id.as_str())
-        .collect();
-    assert_eq!(not_reproduced, ["simulation_peak_curvatures"]);
+    assert_eq!(report.not_reproduced_ids(), ["simulation_peak_curvatures"]);
     // At least two printed statements do not survive a careful check.
     assert!(report.summary.erratum >= 2);
     // Every computed verdict names its methods, unless it is pending.
@@ -52,7 +47,7 @@ fn check_json_follows_the_contract_and_exits_one_on_a_claim_not_reproduced() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let claims = v["claims"].as_array().unwrap();
     for c in claims {
-        for key in ["id", "location", "quote", "printed", "computed", "verdict"] {
+        for key in ["id", "location", "quote", "printed", "computed", "short", "verdict"] {
             assert!(c[key].is_string(), "{key}");
         }
         assert!(c["methods"].is_array());
@@ -81,4 +76,29 @@ fn check_only_selects_and_rejects_unknown_ids() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown claim"));
+}
+
+/// paper_checks/REPORT.md is regenerated with `follower check --report paper_checks/REPORT.md`.
+#[test]
+fn the_committed_report_is_what_check_writes_now() {
+    let committed = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/paper_checks/REPORT.md")).unwrap();
+    let now = check(None).unwrap().to_markdown();
+    assert!(
+        committed == now,
+        "paper_checks/REPORT.md is stale: run `cargo run --release -- check --report paper_checks/REPORT.md`"
+    );
+}
+
+/// The short form of each verdict is one line of at most SHORT_WIDTH characters whose
+/// words (but a closing "...") are whole words of the short form the scene gave.
+#[test]
+fn short_forms_fit_one_line_and_end_between_words() {
+    for c in check(None).unwrap().claims {
+        let n = c.short.chars().count();
+        assert!(n > 0 && n <= SHORT_WIDTH, "{}: '{}' ({n} chars)", c.id, c.short);
+        assert!(!c.short.contains('\n'), "{}", c.id);
+        if let Some(head) = c.short.strip_suffix(" ...") {
+            assert!(!head.ends_with(' '), "{}: '{}'", c.id, c.short);
+        }
+    }
 }

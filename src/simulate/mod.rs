@@ -90,7 +90,7 @@ use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
 use crate::viscoelastic::Fluid;
 use band_lu::BandLu;
 use mechanics::{Model, StepData};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// `R = (1/2)(ln(2L/a) + 1/2)/(ln(2L/a) - 1/2)` with `L = 10`, `a = 0.15` (SI Sec. A):
 /// 0.61378...; the SI rounds it to 0.6138, the default here.
@@ -105,7 +105,7 @@ pub fn drag_ratio_si() -> f64 {
 pub const MAX_STRAIN: f64 = 0.25;
 
 /// Time-stepping scheme.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Scheme {
     /// Backward Euler (first order; the SI's scheme).
     BackwardEuler,
@@ -115,7 +115,7 @@ pub enum Scheme {
 
 /// Control length of the tip node, which divides both the energy gradient and the
 /// follower (point) force there.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum TipControl {
     /// `ds/2`: the tip node owns half a segment (the lumped-mass, trapezoidal weight).
     HalfSegment,
@@ -125,7 +125,7 @@ pub enum TipControl {
 
 /// Discretisation options. Defaults as in the SI: `ns = 100`, `dt = 1e-5`,
 /// `ks = 1e4`, `R = 0.6138`, backward Euler.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SimulationOptions {
     /// Number of segments (`>= 8`).
     pub ns: usize,

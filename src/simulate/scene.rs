@@ -11,7 +11,7 @@ use crate::problem::{Error, Result};
 use crate::spectrum::serialize_complex;
 use crate::viscoelastic::{leading_viscous, Fluid};
 use num_complex::Complex64 as C64;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Samples recorded per linear period.
@@ -39,7 +39,7 @@ pub const SETTLE_ATTEMPTS: usize = 6;
 pub const SNAPSHOTS: usize = 20;
 
 /// What a simulation measured, with the linear prediction beside it.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SimulationSummary {
     pub sigma: f64,
     pub beta: f64,
@@ -50,11 +50,17 @@ pub struct SimulationSummary {
     pub scheme: String,
     pub mode: String,
     /// The linear stability analysis: the physical viscoelastic eigenvalue of the leading mode.
-    #[serde(serialize_with = "serialize_complex")]
+    #[serde(
+        serialize_with = "serialize_complex",
+        deserialize_with = "crate::spectrum::deserialize_complex"
+    )]
     pub lsa_eta: C64,
     /// Linear mode: the measured growth rate + i angular frequency (Prony fit of the
     /// tip), its relative difference from `lsa_eta`, and the fit's relative residual.
-    #[serde(serialize_with = "serialize_option_complex")]
+    #[serde(
+        serialize_with = "serialize_option_complex",
+        deserialize_with = "crate::spectrum::deserialize_option_complex"
+    )]
     pub linear_eta: Option<C64>,
     pub relative_difference: Option<f64>,
     pub fit_residual: Option<f64>,

@@ -23,10 +23,10 @@ use crate::experiments::{Prediction, Rheology};
 use crate::problem::{Error, Result};
 use crate::viscoelastic::{leading_viscous, Fluid, ViscousBranch, ViscousCritical};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One run of a sweep: its parameters, the linear analysis and what the simulation measured.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SweepPoint {
     /// The swept parameter (`lambda omega0`, or `c` in ppm).
     pub x: f64,
@@ -43,7 +43,7 @@ pub struct SweepPoint {
 
 /// A highlighted run of Fig. fig_shapes: at the sweep's resolution (with shapes and
 /// kymograph), and extrapolated to `k_s -> infinity`, `ds -> 0`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Highlight {
     pub lam_w0: f64,
     pub at_resolution: SimulationSummary,
@@ -62,7 +62,7 @@ pub struct Highlight {
 /// inextensible onset, the amplitude itself is far from linear in `1/k_s`; its square
 /// is linear from `k_s = 1e4`, measured: ratios 10.4, 10.1 over `k_s = 1e4 ... 1e7`).
 /// Away from onset both forms are smooth and agree.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ExtrapolatedBeat {
     /// `(quantity, extrapolated value, grid correction, penalty correction)`, the
     /// corrections in the quantity's own units (for squared ones, the value's change).
@@ -81,7 +81,7 @@ impl ExtrapolatedBeat {
 pub const SHAPES_HIGHLIGHTS: [f64; 3] = [0.0, 0.75, 3.5];
 
 /// Fig. fig_shapes.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ShapesScene {
     pub beta: f64,
     pub sigma_over_sigma0: f64,
@@ -92,7 +92,7 @@ pub struct ShapesScene {
 }
 
 /// Fig. fig_vcc / fig_vcc_simlsa: the simulation and the linear analysis per concentration.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct VccScene {
     pub sigma_over_sigma0: f64,
     pub kb_over_l4: f64,
@@ -102,7 +102,7 @@ pub struct VccScene {
     pub points: Vec<VccPoint>,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct VccPoint {
     pub run: SweepPoint,
     pub lsa: Prediction,

@@ -1,0 +1,432 @@
+//! The paper's claims, checked: `follower check`, the main job.
+//!
+//! The claims are data (`paper_checks/claims.toml`, embedded at build time): an id, a
+//! short quote, where it stands, the printed statement, the *scene* that computes it
+//! ([`scenes`]) and the *rule* that judges the computed value against the printed one
+//! ([`rules`], with the one reading of the paper's "~" and "<~"). Adding a claim means
+//! adding an entry there and, only if it needs a new computation, one scene.
+
+use crate::problem::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+pub mod rules;
+pub mod scenes;
+mod simulation;
+
+pub use rules::{rounds_to_printed, Reading, Rule};
+pub use scenes::{Computed, Sample, Value};
+pub use simulation::{SHAPES_JSON, VCC_JSON};
+
+/// The claims file, embedded.
+pub const CLAIMS_TOML: &str = include_str!("../../paper_checks/claims.toml");
+
+const CLAIMS_PATH: &str = "paper_checks/claims.toml";
+
+/// One claim as written in `paper_checks/claims.toml`.
+#[derive(Debug, Clone)]
+pub struct ClaimSpec {
+    pub id: String,
+    pub location: String,
+    pub quote: String,
+    pub printed: String,
+    /// The scene that computes it (none for a pending claim).
+    pub scene: Option<String>,
+    pub rule: Rule,
+    /// How the paper's wording is read, where the rule alone does not say it.
+    pub reading: Option<String>,
+    pub sample: Option<Sample>,
+    pub needs: Option<String>,
+    /// The verdict a careful check reaches (tests fail when it changes).
+    pub expected: Status,
+}
+
+/// A claim as it stands in the TOML, before its rule is read.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawClaim {
+    id: String,
+    location: String,
+    quote: String,
+    printed: String,
+    scene: Option<String>,
+    rule: toml::Value,
+    reading: Option<String>,
+    sample: Option<Sample>,
+    needs: Option<String>,
+    expected: Status,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFile {
+    reading: Reading,
+    claim: Vec<RawClaim>,
+}
+
+/// A claims file: the reading of "~" and its claims.
+#[derive(Debug, Clone)]
+pub struct Claims {
+    pub reading: Reading,
+    pub claims: Vec<ClaimSpec>,
+}
+
+fn claim_error(id: &str, detail: impl fmt::Display) -> Error {
+    Error::data(CLAIMS_PATH, format!("claim {id}: {detail}"))
+}
+
+/// Reads a claims file; an unknown rule or scene is an [`Error::Data`] naming the claim.
+pub fn parse_claims(text: &str) -> Result<Claims> {
+    let f: RawFile = toml::from_str(text).map_err(|e| Error::data(CLAIMS_PATH, e))?;
+    let mut claims = Vec::with_capacity(f.claim.len());
+    for c in f.claim {
+        let rule: Rule = c
+            .rule
+            .try_into()
+            .map_err(|e| claim_error(&c.id, format!("rule: {e}")))?;
+        match (&rule, &c.scene) {
+            (Rule::Pending, _) if c.needs.is_none() => {
+                return Err(claim_error(&c.id, "a pending claim says what it needs"))
+            }
+            (Rule::Pending, _) => {}
+            (_, None) => return Err(claim_error(&c.id, "no scene")),
+            (_, Some(name)) if scenes::scene(name).is_none() => {
+                return Err(claim_error(&c.id, format!("unknown scene '{name}'")))
+            }
+            _ => {}
+        }
+        claims.push(ClaimSpec {
+            id: c.id,
+            location: c.location,
+            quote: c.quote,
+            printed: c.printed,
+            scene: c.scene,
+            rule,
+            reading: c.reading,
+            sample: c.sample,
+            needs: c.needs,
+            expected: c.expected,
+        });
+    }
+    Ok(Claims {
+        reading: f.reading,
+        claims,
+    })
+}
+
+/// Every claim in the file.
+pub fn specs() -> Result<Vec<ClaimSpec>> {
+    Ok(parse_claims(CLAIMS_TOML)?.claims)
+}
+
+/// The outcome of one claim.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    Reproduced,
+    /// The statement as printed is wrong; a corrected form is reproduced.
+    Erratum,
+    NotReproduced,
+    /// Needs a scene that does not exist yet.
+    Pending,
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Status::Reproduced => "reproduced",
+            Status::Erratum => "erratum",
+            Status::NotReproduced => "not_reproduced",
+            Status::Pending => "pending",
+        })
+    }
+}
+
+/// A claim with its verdict.
+#[derive(Debug, Clone, Serialize)]
+pub struct Verdict {
+    pub id: String,
+    pub location: String,
+    pub quote: String,
+    pub printed: String,
+    pub computed: String,
+    /// The primary value(s) of `computed` on one line (at most [`SHORT_WIDTH`] characters).
+    pub short: String,
+    pub verdict: Status,
+    /// The methods (and resolutions) that produced the computed values.
+    pub methods: Vec<String>,
+    /// How it was settled: the rule and its reading, the corrected form, what is needed.
+    pub note: String,
+    #[serde(skip)]
+    pub expected: Status,
+}
+
+/// Verdict counts.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct Summary {
+    pub reproduced: usize,
+    pub erratum: usize,
+    pub not_reproduced: usize,
+    pub pending: usize,
+}
+
+/// The whole check.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub claims: Vec<Verdict>,
+    pub summary: Summary,
+}
+
+/// Widest `short` form.
+pub const SHORT_WIDTH: usize = 40;
+
+/// `text` on one line in at most `width` characters, cut only between words.
+pub fn clamp_words(text: &str, width: usize) -> String {
+    let line = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    if line.chars().count() <= width {
+        return line;
+    }
+    let mut out = String::new();
+    for word in line.split(' ') {
+        let next = if out.is_empty() {
+            word.chars().count()
+        } else {
+            out.chars().count() + 1 + word.chars().count()
+        };
+        if next + 4 > width {
+            break;
+        }
+        if !out.is_empty() {
+            out.push(' ');
+        }
+        out.push_str(word);
+    }
+    let out = out.trim_end_matches([',', ';', ':']).to_string();
+    format!("{out} ...")
+}
+
+/// The status the rule gives the computed value, and what was judged, in words.
+fn judge(spec: &ClaimSpec, c: &Computed, reading: Reading) -> Result<(Status, String)> {
+    let failed: Vec<&str> = c.checks.iter().filter(|(_, ok)| !ok).map(|(w, _)| w.as_str()).collect();
+    let holds = |rule: &Rule, value: &Value| {
+        rule.holds(value, &spec.printed, reading)
+            .map_err(|e| claim_error(&spec.id, e))
+    };
+    let status = match &spec.rule {
+        _ if !failed.is_empty() => Status::NotReproduced,
+        Rule::Erratum { printed, corrected } => {
+            let (p, k) = match &c.value {
+                Value::Forms { printed, corrected } => (printed.as_ref(), corrected.as_ref()),
+                v => (v, v),
+            };
+            if holds(printed, p)? {
+                Status::Reproduced
+            } else if holds(corrected, k)? {
+                Status::Erratum
+            } else {
+                Status::NotReproduced
+            }
+        }
+        rule => {
+            if holds(rule, &c.value)? {
+                Status::Reproduced
+            } else {
+                Status::NotReproduced
+            }
+        }
+    };
+    let mut note = format!("rule: {}", spec.rule.describe(&spec.printed, reading));
+    if let Some(r) = &spec.reading {
+        note.push_str(&format!(" ({r})"));
+    }
+    if !failed.is_empty() {
+        note.push_str(&format!("; NOT FOUND: {}", failed.join(", ")));
+    }
+    let failing = match (&spec.rule, &c.value) {
+        (Rule::Erratum { .. }, _) => Vec::new(),
+        (rule, value) => rule.failing(value, &spec.printed, reading),
+    };
+    if !failing.is_empty() {
+        note.push_str(&format!("; does not hold for: {}", failing.join(", ")));
+    }
+    if !c.note.is_empty() {
+        note.push_str(&format!("; {}", c.note));
+    }
+    Ok((status, note))
+}
+
+/// One claim's verdict.
+fn run(spec: &ClaimSpec, ctx: &scenes::Context, reading: Reading) -> Result<Verdict> {
+    let verdict = |computed: String, short: String, status, methods, note| Verdict {
+        id: spec.id.clone(),
+        location: spec.location.clone(),
+        quote: spec.quote.clone(),
+        printed: spec.printed.clone(),
+        computed,
+        short,
+        verdict: status,
+        methods,
+        note,
+        expected: spec.expected,
+    };
+    let scene = match (&spec.rule, spec.scene.as_deref().and_then(scenes::scene)) {
+        (Rule::Pending, _) | (_, None) => {
+            let needs = spec.needs.as_deref().unwrap_or("a scene not built yet");
+            return Ok(verdict(
+                "-".into(),
+                "-".into(),
+                Status::Pending,
+                Vec::new(),
+                format!("needs {needs}"),
+            ));
+        }
+        (_, Some(scene)) => scene,
+    };
+    let input = scenes::Input {
+        id: &spec.id,
+        printed: &spec.printed,
+        sample: spec.sample.as_ref(),
+    };
+    let c = scene(ctx, &input)?;
+    let (status, note) = judge(spec, &c, reading)?;
+    let short = clamp_words(c.short.as_deref().unwrap_or(&c.value.short()), SHORT_WIDTH);
+    Ok(verdict(c.text, short, status, c.methods, note))
+}
+
+/// Runs every claim (or those in `only`).
+pub fn check(only: Option<&[String]>) -> Result<Report> {
+    check_claims(&parse_claims(CLAIMS_TOML)?, only)
+}
+
+/// Runs the claims of a parsed file (or those in `only`).
+pub fn check_claims(file: &Claims, only: Option<&[String]>) -> Result<Report> {
+    let specs = &file.claims;
+    if let Some(ids) = only {
+        for id in ids {
+            if !specs.iter().any(|s| &s.id == id) {
+                return Err(Error::InvalidText {
+                    name: "only",
+                    value: id.clone(),
+                    reason: "unknown claim id".into(),
+                });
+            }
+        }
+    }
+    let ctx = scenes::Context::default();
+    let mut claims = Vec::new();
+    let mut summary = Summary::default();
+    for spec in specs.iter().filter(|s| only.is_none_or(|ids| ids.contains(&s.id))) {
+        let v = run(spec, &ctx, file.reading)?;
+        match v.verdict {
+            Status::Reproduced => summary.reproduced += 1,
+            Status::Erratum => summary.erratum += 1,
+            Status::NotReproduced => summary.not_reproduced += 1,
+            Status::Pending => summary.pending += 1,
+        }
+        claims.push(v);
+    }
+    Ok(Report { claims, summary })
+}
+
+/// The verdict on one claim, by id.
+pub fn verdict(id: &str) -> Result<Verdict> {
+    let mut r = check(Some(&[id.to_string()]))?;
+    Ok(r.claims.remove(0))
+}
+
+impl Report {
+    /// The ids of the claims not reproduced, in file order.
+    pub fn not_reproduced_ids(&self) -> Vec<&str> {
+        self.claims
+            .iter()
+            .filter(|c| c.verdict == Status::NotReproduced)
+            .map(|c| c.id.as_str())
+            .collect()
+    }
+
+    /// paper_checks/REPORT.md.
+    pub fn to_markdown(&self) -> String {
+        let s = self.summary;
+        let mut md = format!(
+            "# Paper checks\n\nGenerated by `follower check --report paper_checks/REPORT.md` from `paper_checks/claims.toml`. \
+             Each claim is judged by the rule beside its printed value there, \
+             with one reading of the paper's \"~\" and \"<~\" (its `[reading]` table); the note of each claim states its rule.\n\n\
+             **{} reproduced, {} errata, {} not reproduced, {} pending.**\n\n\
+             | id | where | printed | verdict |\n|---|---|---|---|\n",
+            s.reproduced, s.erratum, s.not_reproduced, s.pending
+        );
+        for c in &self.claims {
+            md.push_str(&format!(
+                "| [{}](#{}) | {} | {} | **{}** |\n",
+                c.id, c.id, c.location, c.printed, c.verdict
+            ));
+        }
+        for c in &self.claims {
+            md.push_str(&format!(
+                "\n## {}\n\n> {}\n\n- where: {}\n- printed: {}\n- computed: {}\n- methods: {}\n- verdict: **{}**\n- {}\n",
+                c.id,
+                c.quote,
+                c.location,
+                c.printed,
+                c.computed,
+                if c.methods.is_empty() { "-".to_string() } else { c.methods.join("; ") },
+                c.verdict,
+                c.note
+            ));
+        }
+        md
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_claims_file_parses_and_ids_are_unique() {
+        let s = specs().unwrap();
+        let mut ids: Vec<&str> = s.iter().map(|c| c.id.as_str()).collect();
+        ids.sort();
+        let n = ids.len();
+        ids.dedup();
+        assert_eq!(ids.len(), n);
+    }
+
+    const ONE: &str = "[reading]\nslack_in_last_digit = 0.5\n[[claim]]\nid = \"x1\"\nlocation = \"-\"\nquote = \"-\"\n\
+                       printed = \"37.7\"\nexpected = \"reproduced\"\n";
+
+    fn data_error_naming_x1(text: &str) {
+        match parse_claims(text) {
+            Err(Error::Data { detail, .. }) => assert!(detail.contains("claim x1"), "{detail}"),
+            other => panic!("expected a data error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn unknown_rules_and_scenes_are_data_errors_naming_the_claim() {
+        data_error_naming_x1(&format!("{ONE}scene = \"sigma0\"\nrule = \"roughly\"\n"));
+        data_error_naming_x1(&format!("{ONE}scene = \"no_such_scene\"\nrule = \"rounds\"\n"));
+        data_error_naming_x1(&format!(
+            "{ONE}scene = \"sigma0\"\nrule = {{ monotone = \"sideways\" }}\n"
+        ));
+        assert!(parse_claims(&format!("{ONE}scene = \"sigma0\"\nrule = \"rounds\"\n")).is_ok());
+    }
+
+    /// A rule that does not fit its scene's value is a data error naming the claim.
+    #[test]
+    fn a_rule_that_does_not_fit_its_scene_is_a_data_error() {
+        let file = parse_claims(&format!("{ONE}scene = \"drag_ratio\"\nrule = \"property\"\n")).unwrap();
+        match check_claims(&file, None) {
+            Err(Error::Data { detail, .. }) => assert!(detail.contains("claim x1"), "{detail}"),
+            other => panic!("expected a data error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn short_forms_are_cut_between_words() {
+        assert_eq!(clamp_words("a b", 40), "a b");
+        let s = clamp_words("alpha beta gamma delta epsilon zeta eta theta iota", 20);
+        assert!(s.chars().count() <= 20, "{s}");
+        assert_eq!(s, "alpha beta gamma ...");
+    }
+}
