@@ -180,7 +180,8 @@ pub struct Report {
 /// Widest `short` form.
 pub const SHORT_WIDTH: usize = 40;
 
-/// `text` on one line in at most `width` characters, cut only between words.
+/// `text` on one line in at most `width` characters, cut only between words (a first
+/// word longer than `width` alone is cut).
 pub fn clamp_words(text: &str, width: usize) -> String {
     let line = text.split_whitespace().collect::<Vec<_>>().join(" ");
     if line.chars().count() <= width {
@@ -200,6 +201,9 @@ pub fn clamp_words(text: &str, width: usize) -> String {
             out.push(' ');
         }
         out.push_str(word);
+    }
+    if out.is_empty() {
+        return line.chars().take(width.saturating_sub(3)).collect::<String>() + "...";
     }
     let out = out.trim_end_matches([',', ';', ':']).to_string();
     format!("{out} ...")

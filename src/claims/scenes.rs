@@ -16,7 +16,8 @@ use crate::methods::shooting::Shooting;
 use crate::methods::{Method, MethodKind};
 use crate::problem::{Error, Result};
 use crate::simulate::scene::amplitude_scaling;
-use crate::simulate::{Scheme, SimulationOptions};
+use crate::simulate::studies::{amplitude_options, AMPLITUDE_EPS};
+use crate::simulate::Scheme;
 use crate::stats::SplitMix64;
 use crate::study::convergence::{analyse, KindHint};
 use crate::viscoelastic::{direct_bifurcation, Fluid, ViscousBranch};
@@ -752,7 +753,7 @@ fn three_points(ctx: &Context, _: &Input) -> Result<Computed> {
                 .join(" and ")
         ),
         &[BRANCH, "folds polished on d lambda/d De = 0"],
-        "the printed lower end 0.1749 is the computed value truncated, not rounded (minor)",
+        "the printed lower end is the computed one truncated, not rounded (minor)",
     )
     .check("two folds with three bifurcation points between them", three))
 }
@@ -983,26 +984,31 @@ fn ve_over_newtonian(ctx: &Context, _: &Input) -> Result<Computed> {
     .short(format!("1 to {:.4}, still rising", ratios[last])))
 }
 
-/// The cheapest simulation that settles an exponent at one decimal: N_s = 12,
-/// dt = 2e-4, BDF2, three forces above the discrete model's own onset.
+/// The cheapest simulation that settles an exponent at one decimal
+/// ([`amplitude_options`]: N_s = 12, dt = 2e-4, BDF2; three forces above the discrete
+/// model's own onset), the setting verification/simulation/STUDIES.md also reports.
 fn amplitude_scaling_scene(_: &Context, _: &Input) -> Result<Computed> {
-    let options = SimulationOptions {
-        ns: 12,
-        dt: 2e-4,
-        scheme: Scheme::Bdf2,
-        ..Default::default()
-    };
-    let a = amplitude_scaling(Fluid::new(1.0, 0.0)?, options, &[0.02, 0.04, 0.08], 3)?;
+    let options = amplitude_options();
+    let a = amplitude_scaling(Fluid::new(1.0, 0.0)?, options, &AMPLITUDE_EPS, 3)?;
     let amplitudes: Vec<f64> = a.runs.iter().map(|r| r.1).collect();
+    let scheme = match options.scheme {
+        Scheme::Bdf2 => "BDF2",
+        Scheme::BackwardEuler => "backward Euler",
+    };
+    let method = format!(
+        "nonlinear simulation N_s = {}, dt = {:e}, {scheme} (viscous)",
+        options.ns, options.dt
+    );
     Ok(Computed::new(
         Value::numbers(&[a.exponent]),
         format!(
-            "fitted exponent {:.4} (tip amplitudes {} at sigma/sigma_c - 1 = 0.02, 0.04, 0.08; discrete onset sigma_c = {:.4})",
+            "fitted exponent {:.4} (tip amplitudes {} at sigma/sigma_c - 1 = {}; discrete onset sigma_c = {:.4})",
             a.exponent,
             list(&amplitudes, 4),
+            list(&AMPLITUDE_EPS, 2),
             a.sigma_c
         ),
-        &["nonlinear simulation N_s = 12, dt = 2e-4, BDF2 (viscous)"],
+        &[&method],
         "sigma_c of the discrete model from its fitted linear growth rate (the penalty and the coarse grid move it off sigma0); tests/simulation.rs repeats this at N_s = 20",
     ))
 }
