@@ -1,5 +1,6 @@
 //! Plain-text tables for the terminal (JSON goes straight through serde).
 
+use crate::claims::clamp_words;
 use crate::critical::CriticalPoints;
 use crate::spectrum::Spectrum;
 use comfy_table::{presets::UTF8_BORDERS_ONLY, ColumnConstraint, ContentArrangement, Table};
@@ -64,29 +65,12 @@ pub fn critical_table(c: &CriticalPoints) -> String {
     )
 }
 
-/// Longest computed text in the table; the full text is in the report and the JSON.
-const COMPUTED_SHORT: usize = 60;
-/// Longest printed text in the table.
+/// Longest printed text in the table (the computed column shows `Verdict::short`).
 const PRINTED_SHORT: usize = 32;
 
 /// What the verdicts mean, in one line under the table.
 pub const VERDICT_LEGEND: &str = "reproduced: meets the printed value; erratum: printed statement wrong, its \
      corrected form reproduced; not_reproduced: disagrees; pending: needs a computation not built yet";
-
-/// `text` cut at the last word boundary within `max` characters, with "..." when cut.
-fn clip_words(text: &str, max: usize) -> String {
-    if text.chars().count() <= max {
-        return text.to_string();
-    }
-    let head: String = text.chars().take(max.saturating_sub(3)).collect();
-    let cut = head.rfind(char::is_whitespace).filter(|&i| i > 0).unwrap_or(head.len());
-    format!("{}...", head[..cut].trim_end_matches([',', ';', ':', ' ']))
-}
-
-/// The short form of a claim's computed value shown in the table.
-fn computed_short(v: &crate::claims::Verdict) -> String {
-    clip_words(&v.computed, COMPUTED_SHORT)
-}
 
 /// Claim, printed, computed (short form), verdict, in full width.
 pub fn claims_table(report: &crate::claims::Report) -> String {
@@ -103,8 +87,8 @@ pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>) -
     for c in &report.claims {
         t.add_row(vec![
             c.id.clone(),
-            clip_words(&c.printed, PRINTED_SHORT),
-            computed_short(c),
+            clamp_words(&c.printed, PRINTED_SHORT),
+            c.short.clone(),
             c.verdict.to_string(),
         ]);
     }
@@ -203,26 +187,12 @@ mod tests {
             quote: String::new(),
             printed: "sigma0 = 37.7 (the onset of beating at the critical force)".into(),
             computed: computed.into(),
+            short: clamp_words(computed, crate::claims::SHORT_WIDTH),
             verdict: status,
             methods: vec![],
             note: String::new(),
             expected: status,
         }
-    }
-
-    #[test]
-    fn computed_text_is_cut_at_a_word_boundary() {
-        assert_eq!(clip_words("a short text", 60), "a short text");
-        let long = "omega(c)/omega(0): minimum 0.9316 at c = 5 ppm, 1.1316 at c = 80 ppm, above the linear analysis";
-        let short = clip_words(long, 40);
-        assert!(short.chars().count() <= 40, "{short}");
-        assert!(
-            short.ends_with("...") && long.starts_with(short.trim_end_matches("...")),
-            "{short}"
-        );
-        // the cut falls between words: the next character of the original is a space
-        let kept = short.trim_end_matches("...").len();
-        assert!(long[kept..].starts_with([' ', ',']), "{short}");
     }
 
     #[test]
@@ -249,6 +219,9 @@ mod tests {
         assert!(text.contains(VERDICT_LEGEND) && text.ends_with("pending (details: paper_checks/REPORT.md)\n"));
         // in full width every row is one line
         let full = claims_table(&report);
-        assert!(full.contains("simulation_frequency_comparison") && full.contains(&clip_words(long, COMPUTED_SHORT)));
+        assert!(
+            full.contains("simulation_frequency_comparison")
+                && full.contains(&clamp_words(long, crate::claims::SHORT_WIDTH))
+        );
     }
 }

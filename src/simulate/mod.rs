@@ -90,7 +90,7 @@ use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
 use crate::viscoelastic::Fluid;
 use band_lu::BandLu;
 use mechanics::{Model, StepData};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The drag ratio as the SI prints it (rounded from [`drag_ratio_si`]): the default of
 /// [`SimulationOptions::r`] and the one value used wherever the SI's filament is meant.
@@ -109,7 +109,7 @@ pub fn drag_ratio_si() -> f64 {
 pub const MAX_STRAIN: f64 = 0.25;
 
 /// Time-stepping scheme, named as on the command line (`be`, `bdf2`) in JSON too.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 pub enum Scheme {
     /// Backward Euler (first order; the SI's scheme).
     #[serde(rename = "be")]
@@ -133,7 +133,7 @@ impl Scheme {
 
 /// Control length of the tip node, which divides both the energy gradient and the
 /// follower (point) force there.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum TipControl {
     /// `ds/2`: the tip node owns half a segment (the lumped-mass, trapezoidal weight).
     HalfSegment,
@@ -143,7 +143,7 @@ pub enum TipControl {
 
 /// Discretisation options. Defaults as in the SI: `ns = 100`, `dt = 1e-5`,
 /// `ks = 1e4`, `R = 0.6138`, backward Euler.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SimulationOptions {
     /// Number of segments (`>= 8`).
     pub ns: usize,
