@@ -1,29 +1,29 @@
 //! The paper's figures of Sec. 3 and 4.1, redrawn from the linear analysis
-//! (`follower figures`): SVG charts, and CSV files for the colour fields the chart
-//! module does not draw (Fig. fig_vbeta (b, c), Fig. secondroot (a, c)).
+//! (`follower figures`): SVG charts, the colour fields of Fig. fig_vbeta (b, c) and
+//! Fig. secondroot (a, c) as heat maps with their data as CSV beside them, and a
+//! gallery page.
 //!
 //! Every curve is evaluated through the one viscous interpolant
 //! ([`ViscousBranch`]) and the algebraic map: no re-discretisation per point.
 
 use crate::asymptotics::Asymptotics;
-use crate::problem::{Error, Result};
-use crate::report::chart::{line_chart, Axes, Series, SeriesStyle};
-use crate::viscoelastic::{BifurcationCurve, Fluid, ViscousBranch};
-use plotters::style::RGBColor;
+use crate::critical::SpectrumScan;
+use crate::problem::{write_file, Result};
+use crate::report::chart::{heat_map, line_chart, Axes, Chart, ColorMap, HeatMap, RGBColor, Series, SeriesStyle};
+use crate::viscoelastic::{BifurcationCurve, BifurcationPoint, Fluid, ViscousBranch};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 const RED: RGBColor = RGBColor(0xd6, 0x27, 0x28);
+const BLUE: RGBColor = RGBColor(0x1f, 0x77, 0xb4);
+const DARK: RGBColor = RGBColor(0x22, 0x22, 0x22);
+const GREY: RGBColor = RGBColor(0x99, 0x99, 0x99);
 
 fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n).map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64)).collect()
 }
 
-fn curve_series(
-    curve: &BifurcationCurve,
-    label: &str,
-    pick: impl Fn(&crate::viscoelastic::BifurcationPoint) -> (f64, f64),
-) -> Series {
+fn curve_series(curve: &BifurcationCurve, label: &str, pick: impl Fn(&BifurcationPoint) -> (f64, f64)) -> Series {
     // Points sorted by De trace the whole curve once, folds included.
     let mut pts: Vec<_> = curve.branches.iter().flatten().copied().collect();
     pts.sort_by(|a, b| a.de.total_cmp(&b.de));
@@ -31,30 +31,52 @@ fn curve_series(
     Series::new(label, pts.iter().map(pick).collect()).with_style(SeriesStyle::Line)
 }
 
-fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|e| Error::io(&path, e))
+/// The files of one `follower figures` run, in the order written.
+struct Figures {
+    out: PathBuf,
+    files: Vec<String>,
+}
+
+impl Figures {
+    fn chart(&mut self, name: &str, chart: Chart) -> Result<()> {
+        chart.write(&self.out.join(name))?;
+        self.files.push(name.to_string());
+        Ok(())
+    }
+
+    fn text(&mut self, name: &str, text: &str) -> Result<()> {
+        write_file(self.out.join(name), text)?;
+        self.files.push(name.to_string());
+        Ok(())
+    }
 }
 
 /// Writes every figure under `out`; returns the files written.
 pub fn write_all(out: &Path) -> Result<Vec<String>> {
-    std::fs::create_dir_all(out).map_err(|e| Error::io(&out, e))?;
+    crate::problem::create_dir(out)?;
     let branch = ViscousBranch::default_branch()?;
-    let asym = Asymptotics::new(branch.critical);
-    let c = branch.critical;
-    let mut files = Vec::new();
-    let mut csvs: Vec<(String, String)> = Vec::new();
-    let mut save = |name: &str, chart: crate::report::chart::Chart| -> Result<()> {
-        chart.write(&out.join(name))?;
-        files.push(name.to_string());
-        Ok(())
+    let mut figures = Figures {
+        out: out.to_path_buf(),
+        files: Vec::new(),
     };
+    viscous_eig(&mut figures)?;
+    asym_sigma_freq(&branch, &mut figures)?;
+    bif_loc(&branch, &mut figures)?;
+    bif_freq_de_and_de0(&branch, &mut figures)?;
+    fig_vbeta(&branch, &mut figures)?;
+    secondroot(&branch, &mut figures)?;
+    let page = gallery(&figures.files);
+    figures.text("GALLERY.md", &page)?;
+    Ok(figures.files)
+}
 
-    // Fig. viscous_eig (a, b, c): one cheb spectrum per sigma on [0, 200].
+/// Fig. viscous_eig (a, b, c): one cheb spectrum per sigma on [0, 200], and the two
+/// Hopf points (from shooting) where a pair's real part changes sign.
+fn viscous_eig(figures: &mut Figures) -> Result<()> {
     let cheb = crate::methods::MethodKind::Cheb.build(None)?;
+    let scan = SpectrumScan::compute(cheb.as_ref(), (0.0, 200.0), 0.5, 4)?;
     let (mut re, mut im, mut real_pts, mut pair_pts) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for i in 0..=400 {
-        let sigma = 0.5 * i as f64;
-        let e = cheb.spectrum(sigma, 4)?.eigenvalues;
+    for (sigma, e) in scan.points() {
         re.push((sigma, e[0].re));
         im.push((sigma, e[0].im.abs()));
         for z in e.iter().filter(|z| z.im >= 0.0) {
@@ -68,27 +90,24 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
     let shoot = crate::methods::shooting::Shooting::default();
     let [(s0, w0), (s1, w1)] = crate::critical::HOPF_SEEDS;
     let hopf = [shoot.hopf_point(s0, w0)?, shoot.hopf_point(s1, w1)?];
-    save(
+    let line = |title: &str, y: &str, pts| {
+        let series = vec![Series::new("cheb N = 24", pts).with_style(SeriesStyle::Line)];
+        line_chart(title, "sigma", y, Axes::Linear, series)
+    };
+    figures.chart(
         "viscous_eig_a.svg",
-        line_chart(
-            "Re of the leading viscous eigenvalue",
-            "sigma",
-            "Re eta_v",
-            Axes::Linear,
-            vec![Series::new("cheb N = 24", re).with_style(SeriesStyle::Line)],
-        ),
+        line("Re of the leading viscous eigenvalue", "Re eta_v", re),
     )?;
-    save(
+    figures.chart(
         "viscous_eig_b.svg",
-        line_chart(
-            "Im of the leading viscous eigenvalue",
-            "sigma",
-            "Im eta_v",
-            Axes::Linear,
-            vec![Series::new("cheb N = 24", im).with_style(SeriesStyle::Line)],
-        ),
+        line("Im of the leading viscous eigenvalue", "Im eta_v", im),
     )?;
-    save(
+    let markers = |label: &str, pts, color| {
+        Series::new(label, pts)
+            .with_style(SeriesStyle::Markers)
+            .with_color(color)
+    };
+    figures.chart(
         "viscous_eig_c.svg",
         line_chart(
             "Re of the four leading viscous eigenvalues",
@@ -96,21 +115,23 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
             "Re eta_v",
             Axes::Linear,
             vec![
-                Series::new("real eigenvalues", real_pts)
-                    .with_style(SeriesStyle::Markers)
-                    .with_color(RGBColor(0x1f, 0x77, 0xb4)),
-                Series::new("complex pairs", pair_pts)
-                    .with_style(SeriesStyle::Markers)
-                    .with_color(RGBColor(0x22, 0x22, 0x22)),
-                Series::new("Re changes sign (Hopf)", hopf.iter().map(|h| (h.sigma, 0.0)).collect())
-                    .with_style(SeriesStyle::Markers)
-                    .with_color(RED),
+                markers("real eigenvalues", real_pts, BLUE),
+                markers("complex pairs", pair_pts, DARK),
+                markers(
+                    "Re changes sign (Hopf)",
+                    hopf.iter().map(|h| (h.sigma, 0.0)).collect(),
+                    RED,
+                ),
             ],
         ),
-    )?;
+    )
+}
 
-    // Fig. asym_sigma_freq: beta = 0.95, numerical against asymptotic, and the two
-    // bifurcation points at sigma = 1.01 sigma0 (two roots De of g(De) = r(sigma)).
+/// Fig. asym_sigma_freq: beta = 0.95, numerical against asymptotic, and the two
+/// bifurcation points at sigma = 1.01 sigma0 (two roots De of g(De) = r(sigma)).
+fn asym_sigma_freq(branch: &ViscousBranch, figures: &mut Figures) -> Result<()> {
+    let c = branch.critical;
+    let asym = Asymptotics::new(c);
     let beta = 0.95;
     let curve = branch.curve(beta, 100.0, 300)?;
     let grid = log_grid(1e-2, 100.0, 200);
@@ -123,46 +144,47 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
         .iter()
         .map(|&l| Ok((l, asym.omega_small_polymer(beta, l)? / c.omega0)))
         .collect::<Result<_>>()?;
-    save(
-        "asym_sigma_freq_a.svg",
-        line_chart(
-            "critical force, beta = 0.95",
-            "lambda omega0",
+    type Pick = fn(&BifurcationPoint) -> f64;
+    let panels: [(&str, &str, &str, Pick, Vec<(f64, f64)>); 2] = [
+        (
+            "a",
+            "critical force",
             "sigma / sigma0",
-            Axes::SemiLogX,
-            vec![
-                curve_series(&curve, "numerical", |p| (p.lam_w0, p.sigma_over_sigma0)),
-                Series::new("asymptotic (beta -> 1)", sigma_asym).with_style(SeriesStyle::Line),
-                Series::new(
-                    "sigma = 1.01 sigma0",
-                    dots.iter().map(|p| (p.lam_w0, p.sigma_over_sigma0)).collect(),
-                )
-                .with_style(SeriesStyle::Markers)
-                .with_color(RED),
-            ],
+            |p| p.sigma_over_sigma0,
+            sigma_asym,
         ),
-    )?;
-    save(
-        "asym_sigma_freq_b.svg",
-        line_chart(
-            "emergent frequency, beta = 0.95",
-            "lambda omega0",
+        (
+            "b",
+            "emergent frequency",
             "omega / omega0",
+            |p| p.omega_over_omega0,
+            omega_asym,
+        ),
+    ];
+    for (panel, what, y, pick, asymptotic) in panels {
+        let chart = line_chart(
+            format!("{what}, beta = 0.95"),
+            "lambda omega0",
+            y,
             Axes::SemiLogX,
             vec![
-                curve_series(&curve, "numerical", |p| (p.lam_w0, p.omega_over_omega0)),
-                Series::new("asymptotic (beta -> 1)", omega_asym).with_style(SeriesStyle::Line),
+                curve_series(&curve, "numerical", |p| (p.lam_w0, pick(p))),
+                Series::new("asymptotic (beta -> 1)", asymptotic).with_style(SeriesStyle::Line),
                 Series::new(
                     "sigma = 1.01 sigma0",
-                    dots.iter().map(|p| (p.lam_w0, p.omega_over_omega0)).collect(),
+                    dots.iter().map(|p| (p.lam_w0, pick(p))).collect(),
                 )
                 .with_style(SeriesStyle::Markers)
                 .with_color(RED),
             ],
-        ),
-    )?;
+        );
+        figures.chart(&format!("asym_sigma_freq_{panel}.svg"), chart)?;
+    }
+    Ok(())
+}
 
-    // Fig. bif_loc: beta = 0.1 ... 0.9, and the beta = 0.1 inset with its folds.
+/// Fig. bif_loc: beta = 0.1 ... 0.9, and the beta = 0.1 inset with its folds.
+fn bif_loc(branch: &ViscousBranch, figures: &mut Figures) -> Result<()> {
     let curves: Vec<BifurcationCurve> = (1..=9)
         .map(|k| branch.curve(k as f64 / 10.0, 10.0, 300))
         .collect::<Result<_>>()?;
@@ -174,7 +196,7 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
             })
         })
         .collect();
-    save(
+    figures.chart(
         "bif_loc.svg",
         line_chart(
             "bifurcation location",
@@ -197,40 +219,103 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
         .iter()
         .map(|f| (f.lam_w0, format!("fold {:.4}", f.lam_w0)))
         .collect();
-    save("bif_loc_inset.svg", chart)?;
+    figures.chart("bif_loc_inset.svg", chart)
+}
 
-    // Fig. bif_freq_de_and_de0: against lambda omega0 and against De.
+/// Fig. bif_freq_de_and_de0: the bifurcation against lambda omega0 and against De.
+fn bif_freq_de_and_de0(branch: &ViscousBranch, figures: &mut Figures) -> Result<()> {
+    type Pick = fn(&BifurcationPoint) -> f64;
+    let quantities: [(&str, &str, Pick); 2] = [
+        ("sigma", "sigma / sigma0", |p| p.sigma_over_sigma0),
+        ("omega", "omega / omega0", |p| p.omega_over_omega0),
+    ];
     for beta in [0.5, 0.1] {
         let cv = branch.curve(beta, 100.0, 400)?;
-        for (what, label, pick) in [
-            (
-                "sigma",
-                "sigma / sigma0",
-                (|p: &crate::viscoelastic::BifurcationPoint| p.sigma_over_sigma0) as fn(&_) -> f64,
-            ),
-            (
-                "omega",
-                "omega / omega0",
-                |p: &crate::viscoelastic::BifurcationPoint| p.omega_over_omega0,
-            ),
-        ] {
-            save(
-                &format!("bif_freq_de_and_de0_{what}_beta{beta}.svg"),
-                line_chart(
-                    format!("{label} at the bifurcation, beta = {beta}"),
-                    "lambda omega0 (red) or De = lambda omega (blue)",
-                    label,
-                    Axes::SemiLogX,
-                    vec![
-                        curve_series(&cv, "against lambda omega0", |p| (p.lam_w0, pick(p))).with_color(RED),
-                        curve_series(&cv, "against De", |p| (p.de, pick(p))).with_color(RGBColor(0x1f, 0x77, 0xb4)),
-                    ],
-                ),
-            )?;
+        for (what, label, pick) in quantities {
+            let chart = line_chart(
+                format!("{label} at the bifurcation, beta = {beta}"),
+                "lambda omega0 (red) or De = lambda omega (blue)",
+                label,
+                Axes::SemiLogX,
+                vec![
+                    curve_series(&cv, "against lambda omega0", |p| (p.lam_w0, pick(p))).with_color(RED),
+                    curve_series(&cv, "against De", |p| (p.de, pick(p))).with_color(BLUE),
+                ],
+            );
+            figures.chart(&format!("bif_freq_de_and_de0_{what}_beta{beta}.svg"), chart)?;
         }
     }
+    Ok(())
+}
 
-    // Fig. fig_vbeta (a): frequency at a force 1% above each beta's maximum critical force.
+/// A colour field sampled at the nodes `xs` (log-spaced) by `ys` (uniform):
+/// `values[j][i]` at `(xs[i], ys[j])`.
+struct Field<'a> {
+    xs: &'a [f64],
+    ys: &'a [f64],
+    values: Vec<Vec<f64>>,
+}
+
+impl Field<'_> {
+    /// The field as a heat map on a semi-log-x chart, each cell centred on its node,
+    /// the colour bar spanning the field's range, and the bifurcation location
+    /// (and any other curves) over it, kept within the field.
+    fn chart(&self, title: String, y_label: &str, value_label: &str, curves: Vec<Series>) -> Chart {
+        let (nx, ny) = (self.xs.len(), self.ys.len());
+        let half_ratio = (self.xs[nx - 1] / self.xs[0]).powf(0.5 / (nx - 1) as f64);
+        let half_step = 0.5 * (self.ys[ny - 1] - self.ys[0]) / (ny - 1) as f64;
+        let x_range = (self.xs[0] / half_ratio, self.xs[nx - 1] * half_ratio);
+        let y_range = (self.ys[0] - half_step, self.ys[ny - 1] + half_step);
+        let (lo, hi) = self
+            .values
+            .iter()
+            .flatten()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let inside = |&(x, y): &(f64, f64)| x >= x_range.0 && x <= x_range.1 && y >= y_range.0 && y <= y_range.1;
+        let heat = HeatMap {
+            x_range,
+            y_range,
+            values: self.values.clone(),
+            value_label: value_label.into(),
+            value_range: (lo, hi),
+            colors: ColorMap::Sequential,
+        };
+        let mut chart = heat_map(title, "lambda omega0", y_label, heat);
+        chart.axes = Axes::SemiLogX;
+        chart.series = curves
+            .into_iter()
+            .map(|mut s| {
+                s.points.retain(inside);
+                s
+            })
+            .collect();
+        chart
+    }
+
+    /// `x,y,value..` rows, x outer, y inner (the CSV beside the heat map).
+    fn csv(&self, header: &str, row: impl Fn(usize, usize) -> String) -> String {
+        let mut csv = format!("{header}\n");
+        for i in 0..self.xs.len() {
+            for j in 0..self.ys.len() {
+                let _ = writeln!(csv, "{},{},{}", self.xs[i], self.ys[j], row(i, j));
+            }
+        }
+        csv
+    }
+}
+
+/// The bifurcation location of `beta` in the (lambda omega0, sigma/sigma0) plane, black.
+fn bifurcation_line(branch: &ViscousBranch, beta: f64, lam_w0_max: f64) -> Result<Series> {
+    let curve = branch.curve(beta, lam_w0_max, 300)?;
+    Ok(curve_series(&curve, "bifurcation", |p| (p.lam_w0, p.sigma_over_sigma0)).with_color(DARK))
+}
+
+/// Fig. fig_vbeta (a): frequency at a force 1% above each beta's maximum critical
+/// force; (b, c): the frequency over the (lambda omega0, sigma/sigma0) plane for
+/// beta = 0.9 and 0.5, with that force dashed.
+fn fig_vbeta(branch: &ViscousBranch, figures: &mut Figures) -> Result<()> {
+    let c = branch.critical;
     let grid = log_grid(1e-2, 10.0, 120);
     let mut series = Vec::new();
     for k in 5..=9 {
@@ -242,7 +327,7 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
             .collect::<Result<Vec<_>>>()?;
         series.push(Series::new(format!("beta = {beta:.1}"), pts).with_style(SeriesStyle::Line));
     }
-    save(
+    figures.chart(
         "fig_vbeta_a.svg",
         line_chart(
             "frequency at 1.01 x max critical force",
@@ -252,52 +337,98 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
             series,
         ),
     )?;
-    // Fig. fig_vbeta (b, c): the (lambda omega0, sigma/sigma0) field as CSV.
-    for beta in [0.9, 0.5] {
-        let mut csv = String::from("lam_w0,sigma_over_sigma0,omega_over_omega0,omega_ve_over_omega_v,unstable\n");
-        for &l in &log_grid(1e-2, 10.0, 60) {
-            for j in 0..=40 {
-                let r = 1.0 + 0.5 * j as f64 / 40.0;
-                let f = branch.fixed_force(beta, r * c.sigma0, l)?;
-                let _ = writeln!(csv, "{l},{r},{},{},{}", f.omega_over_omega0, f.omega_ratio, f.unstable);
-            }
-        }
-        let name = format!("fig_vbeta_field_beta{beta}.csv");
-        csvs.push((name, csv));
+    let xs = log_grid(1e-2, 10.0, 60);
+    let ys: Vec<f64> = (0..=40).map(|j| 1.0 + 0.5 * j as f64 / 40.0).collect();
+    for (panel, beta) in [("b", 0.9), ("c", 0.5)] {
+        let points = xs
+            .iter()
+            .map(|&l| ys.iter().map(|&r| branch.fixed_force(beta, r * c.sigma0, l)).collect())
+            .collect::<Result<Vec<Vec<_>>>>()?;
+        let values = (0..ys.len())
+            .map(|j| (0..xs.len()).map(|i| points[i][j].omega_over_omega0).collect())
+            .collect();
+        let field = Field {
+            xs: &xs,
+            ys: &ys,
+            values,
+        };
+        let force = 1.01 * branch.peak(beta)?.sigma / c.sigma0;
+        let dashed = Series::new("1.01 x max critical force (a)", vec![(xs[0], force), (xs[59], force)])
+            .with_style(SeriesStyle::Line)
+            .with_color(GREY);
+        let chart = field.chart(
+            format!("frequency, beta = {beta}"),
+            "sigma / sigma0",
+            "omega / omega0",
+            vec![bifurcation_line(branch, beta, 10.0)?, dashed],
+        );
+        figures.chart(&format!("fig_vbeta_{panel}.svg"), chart)?;
+        let csv = field.csv(
+            "lam_w0,sigma_over_sigma0,omega_over_omega0,omega_ve_over_omega_v,unstable",
+            |i, j| {
+                let f = &points[i][j];
+                format!("{},{},{}", f.omega_over_omega0, f.omega_ratio, f.unstable)
+            },
+        );
+        figures.text(&format!("fig_vbeta_field_beta{beta}.csv"), &csv)?;
     }
+    Ok(())
+}
 
-    // Fig. secondroot (b, d): lambda Re(second root) at sigma = 2 sigma0; (a, c) as CSV.
+/// `lambda Re` of the second viscoelastic root at `sigma` (-> -1/beta as lambda -> 0,
+/// -> -1 as lambda -> inf).
+fn lambda_second_root(branch: &ViscousBranch, beta: f64, lam_w0: f64, sigma: f64) -> Result<f64> {
+    let lam = lam_w0 / branch.critical.omega0;
+    let second = Fluid::new(beta, lam)?
+        .to_viscoelastic(branch.eval(sigma)?.0)
+        .second
+        .expect("lambda > 0");
+    Ok(lam * second.re)
+}
+
+/// Fig. secondroot (b, d): lambda Re(second root) at sigma = 2 sigma0 for beta = 0.9,
+/// 0.1; (a, c): over the (lambda omega0, sigma/sigma0) plane up to the second crossing.
+fn secondroot(branch: &ViscousBranch, figures: &mut Figures) -> Result<()> {
+    let c = branch.critical;
     let mut series = Vec::new();
     for beta in [0.9, 0.1] {
-        let eta_v = branch.eval(2.0 * c.sigma0)?.0;
         let pts = log_grid(1e-3, 1e3, 150)
             .iter()
-            .map(|&l| {
-                let lam = l / c.omega0;
-                let second = Fluid::new(beta, lam)?
-                    .to_viscoelastic(eta_v)
-                    .second
-                    .expect("lambda > 0");
-                Ok((l, lam * second.re))
-            })
+            .map(|&l| Ok((l, lambda_second_root(branch, beta, l, 2.0 * c.sigma0)?)))
             .collect::<Result<Vec<_>>>()?;
         series.push(Series::new(format!("beta = {beta}"), pts).with_style(SeriesStyle::Line));
-        let mut csv = String::from("lam_w0,sigma_over_sigma0,lambda_re_second_root\n");
-        for &l in &log_grid(1e-3, 1e3, 60) {
-            for j in 0..=40 {
-                let r = 1.0 + (c.sigma1 / c.sigma0 - 1.0) * j as f64 / 40.0;
-                let lam = l / c.omega0;
-                let s = Fluid::new(beta, lam)?
-                    .to_viscoelastic(branch.eval(r * c.sigma0)?.0)
-                    .second
-                    .expect("lambda > 0");
-                let _ = writeln!(csv, "{l},{r},{}", lam * s.re);
-            }
-        }
-        let name = format!("secondroot_field_beta{beta}.csv");
-        csvs.push((name, csv));
     }
-    save(
+    let xs = log_grid(1e-3, 1e3, 60);
+    let ys: Vec<f64> = (0..=40)
+        .map(|j| 1.0 + (c.sigma1 / c.sigma0 - 1.0) * j as f64 / 40.0)
+        .collect();
+    for (panel, beta) in [("a", 0.9), ("c", 0.1)] {
+        let values = ys
+            .iter()
+            .map(|&r| {
+                xs.iter()
+                    .map(|&l| lambda_second_root(branch, beta, l, r * c.sigma0))
+                    .collect()
+            })
+            .collect::<Result<Vec<Vec<f64>>>>()?;
+        let field = Field {
+            xs: &xs,
+            ys: &ys,
+            values,
+        };
+        let chart = field.chart(
+            format!("second viscoelastic root, beta = {beta}"),
+            "sigma / sigma0",
+            "lambda Re(eta_ve, second root)",
+            vec![bifurcation_line(branch, beta, 1e3)?],
+        );
+        figures.chart(&format!("secondroot_{panel}.svg"), chart)?;
+        let csv = field.csv("lam_w0,sigma_over_sigma0,lambda_re_second_root", |i, j| {
+            field.values[j][i].to_string()
+        });
+        figures.text(&format!("secondroot_field_beta{beta}.csv"), &csv)?;
+    }
+    figures.chart(
         "secondroot.svg",
         line_chart(
             "second viscoelastic root at sigma = 2 sigma0 (-> -1/beta as lambda -> 0, -> -1 as lambda -> inf)",
@@ -306,14 +437,7 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
             Axes::SemiLogX,
             series,
         ),
-    )?;
-    for (name, csv) in csvs {
-        write_text(&out.join(&name), &csv)?;
-        files.push(name);
-    }
-    write_text(&out.join("GALLERY.md"), &gallery(&files))?;
-    files.push("GALLERY.md".into());
-    Ok(files)
+    )
 }
 
 /// The paper's caption (abridged) for each regenerated figure.
@@ -329,8 +453,12 @@ const CAPTIONS: &[(&str, &str)] = &[
     ("bif_freq_de_and_de0_omega_beta0.5", "Fig. bif_freq_de_and_de0 (b): frequency at the bifurcation for beta = 0.5."),
     ("bif_freq_de_and_de0_sigma_beta0.1", "Fig. bif_freq_de_and_de0 (c): bifurcation location for beta = 0.1."),
     ("bif_freq_de_and_de0_omega_beta0.1", "Fig. bif_freq_de_and_de0 (d): frequency at the bifurcation for beta = 0.1."),
-    ("fig_vbeta_a", "Fig. fig_vbeta (a): emergent frequency against lambda omega0 for beta >= 0.5 at a force 1% above each beta's maximum critical force. Panels (b, c), the colour fields, are the CSV files fig_vbeta_field_beta*.csv."),
-    ("secondroot", "Fig. secondroot (b, d): lambda times the real part of the second viscoelastic root at sigma = 2 sigma0 for beta = 0.9 and 0.1. Panels (a, c) are secondroot_field_beta*.csv."),
+    ("fig_vbeta_a", "Fig. fig_vbeta (a): emergent frequency against lambda omega0 for beta >= 0.5 at a force 1% above each beta's maximum critical force."),
+    ("fig_vbeta_b", "Fig. fig_vbeta (b): colour field of the frequency omega / omega0 for beta = 0.9 (the frequency of the leading eigenvalue, emergent above the bifurcation); solid line: the bifurcation location, dashed: the fixed force of panel (a). Data: fig_vbeta_field_beta0.9.csv."),
+    ("fig_vbeta_c", "Fig. fig_vbeta (c): the same for beta = 0.5. Data: fig_vbeta_field_beta0.5.csv."),
+    ("secondroot_a", "Fig. secondroot (a): lambda times the real part of the second viscoelastic root (the one with smallest real part) for beta = 0.9; the black line is the bifurcation location. Data: secondroot_field_beta0.9.csv."),
+    ("secondroot", "Fig. secondroot (b, d): the same quantity at sigma = 2 sigma0 against lambda omega0 for beta = 0.9 and 0.1: -> -1/beta as lambda -> 0 and -> -1 as lambda -> inf."),
+    ("secondroot_c", "Fig. secondroot (c): as (a) for beta = 0.1. Data: secondroot_field_beta0.1.csv."),
 ];
 
 /// A markdown page showing each figure beside its caption.
@@ -343,7 +471,7 @@ fn gallery(files: &[String]) -> String {
         }
     }
     let csvs: Vec<&String> = files.iter().filter(|f| f.ends_with(".csv")).collect();
-    md.push_str("## Data (colour fields)\n\n");
+    md.push_str("## Data of the colour fields\n\n");
     for f in csvs {
         md.push_str(&format!("- [{f}]({f})\n"));
     }

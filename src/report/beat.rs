@@ -1,7 +1,7 @@
 //! Charts of a settled beat: the filament's shapes over one period and the curvature
 //! kymograph (the panels of the paper's Fig. fig_shapes).
 
-use super::chart::{heat_map, line_chart, series_color, Axes, Chart, HeatMap, Series, SeriesStyle};
+use super::chart::{heat_map, line_chart, series_color, Axes, Chart, ColorMap, HeatMap, Series, SeriesStyle};
 use crate::problem::{Error, Result};
 use crate::simulate::scene::{BeatShapes, SimulationSummary};
 use crate::simulate::sweeps::{ShapesScene, VccScene};
@@ -53,6 +53,7 @@ pub fn kymograph_chart(title: impl Into<String>, shapes: &BeatShapes, period: f6
             values: shapes.kymograph.clone(),
             value_label: "curvature / max |curvature|".into(),
             value_range: (-1.0, 1.0),
+            colors: ColorMap::Diverging,
         },
     )
 }
