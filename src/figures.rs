@@ -144,8 +144,15 @@ fn asym_sigma_freq(branch: &ViscousBranch, figures: &mut Figures) -> Result<()> 
         .iter()
         .map(|&l| Ok((l, asym.omega_small_polymer(beta, l)? / c.omega0)))
         .collect::<Result<_>>()?;
-    type Pick = fn(&BifurcationPoint) -> f64;
-    let panels: [(&str, &str, &str, Pick, Vec<(f64, f64)>); 2] = [
+    // (panel, title, y label, the curve's y, the asymptotic curve)
+    type Panel = (
+        &'static str,
+        &'static str,
+        &'static str,
+        fn(&BifurcationPoint) -> f64,
+        Vec<(f64, f64)>,
+    );
+    let panels: [Panel; 2] = [
         (
             "a",
             "critical force",

@@ -271,7 +271,7 @@ fn resolution_label_of(o: &SimulationOptions, periods: usize) -> String {
 }
 
 fn write_json(out: &Path, name: &str, value: &impl serde::Serialize) -> Result<String> {
-    std::fs::create_dir_all(out).map_err(|e| Error::io(&out, e))?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let text = serde_json::to_string_pretty(value).map_err(|e| Error::data(name, e))?;
     let path = out.join(name);
     std::fs::write(&path, text + "\n").map_err(|e| Error::io(&path, e))?;

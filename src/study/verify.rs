@@ -70,7 +70,7 @@ pub struct Verification {
 }
 
 fn io(path: &Path, e: std::io::Error) -> Error {
-    Error::io(&path, e)
+    Error::io(path, e)
 }
 
 /// Runs every standard study; `progress(done, total)` after each computation.

@@ -178,9 +178,115 @@ impl HeatMap {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::super::svg::WHITE;
+    use super::super::tests::text_elements;
+    use super::super::{heat_map, Axes};
     use super::*;
+
+    /// A kymograph-like field: a travelling wave of normalised curvature, `rows` x `cols`.
+    pub(in super::super) fn kymograph(rows: usize, cols: usize) -> HeatMap {
+        let values = (0..rows)
+            .map(|j| {
+                let s = (j as f64 + 0.5) / rows as f64;
+                (0..cols)
+                    .map(|i| {
+                        let t = 2.0 * (i as f64 + 0.5) / cols as f64;
+                        4.0 * s * (1.0 - s) * (2.0 * std::f64::consts::PI * (s - 1.5 * t)).sin()
+                    })
+                    .collect()
+            })
+            .collect();
+        HeatMap {
+            x_range: (0.0, 2.0),
+            y_range: (0.0, 1.0),
+            values,
+            value_label: "kappa / max |kappa|".into(),
+            value_range: (-1.0, 1.0),
+            colors: ColorMap::Diverging,
+        }
+    }
+
+    #[test]
+    fn heat_map_cells_colour_bar_and_determinism() {
+        let mk = || heat_map("kymo", "t", "s", kymograph(12, 30)).to_svg().unwrap();
+        let svg = mk();
+        assert_eq!(svg, mk());
+        assert!(!svg.contains("NaN"));
+        let texts = text_elements(&svg);
+        for want in [
+            "kymo",
+            "t",
+            "s",
+            "kappa / max |kappa|",
+            "-1.0",
+            "-0.5",
+            "0.0",
+            "0.5",
+            "1.0",
+            "2.0",
+        ] {
+            assert!(texts.iter().any(|t| t == want), "missing {want} in {texts:?}");
+        }
+        // One rectangle per cell: a 12 x 30 grid has 359 more than a 1 x 1 one.
+        let rects = |svg: &str| svg.matches("<rect").count();
+        let one = heat_map("kymo", "t", "s", kymograph(1, 1)).to_svg().unwrap();
+        assert_eq!(rects(&svg) - rects(&one), 12 * 30 - 1);
+        // All-NaN grid: every cell grey, plus the legend's NaN swatch.
+        let mut nan = kymograph(3, 4);
+        nan.values = vec![vec![f64::NAN; 4]; 3];
+        let svg = heat_map("nan", "t", "s", nan).to_svg().unwrap();
+        assert_eq!(svg.matches("fill=\"#A0A0A0\"").count(), 3 * 4 + 1);
+        assert!(text_elements(&svg).iter().any(|t| t == "NaN"));
+        // Cells in the map's colours, row 0 at the bottom (larger pixel y).
+        let mut hm = kymograph(2, 3);
+        hm.values = vec![vec![-1.0, -1.0, -1.0], vec![0.0, 1.0, 1.0]];
+        let svg = heat_map("ends", "t", "s", hm).to_svg().unwrap();
+        let cell_y = |fill: &str| -> i32 {
+            let e = svg
+                .split("<rect")
+                .find(|e| e.contains(&format!("fill=\"{fill}\"")))
+                .unwrap();
+            e.split("y=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        };
+        assert!(cell_y("#2166AC") > cell_y("#B2182B"));
+        assert!(svg.contains("fill=\"#FFFFFF\""));
+    }
+
+    #[test]
+    fn heat_map_bad_input_is_an_error() {
+        let bad = |f: &dyn Fn(&mut HeatMap)| {
+            let mut hm = kymograph(4, 5);
+            f(&mut hm);
+            let r = heat_map("bad", "t", "s", hm).to_svg();
+            assert!(matches!(r, Err(Error::InvalidParameter { .. })), "{r:?}");
+        };
+        bad(&|h| h.values.clear());
+        bad(&|h| h.values = vec![vec![]]);
+        bad(&|h| h.values[2].pop().map(drop).unwrap());
+        bad(&|h| h.x_range = (0.0, f64::NAN));
+        bad(&|h| h.y_range = (f64::NEG_INFINITY, 1.0));
+        bad(&|h| h.x_range = (1.0, 1.0));
+        bad(&|h| h.y_range = (1.0, 0.0));
+        bad(&|h| h.value_range = (1.0, 1.0));
+        bad(&|h| h.value_range = (1.0, -1.0));
+        bad(&|h| h.value_range = (-1.0, f64::INFINITY));
+        // Non-positive extent on a log axis.
+        let mut c = heat_map("log", "t", "s", kymograph(2, 2));
+        c.axes = Axes::SemiLogX;
+        assert!(c.to_svg().is_err());
+        // Infinite values are clamped to the ends, not an error.
+        let mut hm = kymograph(2, 2);
+        hm.values[0][0] = f64::INFINITY;
+        assert!(heat_map("inf", "t", "s", hm).to_svg().is_ok());
+    }
 
     fn field(colors: ColorMap) -> HeatMap {
         HeatMap {
@@ -222,5 +328,38 @@ mod tests {
         let light = |c: RGBColor| c.0 as u32 + c.1 as u32 + c.2 as u32;
         let ls: Vec<u32> = (0..=8).map(|k| light(sequential_color(k as f64 / 8.0))).collect();
         assert!(ls.windows(2).all(|w| w[0] < w[1]), "{ls:?}");
+    }
+
+    #[test]
+    fn cells_are_uniform_in_log10_on_a_log_axis() {
+        // Two columns over [1, 100] on a log x axis meet at x = 10, mid-frame.
+        let hm = HeatMap {
+            x_range: (1.0, 100.0),
+            values: vec![vec![0.0, 1.0]],
+            colors: ColorMap::Sequential,
+            value_range: (0.0, 1.0),
+            ..kymograph(1, 1)
+        };
+        let mut c = heat_map("log", "x", "y", hm.clone());
+        c.axes = Axes::SemiLogX;
+        let svg = c.to_svg().unwrap();
+        let width = |fill: RGBColor| -> i32 {
+            let e = svg
+                .split("<rect")
+                .find(|e| e.contains(&format!("fill=\"{fill}\"")))
+                .unwrap();
+            e.split("width=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        };
+        let (left, right) = (width(hm.color(0.0)), width(hm.color(1.0)));
+        // The left cell overlaps its neighbour by one pixel; an odd frame rounds one more.
+        // (Uniform in x itself, the left cell would be a tenth of the frame.)
+        assert!((left - 1 - right).abs() <= 1, "{left} {right}");
     }
 }

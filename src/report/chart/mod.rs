@@ -427,10 +427,9 @@ fn fmt_num(v: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::series::guide_line;
     use super::*;
 
-    fn algebraic_demo() -> Chart {
+    pub(super) fn algebraic_demo() -> Chart {
         let ns = [8.0, 16.0, 32.0, 64.0, 128.0, 256.0, 512.0];
         let fd2: Vec<(f64, f64)> = ns.iter().map(|&n: &f64| (n, 30.0 * n.powi(-2))).collect();
         let fd4: Vec<(f64, f64)> = ns.iter().map(|&n: &f64| (n, (200.0 * n.powi(-4)).max(3e-13))).collect();
@@ -442,7 +441,7 @@ mod tests {
         )
     }
 
-    fn text_elements(svg: &str) -> Vec<String> {
+    pub(super) fn text_elements(svg: &str) -> Vec<String> {
         svg.split("<text")
             .skip(1)
             .filter_map(|t| {
@@ -501,24 +500,6 @@ mod tests {
             .unwrap()
         };
         assert_eq!(wp(), wp());
-    }
-
-    #[test]
-    fn pareto_front_hand_made() {
-        let pts = [
-            (1.0, 10.0), // 0 front (fastest)
-            (2.0, 5.0),  // 1 front
-            (2.5, 6.0),  // 2 dominated by 1
-            (3.0, 1.0),  // 3 front
-            (3.0, 2.0),  // 4 dominated by 3 (same time, worse error)
-            (4.0, 1.0),  // 5 dominated by 3 (same error, slower)
-            (5.0, 0.1),  // 6 front (most accurate)
-            (f64::NAN, 0.0),
-            (2.0, 5.0), // 8 duplicate of 1: kept
-        ];
-        assert_eq!(pareto_front(&pts), vec![0, 1, 8, 3, 6]);
-        assert!(pareto_front(&[]).is_empty());
-        assert_eq!(pareto_front(&[(1.0, 1.0)]), vec![0]);
     }
 
     #[test]
@@ -610,18 +591,6 @@ mod tests {
         assert_eq!(series_color(10), series_color(0));
         let svg = algebraic_demo().to_svg().unwrap();
         assert!(svg.contains("#1F77B4") || svg.contains("#1f77b4"));
-    }
-
-    #[test]
-    fn guide_anchored_above_first_point_of_matching_series() {
-        let c = algebraic_demo();
-        let p = prepare(&c);
-        let g = guide_line(4.0, &p).unwrap();
-        // fd4 (index 1) matches order 4 best: anchored at N = 8, factor 2 above.
-        assert!((g.x0 - 8f64.log10()).abs() < 1e-12);
-        assert!((g.y0 - (2.0 * 200.0 * 8f64.powi(-4)).log10()).abs() < 1e-12);
-        let g2 = guide_line(2.0, &p).unwrap();
-        assert!((g2.y0 - (2.0 * 30.0 / 64.0f64).log10()).abs() < 1e-12);
     }
 
     #[test]
@@ -812,29 +781,6 @@ mod tests {
         assert_ne!(ys[0], ys[1]);
     }
 
-    /// A kymograph-like field: a travelling wave of normalised curvature, `rows` x `cols`.
-    fn kymograph(rows: usize, cols: usize) -> HeatMap {
-        let values = (0..rows)
-            .map(|j| {
-                let s = (j as f64 + 0.5) / rows as f64;
-                (0..cols)
-                    .map(|i| {
-                        let t = 2.0 * (i as f64 + 0.5) / cols as f64;
-                        4.0 * s * (1.0 - s) * (2.0 * std::f64::consts::PI * (s - 1.5 * t)).sin()
-                    })
-                    .collect()
-            })
-            .collect();
-        HeatMap {
-            x_range: (0.0, 2.0),
-            y_range: (0.0, 1.0),
-            values,
-            value_label: "kappa / max |kappa|".into(),
-            value_range: (-1.0, 1.0),
-            colors: ColorMap::Diverging,
-        }
-    }
-
     /// 20 filament snapshots, x in [0, 1], y in [-0.6, 0.6], on equal axes.
     fn shapes_demo() -> Chart {
         let series = (0..20)
@@ -872,87 +818,10 @@ mod tests {
     }
 
     #[test]
-    fn heat_map_cells_colour_bar_and_determinism() {
-        let mk = || heat_map("kymo", "t", "s", kymograph(12, 30)).to_svg().unwrap();
-        let svg = mk();
-        assert_eq!(svg, mk());
-        assert!(!svg.contains("NaN"));
-        let texts = text_elements(&svg);
-        for want in [
-            "kymo",
-            "t",
-            "s",
-            "kappa / max |kappa|",
-            "-1.0",
-            "-0.5",
-            "0.0",
-            "0.5",
-            "1.0",
-            "2.0",
-        ] {
-            assert!(texts.iter().any(|t| t == want), "missing {want} in {texts:?}");
-        }
-        // One rectangle per cell: a 12 x 30 grid has 359 more than a 1 x 1 one.
-        let rects = |svg: &str| svg.matches("<rect").count();
-        let one = heat_map("kymo", "t", "s", kymograph(1, 1)).to_svg().unwrap();
-        assert_eq!(rects(&svg) - rects(&one), 12 * 30 - 1);
-        // All-NaN grid: every cell grey, plus the legend's NaN swatch.
-        let mut nan = kymograph(3, 4);
-        nan.values = vec![vec![f64::NAN; 4]; 3];
-        let svg = heat_map("nan", "t", "s", nan).to_svg().unwrap();
-        assert_eq!(svg.matches("fill=\"#A0A0A0\"").count(), 3 * 4 + 1);
-        assert!(text_elements(&svg).iter().any(|t| t == "NaN"));
-        // Cells in the map's colours, row 0 at the bottom (larger pixel y).
-        let mut hm = kymograph(2, 3);
-        hm.values = vec![vec![-1.0, -1.0, -1.0], vec![0.0, 1.0, 1.0]];
-        let svg = heat_map("ends", "t", "s", hm).to_svg().unwrap();
-        let cell_y = |fill: &str| -> i32 {
-            let e = svg
-                .split("<rect")
-                .find(|e| e.contains(&format!("fill=\"{fill}\"")))
-                .unwrap();
-            e.split("y=\"")
-                .nth(1)
-                .unwrap()
-                .split('"')
-                .next()
-                .unwrap()
-                .parse()
-                .unwrap()
-        };
-        assert!(cell_y("#2166AC") > cell_y("#B2182B"));
-        assert!(svg.contains("fill=\"#FFFFFF\""));
-    }
-
-    #[test]
-    fn heat_map_bad_input_is_an_error() {
-        let bad = |f: &dyn Fn(&mut HeatMap)| {
-            let mut hm = kymograph(4, 5);
-            f(&mut hm);
-            let r = heat_map("bad", "t", "s", hm).to_svg();
-            assert!(matches!(r, Err(Error::InvalidParameter { .. })), "{r:?}");
-        };
-        bad(&|h| h.values.clear());
-        bad(&|h| h.values = vec![vec![]]);
-        bad(&|h| h.values[2].pop().map(drop).unwrap());
-        bad(&|h| h.x_range = (0.0, f64::NAN));
-        bad(&|h| h.y_range = (f64::NEG_INFINITY, 1.0));
-        bad(&|h| h.x_range = (1.0, 1.0));
-        bad(&|h| h.y_range = (1.0, 0.0));
-        bad(&|h| h.value_range = (1.0, 1.0));
-        bad(&|h| h.value_range = (1.0, -1.0));
-        bad(&|h| h.value_range = (-1.0, f64::INFINITY));
-        // Non-positive extent on a log axis; a bad fixed range on a line chart.
-        let mut c = heat_map("log", "t", "s", kymograph(2, 2));
-        c.axes = Axes::SemiLogX;
-        assert!(c.to_svg().is_err());
+    fn bad_fixed_range_is_an_error() {
         let mut c = shapes_demo();
         c.y_range = Some((0.6, -0.6));
         assert!(matches!(c.to_svg(), Err(Error::InvalidParameter { .. })));
-        // Infinite values are clamped to the ends, not an error.
-        let mut hm = kymograph(2, 2);
-        hm.values[0][0] = f64::INFINITY;
-        assert!(heat_map("inf", "t", "s", hm).to_svg().is_ok());
     }
 
     #[test]
@@ -1031,7 +900,7 @@ mod tests {
         let mut c = convergence_chart("Crowded", Axes::LogLog, series, vec![ReferenceSlope::algebraic(2.0)]);
         c.size = (640, 420);
         c.write(Path::new("/tmp/chart_demo_crowded.svg")).unwrap();
-        let mut hm = kymograph(40, 100);
+        let mut hm = super::heatmap::tests::kymograph(40, 100);
         hm.values[20][50] = f64::NAN;
         heat_map("Curvature kymograph", "t / T", "s / L", hm)
             .write(Path::new("/tmp/chart_demo_heat.svg"))

@@ -296,3 +296,39 @@ impl Chart {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::algebraic_demo;
+    use super::*;
+
+    #[test]
+    fn pareto_front_hand_made() {
+        let pts = [
+            (1.0, 10.0), // 0 front (fastest)
+            (2.0, 5.0),  // 1 front
+            (2.5, 6.0),  // 2 dominated by 1
+            (3.0, 1.0),  // 3 front
+            (3.0, 2.0),  // 4 dominated by 3 (same time, worse error)
+            (4.0, 1.0),  // 5 dominated by 3 (same error, slower)
+            (5.0, 0.1),  // 6 front (most accurate)
+            (f64::NAN, 0.0),
+            (2.0, 5.0), // 8 duplicate of 1: kept
+        ];
+        assert_eq!(pareto_front(&pts), vec![0, 1, 8, 3, 6]);
+        assert!(pareto_front(&[]).is_empty());
+        assert_eq!(pareto_front(&[(1.0, 1.0)]), vec![0]);
+    }
+
+    #[test]
+    fn guide_anchored_above_first_point_of_matching_series() {
+        let c = algebraic_demo();
+        let p = prepare(&c);
+        let g = guide_line(4.0, &p).unwrap();
+        // fd4 (index 1) matches order 4 best: anchored at N = 8, factor 2 above.
+        assert!((g.x0 - 8f64.log10()).abs() < 1e-12);
+        assert!((g.y0 - (2.0 * 200.0 * 8f64.powi(-4)).log10()).abs() < 1e-12);
+        let g2 = guide_line(2.0, &p).unwrap();
+        assert!((g2.y0 - (2.0 * 30.0 / 64.0f64).log10()).abs() < 1e-12);
+    }
+}
