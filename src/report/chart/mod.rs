@@ -1,14 +1,14 @@
 //! SVG charts: convergence studies, work-precision diagrams, curves and heat maps.
 //!
 //! A [`Chart`] renders to a self-contained SVG string ([`Chart::to_svg`]) written
-//! directly ([`svg`]): text is `<text>` elements, so no font library is needed, and
+//! directly (`svg`): text is `<text>` elements, so no font library is needed, and
 //! the output is byte-identical for identical input (no timestamps, no randomness,
 //! no hash-map iteration order). The parts:
-//! - [`ticks`]: axis ranges and tick labels (log decades, 1-2-5 linear steps);
-//! - [`frame`]: the frame's place in the image, the grid, axes and vertical lines;
-//! - [`series`]: lines, markers, reference slopes, the Pareto front;
-//! - [`legend`]: the legend column right of the frame;
-//! - [`heatmap`]: colour fields and their colour bar.
+//! - `ticks`: axis ranges and tick labels (log decades, 1-2-5 linear steps);
+//! - `frame`: the frame's place in the image, the grid, axes and vertical lines;
+//! - `series`: lines, markers, reference slopes, the Pareto front;
+//! - `legend`: the legend column right of the frame;
+//! - `heatmap`: colour fields and their colour bar.
 //!
 //! Conventions:
 //! - **Axes** ([`Axes`]): log-log, semi-log in y or in x, or linear.
@@ -27,6 +27,12 @@
 //! - **Fixed ranges** ([`Chart::x_range`], [`Chart::y_range`]) replace the fitted ones
 //!   exactly; [`Chart::equal_aspect`] shrinks the frame so x and y units match
 //!   (undistorted filament shapes).
+//! - **Zeros and bad values**: on a log y axis an exact `0` (the roundoff floor) is
+//!   drawn hollow at [`ZERO_FLOOR`]; points a log axis cannot show, and non-finite
+//!   ones, are left out, and the legend says how many.
+//! - **Heat maps** ([`heat_map`], [`HeatMap`]): cells uniform in the axes' scale under
+//!   everything else, [`ColorMap::Diverging`] (RdBu, white at the middle of the value
+//!   range) or [`ColorMap::Sequential`] (viridis), NaN cells grey ([`NAN_COLOR`]).
 
 mod frame;
 mod heatmap;
