@@ -361,7 +361,7 @@ fn fig_vbeta(branch: &ViscousBranch, figures: &mut Figures) -> Result<()> {
         };
         let force = 1.01 * branch.peak(beta)?.sigma / c.sigma0;
         let dashed = Series::new("1.01 x max critical force (a)", vec![(xs[0], force), (xs[59], force)])
-            .with_style(SeriesStyle::Line)
+            .with_style(SeriesStyle::DashedLine)
             .with_color(GREY);
         let chart = field.chart(
             format!("frequency, beta = {beta}"),

@@ -8,7 +8,7 @@ use super::heatmap::{BAR_W, NAN_COLOR};
 use super::series::{Marker, Prepared, MARKER_R, PARETO_OPACITY, PARETO_W, SLOPE_COLOR, SLOPE_DASH};
 use super::svg::{Anchor, Baseline, Stroke, Svg, TextStyle, BLACK};
 use super::ticks::{fixed_axis, AxisSpec};
-use super::{Axes, Chart, SeriesStyle, LEGEND_SIZE, TICK_SIZE, ZERO_FLOOR};
+use super::{Axes, Chart, LEGEND_SIZE, TICK_SIZE, ZERO_FLOOR};
 
 /// Average glyph width of a sans-serif font as a fraction of its size
 /// (DejaVu Sans / Helvetica average ~0.56 em over mixed text).
@@ -153,10 +153,10 @@ impl Legend {
         match e {
             Entry::Series(i, _) => {
                 let (color, style) = (chart.color_of(*i), chart.series[*i].style);
-                if style != SeriesStyle::Markers {
-                    svg.line((x0, y), (x1, y), Stroke::solid(color, 2));
+                if style.has_line() {
+                    svg.line((x0, y), (x1, y), style.stroke(color));
                 }
-                if style != SeriesStyle::Line {
+                if style.has_markers(2) {
                     Marker::of_series(*i).draw(svg, (xm, y), chart.marker_radius(*i), color, true);
                 }
             }

@@ -20,7 +20,7 @@
 //!   `e ∝ rho^-x`. They need a log y axis: on [`Axes::SemiLogX`] / [`Axes::Linear`]
 //!   they are an error.
 //! - **Series styles** ([`SeriesStyle`]): line with markers (default), line only,
-//!   or markers only (highlighted points, drawn a little larger, on top of every
+//!   dashed line, or markers only (highlighted points, drawn a little larger, on top of every
 //!   line).
 //! - Points of a series are connected in the order given (for a work-precision
 //!   diagram: the order of the resolutions, not sorted by time).
@@ -95,6 +95,28 @@ pub enum SeriesStyle {
     /// A line with a marker at every point.
     #[default]
     LineAndMarkers,
+    /// A dashed line, no markers: a guide level (e.g. a fixed force over a field).
+    DashedLine,
+}
+
+impl SeriesStyle {
+    /// Whether the points are joined by a line.
+    fn has_line(self) -> bool {
+        self != SeriesStyle::Markers
+    }
+
+    /// Whether markers are drawn (a line-only series of one point still gets one).
+    fn has_markers(self, points: usize) -> bool {
+        matches!(self, SeriesStyle::Markers | SeriesStyle::LineAndMarkers) || points < 2
+    }
+
+    /// The line's stroke in `color`.
+    fn stroke(self, color: RGBColor) -> svg::Stroke {
+        match self {
+            SeriesStyle::DashedLine => svg::Stroke::dashed(color, 2, "6 4"),
+            _ => svg::Stroke::solid(color, 2),
+        }
+    }
 }
 
 /// One method (or curve, or set of highlighted points).
@@ -745,6 +767,18 @@ mod tests {
             .filter(|e| e.starts_with("line ") && e.contains(color))
             .count();
         assert_eq!(samples, 1);
+    }
+
+    #[test]
+    fn dashed_series_is_a_dashed_polyline_without_markers() {
+        let guide = Series::new("level", vec![(0.0, 1.0), (1.0, 1.0), (2.0, 1.0)])
+            .with_style(SeriesStyle::DashedLine)
+            .with_color(series_color(3));
+        let svg = line_chart("d", "x", "y", Axes::Linear, vec![guide]).to_svg().unwrap();
+        let dashed = "stroke=\"#D62728\" stroke-width=\"2\" stroke-dasharray=\"6 4\"";
+        // The plot's polyline and the legend's sample.
+        assert_eq!(svg.matches(dashed).count(), 2, "{svg}");
+        assert!(!svg.contains("<circle"), "no markers");
     }
 
     #[test]

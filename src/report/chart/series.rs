@@ -280,13 +280,14 @@ impl Chart {
     /// Every series' line, then every marker on top.
     pub(super) fn draw_series(&self, svg: &mut Svg, frame: &Frame, prepared: &Prepared) {
         for (i, pts) in prepared.series.iter().enumerate() {
-            if pts.len() >= 2 && self.series[i].style != SeriesStyle::Markers {
+            let style = self.series[i].style;
+            if pts.len() >= 2 && style.has_line() {
                 let pixels: Vec<(i32, i32)> = pts.iter().map(|p| frame.point((p.x, p.y))).collect();
-                svg.polyline(&pixels, Stroke::solid(self.color_of(i), 2));
+                svg.polyline(&pixels, style.stroke(self.color_of(i)));
             }
         }
         for (i, pts) in prepared.series.iter().enumerate() {
-            if self.series[i].style == SeriesStyle::Line && pts.len() >= 2 {
+            if !self.series[i].style.has_markers(pts.len()) {
                 continue;
             }
             let (m, r, color) = (Marker::of_series(i), self.marker_radius(i), self.color_of(i));
