@@ -15,15 +15,19 @@
 //! through `eta_v = (1-beta) eta_ve/(lambda eta_ve + 1) + beta eta_ve` (eq. ve_eig_val),
 //! so the whole viscoelastic analysis rests on the viscous spectrum computed here.
 //!
-//! Modules:
-//! - [`problem`]: parameters, validation, errors;
-//! - [`spectrum`]: ordering and pairing conventions;
-//! - [`methods`]: independent discretisations (`fd2`, `fd4`, `cheb`, `shoot`);
+//! Modules, from the bottom up (no module imports one above it):
+//! - [`problem`]: parameters, validation, the error type and its exit codes;
+//! - [`spectrum`]: ordering and pairing conventions; [`stats`]: line fits, the seeded RNG;
+//!   [`roots`]: the bracketed root-finder and the 2x2 Newton;
+//! - [`methods`]: independent discretisations (`fd2`, `fd4`, `cheb`, `shoot`), with the
+//!   optional [`methods::Characteristic`] capability;
 //! - [`reference`]: the characteristic equation in arbitrary precision;
-//! - [`critical`]: Hopf points, exceptional points, `d eta/d sigma`;
-//! - [`claims`]: the paper's claims and their verdicts (`follower check`);
+//! - [`critical`]: Hopf points, exceptional points, `d eta/d sigma`: every polishing strategy;
+//! - [`viscoelastic`], [`asymptotics`], [`experiments`]: the viscoelastic layer;
+//! - [`simulate`]: the nonlinear filament of SI Sec. A (numbers only);
 //! - [`study`]: convergence and work-precision studies (`follower converge`, `verify`);
-//! - [`report`]: terminal tables and SVG charts.
+//! - [`claims`]: the paper's claims, rules read from TOML, verdicts (`follower check`);
+//! - [`report`], [`figures`]: terminal tables, markdown pages, SVG charts.
 
 #![doc = ""]
 #![doc = "## README (its library example is compiled and run as a doc test)"]

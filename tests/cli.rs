@@ -193,7 +193,7 @@ fn converge_rejects_bad_ladders_and_quantities() {
     );
     fails_cleanly(
         &["converge", "--method", "fd2", "--quantity", "sigma0", "--ladder", "2,4"],
-        "invalid --n 2",
+        "invalid --ladder '2'",
     );
     fails_cleanly(
         &["converge", "--method", "fd2", "--quantity", "nonsense"],
@@ -523,7 +523,7 @@ fn huge_integers_are_rejected() {
         "--ladder",
         "100,999999999999",
     ];
-    bad_input(&ladder, &["--n 999999999999"]);
+    bad_input(&ladder, &["--ladder '999999999999'"]);
 }
 
 /// An output path that cannot be written is an I/O error with the path, exit 2, and

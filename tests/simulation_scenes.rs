@@ -75,3 +75,31 @@ fn committed_vcc_scene_is_current() {
         .summary;
     same(&run_v["simulation"], "frequency", now.frequency);
 }
+
+/// The pages and charts `follower sweep-sim` writes beside the JSON (fig_shapes.md,
+/// fig_vcc.md and their SVGs) are what the report code writes now from the committed
+/// JSON, byte for byte (and the JSON itself round-trips). A staleness guard on the
+/// report code, at no simulation cost: regenerate with `follower sweep-sim shapes` and
+/// `follower sweep-sim vcc`.
+#[test]
+fn committed_sweep_pages_are_what_the_report_writes_from_the_committed_json() {
+    use follower::report::beat::{write_shapes_scene, write_vcc_scene};
+    use follower::simulate::sweeps::{ShapesScene, VccScene};
+    let dir = std::env::temp_dir().join(format!("follower-sweep-pages-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let shapes: ShapesScene = serde_json::from_str(SHAPES_JSON).unwrap();
+    let vcc: VccScene = serde_json::from_str(VCC_JSON).unwrap();
+    let mut files = write_shapes_scene(&shapes, &dir).unwrap();
+    files.extend(write_vcc_scene(&vcc, &dir).unwrap());
+    assert!(files.len() > 4, "{files:?}");
+    let committed = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("verification/simulation");
+    for f in &files {
+        let now = std::fs::read_to_string(dir.join(f)).unwrap();
+        let then = std::fs::read_to_string(committed.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(
+            now == then,
+            "verification/simulation/{f} is stale: regenerate with follower sweep-sim"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1132,7 +1132,12 @@ mod tests {
 
     #[test]
     fn bad_inputs_are_invalid_parameter_errors() {
-        let is_invalid = |r: Result<ConvergenceStudy>| matches!(r, Err(Error::InvalidParameter { .. }));
+        let is_invalid = |r: Result<ConvergenceStudy>| {
+            matches!(
+                r,
+                Err(Error::InvalidParameter { .. } | Error::InvalidText { name: "ladder", .. })
+            )
+        };
         let ok = [(10usize, 1.0), (20, 0.5)];
         assert!(is_invalid(analyse("m", "q", &[], None, KindHint::Auto)));
         assert!(is_invalid(analyse("m", "q", &[(10, 1.0)], Some(1.0), KindHint::Auto)));
@@ -1217,7 +1222,7 @@ mod tests {
             let hint = [KindHint::Algebraic, KindHint::Geometric, KindHint::Auto][hint as usize % 3];
             match analyse("m", "q", &rungs, with_ref.then_some(0.5), hint) {
                 Ok(s) => TestResult::from_bool(all_finite(&s) && s.rows.len() == rungs.len()),
-                Err(Error::InvalidParameter { .. }) => TestResult::from_bool(rungs.len() < 2),
+                Err(Error::InvalidText { name: "ladder", .. }) => TestResult::from_bool(rungs.len() < 2),
                 Err(_) => TestResult::failed(),
             }
         }
