@@ -184,6 +184,22 @@ pub(super) mod tests {
     use super::super::{heat_map, Axes};
     use super::*;
 
+    /// The integer attribute `name` of the first `<rect>` filled with `fill`.
+    fn rect_attribute(svg: &str, fill: &str, name: &str) -> i32 {
+        let rect = svg
+            .split("<rect")
+            .find(|e| e.contains(&format!("fill=\"{fill}\"")))
+            .unwrap_or_else(|| panic!("no rect filled {fill}"));
+        let value = rect
+            .split(&format!(" {name}=\""))
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        value.parse().unwrap()
+    }
+
     /// A kymograph-like field: a travelling wave of normalised curvature, `rows` x `cols`.
     pub(in super::super) fn kymograph(rows: usize, cols: usize) -> HeatMap {
         let values = (0..rows)
@@ -242,20 +258,7 @@ pub(super) mod tests {
         let mut hm = kymograph(2, 3);
         hm.values = vec![vec![-1.0, -1.0, -1.0], vec![0.0, 1.0, 1.0]];
         let svg = heat_map("ends", "t", "s", hm).to_svg().unwrap();
-        let cell_y = |fill: &str| -> i32 {
-            let e = svg
-                .split("<rect")
-                .find(|e| e.contains(&format!("fill=\"{fill}\"")))
-                .unwrap();
-            e.split("y=\"")
-                .nth(1)
-                .unwrap()
-                .split('"')
-                .next()
-                .unwrap()
-                .parse()
-                .unwrap()
-        };
+        let cell_y = |fill: &str| rect_attribute(&svg, fill, "y");
         assert!(cell_y("#2166AC") > cell_y("#B2182B"));
         assert!(svg.contains("fill=\"#FFFFFF\""));
     }
@@ -343,20 +346,7 @@ pub(super) mod tests {
         let mut c = heat_map("log", "x", "y", hm.clone());
         c.axes = Axes::SemiLogX;
         let svg = c.to_svg().unwrap();
-        let width = |fill: RGBColor| -> i32 {
-            let e = svg
-                .split("<rect")
-                .find(|e| e.contains(&format!("fill=\"{fill}\"")))
-                .unwrap();
-            e.split("width=\"")
-                .nth(1)
-                .unwrap()
-                .split('"')
-                .next()
-                .unwrap()
-                .parse()
-                .unwrap()
-        };
+        let width = |fill: RGBColor| rect_attribute(&svg, &fill.to_string(), "width");
         let (left, right) = (width(hm.color(0.0)), width(hm.color(1.0)));
         // The left cell overlaps its neighbour by one pixel; an odd frame rounds one more.
         // (Uniform in x itself, the left cell would be a tenth of the frame.)

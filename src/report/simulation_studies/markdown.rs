@@ -999,20 +999,12 @@ fn timings(md: &mut String, s: &SimulationStudies) {
 #[cfg(test)]
 mod tests {
     //! Synthetic study results (not the real ones): a changed number changes the sentence.
+    use super::super::prose::tests::ladder;
     use super::*;
     use crate::simulate::explicit::StabilityLimit;
     use crate::simulate::studies::LinearCase;
     use crate::simulate::SimulationOptions;
     use crate::study::convergence::{analyse, KindHint};
-
-    /// `v(n) = 1 + 0.1 n^-p` on `n = 1, 2, 4, 8, 16` and its self-convergence study.
-    fn ladder(p: f64) -> ConvergenceStudy {
-        let rungs: Vec<(usize, f64)> = [1usize, 2, 4, 8, 16]
-            .iter()
-            .map(|&n| (n, 1.0 + 0.1 * (n as f64).powf(-p)))
-            .collect();
-        analyse("synthetic", "v", &rungs, None, KindHint::Algebraic).unwrap()
-    }
 
     fn scheme(scheme: Scheme, omega: f64, amplitude: f64, sampled: f64) -> SchemeLadder {
         SchemeLadder {

@@ -99,12 +99,12 @@ pub fn decreasing(v: &[f64]) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::study::convergence::{analyse, KindHint};
 
     /// A synthetic ladder `v(n) = 1 + 0.1 n^-p` and its self-convergence study.
-    fn ladder(p: f64) -> ConvergenceStudy {
+    pub(in crate::report::simulation_studies) fn ladder(p: f64) -> ConvergenceStudy {
         let rungs: Vec<(usize, f64)> = [1usize, 2, 4, 8, 16]
             .iter()
             .map(|&n| (n, 1.0 + 0.1 * (n as f64).powf(-p)))
