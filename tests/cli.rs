@@ -291,6 +291,13 @@ fn simulate_linear_phase_reports_the_eigenvalue_next_to_the_linear_one() {
     // Coarse N_s = 20: within a few percent of the linear analysis (the module's tests
     // measure the convergence in N_s, dt and k_s).
     assert!(v["relative_difference"].as_f64().unwrap() < 0.05);
+    // Below the first exceptional point (issue 11: it ran 7-33 s, then failed on a
+    // singular Prony fit): a real decay, fitted in well under a second of simulated work.
+    let (ok, out, err) = follower(&["simulate", "--sigma", "10", "--linear", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["linear_eta"][1].as_f64(), Some(0.0), "{out}");
+    assert!(v["relative_difference"].as_f64().unwrap() < 2e-3, "{out}");
     fails_cleanly(&["simulate", "--sigma", "nan"], "sigma");
     fails_cleanly(&["simulate", "--sigma", "40", "--dt", "-1"], "dt");
     fails_cleanly(&["simulate", "--sigma", "40", "--scheme", "rk4"], "scheme");

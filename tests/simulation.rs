@@ -79,3 +79,26 @@ fn settled_shape_tends_to_the_eigenfunction_of_l_near_onset() {
         "near onset the shape is the eigenfunction to the grid's accuracy: {near}"
     );
 }
+
+#[test]
+fn below_the_first_exceptional_point_the_linear_phase_is_a_real_decay() {
+    // No mode oscillates there: the fitted eigenvalue is real. At sigma = 0 it is the
+    // cantilever's -k_1^4 (closed form, 1 + cos k cosh k = 0; measured 4.4e-5 relative at
+    // the SI's defaults, the O(ds^2) error); at sigma = 10 the linear analysis (measured
+    // 4.2e-4: the penalty's O(sigma/k_s) = 1e-3 shortening and ds^2).
+    use follower::methods::shooting::cantilever_wavenumbers;
+    use follower::simulate::scene::run;
+    let options = SimulationOptions::default();
+    let k1 = cantilever_wavenumbers(1)[0];
+    let at_rest = run(0.0, Fluid::new(1.0, 0.0).unwrap(), options, true, 2)
+        .unwrap()
+        .summary;
+    let eta = at_rest.linear_eta.unwrap();
+    assert_eq!(eta.im, 0.0);
+    assert!((eta.re / -k1.powi(4) - 1.0).abs() < 2e-4, "{eta} vs {}", -k1.powi(4));
+    let pushed = run(10.0, Fluid::new(1.0, 0.0).unwrap(), options, true, 2)
+        .unwrap()
+        .summary;
+    assert!(pushed.relative_difference.unwrap() < 2e-3, "{pushed:?}");
+    assert!(pushed.fit_residual.unwrap() < 1e-6, "{pushed:?}");
+}

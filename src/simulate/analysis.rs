@@ -315,6 +315,35 @@ pub fn fit_growth(times: &[f64], y: &[f64], t_from: f64, t_to: f64) -> Result<Gr
     })
 }
 
+/// A real exponential `y = A e^{eta t}` fitted on the uniformly sampled window
+/// `[t_from, t_to]` by a least-squares line through `ln |y|` (the leading mode when it
+/// is real: below the first exceptional point no mode oscillates, so the Prony fit's
+/// pair is not there to find). The signal must keep one sign in the window; the
+/// residual is the RMS of `y - A e^{eta t}` over the RMS of `y`.
+pub fn fit_real_decay(times: &[f64], y: &[f64], t_from: f64, t_to: f64) -> Result<GrowthFit> {
+    let (i0, n, _) = window(times, y, t_from, t_to)?;
+    let (t, w) = (&times[i0..i0 + n], &y[i0..i0 + n]);
+    if !(w.iter().all(|v| *v > 0.0) || w.iter().all(|v| *v < 0.0)) {
+        return Err(bad(
+            "signal",
+            0.0,
+            "changes sign (or is zero) in the window: the leading mode is not a real exponential here",
+        ));
+    }
+    let logs: Vec<f64> = w.iter().map(|v| v.abs().ln()).collect();
+    let line = crate::stats::line_fit(t, &logs).ok_or_else(|| bad("window samples", n as f64, "no line fits"))?;
+    let (num, den) = t.iter().zip(w).fold((0.0, 0.0), |(num, den), (ti, v)| {
+        let model = v.signum() * (line.intercept + line.slope * ti).exp();
+        (num + (v - model).powi(2), den + v * v)
+    });
+    Ok(GrowthFit {
+        eta: C64::new(line.slope, 0.0),
+        relative_residual: (num / den).sqrt(),
+        samples: n,
+        stride: 1,
+    })
+}
+
 /// A settled (limit-cycle) beat.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Beat {

@@ -4,7 +4,8 @@
 //! curvature kymograph, next to the linear frequency).
 
 use super::analysis::{
-    curvature, curvature_si, fft_frequency, fit_growth, interpolate_shape, max_strain, peak_of_grid, settled_beat,
+    curvature, curvature_si, fft_frequency, fit_growth, fit_real_decay, interpolate_shape, max_strain, peak_of_grid,
+    settled_beat,
 };
 use super::{InitialShape, Simulation, SimulationOptions, Trajectory};
 use crate::problem::{Error, Result};
@@ -20,7 +21,9 @@ pub const SAMPLES_PER_PERIOD: f64 = 64.0;
 /// The linear period `2 pi/|Im eta|` and the recording stride that samples it
 /// [`SAMPLES_PER_PERIOD`] times (every step if dt is coarser).
 fn period_and_stride(eta: C64, dt: f64) -> (f64, usize) {
-    let period = 2.0 * PI / eta.im.abs().max(1.0);
+    // A real eigenvalue has no period: its time scale is 2 pi e-folding times.
+    let rate = if eta.im != 0.0 { eta.im.abs() } else { eta.re.abs() };
+    let period = 2.0 * PI / rate.max(1.0);
     (period, ((period / SAMPLES_PER_PERIOD) / dt).floor().max(1.0) as usize)
 }
 
@@ -329,18 +332,75 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
 }
 
 /// The linear phase: skip the first period (the transient of the parabola), fit the
-/// growth of the next six to a damped oscillation.
+/// growth of the next six to a damped oscillation; a real leading eigenvalue is fitted
+/// as a real decay ([`record_real_decay`]).
 fn record_linear_phase(
     sim: &mut Simulation,
     period: f64,
     sample_every: usize,
     summary: &mut SimulationSummary,
 ) -> Result<Trajectory> {
+    if summary.lsa_eta.im == 0.0 {
+        return record_real_decay(sim, summary);
+    }
     let t = sim.run(7.0 * period, sample_every)?;
     // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
     let fit = fit_growth(&t.times, &t.tip_y(), period, 6.9 * period)?;
     summary.linear_eta = Some(fit.eta);
     summary.relative_difference = Some((fit.eta - summary.lsa_eta).norm() / summary.lsa_eta.norm());
+    summary.fit_residual = Some(fit.relative_residual);
+    Ok(t)
+}
+
+/// The linear phase of a real leading eigenvalue `eta_1`: wait until every other mode
+/// has fallen 1e-6 below it (`ln 1e6 / gap`, the gap to the next mode of the linear
+/// analysis: the next viscous eigenvalue and the additional roots of eq. ve_eig_val),
+/// then fit a real exponential over two e-folding times of `eta_1`.
+fn record_real_decay(sim: &mut Simulation, summary: &mut SimulationSummary) -> Result<Trajectory> {
+    let (eta1, dt) = (summary.lsa_eta, summary.dt);
+    let fluid = Fluid::new(summary.beta, summary.lam)?;
+    let viscous = crate::methods::MethodKind::Cheb
+        .build(None)?
+        .spectrum(summary.sigma, 2)?
+        .eigenvalues;
+    let others: Vec<C64> = viscous
+        .iter()
+        .enumerate()
+        .flat_map(|(k, eta_v)| {
+            let r = fluid.to_viscoelastic(*eta_v);
+            let physical = (k > 0).then_some(r.physical);
+            physical.into_iter().chain(r.second)
+        })
+        .collect();
+    let gap = others.iter().map(|z| eta1.re - z.re).fold(f64::INFINITY, f64::min);
+    if !(gap > 0.0) {
+        return Err(bad(
+            "sigma",
+            summary.sigma,
+            format!(
+                "the leading eigenvalue {:.4} is not separated from the next mode (gap {gap:.3e})",
+                eta1.re
+            ),
+        ));
+    }
+    let t_from = 1e6f64.ln() / gap;
+    let t_to = t_from + 2.0 / eta1.re.abs();
+    if t_to / dt > MAX_BEAT_STEPS {
+        return Err(bad(
+            "dt",
+            dt,
+            format!(
+                "the real decay's window ends at t = {t_to:.3e}, ~{:.1e} steps; the limit is {MAX_BEAT_STEPS:e}",
+                t_to / dt
+            ),
+        ));
+    }
+    let sample_every = (((t_to - t_from) / 256.0) / dt).floor().max(1.0) as usize;
+    let t = sim.run(t_to, sample_every)?;
+    // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
+    let fit = fit_real_decay(&t.times, &t.tip_y(), t_from, t_to - 1.5 * sample_every as f64 * dt)?;
+    summary.linear_eta = Some(fit.eta);
+    summary.relative_difference = Some((fit.eta - eta1).norm() / eta1.norm());
     summary.fit_residual = Some(fit.relative_residual);
     Ok(t)
 }
