@@ -682,3 +682,21 @@ fn check_names_the_claims_not_reproduced() {
         assert!(err.contains(id), "{id} not on stderr: {err}");
     }
 }
+
+/// Work that would run for minutes is refused before it starts, with what to change
+/// (issue 11: `spectrum --method fd2 --count 1000` ran for minutes, `simulate --ns 100000`
+/// for hours).
+#[test]
+fn work_past_its_bound_is_refused_at_once() {
+    let start = std::time::Instant::now();
+    bad_input(
+        &["spectrum", "--sigma", "10", "--method", "fd2", "--count", "1000"],
+        &["--count 1000", "at most 60"],
+    );
+    bad_input(&["simulate", "--sigma", "50", "--ns", "100000"], &["segment-steps", "--ns"]);
+    bad_input(
+        &["simulate", "--sigma", "50", "--ns", "100000", "--linear"],
+        &["segment-steps", "--ns"],
+    );
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+}

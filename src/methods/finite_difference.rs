@@ -96,6 +96,10 @@ pub const MAX_N_FD4: usize = 8_192;
 const REGION_SAFETY: f64 = 1.25;
 /// Up to this size a dense eigensolve is cheaper than shift-invert Krylov.
 const DENSE_MAX_N: usize = 150;
+
+/// Most eigenvalues the shift-invert path computes (as shooting's `MAX_COUNT`): 60 take
+/// 0.9 s at fd2's default N = 6400 on this project's machine, 20 take 0.35 s.
+pub const MAX_SHIFT_INVERT_COUNT: usize = 60;
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
 /// Inverse iteration re-factors at the current Rayleigh quotient every this many
@@ -741,6 +745,18 @@ impl Method for FiniteDifference {
     fn spectrum(&self, sigma: f64, count: usize) -> Result<Spectrum> {
         let sigma = validate_sigma(sigma)?;
         validate_count(self.name(), count, self.n / 4)?;
+        if self.n > DENSE_MAX_N && count > MAX_SHIFT_INVERT_COUNT {
+            return Err(Error::InvalidParameter {
+                name: "count",
+                value: count as f64,
+                reason: format!(
+                    "{} at N = {} finds eigenvalues by shift-invert Krylov iteration, at most {MAX_SHIFT_INVERT_COUNT} \
+                     (~1 s at N = 6400; the cost grows faster than the count); N <= {DENSE_MAX_N} computes all N/4",
+                    self.name(),
+                    self.n
+                ),
+            });
+        }
         let values = if self.n <= DENSE_MAX_N {
             self.dense_eigenvalues(sigma)?
         } else {

@@ -31,8 +31,28 @@ fn period_and_stride(eta: C64, dt: f64) -> (f64, usize) {
 /// cannot resolve the oscillation (the dt study runs at 250 to 4000 per period).
 pub const MIN_STEPS_PER_PERIOD: f64 = 16.0;
 
-/// Most time steps a beat run may take before it is refused (~2 min at N_s = 100).
-pub const MAX_BEAT_STEPS: f64 = 5e6;
+/// Most work a run may take before it is refused, in segment-steps (time steps times
+/// N_s; a step's band LU and chord updates are linear in N_s): ~4 min on one core of
+/// this project's machine, which runs ~20,000 steps/s at N_s = 100 (`cargo bench
+/// --bench simulate`). 5e6 steps at the SI's N_s = 100.
+pub const MAX_WORK: f64 = 5e8;
+
+/// Refuses a run of `steps` time steps at `ns` segments past [`MAX_WORK`], naming what
+/// to change.
+fn check_work(steps: f64, ns: usize, dt: f64, what: &str) -> Result<()> {
+    let work = steps * ns as f64;
+    if work <= MAX_WORK {
+        return Ok(());
+    }
+    Err(bad(
+        "dt",
+        dt,
+        format!(
+            "{what} needs ~{steps:.1e} steps at N_s = {ns} ({work:.1e} segment-steps, several minutes or more); \
+             the limit is {MAX_WORK:e}: raise --dt, lower --ns or --periods, or move away from onset"
+        ),
+    ))
+}
 
 /// A beat is settled when, over the recorded window, the periods agree to
 /// [`SETTLED_PERIOD_SPREAD`] and the tip amplitudes of the window's two halves to
@@ -343,6 +363,12 @@ fn record_linear_phase(
     if summary.lsa_eta.im == 0.0 {
         return record_real_decay(sim, summary);
     }
+    check_work(
+        7.0 * period / summary.dt,
+        summary.ns,
+        summary.dt,
+        "the linear phase (7 periods)",
+    )?;
     let t = sim.run(7.0 * period, sample_every)?;
     // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
     let fit = fit_growth(&t.times, &t.tip_y(), period, 6.9 * period)?;
@@ -385,16 +411,12 @@ fn record_real_decay(sim: &mut Simulation, summary: &mut SimulationSummary) -> R
     }
     let t_from = 1e6f64.ln() / gap;
     let t_to = t_from + 2.0 / eta1.re.abs();
-    if t_to / dt > MAX_BEAT_STEPS {
-        return Err(bad(
-            "dt",
-            dt,
-            format!(
-                "the real decay's window ends at t = {t_to:.3e}, ~{:.1e} steps; the limit is {MAX_BEAT_STEPS:e}",
-                t_to / dt
-            ),
-        ));
-    }
+    check_work(
+        t_to / dt,
+        summary.ns,
+        dt,
+        &format!("the real decay's window (to t = {t_to:.3e})"),
+    )?;
     let sample_every = (((t_to - t_from) / 256.0) / dt).floor().max(1.0) as usize;
     let t = sim.run(t_to, sample_every)?;
     // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
@@ -429,18 +451,11 @@ fn beat_phase(
     // Growth from 1e-3 to saturation takes ~ln(1e3)/Re eta; then the recorded windows.
     let settle = 7.0 / lsa_eta.re;
     let window = (periods as f64 + 1.5) * period;
-    let steps = (settle + window) / dt;
-    if steps > MAX_BEAT_STEPS {
-        return Err(bad(
-            "dt",
-            dt,
-            format!(
-                "settling the beat and recording {periods} periods needs ~{steps:.1e} steps (growth rate {:.3}); \
-                 the limit is {MAX_BEAT_STEPS:e}: raise --dt, lower --periods or move away from onset",
-                lsa_eta.re
-            ),
-        ));
-    }
+    let what = format!(
+        "settling the beat (growth rate {:.3}) and recording {periods} periods",
+        lsa_eta.re
+    );
+    check_work((settle + window) / dt, summary.ns, dt, &what)?;
     sim.record_shapes(false);
     let mut t = sim.run(settle, sample_every)?;
     for attempt in 1..=SETTLE_ATTEMPTS {
