@@ -399,7 +399,7 @@ fn record_real_decay(sim: &mut Simulation, summary: &mut SimulationSummary) -> R
         })
         .collect();
     let gap = others.iter().map(|z| eta1.re - z.re).fold(f64::INFINITY, f64::min);
-    if !(gap > 0.0) {
+    if gap.is_nan() || gap <= 0.0 {
         return Err(bad(
             "sigma",
             summary.sigma,
