@@ -135,6 +135,11 @@ pub fn write_file(path: impl AsRef<Path>, contents: impl AsRef<[u8]>) -> Result<
 /// Creates the folder `dir` (and its parents).
 pub fn create_dir(dir: impl AsRef<Path>) -> Result<()> {
     let dir = dir.as_ref();
+    if dir.exists() && !dir.is_dir() {
+        // create_dir_all would say "File exists", which reads as if all were well.
+        let e = std::io::Error::new(std::io::ErrorKind::AlreadyExists, "exists and is not a folder");
+        return Err(Error::io(dir, e));
+    }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
 }
 

@@ -492,11 +492,15 @@ impl ViscousBranch {
             });
         }
         finite("lam-w0-max", lam_w0_max)?;
-        if lam_w0_max <= 0.0 {
+        // The curve is drawn from De = 1e-4; below lambda omega0 = 1e-3 it differs from
+        // sigma0 by less than (1 - beta) 1e-3 relative (eq. sigma_asym_small_beta).
+        if lam_w0_max < 1e-3 {
             return Err(Error::InvalidParameter {
                 name: "lam-w0-max",
                 value: lam_w0_max,
-                reason: "the largest lambda omega0 of the curve must be positive".into(),
+                reason: "the largest lambda omega0 of the curve must be at least 1e-3 (below it the curve is sigma0 \
+                         to (1 - beta) 1e-3 relative)"
+                    .into(),
             });
         }
         if !(8..=100_000).contains(&points) {
@@ -534,6 +538,13 @@ impl ViscousBranch {
             }
         }
         branches.retain(|b| b.len() > 1);
+        if branches.is_empty() {
+            return Err(Error::InvalidParameter {
+                name: "lam-w0-max",
+                value: lam_w0_max,
+                reason: "no two points of the curve lie below it".into(),
+            });
+        }
         Ok(BifurcationCurve {
             beta,
             branches,

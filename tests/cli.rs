@@ -440,7 +440,12 @@ fn messages_name_the_flag_and_value_as_typed() {
     );
     bad_input(
         &["bifurcation", "--beta", "0.1", "--lam-w0-max", "0"],
-        &["--lam-w0-max 0", "positive"],
+        &["--lam-w0-max 0", "at least 1e-3"],
+    );
+    // It exited 0 with no branch (issue 11).
+    bad_input(
+        &["bifurcation", "--beta", "0.1", "--lam-w0-max", "1e-300"],
+        &["--lam-w0-max 1e-300", "at least 1e-3"],
     );
     bad_input(
         &["bifurcation", "--beta", "0.1", "--lam-w0-max", "-1"],
@@ -693,10 +698,19 @@ fn work_past_its_bound_is_refused_at_once() {
         &["spectrum", "--sigma", "10", "--method", "fd2", "--count", "1000"],
         &["--count 1000", "at most 60"],
     );
-    bad_input(&["simulate", "--sigma", "50", "--ns", "100000"], &["segment-steps", "--ns"]);
+    bad_input(
+        &["simulate", "--sigma", "50", "--ns", "100000"],
+        &["segment-steps", "--ns"],
+    );
     bad_input(
         &["simulate", "--sigma", "50", "--ns", "100000", "--linear"],
         &["segment-steps", "--ns"],
     );
     assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+}
+
+/// An output folder that is a file (or a device) says so, not "File exists" (issue 11).
+#[test]
+fn an_output_folder_that_is_a_file_says_so() {
+    bad_input(&["figures", "--out", "/dev/full"], &["/dev/full", "not a folder"]);
 }
