@@ -34,8 +34,11 @@
 //! - The bounded-work gaps of issue 11 item 8, being fixed: no `simulate --linear`
 //!   below the first exceptional point (so its sigma is in [25, 200] and no valid
 //!   zero or tiny sigma is generated with `--linear`), `--ns <= 64`, `--count <= 20`,
-//!   fd `--n <= 2000`, `--periods <= 6`, `--dt >= 1e-5`; `sweep-sim` with one
-//!   `--lam-w0` value or two `--c` values and `--extrapolate-ns 0`.
+//!   fd `--n <= 2000`, `simulate --periods <= 4`, `--dt >= 1e-5`; `sweep-sim` with
+//!   `--ns <= 12`, `--periods` 5 or 6 (fewer is refused at small N_s: "need 5 upward
+//!   crossings"), one `--lam-w0` value or two `--c` values and `--extrapolate-ns 0`
+//!   (its extrapolation runs at the SI's resolution). The generated value ranges are
+//!   in `command_args`; a hostile value may still land anywhere.
 //! - `EXCLUDED` lists generated cases that fail today, each with its reason; they are
 //!   run but not asserted, and the test fails if one of them starts to pass (so the
 //!   list is removed with the fix).
