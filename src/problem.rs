@@ -50,7 +50,7 @@ pub enum Error {
         available: usize,
     },
     /// An iterative solver stopped without meeting its tolerance.
-    #[error("{what} did not converge after {iterations} iterations (last residual {}, start {start})", fmt_number(*.residual))]
+    #[error("{what} did not converge after {iterations} iterations ({}start {start})", residual_text(*.residual))]
     NoConvergence {
         what: String,
         iterations: usize,
@@ -67,6 +67,10 @@ pub enum Error {
     /// A time-dependent simulation left the regime its model is valid in (a blow-up).
     #[error("blow-up: {0}")]
     BlowUp(String),
+    /// A measurement on computed data could not be made (a beat with too few periods
+    /// in its window): the computation ran, but did not give what was asked.
+    #[error("measurement failed: {0}")]
+    Measurement(String),
     /// Data that does not parse or does not fit its schema (claims, references, results).
     #[error("{what}: {detail}")]
     Data { what: String, detail: String },
@@ -107,7 +111,11 @@ impl Error {
             | Error::TooManyEigenvalues { .. }
             | Error::Data { .. }
             | Error::Io { .. } => 2,
-            Error::NoConvergence { .. } | Error::LinearAlgebra(_) | Error::Overflow(_) | Error::BlowUp(_) => 1,
+            Error::NoConvergence { .. }
+            | Error::LinearAlgebra(_)
+            | Error::Overflow(_)
+            | Error::BlowUp(_)
+            | Error::Measurement(_) => 1,
         }
     }
 }
@@ -120,6 +128,15 @@ pub fn fmt_number(value: f64) -> String {
         format!("{value}")
     } else {
         format!("{value:e}")
+    }
+}
+
+/// "last residual r, " when the iteration had one (a NaN residual means none was measured).
+fn residual_text(residual: f64) -> String {
+    if residual.is_nan() {
+        String::new()
+    } else {
+        format!("last residual {}, ", fmt_number(residual))
     }
 }
 

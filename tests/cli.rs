@@ -714,3 +714,44 @@ fn work_past_its_bound_is_refused_at_once() {
 fn an_output_folder_that_is_a_file_says_so() {
     bad_input(&["figures", "--out", "/dev/full"], &["/dev/full", "not a folder"]);
 }
+
+/// Found by the fuzz test: messages name what the user typed, and a measurement that
+/// fails is exit 1, not a bad flag.
+#[test]
+fn fuzz_findings_stay_fixed() {
+    // NaN in a note on stdout with exit 0 (the note of a rung shooting could not certify).
+    let (_, out, _) = follower(&[
+        "converge",
+        "--method",
+        "shoot",
+        "--quantity",
+        "eigenvalue-4-re@272.5665642123448",
+    ]);
+    assert!(!out.contains("NaN"), "{out}");
+    // The ratio typed, not the sigma it was turned into.
+    bad_input(
+        &["simulate", "--sigma-over-sigma0", "0.5"],
+        &["--sigma-over-sigma0 0.5", "linearly stable"],
+    );
+    // Too few periods in a window: a failed measurement (exit 1), not '--crossings'.
+    let out = output(&[
+        "sweep-sim",
+        "shapes",
+        "--ns",
+        "8",
+        "--periods",
+        "4",
+        "--lam-w0",
+        "1",
+        "--extrapolate-ns",
+        "0",
+        "--out",
+        "sw",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("measurement failed") && !err.contains("--crossings"),
+        "{err}"
+    );
+}

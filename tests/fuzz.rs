@@ -57,11 +57,7 @@ const BOUND: Duration = Duration::from_secs(6);
 
 /// Generated vectors that fail today (a substring of the joined vector and the reason).
 /// Empty when the binary passes every generated case.
-const EXCLUDED: &[(&str, &str)] = &[(
-    "converge --method shoot --quantity eigenvalue-4-re@272.5665642123448",
-    "exit 0 with NaN on stdout: the ladder's n = 4 rung fails and its note reads \
-     'did not converge after 0 iterations (last residual NaN, start 0+0i)' (reported to the lead)",
-)];
+const EXCLUDED: &[(&str, &str)] = &[];
 
 /// Hostile numbers and non-numbers, valid or not for any particular flag.
 const HOSTILE: &[&str] = &[

@@ -90,7 +90,23 @@ impl Simulate {
             scheme: self.scheme,
             ..Default::default()
         };
-        let result = scene::run(sigma, Fluid::new(self.beta, lam)?, options, self.linear, self.periods)?;
+        let result =
+            scene::run(sigma, Fluid::new(self.beta, lam)?, options, self.linear, self.periods).map_err(|e| {
+                // The library speaks of sigma; the user typed the ratio.
+                match (e, self.sigma_over_sigma0) {
+                    (
+                        Error::InvalidParameter {
+                            name: "sigma", reason, ..
+                        },
+                        Some(ratio),
+                    ) => Error::InvalidParameter {
+                        name: "sigma-over-sigma0",
+                        value: ratio,
+                        reason: format!("sigma = {}: {reason}", problem::fmt_number(sigma)),
+                    },
+                    (e, _) => e,
+                }
+            })?;
         if let Some(path) = &self.csv {
             let mut text = String::from("t,x,y\n");
             for (t, p) in result.trajectory.times.iter().zip(&result.trajectory.tip) {

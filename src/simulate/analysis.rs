@@ -171,14 +171,12 @@ pub fn measure_beat(times: &[f64], y: &[f64], level: f64, skip: usize, periods: 
     check_beat_signal(times, y, periods)?;
     let c = upward_crossings(times, y, level);
     if c.len() < skip + periods + 1 {
-        return Err(bad(
-            "crossings",
-            c.len() as f64,
-            format!(
-                "need {} upward crossings (skip {skip}, {periods} periods)",
-                skip + periods + 1
-            ),
-        ));
+        return Err(Error::Measurement(format!(
+            "the window holds {} upward crossings of the mid level, {} needed (skip {skip}, {periods} periods): \
+             the run did not settle into a beat",
+            c.len(),
+            skip + periods + 1
+        )));
     }
     let c = &c[skip..=skip + periods];
     let period = (c[periods] - c[0]) / periods as f64;
@@ -373,11 +371,11 @@ pub fn settled_beat(times: &[f64], y: &[f64], periods: usize) -> Result<Beat> {
     let mean = 0.5 * (lo + hi);
     let n = upward_crossings(times, y, mean).len();
     if n < periods + 1 {
-        return Err(bad(
-            "crossings",
-            n as f64,
-            format!("need {} upward crossings for {periods} periods", periods + 1),
-        ));
+        return Err(Error::Measurement(format!(
+            "the window holds {n} upward crossings of the mid level, {} needed for {periods} periods: the run did \
+             not settle into a beat",
+            periods + 1
+        )));
     }
     let w = measure_beat(times, y, mean, n - periods - 1, periods)?;
     Ok(Beat {
