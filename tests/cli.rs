@@ -135,6 +135,25 @@ fn spectrum_json_follows_the_contract() {
     assert!(eig[0][1].as_f64().unwrap() > 0.0 && eig[1][1].as_f64().unwrap() < 0.0);
 }
 
+/// Issue 11: at sigma = 1e4 the argument-principle count once failed ("phase not
+/// resolved"). Now it certifies the leading pair, 2.4803e7 +- 9636i as the issue
+/// prints it (the 512-bit reference gives 24803352.4386 + 9636.2814i).
+#[test]
+fn shooting_spectrum_at_sigma_ten_thousand_is_the_complex_pair() {
+    let (ok, out, err) = follower(&[
+        "spectrum", "--sigma", "10000", "--method", "shoot", "--count", "2", "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let eig = v["eigenvalues"].as_array().unwrap();
+    assert_eq!(eig.len(), 2);
+    for (z, sign) in eig.iter().zip([1.0, -1.0]) {
+        let (re, im) = (z[0].as_f64().unwrap(), z[1].as_f64().unwrap());
+        assert!((re - 2.4803e7).abs() <= 1e3, "{re}");
+        assert!((im - sign * 9636.0).abs() <= 1.0, "{im}");
+    }
+}
+
 #[test]
 fn critical_json_follows_the_contract() {
     let (ok, out, err) = follower(&["critical", "--method", "shoot", "--sigma-max", "60", "--json"]);

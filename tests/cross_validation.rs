@@ -152,3 +152,53 @@ fn zero_force_reproduces_the_cantilever_eigenvalues() {
         }
     }
 }
+
+/// Shooting at large sigma (issue 11), where the enclosure's contour meets
+/// `|D| ~ 1e154` and the count once failed. Truth: the 512-bit reference
+/// (`follower::reference::eigenvalue`, seeded from shooting, 640-bit check agreeing to
+/// ~1e-145), printed here rounded to double; `cheb` at N = 200 is the second, independent
+/// method. Measured relative errors of shooting against the reference: 3.0e-12,
+/// 3.0e-11, 5.1e-11 (the near-double pair, `Im eta / Re eta ~ 4e-4`, is sensitive to
+/// the rounding of `D`); cheb N = 200: 3.4e-13, 2.1e-12, 1.4e-11. Tolerances are ten
+/// times the measured shooting error.
+#[test]
+fn shooting_at_large_sigma_agrees_with_the_reference_and_cheb() {
+    use follower::methods::chebyshev::Chebyshev;
+    use follower::methods::shooting::Shooting;
+    use follower::{Method, C64};
+    let cases = [
+        (1e3, C64::new(231099.90062316825, 3352.0930833623932), 3e-11),
+        (3e3, C64::new(2191576.3712526064, 5543.093867651401), 3e-10),
+        (1e4, C64::new(24803352.438594095, 9636.281445378692), 6e-10),
+    ];
+    let cheb = Chebyshev::new(200).unwrap();
+    for (sigma, truth, tol) in cases {
+        let shoot = Shooting::default().spectrum(sigma, 2).unwrap().eigenvalues;
+        let other = cheb.spectrum(sigma, 2).unwrap().eigenvalues;
+        assert_eq!(shoot.len(), 2);
+        assert!(
+            (shoot[1] - truth.conj()).norm() <= tol * truth.norm(),
+            "{sigma}: {shoot:?}"
+        );
+        for (s, c) in [(shoot[0], truth), (shoot[0], other[0])] {
+            assert!((s - c).norm() <= tol * truth.norm(), "sigma {sigma}: {s} vs {c}");
+        }
+    }
+}
+
+/// The leading 20 at sigma = 1e4 are certified by shooting and are the same set, in the
+/// same order, as cheb's at N = 200. Measured: at most 3.9e-10 relative apart, and cheb
+/// N = 200 and N = 300 differ by up to 1e-9 on the 20th, so neither is better than
+/// ~1e-9 there; the tolerance is 4e-9.
+#[test]
+fn shooting_certifies_twenty_eigenvalues_at_sigma_ten_thousand() {
+    use follower::methods::chebyshev::Chebyshev;
+    use follower::methods::shooting::Shooting;
+    use follower::Method;
+    let shoot = Shooting::default().spectrum(1e4, 20).unwrap().eigenvalues;
+    let cheb = Chebyshev::new(200).unwrap().spectrum(1e4, 20).unwrap().eigenvalues;
+    assert_eq!(shoot.len(), 20);
+    for (k, (s, c)) in shoot.iter().zip(&cheb).enumerate() {
+        assert!((s - c).norm() <= 4e-9 * c.norm(), "mode {k}: {s} vs {c}");
+    }
+}

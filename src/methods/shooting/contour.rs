@@ -63,6 +63,26 @@ impl Rect {
     }
 }
 
+/// `a / b` without the overflow of the textbook formula.
+///
+/// `num_complex` divides as `a conj(b) / |b|^2`, and `|b|^2` overflows once
+/// `|b| > sqrt(f64::MAX) ~ 1.3e154`: the quotient becomes `inf/inf = NaN` (or `0` for
+/// `D_eta / D`). Measured: at `sigma = 1e4` `|D| ~ 1e154` on the bottom edge of the
+/// enclosure (`eta ~ 2.1e9 - 5.1e9 i`), where every segment was bisected to the
+/// rounding floor and the count failed. Both operands are first scaled by the same
+/// power of two (exact in binary floating point), so where the textbook formula does
+/// not overflow the quotient is the same to the bit.
+pub fn ratio(a: C64, b: C64) -> C64 {
+    let big = b.re.abs().max(b.im.abs());
+    if !(big.is_finite() && big > 0.0) {
+        return a / b;
+    }
+    // 2^-e with e the binary exponent of `big`, so that the scaled `|b|` lies in [1, 2).
+    let e = big.log2().floor() as i32;
+    let k = 2.0_f64.powi(-e);
+    (a * k) / (b * k)
+}
+
 /// Largest accepted predicted change of `log D` over one segment.
 const MAX_LOG_STEP: f64 = 0.5;
 /// Largest accepted disagreement between predicted and measured change.
@@ -104,9 +124,9 @@ where
         let mut stack: Vec<((C64, Sample), (C64, Sample))> = points.windows(2).rev().map(|w| (w[0], w[1])).collect();
         while let Some(((za, fa), (zb, fb))) = stack.pop() {
             let dz = zb - za;
-            let pa = fa.d_eta / fa.d * dz;
-            let pb = fb.d_eta / fb.d * dz;
-            let measured = (fb.d / fa.d).ln();
+            let pa = ratio(fa.d_eta, fa.d) * dz;
+            let pb = ratio(fb.d_eta, fb.d) * dz;
+            let measured = ratio(fb.d, fa.d).ln();
             let ok = pa.norm() <= MAX_LOG_STEP
                 && pb.norm() <= MAX_LOG_STEP
                 && (measured - 0.5 * (pa + pb)).norm() <= MAX_MISMATCH;
@@ -144,6 +164,19 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `ratio` is the plain quotient to the bit where that does not overflow, and
+    /// stays finite and right where `|b|^2` overflows (the plain one gives NaN).
+    #[test]
+    fn ratio_survives_where_the_textbook_quotient_overflows() {
+        let (a, b) = (C64::new(3.0, -7.5), C64::new(0.3, 1.9));
+        assert_eq!(ratio(a, b), a / b);
+        let (a, b) = (a * 1e160, b * 1e160);
+        assert!((a / b).re.is_nan());
+        let q = ratio(a, b);
+        assert!((q - C64::new(3.0, -7.5) / C64::new(0.3, 1.9)).norm() <= 1e-15 * q.norm());
+        assert!((ratio(C64::new(1.0, 0.0), b) * b - 1.0).norm() <= 1e-15);
+    }
 
     /// A polynomial with known zeros: the count is exact, whatever the rectangle.
     #[test]

@@ -19,7 +19,7 @@ pub mod contour;
 pub mod jet;
 
 use self::characteristic::{determinant, Formulation};
-use self::contour::{count_zeros, Rect, Sample};
+use self::contour::{count_zeros, ratio, Rect, Sample};
 use self::jet::{Jet1, Jet2};
 use super::{Characteristic, Convergence, Derivatives, Method, Tracked};
 use crate::problem::{no_convergence, validate_sigma, Error, Result};
@@ -173,7 +173,7 @@ impl Shooting {
                     iterations: it,
                 });
             }
-            let step = s.d / s.d_eta;
+            let step = ratio(s.d, s.d_eta);
             if !step.re.is_finite() || !step.im.is_finite() {
                 return Err(no_convergence("Newton on D (zero derivative)", it, s.d.norm(), guess));
             }
@@ -352,7 +352,7 @@ impl Method for Shooting {
         let d = self.derivatives(root.eta, sigma)?;
         Ok(Tracked {
             eta: root.eta,
-            deta_dsigma: -d.d_sigma / d.d_eta,
+            deta_dsigma: -ratio(d.d_sigma, d.d_eta),
         })
     }
 
