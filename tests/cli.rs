@@ -613,7 +613,8 @@ fn closed_pipe_is_not_a_panic() {
 }
 
 /// Forces far beyond the paper's range (a later issue makes them work): a clear
-/// message within seconds, no hang.
+/// message within seconds, no hang. (Shooting at sigma = 1e4 used to fail here too;
+/// it now answers: `shooting_spectrum_at_sigma_ten_thousand_is_the_complex_pair`.)
 #[test]
 fn large_forces_end_quickly_with_a_message() {
     let start = Instant::now();
@@ -621,10 +622,6 @@ fn large_forces_end_quickly_with_a_message() {
         &["spectrum", "--sigma", "2500", "--count", "6"],
         &["--count 6", "resolves only"],
     );
-    let out = output(&["spectrum", "--sigma", "10000", "--method", "shoot", "--count", "2"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "no convergence is exit 1: {err}");
-    assert!(err.contains("did not converge") && !err.contains("panicked"), "{err}");
     assert!(start.elapsed() < Duration::from_secs(10));
 }
 

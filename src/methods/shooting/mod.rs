@@ -252,19 +252,34 @@ impl Shooting {
     /// shifted by `sigma k^2`, and complex points between neighbours (pairs born at
     /// exceptional points; `thorough` seeds more of them). Fast; completeness is
     /// checked afterwards by the argument principle.
+    ///
+    /// The leading eigenvalues sit near the top of `-k^4 + sigma k^2`, at
+    /// `k* = sqrt(sigma/2)` (value `sigma^2/4`), i.e. mode `k*/pi + 1/2`. Once that mode
+    /// lies past the first `count + 4` (sigma above ~400 for count 1), the same seeds
+    /// are added for the `count + 4` modes either side of it: without them Newton
+    /// from the low modes never reaches the leading pair and the enclosure had to be
+    /// searched by bisection (measured at sigma = 1e4, count 2: 0.9 s).
     fn seeded_roots(&self, sigma: f64, count: usize, thorough: bool) -> Vec<C64> {
-        let ks = cantilever_wavenumbers(count + 4);
-        let centres: Vec<f64> = ks.iter().map(|k| -k.powi(4) + sigma * k * k).collect();
-        let mut seeds: Vec<C64> = centres.iter().map(|&x| C64::new(x, 0.0)).collect();
-        let (pairs, fractions): (usize, &[f64]) = if thorough {
-            (centres.len() - 1, &[0.1, 0.5, 1.0])
-        } else {
-            (count.div_ceil(2).min(centres.len() - 1), &[0.5])
-        };
-        for w in centres.windows(2).take(pairs) {
-            let mid = 0.5 * (w[0] + w[1]);
-            let gap = (w[0] - w[1]).abs();
-            seeds.extend(fractions.iter().map(|f| C64::new(mid, f * gap)));
+        let group = count + 4;
+        let peak = ((0.5 * sigma).sqrt() / PI + 0.5).round() as usize;
+        let near_peak = (peak >= group).then(|| peak.saturating_sub(group).max(group)..peak + group);
+        let ks = cantilever_wavenumbers(near_peak.as_ref().map_or(group, |g| g.end));
+        let mut seeds = Vec::new();
+        for (i, range) in std::iter::once(0..group).chain(near_peak).enumerate() {
+            let centres: Vec<f64> = ks[range].iter().map(|k| -k.powi(4) + sigma * k * k).collect();
+            seeds.extend(centres.iter().map(|&x| C64::new(x, 0.0)));
+            let (pairs, fractions): (usize, &[f64]) = if thorough {
+                (centres.len() - 1, &[0.1, 0.5, 1.0])
+            } else if i == 0 {
+                (count.div_ceil(2).min(centres.len() - 1), &[0.5])
+            } else {
+                (centres.len() - 1, &[0.5])
+            };
+            for w in centres.windows(2).take(pairs) {
+                let mid = 0.5 * (w[0] + w[1]);
+                let gap = (w[0] - w[1]).abs();
+                seeds.extend(fractions.iter().map(|f| C64::new(mid, f * gap)));
+            }
         }
         let mut roots: Vec<C64> = Vec::new();
         for seed in seeds {
