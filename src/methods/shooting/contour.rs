@@ -77,8 +77,9 @@ pub fn ratio(a: C64, b: C64) -> C64 {
     if !(big.is_finite() && big > 0.0) {
         return a / b;
     }
-    // 2^-e with e the binary exponent of `big`, so that the scaled `|b|` lies in [1, 2).
-    let e = big.log2().floor() as i32;
+    // 2^-e with e the binary exponent of `big`, so that the scaled `|b|` lies in [1, 2);
+    // clamped so that `2^-e` itself is a normal number (subnormal `b`).
+    let e = (big.log2().floor() as i32).clamp(-1020, 1020);
     let k = 2.0_f64.powi(-e);
     (a * k) / (b * k)
 }
@@ -176,6 +177,8 @@ mod tests {
         let q = ratio(a, b);
         assert!((q - C64::new(3.0, -7.5) / C64::new(0.3, 1.9)).norm() <= 1e-15 * q.norm());
         assert!((ratio(C64::new(1.0, 0.0), b) * b - 1.0).norm() <= 1e-15);
+        let tiny = C64::new(3e-310, -1e-310);
+        assert!((ratio(tiny, tiny) - 1.0).norm() <= 1e-10);
     }
 
     /// A polynomial with known zeros: the count is exact, whatever the rectangle.

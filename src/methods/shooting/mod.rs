@@ -13,6 +13,12 @@
 //! `Re eta <= -Y^2 + c Y` with `Y = ||y''||`, `c = (3 + 2 sqrt 2 + 2 + 2 sqrt 2) sigma`,
 //! so `Re eta <= c^2/4`, and `|Im eta| <= 2 (1 + sqrt 2) sigma Y` with
 //! `Y <= c/2 + sqrt(c^2/4 + R)` whenever `Re eta >= -R`.
+//!
+//! The bound is loose at large `sigma`: the leading eigenvalues sit near `sigma^2/4`
+//! (2.5e7 at `sigma = 1e4`) while the box reaches `c^2/4 ~ 28 sigma^2` (2.8e9) and
+//! `|Im eta| ~ 5e9`, where `|D|` reaches 1e157. The count stays cheap (the phase of `D`
+//! turns slowly out there) once the quotients `D_eta/D`, `D_b/D_a` are taken without
+//! overflow ([`contour::ratio`]); measured at `sigma = 1e4`, count 2 to 20: 0.1-0.2 s.
 
 pub mod characteristic;
 pub mod contour;
