@@ -13,13 +13,19 @@
 //! `Re eta <= -Y^2 + c Y` with `Y = ||y''||`, `c = (3 + 2 sqrt 2 + 2 + 2 sqrt 2) sigma`,
 //! so `Re eta <= c^2/4`, and `|Im eta| <= 2 (1 + sqrt 2) sigma Y` with
 //! `Y <= c/2 + sqrt(c^2/4 + R)` whenever `Re eta >= -R`.
+//!
+//! The bound is loose at large `sigma`: the leading eigenvalues sit near `sigma^2/4`
+//! (2.5e7 at `sigma = 1e4`) while the box reaches `c^2/4 ~ 28 sigma^2` (2.8e9) and
+//! `|Im eta| ~ 5e9`, where `|D|` reaches 1e157. The count stays cheap (the phase of `D`
+//! turns slowly out there) once the quotients `D_eta/D`, `D_b/D_a` are taken without
+//! overflow ([`contour::ratio`]); measured at `sigma = 1e4`, count 2 to 20: 0.1-0.2 s.
 
 pub mod characteristic;
 pub mod contour;
 pub mod jet;
 
 use self::characteristic::{determinant, Formulation};
-use self::contour::{count_zeros, Rect, Sample};
+use self::contour::{count_zeros, ratio, Rect, Sample};
 use self::jet::{Jet1, Jet2};
 use super::{Characteristic, Convergence, Derivatives, Method, Tracked};
 use crate::problem::{no_convergence, validate_sigma, Error, Result};
@@ -173,7 +179,7 @@ impl Shooting {
                     iterations: it,
                 });
             }
-            let step = s.d / s.d_eta;
+            let step = ratio(s.d, s.d_eta);
             if !step.re.is_finite() || !step.im.is_finite() {
                 return Err(no_convergence("Newton on D (zero derivative)", it, s.d.norm(), guess));
             }
@@ -252,19 +258,34 @@ impl Shooting {
     /// shifted by `sigma k^2`, and complex points between neighbours (pairs born at
     /// exceptional points; `thorough` seeds more of them). Fast; completeness is
     /// checked afterwards by the argument principle.
+    ///
+    /// The leading eigenvalues sit near the top of `-k^4 + sigma k^2`, at
+    /// `k* = sqrt(sigma/2)` (value `sigma^2/4`), i.e. mode `k*/pi + 1/2`. Once that mode
+    /// lies past the first `count + 4` (sigma above ~400 for count 1), the same seeds
+    /// are added for the `count + 4` modes either side of it: without them Newton
+    /// from the low modes never reaches the leading pair and the enclosure had to be
+    /// searched by bisection (measured at sigma = 1e4, count 2: 0.9 s).
     fn seeded_roots(&self, sigma: f64, count: usize, thorough: bool) -> Vec<C64> {
-        let ks = cantilever_wavenumbers(count + 4);
-        let centres: Vec<f64> = ks.iter().map(|k| -k.powi(4) + sigma * k * k).collect();
-        let mut seeds: Vec<C64> = centres.iter().map(|&x| C64::new(x, 0.0)).collect();
-        let (pairs, fractions): (usize, &[f64]) = if thorough {
-            (centres.len() - 1, &[0.1, 0.5, 1.0])
-        } else {
-            (count.div_ceil(2).min(centres.len() - 1), &[0.5])
-        };
-        for w in centres.windows(2).take(pairs) {
-            let mid = 0.5 * (w[0] + w[1]);
-            let gap = (w[0] - w[1]).abs();
-            seeds.extend(fractions.iter().map(|f| C64::new(mid, f * gap)));
+        let group = count + 4;
+        let peak = ((0.5 * sigma).sqrt() / PI + 0.5).round() as usize;
+        let near_peak = (peak >= group).then(|| peak.saturating_sub(group).max(group)..peak + group);
+        let ks = cantilever_wavenumbers(near_peak.as_ref().map_or(group, |g| g.end));
+        let mut seeds = Vec::new();
+        for (i, range) in std::iter::once(0..group).chain(near_peak).enumerate() {
+            let centres: Vec<f64> = ks[range].iter().map(|k| -k.powi(4) + sigma * k * k).collect();
+            seeds.extend(centres.iter().map(|&x| C64::new(x, 0.0)));
+            let (pairs, fractions): (usize, &[f64]) = if thorough {
+                (centres.len() - 1, &[0.1, 0.5, 1.0])
+            } else if i == 0 {
+                (count.div_ceil(2).min(centres.len() - 1), &[0.5])
+            } else {
+                (centres.len() - 1, &[0.5])
+            };
+            for w in centres.windows(2).take(pairs) {
+                let mid = 0.5 * (w[0] + w[1]);
+                let gap = (w[0] - w[1]).abs();
+                seeds.extend(fractions.iter().map(|f| C64::new(mid, f * gap)));
+            }
         }
         let mut roots: Vec<C64> = Vec::new();
         for seed in seeds {
@@ -352,7 +373,7 @@ impl Method for Shooting {
         let d = self.derivatives(root.eta, sigma)?;
         Ok(Tracked {
             eta: root.eta,
-            deta_dsigma: -d.d_sigma / d.d_eta,
+            deta_dsigma: -ratio(d.d_sigma, d.d_eta),
         })
     }
 
