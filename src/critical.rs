@@ -73,7 +73,8 @@ impl std::fmt::Display for Merge {
 }
 
 /// Most grid points a scan takes (a step of 1e-300 would ask for more points than
-/// memory holds; 1e5 points of the default range is a step of 2e-3).
+/// memory holds; 1e5 points of the default range is a step of 2e-3; 1e5 cheb spectra
+/// take ~30 s).
 pub const MAX_SCAN_POINTS: f64 = 1e5;
 
 /// An exceptional point: a double real eigenvalue `eta` at `sigma`.

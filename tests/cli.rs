@@ -477,7 +477,7 @@ fn messages_name_the_flag_and_value_as_typed() {
     );
     bad_input(&["bifurcation", "--beta", "1"], &["--beta 1", "Newtonian"]);
     bad_input(&["asymptotics", "--beta", "nan"], &["'nan'", "--beta"]);
-    bad_input(&["critical", "--step", "1e-300"], &["--step 1e-300", "scan points"]);
+    bad_input(&["critical", "--step", "1e-300"], &["--step 1e-300", "at most 1e5 steps"]);
     bad_input(&["critical", "--step", "-1"], &["'-1'", "--step"]);
     bad_input(&["critical", "--sigma-min", "inf"], &["'inf'", "--sigma-min"]);
     bad_input(
@@ -721,6 +721,13 @@ fn work_past_its_bound_is_refused_at_once() {
     bad_input(
         &["simulate", "--sigma", "50", "--ns", "100000", "--linear"],
         &["segment-steps", "--ns"],
+    );
+    // A scan estimated (from one timed spectrum) past a minute: refused, with the estimate
+    // (it ran for minutes). One fd2 spectrum at N = 32768 takes ~0.6 s here, 201 of them
+    // are twice the limit.
+    bad_input(
+        &["critical", "--method", "fd2", "--n", "32768"],
+        &["--step 1", "spectra of fd2 N = 32768", "--no-time-limit"],
     );
     assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
 }

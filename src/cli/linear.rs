@@ -10,10 +10,6 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Most scan points `critical` runs: (sigma-max - sigma-min)/step beyond it is
-/// refused (1e5 cheb spectra take ~30 s, fd2 ones hours).
-const MAX_SCAN_POINTS: f64 = 1e5;
-
 #[derive(Args)]
 pub struct Spectrum {
     /// Follower force sigma (dimensionless, compressive), in [0, 10000].
@@ -67,24 +63,45 @@ pub struct Critical {
     /// Print JSON instead of tables.
     #[arg(long)]
     json: bool,
+    /// Run even when the scan's spectra are estimated to take more than a minute.
+    #[arg(long)]
+    no_time_limit: bool,
+}
+
+/// Longest scan `critical` starts without --no-time-limit, in seconds of spectra (the
+/// polish and the error estimate at a companion resolution add up to as much again;
+/// fd2's default N = 6400 scans [0, 200] in ~20 s).
+const SCAN_TIME_LIMIT_S: f64 = 60.0;
+
+/// Refuses a scan whose estimated time passes [`SCAN_TIME_LIMIT_S`]: one spectrum is
+/// timed at the top of the range (where shooting's is dearest) and multiplied by the
+/// number of grid points (the polishing afterwards adds a few more spectra per event).
+fn check_scan_time(method: &dyn follower::Method, options: &ScanOptions) -> Result<(), Error> {
+    problem::validate_sigma_range(options.sigma_min, options.sigma_max)?;
+    let points = ((options.sigma_max - options.sigma_min) / options.step).ceil() + 1.0;
+    if !points.is_finite() || points > follower::critical::MAX_SCAN_POINTS + 1.0 {
+        return Ok(()); // the scan itself refuses the step, with the reason
+    }
+    let clock = std::time::Instant::now();
+    method.spectrum(options.sigma_max, options.count)?;
+    let estimate = points * clock.elapsed().as_secs_f64();
+    if estimate > SCAN_TIME_LIMIT_S {
+        return Err(Error::InvalidParameter {
+            name: "step",
+            value: options.step,
+            reason: format!(
+                "{points} spectra of {} at ~{:.2} s each: ~{estimate:.0} s, past the {SCAN_TIME_LIMIT_S} s limit; \
+                 raise --step, lower --n, narrow the range or pass --no-time-limit",
+                report::table::method_label(method.name(), method.resolution()),
+                estimate / points
+            ),
+        });
+    }
+    Ok(())
 }
 
 impl Critical {
     pub fn run(self) -> Result<ExitCode, Error> {
-        problem::validate_sigma_range(self.sigma_min, self.sigma_max)?;
-        let points = (self.sigma_max - self.sigma_min) / self.step;
-        if points > MAX_SCAN_POINTS {
-            return Err(Error::InvalidParameter {
-                name: "step",
-                value: self.step,
-                reason: format!(
-                    "{points:.1e} scan points over [{}, {}]; at most {MAX_SCAN_POINTS:e} (a step of at least {})",
-                    self.sigma_min,
-                    self.sigma_max,
-                    problem::fmt_number((self.sigma_max - self.sigma_min) / MAX_SCAN_POINTS)
-                ),
-            });
-        }
         let m = self.method.build(self.n)?;
         let options = ScanOptions {
             sigma_min: self.sigma_min,
@@ -92,6 +109,9 @@ impl Critical {
             step: self.step,
             ..Default::default()
         };
+        if !self.no_time_limit {
+            check_scan_time(m.as_ref(), &options)?;
+        }
         let mut points = find_critical(m.as_ref(), &options)?;
         estimate_errors(m.as_ref(), &mut points)?;
         if self.json {

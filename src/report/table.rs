@@ -12,7 +12,7 @@ fn table(header: Vec<&str>) -> Table {
 }
 
 /// `cheb N = 24`, or just `shoot` for a method without a resolution.
-fn method_label(method: &str, n: Option<usize>) -> String {
+pub fn method_label(method: &str, n: Option<usize>) -> String {
     n.map_or(method.to_string(), |n| format!("{method} N = {n}"))
 }
 
