@@ -477,7 +477,10 @@ fn messages_name_the_flag_and_value_as_typed() {
     );
     bad_input(&["bifurcation", "--beta", "1"], &["--beta 1", "Newtonian"]);
     bad_input(&["asymptotics", "--beta", "nan"], &["'nan'", "--beta"]);
-    bad_input(&["critical", "--step", "1e-300"], &["--step 1e-300", "at most 1e5 steps"]);
+    bad_input(
+        &["critical", "--step", "1e-300"],
+        &["--step 1e-300", "at most 1e5 steps"],
+    );
     bad_input(&["critical", "--step", "-1"], &["'-1'", "--step"]);
     bad_input(&["critical", "--sigma-min", "inf"], &["'inf'", "--sigma-min"]);
     bad_input(
