@@ -34,6 +34,7 @@
 #![doc = ""]
 #![doc = include_str!("../README.md")]
 
+pub mod accuracy;
 pub mod asymptotics;
 pub mod claims;
 pub mod critical;

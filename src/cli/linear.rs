@@ -5,7 +5,7 @@ use clap::Args;
 use follower::claims::Status;
 use follower::critical::{estimate_errors, find_critical, ScanOptions};
 use follower::methods::MethodKind;
-use follower::{claims, problem, reference, report, Error};
+use follower::{accuracy, claims, problem, reference, report, Error};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,6 +25,11 @@ pub struct Spectrum {
     /// Number of leading eigenvalues (largest real part first), at least 1.
     #[arg(long, default_value_t = 6)]
     count: usize,
+    /// Relative tolerance on every listed eigenvalue's error estimate, in [1e-16, 0.1]:
+    /// without --n the resolution is raised until it is met (default near the
+    /// method's floor: cheb 1e-12, fd4 1e-9, fd2 1e-6); exit 1 if it is not met.
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
+    tol: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -32,13 +37,61 @@ pub struct Spectrum {
 
 impl Spectrum {
     pub fn run(self) -> Result<ExitCode, Error> {
-        let s = self.method.build(self.n)?.spectrum(self.sigma, self.count)?;
-        if self.json {
-            emit_json(&s)?;
+        let automatic = self.n.is_none() && !accuracy::ladder(self.method).is_empty();
+        let a = if automatic {
+            accuracy::automatic(self.method, self.sigma, self.count, self.tol)?
         } else {
-            emit(&report::spectrum_table(&s))?;
+            let method = self.method.build(self.n)?;
+            accuracy::assess(method.as_ref(), self.sigma, self.count, self.tol).map_err(|e| with_hint(e, self.n))?
+        };
+        if self.json {
+            emit_json(&a)?;
+        } else {
+            emit(&report::assessed_table(&a))?;
+        }
+        let unresolved = a.resolved.iter().filter(|r| !**r).count();
+        if unresolved > 0 {
+            eprintln!(
+                "warning: {unresolved} of {} eigenvalues are not resolved (error estimate above {} relative); \
+                 raise --n{}",
+                a.resolved.len(),
+                accuracy::UNRESOLVED,
+                if self.n.is_some() {
+                    " or omit it to let the method choose"
+                } else {
+                    ""
+                }
+            );
+        }
+        if a.tolerance_met == Some(false) {
+            let label = report::table::method_label(&a.spectrum.method, a.spectrum.n);
+            eprintln!(
+                "error: --tol {:e} not met by {label} (see the error estimates)",
+                a.tolerance.unwrap_or_default()
+            );
+            return Ok(ExitCode::from(1));
         }
         Ok(ExitCode::SUCCESS)
+    }
+}
+
+/// A fixed `--n` that cannot list the requested eigenvalues: say that omitting it
+/// lets the method choose its resolution.
+fn with_hint(e: Error, n: Option<usize>) -> Error {
+    match e {
+        Error::TooManyEigenvalues {
+            method,
+            requested,
+            available,
+        } if n.is_some() => Error::InvalidParameter {
+            name: "n",
+            value: n.unwrap_or_default() as f64,
+            reason: format!(
+                "{method} at this resolution resolves only {available} of the {requested} eigenvalues asked \
+                 (--count); raise --n, or omit it to let {method} choose its resolution"
+            ),
+        },
+        other => other,
     }
 }
 

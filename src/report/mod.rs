@@ -6,4 +6,4 @@ pub mod chart;
 pub mod simulation_studies;
 pub mod table;
 
-pub use table::{asymptotics_table, bifurcation_table, claims_table, critical_table, spectrum_table};
+pub use table::{assessed_table, asymptotics_table, bifurcation_table, claims_table, critical_table, spectrum_table};

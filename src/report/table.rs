@@ -1,5 +1,6 @@
 //! Plain-text tables for the terminal (JSON goes straight through serde).
 
+use crate::accuracy::{Assessed, Choice, Stop};
 use crate::claims::clamp_words;
 use crate::critical::CriticalPoints;
 use crate::spectrum::Spectrum;
@@ -31,6 +32,61 @@ pub fn spectrum_table(s: &Spectrum) -> String {
         ]);
     }
     format!("sigma = {}, method {}\n{t}\n", s.sigma, method_label(&s.method, s.n))
+}
+
+/// A spectrum with its per-eigenvalue error estimates and condition numbers; an
+/// eigenvalue whose estimate says it is not resolved (or misses the tolerance) is
+/// marked next to it, and the lines below say how the numbers were obtained.
+pub fn assessed_table(a: &Assessed) -> String {
+    let mut t = table(vec!["k", "Re eta", "Im eta", "error est.", "kappa", ""]);
+    let s = &a.spectrum;
+    for (k, z) in s.eigenvalues.iter().enumerate() {
+        let error = a.errors[k];
+        let mark = if !a.resolved[k] {
+            "NOT RESOLVED"
+        } else if a
+            .tolerance
+            .is_some_and(|t| error.is_none_or(|e| e > t * z.norm().max(1.0)))
+        {
+            "above --tol"
+        } else {
+            ""
+        };
+        t.add_row(vec![
+            format!("{}", k + 1),
+            format!("{:.12e}", z.re),
+            format!("{:.12e}", z.im),
+            or_dash(error),
+            a.condition[k].map_or("-".into(), |x| format!("{x:.3}")),
+            mark.into(),
+        ]);
+    }
+    let choice = match a.resolution_choice {
+        Choice::Fixed => String::new(),
+        Choice::Automatic => format!(
+            " (chosen automatically: tried N = {}; stopped at the {})",
+            a.tried.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", "),
+            match a.stopped {
+                Some(Stop::Tolerance) => "tolerance",
+                Some(Stop::Floor) => "floor, where the estimates stop falling",
+                _ => "top of its ladder",
+            }
+        ),
+    };
+    let tolerance = a.tolerance.map_or(String::new(), |t| {
+        let met = if a.tolerance_met == Some(true) {
+            "met"
+        } else {
+            "NOT met"
+        };
+        format!("\ntolerance {t:e} relative: {met}")
+    });
+    format!(
+        "sigma = {}, method {}{choice}\nerror estimates: {}{tolerance}\n{t}\n",
+        s.sigma,
+        method_label(&s.method, s.n),
+        a.error_method
+    )
 }
 
 /// Hopf and exceptional points with their error estimates.

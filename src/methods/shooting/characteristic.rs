@@ -182,6 +182,17 @@ fn second_compound<T: Ring>(a: &Mat<T, 4>) -> Mat<T, 6> {
     c
 }
 
+/// The number of squarings `expm` takes for `D(eta, sigma)` in the compound form:
+/// the rounding of `D` grows with it (each squaring adds a few eps relative), which
+/// is why error estimates scale the rounding level by it (`accuracy`).
+pub fn squarings_for(eta: C64, sigma: f64) -> i32 {
+    let a = second_compound(&companion(eta, C64::new(sigma, 0.0)));
+    let norm = (0..6)
+        .map(|j| (0..6).map(|i| a[i][j].norm()).sum::<f64>())
+        .fold(0.0_f64, f64::max);
+    squarings(norm)
+}
+
 /// `D` as a jet, and the rounding level of its value: entries of the exponential
 /// carry errors of a few eps times the largest entry it holds.
 pub struct Determinant<T> {
