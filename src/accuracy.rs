@@ -4,7 +4,8 @@
 //! knowing the answer, from the method's own convergence:
 //!
 //! - **algebraic** (`fd2`, `fd4`, order `p`): the eigenvalue is followed to `N/2` and
-//!   `N/4` by inverse iteration. In the asymptotic regime `eta_N - eta* ~ C N^-p`, so
+//!   `N/4` by inverse iteration (to `2N` and `4N` where `N/4` is below the method's
+//!   minimum, with the ratios turned round). In the asymptotic regime `eta_N - eta* ~ C N^-p`, so
 //!   `|eta_N - eta*| ~ |eta_N - eta_N/2| / (2^p - 1)`, and the observed ratio
 //!   `q = |eta_N/2 - eta_N/4| / |eta_N - eta_N/2|` is `2^p`. The estimate is twice the
 //!   Richardson value when `q` lies within a factor 2 of `2^p` and the difference is
@@ -14,14 +15,21 @@
 //! - **geometric** (`cheb`): the eigenvalue is followed to a coarser companion
 //!   `N' = N - max(2, N/5)` (finer, `N + max(2, N/5)`, where `N'` is below the method's
 //!   minimum). With geometric convergence the error at `N` is below the error at `N'`,
-//!   which the difference measures, so `|eta_N - eta_N'|` bounds the error at `N`; a
-//!   rounding term `FLOOR_EPS eps |eta|` keeps it honest once both sit at the floor.
+//!   which the difference measures, so `|eta_N - eta_N'|` bounds the error at `N`
+//!   (twice it, [`GEOMETRIC_MARGIN`], where convergence slows near the floor); a
+//!   rounding term scaled by the condition number keeps it honest once both sit at
+//!   the floor.
 //! - **exact** (`shoot`): Newton's last correction `|D / D_eta|` plus the rounding
 //!   level of `D` over `|D_eta|`, times [`SHOOT_ESTIMATE`] (see there).
 //!
 //! An eigenvalue is *unresolved* when its estimate exceeds [`UNRESOLVED`] of its
 //! modulus, or when no estimate can be had (the follow-up at a companion resolution
-//! failed): its digits are not to be trusted and the output says so.
+//! failed): its digits are not to be trusted and the output says so. For such an
+//! eigenvalue the number is how far the resolutions disagree, a lower bound on its
+//! error rather than a bound (fd4 at N = 12, sigma = 1e4: the value is half the true
+//! one, the disagreement a third of the error). For a resolved eigenvalue the
+//! estimate is a bound: tests/error_estimates.rs checks it against the 256-bit
+//! reference for every method over sigma in [0, 1e4], coarse and fine.
 //!
 //! **Automatic resolution** (Chebfun's rule): without `--n` a matrix method climbs its
 //! ladder of resolutions until every requested eigenvalue's estimate meets the
@@ -40,6 +48,12 @@ pub const UNRESOLVED: f64 = 1e-3;
 /// against the reference over sigma in [0, 1e4] at N = 32 and 100 (fd2, fd4), the true
 /// error reached up to 4 times `max(|eta_N - eta_N/2|, |eta_N/2 - eta_N/4|)` there.
 const PREASYMPTOTIC: f64 = 4.0;
+
+/// Factor on cheb's companion difference. `|eta_N - eta_N'| >= err(N') - err(N)`
+/// bounds `err(N)` only when the error at least halves from `N'` to `N`; near the
+/// floor it falls more slowly (measured at sigma = 1e4, N = 100: error 1.3e-3, the
+/// difference from N = 80 1.1e-3), and the factor 2 covers that.
+const GEOMETRIC_MARGIN: f64 = 2.0;
 
 /// Rounding term of the estimates, in units of `eps kappa |eta| sqrt(|eta|)` for the
 /// geometric one (cheb) and `eps |eta|` for the algebraic one. Once cheb sits at its
@@ -307,38 +321,44 @@ fn algebraic_estimates(
     n: usize,
     order: f64,
 ) -> Result<(Vec<Option<f64>>, String)> {
-    let half = method.with_resolution(n / 2).ok();
-    let quarter = method.with_resolution(n / 4).ok();
+    // Coarser rungs where the method accepts N/4, finer ones (2N, 4N) where it does not.
+    let coarser = (method.with_resolution(n / 2), method.with_resolution(n / 4));
+    let (rungs, finer) = match coarser {
+        (Ok(a), Ok(b)) => ([a, b], false),
+        _ => ([method.with_resolution(2 * n)?, method.with_resolution(4 * n)?], true),
+    };
+    let (n1, n2) = if finer { (2 * n, 4 * n) } else { (n / 2, n / 4) };
     let expected = 2f64.powf(order);
+    // |eta_N - eta*| from d1 = |eta_N - eta_N1| in the asymptotic regime.
+    let richardson = if finer {
+        expected / (expected - 1.0)
+    } else {
+        1.0 / (expected - 1.0)
+    };
     let errors = etas
         .iter()
         .map(|&eta| {
-            let e2 = follow(half.as_deref()?, sigma, eta)?;
-            let d1 = (eta - e2).norm();
-            let Some(e4) = quarter.as_deref().and_then(|q| follow(q, sigma, e2)) else {
-                return Some(d1);
-            };
-            let d2 = (e2 - e4).norm();
-            let q = d2 / d1;
-            let asymptotic = q >= expected / 2.0 && q <= expected * 2.0 && d1 <= UNRESOLVED * eta.norm().max(1.0);
+            let e1 = follow(rungs[0].as_ref(), sigma, eta)?;
+            let e2 = follow(rungs[1].as_ref(), sigma, e1)?;
+            let (d1, d2) = ((eta - e1).norm(), (e1 - e2).norm());
+            // Coarser: d(N/2, N/4) / d(N, N/2) = 2^p; finer: d(N, 2N) / d(2N, 4N) = 2^p.
+            let q = if finer { d1 / d2 } else { d2 / d1 };
+            let small = d1.max(d2) <= UNRESOLVED * eta.norm().max(1.0);
+            let asymptotic = q >= expected / 2.0 && q <= expected * 2.0 && small;
             let floor = FLOOR_EPS * f64::EPSILON * eta.norm();
-            Some(
-                if asymptotic {
-                    2.0 * d1 / (expected - 1.0)
-                } else {
-                    PREASYMPTOTIC * d1.max(d2)
-                }
-                .max(floor),
-            )
+            let estimate = if asymptotic {
+                2.0 * richardson * d1
+            } else {
+                PREASYMPTOTIC * d1.max(d2)
+            };
+            Some(estimate.max(floor))
         })
         .collect();
     Ok((
         errors,
         format!(
-            "Richardson from N = {n}, {}, {} (order {order}, factor 2 margin; the whole difference \
-             where the observed ratio is not within 2x of 2^{order})",
-            n / 2,
-            n / 4
+            "Richardson from N = {n}, {n1}, {n2} (order {order}, factor 2 margin; {PREASYMPTOTIC} times \
+             the whole difference where the observed ratio is not within 2x of 2^{order})"
         ),
     ))
 }
@@ -362,11 +382,11 @@ fn geometric_estimates(
             let e = follow(other.as_ref(), sigma, eta)?;
             let kappa = condition.get(k).copied().flatten().unwrap_or(1.0);
             let floor = FLOOR_EPS * f64::EPSILON * kappa * eta.norm() * eta.norm().max(1.0).sqrt();
-            Some((eta - e).norm().max(floor))
+            Some((GEOMETRIC_MARGIN * (eta - e).norm()).max(floor))
         })
         .collect();
     Ok((
         errors,
-        format!("difference from N = {m}, at least {FLOOR_EPS} eps kappa |eta|^1.5 (geometric convergence)"),
+        format!("twice the difference from N = {m}, at least {FLOOR_EPS} eps kappa |eta|^1.5 (geometric convergence)"),
     ))
 }
