@@ -251,10 +251,11 @@ pub fn automatic(kind: MethodKind, sigma: f64, count: usize, tol: Option<f64>) -
         match assess(method.as_ref(), sigma, count, tol) {
             Ok(a) => {
                 let met = a.above_tolerance(target).is_empty();
-                // The floor: more resolution no longer halves the worst estimate.
+                // The floor: more resolution no longer halves the worst estimate of a
+                // resolved rung (unresolved rungs disagree at random and prove nothing).
                 let floor = best
                     .as_ref()
-                    .is_some_and(|b| worst_relative(&a) >= 0.5 * worst_relative(b));
+                    .is_some_and(|b| worst_relative(b) <= UNRESOLVED && worst_relative(&a) >= 0.5 * worst_relative(b));
                 if best.as_ref().is_none_or(|b| worst_relative(&a) <= worst_relative(b)) {
                     best = Some(a);
                 }

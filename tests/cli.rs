@@ -627,17 +627,84 @@ fn closed_pipe_is_not_a_panic() {
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
 
-/// Forces far beyond the paper's range (a later issue makes them work): a clear
-/// message within seconds, no hang. (Shooting at sigma = 1e4 used to fail here too;
-/// it now answers: `shooting_spectrum_at_sigma_ten_thousand_is_the_complex_pair`.)
+/// Issue 11: `spectrum --sigma 2500` refused ("resolves only 0") without saying that
+/// a larger N works. Without --n cheb now chooses its resolution; a fixed --n that
+/// resolves too few says so, names --n and says to omit it.
 #[test]
-fn large_forces_end_quickly_with_a_message() {
+fn large_forces_choose_their_resolution_or_say_how() {
+    let (ok, out, err) = follower(&["spectrum", "--sigma", "2500", "--count", "6", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["resolution_choice"], "automatic");
+    let n = v["n"].as_u64().unwrap() as usize;
+    let tried: Vec<u64> = v["tried"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap())
+        .collect();
+    assert!(tried.contains(&(n as u64)) && n > 24, "n = {n}, tried {tried:?}");
     let start = Instant::now();
     bad_input(
-        &["spectrum", "--sigma", "2500", "--count", "6"],
-        &["--count 6", "resolves only"],
+        &["spectrum", "--sigma", "2500", "--count", "6", "--n", "24"],
+        &["--n 24", "resolves only", "omit it"],
     );
     assert!(start.elapsed() < Duration::from_secs(10));
+}
+
+/// `spectrum --json` carries an error estimate and a condition number per eigenvalue,
+/// in the eigenvalues' order, and says how the estimates were obtained.
+#[test]
+fn spectrum_json_has_errors_and_condition_numbers() {
+    for method in ["shoot", "cheb", "fd4", "fd2"] {
+        let (ok, out, err) = follower(&[
+            "spectrum", "--sigma", "37.7", "--method", method, "--count", "4", "--json",
+        ]);
+        assert!(ok, "{method}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let eig = v["eigenvalues"].as_array().unwrap();
+        for field in ["errors", "condition", "resolved"] {
+            assert_eq!(v[field].as_array().unwrap().len(), eig.len(), "{method}: {field}");
+        }
+        for e in v["errors"].as_array().unwrap() {
+            assert!(e.as_f64().is_some_and(|e| e > 0.0 && e < 1e-2), "{method}: {e}");
+        }
+        assert!(v["error_method"].as_str().unwrap().len() > 10);
+    }
+}
+
+/// Issue 11: `spectrum --sigma 10000 --method fd2 --n 32` printed two real eigenvalues
+/// (the truth is the pair 2.4803e7 +- 9636i) with exit 0 and no warning. Now each is
+/// marked NOT RESOLVED and stderr says so; with --tol the exit code is 1.
+#[test]
+fn an_unresolved_spectrum_says_so() {
+    let args = [
+        "spectrum", "--sigma", "10000", "--method", "fd2", "--n", "32", "--count", "2",
+    ];
+    let (ok, out, err) = follower(&args);
+    assert!(ok, "{err}");
+    assert_eq!(out.matches("NOT RESOLVED").count(), 2, "{out}");
+    assert!(err.contains("not resolved"), "{err}");
+    let mut with_tol = args.to_vec();
+    with_tol.extend(["--tol", "1e-6"]);
+    let out = output(&with_tol);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--tol"));
+}
+
+/// A tolerance below the method's floor is not met: exit 1 after the table, with the
+/// chosen N and the estimates printed; a tolerance outside [1e-16, 0.1] is bad input.
+#[test]
+fn tolerances_are_checked() {
+    let out = output(&["spectrum", "--sigma", "37.7", "--tol", "1e-15", "--count", "2"]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("NOT met") && text.contains("above --tol"), "{text}");
+    let (ok, _, err) = follower(&["spectrum", "--sigma", "37.7", "--tol", "1e-10", "--count", "2"]);
+    assert!(ok, "{err}");
+    for bad in ["nan", "0", "1", "-1e-8", "1e-20", "inf"] {
+        bad_input(&["spectrum", "--sigma", "37.7", "--tol", bad], &["--tol"]);
+    }
 }
 
 /// Output names match input names: methods with their resolution as `cheb N = 24`,

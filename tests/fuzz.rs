@@ -34,7 +34,8 @@
 //! - The bounded-work gaps of issue 11 item 8, being fixed: no `simulate --linear`
 //!   below the first exceptional point (so its sigma is in [25, 200] and no valid
 //!   zero or tiny sigma is generated with `--linear`), `--ns <= 64`, `--count <= 20`,
-//!   fd `--n <= 2000`, `simulate --periods <= 4`, `--dt >= 1e-5`; `sweep-sim` with
+//!   fd `--n <= 2000`, fd without `--n` (automatic resolution) only at sigma <= 1000 with
+//!   `--count <= 2` and no `--tol`, `simulate --periods <= 4`, `--dt >= 1e-5`; `sweep-sim` with
 //!   `--ns <= 12`, `--periods` 5 or 6 (fewer is refused at small N_s: "need 5 upward
 //!   crossings"), one `--lam-w0` value or two `--c` values and `--extrapolate-ns 0`
 //!   (its extrapolation runs at the SI's resolution). The generated value ranges are
@@ -252,19 +253,28 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
     let mut v = Vec::new();
     match cmd {
         "spectrum" => {
-            v.push(a("--sigma", g.float(0.0, 10000.0, h), true));
             let m = g.choice(METHODS, h);
             let fd = m.starts_with("fd");
             let cheb = m == "cheb";
+            let fixed = g.chance(0.6);
+            // fd's automatic resolution climbs to N = 25600: keep it to sigma <= 1000 and
+            // two eigenvalues at the default tolerance (about a second).
+            let auto_fd = fd && !fixed;
+            v.push(a(
+                "--sigma",
+                g.float(0.0, if auto_fd { 1000.0 } else { 10000.0 }, h),
+                true,
+            ));
             v.push(a("--method", m, true));
-            if g.chance(0.6) {
+            if fixed {
                 let hi = if cheb { 1000 } else { 2000 };
                 v.push(a("--n", g.int(2, hi, h), true));
-            } else if fd || cheb {
-                // default resolution
             }
-            if g.chance(0.7) {
-                v.push(a("--count", g.int(1, 20, h), true));
+            if auto_fd || g.chance(0.7) {
+                v.push(a("--count", g.int(1, if auto_fd { 2 } else { 20 }, h), true));
+            }
+            if !auto_fd && g.chance(0.3) {
+                v.push(a("--tol", g.float(1e-14, 1e-2, h), true));
             }
             if g.chance(0.5) {
                 v.push(switch("--json"));
