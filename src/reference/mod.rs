@@ -357,6 +357,7 @@ fn eigenvalue_run(sigma: &Real, eta: Cx, bits: usize, max_it: usize, start: &str
     let mut e = eta;
     let tol = tolerance(bits);
     let mut last_res = f64::NAN;
+    let mut previous_step = f64::INFINITY;
     for it in 1..=max_it {
         let der = characteristic(&e, sigma, bits, Order::First)?;
         last_res = der.d.mag();
@@ -370,7 +371,13 @@ fn eigenvalue_run(sigma: &Real, eta: Cx, bits: usize, max_it: usize, start: &str
         if !step.is_finite() || scale > 1e14 {
             return Err(no_convergence("eigenvalue Newton (diverged)", it, last_res, start));
         }
-        if step <= tol {
+        // The 2x2 minor of expm(A) loses ~e^(r1 - r2) to cancellation at large |eta|
+        // (23 of 77 digits at eta = -5e5, sigma = 20), so Newton can stall above `tol`:
+        // a step that no longer halves, with half the digits or more, is the noise
+        // level, and the last step (the error estimate) says how many digits are left.
+        let stalled = it >= 3 && step <= tolerance(2 * bits / 3) && step >= 0.5 * previous_step;
+        previous_step = step;
+        if step <= tol || stalled {
             let der = characteristic(&e, sigma, bits, Order::Value)?;
             return Ok(Run {
                 x: vec![e.re, e.im],

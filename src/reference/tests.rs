@@ -321,3 +321,25 @@ fn generate_references_toml() {
     std::fs::write(path, r.to_toml()).unwrap();
     eprintln!("{}", r.to_toml());
 }
+
+/// Issue 11: Newton stalled above its tolerance at high modes (sigma = 20, eta ~ -5e5:
+/// "eigenvalue Newton" did not converge, residual 4e-56), because the 2x2 minor loses
+/// ~23 digits there. It now stops at the noise with the digits that are left. Truth:
+/// the closed form at sigma = 0, eta = -k^4 with 1 + cos k cosh k = 0 (modes 10, 12).
+#[test]
+fn high_modes_converge_with_the_digits_the_minor_leaves() {
+    let ks = crate::methods::shooting::cantilever_wavenumbers(12);
+    for mode in [9, 11] {
+        let exact = -ks[mode].powi(4);
+        let seed = C64::new(exact * (1.0 + 1e-9), 0.0);
+        let r = eigenvalue(0.0, seed, &opts()).unwrap();
+        // k is a double root of a bounded function: ~1e-16 relative, 4e-16 in k^4.
+        assert!((r.re.approx - exact).abs() <= 1e-14 * exact.abs(), "mode {mode}: {} vs {exact}", r.re.approx);
+        assert!(r.re.agreeing_digits >= 30, "mode {mode}: {} digits", r.re.agreeing_digits);
+    }
+    use crate::methods::Method;
+    let shoot = crate::methods::shooting::Shooting::default().spectrum(20.0, 10).unwrap();
+    let z = shoot.eigenvalues[9];
+    let r = eigenvalue(20.0, z, &opts()).unwrap();
+    assert!((r.re.approx - z.re).abs() <= 1e-10 * z.norm(), "{} vs shooting {z}", r.re.approx);
+}
