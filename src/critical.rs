@@ -593,8 +593,9 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
 }
 
 /// The critical points of every method: shooting and Chebyshev scan the sigma range
-/// themselves; the finite-difference methods are polished from Chebyshev's points
-/// (a scan at their default N would cost seconds and find the same events). Each
+/// themselves; the finite-difference methods and the textbook collocation are polished
+/// from Chebyshev's points (a scan at their default N would cost seconds and find the
+/// same events). Each
 /// value is the method's own: the seed only selects which root its Newton finds.
 pub fn critical_points_all_methods() -> Result<Vec<CriticalPoints>> {
     let scan = ScanOptions::default();
@@ -603,7 +604,9 @@ pub fn critical_points_all_methods() -> Result<Vec<CriticalPoints>> {
     for kind in MethodKind::ALL {
         let method = kind.build(None)?;
         let mut points = match (kind, &cheb_points) {
-            (MethodKind::Fd2 | MethodKind::Fd4, Some(seeds)) => polish_from(method.as_ref(), seeds)?,
+            (MethodKind::Fd2 | MethodKind::Fd4 | MethodKind::Textbook, Some(seeds)) => {
+                polish_from(method.as_ref(), seeds)?
+            }
             _ => find_critical(method.as_ref(), &scan)?,
         };
         estimate_errors(method.as_ref(), &mut points)?;

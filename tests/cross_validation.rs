@@ -90,7 +90,8 @@ fn exceptional_points_agree_with_the_reference_within_each_methods_error_estimat
 
 #[test]
 fn default_resolutions_reach_the_required_accuracy_on_the_hopf_point() {
-    // Required: shoot ~1e-13, cheb >= 1e-10, fd4 >= 1e-8, fd2 >= 1e-5 (relative).
+    // Required: shoot ~1e-13, cheb >= 1e-10, fd4 >= 1e-8, fd2 >= 1e-5 (relative); textbook
+    // 1.5e-9, ten times the peers' best for the same NumPy-style collocation (1.5e-10).
     let refs = embedded().unwrap();
     let (s0, w0) = (refs.hopf[0].sigma.approx, refs.hopf[0].omega.approx);
     for c in all() {
@@ -99,6 +100,7 @@ fn default_resolutions_reach_the_required_accuracy_on_the_hopf_point() {
             "cheb" => 1e-10,
             "fd4" => 1e-8,
             "fd2" => 1e-5,
+            "textbook" => 1.5e-9,
             m => panic!("unknown method {m}"),
         };
         let h = &c.hopf[0];
@@ -115,11 +117,13 @@ fn deta_dsigma_by_adjoint_perturbation_matches_implicit_differentiation() {
     for c in all() {
         let d = c.hopf[0].deta_dsigma;
         // Ten times the worst relative error of a and b measured at the default
-        // resolutions (2026-12-15): shoot 1.2e-14, cheb 6.0e-16, fd4 1.2e-7, fd2 2.5e-5.
+        // resolutions (2026-12-15): shoot 1.2e-14, cheb 6.0e-16, fd4 1.2e-7, fd2 2.5e-5,
+        // textbook 1.3e-10.
         let tol = match c.method.as_str() {
             "shoot" => 1.2e-13,
             "cheb" => 6e-15,
             "fd4" => 1.2e-6,
+            "textbook" => 1.3e-9,
             _ => 2.5e-4,
         };
         assert!(
@@ -138,12 +142,14 @@ fn zero_force_reproduces_the_cantilever_eigenvalues() {
         let s = kind.build(None).unwrap().spectrum(0.0, 4).unwrap();
         // About ten times the worst relative error of the four measured at the default
         // resolutions (2026-12-15): shoot 0 (exact to the bit; the bound is the rounding of
-        // -k^4), cheb 1.0e-14, fd4 1.1e-10, fd2 7.6e-7.
+        // -k^4), cheb 1.0e-14, fd4 1.1e-10, fd2 7.6e-7, textbook 4.3e-9 (the first mode: its
+        // rounding, ~eps N^8, already exceeds the truncation at N = 22).
         let tol = match kind {
             MethodKind::Shoot => 1e-15,
             MethodKind::Cheb => 1e-13,
             MethodKind::Fd4 => 1.1e-9,
             MethodKind::Fd2 => 7.6e-6,
+            MethodKind::Textbook => 4.3e-8,
         };
         for (eta, k) in s.eigenvalues.iter().zip(&ks) {
             let exact = -k.powi(4);

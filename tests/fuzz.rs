@@ -188,7 +188,7 @@ fn switch(flag: &'static str) -> Arg {
     }
 }
 
-const METHODS: &[&str] = &["shoot", "cheb", "fd2", "fd4"];
+const METHODS: &[&str] = &["shoot", "cheb", "fd2", "fd4", "textbook"];
 const CLAIMS: &[&str] = &[
     "sigma0",
     "omega0",
@@ -310,7 +310,9 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
         }
         "converge" => {
             let m = g.choice(METHODS, h);
-            let fd = m.starts_with("fd");
+            // textbook's default ladder reaches N = 200, where each failing Hopf
+            // Newton costs ~2 s: an explicit short ladder, as for fd.
+            let fd = m.starts_with("fd") || m == "textbook";
             let shoot = m == "shoot";
             v.push(a("--method", m, true));
             v.push(a("--quantity", quantity(g, h), true));

@@ -10,10 +10,12 @@
 //! | `fd2`, `fd4` ([`finite_difference`]) | centred differences on a uniform grid, ghost points | algebraic, order 2 / 4 |
 //! | `cheb` ([`chebyshev`]) | collocation at Chebyshev–Lobatto points on y'''', boundary conditions built into the integrated basis | geometric |
 //! | `shoot` ([`shooting`]) | the 2x2 characteristic determinant `D(eta, sigma)` from the fundamental matrix | exact equation, roundoff only |
+//! | `textbook` ([`textbook`]) | the textbook approach: Trefethen's `cheb`, assembled `D^2`, `D^4`, boundary rows replaced; here to be beaten | geometric to N ~ 20, then error grows ~ N^7 |
 
 pub mod chebyshev;
 pub mod finite_difference;
 pub mod shooting;
+pub mod textbook;
 
 use crate::problem::{Error, Result};
 use crate::spectrum::Spectrum;
@@ -42,7 +44,7 @@ pub struct Tracked {
 
 /// The common interface: a spectrum at a given sigma, the resolution, the name.
 pub trait Method: Send + Sync {
-    /// Short name as used on the command line (`fd2`, `fd4`, `cheb`, `shoot`).
+    /// Short name as used on the command line (`fd2`, `fd4`, `cheb`, `shoot`, `textbook`).
     fn name(&self) -> &'static str;
     /// Resolution (grid intervals, polynomial degree), `None` for shooting.
     fn resolution(&self) -> Option<usize>;
@@ -101,10 +103,19 @@ pub enum MethodKind {
     Fd2,
     /// Fourth-order finite differences (--n: grid intervals).
     Fd4,
+    /// The textbook approach: Chebyshev collocation with assembled D^2, D^4 and
+    /// boundary rows replaced (--n: polynomial degree); here to be beaten.
+    Textbook,
 }
 
 impl MethodKind {
-    pub const ALL: [MethodKind; 4] = [MethodKind::Shoot, MethodKind::Cheb, MethodKind::Fd4, MethodKind::Fd2];
+    pub const ALL: [MethodKind; 5] = [
+        MethodKind::Shoot,
+        MethodKind::Cheb,
+        MethodKind::Fd4,
+        MethodKind::Fd2,
+        MethodKind::Textbook,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -112,6 +123,7 @@ impl MethodKind {
             MethodKind::Cheb => "cheb",
             MethodKind::Fd2 => "fd2",
             MethodKind::Fd4 => "fd4",
+            MethodKind::Textbook => "textbook",
         }
     }
 
@@ -123,6 +135,7 @@ impl MethodKind {
             MethodKind::Cheb => Some(chebyshev::DEFAULT_N),
             MethodKind::Fd2 => Some(finite_difference::DEFAULT_N_FD2),
             MethodKind::Fd4 => Some(finite_difference::DEFAULT_N_FD4),
+            MethodKind::Textbook => Some(textbook::DEFAULT_N),
         }
     }
 
@@ -149,6 +162,7 @@ impl MethodKind {
                 finite_difference::Order::Fourth,
                 n_or_default.unwrap(),
             )?),
+            MethodKind::Textbook => Box::new(textbook::Textbook::new(n_or_default.unwrap())?),
         })
     }
 }
@@ -167,7 +181,10 @@ impl FromStr for MethodKind {
             "cheb" => Ok(MethodKind::Cheb),
             "fd2" => Ok(MethodKind::Fd2),
             "fd4" => Ok(MethodKind::Fd4),
-            other => Err(format!("unknown method '{other}' (expected shoot, cheb, fd2 or fd4)")),
+            "textbook" => Ok(MethodKind::Textbook),
+            other => Err(format!(
+                "unknown method '{other}' (expected shoot, cheb, fd2, fd4 or textbook)"
+            )),
         }
     }
 }

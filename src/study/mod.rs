@@ -14,11 +14,13 @@ pub mod workprecision;
 use crate::methods::{Convergence, MethodKind};
 use crate::problem::{Error, Result};
 use crate::report::chart::{convergence_chart, Axes, Chart, ReferenceSlope, Series};
+use crate::report::table::method_label;
 use convergence::{analyse, ConvergenceStudy, KindHint};
 use quantity::{Cache, Quantity};
 
 /// The default ladder of a method: from coarse to past its roundoff floor (fd2's
-/// floor is near N = 12800, fd4's near 1500, cheb's reached by N = 16). For shooting
+/// floor is near N = 12800, fd4's near 1500, cheb's reached by N = 16; textbook's
+/// optimum near N = 22, past which it grows). For shooting
 /// the rung is the Newton tolerance exponent (`10^-n`).
 pub fn default_ladder(kind: MethodKind) -> Vec<usize> {
     match kind {
@@ -26,6 +28,10 @@ pub fn default_ladder(kind: MethodKind) -> Vec<usize> {
         MethodKind::Fd4 => vec![12, 16, 24, 32, 48, 64, 100, 200, 400, 800, 1400, 2400, 4800],
         MethodKind::Cheb => vec![8, 10, 12, 14, 16, 18, 20, 24, 28, 32, 40, 48, 64, 96, 128],
         MethodKind::Shoot => (3..=15).collect(),
+        // The story only: geometric descent to the optimum (N ~ 20), the growth past it
+        // (~ N^7), the spurious leading modes from N ~ 72, N = 200 (every rung past 100
+        // costs a dense QZ of 10-50 ms per Newton step).
+        MethodKind::Textbook => vec![8, 12, 16, 20, 22, 24, 28, 32, 48, 64, 96, 128, 200],
     }
 }
 
@@ -81,7 +87,7 @@ pub fn chart(title: &str, studies: &[&ConvergenceStudy]) -> Chart {
         .iter()
         .map(|s| {
             let points = s.rows.iter().filter_map(|r| r.error.map(|e| (r.n as f64, e))).collect();
-            Series::new(s.method.clone(), points)
+            Series::new(method_label(&s.method, None), points)
         })
         .collect();
     let slopes = if geometric {

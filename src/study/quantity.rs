@@ -218,7 +218,9 @@ pub enum Polished {
 /// Shares one polish per (method, rung, point) between the quantities derived from it.
 #[derive(Default)]
 pub struct Cache {
-    points: HashMap<(MethodKind, usize, u8), Polished>,
+    /// Failures too: a polish that did not converge (textbook past its optimum) is
+    /// not repeated for each quantity derived from it.
+    points: HashMap<(MethodKind, usize, u8), Result<Polished>>,
 }
 
 impl Cache {
@@ -228,11 +230,11 @@ impl Cache {
         let points = &mut self.points;
         quantity.compute_with(method.as_ref(), &mut |key, solve| {
             if let Some(p) = points.get(&(kind, n, key)) {
-                return Ok(*p);
+                return p.clone();
             }
-            let p = solve()?;
-            points.insert((kind, n, key), p);
-            Ok(p)
+            let p = solve();
+            points.insert((kind, n, key), p.clone());
+            p
         })
     }
 }

@@ -11,6 +11,7 @@ use super::workprecision::{self, WorkPrecision};
 use super::{chart, converge, default_ladder};
 use crate::methods::MethodKind;
 use crate::problem::{Error, Result};
+use crate::report::table::method_label;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -38,6 +39,7 @@ pub fn work_plan() -> Vec<(MethodKind, Vec<usize>)> {
         (MethodKind::Cheb, vec![8, 10, 12, 14, 16, 20, 24, 32]),
         (MethodKind::Fd4, vec![16, 32, 64, 100, 200, 400, 800, 1400]),
         (MethodKind::Fd2, vec![50, 100, 200, 400, 800, 1600, 3200, 6400]),
+        (MethodKind::Textbook, vec![8, 12, 16, 20, 22, 28, 48, 96]),
     ]
 }
 
@@ -56,6 +58,13 @@ const WHERE_METHODS_STOP: &str = "## Where each method stops improving, and why
 - **shoot**: no discretisation; the floor is the rounding of D, about 4 eps times the largest entry of the
   6x6 compound exponential, mapped through the Newton Jacobian. The 4x4 fundamental-matrix minor would cancel
   catastrophically for large |eta| on the negative real axis (no digit left at eta = -1e7).
+- **textbook** (the textbook approach: Trefethen's `cheb`, D^2 and D^4 assembled by matrix products, the
+  four boundary conditions replacing the rows nearest the ends, QZ on the pencil with B = I minus those
+  rows): geometric descent to about 1e-10 near N = 20-22, then the error grows like a power of N (the
+  assembled D^4 has entries ~N^8, so the rounding of the pencil and the QZ backward error grow with it),
+  and from N ~ 72 spurious eigenvalues with Re eta ~ 1e8 and more lead the spectrum, so the leading
+  eigenvalue at sigma = 40 is wrong by orders of magnitude there; past N ~ 120 the Hopf Newton no longer
+  converges in the noise. It is the foil that cheb's integrated basis is built to beat.
 - **exceptional point**: the eigenvalues of a nearly defective pair are only O(sqrt(eps ||A||)) accurate, so
   matrix methods polish the squared gap (eta_1 - eta_2)^2, which is O(eps ||A||) accurate; with ||A|| ~ N^4 the
   finite-difference floor on the exceptional point sits far above their Hopf-point floor (fd4 about 2e-10
@@ -142,7 +151,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} |",
-            s.method,
+            method_label(&s.method, None),
             fmt_opt(best.map(|b| b.0), 2),
             best.map_or("-".into(), |b| b.1.to_string()),
             first_below(s, 1e-6).map_or("not reached".into(), |n| n.to_string()),
@@ -168,7 +177,12 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
         let _ = writeln!(md, "## {q}\n");
         let file = q.replace('@', "-at-");
         let fd: Vec<&ConvergenceStudy> = group.iter().copied().filter(|s| s.method.starts_with("fd")).collect();
-        let cheb: Vec<&ConvergenceStudy> = group.iter().copied().filter(|s| s.method == "cheb").collect();
+        // The textbook collocation beside the collocation built to beat it.
+        let cheb: Vec<&ConvergenceStudy> = group
+            .iter()
+            .copied()
+            .filter(|s| s.method == "cheb" || s.method == "textbook")
+            .collect();
         for (suffix, set, what) in [("fd", &fd, "log-log"), ("cheb", &cheb, "semi-log")] {
             let name = format!("{file}-{suffix}.svg");
             chart(&format!("{q}: {suffix}"), set).write(&figures.join(&name))?;
@@ -224,7 +238,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
                 })
         };
         let (a, b) = (cheapest(1e-6), cheapest(1e-10));
-        let _ = writeln!(md, "| {} | {} | {} | {} | {} |", kind.name(), a.0, a.1, b.0, b.1);
+        let _ = writeln!(md, "| {} | {} | {} | {} | {} |", method_label(kind.name(), None), a.0, a.1, b.0, b.1);
     }
     w.chart()
         .write(&figures.join(format!("workprecision-{}.svg", w.quantity)))?;

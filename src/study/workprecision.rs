@@ -8,6 +8,7 @@
 use crate::methods::MethodKind;
 use crate::problem::Result;
 use crate::report::chart::{work_precision_chart, Chart, Series};
+use crate::report::table::method_label;
 use crate::study::quantity::{method_at, Quantity};
 use serde::Serialize;
 use std::time::Instant;
@@ -52,7 +53,7 @@ impl WorkPrecision {
                     .filter(|r| r.method == k.name())
                     .map(|r| (r.seconds, r.error))
                     .collect();
-                Series::new(k.name(), points)
+                Series::new(method_label(k.name(), None), points)
             })
             .collect();
         work_precision_chart(
