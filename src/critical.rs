@@ -263,6 +263,16 @@ pub fn polish_hopf_by_tracking(method: &dyn Method, sigma_seed: f64, omega_seed:
         }
         let step = t.eta.re / slope;
         sigma -= step;
+        // A method too coarse (or too noisy) for this crossing can send Newton out of
+        // the force range: that is a failure to converge, not the caller's bad input.
+        if validate_sigma(sigma).is_err() {
+            return Err(no_convergence(
+                "Hopf Newton on Re eta(sigma) (the iterate left the force range [0, 1e4])",
+                it,
+                t.eta.re,
+                format!("sigma = {sigma_seed}, omega = {omega_seed}; iterate sigma = {sigma}"),
+            ));
+        }
         guess = t.eta - t.deta_dsigma * step;
         let scale = sigma.abs().max(1.0);
         let converged = step.abs() <= 1e-14 * scale;

@@ -119,7 +119,7 @@ fn committed_verification_report_and_figures_are_current() {
     for name in file_names(&fresh.join("figures")).iter().filter(|n| timed(n)) {
         let svg = read(&fresh.join("figures").join(name));
         assert_well_formed_svg(&svg);
-        for method in ["shoot", "cheb", "fd4", "fd2"] {
+        for method in ["shoot", "cheb", "fd4", "fd2", "the textbook approach"] {
             assert!(
                 svg.contains(&format!(">{method}</text>")),
                 "{name}: no {method} in the legend"

@@ -28,7 +28,10 @@ fn hopf_error(n: usize) -> f64 {
 fn omega0_at_the_default_resolution_is_about_1e_10_and_no_better() {
     let e = hopf_error(DEFAULT_N);
     assert!(e < 1.5e-9, "N = {DEFAULT_N}: error {e:e}");
-    assert!(e > 1e-13, "N = {DEFAULT_N}: error {e:e} at a floor the textbook approach cannot reach");
+    assert!(
+        e > 1e-13,
+        "N = {DEFAULT_N}: error {e:e} at a floor the textbook approach cannot reach"
+    );
     let leading = Textbook::new(DEFAULT_N)
         .unwrap()
         .spectrum(ViscousCritical::from_references().unwrap().sigma0, 2)
@@ -62,7 +65,10 @@ fn spurious_modes_lead_the_spectrum_at_large_n() {
     let k1 = cantilever_wavenumbers(1)[0];
     let first = -k1.powi(4);
     let moderate = Textbook::new(48).unwrap().spectrum(0.0, 1).unwrap().eigenvalues[0];
-    assert!((moderate.re - first).abs() < 1e-6 * first.abs() && moderate.im == 0.0, "N = 48: {moderate}");
+    assert!(
+        (moderate.re - first).abs() < 1e-6 * first.abs() && moderate.im == 0.0,
+        "N = 48: {moderate}"
+    );
     let large = Textbook::new(200).unwrap().spectrum(0.0, 1).unwrap().eigenvalues[0];
     assert!(large.re > 0.0 && large.norm() > 1e6, "N = 200: {large}");
 }
@@ -81,15 +87,32 @@ fn follower(args: &[&str]) -> std::process::Output {
 /// collocation, at its floor of ~1e-15 there) to the textbook's 1.5e-9 (see above).
 #[test]
 fn cli_spectrum_with_the_textbook_method() {
-    let out = follower(&["spectrum", "--method", "textbook", "--sigma", "37.7", "--json", "--count", "2"]);
+    let out = follower(&[
+        "spectrum", "--method", "textbook", "--sigma", "37.7", "--json", "--count", "2",
+    ]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json["method"], "textbook");
     assert_eq!(json["n"], DEFAULT_N);
-    let eta = |k: usize| C64::new(json["eigenvalues"][k][0].as_f64().unwrap(), json["eigenvalues"][k][1].as_f64().unwrap());
-    let cheb = follower::MethodKind::Cheb.build(None).unwrap().spectrum(37.7, 2).unwrap().eigenvalues;
+    let eta = |k: usize| {
+        C64::new(
+            json["eigenvalues"][k][0].as_f64().unwrap(),
+            json["eigenvalues"][k][1].as_f64().unwrap(),
+        )
+    };
+    let cheb = follower::MethodKind::Cheb
+        .build(None)
+        .unwrap()
+        .spectrum(37.7, 2)
+        .unwrap()
+        .eigenvalues;
     for k in 0..2 {
-        assert!((eta(k) - cheb[k]).norm() < 1.5e-9 * cheb[k].norm(), "{} vs {}", eta(k), cheb[k]);
+        assert!(
+            (eta(k) - cheb[k]).norm() < 1.5e-9 * cheb[k].norm(),
+            "{} vs {}",
+            eta(k),
+            cheb[k]
+        );
     }
     let out = follower(&["spectrum", "--method", "textbook", "--sigma", "37.7"]);
     let text = String::from_utf8_lossy(&out.stdout);

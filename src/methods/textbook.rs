@@ -412,19 +412,29 @@ mod tests {
             let (q1, q2) = (q(h), q(2.0 * h));
             let bound = 2.0 * (q1 - q2).norm() / 3.0 + 1.5e-9 * tr.eta.norm() / h;
             let err = (tr.deta_dsigma - q1).norm();
-            assert!(err <= bound, "sigma = {sigma}: eta' = {} vs q = {q1}, bound {bound:e}", tr.deta_dsigma);
+            assert!(
+                err <= bound,
+                "sigma = {sigma}: eta' = {} vs q = {q1}, bound {bound:e}",
+                tr.deta_dsigma
+            );
         }
     }
 
     #[test]
     fn bad_inputs_are_errors_not_panics() {
         for n in [0, 3, MAX_N + 1] {
-            assert!(matches!(Textbook::new(n), Err(Error::InvalidResolution { .. })), "n = {n}");
+            assert!(
+                matches!(Textbook::new(n), Err(Error::InvalidResolution { .. })),
+                "n = {n}"
+            );
         }
         let t = Textbook::new(DEFAULT_N).unwrap();
         assert!(t.with_resolution(3).is_err());
         assert!(matches!(t.spectrum(1.0, 0), Err(Error::InvalidParameter { .. })));
-        assert!(matches!(t.spectrum(1.0, DEFAULT_N), Err(Error::TooManyEigenvalues { .. })));
+        assert!(matches!(
+            t.spectrum(1.0, DEFAULT_N),
+            Err(Error::TooManyEigenvalues { .. })
+        ));
         for sigma in [f64::NAN, f64::INFINITY, -1.0, 2.0 * crate::problem::SIGMA_MAX] {
             assert!(matches!(t.spectrum(sigma, 1), Err(Error::InvalidParameter { .. })));
             assert!(matches!(
@@ -451,11 +461,18 @@ mod tests {
         let cheb = crate::methods::chebyshev::Chebyshev::new(200).unwrap();
         let cheb0 = cheb.spectrum(0.0, 1).unwrap().eigenvalues[0];
         let mut fit = (Vec::new(), Vec::new());
-        let ns: Vec<usize> = (8..=40).chain((44..=64).step_by(4)).chain(65..=80).chain((84..=200).step_by(8)).collect();
+        let ns: Vec<usize> = (8..=40)
+            .chain((44..=64).step_by(4))
+            .chain(65..=80)
+            .chain((84..=200).step_by(8))
+            .collect();
         for n in ns {
             let t = Textbook::new(n).unwrap();
             let raw = t.raw_eigenvalues(s0).unwrap();
-            let near = raw.iter().min_by(|a, b| (*a - truth).norm().total_cmp(&(*b - truth).norm())).unwrap();
+            let near = raw
+                .iter()
+                .min_by(|a, b| (*a - truth).norm().total_cmp(&(*b - truth).norm()))
+                .unwrap();
             let lead0 = t.spectrum(0.0, 1).unwrap().eigenvalues[0];
             let e = rel(*near, truth);
             if n >= 28 {
@@ -505,7 +522,11 @@ mod tests {
             times.sort_by(f64::total_cmp);
             let build = std::time::Instant::now();
             std::hint::black_box(Textbook::new(n).unwrap());
-            println!("N {n}: spectrum median {:.2e} s, build {:.2e} s", times[50], build.elapsed().as_secs_f64());
+            println!(
+                "N {n}: spectrum median {:.2e} s, build {:.2e} s",
+                times[50],
+                build.elapsed().as_secs_f64()
+            );
         }
     }
 }

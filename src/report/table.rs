@@ -14,7 +14,11 @@ fn table(header: Vec<&str>) -> Table {
 /// `cheb N = 24`, or just `shoot` for a method without a resolution.
 pub fn method_label(method: &str, n: Option<usize>) -> String {
     // The foil is named for what it is, not by its flag.
-    let name = if method == "textbook" { "the textbook approach" } else { method };
+    let name = if method == "textbook" {
+        "the textbook approach"
+    } else {
+        method
+    };
     n.map_or(name.to_string(), |n| format!("{name} N = {n}"))
 }
 

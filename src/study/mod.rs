@@ -28,10 +28,11 @@ pub fn default_ladder(kind: MethodKind) -> Vec<usize> {
         MethodKind::Fd4 => vec![12, 16, 24, 32, 48, 64, 100, 200, 400, 800, 1400, 2400, 4800],
         MethodKind::Cheb => vec![8, 10, 12, 14, 16, 18, 20, 24, 28, 32, 40, 48, 64, 96, 128],
         MethodKind::Shoot => (3..=15).collect(),
-        // The story only: geometric descent to the optimum (N ~ 20), the growth past it
-        // (~ N^7), the spurious leading modes from N ~ 72, N = 200 (every rung past 100
-        // costs a dense QZ of 10-50 ms per Newton step).
-        MethodKind::Textbook => vec![8, 12, 16, 20, 22, 24, 28, 32, 48, 64, 96, 128, 200],
+        // The story only: geometric descent to the optimum (N ~ 22), the growth past it
+        // (~ N^7.5), the spurious leading modes from N = 71. It stops at 128: past ~124
+        // the Hopf Newton fails in the noise, after 40 dense QZs of 25-50 ms each
+        // (tests/textbook.rs covers N = 200).
+        MethodKind::Textbook => vec![8, 12, 16, 20, 22, 24, 28, 32, 48, 64, 96, 128],
     }
 }
 

@@ -39,7 +39,7 @@ pub fn work_plan() -> Vec<(MethodKind, Vec<usize>)> {
         (MethodKind::Cheb, vec![8, 10, 12, 14, 16, 20, 24, 32]),
         (MethodKind::Fd4, vec![16, 32, 64, 100, 200, 400, 800, 1400]),
         (MethodKind::Fd2, vec![50, 100, 200, 400, 800, 1600, 3200, 6400]),
-        (MethodKind::Textbook, vec![8, 12, 16, 20, 22, 28, 48, 96]),
+        (MethodKind::Textbook, vec![8, 12, 16, 20, 22, 32, 64]),
     ]
 }
 
@@ -62,9 +62,9 @@ const WHERE_METHODS_STOP: &str = "## Where each method stops improving, and why
   four boundary conditions replacing the rows nearest the ends, QZ on the pencil with B = I minus those
   rows): geometric descent to about 1e-10 near N = 20-22, then the error grows like a power of N (the
   assembled D^4 has entries ~N^8, so the rounding of the pencil and the QZ backward error grow with it),
-  and from N ~ 72 spurious eigenvalues with Re eta ~ 1e8 and more lead the spectrum, so the leading
-  eigenvalue at sigma = 40 is wrong by orders of magnitude there; past N ~ 120 the Hopf Newton no longer
-  converges in the noise. It is the foil that cheb's integrated basis is built to beat.
+  and from N = 71 spurious eigenvalues (|eta| ~ 1e11 and more, Re eta > 0) lead the spectrum, so the
+  leading eigenvalue at sigma = 40 is wrong by ten orders of magnitude at N = 96 and 128; past N ~ 124 the
+  Hopf Newton no longer converges in the noise. It is the foil that cheb's integrated basis is built to beat.
 - **exceptional point**: the eigenvalues of a nearly defective pair are only O(sqrt(eps ||A||)) accurate, so
   matrix methods polish the squared gap (eta_1 - eta_2)^2, which is O(eps ||A||) accurate; with ||A|| ~ N^4 the
   finite-difference floor on the exceptional point sits far above their Hopf-point floor (fd4 about 2e-10
@@ -183,9 +183,12 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
             .copied()
             .filter(|s| s.method == "cheb" || s.method == "textbook")
             .collect();
-        for (suffix, set, what) in [("fd", &fd, "log-log"), ("cheb", &cheb, "semi-log")] {
+        for (suffix, title, set, what) in [
+            ("fd", "fd", &fd, "log-log"),
+            ("cheb", "cheb and the textbook approach", &cheb, "semi-log"),
+        ] {
             let name = format!("{file}-{suffix}.svg");
-            chart(&format!("{q}: {suffix}"), set).write(&figures.join(&name))?;
+            chart(&format!("{q}: {title}"), set).write(&figures.join(&name))?;
             let _ = writeln!(md, "![{q} {suffix} ({what})](figures/{name})\n");
         }
         for s in group {
@@ -210,7 +213,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
         let _ = writeln!(
             md,
             "| {} | {} | {:.2e} | {:.2e} | {:.2} | {} |",
-            r.method,
+            method_label(&r.method, None),
             r.n.map_or("-".into(), |n| n.to_string()),
             r.error,
             r.seconds,
@@ -238,7 +241,15 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
                 })
         };
         let (a, b) = (cheapest(1e-6), cheapest(1e-10));
-        let _ = writeln!(md, "| {} | {} | {} | {} | {} |", method_label(kind.name(), None), a.0, a.1, b.0, b.1);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            method_label(kind.name(), None),
+            a.0,
+            a.1,
+            b.0,
+            b.1
+        );
     }
     w.chart()
         .write(&figures.join(format!("workprecision-{}.svg", w.quantity)))?;
