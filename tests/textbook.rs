@@ -106,13 +106,8 @@ fn cli_spectrum_with_the_textbook_method() {
         .spectrum(37.7, 2)
         .unwrap()
         .eigenvalues;
-    for k in 0..2 {
-        assert!(
-            (eta(k) - cheb[k]).norm() < 1.5e-9 * cheb[k].norm(),
-            "{} vs {}",
-            eta(k),
-            cheb[k]
-        );
+    for (k, c) in cheb.iter().enumerate() {
+        assert!((eta(k) - c).norm() < 1.5e-9 * c.norm(), "{} vs {c}", eta(k));
     }
     let out = follower(&["spectrum", "--method", "textbook", "--sigma", "37.7"]);
     let text = String::from_utf8_lossy(&out.stdout);
