@@ -19,8 +19,9 @@
 //! - [`problem`]: parameters, validation, the error type and its exit codes;
 //! - [`spectrum`]: ordering and pairing conventions; [`stats`]: line fits, the seeded RNG;
 //!   [`roots`]: the bracketed root-finder and the 2x2 Newton;
-//! - [`methods`]: independent discretisations (`fd2`, `fd4`, `cheb`, `shoot`), with the
-//!   optional [`methods::Characteristic`] capability;
+//! - [`methods`]: independent discretisations (`fd2`, `fd4`, `cheb`, `shoot`, and the
+//!   textbook collocation `textbook`, the foil), with the optional
+//!   [`methods::Characteristic`] capability;
 //! - [`reference`]: the characteristic equation in arbitrary precision;
 //! - [`critical`]: Hopf points, exceptional points, `d eta/d sigma`: every polishing strategy;
 //! - [`viscoelastic`], [`asymptotics`], [`experiments`]: the viscoelastic layer;
