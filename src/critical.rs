@@ -263,6 +263,16 @@ pub fn polish_hopf_by_tracking(method: &dyn Method, sigma_seed: f64, omega_seed:
         }
         let step = t.eta.re / slope;
         sigma -= step;
+        // A method too coarse (or too noisy) for this crossing can send Newton out of
+        // the force range: that is a failure to converge, not the caller's bad input.
+        if validate_sigma(sigma).is_err() {
+            return Err(no_convergence(
+                "Hopf Newton on Re eta(sigma) (the iterate left the force range [0, 1e4])",
+                it,
+                t.eta.re,
+                format!("sigma = {sigma_seed}, omega = {omega_seed}; iterate sigma = {sigma}"),
+            ));
+        }
         guess = t.eta - t.deta_dsigma * step;
         let scale = sigma.abs().max(1.0);
         let converged = step.abs() <= 1e-14 * scale;
@@ -593,8 +603,9 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
 }
 
 /// The critical points of every method: shooting and Chebyshev scan the sigma range
-/// themselves; the finite-difference methods are polished from Chebyshev's points
-/// (a scan at their default N would cost seconds and find the same events). Each
+/// themselves; the finite-difference methods and the textbook collocation are polished
+/// from Chebyshev's points (a scan at their default N would cost seconds and find the
+/// same events). Each
 /// value is the method's own: the seed only selects which root its Newton finds.
 pub fn critical_points_all_methods() -> Result<Vec<CriticalPoints>> {
     let scan = ScanOptions::default();
@@ -603,7 +614,9 @@ pub fn critical_points_all_methods() -> Result<Vec<CriticalPoints>> {
     for kind in MethodKind::ALL {
         let method = kind.build(None)?;
         let mut points = match (kind, &cheb_points) {
-            (MethodKind::Fd2 | MethodKind::Fd4, Some(seeds)) => polish_from(method.as_ref(), seeds)?,
+            (MethodKind::Fd2 | MethodKind::Fd4 | MethodKind::Textbook, Some(seeds)) => {
+                polish_from(method.as_ref(), seeds)?
+            }
             _ => find_critical(method.as_ref(), &scan)?,
         };
         estimate_errors(method.as_ref(), &mut points)?;
