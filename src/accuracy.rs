@@ -211,6 +211,8 @@ pub fn default_tolerance(kind: MethodKind) -> f64 {
         MethodKind::Shoot | MethodKind::Cheb => 1e-12,
         MethodKind::Fd4 => 1e-9,
         MethodKind::Fd2 => 1e-6,
+        // Its best is ~2.5e-10 on omega0 at N = 22 (src/methods/textbook.rs).
+        MethodKind::Textbook => 1e-8,
     }
 }
 
@@ -221,6 +223,8 @@ pub fn ladder(kind: MethodKind) -> Vec<usize> {
         MethodKind::Cheb => vec![16, 24, 32, 48, 64, 96, 128, 192, 256, 384, 512],
         MethodKind::Fd4 => vec![100, 200, 400, 800, 1600, 3200, 6400],
         MethodKind::Fd2 => vec![400, 800, 1600, 3200, 6400, 12800, 25600],
+        // Past N ~ 22 its error grows like N^7.5: climbing further only loses digits.
+        MethodKind::Textbook => vec![12, 16, 20, 24, 32],
     }
 }
 
