@@ -17,6 +17,7 @@
 //! Newton on `D(i omega, sigma) = 0` and `D = D_eta = 0` instead. This module owns every
 //! polishing strategy and the types of the critical points; the methods know nothing of them.
 
+use crate::budget::{Progress, Silent, TimeLimit};
 use crate::methods::{Characteristic, Convergence, Method, MethodKind};
 use crate::problem::{finite, fmt_number, no_convergence, validate_sigma, validate_sigma_range, Error, Result};
 use crate::roots::{newton2, Newton2Options, Residual2};
@@ -97,6 +98,9 @@ pub struct ScanOptions {
     /// Eigenvalues followed at each grid point (events among the leading
     /// `count - 2` are reported; the last two guard the window's edge).
     pub count: usize,
+    /// Bounds the scan and its polish, estimated as twice the scan's spectra (the
+    /// polish and the CLI's error estimate at a companion resolution add about as much).
+    pub time_limit: TimeLimit,
 }
 
 impl Default for ScanOptions {
@@ -106,6 +110,7 @@ impl Default for ScanOptions {
             sigma_max: 200.0,
             step: 1.0,
             count: 8,
+            time_limit: TimeLimit::DEFAULT,
         }
     }
 }
@@ -401,8 +406,35 @@ pub struct SpectrumScan {
 }
 
 impl SpectrumScan {
-    /// Computes the `count` leading eigenvalues at every grid point of `[lo, hi]`.
-    pub fn compute(method: &dyn Method, (lo, hi): (f64, f64), step: f64, count: usize) -> Result<SpectrumScan> {
+    /// Computes the `count` leading eigenvalues at every grid point of `[lo, hi]`,
+    /// refusing a scan estimated past [`TimeLimit::DEFAULT`].
+    pub fn compute(method: &dyn Method, range: (f64, f64), step: f64, count: usize) -> Result<SpectrumScan> {
+        Self::compute_within(method, range, step, count, TimeLimit::DEFAULT, &Silent)
+    }
+
+    /// [`SpectrumScan::compute`] under `limit` (estimated from one spectrum, timed at
+    /// the top of the range, times the grid points), reporting each spectrum to `progress`.
+    pub fn compute_within(
+        method: &dyn Method,
+        range: (f64, f64),
+        step: f64,
+        count: usize,
+        limit: TimeLimit,
+        progress: &dyn Progress,
+    ) -> Result<SpectrumScan> {
+        Self::compute_inner(method, range, step, count, (limit, 1.0), progress)
+    }
+
+    /// The scan; `factor` times its estimate is what `limit` bounds (the critical-point
+    /// search polishes each event with a few spectra more).
+    fn compute_inner(
+        method: &dyn Method,
+        (lo, hi): (f64, f64),
+        step: f64,
+        count: usize,
+        (limit, factor): (TimeLimit, f64),
+        progress: &dyn Progress,
+    ) -> Result<SpectrumScan> {
         let (lo, hi) = validate_sigma_range(lo, hi)?;
         let smallest = (hi - lo) / MAX_SCAN_POINTS;
         if !(step.is_finite() && step >= smallest && step <= hi - lo) {
@@ -418,10 +450,35 @@ impl SpectrumScan {
         }
         let steps = ((hi - lo) / step).ceil() as usize;
         let sigmas: Vec<f64> = (0..=steps).map(|i| (lo + i as f64 * step).min(hi)).collect();
-        let eigenvalues = sigmas
+        progress.plan(sigmas.len() as u64);
+        // The top of the range first, timed (shooting's spectrum is dearest there): the
+        // estimate of the whole scan before it starts.
+        let clock = std::time::Instant::now();
+        let top = method.spectrum(hi, count)?.eigenvalues;
+        let each = clock.elapsed().as_secs_f64();
+        progress.advance(1);
+        limit.check(
+            factor * sigmas.len() as f64 * each,
+            "step",
+            step,
+            &format!(
+                "{} spectra of {}{} at ~{each:.2} s each{}",
+                sigmas.len(),
+                method.name(),
+                method.resolution().map_or(String::new(), |n| format!(" at N = {n}")),
+                if factor > 1.0 { ", and as much again to polish" } else { "" }
+            ),
+            "raise --step, lower --n or narrow the range",
+        )?;
+        let mut eigenvalues = sigmas[..sigmas.len() - 1]
             .iter()
-            .map(|&sigma| Ok(method.spectrum(sigma, count)?.eigenvalues))
+            .map(|&sigma| {
+                let values = method.spectrum(sigma, count)?.eigenvalues;
+                progress.advance(1);
+                Ok(values)
+            })
             .collect::<Result<Vec<_>>>()?;
+        eigenvalues.push(top);
         Ok(SpectrumScan {
             method: method.name().to_string(),
             n: method.resolution(),
@@ -487,6 +544,15 @@ fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize) -> V
 
 /// Scans `[sigma_min, sigma_max]` and polishes every Hopf and exceptional point.
 pub fn find_critical(method: &dyn Method, options: &ScanOptions) -> Result<CriticalPoints> {
+    find_critical_observed(method, options, &Silent)
+}
+
+/// [`find_critical`], reporting each spectrum of the scan to `progress`.
+pub fn find_critical_observed(
+    method: &dyn Method,
+    options: &ScanOptions,
+    progress: &dyn Progress,
+) -> Result<CriticalPoints> {
     if options.count < 4 {
         return Err(Error::InvalidParameter {
             name: "count",
@@ -494,11 +560,13 @@ pub fn find_critical(method: &dyn Method, options: &ScanOptions) -> Result<Criti
             reason: "the scan needs at least 4 eigenvalues".into(),
         });
     }
-    let scan = SpectrumScan::compute(
+    let scan = SpectrumScan::compute_inner(
         method,
         (options.sigma_min, options.sigma_max),
         options.step,
         options.count,
+        (options.time_limit, 2.0),
+        progress,
     )?;
     let (lo, hi) = (options.sigma_min, options.sigma_max);
     let mut hopf = Vec::new();

@@ -16,7 +16,8 @@
 //! so the whole viscoelastic analysis rests on the viscous spectrum computed here.
 //!
 //! Modules, from the bottom up (no module imports one above it):
-//! - [`problem`]: parameters, validation, the error type and its exit codes;
+//! - [`problem`]: parameters, validation, the error type and its exit codes; [`budget`]: the
+//!   time limit on long computations and their progress observer;
 //! - [`spectrum`]: ordering and pairing conventions; [`stats`]: line fits, the seeded RNG;
 //!   [`roots`]: the bracketed root-finder and the 2x2 Newton;
 //! - [`methods`]: independent discretisations (`fd2`, `fd4`, `cheb`, `shoot`), with the
@@ -35,6 +36,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod asymptotics;
+pub mod budget;
 pub mod claims;
 pub mod critical;
 pub mod experiments;

@@ -3,7 +3,11 @@
 //! Ranges that belong to the model (beta in (0, 1], sigma in [0, SIGMA_MAX]) are the
 //! library's; the parsers repeat them only to stop the value at the flag.
 
+use follower::budget::TimeLimit;
+use follower::methods::finite_difference::{FiniteDifference, Order};
+use follower::methods::{Method, MethodKind};
 use follower::problem::{fmt_number, SIGMA_MAX};
+use follower::Error;
 
 /// Largest `lambda omega0` accepted. Past ~1e150 the quadratic of eq. ve_eig_val
 /// overflows; long before, the result equals its `lambda -> infinity` limit
@@ -98,6 +102,18 @@ pub fn ks(s: &str) -> Result<f64, String> {
             fmt_number(KS_MAX)
         ))
     }
+}
+
+/// `kind` at `n` (default per method); fd2/fd4 under `limit` (the other methods' costs
+/// are bounded by their count caps).
+pub fn method(kind: MethodKind, n: Option<usize>, limit: TimeLimit) -> Result<Box<dyn Method>, Error> {
+    let order = match kind {
+        MethodKind::Fd2 => Order::Second,
+        MethodKind::Fd4 => Order::Fourth,
+        _ => return kind.build(n),
+    };
+    let n = n.or(kind.default_resolution()).expect("fd2 and fd4 have a default resolution");
+    Ok(Box::new(FiniteDifference::new(order, n)?.with_time_limit(limit)))
 }
 
 #[cfg(test)]

@@ -1,9 +1,10 @@
 //! The linear analysis: spectrum, critical points, the paper's claims, the references.
 
-use super::{args, emit, emit_json};
+use super::{args, emit, emit_json, progress_bar};
 use clap::Args;
 use follower::claims::Status;
-use follower::critical::{estimate_errors, find_critical, ScanOptions};
+use follower::budget::TimeLimit;
+use follower::critical::{estimate_errors, find_critical_observed, ScanOptions};
 use follower::methods::MethodKind;
 use follower::{claims, problem, reference, report, Error};
 use std::io::IsTerminal;
@@ -28,11 +29,16 @@ pub struct Spectrum {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Run even when fd2/fd4's shift-invert spectrum (N > 150) is estimated to take more
+    /// than a few minutes (time ~ N count^2).
+    #[arg(long)]
+    no_time_limit: bool,
 }
 
 impl Spectrum {
     pub fn run(self) -> Result<ExitCode, Error> {
-        let s = self.method.build(self.n)?.spectrum(self.sigma, self.count)?;
+        let method = args::method(self.method, self.n, TimeLimit::unless(self.no_time_limit))?;
+        let s = method.spectrum(self.sigma, self.count)?;
         if self.json {
             emit_json(&s)?;
         } else {
@@ -63,41 +69,10 @@ pub struct Critical {
     /// Print JSON instead of tables.
     #[arg(long)]
     json: bool,
-    /// Run even when the scan's spectra are estimated to take more than a minute.
+    /// Run even when the scan and its polish are estimated to take more than a few
+    /// minutes (the limit in the README).
     #[arg(long)]
     no_time_limit: bool,
-}
-
-/// Longest scan `critical` starts without --no-time-limit, in seconds of spectra (the
-/// polish and the error estimate at a companion resolution add up to as much again;
-/// fd2's default N = 6400 scans [0, 200] in ~20 s).
-const SCAN_TIME_LIMIT_S: f64 = 60.0;
-
-/// Refuses a scan whose estimated time passes [`SCAN_TIME_LIMIT_S`]: one spectrum is
-/// timed at the top of the range (where shooting's is dearest) and multiplied by the
-/// number of grid points (the polishing afterwards adds a few more spectra per event).
-fn check_scan_time(method: &dyn follower::Method, options: &ScanOptions) -> Result<(), Error> {
-    problem::validate_sigma_range(options.sigma_min, options.sigma_max)?;
-    let points = ((options.sigma_max - options.sigma_min) / options.step).ceil() + 1.0;
-    if !points.is_finite() || points > follower::critical::MAX_SCAN_POINTS + 1.0 {
-        return Ok(()); // the scan itself refuses the step, with the reason
-    }
-    let clock = std::time::Instant::now();
-    method.spectrum(options.sigma_max, options.count)?;
-    let estimate = points * clock.elapsed().as_secs_f64();
-    if estimate > SCAN_TIME_LIMIT_S {
-        return Err(Error::InvalidParameter {
-            name: "step",
-            value: options.step,
-            reason: format!(
-                "{points} spectra of {} at ~{:.2} s each: ~{estimate:.0} s, past the {SCAN_TIME_LIMIT_S} s limit; \
-                 raise --step, lower --n, narrow the range or pass --no-time-limit",
-                report::table::method_label(method.name(), method.resolution()),
-                estimate / points
-            ),
-        });
-    }
-    Ok(())
 }
 
 impl Critical {
@@ -107,12 +82,12 @@ impl Critical {
             sigma_min: self.sigma_min,
             sigma_max: self.sigma_max,
             step: self.step,
+            time_limit: TimeLimit::unless(self.no_time_limit),
             ..Default::default()
         };
-        if !self.no_time_limit {
-            check_scan_time(m.as_ref(), &options)?;
-        }
-        let mut points = find_critical(m.as_ref(), &options)?;
+        let bar = progress_bar(0, self.json);
+        let mut points = find_critical_observed(m.as_ref(), &options, &bar)?;
+        bar.finish_and_clear();
         estimate_errors(m.as_ref(), &mut points)?;
         if self.json {
             emit_json(&points)?;

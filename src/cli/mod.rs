@@ -108,16 +108,65 @@ fn emit_written(dir: &std::path::Path, files: &[String]) -> Result<(), Error> {
     )
 }
 
-/// A progress bar on a terminal; hidden with --json or when stderr is not a terminal.
-fn progress_bar(len: usize, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::hidden());
-    }
-    let bar = ProgressBar::new(len as u64);
+/// A progress bar on stderr, drawn once the work has run for [`Bar::DELAY`] and only when
+/// stderr is a terminal and `quiet` (--json) is not set: pipes and tests see nothing.
+fn progress_bar(len: usize, quiet: bool) -> Bar {
+    let bar = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::hidden());
     if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise} / ~{eta}]") {
         bar.set_style(style);
     }
-    bar
+    Bar {
+        bar,
+        may_draw: !quiet && std::io::stderr().is_terminal(),
+        drawn: std::sync::atomic::AtomicBool::new(false),
+    }
+}
+
+/// The CLI's [`follower::budget::Progress`]: an indicatif bar that stays hidden for its
+/// first second (work that ends sooner leaves no trace).
+struct Bar {
+    bar: ProgressBar,
+    may_draw: bool,
+    drawn: std::sync::atomic::AtomicBool,
+}
+
+impl Bar {
+    const DELAY: std::time::Duration = std::time::Duration::from_secs(1);
+
+    fn show_if_due(&self) {
+        use std::sync::atomic::Ordering;
+        if self.may_draw && !self.drawn.load(Ordering::Relaxed) && self.bar.elapsed() >= Self::DELAY {
+            self.drawn.store(true, Ordering::Relaxed);
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+    }
+
+    fn inc(&self, n: u64) {
+        self.bar.inc(n);
+        self.show_if_due();
+    }
+
+    fn set_length(&self, len: u64) {
+        self.bar.set_length(len);
+    }
+
+    fn set_position(&self, pos: u64) {
+        self.bar.set_position(pos);
+        self.show_if_due();
+    }
+
+    fn finish_and_clear(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl follower::budget::Progress for Bar {
+    fn plan(&self, total: u64) {
+        self.set_length(total);
+    }
+    fn advance(&self, done: u64) {
+        self.inc(done);
+    }
 }
 
 #[cfg(test)]

@@ -59,6 +59,7 @@
 //! [`leading_set_is_certified`].
 
 use super::{validate_count, Convergence, Method, Tracked};
+use crate::budget::TimeLimit;
 use crate::problem::{validate_sigma, Error, Result};
 use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
@@ -97,9 +98,24 @@ const REGION_SAFETY: f64 = 1.25;
 /// Up to this size a dense eigensolve is cheaper than shift-invert Krylov.
 const DENSE_MAX_N: usize = 150;
 
-/// Most eigenvalues the shift-invert path computes (as shooting's `MAX_COUNT`): 60 take
-/// 0.9 s at fd2's default N = 6400 on this project's machine, 20 take 0.35 s.
-pub const MAX_SHIFT_INVERT_COUNT: usize = 60;
+/// Seconds per `N m^2` and per `m^3` (`m = count + 2`) of the shift-invert path: its
+/// Krylov basis of ~4m vectors of length N is re-orthogonalised at every restart, and
+/// the projected ~4m x 4m eigenproblem is dense. Measured on this project's machine
+/// (whole process): fd2 at N = 6400, count 60 in 0.66 s, 200 in 6.4 s, 300 in 18.7 s;
+/// N = 12800, count 60 in 1.44 s. The model errs up to ~1.6x high.
+const SHIFT_INVERT_SECONDS: (f64, f64) = (2.5e-8, 5e-7);
+
+/// The estimated time of the shift-invert path for `count` eigenvalues at `n` intervals
+/// (see [`SHIFT_INVERT_SECONDS`]); the dense path (`n <= 150`) takes milliseconds.
+pub fn spectrum_seconds(n: usize, count: usize) -> f64 {
+    if n <= DENSE_MAX_N {
+        return 0.0;
+    }
+    let m = count as f64 + 2.0;
+    let (per_nm2, per_m3) = SHIFT_INVERT_SECONDS;
+    per_nm2 * n as f64 * m * m + per_m3 * m * m * m
+}
+
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
 /// Inverse iteration re-factors at the current Rayleigh quotient every this many
@@ -138,9 +154,18 @@ pub struct FiniteDifference {
     /// `z = y -` that line, `z_{N-k} = sum_{i<k} (k-i) δ²y_{N-i}`, so
     /// `gamma_i = sum_{k>i} (k-i) c_k`.
     right_curvature: Vec<GhostRow>,
+    /// Refuses a spectrum estimated past it ([`spectrum_seconds`]).
+    time_limit: TimeLimit,
 }
 
 impl FiniteDifference {
+    /// The same scheme under another bound on a spectrum's estimated time (the default
+    /// is [`TimeLimit::DEFAULT`]; [`TimeLimit::NONE`] computes any count up to N/4).
+    pub fn with_time_limit(mut self, time_limit: TimeLimit) -> Self {
+        self.time_limit = time_limit;
+        self
+    }
+
     /// The scheme of `order` on `n` intervals (`MIN_N_FD* <= n <= MAX_N_FD*`).
     pub fn new(order: Order, n: usize) -> Result<Self> {
         let (name, lo, hi) = match order {
@@ -222,6 +247,7 @@ impl FiniteDifference {
             left,
             right,
             right_curvature,
+            time_limit: TimeLimit::DEFAULT,
         })
     }
 
@@ -745,18 +771,18 @@ impl Method for FiniteDifference {
     fn spectrum(&self, sigma: f64, count: usize) -> Result<Spectrum> {
         let sigma = validate_sigma(sigma)?;
         validate_count(self.name(), count, self.n / 4)?;
-        if self.n > DENSE_MAX_N && count > MAX_SHIFT_INVERT_COUNT {
-            return Err(Error::InvalidParameter {
-                name: "count",
-                value: count as f64,
-                reason: format!(
-                    "{} at N = {} finds eigenvalues by shift-invert Krylov iteration, at most {MAX_SHIFT_INVERT_COUNT} \
-                     (~1 s at N = 6400; the cost grows faster than the count); N <= {DENSE_MAX_N} computes all N/4",
-                    self.name(),
-                    self.n
-                ),
-            });
-        }
+        self.time_limit.check(
+            spectrum_seconds(self.n, count),
+            "count",
+            count as f64,
+            &format!(
+                "{} eigenvalues of {} at N = {} by shift-invert Krylov iteration (time ~ N count^2 + count^3)",
+                count,
+                self.name(),
+                self.n
+            ),
+            &format!("lower --count or --n (N <= {DENSE_MAX_N} computes all N/4 densely)"),
+        )?;
         let values = if self.n <= DENSE_MAX_N {
             self.dense_eigenvalues(sigma)?
         } else {
@@ -777,7 +803,7 @@ impl Method for FiniteDifference {
         self.inverse_iteration(sigma, guess)
     }
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
-        Ok(Box::new(FiniteDifference::new(self.order, n)?))
+        Ok(Box::new(FiniteDifference::new(self.order, n)?.with_time_limit(self.time_limit)))
     }
 }
 
