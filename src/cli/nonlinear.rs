@@ -7,6 +7,7 @@ use follower::report::beat;
 use follower::simulate::scene::{self, SceneResult};
 use follower::simulate::{studies, sweeps, Scheme, SimulationOptions};
 use follower::viscoelastic::{Fluid, ViscousCritical};
+use follower::budget::TimeLimit;
 use follower::{problem, Error};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -50,6 +51,10 @@ pub struct Simulate {
     /// Print the summary as JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// Run even when the time stepping is estimated to take more than a few minutes
+    /// (time steps x N_s, see the README).
+    #[arg(long)]
+    no_time_limit: bool,
     /// Also write the tip trajectory to this CSV file (t, x, y).
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -88,10 +93,13 @@ impl Simulate {
             dt: self.dt,
             ks: self.ks,
             scheme: self.scheme,
+            time_limit: TimeLimit::unless(self.no_time_limit),
             ..Default::default()
         };
-        let result =
-            scene::run(sigma, Fluid::new(self.beta, lam)?, options, self.linear, self.periods).map_err(|e| {
+        let bar = progress_bar(0, self.json);
+        let result = scene::run_observed(sigma, Fluid::new(self.beta, lam)?, options, self.linear, self.periods, &bar);
+        bar.finish_and_clear();
+        let result = result.map_err(|e| {
                 // The library speaks of sigma; the user typed the ratio.
                 match (e, self.sigma_over_sigma0) {
                     (
@@ -202,6 +210,10 @@ pub struct SweepSim {
     /// (4 runs each, plus one at the SI's defaults); 0 skips it, otherwise in [8, 50000].
     #[arg(long, default_value_t = 80)]
     extrapolate_ns: usize,
+    /// Run even when any run of the sweep is estimated to take more than a few minutes
+    /// (time steps x N_s, see the README).
+    #[arg(long)]
+    no_time_limit: bool,
     /// Output folder (created) for the JSON, markdown and SVG files.
     #[arg(long, default_value = "verification/simulation")]
     out: PathBuf,
@@ -214,6 +226,7 @@ impl SweepSim {
             dt: self.dt,
             ks: self.ks,
             scheme: self.scheme,
+            time_limit: TimeLimit::unless(self.no_time_limit),
             ..Default::default()
         };
         options.validate()?;

@@ -86,6 +86,7 @@ pub use analysis::{
     curvature, fft_frequency, fit_growth, interpolate_shape, peak_of_grid, settled_beat, Beat, GrowthFit, SpectralPeak,
 };
 
+use crate::budget::{Progress, Silent, TimeLimit};
 use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
 use crate::viscoelastic::Fluid;
 use band_lu::BandLu;
@@ -95,6 +96,9 @@ use serde::{Deserialize, Serialize};
 /// The drag ratio as the SI prints it (rounded from [`drag_ratio_si`]): the default of
 /// [`SimulationOptions::r`] and the one value used wherever the SI's filament is meant.
 pub const DRAG_RATIO_PRINTED: f64 = 0.6138;
+
+/// Time steps between two reports to a [`Progress`] observer (~10 ms at N_s = 100).
+pub const PROGRESS_EVERY: usize = 100;
 
 /// `R = (1/2)(ln(2L/a) + 1/2)/(ln(2L/a) - 1/2)` with `L = 10`, `a = 0.15` (SI Sec. A):
 /// 0.61378...; the SI rounds it to [`DRAG_RATIO_PRINTED`], the default here.
@@ -160,6 +164,10 @@ pub struct SimulationOptions {
     pub newton_max_iter: usize,
     /// Record full shapes in [`Simulation::run`].
     pub store_shapes: bool,
+    /// Bounds a scene's estimated time ([`scene::SEGMENT_STEPS_PER_SECOND`]); not part
+    /// of a run's description.
+    #[serde(skip)]
+    pub time_limit: TimeLimit,
 }
 
 impl Default for SimulationOptions {
@@ -174,6 +182,7 @@ impl Default for SimulationOptions {
             newton_tol: 1e-10,
             newton_max_iter: 20,
             store_shapes: false,
+            time_limit: TimeLimit::DEFAULT,
         }
     }
 }
@@ -587,6 +596,11 @@ impl Simulation {
     /// Steps to `t_end` (rounded to whole steps), recording the state at the start and
     /// every `sample_every` steps (and at the end).
     pub fn run(&mut self, t_end: f64, sample_every: usize) -> Result<Trajectory> {
+        self.run_observed(t_end, sample_every, &Silent)
+    }
+
+    /// [`Simulation::run`], reporting every [`PROGRESS_EVERY`] time steps to `progress`.
+    pub fn run_observed(&mut self, t_end: f64, sample_every: usize, progress: &dyn Progress) -> Result<Trajectory> {
         finite("t_end", t_end)?;
         if t_end < self.time {
             return Err(Error::InvalidParameter {
@@ -616,6 +630,9 @@ impl Simulation {
         for k in 1..=steps {
             tr.newton_iterations += self.step()?;
             tr.steps += 1;
+            if k % PROGRESS_EVERY == 0 {
+                progress.advance(PROGRESS_EVERY as u64);
+            }
             if k % sample_every == 0 || k == steps {
                 tr.times.push(self.time);
                 tr.tip.push(self.tip());
@@ -624,6 +641,7 @@ impl Simulation {
                 }
             }
         }
+        progress.advance((steps % PROGRESS_EVERY) as u64);
         tr.factorisations = self.factorisations - factorisations_before;
         Ok(tr)
     }

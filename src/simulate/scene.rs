@@ -8,6 +8,7 @@ use super::analysis::{
     settled_beat,
 };
 use super::{InitialShape, Simulation, SimulationOptions, Trajectory};
+use crate::budget::{Progress, Silent};
 use crate::problem::{Error, Result};
 use crate::spectrum::serialize_complex;
 use crate::viscoelastic::{leading_viscous, Fluid};
@@ -31,27 +32,26 @@ fn period_and_stride(eta: C64, dt: f64) -> (f64, usize) {
 /// cannot resolve the oscillation (the dt study runs at 250 to 4000 per period).
 pub const MIN_STEPS_PER_PERIOD: f64 = 16.0;
 
-/// Most work a run may take before it is refused, in segment-steps (time steps times
-/// N_s; a step's band LU and chord updates are linear in N_s): ~4 min on one core of
-/// this project's machine, which runs ~20,000 steps/s at N_s = 100 (`cargo bench
-/// --bench simulate`). 5e6 steps at the SI's N_s = 100.
-pub const MAX_WORK: f64 = 5e8;
+/// Segment-steps (time steps times N_s; a step's band LU and chord updates are linear
+/// in N_s) per second on this project's machine: backward Euler at sigma = 50 ran 35,113
+/// steps in 3.35 s at N_s = 100 and in 13.5 s at N_s = 400 (the machine shared with
+/// other builds; `cargo bench --bench simulate` measures it idle, up to twice as fast).
+pub const SEGMENT_STEPS_PER_SECOND: f64 = 1e6;
 
-/// Refuses a run of `steps` time steps at `ns` segments past [`MAX_WORK`], naming what
-/// to change.
-fn check_work(steps: f64, ns: usize, dt: f64, what: &str) -> Result<()> {
+/// Refuses a run of `steps` time steps past the options' [`crate::budget::TimeLimit`]
+/// (estimated at [`SEGMENT_STEPS_PER_SECOND`]), naming N_s when it is above the SI's 100
+/// and the time step otherwise.
+fn check_work(options: &SimulationOptions, steps: f64, what: &str) -> Result<()> {
+    let (ns, dt) = (options.ns, options.dt);
     let work = steps * ns as f64;
-    if work <= MAX_WORK {
-        return Ok(());
-    }
-    Err(bad(
-        "dt",
-        dt,
-        format!(
-            "{what} needs ~{steps:.1e} steps at N_s = {ns} ({work:.1e} segment-steps, several minutes or more); \
-             the limit is {MAX_WORK:e}: raise --dt, lower --ns or --periods, or move away from onset"
-        ),
-    ))
+    let (flag, value) = if ns > 100 { ("ns", ns as f64) } else { ("dt", dt) };
+    options.time_limit.check(
+        work / SEGMENT_STEPS_PER_SECOND,
+        flag,
+        value,
+        &format!("{what} needs ~{steps:.1e} steps at N_s = {ns} ({work:.1e} segment-steps)"),
+        "raise --dt, lower --ns or --periods, or move away from onset",
+    )
 }
 
 /// A beat is settled when, over the recorded window, the periods agree to
@@ -277,6 +277,19 @@ fn beat_shapes(rec: &Trajectory, beat: &super::Beat, ds: f64) -> Result<(BeatSha
 /// grows from a 1e-3 parabola for `7/Re eta`, then windows of `periods + 1.5` linear
 /// periods are recorded until one is settled (at most [`SETTLE_ATTEMPTS`]).
 pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, periods: usize) -> Result<SceneResult> {
+    run_observed(sigma, fluid, options, linear, periods, &Silent)
+}
+
+/// [`run`], reporting its time steps to `progress` (the plan grows with each window
+/// recorded again).
+pub fn run_observed(
+    sigma: f64,
+    fluid: Fluid,
+    options: SimulationOptions,
+    linear: bool,
+    periods: usize,
+    progress: &dyn Progress,
+) -> Result<SceneResult> {
     let clock = std::time::Instant::now();
     options.validate()?;
     if !linear && periods < 2 {
@@ -332,12 +345,12 @@ pub fn run(sigma: f64, fluid: Fluid, options: SimulationOptions, linear: bool, p
     };
     let (trajectory, shapes, window) = if linear {
         (
-            record_linear_phase(&mut sim, period, sample_every, &mut summary)?,
+            record_linear_phase(&mut sim, period, sample_every, &mut summary, progress)?,
             None,
             None,
         )
     } else {
-        beat_phase(&mut sim, period, sample_every, periods, &mut summary)?
+        beat_phase(&mut sim, period, sample_every, periods, &mut summary, progress)?
     };
     summary.steps = trajectory.steps;
     summary.newton_iterations = trajectory.newton_iterations;
@@ -359,17 +372,14 @@ fn record_linear_phase(
     period: f64,
     sample_every: usize,
     summary: &mut SimulationSummary,
+    progress: &dyn Progress,
 ) -> Result<Trajectory> {
     if summary.lsa_eta.im == 0.0 {
-        return record_real_decay(sim, summary);
+        return record_real_decay(sim, summary, progress);
     }
-    check_work(
-        7.0 * period / summary.dt,
-        summary.ns,
-        summary.dt,
-        "the linear phase (7 periods)",
-    )?;
-    let t = sim.run(7.0 * period, sample_every)?;
+    check_work(&sim.options, 7.0 * period / summary.dt, "the linear phase (7 periods)")?;
+    progress.plan((7.0 * period / summary.dt).round() as u64);
+    let t = sim.run_observed(7.0 * period, sample_every, progress)?;
     // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
     let fit = fit_growth(&t.times, &t.tip_y(), period, 6.9 * period)?;
     summary.linear_eta = Some(fit.eta);
@@ -382,7 +392,11 @@ fn record_linear_phase(
 /// has fallen 1e-6 below it (`ln 1e6 / gap`, the gap to the next mode of the linear
 /// analysis: the next viscous eigenvalue and the additional roots of eq. ve_eig_val),
 /// then fit a real exponential over two e-folding times of `eta_1`.
-fn record_real_decay(sim: &mut Simulation, summary: &mut SimulationSummary) -> Result<Trajectory> {
+fn record_real_decay(
+    sim: &mut Simulation,
+    summary: &mut SimulationSummary,
+    progress: &dyn Progress,
+) -> Result<Trajectory> {
     let (eta1, dt) = (summary.lsa_eta, summary.dt);
     let fluid = Fluid::new(summary.beta, summary.lam)?;
     let viscous = crate::methods::MethodKind::Cheb
@@ -412,13 +426,13 @@ fn record_real_decay(sim: &mut Simulation, summary: &mut SimulationSummary) -> R
     let t_from = 1e6f64.ln() / gap;
     let t_to = t_from + 2.0 / eta1.re.abs();
     check_work(
+        &sim.options,
         t_to / dt,
-        summary.ns,
-        dt,
         &format!("the real decay's window (to t = {t_to:.3e})"),
     )?;
+    progress.plan((t_to / dt).round() as u64);
     let sample_every = (((t_to - t_from) / 256.0) / dt).floor().max(1.0) as usize;
-    let t = sim.run(t_to, sample_every)?;
+    let t = sim.run_observed(t_to, sample_every, progress)?;
     // The run's last sample lands on t_end, off the sampling grid: stop the window short of it.
     let fit = fit_real_decay(&t.times, &t.tip_y(), t_from, t_to - 1.5 * sample_every as f64 * dt)?;
     summary.linear_eta = Some(fit.eta);
@@ -435,6 +449,7 @@ fn beat_phase(
     sample_every: usize,
     periods: usize,
     summary: &mut SimulationSummary,
+    progress: &dyn Progress,
 ) -> Result<(Trajectory, Option<BeatShapes>, Option<Trajectory>)> {
     let (sigma, lsa_eta, dt) = (summary.sigma, summary.lsa_eta, summary.dt);
     if lsa_eta.re <= 0.0 {
@@ -455,12 +470,14 @@ fn beat_phase(
         "settling the beat (growth rate {:.3}) and recording {periods} periods",
         lsa_eta.re
     );
-    check_work((settle + window) / dt, summary.ns, dt, &what)?;
+    check_work(&sim.options, (settle + window) / dt, &what)?;
+    progress.plan((settle / dt).round() as u64);
     sim.record_shapes(false);
-    let mut t = sim.run(settle, sample_every)?;
+    let mut t = sim.run_observed(settle, sample_every, progress)?;
     for attempt in 1..=SETTLE_ATTEMPTS {
         sim.record_shapes(true);
-        let rec = sim.run(sim.time() + window, sample_every)?;
+        progress.plan(((sim.time() + window) / dt).round() as u64);
+        let rec = sim.run_observed(sim.time() + window, sample_every, progress)?;
         let w = measure_window(&rec, periods)?;
         summary.period_spread = Some(w.beat.period_spread);
         summary.amplitude_drift = Some(w.drift);
