@@ -102,12 +102,17 @@ mod tests {
     #[test]
     fn the_bound_refuses_past_it_names_the_flag_and_the_way_out() {
         let limit = TimeLimit::DEFAULT;
-        assert!(limit.check(TimeLimit::DEFAULT_SECONDS, "ns", 100.0, "x", "lower --ns").is_ok());
+        assert!(limit
+            .check(TimeLimit::DEFAULT_SECONDS, "ns", 100.0, "x", "lower --ns")
+            .is_ok());
         let e = limit
             .check(2.0 * TimeLimit::DEFAULT_SECONDS, "ns", 1e5, "a run", "lower --ns")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("--ns") && e.contains("360 s") && e.contains("--no-time-limit"), "{e}");
+        assert!(
+            e.contains("--ns") && e.contains("360 s") && e.contains("--no-time-limit"),
+            "{e}"
+        );
         // A NaN estimate is not "within" the bound.
         assert!(limit.check(f64::NAN, "ns", 1.0, "x", "y").is_err());
         assert!(TimeLimit::NONE.check(f64::INFINITY, "ns", 1.0, "x", "y").is_ok());

@@ -466,7 +466,11 @@ impl SpectrumScan {
                 sigmas.len(),
                 method.name(),
                 method.resolution().map_or(String::new(), |n| format!(" at N = {n}")),
-                if factor > 1.0 { ", and as much again to polish" } else { "" }
+                if factor > 1.0 {
+                    ", and as much again to polish"
+                } else {
+                    ""
+                }
             ),
             "raise --step, lower --n or narrow the range",
         )?;

@@ -707,32 +707,96 @@ fn check_names_the_claims_not_reproduced() {
     }
 }
 
-/// Work that would run for minutes is refused before it starts, with what to change
-/// (issue 11: `spectrum --method fd2 --count 1000` ran for minutes, `simulate --ns 100000`
-/// for hours).
+/// Work that would run for minutes is refused before it starts, with the flag that
+/// drives the cost, the estimate and the way out (issue 11: `spectrum --method fd2
+/// --count 1000` ran for minutes, `simulate --ns 100000` for hours).
 #[test]
 fn work_past_its_bound_is_refused_at_once() {
     let start = std::time::Instant::now();
-    bad_input(
-        &["spectrum", "--sigma", "10", "--method", "fd2", "--count", "1000"],
-        &["--count 1000", "at most 60"],
+    let limit = ["past the 180 s time limit", "--no-time-limit"];
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["spectrum", "--sigma", "10", "--method", "fd2", "--count", "1000"],
+            "--count 1000",
+        ),
+        (&["simulate", "--sigma", "50", "--ns", "100000"], "--ns 100000"),
+        (
+            &["simulate", "--sigma", "50", "--ns", "100000", "--linear"],
+            "--ns 100000",
+        ),
+        (&["simulate", "--sigma", "50", "--dt", "1e-7"], "--dt 1e-7"),
+        (&["sweep-sim", "vcc", "--ns", "100000", "--out", "sw"], "--ns 100000"),
+        // A scan estimated from one timed spectrum (~0.6 s at N = 32768 on an idle
+        // machine): 201 of them and as much again to polish are past the limit.
+        (&["critical", "--method", "fd2", "--n", "32768"], "--step 1"),
+    ];
+    for (args, flag) in cases {
+        let err = bad_input(args, &[flag, limit[0], limit[1]]);
+        assert!(err.contains("estimated ~"), "{err}");
+    }
+    assert!(start.elapsed().as_secs_f64() < 10.0, "{:?}", start.elapsed());
+}
+
+/// With --no-time-limit the same work starts instead of being refused: each is still
+/// running after the seconds its refusal took at most (killed then; it would run for
+/// minutes).
+#[test]
+fn no_time_limit_starts_what_the_bound_refuses() {
+    let cases: [&[&str]; 3] = [
+        &[
+            "spectrum",
+            "--sigma",
+            "10",
+            "--method",
+            "fd2",
+            "--count",
+            "1000",
+            "--no-time-limit",
+        ],
+        &[
+            "simulate",
+            "--sigma",
+            "50",
+            "--ns",
+            "100000",
+            "--linear",
+            "--no-time-limit",
+        ],
+        &["critical", "--method", "fd2", "--n", "32768", "--no-time-limit"],
+    ];
+    for args in cases {
+        let mut child = command(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(4) {
+            if let Some(status) = child.try_wait().unwrap() {
+                let mut err = String::new();
+                std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+                panic!("{args:?} ended ({status}) instead of running: {err}");
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+    }
+}
+
+/// The progress bar draws only on a terminal: a run of several seconds with stderr
+/// piped leaves stderr empty (and stdout the summary alone, no control characters).
+#[test]
+fn no_progress_output_off_a_terminal() {
+    let out = output(&["simulate", "--sigma", "50", "--ns", "40"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.is_empty(), "stderr: {err}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.starts_with("sigma = 50") && !text.contains(['\r', '\x1b']),
+        "{text}"
     );
-    bad_input(
-        &["simulate", "--sigma", "50", "--ns", "100000"],
-        &["segment-steps", "--ns"],
-    );
-    bad_input(
-        &["simulate", "--sigma", "50", "--ns", "100000", "--linear"],
-        &["segment-steps", "--ns"],
-    );
-    // A scan estimated (from one timed spectrum) past a minute: refused, with the estimate
-    // (it ran for minutes). One fd2 spectrum at N = 32768 takes ~0.6 s here, 201 of them
-    // are twice the limit.
-    bad_input(
-        &["critical", "--method", "fd2", "--n", "32768"],
-        &["--step 1", "spectra of fd2 N = 32768", "--no-time-limit"],
-    );
-    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
 }
 
 /// An output folder that is a file (or a device) says so, not "File exists" (issue 11).

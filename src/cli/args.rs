@@ -112,7 +112,9 @@ pub fn method(kind: MethodKind, n: Option<usize>, limit: TimeLimit) -> Result<Bo
         MethodKind::Fd4 => Order::Fourth,
         _ => return kind.build(n),
     };
-    let n = n.or(kind.default_resolution()).expect("fd2 and fd4 have a default resolution");
+    let n = n
+        .or(kind.default_resolution())
+        .expect("fd2 and fd4 have a default resolution");
     Ok(Box::new(FiniteDifference::new(order, n)?.with_time_limit(limit)))
 }
 

@@ -2,8 +2,8 @@
 
 use super::{args, emit, emit_json, progress_bar};
 use clap::Args;
-use follower::claims::Status;
 use follower::budget::TimeLimit;
+use follower::claims::Status;
 use follower::critical::{estimate_errors, find_critical_observed, ScanOptions};
 use follower::methods::MethodKind;
 use follower::{claims, problem, reference, report, Error};

@@ -3,11 +3,11 @@
 use super::visco::sigma_from_ratio;
 use super::{args, emit, emit_json, emit_written, progress_bar};
 use clap::{Args, ValueEnum};
+use follower::budget::TimeLimit;
 use follower::report::beat;
 use follower::simulate::scene::{self, SceneResult};
 use follower::simulate::{studies, sweeps, Scheme, SimulationOptions};
 use follower::viscoelastic::{Fluid, ViscousCritical};
-use follower::budget::TimeLimit;
 use follower::{problem, Error};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -97,24 +97,31 @@ impl Simulate {
             ..Default::default()
         };
         let bar = progress_bar(0, self.json);
-        let result = scene::run_observed(sigma, Fluid::new(self.beta, lam)?, options, self.linear, self.periods, &bar);
+        let result = scene::run_observed(
+            sigma,
+            Fluid::new(self.beta, lam)?,
+            options,
+            self.linear,
+            self.periods,
+            &bar,
+        );
         bar.finish_and_clear();
         let result = result.map_err(|e| {
-                // The library speaks of sigma; the user typed the ratio.
-                match (e, self.sigma_over_sigma0) {
-                    (
-                        Error::InvalidParameter {
-                            name: "sigma", reason, ..
-                        },
-                        Some(ratio),
-                    ) => Error::InvalidParameter {
-                        name: "sigma-over-sigma0",
-                        value: ratio,
-                        reason: format!("sigma = {}: {reason}", problem::fmt_number(sigma)),
+            // The library speaks of sigma; the user typed the ratio.
+            match (e, self.sigma_over_sigma0) {
+                (
+                    Error::InvalidParameter {
+                        name: "sigma", reason, ..
                     },
-                    (e, _) => e,
-                }
-            })?;
+                    Some(ratio),
+                ) => Error::InvalidParameter {
+                    name: "sigma-over-sigma0",
+                    value: ratio,
+                    reason: format!("sigma = {}: {reason}", problem::fmt_number(sigma)),
+                },
+                (e, _) => e,
+            }
+        })?;
         if let Some(path) = &self.csv {
             let mut text = String::from("t,x,y\n");
             for (t, p) in result.trajectory.times.iter().zip(&result.trajectory.tip) {

@@ -803,7 +803,9 @@ impl Method for FiniteDifference {
         self.inverse_iteration(sigma, guess)
     }
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
-        Ok(Box::new(FiniteDifference::new(self.order, n)?.with_time_limit(self.time_limit)))
+        Ok(Box::new(
+            FiniteDifference::new(self.order, n)?.with_time_limit(self.time_limit),
+        ))
     }
 }
 
