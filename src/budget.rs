@@ -46,7 +46,7 @@ impl TimeLimit {
     /// --ns") and that `--no-time-limit` runs it anyway.
     pub fn check(self, estimate_s: f64, flag: &'static str, value: f64, what: &str, remedy: &str) -> Result<()> {
         match self.seconds {
-            Some(limit) if !(estimate_s <= limit) => Err(Error::InvalidParameter {
+            Some(limit) if estimate_s.is_nan() || estimate_s > limit => Err(Error::InvalidParameter {
                 name: flag,
                 value,
                 reason: format!(
