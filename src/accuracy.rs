@@ -235,7 +235,15 @@ pub fn ladder(kind: MethodKind) -> Vec<usize> {
 /// eigenvalues yet (cheb's trust test, fd's `N/4`) is passed over. Where it
 /// stopped is recorded in `stopped`; with a user's `tol`, `tolerance_met` says
 /// whether it was met (the CLI exits 1 if not).
-pub fn automatic(kind: MethodKind, sigma: f64, count: usize, tol: Option<f64>) -> Result<Assessed> {
+///
+/// fd2/fd4 rungs run under `limit` (a rung estimated past it is refused, with the reason).
+pub fn automatic(
+    kind: MethodKind,
+    sigma: f64,
+    count: usize,
+    tol: Option<f64>,
+    limit: crate::budget::TimeLimit,
+) -> Result<Assessed> {
     if let Some(t) = tol {
         validate_tolerance(t)?;
     }
@@ -251,7 +259,7 @@ pub fn automatic(kind: MethodKind, sigma: f64, count: usize, tol: Option<f64>) -
     let mut stopped = Stop::Ladder;
     for n in rungs {
         tried.push(n);
-        let method = kind.build(Some(n))?;
+        let method = kind.build_within(Some(n), limit)?;
         match assess(method.as_ref(), sigma, count, tol) {
             Ok(a) => {
                 let met = a.above_tolerance(target).is_empty();

@@ -7,6 +7,7 @@
 //! refuses (too few trusted eigenvalues) nothing is listed and nothing is checked.
 
 use follower::accuracy::{assess, automatic, Assessed};
+use follower::budget::TimeLimit;
 use follower::methods::shooting::Shooting;
 use follower::methods::MethodKind;
 use follower::reference::{eigenvalue, ReferenceOptions};
@@ -145,7 +146,7 @@ fn automatic_resolution_meets_its_tolerance_or_stops_at_the_floor() {
         (MethodKind::Fd4, 37.7, Stop::Tolerance),
         (MethodKind::Cheb, 2500.0, Stop::Floor),
     ] {
-        let a = automatic(kind, sigma, 4, None).unwrap();
+        let a = automatic(kind, sigma, 4, None, TimeLimit::default()).unwrap();
         assert_eq!(a.stopped, Some(stop), "{kind} at {sigma}: tried {:?}", a.tried);
         assert_eq!(a.spectrum.n, a.tried.iter().copied().find(|&n| Some(n) == a.spectrum.n));
         assert!(
@@ -154,6 +155,6 @@ fn automatic_resolution_meets_its_tolerance_or_stops_at_the_floor() {
             a.errors
         );
     }
-    let strict = automatic(MethodKind::Cheb, 37.7, 4, Some(1e-15)).unwrap();
+    let strict = automatic(MethodKind::Cheb, 37.7, 4, Some(1e-15), TimeLimit::default()).unwrap();
     assert_eq!(strict.tolerance_met, Some(false), "1e-15 is below cheb's floor");
 }

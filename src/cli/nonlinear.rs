@@ -3,6 +3,7 @@
 use super::visco::sigma_from_ratio;
 use super::{args, emit, emit_json, emit_written, progress_bar};
 use clap::{Args, ValueEnum};
+use follower::budget::TimeLimit;
 use follower::report::beat;
 use follower::simulate::scene::{self, SceneResult};
 use follower::simulate::{studies, sweeps, Scheme, SimulationOptions};
@@ -50,6 +51,10 @@ pub struct Simulate {
     /// Print the summary as JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// Run even when the time stepping is estimated to take more than a few minutes
+    /// (time steps x N_s, see the README).
+    #[arg(long)]
+    no_time_limit: bool,
     /// Also write the tip trajectory to this CSV file (t, x, y).
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -88,25 +93,35 @@ impl Simulate {
             dt: self.dt,
             ks: self.ks,
             scheme: self.scheme,
+            time_limit: TimeLimit::unless(self.no_time_limit),
             ..Default::default()
         };
-        let result =
-            scene::run(sigma, Fluid::new(self.beta, lam)?, options, self.linear, self.periods).map_err(|e| {
-                // The library speaks of sigma; the user typed the ratio.
-                match (e, self.sigma_over_sigma0) {
-                    (
-                        Error::InvalidParameter {
-                            name: "sigma", reason, ..
-                        },
-                        Some(ratio),
-                    ) => Error::InvalidParameter {
-                        name: "sigma-over-sigma0",
-                        value: ratio,
-                        reason: format!("sigma = {}: {reason}", problem::fmt_number(sigma)),
+        let bar = progress_bar(0, self.json);
+        let result = scene::run_observed(
+            sigma,
+            Fluid::new(self.beta, lam)?,
+            options,
+            self.linear,
+            self.periods,
+            &bar,
+        );
+        bar.finish_and_clear();
+        let result = result.map_err(|e| {
+            // The library speaks of sigma; the user typed the ratio.
+            match (e, self.sigma_over_sigma0) {
+                (
+                    Error::InvalidParameter {
+                        name: "sigma", reason, ..
                     },
-                    (e, _) => e,
-                }
-            })?;
+                    Some(ratio),
+                ) => Error::InvalidParameter {
+                    name: "sigma-over-sigma0",
+                    value: ratio,
+                    reason: format!("sigma = {}: {reason}", problem::fmt_number(sigma)),
+                },
+                (e, _) => e,
+            }
+        })?;
         if let Some(path) = &self.csv {
             let mut text = String::from("t,x,y\n");
             for (t, p) in result.trajectory.times.iter().zip(&result.trajectory.tip) {
@@ -202,6 +217,10 @@ pub struct SweepSim {
     /// (4 runs each, plus one at the SI's defaults); 0 skips it, otherwise in [8, 50000].
     #[arg(long, default_value_t = 80)]
     extrapolate_ns: usize,
+    /// Run even when any run of the sweep is estimated to take more than a few minutes
+    /// (time steps x N_s, see the README).
+    #[arg(long)]
+    no_time_limit: bool,
     /// Output folder (created) for the JSON, markdown and SVG files.
     #[arg(long, default_value = "verification/simulation")]
     out: PathBuf,
@@ -214,6 +233,7 @@ impl SweepSim {
             dt: self.dt,
             ks: self.ks,
             scheme: self.scheme,
+            time_limit: TimeLimit::unless(self.no_time_limit),
             ..Default::default()
         };
         options.validate()?;

@@ -139,6 +139,18 @@ impl MethodKind {
         }
     }
 
+    /// [`MethodKind::build`] with fd2/fd4 under `limit` (the other methods' costs are
+    /// bounded by their count caps).
+    pub fn build_within(self, n: Option<usize>, limit: crate::budget::TimeLimit) -> Result<Box<dyn Method>> {
+        let order = match self {
+            MethodKind::Fd2 => finite_difference::Order::Second,
+            MethodKind::Fd4 => finite_difference::Order::Fourth,
+            _ => return self.build(n),
+        };
+        let n = n.or(self.default_resolution()).expect("fd2 and fd4 have a default resolution");
+        Ok(Box::new(finite_difference::FiniteDifference::new(order, n)?.with_time_limit(limit)))
+    }
+
     /// Builds the method at resolution `n` (default if `None`).
     pub fn build(self, n: Option<usize>) -> Result<Box<dyn Method>> {
         let n_or_default = n.or(self.default_resolution());
