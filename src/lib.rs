@@ -40,6 +40,7 @@ pub mod critical;
 pub mod experiments;
 pub mod figures;
 pub mod methods;
+pub mod nonnormality;
 pub mod problem;
 pub mod reference;
 pub mod report;

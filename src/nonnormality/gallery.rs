@@ -1,0 +1,1 @@
+//! Committed figures (filled in below).
