@@ -4,6 +4,7 @@
 mod args;
 mod linear;
 mod nonlinear;
+mod nonnormal;
 mod studies;
 mod visco;
 
@@ -57,6 +58,8 @@ enum Command {
     /// forward Euler's stability limit, linear phase against the linear analysis, amplitude
     /// exponent near onset): STUDIES.md and SVG charts.
     VerifySim(nonlinear::VerifySim),
+    /// The L2(0,1) epsilon-pseudospectra of L at one sigma, with each eigenvalue's condition number.
+    Pseudospectra(nonnormal::Pseudospectra),
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference(linear::Reference),
 }
@@ -79,6 +82,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Simulate(a) => a.run(),
         Command::SweepSim(a) => a.run(),
         Command::VerifySim(a) => a.run(),
+        Command::Pseudospectra(a) => a.run(),
     }
 }
 

@@ -6,11 +6,11 @@ use crate::C64;
 use faer::Mat;
 
 /// Largest relative boundary residual `s_4 / s_1` (smallest over largest singular value
-/// of the row-scaled 4x4 boundary matrix) accepted for an eigenvalue. At the leading
-/// eigenvalues from the reference or `cheb` (relative error <= 1e-13) it is 1e-15 ..
-/// 1e-12 (measured, `sigma` 0 .. 1e4); an `eta` off by a relative `d` gives roughly
-/// `d |r|` (`|r| ~ |eta|^(1/4)`), so 1e-8 accepts eigenvalues to ~1e-9 relative and
-/// refuses a number that is not one.
+/// of the row-scaled 4x4 boundary matrix) accepted for an eigenvalue. At exact
+/// eigenvalues (the 256-bit reference, sigma 0 .. 1e4) it is 1e-17 .. 2e-15; an `eta`
+/// off by a relative `d` gives roughly `d |r|` (`|r| ~ |eta|^(1/4)`): `cheb`'s leading
+/// pair at sigma = 1e4 (N = 96, 1.5e-11 relative) gives 1.3e-9. So 1e-8 accepts
+/// eigenvalues to ~1e-10 relative and refuses a number that is not one.
 pub const BOUNDARY_TOL: f64 = 1e-8;
 
 /// Roots closer than this (relative to `max(1, max |r|)`) are treated as a repeated

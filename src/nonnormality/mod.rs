@@ -61,15 +61,19 @@
 //! `~ eps ||A||`; for a discretisation that converges, that is a perturbation of `L` of
 //! relative size `~ p(N) eps` on the scale `|eta|`, so a *simple* eigenvalue's floor is
 //! `|delta eta| ~ kappa eps |eta|`. Measured (tests below): at sigma0 the Hopf eigenvalue
-//! has kappa = 1.29, and `cheb`'s dense floor there, 2.6e-15 relative at N = 32
-//! (the table in [`crate::methods::chebyshev`]), is 9 eps, i.e. `kappa eps` times a
-//! small p(N) ~ 7. Near an exceptional point `sigma_ep` the two merging eigenvalues form
-//! a Jordan block in the limit: `kappa ~ C |sigma - sigma_ep|^(-1/2)` (measured exponent
-//! -0.50, test `kappa_blows_up_like_the_inverse_square_root_at_each_exceptional_point`),
-//! and at the point itself a perturbation of size `delta` moves the double eigenvalue by
-//! `~ sqrt(delta |eta| |eta'' gap scale|)`: the error is `~ sqrt(eps ...)`, not
-//! `kappa eps`. Measured: `cheb` at `sigma_ep` (N = 24) gives the double eigenvalue
-//! -121.34 to 1.6e-8 relative, ~ sqrt(eps) (test `the_exceptional_point_floor_is_a_square_root_of_eps`).
+//! has kappa = 1.504, and `cheb`'s dense floor there, 2.6e-15 relative at N = 32 (the
+//! table in [`crate::methods::chebyshev`]), is 11.7 eps = 7.8 kappa eps (a small
+//! `p(N)`); test `the_simple_eigenvalue_floor_is_kappa_eps`. Near an exceptional point
+//! `sigma_ep` the two merging eigenvalues tend to a Jordan block:
+//! `kappa ~ C |sigma - sigma_ep|^(-1/2)` (measured: 29.4, 92.9, 294, 930 at
+//! `sigma_ep - sigma` = 1e-2 .. 1e-5 below 20.0510, 95, 300, 949, 3002 below 127.81;
+//! fitted exponent -0.50), so `kappa eps` grows without bound. At the point itself
+//! first-order perturbation theory fails: a perturbation of size `delta` splits a
+//! double eigenvalue by `~ sqrt(delta |eta| C)`, so the error is `~ sqrt(eps kappa_0 |eta|^2)`,
+//! a square root of the backward error rather than `kappa` times it. Measured: `cheb`
+//! (N = 24) at `sigma_ep` returns the double eigenvalue -121.34 to 3.4e-8 relative and
+//! -1373.08 to 3.2e-7 (`sqrt(eps)` = 1.5e-8); test
+//! `the_exceptional_point_floor_is_a_square_root_of_eps`.
 //!
 //! # Pseudospectra
 //!
@@ -77,7 +81,6 @@
 //! `K` leading eigenfunctions, through their Gram matrix.
 
 pub mod eigenfunction;
-pub mod gallery;
 pub mod pseudospectra;
 
 use crate::problem::{finite, validate_sigma, Error, Result};
@@ -120,7 +123,7 @@ pub(crate) fn eigenpair(sigma: f64, eta: C64) -> Result<(Eigenfunction, Eigenfun
             reason: format!(
                 "not an eigenvalue of L at sigma = {sigma}: the boundary conditions hold only to \
                  {residual:.1e} relative (at most {BOUNDARY_TOL:e}; pass an eigenvalue converged \
-                 to ~1e-9 relative or better)"
+                 to ~1e-10 relative or better)"
             ),
         });
     }
@@ -160,7 +163,7 @@ pub fn conditioning(sigma: f64, eta: C64) -> Result<Conditioning> {
 /// The eigenvalue condition number `kappa = ||phi|| ||psi|| / |int psi phi|` in
 /// `L2(0, 1)` of the eigenvalue `eta` of `L` at `sigma` (module docs).
 ///
-/// `eta` must be an eigenvalue to ~1e-9 relative or better (the leading ones from any
+/// `eta` must be an eigenvalue to ~1e-10 relative or better (the leading ones from any
 /// converged method are): kappa's relative error is then about `kappa` times `eta`'s.
 /// A number that is not an eigenvalue is refused (`Error::InvalidText` naming `eta`,
 /// exit code 2) when the boundary conditions hold worse than
@@ -177,6 +180,54 @@ pub fn conditioning(sigma: f64, eta: C64) -> Result<Conditioning> {
 /// ```
 pub fn condition_number(sigma: f64, eta: C64) -> Result<f64> {
     conditioning(sigma, eta).map(|c| c.kappa)
+}
+
+/// kappa of the leading eigenvalues (one per conjugate pair, by real part) at each
+/// `sigma` of a grid.
+#[derive(Debug, Clone, Serialize)]
+pub struct KappaCurve {
+    pub sigma: Vec<f64>,
+    /// `kappa[i][m]`: the `m`-th leading eigenvalue at `sigma[i]`.
+    pub kappa: Vec<Vec<f64>>,
+    /// The exceptional points (256-bit reference) the grid is refined towards.
+    pub exceptional: Vec<f64>,
+}
+
+/// [`KappaCurve`] of the `modes` leading eigenvalues on `[0, sigma_max]`: a uniform
+/// grid of `step`, refined towards each exceptional point of the reference below
+/// `sigma_max` at distances `10^-1 .. 10^-5` on both sides (where kappa blows up).
+pub fn kappa_curve(sigma_max: f64, step: f64, modes: usize) -> Result<KappaCurve> {
+    let exceptional: Vec<f64> = crate::reference::embedded()?
+        .exceptional
+        .iter()
+        .map(|e| e.sigma.approx)
+        .filter(|&s| s < sigma_max)
+        .collect();
+    let mut sigma: Vec<f64> = (0..=(sigma_max / step).round() as usize).map(|i| i as f64 * step).collect();
+    for &s in &exceptional {
+        for k in 1..=5 {
+            let d = 10f64.powi(-k);
+            sigma.extend([s - d, s + d]);
+        }
+    }
+    sigma.sort_by(f64::total_cmp);
+    let kappa = sigma
+        .iter()
+        .map(|&s| {
+            let (values, _) = pseudospectra::leading_eigenvalues(s, 2 * modes + 2)?;
+            values
+                .iter()
+                .filter(|z| z.im >= 0.0)
+                .take(modes)
+                .map(|&z| condition_number(s, z))
+                .collect::<Result<Vec<f64>>>()
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(KappaCurve {
+        sigma,
+        kappa,
+        exceptional,
+    })
 }
 
 #[cfg(test)]

@@ -83,6 +83,8 @@ pub struct Pseudospectra {
     pub count: usize,
     #[serde(serialize_with = "serialize_complex_list")]
     pub eigenvalues: Vec<C64>,
+    /// Each eigenvalue's condition number ([`super::condition_number`]).
+    pub kappa: Vec<f64>,
     /// `sqrt(G_jj (G^-1)_jj)`: each eigenvalue's condition number within the span.
     pub compressed_kappa: Vec<f64>,
     /// 2-norm condition number of the Gram matrix.
@@ -120,16 +122,16 @@ pub fn leading_eigenvalues(sigma: f64, count: usize) -> Result<(Vec<C64>, usize)
     }
 }
 
-/// The window around the leading eigenvalues: the real parts of the leading
-/// `min(K, 6)`, the imaginary parts of all `K` (at least 20% of the real extent),
-/// each padded by a quarter of the real extent.
+/// The window around the leading eigenvalues: the leading three (a pair and the next,
+/// where the spectrum is least normal), padded by a quarter of their real extent, the
+/// imaginary half-height at least a fifth of it.
 pub fn default_window(eigenvalues: &[C64]) -> Window {
-    let lead = &eigenvalues[..eigenvalues.len().min(6)];
+    let lead = &eigenvalues[..eigenvalues.len().min(3)];
     let (lo, hi) = lead
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), z| (a.min(z.re), b.max(z.re)));
     let width = (hi - lo).max(0.2 * hi.abs().max(lo.abs())).max(1.0);
-    let top = eigenvalues.iter().map(|z| z.im.abs()).fold(0.2 * width, f64::max);
+    let top = lead.iter().map(|z| z.im.abs()).fold(0.2 * width, f64::max);
     let pad = 0.25 * width;
     Window {
         re: (lo - pad, hi + pad),
@@ -183,7 +185,7 @@ pub struct Compressed {
 }
 
 impl Compressed {
-    /// From eigenvalues at `sigma` (each an eigenvalue to ~1e-9 relative or better).
+    /// From eigenvalues at `sigma` (each an eigenvalue to ~1e-10 relative or better).
     pub fn new(sigma: f64, eigenvalues: &[C64]) -> Result<Compressed> {
         let phis = eigenvalues
             .iter()
@@ -299,6 +301,10 @@ pub fn compute(sigma: f64, options: &Options) -> Result<Pseudospectra> {
     Ok(Pseudospectra {
         sigma,
         count: eigenvalues.len(),
+        kappa: eigenvalues
+            .iter()
+            .map(|&z| super::condition_number(sigma, z))
+            .collect::<Result<Vec<_>>>()?,
         compressed_kappa: c.compressed_kappa()?,
         gram_condition: c.gram_condition()?,
         eigenvalue_n: n,

@@ -3,6 +3,7 @@
 
 pub mod beat;
 pub mod chart;
+pub mod nonnormality;
 pub mod simulation_studies;
 pub mod table;
 

@@ -1,1 +1,0 @@
-//! Committed figures (filled in below).
