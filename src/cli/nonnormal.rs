@@ -15,10 +15,10 @@ pub struct Pseudospectra {
     #[arg(long, allow_hyphen_values = true, value_parser = args::sigma)]
     sigma: f64,
     /// Grid points per axis of the z grid, in [8, 400].
-    #[arg(long, default_value_t = 81, value_parser = clap::value_parser!(u64).range(MIN_POINTS as u64..=MAX_POINTS as u64))]
+    #[arg(long, default_value_t = 81, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(MIN_POINTS as u64..=MAX_POINTS as u64))]
     grid: u64,
     /// Leading eigenpairs K the resolvent is restricted to, in [4, 40].
-    #[arg(long, default_value_t = 12, value_parser = clap::value_parser!(u64).range(MIN_COUNT as u64..=MAX_COUNT as u64))]
+    #[arg(long, default_value_t = 12, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(MIN_COUNT as u64..=MAX_COUNT as u64))]
     count: u64,
     /// The window RE_MIN,RE_MAX,IM_MIN,IM_MAX (default: around the leading eigenvalues).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = args::finite)]

@@ -24,9 +24,12 @@
 //!
 //! At `sigma = 0` `L` is self-adjoint, `G = I` and `sigma_min(z) = dist(z, spectrum)`.
 //! Near an exceptional point two eigenfunctions become parallel and `cond(G) ~ kappa^2`;
-//! at `sigma = 20.05` (`kappa ~ 25`) `cond(G)` is ~1e3, harmless. Right at
-//! `sigma_ep` the eigenfunctions of the double eigenvalue coincide and the Gram
-//! route fails (Cholesky breaks down): use a `sigma` a little away from it.
+//! at `sigma = 20.05` (`kappa = 95`) `cond(G)` is 3.8e4, harmless (Cholesky loses
+//! `~ eps cond(G)`). Right at `sigma_ep` the two computed eigenfunctions of the
+//! double eigenvalue coincide to `~ sqrt(eps)`: measured at `sigma_ep` = 20.0510 and
+//! 127.811, `cond(G)` = 3e15 and 4e15, so the Gram route is meaningless there and
+//! [`compute`] refuses past [`MAX_GRAM_CONDITION`]: use a `sigma` a little away (at
+//! `|sigma - sigma_ep|` = 1e-5, `kappa` = 930 and `cond(G)` = 3.6e6).
 
 use super::eigenfunction::{Eigenfunction, Quadrature, Side};
 use crate::methods::chebyshev::{Chebyshev, DEFAULT_N};
@@ -44,6 +47,8 @@ pub const MIN_COUNT: usize = 4;
 /// Grid points per axis: bounds.
 pub const MIN_POINTS: usize = 8;
 pub const MAX_POINTS: usize = 400;
+/// Largest Gram-matrix condition number accepted: `sigma_min` then keeps ~6 digits.
+pub const MAX_GRAM_CONDITION: f64 = 1e10;
 /// Largest `cheb` degree tried for the eigenvalues.
 const MAX_CHEB_N: usize = 768;
 
@@ -288,6 +293,14 @@ pub fn compute(sigma: f64, options: &Options) -> Result<Pseudospectra> {
     check_options(options)?;
     let (eigenvalues, n) = leading_eigenvalues(sigma, options.count)?;
     let c = Compressed::new(sigma, &eigenvalues)?;
+    let gram_condition = c.gram_condition()?;
+    if gram_condition > MAX_GRAM_CONDITION {
+        return Err(Error::LinearAlgebra(format!(
+            "pseudospectra at sigma = {sigma}: the Gram matrix of the eigenfunctions has condition number \
+             {gram_condition:.1e} (above {MAX_GRAM_CONDITION:e}): two eigenfunctions are parallel, sigma is at \
+             an exceptional point; take a sigma ~1e-4 away from it"
+        )));
+    }
     let window = options.window.unwrap_or_else(|| default_window(&eigenvalues));
     let (re, im) = (grid(window.re, options.points), grid(window.im, options.points));
     let log10_sigma_min = im
@@ -306,7 +319,7 @@ pub fn compute(sigma: f64, options: &Options) -> Result<Pseudospectra> {
             .map(|&z| super::condition_number(sigma, z))
             .collect::<Result<Vec<_>>>()?,
         compressed_kappa: c.compressed_kappa()?,
-        gram_condition: c.gram_condition()?,
+        gram_condition,
         eigenvalue_n: n,
         how: format!(
             "sigma_min(z I - R Lambda R^-1), G = R^H R the L2(0,1) Gram matrix (16-point Gauss-Legendre \

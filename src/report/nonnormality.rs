@@ -125,10 +125,17 @@ pub fn write_gallery(dir: &Path) -> Result<(Vec<String>, String)> {
             Some(_) => format!("pseudospectra-{sigma}-zoom.svg"),
         };
         pseudospectra_chart(&p).write(&dir.join(&name))?;
+        let (j, kmax) = p
+            .kappa
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, 0.0), |best, (j, k)| if k > best.1 { (j, k) } else { best });
+        let zoom = if window.is_some() { " (zoom on the nearly defective pair)" } else { "" };
         md.push_str(&format!(
-            "![pseudospectra at sigma = {sigma}](figures/{name})\n\nsigma = {sigma}: K = {}, cond(G) = {:.3e}, \
-             kappa of the leading eigenvalue {:.4}.\n\n",
-            p.count, p.gram_condition, p.kappa[0]
+            "![pseudospectra at sigma = {sigma}{zoom}](figures/{name})\n\nsigma = {sigma}{zoom}: K = {}, \
+             cond(G) = {:.3e}; kappa {:.4} for the leading eigenvalue, largest {:.4} at eta = {:.4}{:+.4}i.\n\n",
+            p.count, p.gram_condition, p.kappa[0], kmax, p.eigenvalues[j].re, p.eigenvalues[j].im
         ));
         files.push(name);
     }

@@ -178,6 +178,8 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
             let _ = writeln!(md, "{}\n", s.to_markdown());
         }
     }
+    let (_, conditioning) = crate::report::nonnormality::write_gallery(&figures)?;
+    md.push_str(&conditioning);
     // Work-precision: the only machine-dependent part.
     let w = &v.work;
     let _ = writeln!(md, "## Work-precision ({}) — machine-dependent\n", w.quantity);
