@@ -220,6 +220,7 @@ const COMMANDS: &[(&str, bool)] = &[
     ("sweep-sim", false),
     ("verify-sim", true),
     ("reference", true),
+    ("pseudospectra", false),
 ];
 
 fn quantity(g: &mut Gen, p_hostile: f64) -> String {
@@ -348,6 +349,27 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
                 v.push(switch("--json"));
             }
             if g.chance(0.4) {
+                v.push(a("--plot", g.path(".svg"), true));
+            }
+        }
+        "pseudospectra" => {
+            v.push(a("--sigma", g.float(0.0, 10000.0, h), true));
+            if g.chance(0.7) {
+                v.push(a("--grid", g.int(8, 40, h), true));
+            } else {
+                v.push(a("--grid", "12".to_string(), true));
+            }
+            if g.chance(0.5) {
+                v.push(a("--count", g.int(4, 20, h), true));
+            }
+            if g.chance(0.2) {
+                let w = g.pick(&["-3000,500,-800,800", "1,2,3", "5,1,-1,1", "nan,1,2,3", "-1e300,1e300,-1,1"]);
+                v.push(a("--window", w.to_string(), true));
+            }
+            if g.chance(0.5) {
+                v.push(switch("--json"));
+            }
+            if g.chance(0.3) {
                 v.push(a("--plot", g.path(".svg"), true));
             }
         }
