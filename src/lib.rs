@@ -23,6 +23,7 @@
 //!   optional [`methods::Characteristic`] capability;
 //! - [`reference`]: the characteristic equation in arbitrary precision;
 //! - [`critical`]: Hopf points, exceptional points, `d eta/d sigma`: every polishing strategy;
+//! - [`nonnormality`]: eigenvalue condition numbers and pseudospectra in `L2(0, 1)`;
 //! - [`viscoelastic`], [`asymptotics`], [`experiments`]: the viscoelastic layer;
 //! - [`simulate`]: the nonlinear filament of SI Sec. A (numbers only);
 //! - [`study`]: convergence and work-precision studies (`follower converge`, `verify`);

@@ -789,14 +789,25 @@ fn fuzz_findings_stay_fixed() {
 fn pseudospectra_json_follows_the_contract() {
     let plot = workdir().join("ps.svg");
     let plot = plot.to_str().unwrap();
-    let (ok, out, err) = follower(&["pseudospectra", "--sigma", "37.7", "--grid", "16", "--json", "--plot", plot]);
+    let (ok, out, err) = follower(&[
+        "pseudospectra",
+        "--sigma",
+        "37.7",
+        "--grid",
+        "16",
+        "--json",
+        "--plot",
+        plot,
+    ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let (re, im) = (v["re"].as_array().unwrap(), v["im"].as_array().unwrap());
     assert_eq!((re.len(), im.len()), (16, 16));
     let field = v["log10_sigma_min"].as_array().unwrap();
     assert_eq!(field.len(), 16);
-    assert!(field.iter().all(|row| row.as_array().unwrap().iter().all(|x| x.as_f64().unwrap().is_finite())));
+    assert!(field
+        .iter()
+        .all(|row| row.as_array().unwrap().iter().all(|x| x.as_f64().unwrap().is_finite())));
     assert_eq!(v["count"].as_u64(), Some(12));
     assert_eq!(v["eigenvalues"].as_array().unwrap().len(), 12);
     assert!(v["kappa"][0].as_f64().unwrap() > 1.0 && v["how"].as_str().unwrap().contains("Gram"));
@@ -820,13 +831,28 @@ fn bad_pseudospectra_input_is_rejected() {
         bad_input(&["pseudospectra", "--sigma", "37.7", "--grid", grid], &["--grid"]);
     }
     bad_input(&["pseudospectra", "--sigma", "37.7", "--count", "2"], &["--count"]);
-    bad_input(&["pseudospectra", "--sigma", "37.7", "--window", "1,2,3"], &["--window"]);
-    bad_input(&["pseudospectra", "--sigma", "37.7", "--window", "5,1,-1,1"], &["--window"]);
-    bad_input(&["pseudospectra", "--sigma", "37.7", "--window", "nan,1,-1,1"], &["--window"]);
+    bad_input(
+        &["pseudospectra", "--sigma", "37.7", "--window", "1,2,3"],
+        &["--window"],
+    );
+    bad_input(
+        &["pseudospectra", "--sigma", "37.7", "--window", "5,1,-1,1"],
+        &["--window"],
+    );
+    bad_input(
+        &["pseudospectra", "--sigma", "37.7", "--window", "nan,1,-1,1"],
+        &["--window"],
+    );
     let b = blocker();
     let start = Instant::now();
     bad_input(
-        &["pseudospectra", "--sigma", "37.7", "--plot", b.join("p.svg").to_str().unwrap()],
+        &[
+            "pseudospectra",
+            "--sigma",
+            "37.7",
+            "--plot",
+            b.join("p.svg").to_str().unwrap(),
+        ],
         &["--plot", "blocker"],
     );
     assert!(start.elapsed() < Duration::from_secs(5));
@@ -837,7 +863,10 @@ fn bad_pseudospectra_input_is_rejected() {
 /// exit 1 with the reason, not a picture of rounding errors.
 #[test]
 fn pseudospectra_at_an_exceptional_point_says_why_not() {
-    let sigma_ep = follower::reference::embedded().unwrap().exceptional[0].sigma.approx.to_string();
+    let sigma_ep = follower::reference::embedded().unwrap().exceptional[0]
+        .sigma
+        .approx
+        .to_string();
     let out = output(&["pseudospectra", "--sigma", &sigma_ep, "--grid", "8"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");

@@ -363,7 +363,13 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
                 v.push(a("--count", g.int(4, 20, h), true));
             }
             if g.chance(0.2) {
-                let w = g.pick(&["-3000,500,-800,800", "1,2,3", "5,1,-1,1", "nan,1,2,3", "-1e300,1e300,-1,1"]);
+                let w = g.pick(&[
+                    "-3000,500,-800,800",
+                    "1,2,3",
+                    "5,1,-1,1",
+                    "nan,1,2,3",
+                    "-1e300,1e300,-1,1",
+                ]);
                 v.push(a("--window", w.to_string(), true));
             }
             if g.chance(0.5) {

@@ -155,7 +155,11 @@ impl Eigenfunction {
 
     /// The `d`-th derivative at `s`.
     pub fn eval(&self, s: f64, d: u32) -> C64 {
-        self.basis.iter().zip(&self.coefficients).map(|(b, c)| c * b.eval(s, d)).sum()
+        self.basis
+            .iter()
+            .zip(&self.coefficients)
+            .map(|(b, c)| c * b.eval(s, d))
+            .sum()
     }
 
     /// Values (`d = 0`) at every node of `q`.
@@ -234,7 +238,11 @@ impl Quadrature {
 
     /// `int_0^1 a b ds` (no conjugation).
     pub fn bilinear(&self, a: &[C64], b: &[C64]) -> C64 {
-        self.weights.iter().zip(a.iter().zip(b)).map(|(w, (x, y))| w * x * y).sum()
+        self.weights
+            .iter()
+            .zip(a.iter().zip(b))
+            .map(|(w, (x, y))| w * x * y)
+            .sum()
     }
 
     /// `int_0^1 conj(a) b ds`.

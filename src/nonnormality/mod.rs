@@ -203,7 +203,9 @@ pub fn kappa_curve(sigma_max: f64, step: f64, modes: usize) -> Result<KappaCurve
         .map(|e| e.sigma.approx)
         .filter(|&s| s < sigma_max)
         .collect();
-    let mut sigma: Vec<f64> = (0..=(sigma_max / step).round() as usize).map(|i| i as f64 * step).collect();
+    let mut sigma: Vec<f64> = (0..=(sigma_max / step).round() as usize)
+        .map(|i| i as f64 * step)
+        .collect();
     for &s in &exceptional {
         for k in 1..=5 {
             let d = 10f64.powi(-k);

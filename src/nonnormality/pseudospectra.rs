@@ -132,9 +132,9 @@ pub fn leading_eigenvalues(sigma: f64, count: usize) -> Result<(Vec<C64>, usize)
 /// imaginary half-height at least a fifth of it.
 pub fn default_window(eigenvalues: &[C64]) -> Window {
     let lead = &eigenvalues[..eigenvalues.len().min(3)];
-    let (lo, hi) = lead
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), z| (a.min(z.re), b.max(z.re)));
+    let (lo, hi) = lead.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), z| {
+        (a.min(z.re), b.max(z.re))
+    });
     let width = (hi - lo).max(0.2 * hi.abs().max(lo.abs())).max(1.0);
     let top = lead.iter().map(|z| z.im.abs()).fold(0.2 * width, f64::max);
     let pad = 0.25 * width;

@@ -75,13 +75,20 @@ fn kappa_agrees_with_the_gram_matrix_of_the_right_eigenfunctions() {
     for sigma in [sigma0(), 20.05, 127.0, 1000.0] {
         let (values, _) = leading_eigenvalues(sigma, 30).unwrap();
         let (k12, k30) = (
-            Compressed::new(sigma, &values[..12]).unwrap().compressed_kappa().unwrap(),
+            Compressed::new(sigma, &values[..12])
+                .unwrap()
+                .compressed_kappa()
+                .unwrap(),
             Compressed::new(sigma, &values).unwrap().compressed_kappa().unwrap(),
         );
         for j in 0..4 {
             let kappa = condition_number(sigma, values[j]).unwrap();
             assert!(k12[j] <= k30[j] * (1.0 + 1e-10) && k30[j] <= kappa * (1.0 + 1e-10));
-            assert!((k30[j] - kappa).abs() < 1e-4 * kappa, "sigma {sigma}, j {j}: {} vs {kappa}", k30[j]);
+            assert!(
+                (k30[j] - kappa).abs() < 1e-4 * kappa,
+                "sigma {sigma}, j {j}: {} vs {kappa}",
+                k30[j]
+            );
         }
     }
 }
@@ -151,7 +158,10 @@ fn the_simple_eigenvalue_floor_is_kappa_eps() {
     let kappa = condition_number(c.sigma0, eta).unwrap();
     let s = Chebyshev::new(32).unwrap().spectrum(c.sigma0, 4).unwrap();
     let error = (nearest(&s.eigenvalues, eta) - eta).norm();
-    assert!(error <= 100.0 * kappa * f64::EPSILON * c.omega0, "error {error:e}, kappa {kappa}");
+    assert!(
+        error <= 100.0 * kappa * f64::EPSILON * c.omega0,
+        "error {error:e}, kappa {kappa}"
+    );
 }
 
 /// At an exceptional point itself the double eigenvalue is found only to ~ sqrt(eps):
@@ -163,7 +173,10 @@ fn the_exceptional_point_floor_is_a_square_root_of_eps() {
         let (s, e) = (ep.sigma.approx, C64::new(ep.eta.approx, 0.0));
         let values = Chebyshev::new(24).unwrap().spectrum(s, 6).unwrap().eigenvalues;
         let error = (nearest(&values, e) - e).norm() / e.norm();
-        assert!(error > 1e4 * f64::EPSILON && error < 300.0 * f64::EPSILON.sqrt(), "sigma_ep {s}: {error:e}");
+        assert!(
+            error > 1e4 * f64::EPSILON && error < 300.0 * f64::EPSILON.sqrt(),
+            "sigma_ep {s}: {error:e}"
+        );
     }
 }
 
@@ -179,7 +192,10 @@ fn pseudospectra_of_the_self_adjoint_case_are_distances() {
     let exact: Vec<f64> = cantilever_wavenumbers(8).iter().map(|k| -k.powi(4)).collect();
     for (j, &y) in p.im.iter().enumerate() {
         for (i, &x) in p.re.iter().enumerate() {
-            let d = exact.iter().map(|&e| C64::new(x - e, y).norm()).fold(f64::INFINITY, f64::min);
+            let d = exact
+                .iter()
+                .map(|&e| C64::new(x - e, y).norm())
+                .fold(f64::INFINITY, f64::min);
             let got = 10f64.powf(p.log10_sigma_min[j][i]);
             assert!((got - d).abs() < 1e-10 * d.max(1.0), "z = {x} + {y}i: {got} vs {d}");
         }

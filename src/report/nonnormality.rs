@@ -20,7 +20,11 @@ const BANDS_PER_DECADE: f64 = 2.0;
 /// (so colour edges are the contours `sigma_min = 10^(k/2)`), eigenvalues as markers.
 pub fn pseudospectra_chart(p: &Pseudospectra) -> Chart {
     let band = |v: f64| (v * BANDS_PER_DECADE).floor() / BANDS_PER_DECADE;
-    let values: Vec<Vec<f64>> = p.log10_sigma_min.iter().map(|row| row.iter().map(|&v| band(v)).collect()).collect();
+    let values: Vec<Vec<f64>> = p
+        .log10_sigma_min
+        .iter()
+        .map(|row| row.iter().map(|&v| band(v)).collect())
+        .collect();
     let finite = values.iter().flatten().copied().filter(|v| v.is_finite());
     let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     let (lo, hi) = (lo.max(hi - 8.0), (hi + 1.0 / BANDS_PER_DECADE).max(lo + 1.0));
@@ -131,7 +135,11 @@ pub fn write_gallery(dir: &Path) -> Result<(Vec<String>, String)> {
             .copied()
             .enumerate()
             .fold((0, 0.0), |best, (j, k)| if k > best.1 { (j, k) } else { best });
-        let zoom = if window.is_some() { " (zoom on the nearly defective pair)" } else { "" };
+        let zoom = if window.is_some() {
+            " (zoom on the nearly defective pair)"
+        } else {
+            ""
+        };
         md.push_str(&format!(
             "![pseudospectra at sigma = {sigma}{zoom}](figures/{name})\n\nsigma = {sigma}{zoom}: K = {}, \
              cond(G) = {:.3e}; kappa {:.4} for the leading eigenvalue, largest {:.4} at eta = {:.4}{:+.4}i.\n\n",
@@ -141,4 +149,3 @@ pub fn write_gallery(dir: &Path) -> Result<(Vec<String>, String)> {
     }
     Ok((files, md))
 }
-
