@@ -1,7 +1,7 @@
 //! Claims of the module docs, each against a closed form, the 256-bit reference, or an
 //! independent route (the Gram matrix of the right eigenfunctions alone).
 
-use super::eigenfunction::{Eigenfunction, Side};
+use super::eigenfunction::{self, Eigenfunction, Side};
 use super::pseudospectra::{self, leading_eigenvalues, Compressed, Options};
 use super::*;
 use crate::methods::chebyshev::Chebyshev;
@@ -252,5 +252,56 @@ fn pseudospectra_are_independent_of_the_truncation() {
             }
         }
         assert!(worst < 0.01, "sigma {sigma}: log10 sigma_min differs by {worst}");
+    }
+}
+
+/// The eigenfunction from the scaled exponentials equals shooting's (the fundamental
+/// matrix `expm(A s)`, an independent construction), both normalised to `y(1) = 1`,
+/// to `1e-12 e^{max Re r}`: the fundamental matrix loses `~ eps e^{max Re r}` by
+/// cancellation (1.3e-9 at the fourth mode at sigma = 0, `r = +-11`, `+-11 i`, where
+/// ours is within 5e-15 of the closed form, see the next test).
+#[test]
+fn eigenfunction_matches_the_fundamental_matrix() {
+    for sigma in [0.0, sigma0(), 127.0] {
+        let (values, _) = leading_eigenvalues(sigma, 6).unwrap();
+        let s: Vec<f64> = (0..=20).map(|i| i as f64 / 20.0).collect();
+        for &eta in &values {
+            let growth = eigenfunction::roots(sigma, eta)
+                .iter()
+                .map(|r| r.re.abs())
+                .fold(0.0, f64::max);
+            let tol = 1e-12 * growth.exp();
+            let shoot = crate::methods::shooting::characteristic::eigenfunction(eta, sigma, &s).unwrap();
+            let f = Eigenfunction::new(sigma, eta, Side::Right).unwrap();
+            let tip = f.eval(1.0, 0);
+            for (&si, &y) in s.iter().zip(&shoot) {
+                let ours = f.eval(si, 0) / tip;
+                assert!(
+                    (ours - y).norm() < tol,
+                    "sigma {sigma}, eta {eta}, s {si}: {ours} vs {y}"
+                );
+            }
+        }
+    }
+}
+
+/// At sigma = 0 the eigenfunctions are the cantilever modes, in closed form
+/// `cosh ks - cos ks - c (sinh ks - sin ks)`, `c = (cosh k + cos k)/(sinh k + sin k)`.
+#[test]
+fn eigenfunction_is_the_cantilever_mode_at_sigma_zero() {
+    for k in cantilever_wavenumbers(5) {
+        let f = Eigenfunction::new(0.0, C64::new(-k.powi(4), 0.0), Side::Right).unwrap();
+        // cosh ks - c sinh ks = ((1 - c) e^{ks} + (1 + c) e^{-ks})/2 with 1 - c without
+        // cancellation: (sin k - cos k - e^{-k}) / (sinh k + sin k).
+        let exact = |s: f64| {
+            let d = k.sinh() + k.sin();
+            let (c, one_minus_c) = ((k.cosh() + k.cos()) / d, (k.sin() - k.cos() - (-k).exp()) / d);
+            (one_minus_c * (k * s).exp() + (1.0 + c) * (-k * s).exp()) / 2.0 - (k * s).cos() + c * (k * s).sin()
+        };
+        for i in 1..=20 {
+            let s = i as f64 / 20.0;
+            let (ours, closed) = (f.eval(s, 0) / f.eval(1.0, 0), exact(s) / exact(1.0));
+            assert!((ours - closed).norm() < 1e-12, "k {k}, s {s}: {ours} vs {closed}");
+        }
     }
 }
