@@ -25,6 +25,7 @@
 //!   [`methods::Characteristic`] capability;
 //! - [`reference`]: the characteristic equation in arbitrary precision;
 //! - [`critical`]: Hopf points, exceptional points, `d eta/d sigma`: every polishing strategy;
+//! - [`nonnormality`]: eigenvalue condition numbers and pseudospectra in `L2(0, 1)`;
 //! - [`viscoelastic`], [`asymptotics`], [`experiments`]: the viscoelastic layer;
 //! - [`simulate`]: the nonlinear filament of SI Sec. A (numbers only);
 //! - [`study`]: convergence and work-precision studies (`follower converge`, `verify`);
@@ -44,6 +45,7 @@ pub mod critical;
 pub mod experiments;
 pub mod figures;
 pub mod methods;
+pub mod nonnormality;
 pub mod problem;
 pub mod reference;
 pub mod report;
