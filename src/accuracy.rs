@@ -157,9 +157,14 @@ pub fn assess(method: &dyn Method, sigma: f64, count: usize, tol: Option<f64>) -
     Ok(assessed)
 }
 
-/// The condition number of each eigenvalue of the continuous problem.
-fn condition_numbers(_sigma: f64, etas: &[C64]) -> Vec<Option<f64>> {
-    vec![None; etas.len()]
+/// The condition number of each eigenvalue of the continuous problem
+/// ([`crate::nonnormality::condition_number`], from the exact eigenfunction and its
+/// adjoint); `None` where the computed value is too far from an eigenvalue for its
+/// eigenfunction to be formed (an unresolved one) or at an exceptional point itself.
+fn condition_numbers(sigma: f64, etas: &[C64]) -> Vec<Option<f64>> {
+    etas.iter()
+        .map(|&eta| crate::nonnormality::condition_number(sigma, eta).ok())
+        .collect()
 }
 
 fn finish(

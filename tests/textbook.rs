@@ -87,8 +87,10 @@ fn follower(args: &[&str]) -> std::process::Output {
 /// collocation, at its floor of ~1e-15 there) to the textbook's 1.5e-9 (see above).
 #[test]
 fn cli_spectrum_with_the_textbook_method() {
+    // Without --n the textbook method chooses its N too; here its default N is asked for.
+    let n = DEFAULT_N.to_string();
     let out = follower(&[
-        "spectrum", "--method", "textbook", "--sigma", "37.7", "--json", "--count", "2",
+        "spectrum", "--method", "textbook", "--sigma", "37.7", "--json", "--count", "2", "--n", &n,
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -58,7 +58,11 @@ impl Spectrum {
         let unresolved = a.resolved.iter().filter(|r| !**r).count();
         if unresolved > 0 {
             let advice = if automatic {
-                let end = if a.stopped == Some(accuracy::Stop::Ladder) { "the top of its ladder" } else { "its floor" };
+                let end = if a.stopped == Some(accuracy::Stop::Ladder) {
+                    "the top of its ladder"
+                } else {
+                    "its floor"
+                };
                 format!(
                     "the automatic choice ended at N = {} ({end}); pass a larger --n or use another --method",
                     a.spectrum.n.unwrap_or_default()

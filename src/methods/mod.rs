@@ -147,8 +147,12 @@ impl MethodKind {
             MethodKind::Fd4 => finite_difference::Order::Fourth,
             _ => return self.build(n),
         };
-        let n = n.or(self.default_resolution()).expect("fd2 and fd4 have a default resolution");
-        Ok(Box::new(finite_difference::FiniteDifference::new(order, n)?.with_time_limit(limit)))
+        let n = n
+            .or(self.default_resolution())
+            .expect("fd2 and fd4 have a default resolution");
+        Ok(Box::new(
+            finite_difference::FiniteDifference::new(order, n)?.with_time_limit(limit),
+        ))
     }
 
     /// Builds the method at resolution `n` (default if `None`).

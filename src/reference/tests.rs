@@ -334,12 +334,26 @@ fn high_modes_converge_with_the_digits_the_minor_leaves() {
         let seed = C64::new(exact * (1.0 + 1e-9), 0.0);
         let r = eigenvalue(0.0, seed, &opts()).unwrap();
         // k is a double root of a bounded function: ~1e-16 relative, 4e-16 in k^4.
-        assert!((r.re.approx - exact).abs() <= 1e-14 * exact.abs(), "mode {mode}: {} vs {exact}", r.re.approx);
-        assert!(r.re.agreeing_digits >= 30, "mode {mode}: {} digits", r.re.agreeing_digits);
+        assert!(
+            (r.re.approx - exact).abs() <= 1e-14 * exact.abs(),
+            "mode {mode}: {} vs {exact}",
+            r.re.approx
+        );
+        assert!(
+            r.re.agreeing_digits >= 30,
+            "mode {mode}: {} digits",
+            r.re.agreeing_digits
+        );
     }
     use crate::methods::Method;
-    let shoot = crate::methods::shooting::Shooting::default().spectrum(20.0, 10).unwrap();
+    let shoot = crate::methods::shooting::Shooting::default()
+        .spectrum(20.0, 10)
+        .unwrap();
     let z = shoot.eigenvalues[9];
     let r = eigenvalue(20.0, z, &opts()).unwrap();
-    assert!((r.re.approx - z.re).abs() <= 1e-10 * z.norm(), "{} vs shooting {z}", r.re.approx);
+    assert!(
+        (r.re.approx - z.re).abs() <= 1e-10 * z.norm(),
+        "{} vs shooting {z}",
+        r.re.approx
+    );
 }

@@ -63,7 +63,10 @@ pub fn assessed_table(a: &Assessed) -> String {
             format!("{:.12e}", z.re),
             format!("{:.12e}", z.im),
             or_dash(error),
-            a.condition[k].map_or("-".into(), |x| format!("{x:.3}")),
+            a.condition[k].map_or(
+                "-".into(),
+                |x| if x < 1e3 { format!("{x:.3}") } else { format!("{x:.2e}") },
+            ),
             mark.into(),
         ]);
     }
