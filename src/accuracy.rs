@@ -63,7 +63,10 @@ const GEOMETRIC_MARGIN: f64 = 2.0;
 /// `eps sqrt(|eta|)` relative (wavenumber squared: 1e-15 on the first mode at sigma =
 /// 0, 2e-13 on the sixth, 1e-11..1e-10 on the leading pair at sigma = 1e4), and like
 /// the condition number `kappa` towards an exceptional point (3e-13 relative at
-/// sigma = 20.0509, 5e-5 from the first one).
+/// sigma = 20.0509, 5e-5 from the first one). Where a method reports the rounding of
+/// its assembled matrix (`Method::rounding_level`, the textbook collocation), the
+/// floor is the same factor times that level times `kappa`: QZ's backward error is a
+/// small multiple of `eps ||A||` (measured up to 3 times `eps ||A||_F` at N = 64).
 const FLOOR_EPS: f64 = 10.0;
 
 /// Factor on shooting's rounding estimate `roundoff(D)/|D_eta|`. The rounding level
@@ -159,11 +162,21 @@ pub fn assess(method: &dyn Method, sigma: f64, count: usize, tol: Option<f64>) -
 
 /// The condition number of each eigenvalue of the continuous problem
 /// ([`crate::nonnormality::condition_number`], from the exact eigenfunction and its
-/// adjoint); `None` where the computed value is too far from an eigenvalue for its
-/// eigenfunction to be formed (an unresolved one) or at an exceptional point itself.
+/// adjoint). It belongs to the true eigenvalue, not to the method's approximation of
+/// it: a listed value is first carried to the root of the characteristic equation
+/// by Newton (shooting), and `None` is given where that root lies farther than
+/// [`UNRESOLVED`] relative away (the listed value approximates no eigenvalue well
+/// enough to say which) or where kappa cannot be formed (an exceptional point itself).
 fn condition_numbers(sigma: f64, etas: &[C64]) -> Vec<Option<f64>> {
+    let exact = crate::methods::shooting::Shooting::default();
     etas.iter()
-        .map(|&eta| crate::nonnormality::condition_number(sigma, eta).ok())
+        .map(|&eta| {
+            let root = exact.newton(sigma, eta).ok()?.eta;
+            if (root - eta).norm() > UNRESOLVED * eta.norm().max(1.0) {
+                return None;
+            }
+            crate::nonnormality::condition_number(sigma, root).ok()
+        })
         .collect()
 }
 
@@ -393,18 +406,25 @@ fn geometric_estimates(
         Ok(m) => (m, n - step),
         Err(_) => (method.with_resolution(n + step)?, n + step),
     };
+    let rounding = method.rounding_level(sigma).unwrap_or(0.0);
     let errors = etas
         .iter()
         .enumerate()
         .map(|(k, &eta)| {
             let e = follow(other.as_ref(), sigma, eta)?;
             let kappa = condition.get(k).copied().flatten().unwrap_or(1.0);
-            let floor = FLOOR_EPS * f64::EPSILON * kappa * eta.norm() * eta.norm().max(1.0).sqrt();
+            let floor = FLOOR_EPS * (f64::EPSILON * eta.norm() * eta.norm().max(1.0).sqrt()).max(rounding) * kappa;
             Some((GEOMETRIC_MARGIN * (eta - e).norm()).max(floor))
         })
         .collect();
     Ok((
         errors,
-        format!("twice the difference from N = {m}, at least {FLOOR_EPS} eps kappa |eta|^1.5 (geometric convergence)"),
+        if rounding > 0.0 {
+            format!("twice the difference from N = {m}, at least {FLOOR_EPS} kappa eps ||A||_F = {rounding:.1e} kappa (the rounding of the assembled matrix)")
+        } else {
+            format!(
+                "twice the difference from N = {m}, at least {FLOOR_EPS} eps kappa |eta|^1.5 (geometric convergence)"
+            )
+        },
     ))
 }

@@ -99,6 +99,7 @@ fn estimates_cover_the_true_error_over_the_papers_range() {
             (MethodKind::Cheb, &[24, 48, 100, 200]),
             (MethodKind::Fd4, &[16, 32, 100, 400, 1400]),
             (MethodKind::Fd2, &[32, 100, 400, 1600]),
+            (MethodKind::Textbook, &[12, 20, 32, 64, 128]),
         ],
         6,
     );
@@ -116,6 +117,7 @@ fn estimates_cover_the_true_error_at_large_sigma() {
             (MethodKind::Cheb, &[48, 100, 200]),
             (MethodKind::Fd4, &[12, 32, 100, 400]),
             (MethodKind::Fd2, &[32, 100, 400, 1600]),
+            (MethodKind::Textbook, &[32, 64, 128]),
         ],
         6,
     );

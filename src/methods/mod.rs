@@ -60,6 +60,13 @@ pub trait Method: Send + Sync {
     /// The same method at another resolution (for error estimates by comparison).
     /// Methods without a resolution return a copy of themselves.
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>>;
+    /// The absolute perturbation of the operator that the method's own rounding
+    /// amounts to, where it is the dominant floor: an eigenvalue's rounding error is
+    /// then about `kappa` times it ([`crate::accuracy`] uses it as a lower bound on
+    /// the error estimate). `None` where the floor is modelled in `accuracy` instead.
+    fn rounding_level(&self, _sigma: f64) -> Option<f64> {
+        None
+    }
     /// The method's characteristic function, if it has one (shooting): critical
     /// points are then solved on `D` directly instead of by tracking eigenvalues.
     fn characteristic(&self) -> Option<&dyn Characteristic> {

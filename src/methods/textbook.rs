@@ -283,6 +283,19 @@ impl Method for Textbook {
         Convergence::Geometric
     }
 
+    /// `eps ||A(sigma)||_F` over the collocation rows: the assembled `D^4` (entries
+    /// ~N^8) carries rounding of that size, which is why its error grows with `N`
+    /// past N ~ 22 (the QZ backward error is of the same order).
+    fn rounding_level(&self, sigma: f64) -> Option<f64> {
+        let p = &self.pencil;
+        let interior = 2..p.n - 1;
+        let norm2: f64 = interior
+            .flat_map(|i| (0..=p.n).map(move |j| (i, j)))
+            .map(|(i, j)| (p.a0[(i, j)] + sigma * p.a1[(i, j)]).powi(2))
+            .sum();
+        Some(f64::EPSILON * norm2.sqrt())
+    }
+
     /// The `count` leading finite eigenvalues, unfiltered: at large `N` spurious
     /// modes with huge real parts lead, as they do for the reader's code.
     fn spectrum(&self, sigma: f64, count: usize) -> Result<Spectrum> {
