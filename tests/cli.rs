@@ -1003,3 +1003,28 @@ fn pseudospectra_at_an_exceptional_point_says_why_not() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("exceptional point"), "{err}");
 }
+
+/// A converge ladder estimated past the time limit (from its first rung, scaled
+/// linearly in N for fd) is refused at once, naming --ladder and --no-time-limit:
+/// 600 rungs near N = 32000 would run for ~15 minutes.
+#[test]
+fn a_converge_ladder_past_the_time_limit_is_refused() {
+    let ladder: Vec<String> = std::iter::once("25".to_string())
+        .chain((32000..32600).map(|n| n.to_string()))
+        .collect();
+    let ladder = ladder.join(",");
+    let start = Instant::now();
+    bad_input(
+        &[
+            "converge",
+            "--method",
+            "fd2",
+            "--quantity",
+            "sigma0",
+            "--ladder",
+            &ladder,
+        ],
+        &["--ladder", "--no-time-limit", "time limit"],
+    );
+    assert!(start.elapsed() < Duration::from_secs(10));
+}

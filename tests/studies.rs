@@ -15,6 +15,7 @@ fn study(kind: MethodKind, q: Quantity) -> ConvergenceStudy {
         &default_ladder(kind),
         Some(reference),
         &mut Cache::default(),
+        follower::budget::TimeLimit::default(),
         || {},
     )
     .unwrap()

@@ -2,6 +2,7 @@
 
 use super::{emit, emit_json, progress_bar};
 use clap::Args;
+use follower::budget::TimeLimit;
 use follower::methods::MethodKind;
 use follower::study::quantity::{Cache, Quantity};
 use follower::study::{self, verify, workprecision};
@@ -31,6 +32,10 @@ pub struct Converge {
     /// Also write the error-against-N chart to this SVG file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Run even when the ladder is estimated (from its first rung) to take more than
+    /// a few minutes.
+    #[arg(long)]
+    no_time_limit: bool,
 }
 
 impl Converge {
@@ -43,9 +48,15 @@ impl Converge {
             Some(quantity.reference()?)
         };
         let bar = progress_bar(ladder.len(), self.json);
-        let s = study::converge(method, quantity, &ladder, reference, &mut Cache::default(), || {
-            bar.inc(1)
-        })?;
+        let s = study::converge(
+            method,
+            quantity,
+            &ladder,
+            reference,
+            &mut Cache::default(),
+            TimeLimit::unless(self.no_time_limit),
+            || bar.inc(1),
+        )?;
         bar.finish_and_clear();
         if let Some(path) = &self.plot {
             study::chart(&format!("{quantity}: {method}"), &[&s]).write(path)?;

@@ -11,6 +11,7 @@ pub mod quantity;
 pub mod verify;
 pub mod workprecision;
 
+use crate::budget::TimeLimit;
 use crate::methods::{Convergence, MethodKind};
 use crate::problem::{Error, Result};
 use crate::report::chart::{convergence_chart, Axes, Chart, ReferenceSlope, Series};
@@ -53,14 +54,20 @@ pub fn converge(
     ladder: &[usize],
     reference: Option<f64>,
     cache: &mut Cache,
+    limit: TimeLimit,
     mut progress: impl FnMut(),
 ) -> Result<ConvergenceStudy> {
     let mut rungs = Vec::with_capacity(ladder.len());
     let mut failed = Vec::new();
-    for &n in ladder {
+    for (i, &n) in ladder.iter().enumerate() {
         // A rung where the method cannot deliver the quantity (too coarse to resolve
         // the eigenvalues involved) is reported, not fatal; bad input still is.
-        match cache.value(kind, n, quantity) {
+        let clock = std::time::Instant::now();
+        let value = cache.value(kind, n, quantity);
+        if i == 0 {
+            check_ladder_time(kind, ladder, clock.elapsed().as_secs_f64(), limit)?;
+        }
+        match value {
             Ok(v) => rungs.push((n, v)),
             // A rung is a value of --ladder: say so (the method's own message names --n).
             Err(Error::InvalidResolution { method, n, reason }) => {
@@ -78,6 +85,31 @@ pub fn converge(
     let mut study = analyse(kind.name(), &quantity.to_string(), &rungs, reference, kind_hint(kind))?;
     study.notes.extend(failed);
     Ok(study)
+}
+
+/// Refuses a ladder whose remaining rungs are estimated past `limit`, from the time of
+/// its first (cheapest) rung scaled by the method's cost in N: linear for fd (banded
+/// solves), cubic for the dense collocations, flat for shooting (its rungs are Newton
+/// tolerances). fd2's default ladder to 25600 is estimated at ~1-2 minutes this way.
+fn check_ladder_time(kind: MethodKind, ladder: &[usize], first_s: f64, limit: TimeLimit) -> Result<()> {
+    let power = match kind {
+        MethodKind::Fd2 | MethodKind::Fd4 => 1,
+        MethodKind::Cheb | MethodKind::Textbook => 3,
+        MethodKind::Shoot => 0,
+    };
+    let n0 = ladder[0].max(1) as f64;
+    let estimate: f64 = ladder.iter().map(|&n| first_s * (n as f64 / n0).powi(power)).sum();
+    let top = *ladder.last().unwrap_or(&0);
+    limit.check(
+        estimate,
+        "ladder",
+        top as f64,
+        &format!(
+            "{} rungs of {kind} up to N = {top}, the first timed at {first_s:.2} s",
+            ladder.len()
+        ),
+        "drop the largest rungs",
+    )
 }
 
 /// Error against N for one or more studies of the same quantity: log-log with

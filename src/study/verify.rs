@@ -9,6 +9,7 @@ use super::convergence::ConvergenceStudy;
 use super::quantity::{Cache, Part, Quantity};
 use super::workprecision::{self, WorkPrecision};
 use super::{chart, converge, default_ladder};
+use crate::budget::TimeLimit;
 use crate::methods::MethodKind;
 use crate::problem::{Error, Result};
 use crate::report::table::method_label;
@@ -94,10 +95,18 @@ pub fn run(mut progress: impl FnMut(usize, usize)) -> Result<Verification> {
     for q in &quantities {
         let reference = q.reference()?;
         for kind in MethodKind::ALL {
-            let study = converge(kind, *q, &default_ladder(kind), Some(reference), &mut cache, || {
-                done += 1;
-                progress(done, total);
-            })?;
+            let study = converge(
+                kind,
+                *q,
+                &default_ladder(kind),
+                Some(reference),
+                &mut cache,
+                TimeLimit::NONE,
+                || {
+                    done += 1;
+                    progress(done, total);
+                },
+            )?;
             studies.push(study);
         }
     }
