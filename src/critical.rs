@@ -122,6 +122,8 @@ pub struct CriticalPoints {
     pub n: Option<usize>,
     pub hopf: Vec<HopfPoint>,
     pub exceptional: Vec<ExceptionalPoint>,
+    /// Events the scan saw but could not polish even on a 64 times finer grid.
+    pub unpolished: Vec<UnpolishedEvent>,
     pub sigma_min: f64,
     pub sigma_max: f64,
     pub scan_step: f64,
@@ -583,18 +585,22 @@ pub fn find_critical_observed(
         progress,
     )?;
     let (lo, hi) = (options.sigma_min, options.sigma_max);
-    let mut hopf = Vec::new();
-    let mut exceptional = Vec::new();
+    let mut found = Found::default();
     for (w0, w1) in scan.points().zip(scan.points().skip(1)) {
-        for event in events_between(w0.0, w0.1, w1.0, w1.1, options.count - 2) {
-            match event {
-                Event::Hopf { sigma, omega } => hopf.push(polish_hopf(method, sigma, omega)?),
-                Event::Exceptional { bracket, eta } => {
-                    exceptional.push(polish_exceptional(method, bracket, eta, options.count)?)
-                }
-            }
-        }
+        polish_events(
+            method,
+            (w0.0, w0.1),
+            (w1.0, w1.1),
+            options.count,
+            REFINE_DEPTH,
+            &mut found,
+        )?;
     }
+    let Found {
+        mut hopf,
+        mut exceptional,
+        unpolished,
+    } = found;
     hopf.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
     exceptional.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
     Ok(CriticalPoints {
@@ -602,11 +608,101 @@ pub fn find_critical_observed(
         n: method.resolution(),
         hopf,
         exceptional,
+        unpolished,
         sigma_min: lo,
         sigma_max: hi,
         scan_step: options.step,
         error_estimate: "none".into(),
     })
+}
+
+/// Levels of bracket refinement before an event is reported unpolished: 8^2 = 64
+/// sub-steps per scan step.
+const REFINE_DEPTH: usize = 2;
+
+/// Critical points found so far, and the events that could not be polished.
+#[derive(Default)]
+struct Found {
+    hopf: Vec<HopfPoint>,
+    exceptional: Vec<ExceptionalPoint>,
+    unpolished: Vec<UnpolishedEvent>,
+}
+
+/// Polishes the events seen between two spectra of a scan. Where a polish does not
+/// converge (at large sigma several exceptional points can share one scan step, and
+/// the pair nearest the guess is then not the pair that merges), the step is cut in
+/// eight, the events are located on the finer grid and polished there, `depth`
+/// levels deep; an event still unpolished is recorded, not fatal, so that the points
+/// found are reported with it.
+fn polish_events(
+    method: &dyn Method,
+    (s0, e0): (f64, &[C64]),
+    (s1, e1): (f64, &[C64]),
+    count: usize,
+    depth: usize,
+    found: &mut Found,
+) -> Result<()> {
+    let events = events_between(s0, e0, s1, e1, count - 2);
+    let before = (found.hopf.len(), found.exceptional.len());
+    let mut failure = None;
+    for event in &events {
+        let outcome = match *event {
+            Event::Hopf { sigma, omega } => polish_hopf(method, sigma, omega).map(|h| found.hopf.push(h)),
+            Event::Exceptional { bracket, eta } => {
+                polish_exceptional(method, bracket, eta, count).map(|e| found.exceptional.push(e))
+            }
+        };
+        match outcome {
+            Ok(()) => {}
+            Err(e @ (Error::NoConvergence { .. } | Error::LinearAlgebra(_))) => failure = Some((*event, e)),
+            Err(e) => return Err(e),
+        }
+    }
+    let Some((event, error)) = failure else { return Ok(()) };
+    if depth == 0 {
+        found.unpolished.push(UnpolishedEvent::new(event, (s0, s1), &error));
+        return Ok(());
+    }
+    // Start again on a finer grid: drop what this step found, so nothing is counted twice.
+    found.hopf.truncate(before.0);
+    found.exceptional.truncate(before.1);
+    let grid: Vec<f64> = (0..=8).map(|i| s0 + (s1 - s0) * i as f64 / 8.0).collect();
+    let spectra = grid
+        .iter()
+        .map(|&s| method.spectrum(s, count).map(|sp| sp.eigenvalues))
+        .collect::<Result<Vec<_>>>()?;
+    for i in 0..8 {
+        let (a, b) = (
+            (grid[i], spectra[i].as_slice()),
+            (grid[i + 1], spectra[i + 1].as_slice()),
+        );
+        polish_events(method, a, b, count, depth - 1, found)?;
+    }
+    Ok(())
+}
+
+/// An event the scan saw but could not polish, with the reason.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct UnpolishedEvent {
+    /// `hopf` or `exceptional`.
+    pub kind: &'static str,
+    /// The finest bracket it was seen in.
+    pub sigma_bracket: (f64, f64),
+    pub reason: String,
+}
+
+impl UnpolishedEvent {
+    fn new(event: Event, sigma_bracket: (f64, f64), error: &Error) -> Self {
+        let kind = match event {
+            Event::Hopf { .. } => "hopf",
+            Event::Exceptional { .. } => "exceptional",
+        };
+        UnpolishedEvent {
+            kind,
+            sigma_bracket,
+            reason: error.to_string(),
+        }
+    }
 }
 
 /// The resolution a method is compared with for its error estimate, and the factor
@@ -649,8 +745,13 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         return Ok(());
     };
     let coarse = method.with_resolution(companion_n)?;
+    // Where the companion cannot polish a point (too coarse for it: at large sigma a
+    // coarser grid may not resolve that pair at all) the point has no estimate.
     for h in points.hopf.iter_mut() {
-        let c = polish_hopf(coarse.as_ref(), h.sigma, h.omega)?;
+        let Ok(c) = polish_hopf(coarse.as_ref(), h.sigma, h.omega) else {
+            (h.sigma_error, h.omega_error) = (None, None);
+            continue;
+        };
         h.sigma_error = Some(factor * (h.sigma - c.sigma).abs() + h.sigma_error.unwrap_or(0.0));
         h.omega_error = Some(factor * (h.omega - c.omega).abs() + h.omega_error.unwrap_or(0.0));
     }
@@ -665,7 +766,10 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
             bracket = (bracket.0 - 4.0 * width, bracket.1 + 4.0 * width);
             c = polish_exceptional(coarse.as_ref(), bracket, e.eta, EXCEPTIONAL_COUNT);
         }
-        let c = c?;
+        let Ok(c) = c else {
+            (e.sigma_error, e.eta_error) = (None, None);
+            continue;
+        };
         // The discretisation estimate plus the noise measured at the point itself.
         e.sigma_error = Some(factor * (e.sigma - c.sigma).abs() + e.sigma_error.unwrap_or(0.0));
         e.eta_error = Some(factor * (e.eta - c.eta).abs() + e.eta_error.unwrap_or(0.0));

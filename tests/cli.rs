@@ -1028,3 +1028,14 @@ fn a_converge_ladder_past_the_time_limit_is_refused() {
     );
     assert!(start.elapsed() < Duration::from_secs(10));
 }
+
+/// Issue 11: `critical --method cheb --sigma-max 1000` said "--count 8: ... resolves
+/// only 2", naming a flag the user never typed. It now names --n and says how to find
+/// an N that resolves the range.
+#[test]
+fn a_scan_past_the_resolution_names_n() {
+    bad_input(
+        &["critical", "--method", "cheb", "--sigma-max", "1000"],
+        &["--n", "resolves only", "follower spectrum --sigma SIGMA_MAX"],
+    );
+}

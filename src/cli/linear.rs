@@ -148,7 +148,7 @@ impl Critical {
             ..Default::default()
         };
         let bar = progress_bar(0, self.json);
-        let mut points = find_critical_observed(m.as_ref(), &options, &bar)?;
+        let mut points = find_critical_observed(m.as_ref(), &options, &bar).map_err(|e| scan_hint(e, self.n))?;
         bar.finish_and_clear();
         estimate_errors(m.as_ref(), &mut points)?;
         if self.json {
@@ -156,7 +156,38 @@ impl Critical {
         } else {
             emit(&report::critical_table(&points))?;
         }
+        if !points.unpolished.is_empty() {
+            for u in &points.unpolished {
+                eprintln!(
+                    "error: a {} event in sigma [{}, {}] could not be polished: {}",
+                    u.kind, u.sigma_bracket.0, u.sigma_bracket.1, u.reason
+                );
+            }
+            return Ok(ExitCode::from(1));
+        }
         Ok(ExitCode::SUCCESS)
+    }
+}
+
+/// The scan needs its eigenvalues at every sigma of the range: a method that resolves
+/// too few there is told by its resolution, not by a --count the user never typed.
+fn scan_hint(e: Error, n: Option<usize>) -> Error {
+    match e {
+        Error::TooManyEigenvalues {
+            method,
+            requested,
+            available,
+        } => Error::InvalidText {
+            name: "n",
+            value: n.map_or("(default)".into(), |n| n.to_string()),
+            reason: format!(
+                "the scan needs {requested} eigenvalues at every sigma up to --sigma-max and {method} at this \
+                 resolution resolves only {available} somewhere in the range; raise --n (see \
+                 `follower spectrum --sigma SIGMA_MAX --method {method} --count {requested}`, which \
+                 chooses and reports an N) or lower --sigma-max"
+            ),
+        },
+        other => other,
     }
 }
 

@@ -57,6 +57,11 @@ pub fn converge(
     limit: TimeLimit,
     mut progress: impl FnMut(),
 ) -> Result<ConvergenceStudy> {
+    // Every rung is checked before any runs (and before the time estimate, which would
+    // otherwise speak of a rung the method cannot build).
+    for &n in ladder {
+        quantity::method_at(kind, n).map_err(as_ladder_error)?;
+    }
     let mut rungs = Vec::with_capacity(ladder.len());
     let mut failed = Vec::new();
     for (i, &n) in ladder.iter().enumerate() {
@@ -69,14 +74,7 @@ pub fn converge(
         }
         match value {
             Ok(v) => rungs.push((n, v)),
-            // A rung is a value of --ladder: say so (the method's own message names --n).
-            Err(Error::InvalidResolution { method, n, reason }) => {
-                return Err(Error::InvalidText {
-                    name: "ladder",
-                    value: n.to_string(),
-                    reason: format!("rung {n} for method {method}: {reason}"),
-                })
-            }
+            Err(e @ Error::InvalidResolution { .. }) => return Err(as_ladder_error(e)),
             Err(e @ (Error::InvalidParameter { .. } | Error::InvalidText { .. })) => return Err(e),
             Err(e) => failed.push(format!("n = {n}: no value ({e})")),
         }
@@ -85,6 +83,18 @@ pub fn converge(
     let mut study = analyse(kind.name(), &quantity.to_string(), &rungs, reference, kind_hint(kind))?;
     study.notes.extend(failed);
     Ok(study)
+}
+
+/// A rung is a value of --ladder: say so (the method's own message names --n).
+fn as_ladder_error(e: Error) -> Error {
+    match e {
+        Error::InvalidResolution { method, n, reason } => Error::InvalidText {
+            name: "ladder",
+            value: n.to_string(),
+            reason: format!("rung {n} for method {method}: {reason}"),
+        },
+        other => other,
+    }
 }
 
 /// Refuses a ladder whose remaining rungs are estimated past `limit`, from the time of
