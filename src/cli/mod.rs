@@ -2,6 +2,7 @@
 //! at its flag), call the library, print. No numerics here.
 
 mod args;
+mod atlas;
 mod linear;
 mod nonlinear;
 mod studies;
@@ -59,6 +60,9 @@ enum Command {
     VerifySim(nonlinear::VerifySim),
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference(linear::Reference),
+    /// Every method over a grid of (sigma, N) against the reference: where each works,
+    /// refuses, fails or answers spuriously (ATLAS.md, heat maps, JSON).
+    Atlas(atlas::Atlas),
 }
 
 /// Runs one subcommand: `Ok(SUCCESS)`, `Ok(FAILURE)` (a claim not reproduced, a beat
@@ -79,6 +83,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Simulate(a) => a.run(),
         Command::SweepSim(a) => a.run(),
         Command::VerifySim(a) => a.run(),
+        Command::Atlas(a) => a.run(),
     }
 }
 

@@ -1,6 +1,7 @@
 //! Reports: terminal tables ([`table`]), SVG charts ([`chart`]) and the charts of a
 //! simulated beat ([`beat`]).
 
+pub mod atlas;
 pub mod beat;
 pub mod chart;
 pub mod simulation_studies;

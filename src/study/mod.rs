@@ -4,8 +4,10 @@
 //!   order or geometric rate, roundoff floor, Richardson and GCI);
 //! - [`quantity`]: what is measured and its reference value;
 //! - [`workprecision`]: error against median wall time;
-//! - [`verify`]: the standard studies written to verification/REPORT.md.
+//! - [`verify`]: the standard studies written to verification/REPORT.md;
+//! - [`atlas`]: every method over a grid of (sigma, N) against the reference (the failure atlas).
 
+pub mod atlas;
 pub mod convergence;
 pub mod quantity;
 pub mod verify;

@@ -33,6 +33,8 @@
 //! - **Heat maps** ([`heat_map`], [`HeatMap`]): cells uniform in the axes' scale under
 //!   everything else, [`ColorMap::Diverging`] (RdBu, white at the middle of the value
 //!   range) or [`ColorMap::Sequential`] (viridis), NaN cells grey ([`NAN_COLOR`]).
+//! - **Categorical axes** ([`Chart::x_categories`], [`Chart::y_categories`]): named unit
+//!   cells `[i, i + 1]` labelled at their middles, for a heat map over an uneven grid.
 
 mod frame;
 mod heatmap;
@@ -47,7 +49,7 @@ use crate::problem::{Error, Result};
 use frame::{Frame, Layout};
 use legend::Legend;
 use series::{prepare, slope_rate, to_plot};
-use ticks::{fixed_axis, linear_axis, log_axis, AxisSpec};
+use ticks::{categorical_axis, fixed_axis, linear_axis, log_axis, AxisSpec};
 
 pub use heatmap::{diverging_color, sequential_color, ColorMap, HeatMap, NAN_COLOR};
 pub use series::pareto_front;
@@ -232,6 +234,10 @@ pub struct Chart {
     pub equal_aspect: bool,
     /// A colour field drawn under everything else, its colour bar atop the legend.
     pub heat: Option<HeatMap>,
+    /// Categorical axes (non-empty: linear axes over `[0, len]`, category `i` labelling
+    /// the unit cell `[i, i + 1]`, e.g. a heat map over an uneven grid of parameters).
+    pub x_categories: Vec<String>,
+    pub y_categories: Vec<String>,
 }
 
 impl Default for Chart {
@@ -250,6 +256,8 @@ impl Default for Chart {
             y_range: None,
             equal_aspect: false,
             heat: None,
+            x_categories: Vec::new(),
+            y_categories: Vec::new(),
         }
     }
 }
@@ -422,14 +430,18 @@ impl Chart {
             }
         };
         let xs = || all().map(|p| p.x).chain(vlines.iter().map(|v| v.0));
-        let x = if let Some(r) = self.x_range.or(self.heat.as_ref().map(|h| h.x_range)) {
+        let x = if !self.x_categories.is_empty() {
+            categorical_axis(&self.x_categories)
+        } else if let Some(r) = self.x_range.or(self.heat.as_ref().map(|h| h.x_range)) {
             fixed(r, log_x)
         } else if log_x {
             log_axis(xs(), (0.0, 3.0))
         } else {
             linear_axis(xs(), (0.0, 100.0))
         };
-        let y = if let Some(r) = self.y_range.or(self.heat.as_ref().map(|h| h.y_range)) {
+        let y = if !self.y_categories.is_empty() {
+            categorical_axis(&self.y_categories)
+        } else if let Some(r) = self.y_range.or(self.heat.as_ref().map(|h| h.y_range)) {
             fixed(r, log_y)
         } else if log_y {
             log_axis(all().map(|p| p.y), (-16.0, 0.0))

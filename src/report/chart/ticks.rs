@@ -25,6 +25,8 @@ pub(super) struct AxisSpec {
     decimals: usize,
     /// Linear tick labels as `2.5e-6` (all ticks tiny or huge).
     scientific: bool,
+    /// Category names (a categorical axis: `categories[i]` labels `[i, i + 1]`).
+    categories: Vec<String>,
 }
 
 pub(super) fn log_axis(values: impl Iterator<Item = f64>, default: (f64, f64)) -> AxisSpec {
@@ -71,6 +73,22 @@ fn log_ticks(lo: f64, hi: f64) -> AxisSpec {
         log: true,
         decimals: 0,
         scientific: false,
+        categories: Vec::new(),
+    }
+}
+
+/// A categorical axis over `[0, labels.len()]`: one labelled tick at the middle of
+/// each unit cell, no minor grid.
+pub(super) fn categorical_axis(labels: &[String]) -> AxisSpec {
+    AxisSpec {
+        lo: 0.0,
+        hi: labels.len() as f64,
+        major: (0..labels.len()).map(|i| i as f64 + 0.5).collect(),
+        minor: Vec::new(),
+        log: false,
+        decimals: 0,
+        scientific: false,
+        categories: labels.to_vec(),
     }
 }
 
@@ -123,6 +141,7 @@ fn linear_ticks(lo: f64, hi: f64) -> AxisSpec {
         log: false,
         decimals: 0,
         scientific: false,
+        categories: Vec::new(),
     };
     if !(hi - lo).is_finite() || hi <= lo {
         return spec;
@@ -181,7 +200,10 @@ impl AxisSpec {
 
     /// The tick label of `v`.
     pub fn label(&self, v: f64) -> String {
-        if self.log {
+        if !self.categories.is_empty() {
+            let i = (v.floor().max(0.0) as usize).min(self.categories.len() - 1);
+            self.categories[i].clone()
+        } else if self.log {
             let e = v.round() as i64;
             let plain = self.major.iter().all(|&m| (-2.0..=3.0).contains(&m));
             if plain {
