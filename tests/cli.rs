@@ -781,3 +781,57 @@ fn fuzz_findings_stay_fixed() {
         "{err}"
     );
 }
+
+/// `atlas`: a bad `--sigma-max` or an `--out` that cannot be a folder is refused with
+/// the flag named, exit 2, before any solve (the atlas itself takes a minute or more).
+#[test]
+fn atlas_refuses_bad_input_before_computing() {
+    let b = blocker();
+    let under = b.join("atlas").to_str().unwrap().to_string();
+    let start = Instant::now();
+    bad_input(&["atlas", "--sigma-max", "nan"], &["--sigma-max"]);
+    bad_input(&["atlas", "--sigma-max", "inf"], &["--sigma-max"]);
+    bad_input(&["atlas", "--sigma-max", "-1"], &["--sigma-max -1", "[0, 10000]"]);
+    bad_input(&["atlas", "--sigma-max", "10001"], &["--sigma-max 10001"]);
+    bad_input(&["atlas", "--out", b.to_str().unwrap()], &["--out", "blocker"]);
+    bad_input(&["atlas", "--out", &under], &["--out", "blocker"]);
+    bad_input(&["atlas", "--sigma-max", "-1", "--out", &under], &["--sigma-max"]);
+    assert!(
+        start.elapsed() < Duration::from_secs(5),
+        "atlas computed before failing"
+    );
+}
+
+/// `atlas --sigma-max 0 --json`: one column of the grid, every method of
+/// `MethodKind::ALL`, the JSON contract of issue 11 (exactly these point fields).
+#[test]
+fn atlas_json_contract_on_one_column() {
+    let (ok, out, err) = follower(&["atlas", "--sigma-max", "0", "--json", "--out", "atlas0"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let methods = v["methods"].as_array().unwrap();
+    let names: Vec<&str> = methods.iter().map(|m| m["method"].as_str().unwrap()).collect();
+    let all: Vec<&str> = follower::methods::MethodKind::ALL.iter().map(|k| k.name()).collect();
+    assert_eq!(names, all);
+    let keys = ["error", "estimate", "n", "outcome", "seconds", "sigma"];
+    for m in methods {
+        let points = m["points"].as_array().unwrap();
+        assert!(!points.is_empty());
+        for p in points {
+            let mut got: Vec<&str> = p.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+            got.sort();
+            assert_eq!(got, keys, "{p}");
+            assert_eq!(p["sigma"].as_f64(), Some(0.0));
+            let outcome = p["outcome"].as_str().unwrap();
+            assert!(["ok", "refused", "failed", "spurious"].contains(&outcome), "{p}");
+            // An answer has an error; a refusal or failure has none.
+            assert_eq!(p["error"].is_null(), outcome == "refused" || outcome == "failed", "{p}");
+        }
+    }
+    // Shooting: one row without a resolution, and it answers at sigma = 0.
+    assert_eq!(methods[0]["points"][0]["n"], serde_json::Value::Null);
+    assert_eq!(methods[0]["points"][0]["outcome"], "ok");
+    for f in ["atlas.json", "ATLAS.md", "shoot.svg", "cheb.svg"] {
+        assert!(workdir().join("atlas0").join(f).is_file(), "{f}");
+    }
+}

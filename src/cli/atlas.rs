@@ -12,7 +12,7 @@ use std::process::ExitCode;
 #[derive(Args)]
 pub struct Atlas {
     /// Largest follower force of the grid (the grid's points up to it; at most 1e4).
-    #[arg(long, default_value_t = SIGMA_MAX, value_parser = args::finite)]
+    #[arg(long, default_value_t = SIGMA_MAX, allow_hyphen_values = true, value_parser = args::finite)]
     sigma_max: f64,
     /// Print the atlas as JSON on stdout (the files are written as well).
     #[arg(long)]

@@ -220,8 +220,11 @@ fn intro(s: &mut String, atlas: &Atlas) {
          farther than {spur} of its modulus from its reference eigenvalue, or a leading mode missing \
          from the list).\n\n\
          The reference at each sigma: shooting's {refs} leading eigenvalues polished by Newton at \
-         {bits} bits (`follower::reference::eigenvalue`), computed once per sigma. A method \
-         **works** at a point when the outcome is `ok` and the error is below {works}.\n\n\
+         {bits} bits (`follower::reference::eigenvalue`, at higher precision where 256 bits do not \
+         converge), computed once per sigma. A method **works** at a point when the outcome is `ok` \
+         and the error is below {works}. Each ladder runs from the method's smallest accepted N \
+         upward (`follower::study::atlas::ladder` gives each and why it ends where it does); the \
+         heat maps share one colour scale, log10 of the error, white at {works}.\n\n\
          Grid: sigma = {}.\n",
         sigmas.join(", "),
         count = atlas.count,
@@ -355,6 +358,19 @@ fn headline(atlas: &Atlas, m: &MethodAtlas, ns: &[Option<usize>], cols: &[Column
     let mut text = format!("**{}** works (ok, error below {below}) ", m.method);
     if works_at.is_empty() {
         text.push_str("nowhere on the grid.");
+        let best = cols
+            .iter()
+            .filter_map(|c| c.best.map(|(e, j)| (e, j, c.sigma)))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((e, j, sigma)) = best {
+            let _ = write!(
+                text,
+                " Its best error is {} (sigma = {}, N = {}).",
+                sci(e),
+                sigma_label(sigma),
+                n_label(ns[j])
+            );
+        }
     } else {
         let bests: Vec<f64> = works_at.iter().filter_map(|c| c.best).map(|b| b.0).collect();
         let _ = write!(
@@ -403,10 +419,7 @@ fn common_resolutions(ns: &[Option<usize>], works_at: &[&Column]) -> String {
         .filter(|j| works_at.iter().all(|c| c.works.contains(j)))
         .collect();
     if !common.is_empty() {
-        return format!(
-            "N = {} works at every one of these sigma.",
-            rung_ranges(ns, &common)
-        );
+        return format!("N = {} works at every one of these sigma.", rung_ranges(ns, &common));
     }
     let first = |c: &&&Column| c.works[0];
     let lo = works_at.iter().min_by_key(first).expect("non-empty");
@@ -602,5 +615,27 @@ mod tests {
         assert_eq!(rung_ranges(&ns, &[]), "-");
         assert_eq!(rung_ranges(&[None], &[0]), "yes");
         assert_eq!(rung_ranges(&[None], &[]), "-");
+    }
+
+    #[test]
+    fn categorical_axes_label_every_cell() {
+        use crate::report::chart::heat_map;
+        let heat = HeatMap {
+            x_range: (0.0, 3.0),
+            y_range: (0.0, 2.0),
+            values: vec![vec![-12.0, -3.0, f64::NAN], vec![-8.0, -1.0, -15.0]],
+            value_label: "log10 error".into(),
+            value_range: LOG10_RANGE,
+            colors: ColorMap::Diverging,
+        };
+        let mut chart = heat_map("cats", "sigma", "N", heat);
+        chart.x_categories = vec!["0".into(), "20.05".into(), "10000".into()];
+        chart.y_categories = vec!["8".into(), "1000".into()];
+        let svg = chart.to_svg().unwrap();
+        for label in [">0<", ">20.05<", ">10000<", ">8<", ">1000<"] {
+            assert!(svg.contains(label), "{label}");
+        }
+        // No numeric ticks of a linear axis over [0, 3].
+        assert!(!svg.contains(">0.5<") && !svg.contains(">2.5<"));
     }
 }

@@ -275,7 +275,10 @@ pub fn reference_column(sigma: f64, count: usize, opts: &ReferenceOptions) -> Re
     if values.len() < count {
         return Err(Error::data(
             "atlas reference",
-            format!("at sigma = {sigma} shooting listed {} eigenvalues, {count} asked", values.len()),
+            format!(
+                "at sigma = {sigma} shooting listed {} eigenvalues, {count} asked",
+                values.len()
+            ),
         ));
     }
     Ok(ReferenceColumn {
@@ -307,14 +310,16 @@ fn polished(sigma: f64, seed: C64, opts: &ReferenceOptions) -> Result<(reference
 }
 
 /// A point with why it is what it is and the eigenvalues whose estimate missed.
-struct Judged {
-    point: Point,
-    note: Option<Note>,
-    misses: Vec<Miss>,
+#[derive(Debug, Clone, PartialEq)]
+pub struct Judged {
+    pub point: Point,
+    pub note: Option<Note>,
+    pub misses: Vec<Miss>,
 }
 
-/// Runs `kind` at resolution `n` on `column.sigma` and judges it against the column.
-fn judge(kind: MethodKind, n: Option<usize>, column: &ReferenceColumn) -> Result<Judged> {
+/// Runs `kind` at resolution `n` on `column.sigma` and judges it against the column
+/// (one point of [`run`]).
+pub fn judge(kind: MethodKind, n: Option<usize>, column: &ReferenceColumn) -> Result<Judged> {
     let sigma = column.sigma;
     let note = |kind_name: &str, message: String| Note {
         method: kind.name().into(),
@@ -431,7 +436,12 @@ fn assign(etas: &[C64], reference: &[C64]) -> Vec<usize> {
     let mut pairs: Vec<(f64, usize, usize)> = etas
         .iter()
         .enumerate()
-        .flat_map(|(k, &eta)| reference.iter().enumerate().map(move |(r, &z)| ((eta - z).norm(), k, r)))
+        .flat_map(|(k, &eta)| {
+            reference
+                .iter()
+                .enumerate()
+                .map(move |(r, &z)| ((eta - z).norm(), k, r))
+        })
         .collect();
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     let mut matched = vec![usize::MAX; etas.len()];
@@ -526,7 +536,12 @@ fn show(z: C64) -> String {
     if z.im == 0.0 {
         format!("{:.6e}", z.re)
     } else {
-        format!("{:.6e} {} {:.4e}i", z.re, if z.im < 0.0 { '-' } else { '+' }, z.im.abs())
+        format!(
+            "{:.6e} {} {:.4e}i",
+            z.re,
+            if z.im < 0.0 { '-' } else { '+' },
+            z.im.abs()
+        )
     }
 }
 
@@ -559,7 +574,45 @@ mod tests {
         assert!(g.windows(2).all(|w| w[0] < w[1]));
         assert_eq!(sigmas(0.0).unwrap(), vec![0.0]);
         for bad in [f64::NAN, -1.0, 1e4 + 1.0, f64::INFINITY] {
-            assert!(matches!(sigmas(bad), Err(Error::InvalidParameter { name: "sigma-max", .. })));
+            assert!(matches!(
+                sigmas(bad),
+                Err(Error::InvalidParameter { name: "sigma-max", .. })
+            ));
         }
+    }
+
+    #[test]
+    fn each_reference_eigenvalue_is_claimed_once_and_skips_are_seen() {
+        let r = [
+            C64::new(10.0, 3.0),
+            C64::new(10.0, -3.0),
+            C64::new(5.0, 0.0),
+            C64::new(-40.0, 0.0),
+        ];
+        // Two reals where the truth is a pair: each takes one member, no skip.
+        let reals = [C64::new(10.5, 0.0), C64::new(9.5, 0.0)];
+        let m = assign(&reals, &r);
+        assert_eq!(m, vec![0, 1]);
+        assert!(missing_mode(&m, &r).is_none());
+        // A duplicate of the leading value takes the next nearest: the pair's partner.
+        let dup = [C64::new(10.0, 3.0), C64::new(10.0, 3.0), C64::new(5.0, 0.0)];
+        assert_eq!(assign(&dup, &r), vec![0, 1, 2]);
+        // The list skips 5 and lists -40: a missing mode.
+        let skip = [C64::new(10.0, 3.0), C64::new(10.0, -3.0), C64::new(-40.0, 0.0)];
+        let m = assign(&skip, &r);
+        assert_eq!(m, vec![0, 1, 3]);
+        assert!(missing_mode(&m, &r).unwrap().contains("skips reference eigenvalue 3"));
+        // Equal real parts in another order are not a skip.
+        let rt = [
+            C64::new(3.0, 0.0),
+            C64::new(1.0, 2.0),
+            C64::new(1.0, -2.0),
+            C64::new(1.0, 5.0),
+            C64::new(1.0, -5.0),
+        ];
+        let tie = [C64::new(3.0, 0.0), C64::new(1.0, 5.0), C64::new(1.0, -5.0)];
+        let m = assign(&tie, &rt);
+        assert_eq!(m, vec![0, 3, 4]);
+        assert!(missing_mode(&m, &rt).is_none());
     }
 }
