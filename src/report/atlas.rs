@@ -91,7 +91,8 @@ pub fn chart_svg(atlas: &Atlas, m: &MethodAtlas) -> Result<String> {
         "{}: relative error of the {} leading eigenvalues (grey: no answer)",
         m.method, atlas.count
     );
-    let y_label = if ns == [None] { "(no resolution)" } else { "N" };
+    let single = ns == [None];
+    let y_label = if single { "no resolution" } else { "N" };
     let mut chart = heat_map(title, "sigma", y_label, heat);
     chart.size = (1000, 620);
     chart.x_categories = atlas.sigmas.iter().map(|&s| sigma_label(s)).collect();
