@@ -2,8 +2,9 @@
 //! staleness guard: a failure means "regenerate and commit" (`cargo run --release --
 //! atlas`), e.g. after a method joins `MethodKind::ALL` or an error estimate changes.
 //!
-//! The full atlas takes 40-50 s of CPU (100 s of wall time on the shared 2-core
-//! machine), too long for every `cargo test`, so the default tests are the cheap
+//! The full atlas takes 46 s on the project's 2-core machine when idle (42 s of CPU;
+//! 100-300 s of wall time while five builds share it), too long for every `cargo
+//! test`, so the default tests are the cheap
 //! equivalent, and the full regeneration is `#[ignore]`d
 //! (`cargo test --release --test atlas_page -- --ignored`):
 //! - the committed atlas.json, rendered again, gives the committed ATLAS.md and heat
