@@ -23,7 +23,8 @@
 //!   level of `D` over `|D_eta|`, times [`SHOOT_ESTIMATE`] (see there).
 //!
 //! An eigenvalue is *unresolved* when its estimate exceeds [`UNRESOLVED`] of its
-//! modulus, or when no estimate can be had (the follow-up at a companion resolution
+//! modulus, when it lies within the sum of the estimates of another listed one (the
+//! two cannot be told apart), or when no estimate can be had (the follow-up at a companion resolution
 //! failed): its digits are not to be trusted and the output says so. For such an
 //! eigenvalue the number is how far the resolutions disagree, a lower bound on its
 //! error rather than a bound (fd4 at N = 12, sigma = 1e4: the value is half the true
@@ -188,12 +189,26 @@ fn finish(
     resolution_choice: Choice,
     tried: Vec<usize>,
 ) -> Assessed {
-    let resolved = spectrum
+    let mut resolved: Vec<bool> = spectrum
         .eigenvalues
         .iter()
         .zip(&errors)
         .map(|(z, e)| meets(*z, *e, UNRESOLVED))
         .collect();
+    // Two listed values closer than their estimates allow cannot be told apart: at
+    // fd4 N = 8192 rounding split the first real eigenvalue into a false pair
+    // -12.36239 +- 4e-7 i (estimate 9e-5) and the sixth mode fell off the list.
+    let etas = &spectrum.eigenvalues;
+    for i in 0..etas.len() {
+        for j in i + 1..etas.len() {
+            let (Some(ei), Some(ej)) = (errors[i], errors[j]) else {
+                continue;
+            };
+            if (etas[i] - etas[j]).norm() <= ei + ej {
+                (resolved[i], resolved[j]) = (false, false);
+            }
+        }
+    }
     let tolerance_met = tolerance.map(|t| spectrum.eigenvalues.iter().zip(&errors).all(|(z, e)| meets(*z, *e, t)));
     Assessed {
         condition: vec![None; spectrum.eigenvalues.len()],

@@ -68,12 +68,14 @@ impl Spectrum {
                     a.spectrum.n.unwrap_or_default()
                 )
             } else if self.n.is_some() {
-                "raise --n, or omit it to let the method choose".into()
+                "a different --n (coarser where rounding dominates, finer otherwise), or none to let the method choose"
+                    .into()
             } else {
                 "see the error estimates".into()
             };
             eprintln!(
-                "warning: {unresolved} of {} eigenvalues are not resolved (error estimate above {} relative); {advice}",
+                "warning: {unresolved} of {} eigenvalues are not resolved (error estimate above {} relative, \
+                 missing, or wider than the distance to a neighbour); {advice}",
                 a.resolved.len(),
                 accuracy::UNRESOLVED,
             );

@@ -2,6 +2,7 @@
 //! at its flag), call the library, print. No numerics here.
 
 mod args;
+mod atlas;
 mod linear;
 mod nonlinear;
 mod nonnormal;
@@ -62,6 +63,9 @@ enum Command {
     Pseudospectra(nonnormal::Pseudospectra),
     /// Recomputes the arbitrary-precision references and writes them as TOML.
     Reference(linear::Reference),
+    /// Every method over a grid of (sigma, N) against the reference: where each works,
+    /// refuses, fails or answers spuriously (ATLAS.md, heat maps, JSON).
+    Atlas(atlas::Atlas),
 }
 
 /// Runs one subcommand: `Ok(SUCCESS)`, `Ok(FAILURE)` (a claim not reproduced, a beat
@@ -83,6 +87,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::SweepSim(a) => a.run(),
         Command::VerifySim(a) => a.run(),
         Command::Pseudospectra(a) => a.run(),
+        Command::Atlas(a) => a.run(),
     }
 }
 

@@ -4,8 +4,10 @@
 //!   order or geometric rate, roundoff floor, Richardson and GCI);
 //! - [`quantity`]: what is measured and its reference value;
 //! - [`workprecision`]: error against median wall time;
-//! - [`verify`]: the standard studies written to verification/REPORT.md.
+//! - [`verify`]: the standard studies written to verification/REPORT.md;
+//! - [`atlas`]: every method over a grid of (sigma, N) against the reference (the failure atlas).
 
+pub mod atlas;
 pub mod convergence;
 pub mod quantity;
 pub mod verify;
@@ -64,15 +66,16 @@ pub fn converge(
     }
     let mut rungs = Vec::with_capacity(ladder.len());
     let mut failed = Vec::new();
-    for (i, &n) in ladder.iter().enumerate() {
+    // The dearest rung first, timed: it sets the estimate, and its value is cached.
+    if let Some(&top) = ladder.last() {
+        let clock = std::time::Instant::now();
+        let _ = cache.value(kind, top, quantity);
+        check_ladder_time(kind, ladder, top, clock.elapsed().as_secs_f64(), limit)?;
+    }
+    for &n in ladder {
         // A rung where the method cannot deliver the quantity (too coarse to resolve
         // the eigenvalues involved) is reported, not fatal; bad input still is.
-        let clock = std::time::Instant::now();
-        let value = cache.value(kind, n, quantity);
-        if i == 0 {
-            check_ladder_time(kind, ladder, clock.elapsed().as_secs_f64(), limit)?;
-        }
-        match value {
+        match cache.value(kind, n, quantity) {
             Ok(v) => rungs.push((n, v)),
             Err(e @ Error::InvalidResolution { .. }) => return Err(as_ladder_error(e)),
             Err(e @ (Error::InvalidParameter { .. } | Error::InvalidText { .. })) => return Err(e),
@@ -97,28 +100,27 @@ fn as_ladder_error(e: Error) -> Error {
     }
 }
 
-/// Refuses a ladder whose remaining rungs are estimated past `limit`, from the time of
-/// its first (cheapest) rung scaled by the method's cost in N: linear for fd (banded
+/// Refuses a ladder estimated past `limit` from the time of its dearest rung (the
+/// last, `top`) scaled to the others by the method's cost in N: linear for fd (banded
 /// solves), cubic for the dense collocations, flat for shooting (its rungs are Newton
-/// tolerances). fd2's default ladder to 25600 is estimated at ~1-2 minutes this way.
-fn check_ladder_time(kind: MethodKind, ladder: &[usize], first_s: f64, limit: TimeLimit) -> Result<()> {
+/// tolerances). The estimate errs high (small rungs cost less than the scaling says).
+fn check_ladder_time(kind: MethodKind, ladder: &[usize], top: usize, top_s: f64, limit: TimeLimit) -> Result<()> {
     let power = match kind {
         MethodKind::Fd2 | MethodKind::Fd4 => 1,
         MethodKind::Cheb | MethodKind::Textbook => 3,
         MethodKind::Shoot => 0,
     };
-    let n0 = ladder[0].max(1) as f64;
-    let estimate: f64 = ladder.iter().map(|&n| first_s * (n as f64 / n0).powi(power)).sum();
-    let top = *ladder.last().unwrap_or(&0);
+    let scale = top.max(1) as f64;
+    let estimate: f64 = ladder.iter().map(|&n| top_s * (n as f64 / scale).powi(power)).sum();
     limit.check(
         estimate,
         "ladder",
         top as f64,
         &format!(
-            "{} rungs of {kind} up to N = {top}, the first timed at {first_s:.2} s",
+            "{} rungs of {kind} up to N = {top}, that one timed at {top_s:.2} s",
             ladder.len()
         ),
-        "drop the largest rungs",
+        "drop rungs or the largest ones",
     )
 }
 
