@@ -71,6 +71,10 @@ const WHERE_METHODS_STOP: &str = "## Where each method stops improving, and why
   finite-difference floor on the exceptional point sits far above their Hopf-point floor (fd4 about 2e-10
   relative near N = 400, fd2 about 1e-6 near N = 1600; see the exceptional tables). Shooting solves
   D = D_eta = 0 directly and keeps ~1e-14.
+- **over the whole range**: the failure atlas ([atlas/ATLAS.md](atlas/ATLAS.md), `follower atlas`) asks
+  every method for its 6 leading eigenvalues at sigma from 0 to 1e4 over its whole ladder and records the
+  true error against the 256-bit reference, the method's own estimate, and whether it answered, refused,
+  failed or returned a spurious eigenvalue: where each one works, where it stops and why, with the numbers.
 ";
 
 /// Everything `verify` computed.
