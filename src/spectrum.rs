@@ -50,6 +50,19 @@ impl Spectrum {
     }
 }
 
+/// The value of `values` nearest `guess`; of two at the same distance (a real guess
+/// between the members of a conjugate pair) the `im >= 0` one, by the conventions above.
+pub fn nearest_to(values: impl IntoIterator<Item = C64>, guess: C64) -> Option<C64> {
+    values.into_iter().min_by(|a, b| {
+        let (da, db) = ((a - guess).norm(), (b - guess).norm());
+        if (da - db).abs() <= 1e-12 * da.max(db) {
+            b.im.total_cmp(&a.im)
+        } else {
+            da.total_cmp(&db)
+        }
+    })
+}
+
 /// True when `z` is real within [`REAL_TOLERANCE`] relative to its modulus.
 pub fn is_real(z: C64) -> bool {
     z.im.abs() <= REAL_TOLERANCE * z.norm().max(1.0)

@@ -34,7 +34,7 @@
 //! - The bounded-work gaps of issue 11 item 8, being fixed: no `simulate --linear`
 //!   below the first exceptional point (so its sigma is in [25, 200] and no valid
 //!   zero or tiny sigma is generated with `--linear`), `--ns <= 64`, `--count <= 20`,
-//!   fd `--n <= 2000`, fd without `--n` (automatic resolution) only at sigma <= 1000 with
+//!   fd `--n <= 2000`, cheb `--n <= 500` in `spectrum`, fd without `--n` (automatic resolution) only at sigma <= 1000 with
 //!   `--count <= 2` and no `--tol`, `simulate --periods <= 4`, `--dt >= 1e-5`; `sweep-sim` with
 //!   `--ns <= 12`, `--periods` 5 or 6 (fewer is refused at small N_s: "need 5 upward
 //!   crossings"), one `--lam-w0` value or two `--c` values and `--extrapolate-ns 0`
@@ -268,7 +268,8 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
             ));
             v.push(a("--method", m, true));
             if fixed {
-                let hi = if cheb { 1000 } else { 2000 };
+                // cheb's dense solve at N ~ 900 takes 3 s alone, 6 s under CI's load.
+                let hi = if cheb { 500 } else { 2000 };
                 v.push(a("--n", g.int(2, hi, h), true));
             }
             if auto_fd || g.chance(0.7) {

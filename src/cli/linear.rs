@@ -105,7 +105,8 @@ fn with_hint(e: Error, n: Option<usize>) -> Error {
             value: n.unwrap_or_default() as f64,
             reason: format!(
                 "{method} at this resolution resolves only {available} of the {requested} eigenvalues asked \
-                 (--count); raise --n, or omit it to let {method} choose its resolution"
+                 (--count); raise --n (or lower it where rounding defeats the agreement between resolutions: the \
+                 atlas shows where), or omit it to let {method} choose its resolution"
             ),
         },
         other => other,

@@ -480,17 +480,7 @@ impl Method for Chebyshev {
             .unwrap_or(Err(f64::INFINITY));
         let mut start = guess;
         if outcome.is_err() {
-            let nearest = p
-                .eigenvalues(sigma)?
-                .into_iter()
-                .min_by(|a, b| {
-                    let (da, db) = ((a - guess).norm(), (b - guess).norm());
-                    if (da - db).abs() <= 1e-12 * da.max(db) {
-                        b.im.total_cmp(&a.im)
-                    } else {
-                        da.total_cmp(&db)
-                    }
-                })
+            let nearest = crate::spectrum::nearest_to(p.eigenvalues(sigma)?, guess)
                 .ok_or_else(|| Error::LinearAlgebra("cheb: empty spectrum".into()))?;
             // Just off the eigenvalue (relative 1e-10, far inside its isolation
             // from the others) so that the LU is not exactly singular.

@@ -317,17 +317,7 @@ impl Method for Textbook {
         finite("guess (real part)", guess.re)?;
         finite("guess (imaginary part)", guess.im)?;
         let p = &self.pencil;
-        let eta = p
-            .eigenvalues(sigma)?
-            .into_iter()
-            .min_by(|a, b| {
-                let (da, db) = ((a - guess).norm(), (b - guess).norm());
-                if (da - db).abs() <= 1e-12 * da.max(db) {
-                    b.im.total_cmp(&a.im)
-                } else {
-                    da.total_cmp(&db)
-                }
-            })
+        let eta = crate::spectrum::nearest_to(p.eigenvalues(sigma)?, guess)
             .ok_or_else(|| Error::LinearAlgebra("textbook: no finite eigenvalue".into()))?;
         let (v, w) = p.vectors(sigma, eta)?;
         let wbv = bilinear(&w, &p.b, &v);
