@@ -215,6 +215,19 @@ pub fn validate_sigma_range(lo: f64, hi: f64) -> Result<(f64, f64)> {
     Ok((lo, hi))
 }
 
+/// `c / sigma` in the numerical-range bound of `L`: `(1 + sqrt 2)^2 + 2 (1 + sqrt 2)`.
+pub const NUMERICAL_RANGE_C: f64 = 3.0 + 2.0 * std::f64::consts::SQRT_2 + 2.0 + 2.0 * std::f64::consts::SQRT_2;
+
+/// An upper bound on the real part of every eigenvalue of `L` at `sigma`: for
+/// `||y|| = 1`, `eta = -||y''||^2 + sigma ||y'||^2 - sigma y'(1) conj(y(1))`, and the
+/// clamped end gives `Re eta <= -Y^2 + c Y <= c^2 / 4` with `Y = ||y''||`,
+/// `c = NUMERICAL_RANGE_C sigma` (derivation in `methods::shooting`). A discrete
+/// eigenvalue beyond it is spurious for certain.
+pub fn max_real_part(sigma: f64) -> f64 {
+    let c = NUMERICAL_RANGE_C * sigma;
+    0.25 * c * c
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -208,3 +208,22 @@ fn shooting_certifies_twenty_eigenvalues_at_sigma_ten_thousand() {
         assert!((s - c).norm() <= 4e-9 * c.norm(), "mode {k}: {s} vs {c}");
     }
 }
+
+/// The failure atlas found cheb refusing ("resolves only 0") at N = 300-500 at most
+/// sigma although its eigenvalues agreed to 1e-15: rounding left a few discrete
+/// eigenvalues with a real part above the numerical-range bound of L, which led the
+/// sort and stopped the trusted prefix. Now they are dropped. Truth: shooting (the
+/// exact characteristic equation, ~1e-13 relative here).
+#[test]
+fn cheb_at_large_n_lists_the_leading_eigenvalues() {
+    use follower::methods::chebyshev::Chebyshev;
+    use follower::methods::shooting::Shooting;
+    use follower::Method;
+    for (n, sigma) in [(300, 3.0), (500, 37.7), (894, 3.0)] {
+        let cheb = Chebyshev::new(n).unwrap().spectrum(sigma, 4).unwrap().eigenvalues;
+        let shoot = Shooting::default().spectrum(sigma, 4).unwrap().eigenvalues;
+        for (c, s) in cheb.iter().zip(&shoot) {
+            assert!((c - s).norm() <= 1e-11 * s.norm(), "N = {n}, sigma = {sigma}: {c} vs {s}");
+        }
+    }
+}

@@ -413,8 +413,17 @@ impl Chebyshev {
     /// N = 16, 20, 24, 40, 100: every trusted list is the leading part of the
     /// N = 200 one (worst relative difference 2e-9).
     fn trusted(&self, sigma: f64) -> Result<Vec<C64>> {
-        let fine = self.fine.eigenvalues(sigma)?;
-        let coarse = self.coarse.eigenvalues(sigma)?;
+        // Past N ~ 300 rounding leaves a few discrete eigenvalues with a real part above
+        // what L allows; leading the sort, they stopped the trusted prefix at 0 (the
+        // atlas: "resolves only 0" at N = 300-500 while eta_1 agreed to 2e-15).
+        let admissible = |v: Vec<C64>| -> Vec<C64> {
+            let bound = crate::problem::max_real_part(sigma);
+            v.into_iter()
+                .filter(|z| z.re <= bound + 1e-8 * bound.max(1.0))
+                .collect()
+        };
+        let fine = admissible(self.fine.eigenvalues(sigma)?);
+        let coarse = admissible(self.coarse.eigenvalues(sigma)?);
         let nearest_two = |z: C64, list: &[C64]| -> (C64, C64) {
             let mut v: Vec<C64> = list.to_vec();
             v.sort_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()));

@@ -34,7 +34,7 @@ use num_complex::Complex64 as C64;
 use std::f64::consts::{PI, SQRT_2};
 
 /// `c / sigma` in the enclosure: `(1 + sqrt 2)^2 + 2 (1 + sqrt 2)`.
-const RANGE_C: f64 = 3.0 + 2.0 * SQRT_2 + 2.0 + 2.0 * SQRT_2;
+const RANGE_C: f64 = crate::problem::NUMERICAL_RANGE_C;
 /// `|Im eta| <= RANGE_IM sigma ||y''||`.
 const RANGE_IM: f64 = 2.0 * (1.0 + SQRT_2);
 /// Most eigenvalues the shooting spectrum returns: past ~60 modes `|eta| ~ 1e8`
