@@ -223,7 +223,10 @@ fn cheb_at_large_n_lists_the_leading_eigenvalues() {
         let cheb = Chebyshev::new(n).unwrap().spectrum(sigma, 4).unwrap().eigenvalues;
         let shoot = Shooting::default().spectrum(sigma, 4).unwrap().eigenvalues;
         for (c, s) in cheb.iter().zip(&shoot) {
-            assert!((c - s).norm() <= 1e-11 * s.norm(), "N = {n}, sigma = {sigma}: {c} vs {s}");
+            assert!(
+                (c - s).norm() <= 1e-11 * s.norm(),
+                "N = {n}, sigma = {sigma}: {c} vs {s}"
+            );
         }
     }
 }
