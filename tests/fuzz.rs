@@ -253,6 +253,19 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
     let mut pos = Vec::new();
     let mut v = Vec::new();
     match cmd {
+        "spectrum" | "critical" | "check" | "converge" | "workprecision" | "pseudospectra" | "reference" | "verify"
+        | "verify-sim" | "figures" => linear_args(g, h, cmd, &mut v),
+        "bifurcation" | "frequency" | "asymptotics" => viscoelastic_args(g, h, cmd, &mut v),
+        "simulate" | "sweep-sim" => simulation_args(g, h, cmd, &mut pos, &mut v),
+        other => unreachable!("no generator for {other}"),
+    }
+    (pos, v)
+}
+
+/// Arguments of the linear analysis and the studies: spectrum, critical, check, converge,
+/// workprecision, pseudospectra, verify, verify-sim, figures and reference.
+fn linear_args(g: &mut Gen, h: f64, cmd: &str, v: &mut Vec<Arg>) {
+    match cmd {
         "spectrum" => {
             let m = g.choice(METHODS, h);
             let fd = m.starts_with("fd");
@@ -410,6 +423,13 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
                 v.push(a("--bits", bits, true));
             }
         }
+        other => unreachable!("no generator for {other}"),
+    }
+}
+
+/// Arguments of bifurcation, frequency and asymptotics.
+fn viscoelastic_args(g: &mut Gen, h: f64, cmd: &str, v: &mut Vec<Arg>) {
+    match cmd {
         "bifurcation" => {
             v.push(a("--beta", g.float(0.001, 0.999, h), true));
             if g.chance(0.7) {
@@ -445,6 +465,13 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
                 v.push(switch("--json"));
             }
         }
+        other => unreachable!("no generator for {other}"),
+    }
+}
+
+/// Arguments of simulate and sweep-sim.
+fn simulation_args(g: &mut Gen, h: f64, cmd: &str, pos: &mut Vec<String>, v: &mut Vec<Arg>) {
+    match cmd {
         "simulate" => {
             let linear = g.chance(0.3);
             // Below the first exceptional point (20.05) `--linear` is a known slow case.
@@ -554,7 +581,6 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
         }
         other => unreachable!("no generator for {other}"),
     }
-    (pos, v)
 }
 
 /// A usage error clap catches before any computation.
