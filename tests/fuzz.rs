@@ -253,8 +253,8 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
     let mut pos = Vec::new();
     let mut v = Vec::new();
     match cmd {
-        "spectrum" | "critical" | "check" | "converge" | "workprecision" | "pseudospectra" | "reference" | "verify"
-        | "verify-sim" | "figures" => linear_args(g, h, cmd, &mut v),
+        "spectrum" | "critical" | "pseudospectra" | "reference" => linear_args(g, h, cmd, &mut v),
+        "check" | "converge" | "workprecision" | "verify" | "verify-sim" | "figures" => study_args(g, h, cmd, &mut v),
         "bifurcation" | "frequency" | "asymptotics" => viscoelastic_args(g, h, cmd, &mut v),
         "simulate" | "sweep-sim" => simulation_args(g, h, cmd, &mut pos, &mut v),
         other => unreachable!("no generator for {other}"),
@@ -262,8 +262,7 @@ fn command_args(g: &mut Gen, cmd: &str) -> (Vec<String>, Vec<Arg>) {
     (pos, v)
 }
 
-/// Arguments of the linear analysis and the studies: spectrum, critical, check, converge,
-/// workprecision, pseudospectra, verify, verify-sim, figures and reference.
+/// Arguments of the linear analysis: spectrum, critical, pseudospectra and reference.
 fn linear_args(g: &mut Gen, h: f64, cmd: &str, v: &mut Vec<Arg>) {
     match cmd {
         "spectrum" => {
@@ -317,6 +316,54 @@ fn linear_args(g: &mut Gen, h: f64, cmd: &str, v: &mut Vec<Arg>) {
                 v.push(switch("--json"));
             }
         }
+        "pseudospectra" => {
+            v.push(a("--sigma", g.float(0.0, 10000.0, h), true));
+            if g.chance(0.7) {
+                v.push(a("--grid", g.int(8, 40, h), true));
+            } else {
+                v.push(a("--grid", "12".to_string(), true));
+            }
+            if g.chance(0.5) {
+                v.push(a("--count", g.int(4, 20, h), true));
+            }
+            if g.chance(0.2) {
+                let w = g.pick(&[
+                    "-3000,500,-800,800",
+                    "1,2,3",
+                    "5,1,-1,1",
+                    "nan,1,2,3",
+                    "-1e300,1e300,-1,1",
+                ]);
+                v.push(a("--window", w.to_string(), true));
+            }
+            if g.chance(0.5) {
+                v.push(switch("--json"));
+            }
+            if g.chance(0.3) {
+                v.push(a("--plot", g.path(".svg"), true));
+            }
+        }
+        "reference" => {
+            if g.chance(0.7) {
+                v.push(a("--out", g.path(".toml"), true));
+            }
+            if g.chance(0.7) {
+                let bits = if g.chance(0.3) {
+                    g.pick(&["63", "4097", "1", "-64", "65536"]).to_string()
+                } else {
+                    g.hostile()
+                };
+                v.push(a("--bits", bits, true));
+            }
+        }
+        other => unreachable!("no generator for {other}"),
+    }
+}
+
+/// Arguments of the studies and generated pages: check, converge, workprecision, verify,
+/// verify-sim and figures.
+fn study_args(g: &mut Gen, h: f64, cmd: &str, v: &mut Vec<Arg>) {
+    match cmd {
         "check" => {
             if g.chance(0.7) {
                 let n = g.rng.integer(1, 3);
@@ -378,49 +425,9 @@ fn linear_args(g: &mut Gen, h: f64, cmd: &str, v: &mut Vec<Arg>) {
                 v.push(a("--plot", g.path(".svg"), true));
             }
         }
-        "pseudospectra" => {
-            v.push(a("--sigma", g.float(0.0, 10000.0, h), true));
-            if g.chance(0.7) {
-                v.push(a("--grid", g.int(8, 40, h), true));
-            } else {
-                v.push(a("--grid", "12".to_string(), true));
-            }
-            if g.chance(0.5) {
-                v.push(a("--count", g.int(4, 20, h), true));
-            }
-            if g.chance(0.2) {
-                let w = g.pick(&[
-                    "-3000,500,-800,800",
-                    "1,2,3",
-                    "5,1,-1,1",
-                    "nan,1,2,3",
-                    "-1e300,1e300,-1,1",
-                ]);
-                v.push(a("--window", w.to_string(), true));
-            }
-            if g.chance(0.5) {
-                v.push(switch("--json"));
-            }
-            if g.chance(0.3) {
-                v.push(a("--plot", g.path(".svg"), true));
-            }
-        }
         "verify" | "verify-sim" | "figures" => {
             if g.chance(0.8) {
                 v.push(a("--out", g.path(""), true));
-            }
-        }
-        "reference" => {
-            if g.chance(0.7) {
-                v.push(a("--out", g.path(".toml"), true));
-            }
-            if g.chance(0.7) {
-                let bits = if g.chance(0.3) {
-                    g.pick(&["63", "4097", "1", "-64", "65536"]).to_string()
-                } else {
-                    g.hostile()
-                };
-                v.push(a("--bits", bits, true));
             }
         }
         other => unreachable!("no generator for {other}"),
