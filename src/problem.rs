@@ -1,10 +1,13 @@
-//! Parameters of the linearised problem, their validation, and the crate's error type.
+//! The problem being solved, its parameters and their validation, and the crate's error type.
 //!
 //! The viscous eigenproblem (paper eq. vis_eig_prob) is
 //! `L y = eta y`, `L = -d^4/ds^4 - sigma d^2/ds^2` on `0 <= s <= 1`,
-//! with `y(0) = y'(0) = y''(1) = y'''(1) = 0` (eq. lin_eq3).
+//! with `y(0) = y'(0) = y''(1) = y'''(1) = 0` (eq. lin_eq3). Beside it the library
+//! solves its neighbours ([`Problem`]): a pinned base `y(0) = y''(0) = 0` and a
+//! uniformly distributed follower load, `L = -d^4/ds^4 - sigma (1 - s) d^2/ds^2`.
 //! `sigma` is the only parameter; every method validates it here.
 
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use thiserror::Error;
@@ -215,17 +218,145 @@ pub fn validate_sigma_range(lo: f64, hi: f64) -> Result<(f64, f64)> {
     Ok((lo, hi))
 }
 
-/// `c / sigma` in the numerical-range bound of `L`: `(1 + sqrt 2)^2 + 2 (1 + sqrt 2)`.
-pub const NUMERICAL_RANGE_C: f64 = 3.0 + 2.0 * std::f64::consts::SQRT_2 + 2.0 + 2.0 * std::f64::consts::SQRT_2;
+/// How the filament is held at `s = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Base {
+    /// `y(0) = y'(0) = 0` (the paper's).
+    #[default]
+    Clamped,
+    /// `y(0) = y''(0) = 0`: a hinge, free to rotate; the rigid rotation `y = s`
+    /// is then an eigenfunction with `eta = 0` at every sigma.
+    Pinned,
+}
 
-/// An upper bound on the real part of every eigenvalue of `L` at `sigma`: for
-/// `||y|| = 1`, `eta = -||y''||^2 + sigma ||y'||^2 - sigma y'(1) conj(y(1))`, and the
-/// clamped end gives `Re eta <= -Y^2 + c Y <= c^2 / 4` with `Y = ||y''||`,
-/// `c = NUMERICAL_RANGE_C sigma` (derivation in `methods::shooting`). A discrete
-/// eigenvalue beyond it is spurious for certain.
+/// Where the follower force acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Load {
+    /// A point force `sigma` at the free tip, along its tangent (the paper's):
+    /// `L = -d^4/ds^4 - sigma d^2/ds^2`.
+    #[default]
+    Tip,
+    /// A uniform tangential follower density, `sigma = f L^3 / B` in total
+    /// (Leipholz's column; SkellySim's `f = -sigma x_s`):
+    /// `L = -d^4/ds^4 - sigma (1 - s) d^2/ds^2`.
+    Distributed,
+}
+
+/// Which linear operator `L` is meant: the base condition and the load. The free
+/// end is always `y''(1) = y'''(1) = 0`; unit length, unit bending stiffness,
+/// resistive-force drag, as in the paper. `Problem::default()` is the paper's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub struct Problem {
+    pub base: Base,
+    pub load: Load,
+}
+
+impl Problem {
+    /// The paper's problem: clamped base, tip follower force.
+    pub const PAPER: Problem = Problem {
+        base: Base::Clamped,
+        load: Load::Tip,
+    };
+
+    /// The four problems the library solves, the paper's first.
+    pub const ALL: [Problem; 4] = [
+        Problem::PAPER,
+        Problem::new(Base::Pinned, Load::Tip),
+        Problem::new(Base::Clamped, Load::Distributed),
+        Problem::new(Base::Pinned, Load::Distributed),
+    ];
+
+    pub const fn new(base: Base, load: Load) -> Problem {
+        Problem { base, load }
+    }
+
+    /// Whether this is the paper's problem.
+    pub fn is_paper(self) -> bool {
+        self == Problem::PAPER
+    }
+
+    /// The coefficient `a(s)` of `L = -d^4/ds^4 - sigma a(s) d^2/ds^2`: the
+    /// compressive tension over `sigma` (`1` for the tip load, `1 - s` for the
+    /// distributed one).
+    pub fn tension(self, s: f64) -> f64 {
+        match self.load {
+            Load::Tip => 1.0,
+            Load::Distributed => 1.0 - s,
+        }
+    }
+
+    /// Whether `eta = 0` is an eigenvalue at every sigma (the rigid rotation
+    /// `y = s` of a pinned base: `L s = 0` and it meets all four conditions).
+    pub fn has_rigid_mode(self) -> bool {
+        self.base == Base::Pinned
+    }
+
+    /// Short label, as the CLI spells it: `clamped/tip`.
+    pub fn label(self) -> String {
+        format!("{}/{}", self.base.name(), self.load.name())
+    }
+
+    /// The refusal of a method (or study) that does not solve this problem.
+    pub fn unsupported(self, what: &str) -> Error {
+        let (name, value) = if self.base != Base::Clamped {
+            ("base", self.base.name())
+        } else {
+            ("load", self.load.name())
+        };
+        Error::InvalidText {
+            name,
+            value: value.into(),
+            reason: format!("{what} solves only the paper's problem (--base clamped --load tip)"),
+        }
+    }
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} base, {} load", self.base.name(), self.load.name())
+    }
+}
+
+impl Base {
+    pub fn name(self) -> &'static str {
+        match self {
+            Base::Clamped => "clamped",
+            Base::Pinned => "pinned",
+        }
+    }
+}
+
+impl Load {
+    pub fn name(self) -> &'static str {
+        match self {
+            Load::Tip => "tip",
+            Load::Distributed => "distributed",
+        }
+    }
+}
+
+/// An upper bound on the real part of every eigenvalue of `L` at `sigma`, for all
+/// four problems: `Re eta <= sigma^2 / 4`.
+///
+/// For `||y|| = 1` (L2 on `[0, 1]`), two integrations by parts give
+/// `<-y'''', y> = -y'''(1) conj y(1) + y'''(0) conj y(0) + y''(1) conj y'(1) - y''(0) conj y'(0) - ||y''||^2`,
+/// and every boundary term vanishes: `y''(1) = y'''(1) = 0` at the free end,
+/// `y(0) = 0` at either base, and `y'(0) = 0` (clamped) or `y''(0) = 0` (pinned).
+/// So `eta = <L y, y> = -Y^2 - sigma <a y'', y>` with `Y = ||y''||` and
+/// `0 <= a(s) <= 1` ([`Problem::tension`]), hence `|<a y'', y>| <= Y`,
+/// `Re eta <= -Y^2 + sigma Y <= sigma^2 / 4` and `|Im eta| <= sigma Y`.
+/// The leading eigenvalues approach the bound (~ `sigma^2/4` at large sigma).
+/// A discrete eigenvalue beyond it is spurious for certain.
 pub fn max_real_part(sigma: f64) -> f64 {
-    let c = NUMERICAL_RANGE_C * sigma;
-    0.25 * c * c
+    0.25 * sigma * sigma
+}
+
+/// The largest `||y''||` of a unit eigenfunction whose eigenvalue has
+/// `Re eta >= -r`: the larger root of `-Y^2 + sigma Y = -r` ([`max_real_part`]).
+pub fn max_curvature_norm(sigma: f64, r: f64) -> f64 {
+    0.5 * sigma + (0.25 * sigma * sigma + r.max(0.0)).sqrt()
 }
 
 #[cfg(test)]

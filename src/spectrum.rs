@@ -5,6 +5,7 @@
 //!   members are listed, the one with `im >= 0` first;
 //! - a Hopf frequency `omega` is the positive imaginary part at the crossing.
 
+use crate::problem::Problem;
 use num_complex::Complex64 as C64;
 use serde::Serialize;
 
@@ -16,6 +17,8 @@ pub const REAL_TOLERANCE: f64 = 1e-9;
 /// The leading part of the spectrum of L at one follower force, with its provenance.
 #[derive(Debug, Clone, Serialize)]
 pub struct Spectrum {
+    /// The operator (base condition and load).
+    pub problem: Problem,
     pub sigma: f64,
     pub method: String,
     pub n: Option<usize>,
@@ -28,10 +31,11 @@ impl Spectrum {
     /// Builds a spectrum from eigenvalues in any order: snaps near-real values to
     /// the real axis, sorts by the conventions, keeps the leading `count`
     /// (never splitting a conjugate pair unless `count` forces it).
-    pub fn new(sigma: f64, method: &str, n: Option<usize>, values: Vec<C64>, count: usize) -> Self {
+    pub fn new(problem: Problem, sigma: f64, method: &str, n: Option<usize>, values: Vec<C64>, count: usize) -> Self {
         let mut eigenvalues = sort_leading(values);
         eigenvalues.truncate(count);
         Spectrum {
+            problem,
             sigma,
             method: method.to_string(),
             n,
@@ -44,10 +48,36 @@ impl Spectrum {
         self.eigenvalues.first().copied()
     }
 
+    /// The index of the rigid rotation's eigenvalue `eta = 0` (a pinned base), if
+    /// the problem has one: the listed value nearest 0, which a method resolves to
+    /// its rounding level relative to the spectrum's scale.
+    pub fn rigid_mode(&self) -> Option<usize> {
+        if !self.problem.has_rigid_mode() {
+            return None;
+        }
+        rigid_mode_index(&self.eigenvalues)
+    }
+
     /// Eigenvalues with `im >= 0` only: one representative per conjugate pair.
     pub fn upper(&self) -> Vec<C64> {
         self.eigenvalues.iter().copied().filter(|z| z.im >= 0.0).collect()
     }
+}
+
+/// Largest `|eta|`, relative to `max(1, max |eta_k|)` over the listed values, at
+/// which a computed eigenvalue is taken as the rigid mode's `eta = 0`: a method's
+/// rounding leaves it far closer, and another eigenvalue is this close to 0 only
+/// next to a real crossing (which `critical` solves by its own equation).
+pub const RIGID_TOLERANCE: f64 = 1e-6;
+
+/// The index of the value nearest 0 if it lies within [`RIGID_TOLERANCE`] of it.
+pub fn rigid_mode_index(values: &[C64]) -> Option<usize> {
+    let scale = values.iter().map(|z| z.norm()).fold(1.0_f64, f64::max);
+    let (k, z) = values
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.norm().total_cmp(&b.1.norm()))?;
+    (z.norm() <= RIGID_TOLERANCE * scale).then_some(k)
 }
 
 /// The value of `values` nearest `guess`; of two at the same distance (a real guess

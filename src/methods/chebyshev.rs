@@ -84,7 +84,7 @@
 //! `Error::TooManyEigenvalues`.
 
 use super::{validate_count, Convergence, Method, Tracked};
-use crate::problem::{finite, validate_sigma, Error, Result};
+use crate::problem::{finite, validate_sigma, Error, Problem, Result};
 use crate::spectrum::{sort_leading, Spectrum};
 use faer::linalg::solvers::Solve;
 use faer::{Col, Mat};
@@ -365,6 +365,7 @@ fn normalise(x: &mut [C64]) {
 /// Chebyshev–Lobatto collocation of degree `N` (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct Chebyshev {
+    problem: Problem,
     n: usize,
     fine: Pencil,
     /// The companion resolution `N' = N - max(2, N/5)` for the agreement test.
@@ -372,8 +373,17 @@ pub struct Chebyshev {
 }
 
 impl Chebyshev {
-    /// The method at degree `n` (`n + 1` Lobatto points), `MIN_N <= n <= MAX_N`.
+    /// The method for the paper's problem at degree `n` (`n + 1` Lobatto points),
+    /// `MIN_N <= n <= MAX_N`.
     pub fn new(n: usize) -> Result<Self> {
+        Self::for_problem(Problem::PAPER, n)
+    }
+
+    /// The method for `problem` at degree `n`.
+    pub fn for_problem(problem: Problem, n: usize) -> Result<Self> {
+        if !problem.is_paper() {
+            return Err(problem.unsupported("method cheb"));
+        }
         if !(MIN_N..=MAX_N).contains(&n) {
             return Err(Error::InvalidResolution {
                 method: "cheb",
@@ -386,6 +396,7 @@ impl Chebyshev {
             });
         }
         Ok(Chebyshev {
+            problem,
             n,
             fine: Pencil::new(n),
             coarse: Pencil::new(Self::companion(n)),
@@ -447,6 +458,10 @@ impl Chebyshev {
 }
 
 impl Method for Chebyshev {
+    fn problem(&self) -> Problem {
+        self.problem
+    }
+
     fn name(&self) -> &'static str {
         "cheb"
     }
@@ -467,7 +482,7 @@ impl Method for Chebyshev {
         }
         let trusted = self.trusted(sigma)?;
         validate_count("cheb", count, trusted.len())?;
-        Ok(Spectrum::new(sigma, "cheb", Some(self.n), trusted, count))
+        Ok(Spectrum::new(self.problem, sigma, "cheb", Some(self.n), trusted, count))
     }
 
     /// Inverse iteration from `guess` (fast path, the Newton use); if that does not
@@ -518,7 +533,7 @@ impl Method for Chebyshev {
     }
 
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
-        Ok(Box::new(Chebyshev::new(n)?))
+        Ok(Box::new(Chebyshev::for_problem(self.problem, n)?))
     }
 }
 

@@ -60,7 +60,7 @@
 
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::budget::TimeLimit;
-use crate::problem::{validate_sigma, Error, Result};
+use crate::problem::{validate_sigma, Error, Problem, Result};
 use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
@@ -137,6 +137,7 @@ type Condition = Vec<(i64, f64)>;
 
 #[derive(Debug, Clone)]
 pub struct FiniteDifference {
+    problem: Problem,
     order: Order,
     n: usize,
     /// Coefficient of `δ⁶` in `h⁴ D_4 = δ⁴ - c6 δ⁶`.
@@ -168,10 +169,18 @@ impl FiniteDifference {
 
     /// The scheme of `order` on `n` intervals (`MIN_N_FD* <= n <= MAX_N_FD*`).
     pub fn new(order: Order, n: usize) -> Result<Self> {
+        Self::for_problem(Problem::PAPER, order, n)
+    }
+
+    /// The scheme of `order` on `n` intervals for `problem`.
+    pub fn for_problem(problem: Problem, order: Order, n: usize) -> Result<Self> {
         let (name, lo, hi) = match order {
             Order::Second => ("fd2", MIN_N_FD2, MAX_N_FD2),
             Order::Fourth => ("fd4", MIN_N_FD4, MAX_N_FD4),
         };
+        if !problem.is_paper() {
+            return Err(problem.unsupported(&format!("method {name}")));
+        }
         if n < lo || n > hi {
             return Err(Error::InvalidResolution {
                 method: name,
@@ -239,6 +248,7 @@ impl FiniteDifference {
             })
             .collect();
         Ok(FiniteDifference {
+            problem,
             order,
             n,
             c6,
@@ -749,6 +759,10 @@ fn seed_vector(n: usize, seed: u64) -> Vec<C64> {
 }
 
 impl Method for FiniteDifference {
+    fn problem(&self) -> Problem {
+        self.problem
+    }
+
     fn name(&self) -> &'static str {
         match self.order {
             Order::Second => "fd2",
@@ -789,7 +803,7 @@ impl Method for FiniteDifference {
             self.shift_invert_eigenvalues(sigma, count)?
         };
         let values = self.polished(sigma, values, count);
-        Ok(Spectrum::new(sigma, self.name(), Some(self.n), values, count))
+        Ok(Spectrum::new(self.problem, sigma, self.name(), Some(self.n), values, count))
     }
     fn eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
         let sigma = validate_sigma(sigma)?;
@@ -804,7 +818,7 @@ impl Method for FiniteDifference {
     }
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
         Ok(Box::new(
-            FiniteDifference::new(self.order, n)?.with_time_limit(self.time_limit),
+            FiniteDifference::for_problem(self.problem, self.order, n)?.with_time_limit(self.time_limit),
         ))
     }
 }

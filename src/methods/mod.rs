@@ -17,7 +17,7 @@ pub mod finite_difference;
 pub mod shooting;
 pub mod textbook;
 
-use crate::problem::{Error, Result};
+use crate::problem::{Error, Problem, Result};
 use crate::spectrum::Spectrum;
 use num_complex::Complex64 as C64;
 use serde::Serialize;
@@ -46,6 +46,8 @@ pub struct Tracked {
 pub trait Method: Send + Sync {
     /// Short name as used on the command line (`fd2`, `fd4`, `cheb`, `shoot`, `textbook`).
     fn name(&self) -> &'static str;
+    /// The operator this method discretises (base condition and load).
+    fn problem(&self) -> Problem;
     /// Resolution (grid intervals, polynomial degree), `None` for shooting.
     fn resolution(&self) -> Option<usize>;
     /// How the discretisation error falls with the resolution.
@@ -149,21 +151,22 @@ impl MethodKind {
     /// [`MethodKind::build`] with fd2/fd4 under `limit` (the other methods' costs are
     /// bounded by their count caps).
     pub fn build_within(self, n: Option<usize>, limit: crate::budget::TimeLimit) -> Result<Box<dyn Method>> {
-        let order = match self {
-            MethodKind::Fd2 => finite_difference::Order::Second,
-            MethodKind::Fd4 => finite_difference::Order::Fourth,
-            _ => return self.build(n),
-        };
-        let n = n
-            .or(self.default_resolution())
-            .expect("fd2 and fd4 have a default resolution");
-        Ok(Box::new(
-            finite_difference::FiniteDifference::new(order, n)?.with_time_limit(limit),
-        ))
+        self.build_for(Problem::PAPER, n, limit)
     }
 
-    /// Builds the method at resolution `n` (default if `None`).
+    /// Builds the method for the paper's problem at resolution `n` (default if `None`).
     pub fn build(self, n: Option<usize>) -> Result<Box<dyn Method>> {
+        self.build_for(Problem::PAPER, n, crate::budget::TimeLimit::DEFAULT)
+    }
+
+    /// Builds the method for `problem` at resolution `n` (default if `None`), with
+    /// fd2/fd4 under `limit` (the other methods' costs are bounded by their count caps).
+    pub fn build_for(
+        self,
+        problem: Problem,
+        n: Option<usize>,
+        limit: crate::budget::TimeLimit,
+    ) -> Result<Box<dyn Method>> {
         let n_or_default = n.or(self.default_resolution());
         Ok(match self {
             MethodKind::Shoot => {
@@ -174,18 +177,26 @@ impl MethodKind {
                         reason: "shooting solves the exact characteristic equation and takes no resolution".into(),
                     });
                 }
-                Box::new(shooting::Shooting::default())
+                Box::new(shooting::Shooting::for_problem(problem)?)
             }
-            MethodKind::Cheb => Box::new(chebyshev::Chebyshev::new(n_or_default.unwrap())?),
-            MethodKind::Fd2 => Box::new(finite_difference::FiniteDifference::new(
-                finite_difference::Order::Second,
-                n_or_default.unwrap(),
-            )?),
-            MethodKind::Fd4 => Box::new(finite_difference::FiniteDifference::new(
-                finite_difference::Order::Fourth,
-                n_or_default.unwrap(),
-            )?),
-            MethodKind::Textbook => Box::new(textbook::Textbook::new(n_or_default.unwrap())?),
+            MethodKind::Cheb => Box::new(chebyshev::Chebyshev::for_problem(problem, n_or_default.unwrap())?),
+            MethodKind::Fd2 => Box::new(
+                finite_difference::FiniteDifference::for_problem(
+                    problem,
+                    finite_difference::Order::Second,
+                    n_or_default.unwrap(),
+                )?
+                .with_time_limit(limit),
+            ),
+            MethodKind::Fd4 => Box::new(
+                finite_difference::FiniteDifference::for_problem(
+                    problem,
+                    finite_difference::Order::Fourth,
+                    n_or_default.unwrap(),
+                )?
+                .with_time_limit(limit),
+            ),
+            MethodKind::Textbook => Box::new(textbook::Textbook::for_problem(problem, n_or_default.unwrap())?),
         })
     }
 }

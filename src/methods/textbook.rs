@@ -65,7 +65,7 @@
 //! more, so the difference measures the finer value's rounding instead.
 
 use super::{validate_count, Convergence, Method, Tracked};
-use crate::problem::{finite, validate_sigma, Error, Result};
+use crate::problem::{finite, validate_sigma, Error, Problem, Result};
 use crate::spectrum::Spectrum;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
@@ -240,6 +240,7 @@ fn bilinear(x: &[C64], mat: &Mat<f64>, y: &[C64]) -> C64 {
 /// Textbook Chebyshev collocation of degree `N` (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct Textbook {
+    problem: Problem,
     n: usize,
     pencil: Pencil,
 }
@@ -247,6 +248,14 @@ pub struct Textbook {
 impl Textbook {
     /// The method at degree `n` (`n + 1` Lobatto points), `MIN_N <= n <= MAX_N`.
     pub fn new(n: usize) -> Result<Self> {
+        Self::for_problem(Problem::PAPER, n)
+    }
+
+    /// The method for `problem` at degree `n`.
+    pub fn for_problem(problem: Problem, n: usize) -> Result<Self> {
+        if !problem.is_paper() {
+            return Err(problem.unsupported("method textbook"));
+        }
         if !(MIN_N..=MAX_N).contains(&n) {
             return Err(Error::InvalidResolution {
                 method: "textbook",
@@ -259,6 +268,7 @@ impl Textbook {
             });
         }
         Ok(Textbook {
+            problem,
             n,
             pencil: Pencil::new(n),
         })
@@ -273,6 +283,10 @@ impl Textbook {
 }
 
 impl Method for Textbook {
+    fn problem(&self) -> Problem {
+        self.problem
+    }
+
     fn name(&self) -> &'static str {
         "textbook"
     }
@@ -305,7 +319,7 @@ impl Method for Textbook {
         }
         let values = self.pencil.eigenvalues(sigma)?;
         validate_count("textbook", count, values.len())?;
-        Ok(Spectrum::new(sigma, "textbook", Some(self.n), values, count))
+        Ok(Spectrum::new(self.problem, sigma, "textbook", Some(self.n), values, count))
     }
 
     /// The QZ eigenvalue nearest `guess` (ties: the `im >= 0` member), as the reader
@@ -333,7 +347,7 @@ impl Method for Textbook {
     }
 
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
-        Ok(Box::new(Textbook::new(n)?))
+        Ok(Box::new(Textbook::for_problem(self.problem, n)?))
     }
 }
 

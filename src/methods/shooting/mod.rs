@@ -5,20 +5,16 @@
 //! by complex Newton with analytic derivatives ([`jet`]), and the argument principle
 //! ([`contour`]) counts the zeros in a rectangle so that completeness is certified:
 //! every eigenvalue with `Re eta >= -R` lies in the rectangle of [`enclosure`], which
-//! follows from the numerical range of `L`:
+//! follows from the numerical range of `L` ([`crate::problem::max_real_part`]): for
+//! `||y|| = 1`, `eta = -||y''||^2 - sigma <a y'', y>` with `0 <= a <= 1`, so
+//! `Re eta <= -Y^2 + sigma Y` with `Y = ||y''||`, hence `Re eta <= sigma^2/4`, and
+//! `|Im eta| <= sigma Y` with `Y <= sigma/2 + sqrt(sigma^2/4 + R)` whenever `Re eta >= -R`.
+//! (An earlier bound through `||y'|| <= (1 + sqrt 2) ||y''||^(1/2)` reached
+//! `Re eta <= 28 sigma^2`, a box ~100 times larger at the same certainty.)
 //!
-//! for `||y|| = 1`, `eta = -||y''||^2 + sigma ||y'||^2 - sigma y'(1) conj(y(1))`, and the
-//! clamped end gives `||y'|| <= (1 + sqrt 2) ||y''||^(1/2)`,
-//! `|y'(1) y(1)| <= 2 (1 + sqrt 2) ||y''||`. Hence
-//! `Re eta <= -Y^2 + c Y` with `Y = ||y''||`, `c = (3 + 2 sqrt 2 + 2 + 2 sqrt 2) sigma`,
-//! so `Re eta <= c^2/4`, and `|Im eta| <= 2 (1 + sqrt 2) sigma Y` with
-//! `Y <= c/2 + sqrt(c^2/4 + R)` whenever `Re eta >= -R`.
-//!
-//! The bound is loose at large `sigma`: the leading eigenvalues sit near `sigma^2/4`
-//! (2.5e7 at `sigma = 1e4`) while the box reaches `c^2/4 ~ 28 sigma^2` (2.8e9) and
-//! `|Im eta| ~ 5e9`, where `|D|` reaches 1e157. The count stays cheap (the phase of `D`
-//! turns slowly out there) once the quotients `D_eta/D`, `D_b/D_a` are taken without
-//! overflow ([`contour::ratio`]); measured at `sigma = 1e4`, count 2 to 20: 0.1-0.2 s.
+//! The bound is sharp at large `sigma`: the leading eigenvalues sit near `sigma^2/4`
+//! (2.5e7 at `sigma = 1e4`). The count stays cheap once the quotients `D_eta/D`,
+//! `D_b/D_a` are taken without overflow ([`contour::ratio`]).
 
 pub mod characteristic;
 pub mod contour;
@@ -28,15 +24,11 @@ use self::characteristic::{determinant, Formulation};
 use self::contour::{count_zeros, ratio, Rect, Sample};
 use self::jet::{Jet1, Jet2};
 use super::{Characteristic, Convergence, Derivatives, Method, Tracked};
-use crate::problem::{no_convergence, validate_sigma, Error, Result};
+use crate::problem::{no_convergence, validate_sigma, Error, Problem, Result};
 use crate::spectrum::{close_under_conjugation, Spectrum};
 use num_complex::Complex64 as C64;
-use std::f64::consts::{PI, SQRT_2};
+use std::f64::consts::PI;
 
-/// `c / sigma` in the enclosure: `(1 + sqrt 2)^2 + 2 (1 + sqrt 2)`.
-const RANGE_C: f64 = crate::problem::NUMERICAL_RANGE_C;
-/// `|Im eta| <= RANGE_IM sigma ||y''||`.
-const RANGE_IM: f64 = 2.0 * (1.0 + SQRT_2);
 /// Most eigenvalues the shooting spectrum returns: past ~60 modes `|eta| ~ 1e8`
 /// and the search box's contour costs more than the answer is worth.
 pub const MAX_COUNT: usize = 60;
@@ -62,6 +54,7 @@ impl Default for ShootingOptions {
 /// The shooting method.
 #[derive(Debug, Clone, Default)]
 pub struct Shooting {
+    pub problem: Problem,
     pub options: ShootingOptions,
     pub formulation: Formulation,
 }
@@ -97,14 +90,13 @@ pub fn cantilever_wavenumbers(count: usize) -> Vec<f64> {
 
 /// The rectangle that holds every eigenvalue with `Re eta >= -r` (module docs).
 pub fn enclosure(sigma: f64, r: f64) -> Rect {
-    let c = RANGE_C * sigma;
-    let y_max = 0.5 * c + (0.25 * c * c + r.max(0.0)).sqrt();
+    let y_max = crate::problem::max_curvature_norm(sigma, r);
     // Any taller box is as good (its left edge still cuts at Re = -r); a minimum
     // height keeps the contour away from the real eigenvalues when sigma -> 0.
-    let h = (RANGE_IM * sigma * y_max).max(0.25 * r.max(0.0));
+    let h = (sigma * y_max).max(0.25 * r.max(0.0));
     Rect {
         re0: -r,
-        re1: 0.25 * c * c + 1.0,
+        re1: crate::problem::max_real_part(sigma) + 1.0,
         im0: -(h + 1.0),
         im1: h + 1.0,
     }
@@ -120,6 +112,17 @@ pub fn unstable_enclosure(sigma: f64) -> Rect {
 }
 
 impl Shooting {
+    /// Shooting with the default options for `problem`.
+    pub fn for_problem(problem: Problem) -> Result<Self> {
+        if !problem.is_paper() {
+            return Err(problem.unsupported("method shoot"));
+        }
+        Ok(Shooting {
+            problem,
+            ..Shooting::default()
+        })
+    }
+
     pub fn new(options: ShootingOptions) -> Result<Self> {
         if !(options.tolerance.is_finite() && options.tolerance > 0.0 && options.tolerance < 1e-2) {
             return Err(Error::InvalidParameter {
@@ -129,6 +132,7 @@ impl Shooting {
             });
         }
         Ok(Shooting {
+            problem: Problem::PAPER,
             options,
             formulation: Formulation::default(),
         })
@@ -327,6 +331,10 @@ impl Shooting {
 }
 
 impl Method for Shooting {
+    fn problem(&self) -> Problem {
+        self.problem
+    }
+
     fn name(&self) -> &'static str {
         "shoot"
     }
@@ -357,7 +365,7 @@ impl Method for Shooting {
                 C64::new(0.0, 0.0),
             ));
         }
-        Ok(Spectrum::new(sigma, "shoot", None, roots, count))
+        Ok(Spectrum::new(self.problem, sigma, "shoot", None, roots, count))
     }
 
     fn eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
