@@ -37,7 +37,7 @@
 //! tolerance `tol max(|eta|, 1)`, and reports the `N` it used and the rungs it tried.
 
 use crate::methods::{Convergence, Method, MethodKind};
-use crate::problem::{Error, Result};
+use crate::problem::{Error, Problem, Result};
 use crate::spectrum::Spectrum;
 use num_complex::Complex64 as C64;
 use serde::Serialize;
@@ -154,7 +154,7 @@ pub fn assess(method: &dyn Method, sigma: f64, count: usize, tol: Option<f64>) -
         validate_tolerance(t)?;
     }
     let spectrum = method.spectrum(sigma, count)?;
-    let condition = condition_numbers(sigma, &spectrum.eigenvalues);
+    let condition = condition_numbers(method.problem(), sigma, &spectrum.eigenvalues);
     let (errors, error_method) = estimate_errors(method, &spectrum, &condition)?;
     let mut assessed = finish(spectrum, errors, error_method, tol, Choice::Fixed, Vec::new());
     assessed.condition = condition;
@@ -168,15 +168,17 @@ pub fn assess(method: &dyn Method, sigma: f64, count: usize, tol: Option<f64>) -
 /// by Newton (shooting), and `None` is given where that root lies farther than
 /// [`UNRESOLVED`] relative away (the listed value approximates no eigenvalue well
 /// enough to say which) or where kappa cannot be formed (an exceptional point itself).
-fn condition_numbers(sigma: f64, etas: &[C64]) -> Vec<Option<f64>> {
-    let exact = crate::methods::shooting::Shooting::default();
+fn condition_numbers(problem: Problem, sigma: f64, etas: &[C64]) -> Vec<Option<f64>> {
+    let Ok(exact) = crate::methods::shooting::Shooting::for_problem(problem) else {
+        return vec![None; etas.len()];
+    };
     etas.iter()
         .map(|&eta| {
             let root = exact.newton(sigma, eta).ok()?.eta;
             if (root - eta).norm() > UNRESOLVED * eta.norm().max(1.0) {
                 return None;
             }
-            crate::nonnormality::condition_number(sigma, root).ok()
+            crate::nonnormality::condition_number_for(problem, sigma, root).ok()
         })
         .collect()
 }
@@ -272,6 +274,7 @@ pub fn ladder(kind: MethodKind) -> Vec<usize> {
 /// fd2/fd4 rungs run under `limit` (a rung estimated past it is refused, with the reason).
 pub fn automatic(
     kind: MethodKind,
+    problem: Problem,
     sigma: f64,
     count: usize,
     tol: Option<f64>,
@@ -283,7 +286,7 @@ pub fn automatic(
     let target = tol.unwrap_or(default_tolerance(kind));
     let rungs = ladder(kind);
     if rungs.is_empty() {
-        let method = kind.build(None)?;
+        let method = kind.build_for(problem, None, limit)?;
         return assess(method.as_ref(), sigma, count, tol);
     }
     let mut tried = Vec::new();
@@ -292,7 +295,7 @@ pub fn automatic(
     let mut stopped = Stop::Ladder;
     for n in rungs {
         tried.push(n);
-        let method = kind.build_within(Some(n), limit)?;
+        let method = kind.build_for(problem, Some(n), limit)?;
         match assess(method.as_ref(), sigma, count, tol) {
             Ok(a) => {
                 let met = a.above_tolerance(target).is_empty();

@@ -10,6 +10,7 @@ use follower::accuracy::{assess, automatic, Assessed};
 use follower::budget::TimeLimit;
 use follower::methods::shooting::Shooting;
 use follower::methods::MethodKind;
+use follower::problem::Problem;
 use follower::reference::{eigenvalue, ReferenceOptions};
 use follower::{Error, Method, C64};
 
@@ -148,7 +149,7 @@ fn automatic_resolution_meets_its_tolerance_or_stops_at_the_floor() {
         (MethodKind::Fd4, 37.7, Stop::Tolerance),
         (MethodKind::Cheb, 2500.0, Stop::Floor),
     ] {
-        let a = automatic(kind, sigma, 4, None, TimeLimit::default()).unwrap();
+        let a = automatic(kind, Problem::PAPER, sigma, 4, None, TimeLimit::default()).unwrap();
         assert_eq!(a.stopped, Some(stop), "{kind} at {sigma}: tried {:?}", a.tried);
         assert_eq!(a.spectrum.n, a.tried.iter().copied().find(|&n| Some(n) == a.spectrum.n));
         assert!(
@@ -157,6 +158,14 @@ fn automatic_resolution_meets_its_tolerance_or_stops_at_the_floor() {
             a.errors
         );
     }
-    let strict = automatic(MethodKind::Cheb, 37.7, 4, Some(1e-15), TimeLimit::default()).unwrap();
+    let strict = automatic(
+        MethodKind::Cheb,
+        Problem::PAPER,
+        37.7,
+        4,
+        Some(1e-15),
+        TimeLimit::default(),
+    )
+    .unwrap();
     assert_eq!(strict.tolerance_met, Some(false), "1e-15 is below cheb's floor");
 }

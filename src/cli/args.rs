@@ -115,3 +115,23 @@ mod tests {
         assert!(dt("1e-300").is_err() && dt("1e-5").is_ok());
     }
 }
+
+/// `--base` and `--load`: which operator (default: the paper's clamped base, tip load).
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct ProblemArgs {
+    /// How the filament is held at s = 0: clamped (y = y' = 0, the paper's) or
+    /// pinned (y = y'' = 0; adds the rigid rotation eta = 0 at every sigma).
+    #[arg(long, value_enum, default_value_t = follower::problem::Base::Clamped)]
+    pub base: follower::problem::Base,
+    /// Where the follower force acts: tip (a point force, the paper's) or
+    /// distributed (a uniform density, sigma = f L^3/B in total).
+    #[arg(long, value_enum, default_value_t = follower::problem::Load::Tip)]
+    pub load: follower::problem::Load,
+}
+
+impl ProblemArgs {
+    /// The problem the flags name.
+    pub fn problem(self) -> follower::problem::Problem {
+        follower::problem::Problem::new(self.base, self.load)
+    }
+}

@@ -19,6 +19,8 @@ pub struct Spectrum {
     /// Discretisation.
     #[arg(long, default_value = "cheb")]
     method: MethodKind,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
     /// Resolution: grid intervals for fd2/fd4, polynomial degree for cheb and textbook
     /// (none for shoot); without it the method chooses (see --tol) and reports its N.
     #[arg(long)]
@@ -45,9 +47,16 @@ impl Spectrum {
         let limit = TimeLimit::unless(self.no_time_limit);
         let automatic = self.n.is_none() && !accuracy::ladder(self.method).is_empty();
         let a = if automatic {
-            accuracy::automatic(self.method, self.sigma, self.count, self.tol, limit)?
+            accuracy::automatic(
+                self.method,
+                self.problem.problem(),
+                self.sigma,
+                self.count,
+                self.tol,
+                limit,
+            )?
         } else {
-            let method = self.method.build_within(self.n, limit)?;
+            let method = self.method.build_for(self.problem.problem(), self.n, limit)?;
             accuracy::assess(method.as_ref(), self.sigma, self.count, self.tol).map_err(|e| with_hint(e, self.n))?
         };
         if self.json {

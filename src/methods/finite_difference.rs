@@ -803,7 +803,14 @@ impl Method for FiniteDifference {
             self.shift_invert_eigenvalues(sigma, count)?
         };
         let values = self.polished(sigma, values, count);
-        Ok(Spectrum::new(self.problem, sigma, self.name(), Some(self.n), values, count))
+        Ok(Spectrum::new(
+            self.problem,
+            sigma,
+            self.name(),
+            Some(self.n),
+            values,
+            count,
+        ))
     }
     fn eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
         let sigma = validate_sigma(sigma)?;

@@ -319,7 +319,14 @@ impl Method for Textbook {
         }
         let values = self.pencil.eigenvalues(sigma)?;
         validate_count("textbook", count, values.len())?;
-        Ok(Spectrum::new(self.problem, sigma, "textbook", Some(self.n), values, count))
+        Ok(Spectrum::new(
+            self.problem,
+            sigma,
+            "textbook",
+            Some(self.n),
+            values,
+            count,
+        ))
     }
 
     /// The QZ eigenvalue nearest `guess` (ties: the `im >= 0` member), as the reader

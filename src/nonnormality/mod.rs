@@ -182,6 +182,14 @@ pub fn condition_number(sigma: f64, eta: C64) -> Result<f64> {
     conditioning(sigma, eta).map(|c| c.kappa)
 }
 
+/// [`condition_number`] of an eigenvalue of `problem`'s operator.
+pub fn condition_number_for(problem: crate::problem::Problem, sigma: f64, eta: C64) -> Result<f64> {
+    if !problem.is_paper() {
+        return Err(problem.unsupported("the condition number"));
+    }
+    condition_number(sigma, eta)
+}
+
 /// kappa of the leading eigenvalues (one per conjugate pair, by real part) at each
 /// `sigma` of a grid.
 #[derive(Debug, Clone, Serialize)]
