@@ -24,7 +24,7 @@
 
 use crate::methods::shooting::Shooting;
 use crate::methods::{Method, MethodKind};
-use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
+use crate::problem::{finite, no_convergence, validate_sigma, Error, Problem, Result};
 use crate::reference;
 use crate::roots::{newton2, Newton2Options, Residual2};
 use num_complex::Complex64 as C64;
@@ -126,13 +126,21 @@ pub fn validate_beta(beta: f64) -> Result<f64> {
 /// The viscous critical data the layer is built on (from the 256-bit references).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ViscousCritical {
+    /// The operator whose Hopf point this is.
+    pub problem: Problem,
+    /// Where the numbers come from.
+    pub source: &'static str,
     pub sigma0: f64,
     pub omega0: f64,
     pub a: f64,
     pub b: f64,
-    /// The second crossing (174.6): above it a second pair is unstable.
+    /// The second crossing (174.6 for the paper's problem): above it a second pair is
+    /// unstable. For a problem with no second crossing below 200, the scan's end, 200.
     pub sigma1: f64,
 }
+
+/// The range scanned for the Hopf points of a problem other than the paper's.
+const SCAN_MAX: f64 = 200.0;
 
 impl ViscousCritical {
     /// The one source of the critical values in the crate: the 256-bit references
@@ -144,6 +152,8 @@ impl ViscousCritical {
                 let r = reference::embedded()?;
                 let (h0, h1) = (&r.hopf[0], &r.hopf[1]);
                 Ok(ViscousCritical {
+                    problem: Problem::PAPER,
+                    source: "256-bit reference (verification/references.toml)",
                     sigma0: h0.sigma.approx,
                     omega0: h0.omega.approx,
                     a: h0.a.approx,
@@ -152,6 +162,64 @@ impl ViscousCritical {
                 })
             })
             .clone()
+    }
+}
+
+impl ViscousCritical {
+    /// The critical data of `problem`: the references for the paper's; otherwise its
+    /// first Hopf point on [0, 200], found by a `cheb` scan and polished by `shoot`
+    /// (exact to rounding), computed once per problem and cached. An error if the
+    /// problem has no Hopf point there (the layer is built on one).
+    pub fn for_problem(problem: Problem) -> Result<ViscousCritical> {
+        if problem.is_paper() {
+            return Self::from_references();
+        }
+        type Cache = std::sync::Mutex<std::collections::HashMap<Problem, Result<ViscousCritical>>>;
+        static CACHE: std::sync::OnceLock<Cache> = std::sync::OnceLock::new();
+        let cache = CACHE.get_or_init(Default::default);
+        if let Some(c) = cache.lock().expect("cache lock").get(&problem) {
+            return c.clone();
+        }
+        let c = Self::scan(problem);
+        cache.lock().expect("cache lock").insert(problem, c.clone());
+        c
+    }
+
+    fn scan(problem: Problem) -> Result<ViscousCritical> {
+        let limit = crate::budget::TimeLimit::DEFAULT;
+        let found = crate::critical::scanned_seeds(problem)?;
+        let Some(first) = found.hopf.first() else {
+            let e = problem.unsupported("the viscoelastic layer");
+            return Err(match e {
+                Error::InvalidText { name, value, .. } => Error::InvalidText {
+                    name,
+                    value,
+                    reason: format!("the {problem} problem has no Hopf point in [0, {SCAN_MAX}]: the viscoelastic layer is built on one"),
+                },
+                other => other,
+            });
+        };
+        let (mut hopf, mut source) = (vec![*first], "cheb N = 24 scan on [0, 200]");
+        hopf.extend(found.hopf.get(1).copied());
+        if let Ok(shoot) = MethodKind::Shoot.build_for(problem, None, limit) {
+            if let Ok(polished) = hopf
+                .iter()
+                .map(|h| crate::critical::polish_hopf(shoot.as_ref(), h.sigma, h.omega))
+                .collect::<Result<Vec<_>>>()
+            {
+                (hopf, source) = (polished, "shoot polish of a cheb N = 24 scan on [0, 200]");
+            }
+        }
+        let h0 = hopf[0];
+        Ok(ViscousCritical {
+            problem,
+            source,
+            sigma0: h0.sigma,
+            omega0: h0.omega,
+            a: h0.deta_dsigma.re,
+            b: h0.deta_dsigma.im,
+            sigma1: hopf.get(1).map_or(SCAN_MAX, |h| h.sigma),
+        })
     }
 }
 
@@ -241,8 +309,13 @@ impl ViscousBranch {
 
     /// The default branch: the `cheb` method at its default resolution.
     pub fn default_branch() -> Result<ViscousBranch> {
-        let method = MethodKind::Cheb.build(None)?;
-        ViscousBranch::build(method.as_ref(), ViscousCritical::from_references()?)
+        Self::default_branch_for(Problem::PAPER)
+    }
+
+    /// The default branch of `problem` ([`ViscousCritical::for_problem`]).
+    pub fn default_branch_for(problem: Problem) -> Result<ViscousBranch> {
+        let method = MethodKind::Cheb.build_for(problem, None, crate::budget::TimeLimit::DEFAULT)?;
+        ViscousBranch::build(method.as_ref(), ViscousCritical::for_problem(problem)?)
     }
 
     /// `eta_v(sigma)` and `d eta_v/d sigma` by Clenshaw's recurrence.
@@ -546,6 +619,7 @@ impl ViscousBranch {
             });
         }
         Ok(BifurcationCurve {
+            problem: self.critical.problem,
             beta,
             branches,
             peak,
@@ -572,6 +646,8 @@ fn bisect_secant(f: impl Fn(f64) -> Result<f64>, a: f64, b: f64, fa: f64, fb: f6
 /// The bifurcation curve of one beta.
 #[derive(Debug, Clone, Serialize)]
 pub struct BifurcationCurve {
+    /// The operator of the viscous spectrum underneath.
+    pub problem: Problem,
     pub beta: f64,
     pub branches: Vec<Vec<BifurcationPoint>>,
     pub peak: BifurcationPoint,
@@ -638,6 +714,8 @@ pub fn direct_bifurcation(fluid: Fluid, sigma_seed: f64, omega_seed: f64) -> Res
 /// The frequency at a fixed follower force (paper Sec. 4.1).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct FixedForce {
+    /// The operator of the viscous spectrum underneath.
+    pub problem: Problem,
     pub beta: f64,
     pub lam: f64,
     pub lam_w0: f64,
@@ -669,6 +747,25 @@ pub fn leading_viscous(sigma: f64) -> Result<C64> {
     Ok(C64::new(eta.re, eta.im.abs()))
 }
 
+/// [`leading_viscous`] of `problem`; a pinned base's rigid mode (`eta = 0` at every
+/// sigma, a rotation that drag does not resist in the linear analysis) is passed over.
+pub fn leading_viscous_for(problem: Problem, sigma: f64) -> Result<C64> {
+    if problem.is_paper() {
+        return leading_viscous(sigma);
+    }
+    let method = MethodKind::Cheb.build_for(problem, None, crate::budget::TimeLimit::DEFAULT)?;
+    let s = method.spectrum(validate_sigma(sigma)?, 3)?;
+    let rigid = s.rigid_mode();
+    let eta = s
+        .eigenvalues
+        .iter()
+        .enumerate()
+        .find(|(k, _)| Some(*k) != rigid)
+        .map(|(_, z)| *z)
+        .expect("three eigenvalues listed, at most one rigid");
+    Ok(C64::new(eta.re, eta.im.abs()))
+}
+
 /// The fixed-force frequency from a given viscous eigenvalue.
 pub fn fixed_force_from(c: ViscousCritical, eta_v: C64, beta: f64, sigma: f64, lam_w0: f64) -> Result<FixedForce> {
     {
@@ -682,6 +779,7 @@ pub fn fixed_force_from(c: ViscousCritical, eta_v: C64, beta: f64, sigma: f64, l
         let fluid = Fluid::new(beta, finite("lam-w0", lam_w0)? / c.omega0)?;
         let eta_ve = fluid.to_viscoelastic(eta_v).physical;
         Ok(FixedForce {
+            problem: c.problem,
             beta,
             lam: fluid.lambda,
             lam_w0,

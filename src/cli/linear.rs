@@ -127,6 +127,8 @@ pub struct Critical {
     /// Discretisation.
     #[arg(long, default_value = "shoot")]
     method: MethodKind,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
     /// Resolution (see `spectrum --n`); default per method.
     #[arg(long)]
     n: Option<usize>,
@@ -151,12 +153,13 @@ pub struct Critical {
 
 impl Critical {
     pub fn run(self) -> Result<ExitCode, Error> {
-        let m = self.method.build(self.n)?;
+        let limit = TimeLimit::unless(self.no_time_limit);
+        let m = self.method.build_for(self.problem.problem(), self.n, limit)?;
         let options = ScanOptions {
             sigma_min: self.sigma_min,
             sigma_max: self.sigma_max,
             step: self.step,
-            time_limit: TimeLimit::unless(self.no_time_limit),
+            time_limit: limit,
             ..Default::default()
         };
         let bar = progress_bar(0, self.json);

@@ -1,6 +1,6 @@
 //! Convergence and work-precision studies, and the standard verification run.
 
-use super::{emit, emit_json, progress_bar};
+use super::{args, emit, emit_json, progress_bar};
 use clap::Args;
 use follower::budget::TimeLimit;
 use follower::methods::MethodKind;
@@ -15,6 +15,8 @@ pub struct Converge {
     /// Discretisation.
     #[arg(long)]
     method: MethodKind,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
     /// What to converge: sigma0, omega0, second-crossing, a, b, exceptional,
     /// eigenvalue-K-re@SIGMA or eigenvalue-K-im@SIGMA (K-th leading eigenvalue at SIGMA).
     #[arg(long)]
@@ -40,12 +42,12 @@ pub struct Converge {
 
 impl Converge {
     pub fn run(self) -> Result<ExitCode, Error> {
-        let (method, quantity) = (self.method, self.quantity);
+        let (method, quantity, problem) = (self.method, self.quantity, self.problem.problem());
         let ladder = self.ladder.unwrap_or_else(|| study::default_ladder(method));
         let reference = if self.no_reference {
             None
         } else {
-            Some(quantity.reference()?)
+            Some(quantity.reference_for(problem)?)
         };
         let bar = progress_bar(ladder.len(), self.json);
         let s = study::converge(
@@ -53,7 +55,7 @@ impl Converge {
             quantity,
             &ladder,
             reference,
-            &mut Cache::default(),
+            &mut Cache::for_problem(problem),
             TimeLimit::unless(self.no_time_limit),
             || bar.inc(1),
         )?;
@@ -75,6 +77,8 @@ pub struct Workprecision {
     /// What to measure (see `converge --quantity`).
     #[arg(long)]
     quantity: Quantity,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -87,7 +91,7 @@ impl Workprecision {
     pub fn run(self) -> Result<ExitCode, Error> {
         let plan = verify::work_plan();
         let bar = progress_bar(plan.iter().map(|p| p.1.len()).sum(), self.json);
-        let w = workprecision::run(self.quantity, &plan, || bar.inc(1))?;
+        let w = workprecision::run_for(self.problem.problem(), self.quantity, &plan, || bar.inc(1))?;
         bar.finish_and_clear();
         if let Some(path) = &self.plot {
             w.chart().write(path)?;

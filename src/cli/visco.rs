@@ -4,7 +4,7 @@ use super::{args, emit, emit_json, emit_written};
 use clap::Args;
 use follower::problem::{self, SIGMA_MAX};
 use follower::viscoelastic::{
-    fixed_force_from, leading_viscous, BifurcationCurve, FixedForce, ViscousBranch, ViscousCritical,
+    fixed_force_from, leading_viscous_for, BifurcationCurve, FixedForce, ViscousBranch, ViscousCritical,
 };
 use follower::{report, Error};
 use std::path::PathBuf;
@@ -32,6 +32,8 @@ pub struct Bifurcation {
     /// Viscosity ratio beta = mu_s/(mu_s + mu_p), in (0, 1) (beta = 1 is Newtonian).
     #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     beta: f64,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
     /// Largest lambda omega0 (relaxation time in units of 1/omega0) of the curve, in (0, 1e12].
     #[arg(long, default_value_t = 10.0, allow_hyphen_values = true, value_parser = args::lam_w0)]
     lam_w0_max: f64,
@@ -48,7 +50,11 @@ pub struct Bifurcation {
 
 impl Bifurcation {
     pub fn run(self) -> Result<ExitCode, Error> {
-        let curve = ViscousBranch::default_branch()?.curve(self.beta, self.lam_w0_max, self.points as usize)?;
+        let curve = ViscousBranch::default_branch_for(self.problem.problem())?.curve(
+            self.beta,
+            self.lam_w0_max,
+            self.points as usize,
+        )?;
         if self.json {
             emit_json(&curve)?;
         } else if self.csv {
@@ -78,6 +84,8 @@ pub struct Frequency {
     /// Viscosity ratio beta = mu_s/(mu_s + mu_p), in (0, 1].
     #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     beta: f64,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
     /// Follower force over the viscous critical one, sigma/sigma0 >= 0 (sigma <= 10000).
     #[arg(long, allow_hyphen_values = true, value_parser = args::non_negative)]
     sigma_over_sigma0: f64,
@@ -94,7 +102,8 @@ pub struct Frequency {
 
 impl Frequency {
     pub fn run(self) -> Result<ExitCode, Error> {
-        let c = ViscousCritical::from_references()?;
+        let problem = self.problem.problem();
+        let c = ViscousCritical::for_problem(problem)?;
         let sigma = sigma_from_ratio(self.sigma_over_sigma0, &c)?;
         let f = if sigma >= c.sigma1 || sigma < c.sigma0 {
             if sigma >= c.sigma1 && !self.beyond_second_crossing {
@@ -108,9 +117,9 @@ impl Frequency {
                     ),
                 });
             }
-            fixed_force_from(c, leading_viscous(sigma)?, self.beta, sigma, self.lam_w0)?
+            fixed_force_from(c, leading_viscous_for(problem, sigma)?, self.beta, sigma, self.lam_w0)?
         } else {
-            ViscousBranch::default_branch()?.fixed_force(self.beta, sigma, self.lam_w0)?
+            ViscousBranch::default_branch_for(problem)?.fixed_force(self.beta, sigma, self.lam_w0)?
         };
         if self.json {
             emit_json(&f)?;

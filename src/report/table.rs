@@ -46,9 +46,12 @@ pub fn spectrum_table(s: &Spectrum) -> String {
 pub fn assessed_table(a: &Assessed) -> String {
     let mut t = table(vec!["k", "Re eta", "Im eta", "error est.", "kappa", ""]);
     let s = &a.spectrum;
+    let rigid = s.rigid_mode();
     for (k, z) in s.eigenvalues.iter().enumerate() {
         let error = a.errors[k];
-        let mark = if !a.resolved[k] {
+        let mark = if rigid == Some(k) {
+            "rigid mode (exactly 0)"
+        } else if !a.resolved[k] {
             "NOT RESOLVED"
         } else if a
             .tolerance
@@ -91,14 +94,25 @@ pub fn assessed_table(a: &Assessed) -> String {
         format!("\ntolerance {t:e} relative: {met}")
     });
     format!(
-        "sigma = {}, method {}{choice}\nerror estimates: {}{tolerance}\n{t}\n",
+        "sigma = {}{}, method {}{choice}\nerror estimates: {}{tolerance}\n{t}\n",
         s.sigma,
+        problem_label(s.problem),
         method_label(&s.method, s.n),
         a.error_method
     )
 }
 
-/// Hopf and exceptional points with their error estimates.
+/// `, pinned base, tip load` for a problem other than the paper's (whose output
+/// stays as it was).
+fn problem_label(p: crate::problem::Problem) -> String {
+    if p.is_paper() {
+        String::new()
+    } else {
+        format!(", {p}")
+    }
+}
+
+/// Hopf, exceptional points and real crossings with their error estimates.
 pub fn critical_table(c: &CriticalPoints) -> String {
     let mut h = table(vec!["Hopf sigma", "err", "omega", "err", "d eta/d sigma = a + b i"]);
     for p in &c.hopf {
@@ -120,9 +134,28 @@ pub fn critical_table(c: &CriticalPoints) -> String {
             p.merge.name().into(),
         ]);
     }
+    let crossings = if c.real_crossings.is_empty() && !c.problem.has_rigid_mode() {
+        String::new()
+    } else {
+        let mut r = table(vec!["real crossing sigma", "err", "d eta/d sigma"]);
+        for p in &c.real_crossings {
+            r.add_row(vec![
+                format!("{:.14}", p.sigma),
+                or_dash(p.sigma_error),
+                format!("{:.10}", p.deta_dsigma),
+            ]);
+        }
+        format!("{r}\n")
+    };
+    let rigid = if c.problem.has_rigid_mode() {
+        "\nthe rigid rotation eta = 0 (every sigma) is left out of the search"
+    } else {
+        ""
+    };
     format!(
-        "method {}, sigma in [{}, {}], scan step {}\nerror estimates: {}\n{h}\n{e}\n",
+        "method {}{}, sigma in [{}, {}], scan step {}{rigid}\nerror estimates: {}\n{h}\n{e}\n{crossings}",
         method_label(&c.method, c.n),
+        problem_label(c.problem),
         c.sigma_min,
         c.sigma_max,
         c.scan_step,

@@ -150,6 +150,8 @@ pub struct Row {
 /// The analysis of one ladder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConvergenceStudy {
+    /// The operator (the paper's unless the study says otherwise).
+    pub problem: crate::problem::Problem,
     pub method: String,
     pub quantity: String,
     pub reference: Option<f64>,
@@ -738,6 +740,7 @@ pub fn analyse(
     let value_end = floor.as_ref().map_or(ns.len(), |f| f.start);
     let ext = extrapolate(kind, &ns, &vs, value_end, range.as_ref(), &mut notes);
     Ok(ConvergenceStudy {
+        problem: crate::problem::Problem::PAPER,
         method: method.to_string(),
         quantity: quantity.to_string(),
         reference,

@@ -62,7 +62,7 @@ pub fn converge(
     // Every rung is checked before any runs (and before the time estimate, which would
     // otherwise speak of a rung the method cannot build).
     for &n in ladder {
-        quantity::method_at(kind, n).map_err(as_ladder_error)?;
+        quantity::method_at_for(cache.problem(), kind, n).map_err(as_ladder_error)?;
     }
     let mut rungs = Vec::with_capacity(ladder.len());
     let mut failed = Vec::new();
@@ -84,6 +84,7 @@ pub fn converge(
         progress();
     }
     let mut study = analyse(kind.name(), &quantity.to_string(), &rungs, reference, kind_hint(kind))?;
+    study.problem = cache.problem();
     study.notes.extend(failed);
     Ok(study)
 }

@@ -11,8 +11,9 @@
 use crate::critical::{polish_exceptional, polish_hopf, ExceptionalPoint, HopfPoint, EXCEPTIONAL_SEEDS, HOPF_SEEDS};
 use crate::methods::shooting::{Shooting, ShootingOptions};
 use crate::methods::{Method, MethodKind};
-use crate::problem::{validate_sigma, Error, Result};
+use crate::problem::{validate_sigma, Error, Problem, Result};
 use crate::reference::{self, ReferenceOptions};
+use num_complex::Complex64 as C64;
 use serde::Serialize;
 use std::collections::HashMap;
 use std::fmt;
@@ -77,11 +78,18 @@ impl Quantity {
     /// Same, with the Hopf / exceptional polish routed through `memo(key, solve)` so
     /// that a cache can share one polish between sigma0, omega0, a and b.
     fn compute_with(&self, method: &dyn Method, memo: &mut Memo) -> Result<f64> {
-        let [(s0, w0), (s1, w1)] = HOPF_SEEDS;
-        let first = || polish_hopf(method, s0, w0).map(Polished::Hopf);
-        let second = || polish_hopf(method, s1, w1).map(Polished::Hopf);
+        let problem = method.problem();
+        let seeds = || CriticalSeeds::of(problem);
+        let first = || {
+            let (s0, w0) = seeds()?.hopf(problem, 0)?;
+            polish_hopf(method, s0, w0).map(Polished::Hopf)
+        };
+        let second = || {
+            let (s1, w1) = seeds()?.hopf(problem, 1)?;
+            polish_hopf(method, s1, w1).map(Polished::Hopf)
+        };
         let beck = || {
-            let (sigma, eta) = EXCEPTIONAL_SEEDS[0];
+            let (sigma, eta) = seeds()?.exceptional(problem)?;
             let w = 0.5;
             polish_exceptional(method, (sigma - w, sigma + w), eta, 4).map(Polished::Exceptional)
         };
@@ -100,7 +108,8 @@ impl Quantity {
                 Polished::Hopf(_) => unreachable!("key 2 holds the exceptional point"),
             },
             Quantity::Eigenvalue { k, sigma, part } => {
-                let eta = method.spectrum(sigma, k)?.eigenvalues[k - 1];
+                let count = if problem.has_rigid_mode() { k + 1 } else { k };
+                let eta = non_rigid(&method.spectrum(sigma, count)?, k)?;
                 match part {
                     Part::Re => eta.re,
                     Part::Im => eta.im,
@@ -109,7 +118,15 @@ impl Quantity {
         })
     }
 
-    /// The 256-bit reference value.
+    /// The 256-bit reference value of `problem`'s quantity.
+    pub fn reference_for(&self, problem: Problem) -> Result<f64> {
+        if problem.is_paper() {
+            return self.reference();
+        }
+        Err(problem.unsupported("the 256-bit reference"))
+    }
+
+    /// The 256-bit reference value (the paper's problem).
     pub fn reference(&self) -> Result<f64> {
         let refs = reference::embedded()?;
         let hopf = |i: usize| {
@@ -204,6 +221,64 @@ impl FromStr for Quantity {
     }
 }
 
+/// The `k`-th (1-based) listed eigenvalue after a pinned base's rigid mode is passed
+/// over (it is exactly 0 and converges trivially).
+fn non_rigid(spectrum: &crate::spectrum::Spectrum, k: usize) -> Result<C64> {
+    let rigid = spectrum.rigid_mode();
+    spectrum
+        .eigenvalues
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| Some(*i) != rigid)
+        .map(|(_, z)| *z)
+        .nth(k - 1)
+        .ok_or(Error::TooManyEigenvalues {
+            method: "the quantity's method",
+            requested: k + 1,
+            available: spectrum.eigenvalues.len(),
+        })
+}
+
+/// Where a problem's critical-point quantities are polished from: the paper's printed
+/// values for the paper's problem, the points of a `cheb` scan otherwise
+/// ([`crate::critical::scanned_seeds`]).
+struct CriticalSeeds {
+    hopf: Vec<(f64, f64)>,
+    exceptional: Vec<(f64, f64)>,
+}
+
+impl CriticalSeeds {
+    fn of(problem: Problem) -> Result<CriticalSeeds> {
+        if problem.is_paper() {
+            return Ok(CriticalSeeds {
+                hopf: HOPF_SEEDS.to_vec(),
+                exceptional: EXCEPTIONAL_SEEDS.to_vec(),
+            });
+        }
+        let c = crate::critical::scanned_seeds(problem)?;
+        Ok(CriticalSeeds {
+            hopf: c.hopf.iter().map(|h| (h.sigma, h.omega)).collect(),
+            exceptional: c.exceptional.iter().map(|e| (e.sigma, e.eta)).collect(),
+        })
+    }
+
+    fn hopf(&self, problem: Problem, i: usize) -> Result<(f64, f64)> {
+        self.hopf.get(i).copied().ok_or_else(|| Error::InvalidText {
+            name: "quantity",
+            value: if i == 0 { "sigma0" } else { "second-crossing" }.into(),
+            reason: format!("the {problem} problem has fewer than {} Hopf points in [0, 200]", i + 1),
+        })
+    }
+
+    fn exceptional(&self, problem: Problem) -> Result<(f64, f64)> {
+        self.exceptional.first().copied().ok_or_else(|| Error::InvalidText {
+            name: "quantity",
+            value: "exceptional".into(),
+            reason: format!("the {problem} problem has no exceptional point in [0, 200]"),
+        })
+    }
+}
+
 /// Routes a polish through a cache: `memo(key, solve)` returns the cached point for
 /// `key` or runs `solve`.
 type Memo<'a> = dyn FnMut(u8, &dyn Fn() -> Result<Polished>) -> Result<Polished> + 'a;
@@ -218,15 +293,30 @@ pub enum Polished {
 /// Shares one polish per (method, rung, point) between the quantities derived from it.
 #[derive(Default)]
 pub struct Cache {
+    /// The operator every method of this cache is built for.
+    problem: Problem,
     /// Failures too: a polish that did not converge (textbook past its optimum) is
     /// not repeated for each quantity derived from it.
     points: HashMap<(MethodKind, usize, u8), Result<Polished>>,
 }
 
 impl Cache {
+    /// An empty cache for `problem`'s methods (`Cache::default()` is the paper's).
+    pub fn for_problem(problem: Problem) -> Cache {
+        Cache {
+            problem,
+            points: HashMap::new(),
+        }
+    }
+
+    /// The problem of this cache.
+    pub fn problem(&self) -> Problem {
+        self.problem
+    }
+
     /// The value of `quantity` for `kind` at rung `n`.
     pub fn value(&mut self, kind: MethodKind, n: usize, quantity: Quantity) -> Result<f64> {
-        let method = method_at(kind, n)?;
+        let method = method_at_for(self.problem, kind, n)?;
         let points = &mut self.points;
         quantity.compute_with(method.as_ref(), &mut |key, solve| {
             if let Some(p) = points.get(&(kind, n, key)) {
@@ -242,6 +332,11 @@ impl Cache {
 /// A method at rung `n` of a ladder. For shooting the rung is the Newton tolerance
 /// `10^-n` (its only accuracy knob); for the others the resolution.
 pub fn method_at(kind: MethodKind, n: usize) -> Result<Box<dyn Method>> {
+    method_at_for(Problem::PAPER, kind, n)
+}
+
+/// [`method_at`] for `problem`.
+pub fn method_at_for(problem: Problem, kind: MethodKind, n: usize) -> Result<Box<dyn Method>> {
     match kind {
         MethodKind::Shoot => {
             let tolerance = 10f64.powi(-(n.min(300) as i32));
@@ -254,9 +349,15 @@ pub fn method_at(kind: MethodKind, n: usize) -> Result<Box<dyn Method>> {
                 value: n.to_string(),
                 reason: format!("shooting's rungs are Newton tolerance exponents (10^-{n}); each must be at least 3"),
             })?;
-            Ok(Box::new(shooting))
+            // The options are the rung; the problem is checked by `for_problem`.
+            let for_problem = Shooting::for_problem(problem)?;
+            Ok(Box::new(Shooting {
+                problem,
+                options: shooting.options,
+                ..for_problem
+            }))
         }
-        _ => kind.build(Some(n)),
+        _ => kind.build_for(problem, Some(n), crate::budget::TimeLimit::DEFAULT),
     }
 }
 

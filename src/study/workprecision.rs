@@ -9,7 +9,7 @@ use crate::methods::MethodKind;
 use crate::problem::Result;
 use crate::report::chart::{work_precision_chart, Chart, Series};
 use crate::report::table::method_label;
-use crate::study::quantity::{method_at, Quantity};
+use crate::study::quantity::{method_at_for, Quantity};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -35,6 +35,8 @@ pub struct WorkRow {
 /// A work-precision study of one quantity.
 #[derive(Debug, Clone, Serialize)]
 pub struct WorkPrecision {
+    /// The operator.
+    pub problem: crate::problem::Problem,
     pub quantity: String,
     pub reference: f64,
     pub machine: String,
@@ -99,13 +101,24 @@ pub fn machine() -> String {
 }
 
 /// Times every `(method, n)` on `quantity`; `progress` is called after each row.
-pub fn run(quantity: Quantity, plan: &[(MethodKind, Vec<usize>)], mut progress: impl FnMut()) -> Result<WorkPrecision> {
-    let reference = quantity.reference()?;
+pub fn run(quantity: Quantity, plan: &[(MethodKind, Vec<usize>)], progress: impl FnMut()) -> Result<WorkPrecision> {
+    run_for(crate::problem::Problem::PAPER, quantity, plan, progress)
+}
+
+/// [`run`] for `problem`.
+pub fn run_for(
+    problem: crate::problem::Problem,
+    quantity: Quantity,
+    plan: &[(MethodKind, Vec<usize>)],
+    mut progress: impl FnMut(),
+) -> Result<WorkPrecision> {
+    let reference = quantity.reference_for(problem)?;
     let mut rows = Vec::new();
     for (kind, ladder) in plan {
         for &n in ladder {
-            let value = quantity.compute(method_at(*kind, n)?.as_ref())?;
-            let (seconds, spread, repeats) = time_median(|| quantity.compute(method_at(*kind, n)?.as_ref()))?;
+            let value = quantity.compute(method_at_for(problem, *kind, n)?.as_ref())?;
+            let (seconds, spread, repeats) =
+                time_median(|| quantity.compute(method_at_for(problem, *kind, n)?.as_ref()))?;
             rows.push(WorkRow {
                 method: kind.name().into(),
                 // For shooting the rung is the Newton tolerance exponent (10^-n).
@@ -120,6 +133,7 @@ pub fn run(quantity: Quantity, plan: &[(MethodKind, Vec<usize>)], mut progress: 
         }
     }
     Ok(WorkPrecision {
+        problem,
         quantity: quantity.to_string(),
         reference,
         machine: machine(),

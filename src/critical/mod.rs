@@ -3,6 +3,9 @@
 //! - **Hopf point**: a conjugate pair crosses `Re eta = 0`; there `eta = i omega`.
 //! - **Exceptional point**: two real eigenvalues merge into a complex pair (or a pair
 //!   splits into two reals); the eigenvalue is double and defective there.
+//! - **Real crossing** ([`crossing`]): a real eigenvalue passes through 0 (divergence),
+//!   how a pinned filament first loses stability. The rigid mode `eta = 0` of a pinned
+//!   base is removed from every spectrum before the scan looks for events.
 //! - `d eta / d sigma = a + b i` at each Hopf point (paper eq. linearization_etaV).
 //!
 //! A scan over a sigma grid finds where such events happen (a sign change of the real
@@ -17,9 +20,15 @@
 //! Newton on `D(i omega, sigma) = 0` and `D = D_eta = 0` instead. This module owns every
 //! polishing strategy and the types of the critical points; the methods know nothing of them.
 
+pub mod crossing;
+
+pub use crossing::polish_real_crossing;
+
 use crate::budget::{Progress, Silent, TimeLimit};
 use crate::methods::{Characteristic, Convergence, Method, MethodKind};
-use crate::problem::{finite, fmt_number, no_convergence, validate_sigma, validate_sigma_range, Error, Result};
+use crate::problem::{
+    finite, fmt_number, no_convergence, validate_sigma, validate_sigma_range, Error, Problem, Result,
+};
 use crate::roots::{newton2, Newton2Options, Residual2};
 use crate::spectrum::{is_real, serialize_complex};
 use crate::stats::line_fit;
@@ -88,6 +97,15 @@ pub struct ExceptionalPoint {
     pub eta_error: Option<f64>,
 }
 
+/// A real crossing: a real eigenvalue passes through 0 at `sigma` with slope
+/// `d eta/d sigma` (divergence when positive).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RealCrossing {
+    pub sigma: f64,
+    pub deta_dsigma: f64,
+    pub sigma_error: Option<f64>,
+}
+
 /// How the scan looks for events.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScanOptions {
@@ -118,10 +136,13 @@ impl Default for ScanOptions {
 /// Every critical point a method finds in a range.
 #[derive(Debug, Clone, Serialize)]
 pub struct CriticalPoints {
+    /// The operator (base condition and load).
+    pub problem: Problem,
     pub method: String,
     pub n: Option<usize>,
     pub hopf: Vec<HopfPoint>,
     pub exceptional: Vec<ExceptionalPoint>,
+    pub real_crossings: Vec<RealCrossing>,
     /// Events the scan saw but could not polish even on a 64 times finer grid.
     pub unpolished: Vec<UnpolishedEvent>,
     pub sigma_min: f64,
@@ -517,10 +538,25 @@ impl SpectrumScan {
 enum Event {
     Hopf { sigma: f64, omega: f64 },
     Exceptional { bracket: (f64, f64), eta: f64 },
+    RealCrossing { bracket: (f64, f64) },
 }
 
-/// Events between two consecutive spectra (upper representatives, sorted).
-fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize) -> Vec<Event> {
+/// The listed values without the rigid mode (the value nearest 0) when `rigid`.
+fn without_rigid_mode(values: &[C64], rigid: bool) -> Vec<C64> {
+    let mut v = values.to_vec();
+    if rigid {
+        if let Some(k) = (0..v.len()).min_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm())) {
+            v.remove(k);
+        }
+    }
+    v
+}
+
+/// Events between two consecutive spectra (upper representatives, sorted); with
+/// `rigid` the rigid mode is removed from both first.
+fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize, rigid: bool) -> Vec<Event> {
+    let (e0, e1) = (&without_rigid_mode(e0, rigid)[..], &without_rigid_mode(e1, rigid)[..]);
+    let watched = if rigid { watched.saturating_sub(1) } else { watched };
     let nearest = |z: C64, list: &[C64]| -> Option<C64> {
         list.iter()
             .copied()
@@ -529,6 +565,7 @@ fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize) -> V
     let mut events = Vec::new();
     let upper = |v: &[C64]| -> Vec<C64> { v.iter().take(watched).copied().filter(|z| z.im >= 0.0).collect() };
     let (u0, u1) = (upper(e0), upper(e1));
+    events.extend(crossing::crossings_between(s0, &u0, s1, &u1));
     for &z1 in &u1 {
         let Some(z0) = nearest(z1, &u0) else { continue };
         let complex = (!is_real(z0), !is_real(z1));
@@ -599,15 +636,19 @@ pub fn find_critical_observed(
     let Found {
         mut hopf,
         mut exceptional,
+        mut real_crossings,
         unpolished,
     } = found;
     hopf.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
     exceptional.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
+    real_crossings.sort_by(|a, b| a.sigma.total_cmp(&b.sigma));
     Ok(CriticalPoints {
+        problem: method.problem(),
         method: method.name().to_string(),
         n: method.resolution(),
         hopf,
         exceptional,
+        real_crossings,
         unpolished,
         sigma_min: lo,
         sigma_max: hi,
@@ -625,6 +666,7 @@ const REFINE_DEPTH: usize = 2;
 struct Found {
     hopf: Vec<HopfPoint>,
     exceptional: Vec<ExceptionalPoint>,
+    real_crossings: Vec<RealCrossing>,
     unpolished: Vec<UnpolishedEvent>,
 }
 
@@ -642,14 +684,17 @@ fn polish_events(
     depth: usize,
     found: &mut Found,
 ) -> Result<()> {
-    let events = events_between(s0, e0, s1, e1, count - 2);
-    let before = (found.hopf.len(), found.exceptional.len());
+    let events = events_between(s0, e0, s1, e1, count - 2, method.problem().has_rigid_mode());
+    let before = (found.hopf.len(), found.exceptional.len(), found.real_crossings.len());
     let mut failure = None;
     for event in &events {
         let outcome = match *event {
             Event::Hopf { sigma, omega } => polish_hopf(method, sigma, omega).map(|h| found.hopf.push(h)),
             Event::Exceptional { bracket, eta } => {
                 polish_exceptional(method, bracket, eta, count).map(|e| found.exceptional.push(e))
+            }
+            Event::RealCrossing { bracket } => {
+                polish_real_crossing(method, bracket, count).map(|c| found.real_crossings.push(c))
             }
         };
         match outcome {
@@ -666,6 +711,7 @@ fn polish_events(
     // Start again on a finer grid: drop what this step found, so nothing is counted twice.
     found.hopf.truncate(before.0);
     found.exceptional.truncate(before.1);
+    found.real_crossings.truncate(before.2);
     let grid: Vec<f64> = (0..=8).map(|i| s0 + (s1 - s0) * i as f64 / 8.0).collect();
     let spectra = grid
         .iter()
@@ -696,6 +742,7 @@ impl UnpolishedEvent {
         let kind = match event {
             Event::Hopf { .. } => "hopf",
             Event::Exceptional { .. } => "exceptional",
+            Event::RealCrossing { .. } => "real_crossing",
         };
         UnpolishedEvent {
             kind,
@@ -774,6 +821,10 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         e.sigma_error = Some(factor * (e.sigma - c.sigma).abs() + e.sigma_error.unwrap_or(0.0));
         e.eta_error = Some(factor * (e.eta - c.eta).abs() + e.eta_error.unwrap_or(0.0));
     }
+    for c in points.real_crossings.iter_mut() {
+        c.sigma_error = crossing_companion(coarse.as_ref(), c.sigma)
+            .map(|other| factor * (c.sigma - other).abs() + c.sigma_error.unwrap_or(0.0));
+    }
     points.error_estimate = how;
     Ok(())
 }
@@ -804,6 +855,37 @@ pub fn critical_points_all_methods() -> Result<Vec<CriticalPoints>> {
     Ok(out)
 }
 
+/// The companion method's real crossing near `sigma`, on brackets widened until the
+/// crossing eigenvalue changes sign in one (`None` if none does).
+fn crossing_companion(method: &dyn Method, sigma: f64) -> Option<f64> {
+    let mut width = 1e-3 * sigma.abs().max(1.0);
+    for _ in 0..6 {
+        let bracket = ((sigma - width).max(0.0), sigma + width);
+        if let Ok(c) = polish_real_crossing(method, bracket, EXCEPTIONAL_COUNT + 2) {
+            return Some(c.sigma);
+        }
+        width *= 4.0;
+    }
+    None
+}
+
+/// The critical points of `problem` on [0, 200] by a `cheb` scan at its default N,
+/// computed once per problem and cached: the seeds from which studies and the
+/// viscoelastic layer polish a problem other than the paper's (whose seeds are the
+/// printed values, [`HOPF_SEEDS`], [`EXCEPTIONAL_SEEDS`]).
+pub fn scanned_seeds(problem: Problem) -> Result<CriticalPoints> {
+    type Cache = std::sync::Mutex<std::collections::HashMap<Problem, Result<CriticalPoints>>>;
+    static CACHE: std::sync::OnceLock<Cache> = std::sync::OnceLock::new();
+    let cache = CACHE.get_or_init(Default::default);
+    if let Some(c) = cache.lock().expect("cache lock").get(&problem) {
+        return c.clone();
+    }
+    let cheb = MethodKind::Cheb.build_for(problem, None, TimeLimit::DEFAULT)?;
+    let found = find_critical(cheb.as_ref(), &ScanOptions::default());
+    cache.lock().expect("cache lock").insert(problem, found.clone());
+    found
+}
+
 /// Re-polishes another method's critical points with `method`.
 fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<CriticalPoints> {
     let hopf = seeds
@@ -819,11 +901,18 @@ fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<CriticalPo
             polish_exceptional(method, (e.sigma - w, e.sigma + w), e.eta, 4)
         })
         .collect::<Result<Vec<_>>>()?;
+    let real_crossings = seeds
+        .real_crossings
+        .iter()
+        .map(|c| polish_real_crossing(method, ((c.sigma - 0.5).max(0.0), c.sigma + 0.5), 6))
+        .collect::<Result<Vec<_>>>()?;
     Ok(CriticalPoints {
+        problem: method.problem(),
         method: method.name().into(),
         n: method.resolution(),
         hopf,
         exceptional,
+        real_crossings,
         error_estimate: "none".into(),
         ..seeds.clone()
     })
