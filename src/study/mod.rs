@@ -9,6 +9,7 @@
 
 pub mod atlas;
 pub mod convergence;
+pub mod neighbours;
 pub mod quantity;
 pub mod verify;
 pub mod workprecision;

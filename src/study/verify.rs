@@ -81,6 +81,8 @@ const WHERE_METHODS_STOP: &str = "## Where each method stops improving, and why
 pub struct Verification {
     pub studies: Vec<ConvergenceStudy>,
     pub work: WorkPrecision,
+    /// The other three problems ([`super::neighbours`]).
+    pub neighbours: Vec<super::neighbours::ProblemStudy>,
 }
 
 fn io(path: &Path, e: std::io::Error) -> Error {
@@ -92,7 +94,14 @@ pub fn run(mut progress: impl FnMut(usize, usize)) -> Result<Verification> {
     let quantities = standard_quantities();
     let rungs: usize = MethodKind::ALL.iter().map(|k| default_ladder(*k).len()).sum::<usize>() * quantities.len();
     let plan = work_plan();
-    let total = rungs + plan.iter().map(|p| p.1.len()).sum::<usize>();
+    // The neighbours converge at most two quantities per problem.
+    let neighbour_rungs: usize = MethodKind::ALL
+        .iter()
+        .map(|k| super::neighbours::ladder(*k).len())
+        .sum::<usize>()
+        * 2
+        * 3;
+    let total = rungs + plan.iter().map(|p| p.1.len()).sum::<usize>() + neighbour_rungs;
     let mut done = 0;
     let mut cache = Cache::default();
     let mut studies = Vec::new();
@@ -114,11 +123,19 @@ pub fn run(mut progress: impl FnMut(usize, usize)) -> Result<Verification> {
             studies.push(study);
         }
     }
+    let neighbours = super::neighbours::run(|| {
+        done += 1;
+        progress(done, total);
+    })?;
     let work = workprecision::run(Quantity::Sigma0, &plan, || {
         done += 1;
         progress(done, total);
     })?;
-    Ok(Verification { studies, work })
+    Ok(Verification {
+        studies,
+        work,
+        neighbours,
+    })
 }
 
 /// First rung whose relative error is at most `target`.
@@ -208,6 +225,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
             let _ = writeln!(md, "{}\n", s.to_markdown());
         }
     }
+    md.push_str(&super::neighbours::to_markdown(&v.neighbours));
     let (_, conditioning) = crate::report::nonnormality::write_gallery(&figures)?;
     md.push_str(&conditioning);
     // Work-precision: the only machine-dependent part.
