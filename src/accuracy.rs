@@ -353,8 +353,8 @@ pub fn estimate_errors(
 fn shoot_estimate(method: &dyn Method, sigma: f64, eta: C64) -> Option<f64> {
     let characteristic = method.characteristic()?;
     let d = characteristic.derivatives(eta, sigma).ok()?;
-    let squarings = crate::methods::shooting::characteristic::squarings_for(eta, sigma) as f64;
-    let estimate = (squarings + 1.0) * d.roundoff / d.d_eta.norm() + (d.d / d.d_eta).norm();
+    let factor = crate::methods::shooting::characteristic::amplification_for(method.problem(), eta, sigma);
+    let estimate = factor * d.roundoff / d.d_eta.norm() + (d.d / d.d_eta).norm();
     estimate.is_finite().then_some(estimate)
 }
 

@@ -7,7 +7,7 @@
 //! `dashu-float` is needed: the matrix exponential is a pure polynomial
 //! computation and its accuracy is set by the working precision alone.
 
-use crate::problem::{Error, Result};
+use crate::problem::{Base, Error, Load, Problem, Result};
 use dashu_float::{round::mode::HalfEven, FBig};
 
 /// Binary arbitrary-precision real, rounded to nearest (ties to even).
@@ -148,7 +148,7 @@ impl Order {
 /// Arithmetic context: precision, jet length and the product table.
 pub(crate) struct Ctx {
     pub bits: usize,
-    n: usize,
+    pub(super) n: usize,
     table: Vec<(usize, usize, usize)>,
 }
 
@@ -159,18 +159,18 @@ impl Ctx {
         Ctx { bits, n, table }
     }
 
-    fn jet_zero(&self) -> Jet {
+    pub(super) fn jet_zero(&self) -> Jet {
         Jet(vec![Cx::zero(self.bits); self.n])
     }
 
-    fn jet_const(&self, c: Cx) -> Jet {
+    pub(super) fn jet_const(&self, c: Cx) -> Jet {
         let mut j = self.jet_zero();
         j.0[0] = c;
         j
     }
 
     /// `c + slope * (delta variable)`, variable index 1 (eta) or 2 (sigma).
-    fn jet_linear(&self, c: Cx, slope: Cx, var: usize) -> Jet {
+    pub(super) fn jet_linear(&self, c: Cx, slope: Cx, var: usize) -> Jet {
         let mut j = self.jet_const(c);
         if var < self.n {
             j.0[var] = slope;
@@ -178,7 +178,7 @@ impl Ctx {
         j
     }
 
-    fn jet_mul(&self, a: &Jet, b: &Jet) -> Jet {
+    pub(super) fn jet_mul(&self, a: &Jet, b: &Jet) -> Jet {
         let mut out = self.jet_zero();
         for &(i, j, k) in &self.table {
             let p = a.0[i].mul(&b.0[j]);
@@ -193,24 +193,24 @@ impl Ctx {
 pub(crate) struct Jet(pub Vec<Cx>);
 
 impl Jet {
-    fn add_assign(&mut self, o: &Jet) {
+    pub(super) fn add_assign(&mut self, o: &Jet) {
         for (a, b) in self.0.iter_mut().zip(&o.0) {
             a.add_assign(b);
         }
     }
-    fn sub(&self, o: &Jet) -> Jet {
+    pub(super) fn sub(&self, o: &Jet) -> Jet {
         Jet(self.0.iter().zip(&o.0).map(|(a, b)| a.sub(b)).collect())
     }
-    fn scale(&self, r: &Real) -> Jet {
+    pub(super) fn scale(&self, r: &Real) -> Jet {
         Jet(self.0.iter().map(|a| a.scale(r)).collect())
     }
-    fn shift(&self, k: isize) -> Jet {
+    pub(super) fn shift(&self, k: isize) -> Jet {
         Jet(self.0.iter().map(|a| a.shift(k)).collect())
     }
 }
 
 /// A 4x4 matrix of jets, row major.
-type JetMat = Vec<Jet>;
+pub(super) type JetMat = Vec<Jet>;
 
 fn mat_mul(ctx: &Ctx, a: &JetMat, b: &JetMat) -> JetMat {
     let mut c = Vec::with_capacity(16);
@@ -359,10 +359,39 @@ pub(crate) fn expm_jet(ctx: &Ctx, eta: &Cx, sigma: &Real) -> Result<(JetMat, Exp
 }
 
 /// `D(eta, sigma) = Phi_22 Phi_33 - Phi_23 Phi_32` (0-based) and derivatives up to `order`.
+#[cfg(test)]
 pub(crate) fn characteristic(eta: &Cx, sigma: &Real, bits: usize, order: Order) -> Result<Derivs> {
+    characteristic_for(Problem::PAPER, eta, sigma, bits, order)
+}
+
+/// `D(eta, sigma) = Phi_2j Phi_3k - Phi_2k Phi_3j` of `problem`, with `(j, k)` the
+/// components of `Y(0)` the base leaves free (`(2, 3)` clamped, `(1, 3)` pinned):
+/// `Phi` by [`expm_jet`] for the tip load, by the power series of
+/// [`super::variable`] for the distributed one.
+pub(crate) fn characteristic_for(
+    problem: Problem,
+    eta: &Cx,
+    sigma: &Real,
+    bits: usize,
+    order: Order,
+) -> Result<Derivs> {
     let ctx = Ctx::new(bits, order);
-    let (phi, _) = expm_jet(&ctx, eta, sigma)?;
-    let d = ctx.jet_mul(&phi[10], &phi[15]).sub(&ctx.jet_mul(&phi[11], &phi[14]));
+    let (j, k) = match problem.base {
+        Base::Clamped => (2, 3),
+        Base::Pinned => (1, 3),
+    };
+    let d = match problem.load {
+        Load::Tip => {
+            let (phi, _) = expm_jet(&ctx, eta, sigma)?;
+            ctx.jet_mul(&phi[8 + j], &phi[12 + k])
+                .sub(&ctx.jet_mul(&phi[8 + k], &phi[12 + j]))
+        }
+        Load::Distributed => {
+            // Entry 2 i + c: row i of column c.
+            let c = super::variable::columns(&ctx, eta, sigma, (j, k))?;
+            ctx.jet_mul(&c[4], &c[7]).sub(&ctx.jet_mul(&c[5], &c[6]))
+        }
+    };
     let z = Cx::zero(bits);
     let get = |k: usize| d.0.get(k).cloned().unwrap_or_else(|| z.clone());
     Ok(Derivs {

@@ -54,10 +54,12 @@
 //! relative step is below `2^-(7/8 bits)`.
 
 mod hp;
+mod variable;
 
 use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
+use crate::problem::{Base, Load, Problem};
 use crate::C64;
-use hp::{characteristic, reprec, to_f64, Cx, Order, Real};
+use hp::{characteristic_for, reprec, to_f64, Cx, Order, Real};
 use serde::{Deserialize, Serialize};
 
 /// Working precisions and stopping rules for the high-precision solves.
@@ -171,6 +173,18 @@ pub struct ExceptionalReference {
     pub provenance: Provenance,
 }
 
+/// A real crossing: a real eigenvalue passing through `eta = 0` (divergence).
+/// Clamped base: `D(0, sigma) = 0`. Pinned base: `D = eta G` (the rigid mode), and
+/// the crossing is `G(0, sigma) = D_eta(0, sigma) = 0`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RealCrossingReference {
+    pub sigma: HpValue,
+    /// `d eta/d sigma` of the crossing eigenvalue: `-D_sigma/D_eta` (clamped),
+    /// `-G_sigma/G_eta = -2 D_eta_sigma/D_eta_eta` at `eta = 0` (pinned).
+    pub deta_dsigma: HpValue,
+    pub provenance: Provenance,
+}
+
 /// One eigenvalue `eta` (a zero of `D(., sigma)`) at a given double `sigma`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EigenvalueReference {
@@ -209,6 +223,35 @@ at the working precision: exact power-of-two balancing, scaling to ||X||_1 <= 1/
 summed to 2^-(bits+16), squaring; derivatives in (eta, sigma) carried as total-degree-2 Taylor \
 jets through the exponential and the determinant.";
 
+/// How `D` of `problem` is computed: [`METHOD_EXPM`] for the paper's problem
+/// (word for word, as recorded in `verification/references.toml`).
+fn method_text(problem: Problem) -> String {
+    if problem.is_paper() {
+        return METHOD_EXPM.into();
+    }
+    let minor = match problem.base {
+        Base::Clamped => "D = Phi22 Phi33 - Phi23 Phi32",
+        Base::Pinned => "D = Phi21 Phi33 - Phi23 Phi31",
+    };
+    let phi = match problem.load {
+        Load::Tip => {
+            "Phi = expm(A), A = [[0,1,0,0],[0,0,1,0],[0,0,0,1],[-eta,0,-sigma,0]], by exact \
+                      power-of-two balancing, scaling to ||X||_1 <= 1/2, Taylor series summed to \
+                      2^-(bits+16), squaring"
+        }
+        Load::Distributed => {
+            "Phi the fundamental matrix of Y' = A(s) Y, A(s) = [[0,1,0,0],[0,0,1,0],\
+                              [0,0,0,1],[-eta,0,-sigma (1 - s),0]], balanced by powers of two and \
+                              summed as its Taylor series on 2^m steps of [0, 1] to 2^-(bits+16)"
+        }
+    };
+    format!(
+        "{}: {minor} (0-based) of {phi}, in binary floating point (dashu-float) at the working \
+         precision; derivatives in (eta, sigma) carried as total-degree-2 Taylor jets.",
+        problem.label()
+    )
+}
+
 fn c64(z: &Cx) -> C64 {
     C64::new(to_f64(&z.re), to_f64(&z.im))
 }
@@ -219,12 +262,17 @@ fn bits_of(b: u32) -> usize {
 
 /// Double-precision `D(eta, sigma)` with `D_eta`, `D_sigma`, computed at `bits`.
 pub fn determinant(eta: C64, sigma: f64, bits: u32) -> Result<Determinant> {
+    determinant_for(Problem::PAPER, eta, sigma, bits)
+}
+
+/// [`determinant`] of `problem` (module docs: the minor and the integrator it uses).
+pub fn determinant_for(problem: Problem, eta: C64, sigma: f64, bits: u32) -> Result<Determinant> {
     finite("eta (real part)", eta.re)?;
     finite("eta (imaginary part)", eta.im)?;
     finite("sigma", sigma)?;
     let b = bits_of(bits).max(64);
     let e = Cx::new(hp::real(eta.re, b)?, hp::real(eta.im, b)?);
-    let der = characteristic(&e, &hp::real(sigma, b)?, b, Order::First)?;
+    let der = characteristic_for(problem, &e, &hp::real(sigma, b)?, b, Order::First)?;
     Ok(Determinant {
         d: c64(&der.d),
         d_eta: c64(&der.d_eta),
@@ -259,13 +307,13 @@ struct Run {
 }
 
 /// Newton for a Hopf point from `(sigma, omega)` at `bits`.
-fn hopf_run(sigma: Real, omega: Real, bits: usize, max_it: usize, start: &str) -> Result<Run> {
+fn hopf_run(problem: Problem, sigma: Real, omega: Real, bits: usize, max_it: usize, start: &str) -> Result<Run> {
     let (mut s, mut w) = (sigma, omega);
     let tol = tolerance(bits);
     let mut last_res = f64::NAN;
     for it in 1..=max_it {
         let eta = Cx::new(hp::zero(bits), w.clone());
-        let der = characteristic(&eta, &s, bits, Order::First)?;
+        let der = characteristic_for(problem, &eta, &s, bits, Order::First)?;
         last_res = der.d.mag();
         // d/d sigma = D_sigma, d/d omega = i D_eta.
         let dw = der.d_eta.mul_i();
@@ -284,7 +332,7 @@ fn hopf_run(sigma: Real, omega: Real, bits: usize, max_it: usize, start: &str) -
         }
         if step <= tol {
             let eta = Cx::new(hp::zero(bits), w.clone());
-            let der = characteristic(&eta, &s, bits, Order::First)?;
+            let der = characteristic_for(problem, &eta, &s, bits, Order::First)?;
             let slope = der.d_sigma.div(&der.d_eta).neg();
             let (a, mut b) = (slope.re, slope.im);
             if to_f64(&w) < 0.0 {
@@ -306,12 +354,12 @@ fn hopf_run(sigma: Real, omega: Real, bits: usize, max_it: usize, start: &str) -
 }
 
 /// Newton for an exceptional point from `(sigma, eta)` (both real) at `bits`.
-fn exceptional_run(sigma: Real, eta: Real, bits: usize, max_it: usize, start: &str) -> Result<Run> {
+fn exceptional_run(problem: Problem, sigma: Real, eta: Real, bits: usize, max_it: usize, start: &str) -> Result<Run> {
     let (mut s, mut e) = (sigma, eta);
     let tol = tolerance(bits);
     let mut last_res = f64::NAN;
     for it in 1..=max_it {
-        let der = characteristic(&Cx::from_real(e.clone(), bits), &s, bits, Order::Second)?;
+        let der = characteristic_for(problem, &Cx::from_real(e.clone(), bits), &s, bits, Order::Second)?;
         last_res = der.d.mag().max(der.d_eta.mag());
         let (f0, f1) = (&der.d.re, &der.d_eta.re);
         let (j00, j01, j10, j11) = (&der.d_sigma.re, &der.d_eta.re, &der.d_eta_sigma.re, &der.d_eta_eta.re);
@@ -338,7 +386,7 @@ fn exceptional_run(sigma: Real, eta: Real, bits: usize, max_it: usize, start: &s
             ));
         }
         if step <= tol {
-            let der = characteristic(&Cx::from_real(e.clone(), bits), &s, bits, Order::First)?;
+            let der = characteristic_for(problem, &Cx::from_real(e.clone(), bits), &s, bits, Order::First)?;
             return Ok(Run {
                 x: vec![s, e],
                 derived: vec![],
@@ -352,14 +400,65 @@ fn exceptional_run(sigma: Real, eta: Real, bits: usize, max_it: usize, start: &s
     Err(no_convergence("exceptional-point Newton", max_it, last_res, start))
 }
 
+/// Newton in `sigma` on `F(sigma) = D(0, sigma)` (clamped) or `D_eta(0, sigma)`
+/// (pinned) at `bits`; `derived` holds `d eta/d sigma` of the crossing eigenvalue.
+fn real_crossing_run(problem: Problem, sigma: Real, bits: usize, max_it: usize, start: &str) -> Result<Run> {
+    let mut s = sigma;
+    let tol = tolerance(bits);
+    let zero = Cx::zero(bits);
+    let pinned = problem.has_rigid_mode();
+    let mut last_res = f64::NAN;
+    for it in 1..=max_it {
+        let der = characteristic_for(problem, &zero, &s, bits, Order::Second)?;
+        let (f, df) = if pinned {
+            (&der.d_eta.re, &der.d_eta_sigma.re)
+        } else {
+            (&der.d.re, &der.d_sigma.re)
+        };
+        last_res = absf(f);
+        if absf(df) == 0.0 {
+            return Err(no_convergence(
+                "real-crossing Newton (zero derivative)",
+                it,
+                last_res,
+                start,
+            ));
+        }
+        let ds = f / df;
+        s -= &ds;
+        let step = rel_step(&ds, &s);
+        if !step.is_finite() || absf(&s) > 1e8 {
+            return Err(no_convergence("real-crossing Newton (diverged)", it, last_res, start));
+        }
+        if step <= tol {
+            let der = characteristic_for(problem, &zero, &s, bits, Order::Second)?;
+            let (slope, residual) = if pinned {
+                let two = hp::real(2.0, bits)?;
+                (-(&two * &der.d_eta_sigma.re) / &der.d_eta_eta.re, der.d_eta.mag())
+            } else {
+                (-der.d_sigma.re.clone() / &der.d_eta.re, der.d.mag())
+            };
+            return Ok(Run {
+                x: vec![s],
+                derived: vec![slope],
+                iterations: it,
+                last_abs: vec![absf(&ds)],
+                last_rel: step,
+                residual,
+            });
+        }
+    }
+    Err(no_convergence("real-crossing Newton", max_it, last_res, start))
+}
+
 /// Newton for one complex eigenvalue `eta` at fixed (high-precision) `sigma`.
-fn eigenvalue_run(sigma: &Real, eta: Cx, bits: usize, max_it: usize, start: &str) -> Result<Run> {
+fn eigenvalue_run(problem: Problem, sigma: &Real, eta: Cx, bits: usize, max_it: usize, start: &str) -> Result<Run> {
     let mut e = eta;
     let tol = tolerance(bits);
     let mut last_res = f64::NAN;
     let mut previous_step = f64::INFINITY;
     for it in 1..=max_it {
-        let der = characteristic(&e, sigma, bits, Order::First)?;
+        let der = characteristic_for(problem, &e, sigma, bits, Order::First)?;
         last_res = der.d.mag();
         if der.d_eta.mag() == 0.0 {
             return Err(no_convergence("eigenvalue Newton (D_eta = 0)", it, last_res, start));
@@ -378,7 +477,7 @@ fn eigenvalue_run(sigma: &Real, eta: Cx, bits: usize, max_it: usize, start: &str
         let stalled = it >= 3 && step <= tolerance(2 * bits / 3) && step >= 0.5 * previous_step;
         previous_step = step;
         if step <= tol || stalled {
-            let der = characteristic(&e, sigma, bits, Order::Value)?;
+            let der = characteristic_for(problem, &e, sigma, bits, Order::Value)?;
             return Ok(Run {
                 x: vec![e.re, e.im],
                 derived: vec![],
@@ -451,13 +550,18 @@ fn provenance(method: String, unknowns: &str, seed: Vec<f64>, opts: &ReferenceOp
 /// Solves `D(i omega, sigma) = 0` for real `(sigma, omega)` by Newton from the
 /// seed, and returns `a + b i = -D_sigma/D_eta` there.
 pub fn hopf(sigma_seed: f64, omega_seed: f64, opts: &ReferenceOptions) -> Result<HopfReference> {
+    hopf_for(Problem::PAPER, sigma_seed, omega_seed, opts)
+}
+
+/// [`hopf`] for `problem`.
+pub fn hopf_for(problem: Problem, sigma_seed: f64, omega_seed: f64, opts: &ReferenceOptions) -> Result<HopfReference> {
     validate_sigma(sigma_seed)?;
     finite("omega seed", omega_seed)?;
     let start = format!("sigma = {sigma_seed}, omega = {omega_seed}");
     let b0 = bits_of(opts.precision_bits).max(64);
     let x0 = vec![hp::real(sigma_seed, b0)?, hp::real(omega_seed, b0)?];
     let (p, c) = two_precisions(x0, opts, |x, bits, it| {
-        hopf_run(x[0].clone(), x[1].clone(), bits, it, &start)
+        hopf_run(problem, x[0].clone(), x[1].clone(), bits, it, &start)
     })?;
     let (bits, d) = (bits_of(opts.precision_bits), opts.digits);
     Ok(HopfReference {
@@ -469,8 +573,9 @@ pub fn hopf(sigma_seed: f64, omega_seed: f64, opts: &ReferenceOptions) -> Result
             format!(
                 "Newton on (Re D, Im D)(i omega, sigma) = 0 with the exact Jacobian \
                  (D_sigma, i D_eta); a + b i = -D_sigma/D_eta at the solution (implicit \
-                 differentiation). {METHOD_EXPM} Error estimate: max(|value - value \
-                 re-solved at check_precision_bits|, last Newton step)."
+                 differentiation). {} Error estimate: max(|value - value \
+                 re-solved at check_precision_bits|, last Newton step).",
+                method_text(problem)
             ),
             "sigma, omega",
             vec![sigma_seed, omega_seed],
@@ -484,13 +589,23 @@ pub fn hopf(sigma_seed: f64, omega_seed: f64, opts: &ReferenceOptions) -> Result
 /// Solves `D = 0`, `D_eta = 0` for real `(sigma, eta)` (a real double
 /// eigenvalue: two real eigenvalues merge into a complex pair) by Newton.
 pub fn exceptional(sigma_seed: f64, eta_seed: f64, opts: &ReferenceOptions) -> Result<ExceptionalReference> {
+    exceptional_for(Problem::PAPER, sigma_seed, eta_seed, opts)
+}
+
+/// [`exceptional`] for `problem`.
+pub fn exceptional_for(
+    problem: Problem,
+    sigma_seed: f64,
+    eta_seed: f64,
+    opts: &ReferenceOptions,
+) -> Result<ExceptionalReference> {
     validate_sigma(sigma_seed)?;
     finite("eta seed", eta_seed)?;
     let start = format!("sigma = {sigma_seed}, eta = {eta_seed}");
     let b0 = bits_of(opts.precision_bits).max(64);
     let x0 = vec![hp::real(sigma_seed, b0)?, hp::real(eta_seed, b0)?];
     let (p, c) = two_precisions(x0, opts, |x, bits, it| {
-        exceptional_run(x[0].clone(), x[1].clone(), bits, it, &start)
+        exceptional_run(problem, x[0].clone(), x[1].clone(), bits, it, &start)
     })?;
     let (bits, d) = (bits_of(opts.precision_bits), opts.digits);
     Ok(ExceptionalReference {
@@ -499,9 +614,10 @@ pub fn exceptional(sigma_seed: f64, eta_seed: f64, opts: &ReferenceOptions) -> R
         provenance: provenance(
             format!(
                 "Newton on (D, D_eta)(eta, sigma) = 0 for real eta, sigma with the exact \
-                 Jacobian [[D_sigma, D_eta], [D_eta_sigma, D_eta_eta]]. {METHOD_EXPM} Error \
+                 Jacobian [[D_sigma, D_eta], [D_eta_sigma, D_eta_eta]]. {} Error \
                  estimate: max(|value - value re-solved at check_precision_bits|, last \
-                 Newton step)."
+                 Newton step).",
+                method_text(problem)
             ),
             "sigma, eta",
             vec![sigma_seed, eta_seed],
@@ -512,9 +628,55 @@ pub fn exceptional(sigma_seed: f64, eta_seed: f64, opts: &ReferenceOptions) -> R
     })
 }
 
+/// A real crossing of `problem` near `sigma_seed`: the `sigma` at which a real
+/// eigenvalue passes through 0, solved by Newton in `sigma` on its defining equation
+/// ([`RealCrossingReference`]), with `d eta/d sigma` there.
+pub fn real_crossing_for(problem: Problem, sigma_seed: f64, opts: &ReferenceOptions) -> Result<RealCrossingReference> {
+    validate_sigma(sigma_seed)?;
+    let start = format!("sigma = {sigma_seed}");
+    let b0 = bits_of(opts.precision_bits).max(64);
+    let x0 = vec![hp::real(sigma_seed, b0)?];
+    let (p, c) = two_precisions(x0, opts, |x, bits, it| {
+        real_crossing_run(problem, x[0].clone(), bits, it, &start)
+    })?;
+    let (bits, d) = (bits_of(opts.precision_bits), opts.digits);
+    let equation = if problem.has_rigid_mode() {
+        "D_eta(0, sigma) = 0 (D = eta G with the rigid mode; the crossing is G(0, sigma) = 0), \
+         Newton step D_eta / D_eta_sigma; d eta/d sigma = -2 D_eta_sigma / D_eta_eta"
+    } else {
+        "D(0, sigma) = 0, Newton step D / D_sigma; d eta/d sigma = -D_sigma / D_eta"
+    };
+    Ok(RealCrossingReference {
+        sigma: hp_value(&p.x[0], &c.x[0], p.last_abs[0], bits, d),
+        deta_dsigma: hp_value(&p.derived[0], &c.derived[0], 0.0, bits, d),
+        provenance: provenance(
+            format!(
+                "Newton in sigma on {equation}. {} Error estimate: max(|value - value \
+                 re-solved at check_precision_bits|, last Newton step).",
+                method_text(problem)
+            ),
+            "sigma",
+            vec![sigma_seed],
+            opts,
+            &p,
+            &c,
+        ),
+    })
+}
+
 /// One eigenvalue at a given `sigma`: Newton on `D(eta, sigma) = 0` from `eta_seed`.
 /// The reference against which a double-precision eigenvalue's true error is measured.
 pub fn eigenvalue(sigma: f64, eta_seed: C64, opts: &ReferenceOptions) -> Result<EigenvalueReference> {
+    eigenvalue_for(Problem::PAPER, sigma, eta_seed, opts)
+}
+
+/// [`eigenvalue`] for `problem`.
+pub fn eigenvalue_for(
+    problem: Problem,
+    sigma: f64,
+    eta_seed: C64,
+    opts: &ReferenceOptions,
+) -> Result<EigenvalueReference> {
     validate_sigma(sigma)?;
     finite("eta seed (real part)", eta_seed.re)?;
     finite("eta seed (imaginary part)", eta_seed.im)?;
@@ -523,7 +685,7 @@ pub fn eigenvalue(sigma: f64, eta_seed: C64, opts: &ReferenceOptions) -> Result<
     let x0 = vec![hp::real(eta_seed.re, b0)?, hp::real(eta_seed.im, b0)?];
     let (p, c) = two_precisions(x0, opts, |x, bits, it| {
         let s = hp::real(sigma, bits)?;
-        eigenvalue_run(&s, Cx::new(x[0].clone(), x[1].clone()), bits, it, &start)
+        eigenvalue_run(problem, &s, Cx::new(x[0].clone(), x[1].clone()), bits, it, &start)
     })?;
     let (bits, d) = (bits_of(opts.precision_bits), opts.digits);
     Ok(EigenvalueReference {
@@ -532,9 +694,10 @@ pub fn eigenvalue(sigma: f64, eta_seed: C64, opts: &ReferenceOptions) -> Result<
         im: hp_value(&p.x[1], &c.x[1], p.last_abs[1], bits, d),
         provenance: provenance(
             format!(
-                "Complex Newton eta <- eta - D/D_eta at fixed sigma. {METHOD_EXPM} Error \
+                "Complex Newton eta <- eta - D/D_eta at fixed sigma. {} Error \
                  estimate: max(|value - value re-solved at check_precision_bits|, last \
-                 Newton step)."
+                 Newton step).",
+                method_text(problem)
             ),
             "Re eta, Im eta",
             vec![eta_seed.re, eta_seed.im],

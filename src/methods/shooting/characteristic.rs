@@ -20,7 +20,8 @@
 //!   compound form stays at 6e-13, 6e-11, 1e-9. Kept to show that failure.
 
 use super::jet::Ring;
-use crate::problem::{Error, Result};
+use super::taylor::Balanced;
+use crate::problem::{Base, Error, Load, Problem, Result};
 use num_complex::Complex64 as C64;
 
 /// Norm bound on the scaled matrix before the Taylor series is summed.
@@ -202,27 +203,35 @@ pub struct Determinant<T> {
     pub roundoff_eta: f64,
 }
 
-/// `D(eta, sigma)` in the jet ring of the arguments (seed `eta`, `sigma` as jets).
+/// The 0-based components `(j, k)` of `Y(0) = (y, y', y'', y''')` left free by the base:
+/// `y''(0), y'''(0)` when clamped (`y = y' = 0`), `y'(0), y'''(0)` when pinned
+/// (`y = y'' = 0`). The free end always asks rows `(2, 3)` of `Y(1)` to vanish, so
+/// `D = det [[Phi_2j, Phi_2k], [Phi_3j, Phi_3k]]`, the `(23, jk)` entry of the second
+/// compound of `Phi`.
+pub fn free_start(base: Base) -> (usize, usize) {
+    match base {
+        Base::Clamped => (2, 3),
+        Base::Pinned => (1, 3),
+    }
+}
+
+/// `D(eta, sigma)` of the paper's problem in the jet ring of the arguments (seed
+/// `eta`, `sigma` as jets).
 pub fn determinant<T: Ring>(eta: T, sigma: T, formulation: Formulation) -> Result<Determinant<T>> {
-    let a = companion(eta, sigma);
-    let largest = |v: &mut dyn Iterator<Item = C64>| v.map(|x| x.norm()).fold(0.0_f64, f64::max);
-    let (d, big, big_eta) = match formulation {
-        Formulation::Compound => {
-            let e = expm(&second_compound(&a))?;
-            let big = largest(&mut e.iter().flatten().map(|x| x.value()));
-            let big_eta = largest(&mut e.iter().flatten().map(|x| x.eta_part()));
-            (e[5][5], big, big_eta)
-        }
-        Formulation::FundamentalMatrix => {
-            let phi = expm(&a)?;
-            let big = largest(&mut phi.iter().flatten().map(|x| x.value()));
-            let big_eta = largest(&mut phi.iter().flatten().map(|x| x.eta_part()));
-            (
-                phi[2][2] * phi[3][3] - phi[2][3] * phi[3][2],
-                big * big,
-                2.0 * big * big_eta,
-            )
-        }
+    determinant_for(Problem::PAPER, eta, sigma, formulation)
+}
+
+/// `D(eta, sigma)` of `problem`: one matrix exponential for the tip load, the
+/// piecewise Taylor recursion ([`super::taylor`]) for the distributed one.
+pub fn determinant_for<T: Ring>(
+    problem: Problem,
+    eta: T,
+    sigma: T,
+    formulation: Formulation,
+) -> Result<Determinant<T>> {
+    let (d, big, big_eta) = match problem.load {
+        Load::Tip => constant_coefficient(problem.base, eta, sigma, formulation)?,
+        Load::Distributed => distributed(problem.base, eta, sigma, formulation)?,
     };
     // Measured against the 256-bit reference: |D| at the exact Hopf point and
     // exceptional points is 0.5-1 eps * big; four times that is the noise level used.
@@ -236,6 +245,150 @@ pub fn determinant<T: Ring>(eta: T, sigma: T, formulation: Formulation) -> Resul
         roundoff,
         roundoff_eta,
     })
+}
+
+fn largest(v: &mut dyn Iterator<Item = C64>) -> f64 {
+    v.map(|x| x.norm()).fold(0.0_f64, f64::max)
+}
+
+/// `D`, and the largest entries (value and eta part) it was formed from, for
+/// `y'''' + sigma y'' + eta y = 0`: `Phi = expm(A)`.
+fn constant_coefficient<T: Ring>(base: Base, eta: T, sigma: T, formulation: Formulation) -> Result<(T, f64, f64)> {
+    let a = companion(eta, sigma);
+    let (j, k) = free_start(base);
+    Ok(match formulation {
+        Formulation::Compound => {
+            let e = expm(&second_compound(&a))?;
+            let big = largest(&mut e.iter().flatten().map(|x| x.value()));
+            let big_eta = largest(&mut e.iter().flatten().map(|x| x.eta_part()));
+            (e[5][pair_index(j, k)], big, big_eta)
+        }
+        Formulation::FundamentalMatrix => {
+            let phi = expm(&a)?;
+            let big = largest(&mut phi.iter().flatten().map(|x| x.value()));
+            let big_eta = largest(&mut phi.iter().flatten().map(|x| x.eta_part()));
+            (
+                phi[2][j] * phi[3][k] - phi[2][k] * phi[3][j],
+                big * big,
+                2.0 * big * big_eta,
+            )
+        }
+    })
+}
+
+/// The balancing radius `max(|eta|^(1/4), |sigma|^(1/2), 1)`: the size of the roots
+/// of `r^4 + sigma r^2 + eta`.
+fn radius<T: Ring>(eta: T, sigma: T) -> f64 {
+    eta.value().norm().powf(0.25).max(sigma.value().norm().sqrt()).max(1.0)
+}
+
+/// `P` (the companion matrix without the load) and `Q` (the load's entry `-sigma` in
+/// place `(3, 2)`): `A(s) = P + (1 - s) Q` for `y'''' + sigma (1 - s) y'' + eta y = 0`.
+fn distributed_parts<T: Ring>(eta: T, sigma: T) -> (Mat<T, 4>, Mat<T, 4>) {
+    let p = companion(eta, T::zero());
+    let mut q = [[T::zero(); 4]; 4];
+    q[3][2] = T::zero() - sigma;
+    (p, q)
+}
+
+/// Which entries of `P`, `Q` (or of their compounds) can be non-zero.
+fn pattern<const N: usize>(p: &Mat<C64, N>, q: &Mat<C64, N>) -> [[bool; N]; N] {
+    let zero = C64::new(0.0, 0.0);
+    std::array::from_fn(|i| std::array::from_fn(|j| p[i][j] != zero || q[i][j] != zero))
+}
+
+/// The structural pattern of the distributed load's parts (probed at `eta = 1 + i`,
+/// `sigma = 1`, where no structural entry vanishes).
+fn probe() -> (Mat<C64, 4>, Mat<C64, 4>) {
+    distributed_parts(C64::new(1.0, 1.0), C64::new(1.0, 0.0))
+}
+
+/// The 4x4 system of the distributed load, balanced (also used for eigenfunctions).
+pub(crate) fn distributed_system<T: Ring>(eta: T, sigma: T) -> Result<Balanced<T, 4>> {
+    let (p, q) = distributed_parts(eta, sigma);
+    let (pp, pq) = probe();
+    Balanced::new(&p, &q, &pattern(&pp, &pq), [0, 1, 2, 3], radius(eta, sigma))
+}
+
+/// The compound (2-form) system of the distributed load, balanced by weight `i + j`.
+fn distributed_compound<T: Ring>(eta: T, sigma: T) -> Result<Balanced<T, 6>> {
+    distributed_compound_with(eta, sigma, super::taylor::THETA, super::taylor::TERMS)
+}
+
+fn distributed_compound_with<T: Ring>(eta: T, sigma: T, theta: f64, terms: usize) -> Result<Balanced<T, 6>> {
+    let (p, q) = distributed_parts(eta, sigma);
+    let (pp, pq) = probe();
+    let pat = pattern(&second_compound(&pp), &second_compound(&pq));
+    let weights = PAIRS.map(|(a, b)| (a + b) as i32);
+    Balanced::with_step(
+        &second_compound(&p),
+        &second_compound(&q),
+        &pat,
+        weights,
+        radius(eta, sigma),
+        theta,
+        terms,
+    )
+}
+
+/// `D` of the distributed load (compound form) with the step bound `theta` and
+/// `terms` Taylor terms per step in place of the defaults, and the steps taken: the
+/// measurements behind the choice in [`super::taylor`].
+#[doc(hidden)]
+pub fn distributed_determinant_with(
+    base: Base,
+    eta: C64,
+    sigma: f64,
+    theta: f64,
+    terms: usize,
+) -> Result<(C64, usize)> {
+    let (j, k) = free_start(base);
+    let out = distributed_compound_with(eta, C64::new(sigma, 0.0), theta, terms)?
+        .propagate(&[unit(pair_index(j, k))], 1.0)?;
+    Ok((out.columns[0][5], out.steps))
+}
+
+/// The unit vector `e_i`.
+fn unit<T: Ring, const N: usize>(i: usize) -> [T; N] {
+    std::array::from_fn(|m| if m == i { T::one() } else { T::zero() })
+}
+
+fn max_of(v: &[f64]) -> f64 {
+    v.iter().fold(0.0_f64, |a, &b| a.max(b))
+}
+
+/// `D` for the distributed load, by the piecewise Taylor recursion: the 2-form
+/// `e_j ^ e_k` propagated by the compound system (or the two columns by the 4x4 one).
+fn distributed<T: Ring>(base: Base, eta: T, sigma: T, formulation: Formulation) -> Result<(T, f64, f64)> {
+    let (j, k) = free_start(base);
+    match formulation {
+        Formulation::Compound => {
+            let out = distributed_compound(eta, sigma)?.propagate(&[unit(pair_index(j, k))], 1.0)?;
+            Ok((out.columns[0][5], max_of(&out.largest), max_of(&out.largest_eta)))
+        }
+        Formulation::FundamentalMatrix => {
+            let out = distributed_system(eta, sigma)?.propagate(&[unit(j), unit(k)], 1.0)?;
+            let (u, v) = (out.columns[0], out.columns[1]);
+            let (big, big_eta) = (max_of(&out.largest), max_of(&out.largest_eta));
+            Ok((u[2] * v[3] - v[2] * u[3], big * big, 2.0 * big * big_eta))
+        }
+    }
+}
+
+/// The steps the distributed load's recursion takes at `(eta, sigma)` (compound form).
+pub fn steps_for(eta: C64, sigma: f64) -> Result<usize> {
+    Ok(distributed_compound(eta, C64::new(sigma, 0.0))?.steps_per_unit)
+}
+
+/// The factor by which the rounding of `D` at `(eta, sigma)` may exceed its
+/// [`Determinant::roundoff`] in an eigenvalue estimate (`accuracy`): the matrix
+/// exponential's squarings plus one for the tip load, each squaring adding a few eps
+/// relative; for the distributed load AMPLIFICATION.
+pub fn amplification_for(problem: Problem, eta: C64, sigma: f64) -> f64 {
+    match problem.load {
+        Load::Tip => squarings_for(eta, sigma) as f64 + 1.0,
+        Load::Distributed => steps_for(eta, sigma).map_or(f64::INFINITY, |n| (n as f64).sqrt() + 1.0),
+    }
 }
 
 #[cfg(test)]

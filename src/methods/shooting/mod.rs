@@ -19,12 +19,13 @@
 pub mod characteristic;
 pub mod contour;
 pub mod jet;
+pub mod taylor;
 
-use self::characteristic::{determinant, Formulation};
+use self::characteristic::{determinant_for, Formulation};
 use self::contour::{count_zeros, ratio, Rect, Sample};
 use self::jet::{Jet1, Jet2};
 use super::{Characteristic, Convergence, Derivatives, Method, Tracked};
-use crate::problem::{no_convergence, validate_sigma, Error, Problem, Result};
+use crate::problem::{no_convergence, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::spectrum::{close_under_conjugation, Spectrum};
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
@@ -88,6 +89,35 @@ pub fn cantilever_wavenumbers(count: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Roots `k` of `tan k = tanh k` (the pinned-free beam, `eta_n = -k_n^4` at
+/// `sigma = 0` beside the rigid mode), by Newton on `sin k - cos k tanh k` from
+/// `(n + 1/4) pi`.
+pub fn pinned_wavenumbers(count: usize) -> Vec<f64> {
+    (1..=count)
+        .map(|n| {
+            let mut k = (n as f64 + 0.25) * PI;
+            for _ in 0..50 {
+                let f = k.sin() - k.cos() * k.tanh();
+                let df = k.cos() + k.sin() * k.tanh() - k.cos() / k.cosh().powi(2);
+                let step = f / df;
+                k -= step;
+                if step.abs() < 1e-16 * k {
+                    break;
+                }
+            }
+            k
+        })
+        .collect()
+}
+
+/// The wavenumbers of the unloaded beam with this base (free tip).
+fn base_wavenumbers(base: Base, count: usize) -> Vec<f64> {
+    match base {
+        Base::Clamped => cantilever_wavenumbers(count),
+        Base::Pinned => pinned_wavenumbers(count),
+    }
+}
+
 /// The rectangle that holds every eigenvalue with `Re eta >= -r` (module docs).
 pub fn enclosure(sigma: f64, r: f64) -> Rect {
     let y_max = crate::problem::max_curvature_norm(sigma, r);
@@ -114,9 +144,6 @@ pub fn unstable_enclosure(sigma: f64) -> Rect {
 impl Shooting {
     /// Shooting with the default options for `problem`.
     pub fn for_problem(problem: Problem) -> Result<Self> {
-        if !problem.is_paper() {
-            return Err(problem.unsupported("method shoot"));
-        }
         Ok(Shooting {
             problem,
             ..Shooting::default()
@@ -140,7 +167,8 @@ impl Shooting {
 
     /// `D` and `D_eta` at `(eta, sigma)`.
     pub fn sample(&self, eta: C64, sigma: f64) -> Result<Sample> {
-        let det = determinant(
+        let det = determinant_for(
+            self.problem,
             Jet1::variable(eta),
             Jet1::constant(C64::new(sigma, 0.0)),
             self.formulation,
@@ -154,7 +182,12 @@ impl Shooting {
 
     /// `D` with first and second derivatives at `(eta, sigma)`.
     pub fn derivatives(&self, eta: C64, sigma: f64) -> Result<Derivatives> {
-        let det = determinant(Jet2::eta(eta), Jet2::sigma(C64::new(sigma, 0.0)), self.formulation)?;
+        let det = determinant_for(
+            self.problem,
+            Jet2::eta(eta),
+            Jet2::sigma(C64::new(sigma, 0.0)),
+            self.formulation,
+        )?;
         let c = det.d.c;
         Ok(Derivatives {
             d: c[0],
@@ -271,12 +304,22 @@ impl Shooting {
     /// searched by bisection (measured at sigma = 1e4, count 2: 0.9 s).
     fn seeded_roots(&self, sigma: f64, count: usize, thorough: bool) -> Vec<C64> {
         let group = count + 4;
-        let peak = ((0.5 * sigma).sqrt() / PI + 0.5).round() as usize;
+        // The mean tension over sigma: 1 for the tip load, 1/2 for the distributed one.
+        let tension = match self.problem.load {
+            Load::Tip => sigma,
+            Load::Distributed => 0.5 * sigma,
+        };
+        let peak = ((0.5 * tension).sqrt() / PI + 0.5).round() as usize;
         let near_peak = (peak >= group).then(|| peak.saturating_sub(group).max(group)..peak + group);
-        let ks = cantilever_wavenumbers(near_peak.as_ref().map_or(group, |g| g.end));
-        let mut seeds = Vec::new();
+        let ks = base_wavenumbers(self.problem.base, near_peak.as_ref().map_or(group, |g| g.end));
+        // The rigid mode of a pinned base, eta = 0 at every sigma.
+        let mut seeds: Vec<C64> = if self.problem.has_rigid_mode() {
+            vec![C64::new(0.0, 0.0)]
+        } else {
+            Vec::new()
+        };
         for (i, range) in std::iter::once(0..group).chain(near_peak).enumerate() {
-            let centres: Vec<f64> = ks[range].iter().map(|k| -k.powi(4) + sigma * k * k).collect();
+            let centres: Vec<f64> = ks[range].iter().map(|k| -k.powi(4) + tension * k * k).collect();
             seeds.extend(centres.iter().map(|&x| C64::new(x, 0.0)));
             let (pairs, fractions): (usize, &[f64]) = if thorough {
                 (centres.len() - 1, &[0.1, 0.5, 1.0])
