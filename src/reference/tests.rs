@@ -357,3 +357,29 @@ fn high_modes_converge_with_the_digits_the_minor_leaves() {
         r.re.approx
     );
 }
+
+/// With no load the distributed problem is the tip problem: the power series of
+/// [`super::variable`] and the matrix exponential of [`hp::expm_jet`], two independent
+/// routes, give the same `D` and derivatives at 256 bits (both bases; complex eta, and
+/// eta large enough that the series takes many steps).
+#[test]
+fn the_power_series_agrees_with_the_exponential_without_load() {
+    use crate::problem::{Base, Load, Problem};
+    let bits = 256;
+    for base in [Base::Clamped, Base::Pinned] {
+        for (re, im) in [(-12.0, 0.0), (30.0, 190.0), (-2.0e4, 5.0e3)] {
+            let eta = Cx::new(hp::real(re, bits).unwrap(), hp::real(im, bits).unwrap());
+            let d = |load| {
+                hp::characteristic_for(Problem::new(base, load), &eta, &hp::zero(bits), bits, Order::Second).unwrap()
+            };
+            let (a, b) = (d(Load::Tip), d(Load::Distributed));
+            for (x, y) in [(&a.d, &b.d), (&a.d_eta, &b.d_eta), (&a.d_eta_eta, &b.d_eta_eta)] {
+                let diff = x.sub(y).mag();
+                assert!(diff <= 1e-60 * y.mag(), "{base:?} eta = {re} + {im}i: {diff:e}");
+            }
+            // d/d sigma differs (the load enters): at sigma = 0, D_sigma of the
+            // distributed load weighs the tension 1 - s, so it is smaller.
+            assert!(b.d_sigma.mag() < a.d_sigma.mag() || a.d_sigma.mag() == 0.0);
+        }
+    }
+}

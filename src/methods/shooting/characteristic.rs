@@ -221,17 +221,18 @@ pub fn determinant<T: Ring>(eta: T, sigma: T, formulation: Formulation) -> Resul
     determinant_for(Problem::PAPER, eta, sigma, formulation)
 }
 
-/// `D(eta, sigma)` of `problem`: one matrix exponential for the tip load, the
-/// piecewise Taylor recursion ([`super::taylor`]) for the distributed one.
+/// `D(eta, sigma)` of `problem`: one matrix exponential for the paper's problem, the
+/// piecewise Taylor recursion ([`super::taylor`]) for the others ([`uses_recursion`]).
 pub fn determinant_for<T: Ring>(
     problem: Problem,
     eta: T,
     sigma: T,
     formulation: Formulation,
 ) -> Result<Determinant<T>> {
-    let (d, big, big_eta) = match problem.load {
-        Load::Tip => constant_coefficient(problem.base, eta, sigma, formulation)?,
-        Load::Distributed => distributed(problem.base, eta, sigma, formulation)?,
+    let (d, big, big_eta) = if uses_recursion(problem) {
+        integrated(problem, eta, sigma, formulation)?
+    } else {
+        constant_coefficient(problem.base, eta, sigma, formulation)?
     };
     // Measured against the 256-bit reference: |D| at the exact Hopf point and
     // exceptional points is 0.5-1 eps * big; four times that is the noise level used.
@@ -282,68 +283,71 @@ fn radius<T: Ring>(eta: T, sigma: T) -> f64 {
     eta.value().norm().powf(0.25).max(sigma.value().norm().sqrt()).max(1.0)
 }
 
-/// `P` (the companion matrix without the load) and `Q` (the load's entry `-sigma` in
-/// place `(3, 2)`): `A(s) = P + (1 - s) Q` for `y'''' + sigma (1 - s) y'' + eta y = 0`.
-fn distributed_parts<T: Ring>(eta: T, sigma: T) -> (Mat<T, 4>, Mat<T, 4>) {
-    let p = companion(eta, T::zero());
+/// `P` and `Q` of `A(s) = P + (1 - s) Q`: for the distributed load `P` is the companion
+/// matrix without the load and `Q` holds the load's `-sigma` in place `(3, 2)`
+/// (`y'''' + sigma (1 - s) y'' + eta y = 0`); for the tip load `P` is the whole
+/// companion matrix and `Q = 0`.
+fn parts<T: Ring>(load: Load, eta: T, sigma: T) -> (Mat<T, 4>, Mat<T, 4>) {
     let mut q = [[T::zero(); 4]; 4];
-    q[3][2] = T::zero() - sigma;
-    (p, q)
+    match load {
+        Load::Tip => (companion(eta, sigma), q),
+        Load::Distributed => {
+            q[3][2] = T::zero() - sigma;
+            (companion(eta, T::zero()), q)
+        }
+    }
 }
 
-/// Which entries of `P`, `Q` (or of their compounds) can be non-zero.
-fn pattern<const N: usize>(p: &Mat<C64, N>, q: &Mat<C64, N>) -> [[bool; N]; N] {
-    let zero = C64::new(0.0, 0.0);
-    std::array::from_fn(|i| std::array::from_fn(|j| p[i][j] != zero || q[i][j] != zero))
+/// Which entries of a matrix can be non-zero (probed at `eta = 1 + i`, `sigma = 1`,
+/// where no structural entry vanishes; a jet with zero value may carry a derivative).
+fn pattern<const N: usize>(m: &Mat<C64, N>) -> [[bool; N]; N] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[i][j] != C64::new(0.0, 0.0)))
 }
 
-/// The structural pattern of the distributed load's parts (probed at `eta = 1 + i`,
-/// `sigma = 1`, where no structural entry vanishes).
-fn probe() -> (Mat<C64, 4>, Mat<C64, 4>) {
-    distributed_parts(C64::new(1.0, 1.0), C64::new(1.0, 0.0))
+fn probe(load: Load) -> (Mat<C64, 4>, Mat<C64, 4>) {
+    parts(load, C64::new(1.0, 1.0), C64::new(1.0, 0.0))
 }
 
-/// The 4x4 system of the distributed load, balanced (also used for eigenfunctions).
-pub(crate) fn distributed_system<T: Ring>(eta: T, sigma: T) -> Result<Balanced<T, 4>> {
-    let (p, q) = distributed_parts(eta, sigma);
-    let (pp, pq) = probe();
-    Balanced::new(&p, &q, &pattern(&pp, &pq), [0, 1, 2, 3], radius(eta, sigma))
-}
-
-/// The compound (2-form) system of the distributed load, balanced by weight `i + j`.
-fn distributed_compound<T: Ring>(eta: T, sigma: T) -> Result<Balanced<T, 6>> {
-    distributed_compound_with(eta, sigma, super::taylor::THETA, super::taylor::TERMS)
-}
-
-fn distributed_compound_with<T: Ring>(eta: T, sigma: T, theta: f64, terms: usize) -> Result<Balanced<T, 6>> {
-    let (p, q) = distributed_parts(eta, sigma);
-    let (pp, pq) = probe();
-    let pat = pattern(&second_compound(&pp), &second_compound(&pq));
-    let weights = PAIRS.map(|(a, b)| (a + b) as i32);
+/// The balanced 4x4 system of `load` (also used for eigenfunctions).
+pub(crate) fn system<T: Ring>(load: Load, eta: T, sigma: T) -> Result<Balanced<T, 4>> {
+    let (p, q) = parts(load, eta, sigma);
+    let (pp, pq) = probe(load);
+    let (theta, terms) = (super::taylor::THETA, super::taylor::TERMS);
     Balanced::with_step(
-        &second_compound(&p),
-        &second_compound(&q),
-        &pat,
-        weights,
+        &p,
+        &q,
+        &pattern(&pp),
+        &pattern(&pq),
+        [0, 1, 2, 3],
         radius(eta, sigma),
         theta,
         terms,
     )
 }
 
-/// `D` of the distributed load (compound form) with the step bound `theta` and
+/// The balanced compound (2-form) system of `load`, weights `i + j`.
+fn compound_system<T: Ring>(load: Load, eta: T, sigma: T, theta: f64, terms: usize) -> Result<Balanced<T, 6>> {
+    let (p, q) = parts(load, eta, sigma);
+    let (pp, pq) = probe(load);
+    let (pp, pq) = (pattern(&second_compound(&pp)), pattern(&second_compound(&pq)));
+    let weights = PAIRS.map(|(a, b)| (a + b) as i32);
+    let (p, q) = (second_compound(&p), second_compound(&q));
+    Balanced::with_step(&p, &q, &pp, &pq, weights, radius(eta, sigma), theta, terms)
+}
+
+/// `D` of `problem` by the recursion (compound form) with the step bound `theta` and
 /// `terms` Taylor terms per step in place of the defaults, and the steps taken: the
-/// measurements behind the choice in [`super::taylor`].
+/// measurements behind the choices in [`super::taylor`].
 #[doc(hidden)]
-pub fn distributed_determinant_with(
-    base: Base,
+pub fn integrated_determinant_with(
+    problem: Problem,
     eta: C64,
     sigma: f64,
     theta: f64,
     terms: usize,
 ) -> Result<(C64, usize)> {
-    let (j, k) = free_start(base);
-    let out = distributed_compound_with(eta, C64::new(sigma, 0.0), theta, terms)?
+    let (j, k) = free_start(problem.base);
+    let out = compound_system(problem.load, eta, C64::new(sigma, 0.0), theta, terms)?
         .propagate(&[unit(pair_index(j, k))], 1.0)?;
     Ok((out.columns[0][5], out.steps))
 }
@@ -357,37 +361,61 @@ fn max_of(v: &[f64]) -> f64 {
     v.iter().fold(0.0_f64, |a, &b| a.max(b))
 }
 
-/// `D` for the distributed load, by the piecewise Taylor recursion: the 2-form
-/// `e_j ^ e_k` propagated by the compound system (or the two columns by the 4x4 one).
-fn distributed<T: Ring>(base: Base, eta: T, sigma: T, formulation: Formulation) -> Result<(T, f64, f64)> {
-    let (j, k) = free_start(base);
-    match formulation {
+/// `D` by the piecewise Taylor recursion: the 2-form `e_j ^ e_k` propagated by the
+/// compound system (or the two columns by the 4x4 one). Returns `D` and the scale of
+/// its rounding (value and eta part): the largest component met on the way, and
+/// `|eta D_eta|`, the change of `D` under a relative perturbation `eps` of the
+/// coefficients, which each product of the recursion makes (measured against the
+/// 256-bit reference: `|delta D|` up to 8 eps `|eta D_eta|` where the components stay
+/// far below it, at the leading eigenvalues of the distributed load at sigma = 500-2000).
+fn integrated<T: Ring>(problem: Problem, eta: T, sigma: T, formulation: Formulation) -> Result<(T, f64, f64)> {
+    let (j, k) = free_start(problem.base);
+    let (theta, terms) = (super::taylor::THETA, super::taylor::TERMS);
+    let (d, big, big_eta) = match formulation {
         Formulation::Compound => {
-            let out = distributed_compound(eta, sigma)?.propagate(&[unit(pair_index(j, k))], 1.0)?;
-            Ok((out.columns[0][5], max_of(&out.largest), max_of(&out.largest_eta)))
+            let out =
+                compound_system(problem.load, eta, sigma, theta, terms)?.propagate(&[unit(pair_index(j, k))], 1.0)?;
+            (out.columns[0][5], max_of(&out.largest), max_of(&out.largest_eta))
         }
         Formulation::FundamentalMatrix => {
-            let out = distributed_system(eta, sigma)?.propagate(&[unit(j), unit(k)], 1.0)?;
+            let out = system(problem.load, eta, sigma)?.propagate(&[unit(j), unit(k)], 1.0)?;
             let (u, v) = (out.columns[0], out.columns[1]);
             let (big, big_eta) = (max_of(&out.largest), max_of(&out.largest_eta));
-            Ok((u[2] * v[3] - v[2] * u[3], big * big, 2.0 * big * big_eta))
+            (u[2] * v[3] - v[2] * u[3], big * big, 2.0 * big * big_eta)
         }
-    }
+    };
+    let backward = eta.value().norm() * d.eta_part().norm();
+    Ok((d, big + backward, big_eta))
 }
 
-/// The steps the distributed load's recursion takes at `(eta, sigma)` (compound form).
-pub fn steps_for(eta: C64, sigma: f64) -> Result<usize> {
-    Ok(distributed_compound(eta, C64::new(sigma, 0.0))?.steps_per_unit)
+/// The steps the recursion takes on `[0, 1]` for `load` at `(eta, sigma)` (compound form).
+pub fn steps_for(load: Load, eta: C64, sigma: f64) -> Result<usize> {
+    let (theta, terms) = (super::taylor::THETA, super::taylor::TERMS);
+    Ok(compound_system(load, eta, C64::new(sigma, 0.0), theta, terms)?.steps_per_unit)
+}
+
+/// Whether `D` of `problem` is formed by the recursion rather than one matrix
+/// exponential: every problem but the paper's. The distributed load needs it; for the
+/// pinned base with the tip load the exponential's rounding is not covered by its
+/// `roundoff` (measured against the 256-bit reference at sigma = 500, eta = 5.32e4:
+/// `|delta D|` = 71 roundoff with 17 squarings, where the recursion stays within
+/// 2 eps `|eta D_eta|`), so it takes the recursion too. The paper's problem keeps its
+/// exponential (its estimates are covered, tests/error_estimates.rs).
+pub fn uses_recursion(problem: Problem) -> bool {
+    !problem.is_paper()
 }
 
 /// The factor by which the rounding of `D` at `(eta, sigma)` may exceed its
 /// [`Determinant::roundoff`] in an eigenvalue estimate (`accuracy`): the matrix
-/// exponential's squarings plus one for the tip load, each squaring adding a few eps
-/// relative; for the distributed load AMPLIFICATION.
+/// exponential's squarings plus one, each squaring adding a few eps relative; for
+/// the recursion `sqrt(steps) + 1`, the growth of independent roundings over the
+/// steps (measured: `|delta D|` at most 2 roundoff at the leading eigenvalues of the
+/// three other problems, sigma = 20-2000, where `sqrt(steps) + 1` is 3.2-9).
 pub fn amplification_for(problem: Problem, eta: C64, sigma: f64) -> f64 {
-    match problem.load {
-        Load::Tip => squarings_for(eta, sigma) as f64 + 1.0,
-        Load::Distributed => steps_for(eta, sigma).map_or(f64::INFINITY, |n| (n as f64).sqrt() + 1.0),
+    if uses_recursion(problem) {
+        steps_for(problem.load, eta, sigma).map_or(f64::INFINITY, |n| (n as f64).sqrt() + 1.0)
+    } else {
+        squarings_for(eta, sigma) as f64 + 1.0
     }
 }
 

@@ -22,27 +22,35 @@
 //!
 //! # Why this scheme (measured)
 //!
-//! Against the 256-bit reference of the same problem (clamped/distributed), over the
-//! leading eigenvalues at sigma = 0..500 and `D` on the negative real axis up to
-//! `|eta| = 1e6`, every `theta` in [0.5, 4] reaches the same level (1e-15..1e-14
-//! relative in the leading eigenvalues): the rounding of the recursion stays below
-//! that of the accumulated steps. Work is `steps x terms ~ ||M'|| (K + 1)/theta`:
-//! 32, 20, 13, 8.5 products per unit norm for theta = 0.5, 1, 2, 4. theta = 2
-//! (K = 25) was chosen: at theta = 4 the terms peak at `e^4/sqrt(8 pi) ~ 11` times the
-//! step's result where the solution decays, and the error of the eigenvalues near an
-//! exceptional point doubled. A Magnus scheme would need commutators of the 6x6
-//! compound per step, and a global power series (one step) loses `e^(0.3 rho)` to
-//! cancellation (9 digits at `|eta| = 1e6`), which a double cannot spare; a Chebyshev
-//! representation of the 6x6 fundamental matrix costs a dense solve per evaluation.
-//! None of the three was built.
+//! Test `measure_the_recursion_step` (tests/problems_shoot.rs, ignored) evaluates `D`
+//! of the clamped/distributed problem at 20 points (sigma = 0, 50, 500, 2000; eta from
+//! -1e6 to the leading eigenvalues) against the 256-bit reference. Worst relative error
+//! of `D` and time per evaluation (plain complex numbers, this machine):
+//!
+//! | theta | terms | steps (sum) | worst rel. error | time |
+//! |---|---|---|---|---|
+//! | 0.5 | 16 | 2143 | 3.0e-13 | 104 us |
+//! | 1 | 19 | 1074 | 8.7e-14 | 57 us |
+//! | 2 | 25 | 540 | 2.4e-14 | 44 us |
+//! | 4 | 34 | 273 | 3.0e-14 | 32 us |
+//! | 8 | 48 | 140 | 3.1e-13 | 20 us |
+//!
+//! (the paper's one exponential: 18 us). Short steps accumulate more roundings; long
+//! ones sum terms that peak at `e^theta/sqrt(2 pi theta)` times the result and cancel.
+//! theta = 4 is the cheapest at the best level. The eigenvalues come out to 1e-16..2e-15
+//! relative (tests/problems_shoot.rs), at the rounding of `eta` itself. Not built, so
+//! not measured: a Magnus scheme (commutators of the 6x6 compound per step), a global
+//! power series (one step, loses `e^(0.3 rho)` to cancellation: 4 digits at
+//! `|eta| = 1e6`), a Chebyshev representation of the fundamental matrix (a dense solve
+//! per evaluation).
 
 use super::jet::Ring;
 use crate::problem::{Error, Result};
 
 /// Largest `h ||M'||_1` of one step.
-pub const THETA: f64 = 2.0;
-/// Taylor terms per step: `THETA^26 / 26! = 1.7e-19`.
-pub const TERMS: usize = 25;
+pub const THETA: f64 = 4.0;
+/// Taylor terms per step: `THETA^35 / 35! = 1.1e-19`.
+pub const TERMS: usize = 34;
 
 type Mat<T, const N: usize> = [[T; N]; N];
 
@@ -75,19 +83,17 @@ pub struct Propagated<T, const N: usize> {
 }
 
 impl<T: Ring, const N: usize> Balanced<T, N> {
-    /// Balances `P + (1 - s) Q` with `scale_i = 2^(p w_i)`, `2^p ~ rho`.
-    /// `pattern` marks the structurally non-zero entries (a jet with zero value part
-    /// may still carry a derivative, so values alone do not decide).
-    pub fn new(p: &Mat<T, N>, q: &Mat<T, N>, pattern: &[[bool; N]; N], weights: [i32; N], rho: f64) -> Result<Self> {
-        Self::with_step(p, q, pattern, weights, rho, THETA, TERMS)
-    }
-
-    /// [`Balanced::new`] with another step bound `h ||M'||_1 <= theta` and `terms`
-    /// Taylor terms (for the measurements in the module docs).
+    /// Balances `P + (1 - s) Q` with `scale_i = 2^(p w_i)`, `2^p ~ rho`. The patterns
+    /// mark the structurally non-zero entries of `P` and `Q` (a jet with zero value
+    /// part may still carry a derivative, so values alone do not decide).
+    /// The step bound is `h ||M'||_1 <= theta` with `terms` Taylor terms per step
+    /// ([`THETA`], [`TERMS`] by default).
+    #[allow(clippy::too_many_arguments)]
     pub fn with_step(
         p: &Mat<T, N>,
         q: &Mat<T, N>,
-        pattern: &[[bool; N]; N],
+        p_pattern: &[[bool; N]; N],
+        q_pattern: &[[bool; N]; N],
         weights: [i32; N],
         rho: f64,
         theta: f64,
@@ -100,14 +106,15 @@ impl<T: Ring, const N: usize> Balanced<T, N> {
         let mut norm = [0.0_f64; N];
         for i in 0..N {
             for j in 0..N {
-                if !pattern[i][j] {
-                    continue;
-                }
                 let f = scale[j] / scale[i];
                 let (pij, qij) = (p[i][j].scale(f), q[i][j].scale(f));
                 norm[j] += (pij + qij).value().norm().max(pij.value().norm());
-                ps.push((i, j, pij));
-                qs.push((i, j, qij));
+                if p_pattern[i][j] {
+                    ps.push((i, j, pij));
+                }
+                if q_pattern[i][j] {
+                    qs.push((i, j, qij));
+                }
             }
         }
         let norm = norm.iter().fold(0.0_f64, |a, &b| a.max(b));
