@@ -276,3 +276,39 @@ fn measure_the_recursion_step() {
         println!("| {theta} | {terms} | {steps} | {worst:.1e} |");
     }
 }
+
+/// The condition number of the pinned base (tip load): `kappa = 1` at sigma = 0 where
+/// `L` is self-adjoint (the closed form of the paper's problem there too), and the
+/// pairing with the adjoint eigenfunction (pinned conditions at the base, the
+/// follower's at the tip) gives `d eta/d sigma = int psi (-phi'') / int psi phi`
+/// equal to shooting's `-D_sigma / D_eta`: a wrong adjoint condition would not.
+#[test]
+fn pinned_condition_numbers_use_the_right_adjoint() {
+    use follower::nonnormality::{condition_number_for, conditioning_for};
+    for eta in unloaded(Base::Pinned, 4).into_iter().skip(1) {
+        let kappa = condition_number_for(PINNED_TIP, 0.0, C64::new(eta, 0.0)).unwrap();
+        assert!((kappa - 1.0).abs() <= 1e-10, "eta {eta}: kappa {kappa}");
+    }
+    let shoot = Shooting::for_problem(PINNED_TIP).unwrap();
+    for sigma in [10.0, 30.0, 100.0] {
+        for &z in shoot
+            .spectrum(sigma, 4)
+            .unwrap()
+            .eigenvalues
+            .iter()
+            .filter(|z| z.norm() > 1e-6)
+        {
+            let t = shoot.eigenvalue_near(sigma, z).unwrap();
+            let c = conditioning_for(PINNED_TIP, sigma, t.eta).unwrap();
+            assert!(c.kappa >= 1.0 - 1e-12);
+            assert!(
+                (c.deta_dsigma - t.deta_dsigma).norm() <= 1e-8 * t.deta_dsigma.norm(),
+                "sigma {sigma}, eta {}: {} vs {}",
+                t.eta,
+                c.deta_dsigma,
+                t.deta_dsigma
+            );
+        }
+    }
+    assert!(condition_number_for(CLAMPED_DISTRIBUTED, 10.0, C64::new(-20.0, 0.0)).is_err());
+}

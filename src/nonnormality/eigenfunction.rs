@@ -1,7 +1,7 @@
 //! Exact eigenfunctions of `L` and of its bilinear adjoint as sums of four scaled
 //! exponentials, and the composite Gauss-Legendre rule their integrals use.
 
-use crate::problem::{Error, Result};
+use crate::problem::{Base, Error, Result};
 use crate::C64;
 use faer::Mat;
 
@@ -123,20 +123,31 @@ impl Eigenfunction {
     /// for a `k`-th derivative is scaled by `1/rate^k`. Normalised to unit L2 norm
     /// later by the caller; here `|c| = 1`.
     pub fn new(sigma: f64, eta: C64, side: Side) -> Result<Eigenfunction> {
+        Eigenfunction::for_base(Base::Clamped, sigma, eta, side)
+    }
+
+    /// [`Eigenfunction::new`] for the tip load with either base: a pinned base
+    /// replaces the row `phi'(0)` by `phi''(0)` for both sides (module docs: the
+    /// adjoint of a pinned base is pinned).
+    pub fn for_base(base: Base, sigma: f64, eta: C64, side: Side) -> Result<Eigenfunction> {
         let r = roots(sigma, eta);
         let rho = r.iter().map(|r| r.norm()).fold(1.0, f64::max);
         let basis = basis_for(r, rho);
+        let second = match base {
+            Base::Clamped => 1,
+            Base::Pinned => 2,
+        };
         let m = Mat::<C64>::from_fn(4, 4, |row, col| {
             let b = basis[col];
-            let v = match (row, side) {
-                (0, _) => b.eval(0.0, 0),
-                (1, _) => b.eval(0.0, 1),
-                (2, Side::Right) => b.eval(1.0, 2),
-                (_, Side::Right) => b.eval(1.0, 3),
-                (2, Side::Left) => b.eval(1.0, 2) + sigma * b.eval(1.0, 0),
-                (_, Side::Left) => b.eval(1.0, 3) + sigma * b.eval(1.0, 1),
+            let (v, order) = match (row, side) {
+                (0, _) => (b.eval(0.0, 0), 0),
+                (1, _) => (b.eval(0.0, second), second as i32),
+                (2, Side::Right) => (b.eval(1.0, 2), 2),
+                (_, Side::Right) => (b.eval(1.0, 3), 3),
+                (2, Side::Left) => (b.eval(1.0, 2) + sigma * b.eval(1.0, 0), 2),
+                (_, Side::Left) => (b.eval(1.0, 3) + sigma * b.eval(1.0, 1), 3),
             };
-            v / rho.powi(row as i32)
+            v / rho.powi(order)
         });
         let svd = m
             .svd()

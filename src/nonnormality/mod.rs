@@ -40,6 +40,20 @@
 //! force moves `sigma` into the adjoint's boundary conditions: at `sigma = 0` they are
 //! the original ones, `psi = phi`, and `L` is self-adjoint).
 //!
+//! With a pinned base, `phi(0) = phi''(0) = 0`, the `s = 0` end leaves
+//! `psi(0) phi'''(0) + phi'(0) (psi''(0) + sigma psi(0))` with `phi'(0)`, `phi'''(0)`
+//! free: `psi(0) = 0` and then `psi''(0) = 0`, the pinned conditions again (the
+//! follower force does not reach the base's conditions). For the distributed load,
+//!
+//! ```text
+//! int psi (-sigma (1 - s) phi'') = -sigma [(1 - s) psi phi' - ((1 - s) psi' - psi) phi]_0^1
+//!                                  - sigma int ((1 - s) psi)'' phi,
+//! ```
+//!
+//! so the transposed operator is `-psi'''' - sigma (1 - s) psi'' + 2 sigma psi'`, not
+//! `L`: its eigenfunctions (like those of `L` itself) are no sums of exponentials, and
+//! [`condition_number_for`] refuses that load (not built).
+//!
 //! # Condition number
 //!
 //! The Hilbert-space adjoint `L*` has real coefficients, so its eigenfunction for
@@ -83,7 +97,7 @@
 pub mod eigenfunction;
 pub mod pseudospectra;
 
-use crate::problem::{finite, validate_sigma, Error, Result};
+use crate::problem::{finite, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::C64;
 use eigenfunction::{Eigenfunction, Quadrature, Side, BOUNDARY_TOL};
 use serde::Serialize;
@@ -112,9 +126,14 @@ fn check_eta(sigma: f64, eta: C64) -> Result<()> {
 
 /// Right and left eigenfunctions of `eta`, each checked to be an eigenfunction.
 pub(crate) fn eigenpair(sigma: f64, eta: C64) -> Result<(Eigenfunction, Eigenfunction)> {
+    eigenpair_for(Base::Clamped, sigma, eta)
+}
+
+/// [`eigenpair`] for the tip load with either base.
+fn eigenpair_for(base: Base, sigma: f64, eta: C64) -> Result<(Eigenfunction, Eigenfunction)> {
     check_eta(sigma, eta)?;
-    let phi = Eigenfunction::new(sigma, eta, Side::Right)?;
-    let psi = Eigenfunction::new(sigma, eta, Side::Left)?;
+    let phi = Eigenfunction::for_base(base, sigma, eta, Side::Right)?;
+    let psi = Eigenfunction::for_base(base, sigma, eta, Side::Left)?;
     let residual = phi.boundary_residual.max(psi.boundary_residual);
     if residual > BOUNDARY_TOL {
         return Err(Error::InvalidText {
@@ -133,7 +152,25 @@ pub(crate) fn eigenpair(sigma: f64, eta: C64) -> Result<(Eigenfunction, Eigenfun
 /// [`Conditioning`] of the eigenvalue `eta` at `sigma` with the quadrature of
 /// `panels` panels (`None`: sized to the eigenfunction's rate).
 pub fn conditioning_with(sigma: f64, eta: C64, panels: Option<usize>) -> Result<Conditioning> {
-    let (phi, psi) = eigenpair(sigma, eta)?;
+    conditioning_base(Base::Clamped, sigma, eta, panels)
+}
+
+/// [`Conditioning`] of an eigenvalue of `problem`'s operator (quadrature sized
+/// automatically): the tip load with either base. The distributed load is refused
+/// (module docs; not built).
+pub fn conditioning_for(problem: Problem, sigma: f64, eta: C64) -> Result<Conditioning> {
+    if problem.load != Load::Tip {
+        return Err(Error::InvalidText {
+            name: "load",
+            value: problem.load.name().into(),
+            reason: "the condition number is built for the tip load only".into(),
+        });
+    }
+    conditioning_base(problem.base, sigma, eta, None)
+}
+
+fn conditioning_base(base: Base, sigma: f64, eta: C64, panels: Option<usize>) -> Result<Conditioning> {
+    let (phi, psi) = eigenpair_for(base, sigma, eta)?;
     let q = match panels {
         Some(p) => Quadrature::composite(p.max(1)),
         None => Quadrature::for_rate(phi.rate),
@@ -183,11 +220,11 @@ pub fn condition_number(sigma: f64, eta: C64) -> Result<f64> {
 }
 
 /// [`condition_number`] of an eigenvalue of `problem`'s operator.
-pub fn condition_number_for(problem: crate::problem::Problem, sigma: f64, eta: C64) -> Result<f64> {
-    if !problem.is_paper() {
-        return Err(problem.unsupported("the condition number"));
+pub fn condition_number_for(problem: Problem, sigma: f64, eta: C64) -> Result<f64> {
+    if problem.is_paper() {
+        return condition_number(sigma, eta);
     }
-    condition_number(sigma, eta)
+    conditioning_for(problem, sigma, eta).map(|c| c.kappa)
 }
 
 /// kappa of the leading eigenvalues (one per conjugate pair, by real part) at each
