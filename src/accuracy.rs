@@ -340,10 +340,20 @@ pub fn estimate_errors(
     let sigma = spectrum.sigma;
     let etas = &spectrum.eigenvalues;
     match (method.convergence(), method.resolution()) {
-        (Convergence::Exact, _) | (_, None) => Ok((
-            etas.iter().map(|&z| shoot_estimate(method, sigma, z)).collect(),
-            format!("exact characteristic equation: {SHOOT_ESTIMATE}"),
-        )),
+        (Convergence::Exact, _) | (_, None) => {
+            // The paper's D is one matrix exponential; the other problems' D comes
+            // from the Taylor recursion, whose rounding grows with sqrt(steps)
+            // (methods::shooting::characteristic::amplification_for).
+            let text = if crate::methods::shooting::characteristic::uses_recursion(method.problem()) {
+                "(sqrt(steps) + 1) x roundoff(D)/|D_eta| + |D/D_eta|"
+            } else {
+                SHOOT_ESTIMATE
+            };
+            Ok((
+                etas.iter().map(|&z| shoot_estimate(method, sigma, z)).collect(),
+                format!("exact characteristic equation: {text}"),
+            ))
+        }
         (Convergence::Algebraic { order }, Some(n)) => algebraic_estimates(method, sigma, etas, n, order),
         (Convergence::Geometric, Some(n)) => geometric_estimates(method, sigma, etas, condition, n),
     }

@@ -88,6 +88,7 @@ fn unloaded_spectra_are_the_cantilever_and_the_pinned_free_beam() {
 fn shooting_matches_the_reference_and_its_estimates_cover_the_error() {
     let opts = ReferenceOptions::default();
     let mut failures = Vec::new();
+    let mut worst = 0.0_f64;
     for problem in [PINNED_TIP, CLAMPED_DISTRIBUTED, PINNED_DISTRIBUTED] {
         let shoot = Shooting::for_problem(problem).unwrap();
         for sigma in [0.0, 20.0, 50.0, 100.0, 500.0] {
@@ -97,6 +98,7 @@ fn shooting_matches_the_reference_and_its_estimates_cover_the_error() {
                 let truth = C64::new(r.re.approx, r.im.approx);
                 let error = (truth - z).norm();
                 let estimate = a.errors[k].unwrap_or(0.0);
+                worst = worst.max(error / truth.norm().max(1.0));
                 // Measured 1e-16..2e-15 relative; 1e-13 leaves room for other machines.
                 if error > 1e-13 * truth.norm().max(1.0) || error > estimate {
                     failures.push(format!(
@@ -113,6 +115,7 @@ fn shooting_matches_the_reference_and_its_estimates_cover_the_error() {
             }
         }
     }
+    eprintln!("worst relative error {worst:.1e}");
     assert!(failures.is_empty(), "{failures:#?}");
 }
 

@@ -27,6 +27,17 @@
 //! - Exceptional point (two real eigenvalues merge): real `(sigma, eta)` with
 //!   `D = 0` and `D_eta = 0`.
 //!
+//! # The other problems
+//!
+//! The `*_for` functions take a [`Problem`]. A pinned base (`y(0) = y''(0) = 0`)
+//! starts from `e2, e4` (1-based; `y'`, `y'''`), so `D = Phi_21 Phi_33 - Phi_23 Phi_31`
+//! (0-based), and `D(0, sigma) = 0` for every sigma (the rigid rotation `y = s`). The
+//! distributed load `y'''' + sigma (1 - s) y'' + eta y = 0` has no single exponential:
+//! its two columns are summed as power series on `2^m` steps of `[0, 1]`
+//! ([`variable`]). A real crossing (a real eigenvalue through 0) solves
+//! `D(0, sigma) = 0` (clamped) or, since `D = eta G` with the rigid mode,
+//! `G(0, sigma) = D_eta(0, sigma) = 0` (pinned): [`real_crossing_for`].
+//!
 //! # Why high precision
 //!
 //! The double-precision methods (`fd2`, `fd4`, `cheb`, `shoot`) are judged by

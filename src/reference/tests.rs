@@ -43,6 +43,7 @@ fn slope_matches_richardson_centred_difference_of_the_eigenvalue() {
     // Independent route to d eta/d sigma: follow the eigenvalue itself.
     let bits = 256;
     let run = hopf_run(
+        Problem::PAPER,
         hp::real(37.7, bits).unwrap(),
         hp::real(191.0, bits).unwrap(),
         bits,
@@ -56,7 +57,7 @@ fn slope_matches_richardson_centred_difference_of_the_eigenvalue() {
         let h = hp::shift(&hp::one(bits), -30);
         let s = s0 + &h * Real::from(ds as i64);
         let start = Cx::new(hp::zero(bits), w0.clone());
-        let r = eigenvalue_run(&s, start, bits, 40, "test").unwrap();
+        let r = eigenvalue_run(Problem::PAPER, &s, start, bits, 40, "test").unwrap();
         Cx::new(r.x[0].clone(), r.x[1].clone())
     };
     let (p2, p1, m1, m2) = (eig(2), eig(1), eig(-1), eig(-2));
@@ -85,6 +86,7 @@ fn slope_matches_richardson_centred_difference_of_the_eigenvalue() {
 fn precisions_agree_to_30_digits_with_a_third_precision() {
     let run = |bits: usize| {
         hopf_run(
+            Problem::PAPER,
             hp::real(37.7, bits).unwrap(),
             hp::real(191.0, bits).unwrap(),
             bits,

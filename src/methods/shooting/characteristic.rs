@@ -18,6 +18,18 @@
 //!   at `sigma = 37.7` on the negative real axis (where the eigenvalues are):
 //!   relative error 4e-12 at `eta = -1e4`, 1e-3 at `-1e6`, none left at `-1e7`; the
 //!   compound form stays at 6e-13, 6e-11, 1e-9. Kept to show that failure.
+//!
+//! # The other problems ([`Problem`])
+//!
+//! A pinned base `y(0) = y''(0) = 0` leaves `Y(0) = c1 e1 + c3 e3`, so the 2-form starts
+//! from `e1 ^ e3` and `D = Phi_21 Phi_33 - Phi_23 Phi_31`, the `(23, 13)` entry of the
+//! compound ([`free_start`]). The rigid rotation `y = s` (`Y = e0 s + e1`, `A e1 = e0`
+//! and `A e0 = -eta e3`) solves the problem at `eta = 0` for every `sigma`, so
+//! `D(0, sigma) = 0` identically. The distributed load `y'''' + sigma (1 - s) y'' + eta y = 0`
+//! has `A(s) = P + (1 - s) Q`: no single exponential; the compound system (linear in
+//! `A`, so also `P^(2) + (1 - s) Q^(2)`) is propagated by the piecewise Taylor
+//! recursion of [`super::taylor`]. Every problem but the paper's takes that recursion
+//! ([`uses_recursion`]); the paper's keeps its exponential, bit for bit.
 
 use super::jet::Ring;
 use super::taylor::Balanced;
@@ -467,6 +479,28 @@ mod tests {
             "compound keeps 6 digits at eta = -1e7"
         );
         assert!((b.d - truth).norm() >= truth.norm(), "the 4x4 minor has no digit left");
+    }
+
+    /// The distributed load's two formulations (the propagated 2-form and the minor of
+    /// two propagated columns) agree with the 256-bit reference within their own
+    /// rounding levels, on both bases, where the minor does not cancel.
+    #[test]
+    fn both_formulations_of_the_recursion_meet_the_reference() {
+        for base in [Base::Clamped, Base::Pinned] {
+            let problem = Problem::new(base, Load::Distributed);
+            for (eta, sigma) in [(C64::new(-50.0, 80.0), 30.0), (C64::new(-900.0, 0.0), 120.0)] {
+                let truth = crate::reference::determinant_for(problem, eta, sigma, 256).unwrap().d;
+                for f in [Formulation::Compound, Formulation::FundamentalMatrix] {
+                    let d = determinant_for(problem, eta, C64::new(sigma, 0.0), f).unwrap();
+                    assert!(
+                        (d.d - truth).norm() <= d.roundoff,
+                        "{base:?} {f:?} eta {eta}: {} vs {truth} (roundoff {:e})",
+                        d.d,
+                        d.roundoff
+                    );
+                }
+            }
+        }
     }
 
     /// The jet derivatives agree with central difference quotients of the value.

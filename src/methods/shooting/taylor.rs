@@ -37,12 +37,12 @@
 //!
 //! (the paper's one exponential: 18 us). Short steps accumulate more roundings; long
 //! ones sum terms that peak at `e^theta/sqrt(2 pi theta)` times the result and cancel.
-//! theta = 4 is the cheapest at the best level. The eigenvalues come out to 1e-16..2e-15
-//! relative (tests/problems_shoot.rs), at the rounding of `eta` itself. Not built, so
-//! not measured: a Magnus scheme (commutators of the 6x6 compound per step), a global
-//! power series (one step, loses `e^(0.3 rho)` to cancellation: 4 digits at
-//! `|eta| = 1e6`), a Chebyshev representation of the fundamental matrix (a dense solve
-//! per evaluation).
+//! theta = 4 is the cheapest at the best level. The leading eigenvalues come out to
+//! EIGEN_LEVEL relative (tests/problems_shoot.rs, sigma = 0..500), at the rounding of
+//! `eta` itself. Not built, so not measured: a Magnus scheme (commutators of the 6x6
+//! compound per step), a global power series (one step; its terms would peak near
+//! `e^(0.3 rho)` times the result, ~4 digits lost at `|eta| = 1e6`), a Chebyshev
+//! representation of the fundamental matrix (a dense solve per evaluation).
 
 use super::jet::Ring;
 use crate::problem::{Error, Result};
