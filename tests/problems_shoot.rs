@@ -88,8 +88,8 @@ fn unloaded_spectra_are_the_cantilever_and_the_pinned_free_beam() {
 fn shooting_matches_the_reference_and_its_estimates_cover_the_error() {
     let opts = ReferenceOptions::default();
     let mut failures = Vec::new();
-    let mut worst = 0.0_f64;
     for problem in [PINNED_TIP, CLAMPED_DISTRIBUTED, PINNED_DISTRIBUTED] {
+        let mut worst = 0.0_f64;
         let shoot = Shooting::for_problem(problem).unwrap();
         for sigma in [0.0, 20.0, 50.0, 100.0, 500.0] {
             let a = assess(&shoot, sigma, 6, None).unwrap();
@@ -107,6 +107,10 @@ fn shooting_matches_the_reference_and_its_estimates_cover_the_error() {
                     ));
                 }
             }
+            eprintln!(
+                "{} sigma {sigma}: worst relative error so far {worst:.1e}",
+                problem.label()
+            );
             // The rigid mode is listed whenever it is among the leading six.
             let last = a.spectrum.eigenvalues.last().unwrap().re;
             if problem.has_rigid_mode() && last < -1e-9 {
@@ -115,7 +119,6 @@ fn shooting_matches_the_reference_and_its_estimates_cover_the_error() {
             }
         }
     }
-    eprintln!("worst relative error {worst:.1e}");
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
@@ -192,6 +195,12 @@ fn pinned_real_crossings_agree_with_the_reference() {
         let d = g(sigma);
         let slope = -2.0 * d.d_eta_sigma.re / d.d_eta_eta.re;
         let r = real_crossing_for(problem, 0.5 * (w[0] + w[1]), &ReferenceOptions::default()).unwrap();
+        eprintln!(
+            "{}: real crossing {} (shooting {sigma}), slope {}",
+            problem.label(),
+            r.sigma.decimal,
+            r.deta_dsigma.decimal
+        );
         assert!(
             (sigma - r.sigma.approx).abs() <= 1e-12 * sigma,
             "{}: {sigma} vs {}",
@@ -234,14 +243,16 @@ fn first_exceptional(problem: Problem, sigma_max: f64) -> (f64, f64) {
 /// Beck's column: `P L^2 / EI = 20.05` (Langthjem & Sugiyama 2000, Beck 1952).
 #[test]
 fn becks_column_flutters_at_its_printed_load() {
-    let (sigma, _) = first_exceptional(Problem::PAPER, 30.0);
+    let (sigma, eta) = first_exceptional(Problem::PAPER, 30.0);
+    eprintln!("Beck: sigma {sigma}, eta {eta}");
     assert!((sigma - 20.05).abs() <= 0.005, "{sigma}");
 }
 
 /// Leipholz's column: `q L^3 / EI = 40.05` (Langthjem & Sugiyama 2000, Leipholz 1964).
 #[test]
 fn leipholzs_column_flutters_at_its_printed_load() {
-    let (sigma, _) = first_exceptional(CLAMPED_DISTRIBUTED, 60.0);
+    let (sigma, eta) = first_exceptional(CLAMPED_DISTRIBUTED, 60.0);
+    eprintln!("Leipholz: sigma {sigma}, eta {eta}");
     assert!((sigma - 40.05).abs() <= 0.005, "{sigma}");
 }
 

@@ -29,7 +29,7 @@
 //!
 //! | theta | terms | steps (sum) | worst rel. error | time |
 //! |---|---|---|---|---|
-//! | 0.5 | 16 | 2143 | 3.0e-13 | 104 us |
+//! | 0.5 | 16 | 2143 | 2.9e-13 | 104 us |
 //! | 1 | 19 | 1074 | 8.7e-14 | 57 us |
 //! | 2 | 25 | 540 | 2.4e-14 | 44 us |
 //! | 4 | 34 | 273 | 3.0e-14 | 32 us |
@@ -37,9 +37,12 @@
 //!
 //! (the paper's one exponential: 18 us). Short steps accumulate more roundings; long
 //! ones sum terms that peak at `e^theta/sqrt(2 pi theta)` times the result and cancel.
-//! theta = 4 is the cheapest at the best level. The leading eigenvalues come out to
-//! EIGEN_LEVEL relative (tests/problems_shoot.rs, sigma = 0..500), at the rounding of
-//! `eta` itself. Not built, so not measured: a Magnus scheme (commutators of the 6x6
+//! theta = 4 is the cheapest at the best level. The six leading eigenvalues of the
+//! distributed load come out within 8.4e-16 relative of the reference (both bases,
+//! sigma = 0..500, tests/problems_shoot.rs), at the rounding of `eta` itself; those of
+//! the pinned base with the tip load (also through this recursion) within 5.2e-14
+//! relative to `max(1, |eta|)` (the worst: 1.2e-13 absolute on `eta = -2.31` at sigma = 20,
+//! beside the real crossing). Not built, so not measured: a Magnus scheme (commutators of the 6x6
 //! compound per step), a global power series (one step; its terms would peak near
 //! `e^(0.3 rho)` times the result, ~4 digits lost at `|eta| = 1e6`), a Chebyshev
 //! representation of the fundamental matrix (a dense solve per evaluation).
