@@ -15,16 +15,26 @@
 //! The bound is sharp at large `sigma`: the leading eigenvalues sit near `sigma^2/4`
 //! (2.5e7 at `sigma = 1e4`). The count stays cheap once the quotients `D_eta/D`,
 //! `D_b/D_a` are taken without overflow ([`contour::ratio`]).
+//!
+//! All four problems ([`Problem`]): the bound holds for each, and the rigid mode
+//! `eta = 0` of a pinned base is a root of `D` like any other (seeded, found by Newton,
+//! counted by the contour). The seeds use the unloaded beam of the base (cantilever or
+//! pinned-free wavenumbers) shifted by the mean tension (`sigma`, or `sigma/2` for the
+//! distributed load). Measured on this machine (release, count 6, certified): the
+//! distributed load costs 20-40 ms at sigma = 0-100, 0.2 s at 500, 1.3 s at 2000,
+//! 6-9 s at 1e4 (the paper's: 10-40 ms up to 500, 0.2 s at 1e4), since each `D` is
+//! ~`||A'||/4` Taylor steps instead of one exponential.
 
 pub mod characteristic;
 pub mod contour;
 pub mod jet;
+pub mod taylor;
 
-use self::characteristic::{determinant, Formulation};
+use self::characteristic::{determinant_for, Formulation};
 use self::contour::{count_zeros, ratio, Rect, Sample};
 use self::jet::{Jet1, Jet2};
 use super::{Characteristic, Convergence, Derivatives, Method, Tracked};
-use crate::problem::{no_convergence, validate_sigma, Error, Problem, Result};
+use crate::problem::{no_convergence, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::spectrum::{close_under_conjugation, Spectrum};
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
@@ -88,6 +98,35 @@ pub fn cantilever_wavenumbers(count: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Roots `k` of `tan k = tanh k` (the pinned-free beam, `eta_n = -k_n^4` at
+/// `sigma = 0` beside the rigid mode), by Newton on `sin k - cos k tanh k` from
+/// `(n + 1/4) pi`.
+pub fn pinned_wavenumbers(count: usize) -> Vec<f64> {
+    (1..=count)
+        .map(|n| {
+            let mut k = (n as f64 + 0.25) * PI;
+            for _ in 0..50 {
+                let f = k.sin() - k.cos() * k.tanh();
+                let df = k.cos() + k.sin() * k.tanh() - k.cos() / k.cosh().powi(2);
+                let step = f / df;
+                k -= step;
+                if step.abs() < 1e-16 * k {
+                    break;
+                }
+            }
+            k
+        })
+        .collect()
+}
+
+/// The wavenumbers of the unloaded beam with this base (free tip).
+fn base_wavenumbers(base: Base, count: usize) -> Vec<f64> {
+    match base {
+        Base::Clamped => cantilever_wavenumbers(count),
+        Base::Pinned => pinned_wavenumbers(count),
+    }
+}
+
 /// The rectangle that holds every eigenvalue with `Re eta >= -r` (module docs).
 pub fn enclosure(sigma: f64, r: f64) -> Rect {
     let y_max = crate::problem::max_curvature_norm(sigma, r);
@@ -114,9 +153,6 @@ pub fn unstable_enclosure(sigma: f64) -> Rect {
 impl Shooting {
     /// Shooting with the default options for `problem`.
     pub fn for_problem(problem: Problem) -> Result<Self> {
-        if !problem.is_paper() {
-            return Err(problem.unsupported("method shoot"));
-        }
         Ok(Shooting {
             problem,
             ..Shooting::default()
@@ -140,7 +176,8 @@ impl Shooting {
 
     /// `D` and `D_eta` at `(eta, sigma)`.
     pub fn sample(&self, eta: C64, sigma: f64) -> Result<Sample> {
-        let det = determinant(
+        let det = determinant_for(
+            self.problem,
             Jet1::variable(eta),
             Jet1::constant(C64::new(sigma, 0.0)),
             self.formulation,
@@ -154,7 +191,12 @@ impl Shooting {
 
     /// `D` with first and second derivatives at `(eta, sigma)`.
     pub fn derivatives(&self, eta: C64, sigma: f64) -> Result<Derivatives> {
-        let det = determinant(Jet2::eta(eta), Jet2::sigma(C64::new(sigma, 0.0)), self.formulation)?;
+        let det = determinant_for(
+            self.problem,
+            Jet2::eta(eta),
+            Jet2::sigma(C64::new(sigma, 0.0)),
+            self.formulation,
+        )?;
         let c = det.d.c;
         Ok(Derivatives {
             d: c[0],
@@ -271,12 +313,22 @@ impl Shooting {
     /// searched by bisection (measured at sigma = 1e4, count 2: 0.9 s).
     fn seeded_roots(&self, sigma: f64, count: usize, thorough: bool) -> Vec<C64> {
         let group = count + 4;
-        let peak = ((0.5 * sigma).sqrt() / PI + 0.5).round() as usize;
+        // The mean tension over sigma: 1 for the tip load, 1/2 for the distributed one.
+        let tension = match self.problem.load {
+            Load::Tip => sigma,
+            Load::Distributed => 0.5 * sigma,
+        };
+        let peak = ((0.5 * tension).sqrt() / PI + 0.5).round() as usize;
         let near_peak = (peak >= group).then(|| peak.saturating_sub(group).max(group)..peak + group);
-        let ks = cantilever_wavenumbers(near_peak.as_ref().map_or(group, |g| g.end));
-        let mut seeds = Vec::new();
+        let ks = base_wavenumbers(self.problem.base, near_peak.as_ref().map_or(group, |g| g.end));
+        // The rigid mode of a pinned base, eta = 0 at every sigma.
+        let mut seeds: Vec<C64> = if self.problem.has_rigid_mode() {
+            vec![C64::new(0.0, 0.0)]
+        } else {
+            Vec::new()
+        };
         for (i, range) in std::iter::once(0..group).chain(near_peak).enumerate() {
-            let centres: Vec<f64> = ks[range].iter().map(|k| -k.powi(4) + sigma * k * k).collect();
+            let centres: Vec<f64> = ks[range].iter().map(|k| -k.powi(4) + tension * k * k).collect();
             seeds.extend(centres.iter().map(|&x| C64::new(x, 0.0)));
             let (pairs, fractions): (usize, &[f64]) = if thorough {
                 (centres.len() - 1, &[0.1, 0.5, 1.0])
