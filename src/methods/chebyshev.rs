@@ -84,7 +84,7 @@
 //! `Error::TooManyEigenvalues`.
 
 use super::{validate_count, Convergence, Method, Tracked};
-use crate::problem::{finite, validate_sigma, Error, Problem, Result};
+use crate::problem::{finite, max_real_part, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::spectrum::{sort_leading, Spectrum};
 use faer::linalg::solvers::Solve;
 use faer::{Col, Mat};
@@ -135,13 +135,21 @@ const MAX_SWEEPS: usize = 60;
 /// `||A||_F + |eta| ||B||_F`: a few hundred `eps` (LU backward error ~ N eps).
 const BACKWARD_TOL: f64 = 1e-13;
 
-/// The two integration matrices of one resolution.
+/// The pinned base's shift beyond twice the numerical-range bound (see [`Pencil::shift`]).
+const PINNED_SHIFT: f64 = 100.0;
+
+/// The pencil `(A(sigma), B)` of one resolution and problem.
 #[derive(Debug, Clone)]
 struct Pencil {
     n: usize,
-    /// `J0`: nodal `y''''` -> nodal `y` (row `s = 0` exactly zero).
+    /// `A0` of a pinned base, `-[H, 0]` (see [`pinned_basis`]); `None` for a
+    /// clamped base, whose `A0 = -I`.
+    a0: Option<Mat<f64>>,
+    /// `B`: nodal `y''''` -> nodal `y` (row `s = 0` exactly zero); for a pinned
+    /// base `[J0 H, s]`.
     j0: Mat<f64>,
-    /// `J2`: nodal `y''''` -> nodal `y''` (row `s = 1` exactly zero).
+    /// `-A1 = diag(a(s_j)) J2`: nodal `y''''` -> nodal `a y''` (row `s = 1`
+    /// exactly zero); for a pinned base `[diag(a) J2 H, 0]`.
     j2: Mat<f64>,
     /// `||B||_F`, `||J2||_F` for backward-error tests.
     j0_norm: f64,
@@ -193,8 +201,52 @@ fn evaluate(c: &Mat<f64>, n: usize) -> Mat<f64> {
     &t * c
 }
 
+/// `s_j = (1 + x_j)/2` at the Lobatto point `x_j = cos(pi j / N)`.
+fn node_s(j: usize, n: usize) -> f64 {
+    0.5 * (1.0 + cos_pi_frac(j, n))
+}
+
+/// An orthonormal basis of the pinned base's admissible `u`, `{u : r^T u = 0}`
+/// (`r` the row of `y''(0)`), as the columns `!= p` of the Householder reflector
+/// `H = I - 2 v v^T / v^T v`, `v = r + sign(r_p) ||r|| e_p` with `p` the largest
+/// `|r_p|` (then `H r = -sign(r_p) ||r|| e_p`, so the other columns are
+/// orthogonal to `r`). Column `p` is given to the slope `c`.
+struct PinnedBasis {
+    v: Vec<f64>,
+    /// `2 / v^T v`.
+    beta: f64,
+    p: usize,
+}
+
+fn pinned_basis(r: &[f64], n: usize) -> PinnedBasis {
+    let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let p = (0..=n).max_by(|&i, &j| r[i].abs().total_cmp(&r[j].abs())).unwrap_or(0);
+    let mut v = r.to_vec();
+    v[p] += r[p].signum() * norm;
+    let beta = 2.0 / v.iter().map(|x| x * x).sum::<f64>();
+    PinnedBasis { v, beta, p }
+}
+
+impl PinnedBasis {
+    /// `X H` with column `p` replaced by the slope's column: `s_j` if
+    /// `slope_in` is `Some(n)` (in `B`: `y = c s + ...`), else zero (`A` does not
+    /// see `c`: `L s = 0`).
+    fn apply(&self, x: &Mat<f64>, slope_in: Option<usize>) -> Mat<f64> {
+        let xv: Vec<f64> = (0..x.nrows())
+            .map(|i| (0..x.ncols()).map(|j| x[(i, j)] * self.v[j]).sum())
+            .collect();
+        Mat::from_fn(x.nrows(), x.ncols(), |i, j| {
+            if j == self.p {
+                slope_in.map_or(0.0, |n| node_s(i, n))
+            } else {
+                x[(i, j)] - self.beta * xv[i] * self.v[j]
+            }
+        })
+    }
+}
+
 impl Pencil {
-    fn new(n: usize) -> Pencil {
+    fn new(problem: Problem, n: usize) -> Pencil {
         // Nodal values -> coefficients: a_k = 2/(N c_k) sum_j u_j cos(pi jk/N) / c_j,
         // c_0 = c_N = 2, else 1.
         let weight = |i: usize| if i == 0 || i == n { 2.0 } else { 1.0 };
@@ -205,9 +257,9 @@ impl Pencil {
         vanish_at(&mut c3, true);
         let mut c2 = integrate(&c3); // y'' = -int_s^1 y'''
         vanish_at(&mut c2, true);
-        let mut c1 = integrate(&c2); // y' = int_0^s y''
+        let mut c1 = integrate(&c2); // y' = int_0^s y'' (+ c, pinned)
         vanish_at(&mut c1, false);
-        let mut c0 = integrate(&c1); // y = int_0^s y'
+        let mut c0 = integrate(&c1); // y = int_0^s y' (+ c s, pinned)
         vanish_at(&mut c0, false);
         let mut j2 = evaluate(&c2, n);
         let mut j0 = evaluate(&c0, n);
@@ -217,9 +269,31 @@ impl Pencil {
             j2[(0, col)] = 0.0;
             j0[(n, col)] = 0.0;
         }
+        // y''(0) = int_0^1 t u(t) dt: the row of J2 at s = 0, before any weighting
+        // (a(0) = 1 for both loads anyway).
+        let constraint: Vec<f64> = (0..=n).map(|col| j2[(n, col)]).collect();
+        if problem.load != Load::Tip {
+            for i in 0..=n {
+                let tension = problem.tension(node_s(i, n));
+                for col in 0..=n {
+                    j2[(i, col)] *= tension;
+                }
+            }
+        }
+        let mut a0 = None;
+        if problem.base == Base::Pinned {
+            let basis = pinned_basis(&constraint, n);
+            j0 = basis.apply(&j0, Some(n));
+            j2 = basis.apply(&j2, None);
+            a0 = Some(basis.apply(
+                &Mat::from_fn(n + 1, n + 1, |i, j| if i == j { -1.0 } else { 0.0 }),
+                None,
+            ));
+        }
         let (j0_norm, j2_norm) = (j0.norm_l2(), j2.norm_l2());
         Pencil {
             n,
+            a0,
             j0,
             j2,
             j0_norm,
@@ -227,19 +301,42 @@ impl Pencil {
         }
     }
 
-    /// `A(sigma) = A0 + sigma A1 = -I - sigma J2`.
+    /// `A(sigma) = A0 + sigma A1`: `-I - sigma J2` (clamped), `-[H, 0] - sigma
+    /// [J2 H, 0]` (pinned).
     fn a(&self, sigma: f64) -> Mat<f64> {
         let m = self.n + 1;
-        Mat::from_fn(m, m, |i, j| {
-            let identity = if i == j { 1.0 } else { 0.0 };
-            -identity - sigma * self.j2[(i, j)]
-        })
+        match &self.a0 {
+            None => Mat::from_fn(m, m, |i, j| {
+                let identity = if i == j { 1.0 } else { 0.0 };
+                -identity - sigma * self.j2[(i, j)]
+            }),
+            Some(a0) => Mat::from_fn(m, m, |i, j| a0[(i, j)] - sigma * self.j2[(i, j)]),
+        }
     }
 
-    /// All `N` finite eigenvalues `eta = 1/mu` of `M = A^{-1} B`, unsorted (the
-    /// exact zero `mu` from the `s = 0` row is dropped as the smallest `|mu|`).
+    /// The real shift `tau` of the inverted problem `M = (A - tau B)^{-1} B`:
+    /// 0 for a clamped base (`A` is invertible: no eigenvalue of a clamped
+    /// filament is 0), `sigma^2/2 + PINNED_SHIFT` for a pinned one, which has
+    /// `eta = 0` for every sigma and real eigenvalues crossing 0 (see the module
+    /// documentation).
+    fn shift(&self, sigma: f64) -> f64 {
+        if self.a0.is_some() {
+            2.0 * max_real_part(sigma) + PINNED_SHIFT
+        } else {
+            0.0
+        }
+    }
+
+    /// All `N` finite eigenvalues `eta = tau + 1/mu` of `M = (A - tau B)^{-1} B`,
+    /// unsorted (the exact zero `mu` from the `s = 0` row is dropped as the
+    /// smallest `|mu|`); the rigid `eta = 0` among them for a pinned base.
     fn eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
-        let m = self.a(sigma).partial_piv_lu().solve(&self.j0);
+        let tau = self.shift(sigma);
+        let mut a = self.a(sigma);
+        if tau != 0.0 {
+            a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * self.j0[(i, j)]);
+        }
+        let m = a.partial_piv_lu().solve(&self.j0);
         let mut mu = m
             .eigenvalues()
             .map_err(|e| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e:?}", self.n)))?;
@@ -247,7 +344,11 @@ impl Pencil {
             .min_by(|&i, &j| mu[i].norm().total_cmp(&mu[j].norm()))
             .ok_or_else(|| Error::LinearAlgebra("cheb: empty spectrum".into()))?;
         mu.swap_remove(smallest);
-        let eta: Vec<C64> = mu.into_iter().map(|z| z.inv()).collect();
+        let eta: Vec<C64> = if tau == 0.0 {
+            mu.into_iter().map(|z| z.inv()).collect()
+        } else {
+            mu.into_iter().map(|z| z.inv() + tau).collect()
+        };
         if eta.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
             return Err(Error::LinearAlgebra(format!(
                 "cheb: singular A^-1 B at N = {}, sigma = {sigma}",
@@ -260,13 +361,25 @@ impl Pencil {
     /// `A x` for real `A` and complex `x`.
     fn a_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
         let j2x = Self::real_times(&self.j2, x, false);
-        x.iter().zip(j2x).map(|(x, y)| -x - sigma * y).collect()
+        match &self.a0 {
+            None => x.iter().zip(j2x).map(|(x, y)| -x - sigma * y).collect(),
+            Some(a0) => {
+                let a0x = Self::real_times(a0, x, false);
+                a0x.into_iter().zip(j2x).map(|(x, y)| x - sigma * y).collect()
+            }
+        }
     }
 
     /// `A^T x`.
     fn at_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
         let j2tx = Self::real_times(&self.j2, x, true);
-        x.iter().zip(j2tx).map(|(x, y)| -x - sigma * y).collect()
+        match &self.a0 {
+            None => x.iter().zip(j2tx).map(|(x, y)| -x - sigma * y).collect(),
+            Some(a0) => {
+                let a0tx = Self::real_times(a0, x, true);
+                a0tx.into_iter().zip(j2tx).map(|(x, y)| x - sigma * y).collect()
+            }
+        }
     }
 
     /// `M x` (or `M^T x`) for a real matrix `M` and a complex `x`: two real
@@ -286,10 +399,8 @@ impl Pencil {
     /// `Ok(Err(residual))` when it does not converge in `sweeps`.
     fn inverse_iteration(&self, sigma: f64, shift: C64, sweeps: usize) -> Result<std::result::Result<Triple, f64>> {
         let m = self.n + 1;
-        let k = Mat::<C64>::from_fn(m, m, |i, j| {
-            let identity = if i == j { 1.0 } else { 0.0 };
-            C64::new(-identity - sigma * self.j2[(i, j)], 0.0) - shift * self.j0[(i, j)]
-        });
+        let a = self.a(sigma);
+        let k = Mat::<C64>::from_fn(m, m, |i, j| C64::new(a[(i, j)], 0.0) - shift * self.j0[(i, j)]);
         let lu = k.partial_piv_lu();
         let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
         // Deterministic complex start vectors with components along every mode.
@@ -381,9 +492,6 @@ impl Chebyshev {
 
     /// The method for `problem` at degree `n`.
     pub fn for_problem(problem: Problem, n: usize) -> Result<Self> {
-        if !problem.is_paper() {
-            return Err(problem.unsupported("method cheb"));
-        }
         if !(MIN_N..=MAX_N).contains(&n) {
             return Err(Error::InvalidResolution {
                 method: "cheb",
@@ -398,8 +506,8 @@ impl Chebyshev {
         Ok(Chebyshev {
             problem,
             n,
-            fine: Pencil::new(n),
-            coarse: Pencil::new(Self::companion(n)),
+            fine: Pencil::new(problem, n),
+            coarse: Pencil::new(problem, Self::companion(n)),
         })
     }
 
@@ -567,7 +675,7 @@ mod tests {
 
     /// Raw discrete eigenvalue nearest `target` (no trust filter).
     fn raw_nearest(n: usize, sigma: f64, target: C64) -> C64 {
-        Pencil::new(n)
+        Pencil::new(Problem::PAPER, n)
             .eigenvalues(sigma)
             .unwrap()
             .into_iter()
@@ -636,7 +744,7 @@ mod tests {
         }
         assert!(rel(s.leading().unwrap(), C64::new(beam_eta(1), 0.0)) < 1e-13);
         // The raw spectrum too: no eigenvalue to the right of the first mode.
-        let raw = Pencil::new(150).eigenvalues(0.0).unwrap();
+        let raw = Pencil::new(Problem::PAPER, 150).eigenvalues(0.0).unwrap();
         assert!(raw.iter().all(|z| z.re <= beam_eta(1) * (1.0 - 1e-12)));
     }
 
@@ -745,5 +853,114 @@ mod tests {
             small.spectrum(crate::problem::SIGMA_MAX, 1),
             Err(Error::TooManyEigenvalues { .. })
         ));
+    }
+
+    /// Pinned-free beam at sigma = 0: `tan k = tanh k`, `eta = -k^4` (Newton from (j + 1/4) pi).
+    fn pinned_k(j: usize) -> f64 {
+        let mut k = (j as f64 + 0.25) * PI;
+        for _ in 0..60 {
+            let f = k.tan() - k.tanh();
+            let df = 1.0 / k.cos().powi(2) - 1.0 / k.cosh().powi(2);
+            k -= f / df;
+        }
+        k
+    }
+
+    #[test]
+    #[ignore]
+    fn dev_pinned() {
+        let p = Problem::new(Base::Pinned, Load::Tip);
+        for n in [12, 16, 20, 24, 32, 50, 100, 150, 200] {
+            let e = Pencil::new(p, n).eigenvalues(0.0).unwrap();
+            let s = sort_leading(e);
+            let errs: Vec<String> = (0..5)
+                .map(|j| {
+                    if j == 0 {
+                        format!("{:.1e}", s[0].norm())
+                    } else {
+                        let ex = -pinned_k(j).powi(4);
+                        format!("{:.1e}", (s[j].re - ex).abs() / ex.abs())
+                    }
+                })
+                .collect();
+            println!("N {n}: {}", errs.join(" "));
+        }
+        for sigma in [20.0, 37.7, 100.0, 150.0] {
+            let r = sort_leading(Pencil::new(p, 200).eigenvalues(sigma).unwrap());
+            println!("sigma {sigma}: {:?}", &r[..6]);
+            for n in [16, 24, 32, 50, 100, 150] {
+                let e = sort_leading(Pencil::new(p, n).eigenvalues(sigma).unwrap());
+                let errs: Vec<String> = (0..6)
+                    .map(|j| format!("{:.1e}", (e[j] - r[j]).norm() / r[j].norm().max(1.0)))
+                    .collect();
+                println!("  N {n}: {}", errs.join(" "));
+            }
+        }
+    }
+
+    #[test]
+    #[ignore]
+    fn dev_mu() {
+        for p in [Problem::PAPER, Problem::new(Base::Pinned, Load::Tip)] {
+            for n in [100, 150] {
+                let pen = Pencil::new(p, n);
+                let tau = pen.shift(0.0);
+                let mut a = pen.a(0.0);
+                a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * pen.j0[(i, j)]);
+                let m = a.partial_piv_lu().solve(&pen.j0);
+                let mut mu = m.eigenvalues().unwrap();
+                mu.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+                println!(
+                    "{p:?} N {n}: ||M|| {:.2e} smallest |mu| {:?}",
+                    m.norm_l2(),
+                    mu[..5].iter().map(|z| z.norm()).collect::<Vec<_>>()
+                );
+            }
+        }
+    }
+
+    /// Development measurement (not a test): the tables of the module documentation.
+    /// `cargo test --release --lib chebyshev::tests::measure_problems -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_problems() {
+        let lead = |p: Problem, n: usize, sigma: f64| -> Vec<C64> {
+            let bound = max_real_part(sigma);
+            let v: Vec<C64> = Pencil::new(p, n)
+                .eigenvalues(sigma)
+                .unwrap()
+                .into_iter()
+                .filter(|z| z.re <= bound + 1e-8 * bound.max(1.0))
+                .collect();
+            sort_leading(v)
+        };
+        for p in Problem::ALL {
+            for sigma in [0.0, 20.0, 37.7, 100.0] {
+                let r = lead(p, 300, sigma);
+                let mut line = format!("{} sigma {sigma}:", p.label());
+                for n in [12, 16, 20, 24, 32, 50, 100, 150, 200] {
+                    let e = lead(p, n, sigma);
+                    let worst = (0..6)
+                        .map(|j| (e[j] - r[j]).norm() / r[j].norm().max(1.0))
+                        .fold(0.0, f64::max);
+                    line += &format!(" {n}:{worst:.0e}");
+                }
+                println!("{line}");
+            }
+            let c = Chebyshev::for_problem(p, DEFAULT_N).unwrap();
+            let (mut fewest, mut at) = (usize::MAX, 0.0);
+            for k in 0..=400 {
+                let sigma = 0.5 * k as f64;
+                let t = c.trusted(sigma).unwrap().len();
+                if t < fewest {
+                    fewest = t;
+                    at = sigma;
+                }
+            }
+            println!(
+                "{}: N = 24 trusts at least {fewest} on [0, 200] (fewest at sigma = {at})",
+                p.label()
+            );
+        }
     }
 }
