@@ -65,7 +65,7 @@
 //! more, so the difference measures the finer value's rounding instead.
 
 use super::{validate_count, Convergence, Method, Tracked};
-use crate::problem::{finite, validate_sigma, Error, Problem, Result};
+use crate::problem::{finite, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::spectrum::Spectrum;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
@@ -128,10 +128,12 @@ pub fn cheb(n: usize) -> (Mat<f64>, Vec<f64>) {
 ///
 /// ```text
 /// row N:     y(0)    = 0   ->  e_N^T
-/// row N - 1: y'(0)   = 0   ->  D_s[N, :]
+/// row N - 1: y'(0)   = 0   ->  D_s[N, :]     (pinned base: y''(0) = 0 -> D2[N, :])
 /// row 0:     y''(1)  = 0   ->  D2[0, :]
 /// row 1:     y'''(1) = 0   ->  D3[0, :]
 /// ```
+///
+/// The distributed load weights the `sigma` rows by the tension, `A1 = -diag(1 - s_j) D2`.
 ///
 /// `B` is the identity with those four rows zeroed, so the pencil has four infinite
 /// eigenvalues and `N - 3` finite ones.
@@ -149,15 +151,19 @@ fn boundary_rows(n: usize) -> [usize; 4] {
 }
 
 impl Pencil {
-    fn new(n: usize) -> Pencil {
-        let (d, _) = cheb(n);
+    fn new(problem: Problem, n: usize) -> Pencil {
+        let (d, x) = cheb(n);
         let ds = Mat::from_fn(n + 1, n + 1, |i, j| 2.0 * d[(i, j)]);
         let d2 = &ds * &ds;
         let d3 = &d2 * &ds;
         let d4 = &d2 * &d2;
         let bc = boundary_rows(n);
         let mut a0 = Mat::from_fn(n + 1, n + 1, |i, j| -d4[(i, j)]);
-        let mut a1 = Mat::from_fn(n + 1, n + 1, |i, j| -d2[(i, j)]);
+        let tension: Vec<f64> = x.iter().map(|x| problem.tension(0.5 * (1.0 + x))).collect();
+        let mut a1 = match problem.load {
+            Load::Tip => Mat::from_fn(n + 1, n + 1, |i, j| -d2[(i, j)]),
+            Load::Distributed => Mat::from_fn(n + 1, n + 1, |i, j| -tension[i] * d2[(i, j)]),
+        };
         let mut b = Mat::from_fn(n + 1, n + 1, |i, j| if i == j { 1.0 } else { 0.0 });
         for j in 0..=n {
             for &r in &bc {
@@ -165,7 +171,10 @@ impl Pencil {
                 b[(r, j)] = 0.0;
             }
             a0[(n, j)] = if j == n { 1.0 } else { 0.0 };
-            a0[(n - 1, j)] = ds[(n, j)];
+            a0[(n - 1, j)] = match problem.base {
+                Base::Clamped => ds[(n, j)],
+                Base::Pinned => d2[(n, j)],
+            };
             a0[(0, j)] = d2[(0, j)];
             a0[(1, j)] = d3[(0, j)];
         }
@@ -253,9 +262,6 @@ impl Textbook {
 
     /// The method for `problem` at degree `n`.
     pub fn for_problem(problem: Problem, n: usize) -> Result<Self> {
-        if !problem.is_paper() {
-            return Err(problem.unsupported("method textbook"));
-        }
         if !(MIN_N..=MAX_N).contains(&n) {
             return Err(Error::InvalidResolution {
                 method: "textbook",
@@ -270,7 +276,7 @@ impl Textbook {
         Ok(Textbook {
             problem,
             n,
-            pencil: Pencil::new(n),
+            pencil: Pencil::new(problem, n),
         })
     }
 
