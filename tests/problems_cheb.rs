@@ -107,11 +107,11 @@ fn pinned_tip_determinant(eta: C64, sigma: f64) -> C64 {
             det = -det;
         }
         det *= m[col][col];
-        for row in col + 1..4 {
-            let f = m[row][col] / m[col][col];
-            for k in col..4 {
-                let v = m[col][k];
-                m[row][k] -= f * v;
+        let pivot_row = m[col].clone();
+        for row in m.iter_mut().skip(col + 1) {
+            let f = row[col] / pivot_row[col];
+            for (x, p) in row.iter_mut().zip(&pivot_row).skip(col) {
+                *x -= f * p;
             }
         }
     }

@@ -30,6 +30,70 @@
 //! constants (`T_k(+-1) = (+-1)^k`), and evaluation `T_k(x_j) = cos(pi jk/N)` with
 //! `jk` reduced mod `2N`. No differentiation matrix appears anywhere.
 //!
+//! # The four problems (issue 12)
+//!
+//! **Distributed load.** A uniform tangential follower density `q` (`sigma = q L^3/B`)
+//! pushing toward the base: the tangential balance `T' = q` with `T(1) = 0` gives the
+//! tension `T = -sigma (1 - s)`; the normal balance has the tension term
+//! `(T y')' = sigma y' - sigma (1 - s) y''` and the density's normal component
+//! `-sigma y'`, whose `y'` parts cancel: `eta y = -y'''' - sigma (1 - s) y''`. The
+//! basis is unchanged; only `A1 = -diag(a(s_j)) J2` with `a = Problem::tension`, so
+//! `A(sigma)` stays linear in `sigma` and `eta' = w^H A1 v / w^H B v` as before.
+//!
+//! **Pinned base**, `y(0) = y''(0) = 0`. `y'''` and `y''` are fixed by the free end as
+//! before; `y' = c + int_0^s y''` and `y = c s + int_0^s y'` with one free slope
+//! `c = y'(0)`, and `y''(0) = -int_0^1 y''' = int_0^1 t u(t) dt = r^T u = 0` is one
+//! linear constraint (`r` = the row of `J2` at `s = 0`). Rather than border the pencil
+//! with an extra row (two zero rows of `B`, one of them an `eta = infinity` that
+//! rounding leaves among the true `mu ~ 1e-16` at N >= 150, measured), `u = Q z` with
+//! `Q` the `N` columns `!= p` of the Householder reflector `H` that maps `r` to a
+//! multiple of `e_p` (an orthonormal basis of `r^T u = 0`, so nothing is amplified),
+//! and column `p` carries `c`:
+//!
+//! ```text
+//! A(sigma) = -[Q + sigma diag(a) J2 Q, 0],   B = [J0 Q, s],     unknowns (z, c)
+//! ```
+//!
+//! Same order `N + 1` as the clamped pencil, one zero row of `B` (`s = 0`) as before.
+//! `A`'s column `c` is zero (`L s = 0`): the rigid rotation `y = s`, `eta = 0`, is an
+//! exact eigenpair for every sigma, and `A` is singular. A pinned filament also has
+//! real eigenvalues crossing 0 (divergence; e.g. pinned/tip `eta = -2.31` at
+//! `sigma = 20`, `+221.6` at 37.7). So the inverted problem is shifted,
+//! `M = (A - tau B)^{-1} B`, `eta = tau + 1/mu`, with `tau = 2 b + 100`,
+//! `b = problem::max_real_part(sigma) = sigma^2/4` (the rigid mode is then *computed*,
+//! to `~ eps tau`, and listed; `Spectrum::rigid_mode` finds it). Why that `tau`: the
+//! absolute error of `eta_j` is `~ eps |eta_j - tau|^2 / d`, `d` the distance from
+//! `tau` to the spectrum (`||M|| ~ 1/d`); every eigenvalue has `Re eta <= b`, so
+//! `d >= tau - b`, and the worst case `(b + x)^2 / x` over `x = tau - b` is least at
+//! `x = b`. The constant 100 is of the order of the pinned-free beam's first
+//! `|eta| = 237.7` at sigma = 0 and balances the rigid mode's `eps tau` against the
+//! first mode's `eps (237.7 + tau)^2 / tau` (100 vs 10 and 1000 measured: rigid mode
+//! 6e-14 / 5e-15 / 1e-12 at sigma = 0, first mode 1e-16 .. 4e-15 relative).
+//! The slope column's scale (`s`, or 0.1 s, or 10 s) changed no error by more than
+//! rounding noise. A clamped base keeps `tau = 0`: no clamped eigenvalue is 0 (Beck's
+//! and Leipholz's columns have no divergence), and the paper's path is bit for bit
+//! the one before issue 12.
+//!
+//! Measured (`chebyshev::tests::measure_problems`, release build): worst difference
+//! of the six leading eigenvalues from N = 300, relative to `max(|eta|, 1)` (so the
+//! rigid mode and values near 0 count absolutely):
+//!
+//! | problem, sigma | N = 12 | 16 | 20 | 24 | 32 | 50 | 100 | 200 |
+//! |---|---|---|---|---|---|---|---|---|
+//! | clamped/tip, 0 / 20 / 37.7 / 100 | 2e-3 .. 3e-3 | 4e-7 .. 7e-7 | 1e-10 .. 2e-10 | 1e-13 .. 4e-13 | 1e-13 .. 3e-13 | 2e-13 .. 4e-13 | 2e-14 .. 3e-13 | 1e-13 .. 4e-13 |
+//! | pinned/tip, 0 / 20 / 37.7 | 5e-4 .. 6e-4 | 2e-8 | 8e-11 .. 9e-11 | 2e-14 .. 1e-12 | 1e-13 .. 3e-12 | 4e-14 .. 3e-12 | 2e-14 .. 2e-12 | 9e-14 .. 2e-12 |
+//! | pinned/tip, 100 | 7e-4 | 2e-8 | 1e-10 | 1e-11 | 9e-12 | 2e-11 | 6e-12 | 8e-12 |
+//! | clamped/distributed, 0 / 20 / 37.7 / 100 | 2e-3 | 2e-7 .. 4e-7 | 1e-10 .. 4e-10 | 2e-13 .. 1e-12 | 7e-14 .. 7e-13 | 7e-14 .. 9e-13 | 6e-14 .. 5e-13 | 8e-14 .. 4e-13 |
+//! | pinned/distributed, 0 / 20 / 37.7 | 2e-4 .. 5e-4 | 2e-8 .. 9e-8 | 8e-11 .. 1e-10 | 2e-14 .. 6e-13 | 1e-13 .. 7e-13 | 4e-14 .. 6e-13 | 3e-14 .. 2e-13 | 6e-14 .. 8e-13 |
+//! | pinned/distributed, 100 | 6e-4 | 3e-7 | 1e-10 | 1e-11 | 5e-12 | 6e-12 | 1e-11 | 1e-11 |
+//!
+//! Geometric convergence to N ~ 24 on every problem, then a flat floor. The pinned
+//! floor at sigma = 100 (~1e-11) is the rigid mode's absolute `eps tau`,
+//! `tau = 5100`: relative to the leading `|eta| ~ 2087` it is 5e-15, and the
+//! non-rigid values sit at the clamped floor. At [`DEFAULT_N`] every problem trusts
+//! at least 8 eigenvalues at every sigma in `[0, 200]` (step 0.5; fewest at
+//! sigma = 0), and `spectrum(37.7, 6)` costs 1.5e-4 .. 1.6e-4 s on all four.
+//!
 //! # Why this and not row replacement or elimination with `D^4`
 //!
 //! Both textbook variants carry `D^4` (entries ~ `N^8`) into the eigenproblem: the
@@ -855,70 +919,6 @@ mod tests {
         ));
     }
 
-    /// Pinned-free beam at sigma = 0: `tan k = tanh k`, `eta = -k^4` (Newton from (j + 1/4) pi).
-    fn pinned_k(j: usize) -> f64 {
-        let mut k = (j as f64 + 0.25) * PI;
-        for _ in 0..60 {
-            let f = k.tan() - k.tanh();
-            let df = 1.0 / k.cos().powi(2) - 1.0 / k.cosh().powi(2);
-            k -= f / df;
-        }
-        k
-    }
-
-    #[test]
-    #[ignore]
-    fn dev_pinned() {
-        let p = Problem::new(Base::Pinned, Load::Tip);
-        for n in [12, 16, 20, 24, 32, 50, 100, 150, 200] {
-            let e = Pencil::new(p, n).eigenvalues(0.0).unwrap();
-            let s = sort_leading(e);
-            let errs: Vec<String> = (0..5)
-                .map(|j| {
-                    if j == 0 {
-                        format!("{:.1e}", s[0].norm())
-                    } else {
-                        let ex = -pinned_k(j).powi(4);
-                        format!("{:.1e}", (s[j].re - ex).abs() / ex.abs())
-                    }
-                })
-                .collect();
-            println!("N {n}: {}", errs.join(" "));
-        }
-        for sigma in [20.0, 37.7, 100.0, 150.0] {
-            let r = sort_leading(Pencil::new(p, 200).eigenvalues(sigma).unwrap());
-            println!("sigma {sigma}: {:?}", &r[..6]);
-            for n in [16, 24, 32, 50, 100, 150] {
-                let e = sort_leading(Pencil::new(p, n).eigenvalues(sigma).unwrap());
-                let errs: Vec<String> = (0..6)
-                    .map(|j| format!("{:.1e}", (e[j] - r[j]).norm() / r[j].norm().max(1.0)))
-                    .collect();
-                println!("  N {n}: {}", errs.join(" "));
-            }
-        }
-    }
-
-    #[test]
-    #[ignore]
-    fn dev_mu() {
-        for p in [Problem::PAPER, Problem::new(Base::Pinned, Load::Tip)] {
-            for n in [100, 150] {
-                let pen = Pencil::new(p, n);
-                let tau = pen.shift(0.0);
-                let mut a = pen.a(0.0);
-                a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * pen.j0[(i, j)]);
-                let m = a.partial_piv_lu().solve(&pen.j0);
-                let mut mu = m.eigenvalues().unwrap();
-                mu.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
-                println!(
-                    "{p:?} N {n}: ||M|| {:.2e} smallest |mu| {:?}",
-                    m.norm_l2(),
-                    mu[..5].iter().map(|z| z.norm()).collect::<Vec<_>>()
-                );
-            }
-        }
-    }
-
     /// Development measurement (not a test): the tables of the module documentation.
     /// `cargo test --release --lib chebyshev::tests::measure_problems -- --ignored --nocapture`
     #[test]
@@ -961,6 +961,15 @@ mod tests {
                 "{}: N = 24 trusts at least {fewest} on [0, 200] (fewest at sigma = {at})",
                 p.label()
             );
+            let mut times: Vec<f64> = (0..51)
+                .map(|_| {
+                    let start = std::time::Instant::now();
+                    std::hint::black_box(c.spectrum(37.7, 6).unwrap());
+                    start.elapsed().as_secs_f64()
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            println!("{}: spectrum(37.7, 6) at N = 24, median {:.2e} s", p.label(), times[25]);
         }
     }
 }

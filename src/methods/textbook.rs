@@ -60,6 +60,19 @@
 //!   5.5e-5 s at N = 16, 1.0e-4 s at N = 22, 8.9e-3 s at N = 100, 5.0e-2 s at
 //!   N = 200; building the matrices adds 2e-5 s at N = 22.
 //!
+//! # The four problems (issue 12)
+//!
+//! As the reader would adapt the script: a pinned base replaces row `N - 1` by
+//! `y''(0) = 0` (`D2[N, :]`) instead of `y'(0) = 0`, and the distributed load weights
+//! the `sigma` rows by the tension, `A1 = -diag(1 - s_j) D2`. Nothing else changes and
+//! nothing is filtered. The QZ does not invert `A`, so the pinned base's singular
+//! `A` (the rigid rotation `y = s`, `eta = 0`) needs no shift: the rigid mode comes out
+//! at the pencil's rounding, `~ eps ||A||`. Measured against cheb at N = 40
+//! (`tests/problems_cheb.rs`), N = 22, sigma = 0, 20, 50, 100, leading four values:
+//! relative differences 1e-12 .. 4e-8 (the largest on the fourth value at sigma = 100,
+//! truncation), and the rigid mode and the values near 0 at ~1e-6 absolute, the
+//! assembled `D^4`'s `eps ||A||_F ~ 7e-8` times the pencil's non-normality.
+//!
 //! An error estimate by comparing resolutions must compare with a *coarser* `N`
 //! below the optimum (e.g. N - 4): a finer one past N ~ 22 is less accurate, not
 //! more, so the difference measures the finer value's rounding instead.
