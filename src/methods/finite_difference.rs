@@ -60,7 +60,7 @@
 
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::budget::TimeLimit;
-use crate::problem::{validate_sigma, Error, Problem, Result};
+use crate::problem::{validate_sigma, Base, Error, Problem, Result};
 use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
@@ -115,6 +115,14 @@ pub fn spectrum_seconds(n: usize, count: usize) -> f64 {
     let (per_nm2, per_m3) = SHIFT_INVERT_SECONDS;
     per_nm2 * n as f64 * m * m + per_m3 * m * m * m
 }
+
+/// Distance, in units of `eps ||A||_inf`, that every shift of a pinned base keeps from
+/// the rigid eigenvalue 0 ([`FiniteDifference::rigid_clearance`]): 8 moves the rounded
+/// diagonal by ~3 ulps (`||A||_inf / |A_jj| ~ 2.7` for fd2, 2.9 for fd4), so the
+/// shifted matrix is nonsingular in floating point, while staying below the gap to
+/// the nearest other eigenvalue (`k1⁴ = 237.7` at sigma = 0) up to N ~ 9000 (fd2:
+/// `8 eps 16 N⁴`) and over fd4's whole range (`8 eps 26.7 N⁴ = 213` at N = 8192).
+const RIGID_CLEARANCE: f64 = 8.0;
 
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
@@ -178,9 +186,6 @@ impl FiniteDifference {
             Order::Second => ("fd2", MIN_N_FD2, MAX_N_FD2),
             Order::Fourth => ("fd4", MIN_N_FD4, MAX_N_FD4),
         };
-        if !problem.is_paper() {
-            return Err(problem.unsupported(&format!("method {name}")));
-        }
         if n < lo || n > hi {
             return Err(Error::InvalidResolution {
                 method: name,
@@ -190,43 +195,12 @@ impl FiniteDifference {
                 ),
             });
         }
-        let (c6, c4, width, left_conds, left_ghosts, right_conds, right_ghosts) = match order {
-            Order::Second => (
-                0.0,
-                0.0,
-                2,
-                vec![vec![(1, 1.0), (-1, -1.0)]],
-                vec![-1],
-                vec![
-                    vec![(1, 1.0), (0, -2.0), (-1, 1.0)],
-                    vec![(2, 1.0), (1, -2.0), (-1, 2.0), (-2, -1.0)],
-                ],
-                vec![1, 2],
-            ),
-            Order::Fourth => {
-                let d1 = [-1.0, 9.0, -45.0, 0.0, 45.0, -9.0, 1.0];
-                let d2 = [2.0, -27.0, 270.0, -490.0, 270.0, -27.0, 2.0];
-                let d3 = [-7.0, 72.0, -338.0, 488.0, 0.0, -488.0, 338.0, -72.0, 7.0];
-                let centred = |w: &[f64]| -> Condition {
-                    let half = (w.len() / 2) as i64;
-                    w.iter().enumerate().map(|(i, &c)| (i as i64 - half, c)).collect()
-                };
-                (
-                    1.0 / 6.0,
-                    1.0 / 12.0,
-                    3,
-                    vec![centred(&d1), forward_difference(8, -3), forward_difference(8, -2)],
-                    vec![-1, -2, -3],
-                    vec![
-                        centred(&d2),
-                        centred(&d3),
-                        forward_difference(8, -4),
-                        forward_difference(8, -5),
-                    ],
-                    vec![1, 2, 3, 4],
-                )
-            }
+        let (c6, c4, width) = match order {
+            Order::Second => (0.0, 0.0, 2),
+            Order::Fourth => (1.0 / 6.0, 1.0 / 12.0, 3),
         };
+        let (left_conds, left_ghosts) = left_conditions(order, problem.base);
+        let (right_conds, right_ghosts) = right_conditions(order);
         // Left: offsets t >= 1 are y_t; right: offsets t <= 0 are y_{N+t}, k = -t.
         let left = eliminate_ghosts(&left_conds, &left_ghosts, |t| (t >= 1).then_some(t as usize))?;
         let right = eliminate_ghosts(&right_conds, &right_ghosts, |t| (t <= 0).then_some((-t) as usize))?;
@@ -261,6 +235,12 @@ impl FiniteDifference {
         })
     }
 
+    /// The coefficient `a(s_j)` of the sigma term in row `j` ([`Problem::tension`]; 1
+    /// for the tip load, so the paper's rows are the same numbers).
+    fn tension(&self, j: usize) -> f64 {
+        self.problem.tension(j as f64 / self.n as f64)
+    }
+
     /// `h⁴ D_4` and `h² D_2` stencils over offsets `-width ..= width`.
     fn stencils(&self) -> (Vec<f64>, Vec<f64>) {
         match self.order {
@@ -283,6 +263,7 @@ impl FiniteDifference {
         let mut row: Vec<(usize, f64, f64)> = Vec::new();
         for j in 1..=n as i64 {
             row.clear();
+            let tension = self.tension(j as usize);
             let mut add = |col: usize, a0: f64, a1: f64| {
                 if let Some(e) = row.iter_mut().find(|e| e.0 == col) {
                     e.1 += a0;
@@ -292,7 +273,7 @@ impl FiniteDifference {
                 }
             };
             for o in -w..=w {
-                let (a0, a1) = (-d4[(o + w) as usize] * h4, -d2[(o + w) as usize] * h2);
+                let (a0, a1) = (-d4[(o + w) as usize] * h4, -d2[(o + w) as usize] * h2 * tension);
                 let t = j + o;
                 if t >= 1 && t <= n as i64 {
                     add(t as usize, a0, a1);
@@ -369,7 +350,7 @@ impl FiniteDifference {
                 (s4[i - 2], s2[i - 1])
             };
             a0v.push(-d4 * h4);
-            a1v.push(-d2 * h2);
+            a1v.push(-d2 * h2 * self.tension(j));
         }
         (a0v, a1v)
     }
@@ -410,15 +391,40 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
     }
 
+    /// How far a shift must stay from the rigid mode's `eta = 0` (a pinned base):
+    /// [`RIGID_CLEARANCE`] `eps ||A||_inf`. A shift closer than the LU's backward error
+    /// `~eps ||A||` is no shift at all in the rounded diagonal, and the unshifted
+    /// matrix is singular up to rounding (fd2 at sigma = 0 is an integer matrix times
+    /// `N⁴` with `A s = 0` exactly, so a pivot can come out exactly 0).
+    fn rigid_clearance(&self, norm_a: f64) -> f64 {
+        RIGID_CLEARANCE * f64::EPSILON * norm_a
+    }
+
+    /// `z`, or on a pinned base, if `z` lies within [`Self::rigid_clearance`] of 0,
+    /// the point at that distance from 0 in the direction of `z` (`+clearance` for
+    /// `z = 0`): inverse iteration from there still converges to the eigenvalue
+    /// nearest `z`, and its factorisation is not singular.
+    fn clear_of_rigid_mode(&self, z: C64, norm_a: f64) -> C64 {
+        let clearance = self.rigid_clearance(norm_a);
+        if !self.problem.has_rigid_mode() || z.norm() >= clearance {
+            return z;
+        }
+        if z.norm() == 0.0 {
+            C64::new(clearance, 0.0)
+        } else {
+            z * (clearance / z.norm())
+        }
+    }
+
     /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
     /// Rayleigh quotient if convergence is slow): `v <- (A - gI)^{-1} v`,
     /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
     /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
     fn inverse_iteration(&self, sigma: f64, guess: C64) -> Result<Tracked> {
         let n = self.n;
-        let mut shift = guess;
-        let mut lu = self.complex_lu(sigma, shift)?;
         let norm_a = self.norm_inf(sigma);
+        let mut shift = self.clear_of_rigid_mode(guess, norm_a);
+        let mut lu = self.complex_lu(sigma, shift)?;
         let mut v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
         let mut u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
         let mut eta = guess;
@@ -463,7 +469,7 @@ impl FiniteDifference {
                 });
             }
             if iteration % REFACTOR_EVERY == 0 && refactors < 2 {
-                shift = eta;
+                shift = self.clear_of_rigid_mode(eta, norm_a);
                 lu = self.complex_lu(sigma, shift)?;
                 refactors += 1;
             }
@@ -493,6 +499,9 @@ impl FiniteDifference {
     fn shift_invert_eigenvalues(&self, sigma: f64, count: usize) -> Result<Vec<C64>> {
         let n = self.n;
         let mut shift = sigma * sigma / 4.0;
+        if self.problem.has_rigid_mode() {
+            shift = shift.max(self.rigid_clearance(self.norm_inf(sigma)));
+        }
         let mut lu = None;
         for _ in 0..3 {
             match self.real_lu(sigma, shift) {
@@ -624,6 +633,57 @@ fn leading_set_is_certified(values: &[C64], s: f64, sigma: f64, count: usize) ->
     }
     let t = 0.5 * (sigma + disc.sqrt());
     t * t + s + sigma * t < r * (1.0 - 1e-9)
+}
+
+/// A condition given by its weights over the offsets `-half ..= half`.
+fn centred(w: &[f64]) -> Condition {
+    let half = (w.len() / 2) as i64;
+    w.iter().enumerate().map(|(i, &c)| (i as i64 - half, c)).collect()
+}
+
+/// `180 h² y''` at a boundary point in sixth-order centred form.
+const CENTRED_D2_SIXTH: [f64; 7] = [2.0, -27.0, 270.0, -490.0, 270.0, -27.0, 2.0];
+
+/// The base's ghost conditions at `s = 0` and the ghosts they determine (module doc).
+fn left_conditions(order: Order, base: Base) -> (Vec<Condition>, Vec<i64>) {
+    match (order, base) {
+        // y_{-1} = y_1: y'(0) = 0.
+        (Order::Second, Base::Clamped) => (vec![vec![(1, 1.0), (-1, -1.0)]], vec![-1]),
+        // y_{-1} - 2 y_0 + y_1 = 0: y''(0) = 0 (y_0 = 0 drops out).
+        (Order::Second, Base::Pinned) => (vec![vec![(1, 1.0), (0, -2.0), (-1, 1.0)]], vec![-1]),
+        (Order::Fourth, base) => {
+            let condition = match base {
+                Base::Clamped => centred(&[-1.0, 9.0, -45.0, 0.0, 45.0, -9.0, 1.0]),
+                Base::Pinned => centred(&CENTRED_D2_SIXTH),
+            };
+            (
+                vec![condition, forward_difference(8, -3), forward_difference(8, -2)],
+                vec![-1, -2, -3],
+            )
+        }
+    }
+}
+
+/// The free end's ghost conditions at `s = 1` (`y''(1) = y'''(1) = 0`) and their ghosts.
+fn right_conditions(order: Order) -> (Vec<Condition>, Vec<i64>) {
+    match order {
+        Order::Second => (
+            vec![
+                vec![(1, 1.0), (0, -2.0), (-1, 1.0)],
+                vec![(2, 1.0), (1, -2.0), (-1, 2.0), (-2, -1.0)],
+            ],
+            vec![1, 2],
+        ),
+        Order::Fourth => (
+            vec![
+                centred(&CENTRED_D2_SIXTH),
+                centred(&[-7.0, 72.0, -338.0, 488.0, 0.0, -488.0, 338.0, -72.0, 7.0]),
+                forward_difference(8, -4),
+                forward_difference(8, -5),
+            ],
+            vec![1, 2, 3, 4],
+        ),
+    }
 }
 
 /// Solves the ghost conditions for the ghost values in terms of the unknowns.
