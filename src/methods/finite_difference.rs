@@ -61,7 +61,7 @@
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::budget::TimeLimit;
 use crate::problem::{validate_sigma, Base, Error, Problem, Result};
-use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum};
+use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum, RIGID_TOLERANCE};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
@@ -115,14 +115,6 @@ pub fn spectrum_seconds(n: usize, count: usize) -> f64 {
     let (per_nm2, per_m3) = SHIFT_INVERT_SECONDS;
     per_nm2 * n as f64 * m * m + per_m3 * m * m * m
 }
-
-/// Distance, in units of `eps ||A||_inf`, that every shift of a pinned base keeps from
-/// the rigid eigenvalue 0 ([`FiniteDifference::rigid_clearance`]): 8 moves the rounded
-/// diagonal by ~3 ulps (`||A||_inf / |A_jj| ~ 2.7` for fd2, 2.9 for fd4), so the
-/// shifted matrix is nonsingular in floating point, while staying below the gap to
-/// the nearest other eigenvalue (`k1⁴ = 237.7` at sigma = 0) up to N ~ 9000 (fd2:
-/// `8 eps 16 N⁴`) and over fd4's whole range (`8 eps 26.7 N⁴ = 213` at N = 8192).
-const RIGID_CLEARANCE: f64 = 8.0;
 
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
@@ -296,8 +288,8 @@ impl FiniteDifference {
 
     /// `||A(sigma)||_inf`, the scale of the LU's backward error.
     fn norm_inf(&self, sigma: f64) -> f64 {
-        let mut rows = vec![0.0f64; self.n];
-        for (r, _, a0, a1) in self.entries() {
+        let mut rows = vec![0.0f64; self.dim()];
+        for (r, _, a0, a1) in self.operator_entries() {
             rows[r] += (a0 + sigma * a1).abs();
         }
         rows.into_iter().fold(0.0, f64::max)
@@ -355,26 +347,104 @@ impl FiniteDifference {
         (a0v, a1v)
     }
 
+    /// Size of the matrix the eigensolvers see: `N`, or `N - 1` for a pinned base
+    /// (the rigid mode deflated, module doc).
+    fn dim(&self) -> usize {
+        if self.problem.has_rigid_mode() {
+            self.n - 1
+        } else {
+            self.n
+        }
+    }
+
+    /// Entries of the matrix the eigensolvers see: `A` itself, or on a pinned base
+    /// the deflated `B = A_ij - s_i A_Nj` (`i, j < N`, module doc), one per position.
+    fn operator_entries(&self) -> Vec<(usize, usize, f64, f64)> {
+        let entries = self.entries();
+        if !self.problem.has_rigid_mode() {
+            return entries;
+        }
+        let last = self.n - 1;
+        let last_row: Vec<(usize, f64, f64)> = entries
+            .iter()
+            .filter(|e| e.0 == last && e.1 < last)
+            .map(|&(_, c, a0, a1)| (c, a0, a1))
+            .collect();
+        let mut out: Vec<(usize, usize, f64, f64)> = entries.into_iter().filter(|e| e.0 < last && e.1 < last).collect();
+        for r in 0..last {
+            let s = (r + 1) as f64 / self.n as f64;
+            out.extend(last_row.iter().map(|&(c, a0, a1)| (r, c, -s * a0, -s * a1)));
+        }
+        out.sort_by_key(|e| (e.1, e.0));
+        let mut merged: Vec<(usize, usize, f64, f64)> = Vec::with_capacity(out.len());
+        for e in out {
+            match merged.last_mut() {
+                Some(m) if (m.0, m.1) == (e.0, e.1) => {
+                    m.2 += e.2;
+                    m.3 += e.3;
+                }
+                _ => merged.push(e),
+            }
+        }
+        merged
+    }
+
+    /// `(A_0 v, A_1 v)` for the matrix the eigensolvers see, by nested differences
+    /// ([`Self::apply`]); on a pinned base `B x = (A x~)_i - s_i (A x~)_N` with
+    /// `x~ = (x, 0)`, the grid function `y - y(1) s` of the eigenfunction `y`.
+    fn operator_apply(&self, v: &[C64]) -> (Vec<C64>, Vec<C64>) {
+        if !self.problem.has_rigid_mode() {
+            return self.apply(v);
+        }
+        let n = self.n;
+        let mut extended = v.to_vec();
+        extended.push(C64::new(0.0, 0.0));
+        let (mut a0v, mut a1v) = self.apply(&extended);
+        let (tip0, tip1) = (a0v[n - 1], a1v[n - 1]);
+        a0v.truncate(n - 1);
+        a1v.truncate(n - 1);
+        for (i, (b0, b1)) in a0v.iter_mut().zip(a1v.iter_mut()).enumerate() {
+            let s = (i + 1) as f64 / n as f64;
+            *b0 -= tip0 * s;
+            *b1 -= tip1 * s;
+        }
+        (a0v, a1v)
+    }
+
+    /// The rigid rotation's eigenvalue (a pinned base): the Rayleigh quotient
+    /// `r^T A r / r^T r` of the exact discrete eigenvector `r_j = j` (`A r = 0` in exact
+    /// arithmetic, module doc), with `eta' = r^T A_1 r / r^T r`; both are rounding.
+    fn rigid_eigenvalue(&self, sigma: f64) -> Tracked {
+        let r: Vec<C64> = (1..=self.n).map(|j| C64::new(j as f64, 0.0)).collect();
+        let (a0r, a1r) = self.apply(&r);
+        let rr = dot(&r, &r);
+        let ra1r = dot(&r, &a1r);
+        Tracked {
+            eta: (dot(&r, &a0r) + ra1r * sigma) / rr,
+            deta_dsigma: ra1r / rr,
+        }
+    }
+
     fn sparse<T: Copy + faer::traits::ComplexField>(
         &self,
         entries: &[(usize, usize, T)],
     ) -> Result<SparseColMat<usize, T>> {
         let triplets: Vec<Triplet<usize, usize, T>> = entries.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
-        SparseColMat::try_new_from_triplets(self.n, self.n, &triplets)
+        SparseColMat::try_new_from_triplets(self.dim(), self.dim(), &triplets)
             .map_err(|e| Error::LinearAlgebra(format!("{} sparse assembly: {e:?}", self.name())))
     }
 
     /// Complex sparse LU of `A(sigma) - shift I`.
     fn complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
         let entries: Vec<(usize, usize, C64)> = self
-            .entries()
+            .operator_entries()
             .into_iter()
             .map(|(r, c, a0, a1)| {
                 let a = C64::new(a0 + sigma * a1, 0.0);
                 (r, c, if r == c { a - shift } else { a })
             })
             .collect();
-        self.sparse(&with_diagonal(entries, self.n, -shift))?
+        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
             .sp_lu()
             .map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
     }
@@ -382,38 +452,13 @@ impl FiniteDifference {
     /// Real sparse LU of `A(sigma) - shift I`.
     fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
         let entries: Vec<(usize, usize, f64)> = self
-            .entries()
+            .operator_entries()
             .into_iter()
             .map(|(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
             .collect();
-        self.sparse(&with_diagonal(entries, self.n, -shift))?
+        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
             .sp_lu()
             .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
-    }
-
-    /// How far a shift must stay from the rigid mode's `eta = 0` (a pinned base):
-    /// [`RIGID_CLEARANCE`] `eps ||A||_inf`. A shift closer than the LU's backward error
-    /// `~eps ||A||` is no shift at all in the rounded diagonal, and the unshifted
-    /// matrix is singular up to rounding (fd2 at sigma = 0 is an integer matrix times
-    /// `N⁴` with `A s = 0` exactly, so a pivot can come out exactly 0).
-    fn rigid_clearance(&self, norm_a: f64) -> f64 {
-        RIGID_CLEARANCE * f64::EPSILON * norm_a
-    }
-
-    /// `z`, or on a pinned base, if `z` lies within [`Self::rigid_clearance`] of 0,
-    /// the point at that distance from 0 in the direction of `z` (`+clearance` for
-    /// `z = 0`): inverse iteration from there still converges to the eigenvalue
-    /// nearest `z`, and its factorisation is not singular.
-    fn clear_of_rigid_mode(&self, z: C64, norm_a: f64) -> C64 {
-        let clearance = self.rigid_clearance(norm_a);
-        if !self.problem.has_rigid_mode() || z.norm() >= clearance {
-            return z;
-        }
-        if z.norm() == 0.0 {
-            C64::new(clearance, 0.0)
-        } else {
-            z * (clearance / z.norm())
-        }
     }
 
     /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
@@ -421,10 +466,10 @@ impl FiniteDifference {
     /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
     /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
     fn inverse_iteration(&self, sigma: f64, guess: C64) -> Result<Tracked> {
-        let n = self.n;
-        let norm_a = self.norm_inf(sigma);
-        let mut shift = self.clear_of_rigid_mode(guess, norm_a);
+        let n = self.dim();
+        let mut shift = guess;
         let mut lu = self.complex_lu(sigma, shift)?;
+        let norm_a = self.norm_inf(sigma);
         let mut v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
         let mut u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
         let mut eta = guess;
@@ -434,7 +479,7 @@ impl FiniteDifference {
         for iteration in 1..=MAX_INVERSE_ITERATIONS {
             solve(&lu, &mut v, false)?;
             solve(&lu, &mut u, true)?;
-            let (a0v, a1v) = self.apply(&v);
+            let (a0v, a1v) = self.operator_apply(&v);
             let uv = dot(&u, &v);
             let ua1v = dot(&u, &a1v);
             let next = (dot(&u, &a0v) + ua1v * sigma) / uv;
@@ -469,14 +514,18 @@ impl FiniteDifference {
                 });
             }
             if iteration % REFACTOR_EVERY == 0 && refactors < 2 {
-                shift = self.clear_of_rigid_mode(eta, norm_a);
+                shift = eta;
                 lu = self.complex_lu(sigma, shift)?;
                 refactors += 1;
             }
             previous_step = step;
         }
         Err(Error::NoConvergence {
-            what: format!("{} two-sided inverse iteration (N = {n}, sigma = {sigma})", self.name()),
+            what: format!(
+                "{} two-sided inverse iteration (N = {}, sigma = {sigma})",
+                self.name(),
+                self.n
+            ),
             iterations: MAX_INVERSE_ITERATIONS,
             residual: step / eta.norm().max(1.0),
             start: format!("guess {guess}, last shift {shift}"),
@@ -485,23 +534,29 @@ impl FiniteDifference {
 
     /// All eigenvalues by a dense eigensolver (small N only).
     fn dense_eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
-        let mut a = Mat::<f64>::zeros(self.n, self.n);
-        for (r, c, a0, a1) in self.entries() {
+        let mut a = Mat::<f64>::zeros(self.dim(), self.dim());
+        for (r, c, a0, a1) in self.operator_entries() {
             a[(r, c)] = a0 + sigma * a1;
         }
-        a.eigenvalues()
-            .map_err(|e| Error::LinearAlgebra(format!("{} dense eigenvalues: {e:?}", self.name())))
+        let mut values = a
+            .eigenvalues()
+            .map_err(|e| Error::LinearAlgebra(format!("{} dense eigenvalues: {e:?}", self.name())))?;
+        values.extend(self.rigid_value(sigma));
+        Ok(values)
+    }
+
+    /// The rigid mode's eigenvalue where the base is pinned (the eigensolvers see
+    /// the deflated matrix, which lacks it).
+    fn rigid_value(&self, sigma: f64) -> Option<C64> {
+        self.problem.has_rigid_mode().then(|| self.rigid_eigenvalue(sigma).eta)
     }
 
     /// At least the `count` leading eigenvalues by shift-invert Krylov–Schur around
     /// `s = sigma²/4` (the largest real part any eigenvalue can have), enlarging the
     /// computed set until [`leading_set_is_certified`] holds.
     fn shift_invert_eigenvalues(&self, sigma: f64, count: usize) -> Result<Vec<C64>> {
-        let n = self.n;
+        let n = self.dim();
         let mut shift = sigma * sigma / 4.0;
-        if self.problem.has_rigid_mode() {
-            shift = shift.max(self.rigid_clearance(self.norm_inf(sigma)));
-        }
         let mut lu = None;
         for _ in 0..3 {
             match self.real_lu(sigma, shift) {
@@ -555,13 +610,16 @@ impl FiniteDifference {
                 .map(|&mu| C64::new(shift, 0.0) + mu.inv())
                 .collect();
             if got + 1 >= m && leading_set_is_certified(&values, shift, sigma, count) {
+                let mut values = values;
+                values.extend(self.rigid_value(sigma));
                 return Ok(values);
             }
             if m >= cap {
                 return Err(Error::NoConvergence {
                     what: format!(
-                        "{} shift-invert Krylov-Schur: leading {count} eigenvalues not certified (N = {n}, sigma = {sigma})",
-                        self.name()
+                        "{} shift-invert Krylov-Schur: leading {count} eigenvalues not certified (N = {}, sigma = {sigma})",
+                        self.name(),
+                        self.n
                     ),
                     iterations: m,
                     residual: f64::NAN,
@@ -594,11 +652,17 @@ impl FiniteDifference {
                 .map(|w| (w - z).norm())
                 .fold(f64::INFINITY, f64::min)
         };
+        let rigid = self.rigid_value(sigma);
         let refined: Vec<C64> = upper
             .iter()
-            .map(|&z| match self.inverse_iteration(sigma, z) {
-                Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
-                _ => z,
+            .map(|&z| {
+                if Some(z) == rigid {
+                    return z;
+                }
+                match self.inverse_iteration(sigma, z) {
+                    Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
+                    _ => z,
+                }
             })
             .collect();
         close_under_conjugation(&refined)
@@ -881,7 +945,19 @@ impl Method for FiniteDifference {
                 reason: "must be a finite complex number".into(),
             });
         }
-        self.inverse_iteration(sigma, guess)
+        if !self.problem.has_rigid_mode() {
+            return self.inverse_iteration(sigma, guess);
+        }
+        // The deflated matrix's eigenvalue nearest the guess, or the rigid mode's if
+        // that lies nearer (or the iteration fails from a guess at the rigid mode).
+        let rigid = self.rigid_eigenvalue(sigma);
+        let at_rigid = (guess - rigid.eta).norm() <= RIGID_TOLERANCE * guess.norm().max(1.0);
+        match self.inverse_iteration(sigma, guess) {
+            Ok(t) if (t.eta - guess).norm() < (rigid.eta - guess).norm() => Ok(t),
+            Ok(_) => Ok(rigid),
+            Err(_) if at_rigid => Ok(rigid),
+            Err(e) => Err(e),
+        }
     }
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
         Ok(Box::new(
@@ -1059,23 +1135,79 @@ mod tests {
         }
     }
 
+    /// The deflated matrix `B` of a pinned base has the spectrum of the full `A` without
+    /// its eigenvalue 0: the dense eigenvalues of `A` (assembled directly) match those
+    /// of `B` plus the rigid value, and shift-invert agrees with the dense path. Not
+    /// near a real crossing: at sigma = 20 (pinned/tip, an eigenvalue at -2.31 about to
+    /// cross 0) the dense eigenvalues of `A` itself put the rigid one at -2e-5, the
+    /// near-defective pair's rounding that the deflation removes.
+    #[test]
+    fn the_deflated_pinned_operator_keeps_every_eigenvalue_but_the_rigid_one() {
+        for load in [crate::problem::Load::Tip, crate::problem::Load::Distributed] {
+            let problem = Problem::new(Base::Pinned, load);
+            for order in [Order::Second, Order::Fourth] {
+                let fd = FiniteDifference::for_problem(problem, order, 120).unwrap();
+                for sigma in [0.0, 50.0, 100.0] {
+                    let mut a = Mat::<f64>::zeros(fd.n, fd.n);
+                    for (r, c, a0, a1) in fd.entries() {
+                        a[(r, c)] = a0 + sigma * a1;
+                    }
+                    let full = sort_leading(a.eigenvalues().unwrap());
+                    let deflated = sort_leading(fd.dense_eigenvalues(sigma).unwrap());
+                    // The leading 12 (resolved) values; eps ||A|| ~ 1e-6 here.
+                    for k in 0..12 {
+                        assert!(
+                            (full[k] - deflated[k]).norm() <= 1e-5 * full[k].norm().max(1.0),
+                            "{} {order:?} sigma {sigma} #{k}: A {} vs B {}",
+                            problem.label(),
+                            full[k],
+                            deflated[k]
+                        );
+                    }
+                    let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
+                    let sparse = fd.polished(sigma, fd.shift_invert_eigenvalues(sigma, 6).unwrap(), 6);
+                    for k in 0..6 {
+                        assert!(
+                            (dense[k] - sparse[k]).norm() <= 1e-10 * dense[k].norm().max(1.0),
+                            "{} {order:?} sigma {sigma} #{k}: dense {} shift-invert {}",
+                            problem.label(),
+                            dense[k],
+                            sparse[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
     /// The certificate in [`leading_set_is_certified`] needs every discrete
     /// eigenvalue inside `D(-t², REGION_SAFETY sigma t)` for some `t >= 0`
     /// (`D(-t², sigma t)` for the continuous L), resolved or not.
     #[test]
     fn every_discrete_eigenvalue_obeys_the_energy_bound() {
-        for order in [Order::Second, Order::Fourth] {
+        for (problem, order) in Problem::ALL
+            .into_iter()
+            .flat_map(|p| [(p, Order::Second), (p, Order::Fourth)])
+        {
             for n in [12, 25, 48, 100] {
-                let fd = FiniteDifference::new(order, n).unwrap();
+                let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
                 for sigma in [0.0, 20.05, 37.7, 174.6, 1000.0, 1.0e4] {
                     let sig = REGION_SAFETY * sigma;
-                    for z in fd.dense_eigenvalues(sigma).unwrap() {
+                    // The rigid value is 0 (inside every disc) up to its rounding.
+                    let rigid = fd.rigid_value(sigma);
+                    for z in fd
+                        .dense_eigenvalues(sigma)
+                        .unwrap()
+                        .into_iter()
+                        .filter(|&z| Some(z) != rigid)
+                    {
                         // |z + τ|² <= sig² τ for some τ = t² >= 0: a quadratic in τ.
                         let tau = (0.5 * sig * sig - z.re).max(0.0);
                         let g = (z.re + tau).powi(2) + z.im * z.im - sig * sig * tau;
                         assert!(
                             g <= 1e-9 * z.norm_sqr(),
-                            "{order:?} N {n} sigma {sigma}: {z} lies outside the discs"
+                            "{} {order:?} N {n} sigma {sigma}: {z} lies outside the discs",
+                            problem.label()
                         );
                     }
                 }
@@ -1141,14 +1273,18 @@ mod tests {
     /// `cargo test --release --lib finite_difference::tests::measure -- --ignored --nocapture`
     #[test]
     fn nested_differences_apply_the_assembled_matrix() {
-        for (order, n) in [(Order::Second, 20), (Order::Fourth, 30)] {
-            let fd = FiniteDifference::new(order, n).unwrap();
+        for (problem, order, n) in Problem::ALL
+            .into_iter()
+            .flat_map(|p| [(p, Order::Second, 20), (p, Order::Fourth, 30)])
+        {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let n = fd.dim();
             let v = seed_vector(n, 7);
-            let (a0v, a1v) = fd.apply(&v);
+            let (a0v, a1v) = fd.operator_apply(&v);
             let mut m0 = vec![C64::new(0.0, 0.0); n];
             let mut m1 = vec![C64::new(0.0, 0.0); n];
             let mut scale = vec![0.0f64; n];
-            for (r, c, a0, a1) in fd.entries() {
+            for (r, c, a0, a1) in fd.operator_entries() {
                 m0[r] += v[c] * a0;
                 m1[r] += v[c] * a1;
                 scale[r] += a0.abs() * v[c].norm();
@@ -1156,16 +1292,71 @@ mod tests {
             for r in 0..n {
                 assert!(
                     (a0v[r] - m0[r]).norm() <= 1e-13 * scale[r],
-                    "{order:?} row {r}: {} vs {}",
+                    "{} {order:?} row {r}: {} vs {}",
+                    problem.label(),
                     a0v[r],
                     m0[r]
                 );
                 assert!(
                     (a1v[r] - m1[r]).norm() <= 1e-13 * scale[r],
-                    "{order:?} row {r}: {} vs {}",
+                    "{} {order:?} row {r}: {} vs {}",
+                    problem.label(),
                     a1v[r],
                     m1[r]
                 );
+            }
+        }
+    }
+
+    /// Development measurement (not a check): observed orders `log2(|eta_N - eta_2N| /
+    /// |eta_2N - eta_4N|)` of the three leading eigenvalues (the rigid mode left out)
+    /// on every problem, the table in the module doc.
+    /// `cargo test --release --lib finite_difference::tests::measure_orders -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_orders_on_every_problem() {
+        let ns = [50, 100, 200, 400, 800, 1600, 3200];
+        for problem in Problem::ALL {
+            for order in [Order::Second, Order::Fourth] {
+                for sigma in [0.0, 20.0, 37.7, 100.0] {
+                    let seeds = FiniteDifference::for_problem(problem, order, 800)
+                        .unwrap()
+                        .spectrum(sigma, 8)
+                        .unwrap();
+                    let rigid = seeds.rigid_mode();
+                    let targets: Vec<C64> = seeds
+                        .eigenvalues
+                        .iter()
+                        .enumerate()
+                        .filter(|&(k, z)| Some(k) != rigid && z.im >= 0.0)
+                        .map(|(_, z)| *z)
+                        .take(3)
+                        .collect();
+                    for target in targets {
+                        let etas: Vec<C64> = ns
+                            .iter()
+                            .map(|&n| {
+                                FiniteDifference::for_problem(problem, order, n)
+                                    .unwrap()
+                                    .eigenvalue_near(sigma, target)
+                                    .map(|t| t.eta)
+                                    .unwrap_or(C64::new(f64::NAN, f64::NAN))
+                            })
+                            .collect();
+                        let orders: Vec<String> = etas
+                            .windows(3)
+                            .map(|e| format!("{:5.2}", observed_order((e[0] - e[1]).norm(), (e[1] - e[2]).norm())))
+                            .collect();
+                        println!(
+                            "{} {:?} sigma {sigma:6} eta {:.6} rel.diff(1600,3200) {:.1e} orders {}",
+                            problem.label(),
+                            order,
+                            etas[6],
+                            (etas[5] - etas[6]).norm() / etas[6].norm(),
+                            orders.join(" ")
+                        );
+                    }
+                }
             }
         }
     }
