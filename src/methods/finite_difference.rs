@@ -1,10 +1,22 @@
 //! Centred finite differences of order 2 (`fd2`, the paper's choice) and 4 (`fd4`)
-//! for `L y = -y'''' - sigma y'' = eta y`, `y(0) = y'(0) = y''(1) = y'''(1) = 0`.
+//! for `L y = -y'''' - sigma a(s) y'' = eta y` on the four problems ([`Problem`]):
+//! a clamped (`y(0) = y'(0) = 0`, the paper's) or pinned (`y(0) = y''(0) = 0`) base,
+//! a free tip `y''(1) = y'''(1) = 0`, and a tip (`a = 1`, the paper's) or uniformly
+//! distributed (`a = 1 - s`) follower load.
+//!
+//! The distributed load, from the force balance: a follower density `-f t` per unit
+//! length (`t = (1, y')` the tangent, pushing toward the base) has tangential part
+//! `-f` and normal part `-f y'`. With the tension `T` (`T(1) = 0`, the tip is free),
+//! tangential balance `T' = f` gives `T = -f (1 - s)`; linearised normal balance,
+//! `zeta y_t = -B y'''' + (T y')' - f y' = -B y'''' - f (1 - s) y'' + f y' - f y'`:
+//! the `y'` terms cancel, and with `sigma = f L³/B` this is `a(s) = 1 - s`.
 //!
 //! # Grid and unknowns
-//! `s_j = j h`, `h = 1/N`; `y_0 = 0` is imposed, the unknowns are `y_1 .. y_N`, so
-//! the matrix `A(sigma) = A_0 + sigma A_1` is `N x N`, real and banded, with
-//! `A_0 = -D_4` and `A_1 = -D_2` (boundary conditions folded in).
+//! `s_j = j h`, `h = 1/N`; `y_0 = 0` is imposed (both bases), the unknowns are
+//! `y_1 .. y_N`, so the matrix `A(sigma) = A_0 + sigma A_1` is `N x N`, real and
+//! banded, with `A_0 = -D_4` and `A_1 = -diag(a(s_j)) D_2` (boundary conditions folded
+//! in): the coefficient is taken at each grid point, and `A` stays linear in sigma,
+//! so `eta' = w^H A_1 v / w^H v` holds on every problem.
 //!
 //! # Interior stencils
 //! With the central second difference `δ² y_j = y_{j+1} - 2 y_j + y_{j-1}`:
@@ -26,6 +38,15 @@
 //!   `-7y_{N-4} + 72y_{N-3} - 338y_{N-2} + 488y_{N-1} - 488y_{N+1} + 338y_{N+2} - 72y_{N+3} + 7y_{N+4} = 0`
 //!   (`240 h³ y'''(1) = 0`), closed by extrapolation `Δ⁸ y = 0` on the outermost
 //!   windows (`y_{-3..5}`, `y_{-2..6}`; `y_{N-4..N+4}`, `y_{N-5..N+3}`).
+//! - A pinned base replaces `y'(0) = 0` by `y''(0) = 0`, again centred at `s = 0`
+//!   with `y_0 = 0`: fd2 `y_{-1} - 2y_0 + y_1 = 0`, i.e. `y_{-1} = -y_1`; fd4
+//!   `2y_{-3} - 27y_{-2} + 270y_{-1} - 490y_0 + 270y_1 - 27y_2 + 2y_3 = 0`
+//!   (`180 h² y''(0) = 0`, the free end's sixth-order form) with the same two `Δ⁸`
+//!   windows as the clamped base. Both reproduce linear functions (a line satisfies
+//!   `y''(0) = 0` and `Δ⁸ = 0`), as do the free end's rows, so `A r = 0` exactly for
+//!   `r_j = j`: the rigid rotation `y = s` is an eigenvector of the discrete operator.
+//!   The measured orders below show that neither the pinned base nor the variable
+//!   coefficient costs an order.
 //!
 //!   Why these: with fourth-order conditions and `Δ⁶`/`Δ⁷` extrapolation the observed
 //!   order on the Hopf eigenvalue falls to 3 (the free end is the sensitive one: its
@@ -34,6 +55,25 @@
 //!   an error constant within 5% of the interior stencils' own (`~ 43/N⁴` relative at
 //!   `sigma0`) and no spurious modes (dense spectra checked for `N = 12 .. 200`,
 //!   `0 <= sigma <= 1e4`).
+//!
+//! # The pinned base's rigid mode, deflated
+//! `r` is known exactly and for every sigma, so the eigensolvers work on the quotient
+//! by it: in the basis `e_1 .. e_{N-1}, r` (`r_N = 1` after scaling, `r_j = s_j`) the
+//! matrix is block triangular, and its block on `e_1 .. e_{N-1}` is
+//! `B_ij = A_ij - s_i A_Nj` (`i, j < N`), `N - 1` square, still `B_0 + sigma B_1`,
+//! banded plus the few columns where row `N` of `A` is non-zero. `B` has every
+//! eigenvalue of `A` but the rigid one; its eigenvector `x` is the grid function
+//! `y - y(1) s` of `A`'s, so `B x` is evaluated by nested differences of `(x, 0)`
+//! (`B x = (A x~)_i - s_i (A x~)_N`). Without this, near a real crossing (an
+//! eigenvalue of `A` passing close to 0: pinned/tip, sigma = 20, eta = -2.31) the
+//! pair is nearly defective, and the LU's rounding `~ eps ||A||` mixed it: fd4 at
+//! N = 1600 listed a false pair `2.5e-3 +- 1e-6 i` for the rigid mode and -2.3128 for
+//! -2.30977 (deflated: 2.5e-11 and -2.3097651, converging at order 4). The rigid
+//! eigenvalue itself is listed as the Rayleigh quotient `r^T A r / r^T r` (with
+//! `r_j = j`, exact integers): exactly 0 for fd2 (its ghost `y_{-1} = -y_1` is
+//! exact), ~1.5e-14 N for fd4 (the rounding of the ghost coefficients), so [`Spectrum::rigid_mode`] finds it at every sigma; no
+//! shift of the eigensolvers ever lands on it, since `B` does not have it.
+//! `eigenvalue_near` returns the nearer of `B`'s eigenvalue and the rigid one.
 //!
 //! # Roundoff, and why eigenvalues are evaluated by nested differences
 //! The entries of `A` are `~N⁴`, and a factorisation of the Toeplitz-like interior
@@ -50,6 +90,7 @@
 //! `N ~ 1500` (fd4) and ~1e-7 at `N ~ 10⁴` (fd2).
 //!
 //! # Eigensolvers
+//! On a pinned base `B` stands for `A` throughout.
 //! - `N <= 150`: dense eigenvalues of `A` (faer), then each reported eigenvalue is
 //!   polished by two-sided inverse iteration;
 //! - larger `N`: Krylov–Schur ([`partial_eigen`]) on `(A - s I)^{-1}` with a real
@@ -57,6 +98,29 @@
 //!
 //! The leading (largest real part) set is certified by an energy estimate, see
 //! [`leading_set_is_certified`].
+//!
+//! # Measured orders on the four problems
+//! `log2(|eta_N - eta_2N| / |eta_2N - eta_4N|)` of the three leading (non-rigid)
+//! eigenvalues at sigma = 0, 20, 37.7 and 100 (range over those 12 values; the
+//! development test `measure_orders_on_every_problem` prints them):
+//!
+//! | problem | scheme | N = 50, 100, 200 | 100 .. 400 | 200 .. 800 | 400 .. 1600 | 800 .. 3200 |
+//! |---|---|---|---|---|---|---|
+//! | clamped/tip | fd2 | 1.77-2.48 | 1.95-2.08 | 1.99-2.02 | 2.00 | 2.00 |
+//! | pinned/tip | fd2 | 1.99-2.01 | 2.00 | 2.00 | 2.00 | 2.00 |
+//! | clamped/distributed | fd2 | 1.99-2.02 | 2.00 | 2.00 | 2.00 | 2.00 |
+//! | pinned/distributed | fd2 | 1.99-2.00 | 2.00 | 2.00 | 2.00 | 2.00 |
+//! | clamped/tip | fd4 | 3.84-3.98 | 3.92-3.99 | 3.95-3.99 | floor | floor |
+//! | pinned/tip | fd4 | 3.91-3.96 | 3.97-3.99 | 3.99-4.00 | 3.83-4.30 | floor |
+//! | clamped/distributed | fd4 | 3.95-5.11 | 3.97-4.81 | 3.95-4.35 | floor | floor |
+//! | pinned/distributed | fd4 | -1.53-3.95 | 3.70-3.98 | 3.94-3.99 | 3.85-4.33 | floor |
+//!
+//! "floor": fd4's differences reach its rounding (~1e-11 .. 1e-9 relative between
+//! N = 1600 and 3200) and the ratio scatters. The outliers are pre-asymptotic: 5.11
+//! .. 4.35 is clamped/distributed at sigma = 37.7 on eta = -76.97, next to Leipholz's
+//! exceptional point (sigma ~ 40.05), -1.53 pinned/distributed at sigma = 100 on
+//! eta = 950.9 at N = 50. No problem loses an order at the boundary, so the closures
+//! are kept as above.
 
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::budget::TimeLimit;
