@@ -210,3 +210,52 @@ fn fd4_error_estimates_cover_the_difference_to_fd4_at_four_times_n() {
         }
     }
 }
+
+/// The pinned base's first real crossing (pinned/tip: an eigenvalue near -2.31 at
+/// sigma = 20 reaches 0 before sigma = 37.7) found on the deflated matrix by the
+/// secant method in sigma, and cross-checked by its own `eta'`: Newton's step
+/// `-eta / eta'` from either side of the root lands on it. fd4 at N = 400 and 800
+/// agree to fd4's truncation (order 4: 1/16 of the N = 200-400 difference, within 2x).
+#[test]
+fn the_pinned_real_crossing_is_a_simple_zero_of_the_deflated_eigenvalue() {
+    let problem = Problem::new(Base::Pinned, Load::Tip);
+    let crossing = |n: usize| {
+        let method = fd(problem, Order::Fourth, n);
+        let mut guess = C64::new(-2.31, 0.0);
+        let (mut s0, mut s1) = (20.0, 20.5);
+        let mut e0 = method.elastic_eigenvalue_near(s0, guess).unwrap().eta.re;
+        for _ in 0..50 {
+            let t = method.elastic_eigenvalue_near(s1, guess).unwrap();
+            guess = t.eta;
+            let step = -t.eta.re * (s1 - s0) / (t.eta.re - e0);
+            (s0, e0, s1) = (s1, t.eta.re, s1 + step);
+            if step.abs() <= 1e-13 * s1 {
+                break;
+            }
+        }
+        let at = method.elastic_eigenvalue_near(s1, C64::new(0.0, 0.0)).unwrap();
+        let below = method.elastic_eigenvalue_near(s1 - 0.01, at.eta).unwrap();
+        let newton = s1 - 0.01 - below.eta.re / below.deta_dsigma.re;
+        assert!(
+            (newton - s1).abs() <= 1e-3,
+            "N {n}: Newton from below lands at {newton}, secant root {s1}"
+        );
+        assert!(at.eta.norm() <= 1e-9 && at.deta_dsigma.re > 0.0, "N {n}: {at:?}");
+        s1
+    };
+    let (c200, c400, c800) = (crossing(200), crossing(400), crossing(800));
+    eprintln!("pinned/tip real crossing, fd4: N = 200 {c200}, 400 {c400}, 800 {c800}");
+    assert!((20.0..37.7).contains(&c800), "crossing at {c800}");
+    // `spectrum` there lists both: the rigid value and the crossing one near 0, each
+    // polished on its own (the shift-invert value alone is off by ~eps ||B|| ~ 1e-3).
+    let s = fd(problem, Order::Fourth, 800).spectrum(c800, 4).unwrap();
+    let rigid = s.rigid_mode().unwrap();
+    let near: Vec<C64> = (0..4).filter(|&k| k != rigid).map(|k| s.eigenvalues[k]).collect();
+    assert!(
+        near.iter().any(|z| z.norm() <= 1e-7),
+        "at the crossing {c800}: {:?}",
+        s.eigenvalues
+    );
+    let (d1, d2) = ((c200 - c400).abs(), (c400 - c800).abs());
+    assert!(d2 <= 2.0 * d1 / 16.0 && d2 >= d1 / 32.0, "differences {d1:e}, {d2:e}");
+}

@@ -350,6 +350,16 @@ impl FiniteDifference {
         out
     }
 
+    /// The eigenvalue nearest `guess` other than a pinned base's rigid mode (on a
+    /// clamped base, [`Method::eigenvalue_near`]): inverse iteration on the deflated
+    /// matrix (module doc), which stays simple and well conditioned through a real
+    /// crossing, where the full matrix's pair at 0 is nearly defective. A real
+    /// crossing is a zero of its `eta(sigma)`, with `eta'` from `w^H B_1 v / w^H v`.
+    pub fn elastic_eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
+        validate_sigma(sigma)?;
+        self.inverse_iteration(sigma, guess)
+    }
+
     /// `||A(sigma)||_inf`, the scale of the LU's backward error.
     fn norm_inf(&self, sigma: f64) -> f64 {
         let mut rows = vec![0.0f64; self.dim()];
@@ -698,9 +708,13 @@ impl FiniteDifference {
     /// by inverse iteration. A polish that fails or jumps to another eigenvalue
     /// keeps the solver's value.
     fn polished(&self, sigma: f64, values: Vec<C64>, count: usize) -> Vec<C64> {
-        let all = sort_leading(values);
+        // A pinned base's rigid value is exact as listed, and the deflated matrix
+        // the polish works on does not have it: it neither merges with nor repels
+        // an eigenvalue passing close to 0 (a real crossing).
+        let rigid = self.rigid_value(sigma);
+        let all: Vec<C64> = sort_leading(values);
         let mut upper: Vec<C64> = Vec::new();
-        for &z in all.iter().take(count) {
+        for &z in all.iter().take(count).filter(|&&z| Some(z) != rigid) {
             let z = if z.im < 0.0 { z.conj() } else { z };
             if !upper.iter().any(|u| (u - z).norm() <= 1e-8 * z.norm().max(1.0)) {
                 upper.push(z);
@@ -712,23 +726,19 @@ impl FiniteDifference {
         let separation = |z: C64| {
             let tiny = 1e-12 * z.norm().max(1.0);
             all.iter()
+                .filter(|&&w| Some(w) != rigid)
                 .filter(|w| (*w - z).norm() > tiny && (w.conj() - z).norm() > tiny)
                 .map(|w| (w - z).norm())
                 .fold(f64::INFINITY, f64::min)
         };
-        let rigid = self.rigid_value(sigma);
-        let refined: Vec<C64> = upper
+        let mut refined: Vec<C64> = upper
             .iter()
-            .map(|&z| {
-                if Some(z) == rigid {
-                    return z;
-                }
-                match self.inverse_iteration(sigma, z) {
-                    Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
-                    _ => z,
-                }
+            .map(|&z| match self.inverse_iteration(sigma, z) {
+                Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
+                _ => z,
             })
             .collect();
+        refined.extend(rigid);
         close_under_conjugation(&refined)
     }
 }
