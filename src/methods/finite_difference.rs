@@ -1,10 +1,22 @@
 //! Centred finite differences of order 2 (`fd2`, the paper's choice) and 4 (`fd4`)
-//! for `L y = -y'''' - sigma y'' = eta y`, `y(0) = y'(0) = y''(1) = y'''(1) = 0`.
+//! for `L y = -y'''' - sigma a(s) y'' = eta y` on the four problems ([`Problem`]):
+//! a clamped (`y(0) = y'(0) = 0`, the paper's) or pinned (`y(0) = y''(0) = 0`) base,
+//! a free tip `y''(1) = y'''(1) = 0`, and a tip (`a = 1`, the paper's) or uniformly
+//! distributed (`a = 1 - s`) follower load.
+//!
+//! The distributed load, from the force balance: a follower density `-f t` per unit
+//! length (`t = (1, y')` the tangent, pushing toward the base) has tangential part
+//! `-f` and normal part `-f y'`. With the tension `T` (`T(1) = 0`, the tip is free),
+//! tangential balance `T' = f` gives `T = -f (1 - s)`; linearised normal balance,
+//! `zeta y_t = -B y'''' + (T y')' - f y' = -B y'''' - f (1 - s) y'' + f y' - f y'`:
+//! the `y'` terms cancel, and with `sigma = f L³/B` this is `a(s) = 1 - s`.
 //!
 //! # Grid and unknowns
-//! `s_j = j h`, `h = 1/N`; `y_0 = 0` is imposed, the unknowns are `y_1 .. y_N`, so
-//! the matrix `A(sigma) = A_0 + sigma A_1` is `N x N`, real and banded, with
-//! `A_0 = -D_4` and `A_1 = -D_2` (boundary conditions folded in).
+//! `s_j = j h`, `h = 1/N`; `y_0 = 0` is imposed (both bases), the unknowns are
+//! `y_1 .. y_N`, so the matrix `A(sigma) = A_0 + sigma A_1` is `N x N`, real and
+//! banded, with `A_0 = -D_4` and `A_1 = -diag(a(s_j)) D_2` (boundary conditions folded
+//! in): the coefficient is taken at each grid point, and `A` stays linear in sigma,
+//! so `eta' = w^H A_1 v / w^H v` holds on every problem.
 //!
 //! # Interior stencils
 //! With the central second difference `δ² y_j = y_{j+1} - 2 y_j + y_{j-1}`:
@@ -26,6 +38,15 @@
 //!   `-7y_{N-4} + 72y_{N-3} - 338y_{N-2} + 488y_{N-1} - 488y_{N+1} + 338y_{N+2} - 72y_{N+3} + 7y_{N+4} = 0`
 //!   (`240 h³ y'''(1) = 0`), closed by extrapolation `Δ⁸ y = 0` on the outermost
 //!   windows (`y_{-3..5}`, `y_{-2..6}`; `y_{N-4..N+4}`, `y_{N-5..N+3}`).
+//! - A pinned base replaces `y'(0) = 0` by `y''(0) = 0`, again centred at `s = 0`
+//!   with `y_0 = 0`: fd2 `y_{-1} - 2y_0 + y_1 = 0`, i.e. `y_{-1} = -y_1`; fd4
+//!   `2y_{-3} - 27y_{-2} + 270y_{-1} - 490y_0 + 270y_1 - 27y_2 + 2y_3 = 0`
+//!   (`180 h² y''(0) = 0`, the free end's sixth-order form) with the same two `Δ⁸`
+//!   windows as the clamped base. Both reproduce linear functions (a line satisfies
+//!   `y''(0) = 0` and `Δ⁸ = 0`), as do the free end's rows, so `A r = 0` exactly for
+//!   `r_j = j`: the rigid rotation `y = s` is an eigenvector of the discrete operator.
+//!   The measured orders below show that neither the pinned base nor the variable
+//!   coefficient costs an order.
 //!
 //!   Why these: with fourth-order conditions and `Δ⁶`/`Δ⁷` extrapolation the observed
 //!   order on the Hopf eigenvalue falls to 3 (the free end is the sensitive one: its
@@ -34,6 +55,25 @@
 //!   an error constant within 5% of the interior stencils' own (`~ 43/N⁴` relative at
 //!   `sigma0`) and no spurious modes (dense spectra checked for `N = 12 .. 200`,
 //!   `0 <= sigma <= 1e4`).
+//!
+//! # The pinned base's rigid mode, deflated
+//! `r` is known exactly and for every sigma, so the eigensolvers work on the quotient
+//! by it: in the basis `e_1 .. e_{N-1}, r` (`r_N = 1` after scaling, `r_j = s_j`) the
+//! matrix is block triangular, and its block on `e_1 .. e_{N-1}` is
+//! `B_ij = A_ij - s_i A_Nj` (`i, j < N`), `N - 1` square, still `B_0 + sigma B_1`,
+//! banded plus the few columns where row `N` of `A` is non-zero. `B` has every
+//! eigenvalue of `A` but the rigid one; its eigenvector `x` is the grid function
+//! `y - y(1) s` of `A`'s, so `B x` is evaluated by nested differences of `(x, 0)`
+//! (`B x = (A x~)_i - s_i (A x~)_N`). Without this, near a real crossing (an
+//! eigenvalue of `A` passing close to 0: pinned/tip, sigma = 20, eta = -2.31) the
+//! pair is nearly defective, and the LU's rounding `~ eps ||A||` mixed it: fd4 at
+//! N = 1600 listed a false pair `2.5e-3 +- 1e-6 i` for the rigid mode and -2.3128 for
+//! -2.30977 (deflated: 2.5e-11 and -2.3097651, converging at order 4). The rigid
+//! eigenvalue itself is listed as the Rayleigh quotient `r^T A r / r^T r` (with
+//! `r_j = j`, exact integers): exactly 0 for fd2 (its ghost `y_{-1} = -y_1` is
+//! exact), ~1.5e-14 N for fd4 (the rounding of the ghost coefficients), so [`Spectrum::rigid_mode`] finds it at every sigma; no
+//! shift of the eigensolvers ever lands on it, since `B` does not have it.
+//! `eigenvalue_near` returns the nearer of `B`'s eigenvalue and the rigid one.
 //!
 //! # Roundoff, and why eigenvalues are evaluated by nested differences
 //! The entries of `A` are `~N⁴`, and a factorisation of the Toeplitz-like interior
@@ -50,6 +90,7 @@
 //! `N ~ 1500` (fd4) and ~1e-7 at `N ~ 10⁴` (fd2).
 //!
 //! # Eigensolvers
+//! On a pinned base `B` stands for `A` throughout.
 //! - `N <= 150`: dense eigenvalues of `A` (faer), then each reported eigenvalue is
 //!   polished by two-sided inverse iteration;
 //! - larger `N`: Krylov–Schur ([`partial_eigen`]) on `(A - s I)^{-1}` with a real
@@ -57,11 +98,34 @@
 //!
 //! The leading (largest real part) set is certified by an energy estimate, see
 //! [`leading_set_is_certified`].
+//!
+//! # Measured orders on the four problems
+//! `log2(|eta_N - eta_2N| / |eta_2N - eta_4N|)` of the three leading (non-rigid)
+//! eigenvalues at sigma = 0, 20, 37.7 and 100 (range over those 12 values; the
+//! development test `measure_orders_on_every_problem` prints them):
+//!
+//! | problem | scheme | N = 50, 100, 200 | 100 .. 400 | 200 .. 800 | 400 .. 1600 | 800 .. 3200 |
+//! |---|---|---|---|---|---|---|
+//! | clamped/tip | fd2 | 1.77-2.48 | 1.95-2.08 | 1.99-2.02 | 2.00 | 2.00 |
+//! | pinned/tip | fd2 | 1.99-2.01 | 2.00 | 2.00 | 2.00 | 2.00 |
+//! | clamped/distributed | fd2 | 1.99-2.02 | 2.00 | 2.00 | 2.00 | 2.00 |
+//! | pinned/distributed | fd2 | 1.99-2.00 | 2.00 | 2.00 | 2.00 | 2.00 |
+//! | clamped/tip | fd4 | 3.84-3.98 | 3.92-3.99 | 3.95-3.99 | floor | floor |
+//! | pinned/tip | fd4 | 3.91-3.96 | 3.97-3.99 | 3.99-4.00 | 3.83-4.30 | floor |
+//! | clamped/distributed | fd4 | 3.95-5.11 | 3.97-4.81 | 3.95-4.35 | floor | floor |
+//! | pinned/distributed | fd4 | -1.53-3.95 | 3.70-3.98 | 3.94-3.99 | 3.85-4.33 | floor |
+//!
+//! "floor": fd4's differences reach its rounding (~1e-11 .. 1e-9 relative between
+//! N = 1600 and 3200) and the ratio scatters. The outliers are pre-asymptotic: 5.11
+//! .. 4.35 is clamped/distributed at sigma = 37.7 on eta = -76.97, next to Leipholz's
+//! exceptional point (sigma ~ 40.05), -1.53 pinned/distributed at sigma = 100 on
+//! eta = 950.9 at N = 50. No problem loses an order at the boundary, so the closures
+//! are kept as above.
 
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::budget::TimeLimit;
-use crate::problem::{validate_sigma, Error, Problem, Result};
-use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum};
+use crate::problem::{validate_sigma, Base, Error, Problem, Result};
+use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum, RIGID_TOLERANCE};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
@@ -178,9 +242,6 @@ impl FiniteDifference {
             Order::Second => ("fd2", MIN_N_FD2, MAX_N_FD2),
             Order::Fourth => ("fd4", MIN_N_FD4, MAX_N_FD4),
         };
-        if !problem.is_paper() {
-            return Err(problem.unsupported(&format!("method {name}")));
-        }
         if n < lo || n > hi {
             return Err(Error::InvalidResolution {
                 method: name,
@@ -190,43 +251,12 @@ impl FiniteDifference {
                 ),
             });
         }
-        let (c6, c4, width, left_conds, left_ghosts, right_conds, right_ghosts) = match order {
-            Order::Second => (
-                0.0,
-                0.0,
-                2,
-                vec![vec![(1, 1.0), (-1, -1.0)]],
-                vec![-1],
-                vec![
-                    vec![(1, 1.0), (0, -2.0), (-1, 1.0)],
-                    vec![(2, 1.0), (1, -2.0), (-1, 2.0), (-2, -1.0)],
-                ],
-                vec![1, 2],
-            ),
-            Order::Fourth => {
-                let d1 = [-1.0, 9.0, -45.0, 0.0, 45.0, -9.0, 1.0];
-                let d2 = [2.0, -27.0, 270.0, -490.0, 270.0, -27.0, 2.0];
-                let d3 = [-7.0, 72.0, -338.0, 488.0, 0.0, -488.0, 338.0, -72.0, 7.0];
-                let centred = |w: &[f64]| -> Condition {
-                    let half = (w.len() / 2) as i64;
-                    w.iter().enumerate().map(|(i, &c)| (i as i64 - half, c)).collect()
-                };
-                (
-                    1.0 / 6.0,
-                    1.0 / 12.0,
-                    3,
-                    vec![centred(&d1), forward_difference(8, -3), forward_difference(8, -2)],
-                    vec![-1, -2, -3],
-                    vec![
-                        centred(&d2),
-                        centred(&d3),
-                        forward_difference(8, -4),
-                        forward_difference(8, -5),
-                    ],
-                    vec![1, 2, 3, 4],
-                )
-            }
+        let (c6, c4, width) = match order {
+            Order::Second => (0.0, 0.0, 2),
+            Order::Fourth => (1.0 / 6.0, 1.0 / 12.0, 3),
         };
+        let (left_conds, left_ghosts) = left_conditions(order, problem.base);
+        let (right_conds, right_ghosts) = right_conditions(order);
         // Left: offsets t >= 1 are y_t; right: offsets t <= 0 are y_{N+t}, k = -t.
         let left = eliminate_ghosts(&left_conds, &left_ghosts, |t| (t >= 1).then_some(t as usize))?;
         let right = eliminate_ghosts(&right_conds, &right_ghosts, |t| (t <= 0).then_some((-t) as usize))?;
@@ -261,6 +291,12 @@ impl FiniteDifference {
         })
     }
 
+    /// The coefficient `a(s_j)` of the sigma term in row `j` ([`Problem::tension`]; 1
+    /// for the tip load, so the paper's rows are the same numbers).
+    fn tension(&self, j: usize) -> f64 {
+        self.problem.tension(j as f64 / self.n as f64)
+    }
+
     /// `h⁴ D_4` and `h² D_2` stencils over offsets `-width ..= width`.
     fn stencils(&self) -> (Vec<f64>, Vec<f64>) {
         match self.order {
@@ -283,6 +319,7 @@ impl FiniteDifference {
         let mut row: Vec<(usize, f64, f64)> = Vec::new();
         for j in 1..=n as i64 {
             row.clear();
+            let tension = self.tension(j as usize);
             let mut add = |col: usize, a0: f64, a1: f64| {
                 if let Some(e) = row.iter_mut().find(|e| e.0 == col) {
                     e.1 += a0;
@@ -292,7 +329,7 @@ impl FiniteDifference {
                 }
             };
             for o in -w..=w {
-                let (a0, a1) = (-d4[(o + w) as usize] * h4, -d2[(o + w) as usize] * h2);
+                let (a0, a1) = (-d4[(o + w) as usize] * h4, -d2[(o + w) as usize] * h2 * tension);
                 let t = j + o;
                 if t >= 1 && t <= n as i64 {
                     add(t as usize, a0, a1);
@@ -313,10 +350,20 @@ impl FiniteDifference {
         out
     }
 
+    /// The eigenvalue nearest `guess` other than a pinned base's rigid mode (on a
+    /// clamped base, [`Method::eigenvalue_near`]): inverse iteration on the deflated
+    /// matrix (module doc), which stays simple and well conditioned through a real
+    /// crossing, where the full matrix's pair at 0 is nearly defective. A real
+    /// crossing is a zero of its `eta(sigma)`, with `eta'` from `w^H B_1 v / w^H v`.
+    pub fn elastic_eigenvalue_near(&self, sigma: f64, guess: C64) -> Result<Tracked> {
+        validate_sigma(sigma)?;
+        self.inverse_iteration(sigma, guess)
+    }
+
     /// `||A(sigma)||_inf`, the scale of the LU's backward error.
     fn norm_inf(&self, sigma: f64) -> f64 {
-        let mut rows = vec![0.0f64; self.n];
-        for (r, _, a0, a1) in self.entries() {
+        let mut rows = vec![0.0f64; self.dim()];
+        for (r, _, a0, a1) in self.operator_entries() {
             rows[r] += (a0 + sigma * a1).abs();
         }
         rows.into_iter().fold(0.0, f64::max)
@@ -369,9 +416,87 @@ impl FiniteDifference {
                 (s4[i - 2], s2[i - 1])
             };
             a0v.push(-d4 * h4);
-            a1v.push(-d2 * h2);
+            a1v.push(-d2 * h2 * self.tension(j));
         }
         (a0v, a1v)
+    }
+
+    /// Size of the matrix the eigensolvers see: `N`, or `N - 1` for a pinned base
+    /// (the rigid mode deflated, module doc).
+    fn dim(&self) -> usize {
+        if self.problem.has_rigid_mode() {
+            self.n - 1
+        } else {
+            self.n
+        }
+    }
+
+    /// Entries of the matrix the eigensolvers see: `A` itself, or on a pinned base
+    /// the deflated `B = A_ij - s_i A_Nj` (`i, j < N`, module doc), one per position.
+    fn operator_entries(&self) -> Vec<(usize, usize, f64, f64)> {
+        let entries = self.entries();
+        if !self.problem.has_rigid_mode() {
+            return entries;
+        }
+        let last = self.n - 1;
+        let last_row: Vec<(usize, f64, f64)> = entries
+            .iter()
+            .filter(|e| e.0 == last && e.1 < last)
+            .map(|&(_, c, a0, a1)| (c, a0, a1))
+            .collect();
+        let mut out: Vec<(usize, usize, f64, f64)> = entries.into_iter().filter(|e| e.0 < last && e.1 < last).collect();
+        for r in 0..last {
+            let s = (r + 1) as f64 / self.n as f64;
+            out.extend(last_row.iter().map(|&(c, a0, a1)| (r, c, -s * a0, -s * a1)));
+        }
+        out.sort_by_key(|e| (e.1, e.0));
+        let mut merged: Vec<(usize, usize, f64, f64)> = Vec::with_capacity(out.len());
+        for e in out {
+            match merged.last_mut() {
+                Some(m) if (m.0, m.1) == (e.0, e.1) => {
+                    m.2 += e.2;
+                    m.3 += e.3;
+                }
+                _ => merged.push(e),
+            }
+        }
+        merged
+    }
+
+    /// `(A_0 v, A_1 v)` for the matrix the eigensolvers see, by nested differences
+    /// ([`Self::apply`]); on a pinned base `B x = (A x~)_i - s_i (A x~)_N` with
+    /// `x~ = (x, 0)`, the grid function `y - y(1) s` of the eigenfunction `y`.
+    fn operator_apply(&self, v: &[C64]) -> (Vec<C64>, Vec<C64>) {
+        if !self.problem.has_rigid_mode() {
+            return self.apply(v);
+        }
+        let n = self.n;
+        let mut extended = v.to_vec();
+        extended.push(C64::new(0.0, 0.0));
+        let (mut a0v, mut a1v) = self.apply(&extended);
+        let (tip0, tip1) = (a0v[n - 1], a1v[n - 1]);
+        a0v.truncate(n - 1);
+        a1v.truncate(n - 1);
+        for (i, (b0, b1)) in a0v.iter_mut().zip(a1v.iter_mut()).enumerate() {
+            let s = (i + 1) as f64 / n as f64;
+            *b0 -= tip0 * s;
+            *b1 -= tip1 * s;
+        }
+        (a0v, a1v)
+    }
+
+    /// The rigid rotation's eigenvalue (a pinned base): the Rayleigh quotient
+    /// `r^T A r / r^T r` of the exact discrete eigenvector `r_j = j` (`A r = 0` in exact
+    /// arithmetic, module doc), with `eta' = r^T A_1 r / r^T r`; both are rounding.
+    fn rigid_eigenvalue(&self, sigma: f64) -> Tracked {
+        let r: Vec<C64> = (1..=self.n).map(|j| C64::new(j as f64, 0.0)).collect();
+        let (a0r, a1r) = self.apply(&r);
+        let rr = dot(&r, &r);
+        let ra1r = dot(&r, &a1r);
+        Tracked {
+            eta: (dot(&r, &a0r) + ra1r * sigma) / rr,
+            deta_dsigma: ra1r / rr,
+        }
     }
 
     fn sparse<T: Copy + faer::traits::ComplexField>(
@@ -379,21 +504,21 @@ impl FiniteDifference {
         entries: &[(usize, usize, T)],
     ) -> Result<SparseColMat<usize, T>> {
         let triplets: Vec<Triplet<usize, usize, T>> = entries.iter().map(|&(r, c, v)| Triplet::new(r, c, v)).collect();
-        SparseColMat::try_new_from_triplets(self.n, self.n, &triplets)
+        SparseColMat::try_new_from_triplets(self.dim(), self.dim(), &triplets)
             .map_err(|e| Error::LinearAlgebra(format!("{} sparse assembly: {e:?}", self.name())))
     }
 
     /// Complex sparse LU of `A(sigma) - shift I`.
     fn complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
         let entries: Vec<(usize, usize, C64)> = self
-            .entries()
+            .operator_entries()
             .into_iter()
             .map(|(r, c, a0, a1)| {
                 let a = C64::new(a0 + sigma * a1, 0.0);
                 (r, c, if r == c { a - shift } else { a })
             })
             .collect();
-        self.sparse(&with_diagonal(entries, self.n, -shift))?
+        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
             .sp_lu()
             .map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
     }
@@ -401,11 +526,11 @@ impl FiniteDifference {
     /// Real sparse LU of `A(sigma) - shift I`.
     fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
         let entries: Vec<(usize, usize, f64)> = self
-            .entries()
+            .operator_entries()
             .into_iter()
             .map(|(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
             .collect();
-        self.sparse(&with_diagonal(entries, self.n, -shift))?
+        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
             .sp_lu()
             .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
     }
@@ -415,7 +540,7 @@ impl FiniteDifference {
     /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
     /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
     fn inverse_iteration(&self, sigma: f64, guess: C64) -> Result<Tracked> {
-        let n = self.n;
+        let n = self.dim();
         let mut shift = guess;
         let mut lu = self.complex_lu(sigma, shift)?;
         let norm_a = self.norm_inf(sigma);
@@ -428,7 +553,7 @@ impl FiniteDifference {
         for iteration in 1..=MAX_INVERSE_ITERATIONS {
             solve(&lu, &mut v, false)?;
             solve(&lu, &mut u, true)?;
-            let (a0v, a1v) = self.apply(&v);
+            let (a0v, a1v) = self.operator_apply(&v);
             let uv = dot(&u, &v);
             let ua1v = dot(&u, &a1v);
             let next = (dot(&u, &a0v) + ua1v * sigma) / uv;
@@ -470,7 +595,11 @@ impl FiniteDifference {
             previous_step = step;
         }
         Err(Error::NoConvergence {
-            what: format!("{} two-sided inverse iteration (N = {n}, sigma = {sigma})", self.name()),
+            what: format!(
+                "{} two-sided inverse iteration (N = {}, sigma = {sigma})",
+                self.name(),
+                self.n
+            ),
             iterations: MAX_INVERSE_ITERATIONS,
             residual: step / eta.norm().max(1.0),
             start: format!("guess {guess}, last shift {shift}"),
@@ -479,19 +608,28 @@ impl FiniteDifference {
 
     /// All eigenvalues by a dense eigensolver (small N only).
     fn dense_eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
-        let mut a = Mat::<f64>::zeros(self.n, self.n);
-        for (r, c, a0, a1) in self.entries() {
+        let mut a = Mat::<f64>::zeros(self.dim(), self.dim());
+        for (r, c, a0, a1) in self.operator_entries() {
             a[(r, c)] = a0 + sigma * a1;
         }
-        a.eigenvalues()
-            .map_err(|e| Error::LinearAlgebra(format!("{} dense eigenvalues: {e:?}", self.name())))
+        let mut values = a
+            .eigenvalues()
+            .map_err(|e| Error::LinearAlgebra(format!("{} dense eigenvalues: {e:?}", self.name())))?;
+        values.extend(self.rigid_value(sigma));
+        Ok(values)
+    }
+
+    /// The rigid mode's eigenvalue where the base is pinned (the eigensolvers see
+    /// the deflated matrix, which lacks it).
+    fn rigid_value(&self, sigma: f64) -> Option<C64> {
+        self.problem.has_rigid_mode().then(|| self.rigid_eigenvalue(sigma).eta)
     }
 
     /// At least the `count` leading eigenvalues by shift-invert Krylov–Schur around
     /// `s = sigma²/4` (the largest real part any eigenvalue can have), enlarging the
     /// computed set until [`leading_set_is_certified`] holds.
     fn shift_invert_eigenvalues(&self, sigma: f64, count: usize) -> Result<Vec<C64>> {
-        let n = self.n;
+        let n = self.dim();
         let mut shift = sigma * sigma / 4.0;
         let mut lu = None;
         for _ in 0..3 {
@@ -546,13 +684,16 @@ impl FiniteDifference {
                 .map(|&mu| C64::new(shift, 0.0) + mu.inv())
                 .collect();
             if got + 1 >= m && leading_set_is_certified(&values, shift, sigma, count) {
+                let mut values = values;
+                values.extend(self.rigid_value(sigma));
                 return Ok(values);
             }
             if m >= cap {
                 return Err(Error::NoConvergence {
                     what: format!(
-                        "{} shift-invert Krylov-Schur: leading {count} eigenvalues not certified (N = {n}, sigma = {sigma})",
-                        self.name()
+                        "{} shift-invert Krylov-Schur: leading {count} eigenvalues not certified (N = {}, sigma = {sigma})",
+                        self.name(),
+                        self.n
                     ),
                     iterations: m,
                     residual: f64::NAN,
@@ -567,9 +708,13 @@ impl FiniteDifference {
     /// by inverse iteration. A polish that fails or jumps to another eigenvalue
     /// keeps the solver's value.
     fn polished(&self, sigma: f64, values: Vec<C64>, count: usize) -> Vec<C64> {
-        let all = sort_leading(values);
+        // A pinned base's rigid value is exact as listed, and the deflated matrix
+        // the polish works on does not have it: it neither merges with nor repels
+        // an eigenvalue passing close to 0 (a real crossing).
+        let rigid = self.rigid_value(sigma);
+        let all: Vec<C64> = sort_leading(values);
         let mut upper: Vec<C64> = Vec::new();
-        for &z in all.iter().take(count) {
+        for &z in all.iter().take(count).filter(|&&z| Some(z) != rigid) {
             let z = if z.im < 0.0 { z.conj() } else { z };
             if !upper.iter().any(|u| (u - z).norm() <= 1e-8 * z.norm().max(1.0)) {
                 upper.push(z);
@@ -581,17 +726,19 @@ impl FiniteDifference {
         let separation = |z: C64| {
             let tiny = 1e-12 * z.norm().max(1.0);
             all.iter()
+                .filter(|&&w| Some(w) != rigid)
                 .filter(|w| (*w - z).norm() > tiny && (w.conj() - z).norm() > tiny)
                 .map(|w| (w - z).norm())
                 .fold(f64::INFINITY, f64::min)
         };
-        let refined: Vec<C64> = upper
+        let mut refined: Vec<C64> = upper
             .iter()
             .map(|&z| match self.inverse_iteration(sigma, z) {
                 Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
                 _ => z,
             })
             .collect();
+        refined.extend(rigid);
         close_under_conjugation(&refined)
     }
 }
@@ -624,6 +771,57 @@ fn leading_set_is_certified(values: &[C64], s: f64, sigma: f64, count: usize) ->
     }
     let t = 0.5 * (sigma + disc.sqrt());
     t * t + s + sigma * t < r * (1.0 - 1e-9)
+}
+
+/// A condition given by its weights over the offsets `-half ..= half`.
+fn centred(w: &[f64]) -> Condition {
+    let half = (w.len() / 2) as i64;
+    w.iter().enumerate().map(|(i, &c)| (i as i64 - half, c)).collect()
+}
+
+/// `180 h² y''` at a boundary point in sixth-order centred form.
+const CENTRED_D2_SIXTH: [f64; 7] = [2.0, -27.0, 270.0, -490.0, 270.0, -27.0, 2.0];
+
+/// The base's ghost conditions at `s = 0` and the ghosts they determine (module doc).
+fn left_conditions(order: Order, base: Base) -> (Vec<Condition>, Vec<i64>) {
+    match (order, base) {
+        // y_{-1} = y_1: y'(0) = 0.
+        (Order::Second, Base::Clamped) => (vec![vec![(1, 1.0), (-1, -1.0)]], vec![-1]),
+        // y_{-1} - 2 y_0 + y_1 = 0: y''(0) = 0 (y_0 = 0 drops out).
+        (Order::Second, Base::Pinned) => (vec![vec![(1, 1.0), (0, -2.0), (-1, 1.0)]], vec![-1]),
+        (Order::Fourth, base) => {
+            let condition = match base {
+                Base::Clamped => centred(&[-1.0, 9.0, -45.0, 0.0, 45.0, -9.0, 1.0]),
+                Base::Pinned => centred(&CENTRED_D2_SIXTH),
+            };
+            (
+                vec![condition, forward_difference(8, -3), forward_difference(8, -2)],
+                vec![-1, -2, -3],
+            )
+        }
+    }
+}
+
+/// The free end's ghost conditions at `s = 1` (`y''(1) = y'''(1) = 0`) and their ghosts.
+fn right_conditions(order: Order) -> (Vec<Condition>, Vec<i64>) {
+    match order {
+        Order::Second => (
+            vec![
+                vec![(1, 1.0), (0, -2.0), (-1, 1.0)],
+                vec![(2, 1.0), (1, -2.0), (-1, 2.0), (-2, -1.0)],
+            ],
+            vec![1, 2],
+        ),
+        Order::Fourth => (
+            vec![
+                centred(&CENTRED_D2_SIXTH),
+                centred(&[-7.0, 72.0, -338.0, 488.0, 0.0, -488.0, 338.0, -72.0, 7.0]),
+                forward_difference(8, -4),
+                forward_difference(8, -5),
+            ],
+            vec![1, 2, 3, 4],
+        ),
+    }
 }
 
 /// Solves the ghost conditions for the ghost values in terms of the unknowns.
@@ -821,7 +1019,19 @@ impl Method for FiniteDifference {
                 reason: "must be a finite complex number".into(),
             });
         }
-        self.inverse_iteration(sigma, guess)
+        if !self.problem.has_rigid_mode() {
+            return self.inverse_iteration(sigma, guess);
+        }
+        // The deflated matrix's eigenvalue nearest the guess, or the rigid mode's if
+        // that lies nearer (or the iteration fails from a guess at the rigid mode).
+        let rigid = self.rigid_eigenvalue(sigma);
+        let at_rigid = (guess - rigid.eta).norm() <= RIGID_TOLERANCE * guess.norm().max(1.0);
+        match self.inverse_iteration(sigma, guess) {
+            Ok(t) if (t.eta - guess).norm() < (rigid.eta - guess).norm() => Ok(t),
+            Ok(_) => Ok(rigid),
+            Err(_) if at_rigid => Ok(rigid),
+            Err(e) => Err(e),
+        }
     }
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
         Ok(Box::new(
@@ -999,23 +1209,79 @@ mod tests {
         }
     }
 
+    /// The deflated matrix `B` of a pinned base has the spectrum of the full `A` without
+    /// its eigenvalue 0: the dense eigenvalues of `A` (assembled directly) match those
+    /// of `B` plus the rigid value, and shift-invert agrees with the dense path. Not
+    /// near a real crossing: at sigma = 20 (pinned/tip, an eigenvalue at -2.31 about to
+    /// cross 0) the dense eigenvalues of `A` itself put the rigid one at -2e-5, the
+    /// near-defective pair's rounding that the deflation removes.
+    #[test]
+    fn the_deflated_pinned_operator_keeps_every_eigenvalue_but_the_rigid_one() {
+        for load in [crate::problem::Load::Tip, crate::problem::Load::Distributed] {
+            let problem = Problem::new(Base::Pinned, load);
+            for order in [Order::Second, Order::Fourth] {
+                let fd = FiniteDifference::for_problem(problem, order, 120).unwrap();
+                for sigma in [0.0, 50.0, 100.0] {
+                    let mut a = Mat::<f64>::zeros(fd.n, fd.n);
+                    for (r, c, a0, a1) in fd.entries() {
+                        a[(r, c)] = a0 + sigma * a1;
+                    }
+                    let full = sort_leading(a.eigenvalues().unwrap());
+                    let deflated = sort_leading(fd.dense_eigenvalues(sigma).unwrap());
+                    // The leading 12 (resolved) values; eps ||A|| ~ 1e-6 here.
+                    for k in 0..12 {
+                        assert!(
+                            (full[k] - deflated[k]).norm() <= 1e-5 * full[k].norm().max(1.0),
+                            "{} {order:?} sigma {sigma} #{k}: A {} vs B {}",
+                            problem.label(),
+                            full[k],
+                            deflated[k]
+                        );
+                    }
+                    let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
+                    let sparse = fd.polished(sigma, fd.shift_invert_eigenvalues(sigma, 6).unwrap(), 6);
+                    for k in 0..6 {
+                        assert!(
+                            (dense[k] - sparse[k]).norm() <= 1e-10 * dense[k].norm().max(1.0),
+                            "{} {order:?} sigma {sigma} #{k}: dense {} shift-invert {}",
+                            problem.label(),
+                            dense[k],
+                            sparse[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
     /// The certificate in [`leading_set_is_certified`] needs every discrete
     /// eigenvalue inside `D(-t², REGION_SAFETY sigma t)` for some `t >= 0`
     /// (`D(-t², sigma t)` for the continuous L), resolved or not.
     #[test]
     fn every_discrete_eigenvalue_obeys_the_energy_bound() {
-        for order in [Order::Second, Order::Fourth] {
+        for (problem, order) in Problem::ALL
+            .into_iter()
+            .flat_map(|p| [(p, Order::Second), (p, Order::Fourth)])
+        {
             for n in [12, 25, 48, 100] {
-                let fd = FiniteDifference::new(order, n).unwrap();
+                let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
                 for sigma in [0.0, 20.05, 37.7, 174.6, 1000.0, 1.0e4] {
                     let sig = REGION_SAFETY * sigma;
-                    for z in fd.dense_eigenvalues(sigma).unwrap() {
+                    // The rigid value is 0 (inside every disc) up to its rounding.
+                    let rigid = fd.rigid_value(sigma);
+                    for z in fd
+                        .dense_eigenvalues(sigma)
+                        .unwrap()
+                        .into_iter()
+                        .filter(|&z| Some(z) != rigid)
+                    {
                         // |z + τ|² <= sig² τ for some τ = t² >= 0: a quadratic in τ.
                         let tau = (0.5 * sig * sig - z.re).max(0.0);
                         let g = (z.re + tau).powi(2) + z.im * z.im - sig * sig * tau;
                         assert!(
                             g <= 1e-9 * z.norm_sqr(),
-                            "{order:?} N {n} sigma {sigma}: {z} lies outside the discs"
+                            "{} {order:?} N {n} sigma {sigma}: {z} lies outside the discs",
+                            problem.label()
                         );
                     }
                 }
@@ -1081,14 +1347,18 @@ mod tests {
     /// `cargo test --release --lib finite_difference::tests::measure -- --ignored --nocapture`
     #[test]
     fn nested_differences_apply_the_assembled_matrix() {
-        for (order, n) in [(Order::Second, 20), (Order::Fourth, 30)] {
-            let fd = FiniteDifference::new(order, n).unwrap();
+        for (problem, order, n) in Problem::ALL
+            .into_iter()
+            .flat_map(|p| [(p, Order::Second, 20), (p, Order::Fourth, 30)])
+        {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let n = fd.dim();
             let v = seed_vector(n, 7);
-            let (a0v, a1v) = fd.apply(&v);
+            let (a0v, a1v) = fd.operator_apply(&v);
             let mut m0 = vec![C64::new(0.0, 0.0); n];
             let mut m1 = vec![C64::new(0.0, 0.0); n];
             let mut scale = vec![0.0f64; n];
-            for (r, c, a0, a1) in fd.entries() {
+            for (r, c, a0, a1) in fd.operator_entries() {
                 m0[r] += v[c] * a0;
                 m1[r] += v[c] * a1;
                 scale[r] += a0.abs() * v[c].norm();
@@ -1096,16 +1366,71 @@ mod tests {
             for r in 0..n {
                 assert!(
                     (a0v[r] - m0[r]).norm() <= 1e-13 * scale[r],
-                    "{order:?} row {r}: {} vs {}",
+                    "{} {order:?} row {r}: {} vs {}",
+                    problem.label(),
                     a0v[r],
                     m0[r]
                 );
                 assert!(
                     (a1v[r] - m1[r]).norm() <= 1e-13 * scale[r],
-                    "{order:?} row {r}: {} vs {}",
+                    "{} {order:?} row {r}: {} vs {}",
+                    problem.label(),
                     a1v[r],
                     m1[r]
                 );
+            }
+        }
+    }
+
+    /// Development measurement (not a check): observed orders `log2(|eta_N - eta_2N| /
+    /// |eta_2N - eta_4N|)` of the three leading eigenvalues (the rigid mode left out)
+    /// on every problem, the table in the module doc.
+    /// `cargo test --release --lib finite_difference::tests::measure_orders -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_orders_on_every_problem() {
+        let ns = [50, 100, 200, 400, 800, 1600, 3200];
+        for problem in Problem::ALL {
+            for order in [Order::Second, Order::Fourth] {
+                for sigma in [0.0, 20.0, 37.7, 100.0] {
+                    let seeds = FiniteDifference::for_problem(problem, order, 800)
+                        .unwrap()
+                        .spectrum(sigma, 8)
+                        .unwrap();
+                    let rigid = seeds.rigid_mode();
+                    let targets: Vec<C64> = seeds
+                        .eigenvalues
+                        .iter()
+                        .enumerate()
+                        .filter(|&(k, z)| Some(k) != rigid && z.im >= 0.0)
+                        .map(|(_, z)| *z)
+                        .take(3)
+                        .collect();
+                    for target in targets {
+                        let etas: Vec<C64> = ns
+                            .iter()
+                            .map(|&n| {
+                                FiniteDifference::for_problem(problem, order, n)
+                                    .unwrap()
+                                    .eigenvalue_near(sigma, target)
+                                    .map(|t| t.eta)
+                                    .unwrap_or(C64::new(f64::NAN, f64::NAN))
+                            })
+                            .collect();
+                        let orders: Vec<String> = etas
+                            .windows(3)
+                            .map(|e| format!("{:5.2}", observed_order((e[0] - e[1]).norm(), (e[1] - e[2]).norm())))
+                            .collect();
+                        println!(
+                            "{} {:?} sigma {sigma:6} eta {:.6} rel.diff(1600,3200) {:.1e} orders {}",
+                            problem.label(),
+                            order,
+                            etas[6],
+                            (etas[5] - etas[6]).norm() / etas[6].norm(),
+                            orders.join(" ")
+                        );
+                    }
+                }
             }
         }
     }
