@@ -14,6 +14,8 @@ pub struct Atlas {
     /// Largest follower force of the grid (the grid's points up to it; at most 1e4).
     #[arg(long, default_value_t = SIGMA_MAX, allow_hyphen_values = true, value_parser = args::finite)]
     sigma_max: f64,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
     /// Print the atlas as JSON on stdout (the files are written as well).
     #[arg(long)]
     json: bool,
@@ -28,7 +30,9 @@ impl Atlas {
         let total = atlas::size(self.sigma_max)?;
         writable(&self.out)?;
         let bar = progress_bar(total, self.json);
-        let result = atlas::run(self.sigma_max, |done, _| bar.set_position(done as u64))?;
+        let result = atlas::run_for(self.problem.problem(), self.sigma_max, |done, _| {
+            bar.set_position(done as u64)
+        })?;
         bar.finish_and_clear();
         let files = page::write(&result, &self.out)?;
         if self.json {

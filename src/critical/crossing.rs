@@ -105,9 +105,10 @@ fn nearest_zero_sum(method: &dyn Method, sigma: f64, count: usize) -> Result<f64
     Ok(values.iter().take(take).map(|z| z.re).sum())
 }
 
-/// Step of the centred difference for `d eta/d sigma` on a matrix method, relative to
-/// `max(1, sigma)`: truncation `~ h^2 f'''` against the method's noise `/ h`.
-const SLOPE_STEP: f64 = 1e-3;
+/// Step of the centred differences for `d eta/d sigma` on a matrix method, relative
+/// to `max(1, sigma)`: Richardson on steps `h` and `h/2` leaves `~ h^4 f^(5)`
+/// truncation against the method's noise `/ h`.
+const SLOPE_STEP: f64 = 1e-2;
 
 /// The zero of [`nearest_zero_sum`] on `bracket` (a matrix method), and its slope by a
 /// centred difference (the rigid mode's contribution is constant).
@@ -123,9 +124,12 @@ pub fn crossing_by_tracking(method: &dyn Method, (a, b): (f64, f64), count: usiz
         |_, _| false,
         "real crossing: the eigenvalue nearest 0 tracked to Re eta = 0",
     )?;
-    let h = SLOPE_STEP * sigma.abs().max(1.0);
-    let (lo, hi) = ((sigma - h).max(0.0), sigma + h);
-    let slope = (nearest_zero_sum(method, hi, count)? - nearest_zero_sum(method, lo, count)?) / (hi - lo);
+    // Centred (h and h/2 kept inside sigma >= 0), then Richardson: (4 D(h/2) - D(h)) / 3.
+    let h = SLOPE_STEP * sigma.abs().max(1.0).min(2.0 * sigma.max(1e-3));
+    let centred = |h: f64| -> Result<f64> {
+        Ok((nearest_zero_sum(method, sigma + h, count)? - nearest_zero_sum(method, sigma - h, count)?) / (2.0 * h))
+    };
+    let slope = (4.0 * centred(0.5 * h)? - centred(h)?) / 3.0;
     Ok(RealCrossing {
         sigma,
         deta_dsigma: slope,

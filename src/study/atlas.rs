@@ -26,7 +26,7 @@ use crate::methods::chebyshev;
 use crate::methods::finite_difference::{MAX_N_FD2, MAX_N_FD4, MIN_N_FD2, MIN_N_FD4};
 use crate::methods::shooting::Shooting;
 use crate::methods::{textbook, Method, MethodKind};
-use crate::problem::{validate_sigma, Error, Result, SIGMA_MAX};
+use crate::problem::{validate_sigma, Error, Problem, Result, SIGMA_MAX};
 use crate::reference::{self, ReferenceOptions};
 use crate::spectrum::sort_leading;
 use num_complex::Complex64 as C64;
@@ -165,6 +165,9 @@ pub struct Miss {
 /// The reference list at one sigma.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReferenceColumn {
+    /// The operator (the paper's unless said).
+    #[serde(default)]
+    pub problem: Problem,
     pub sigma: f64,
     /// `[re, im]`, sorted leading first, both members of each pair.
     pub eigenvalues: Vec<[f64; 2]>,
@@ -177,6 +180,9 @@ pub struct ReferenceColumn {
 /// The whole atlas (serialised as verification/atlas/atlas.json).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Atlas {
+    /// The operator (the paper's unless said).
+    #[serde(default)]
+    pub problem: Problem,
     pub methods: Vec<MethodAtlas>,
     pub count: usize,
     pub reference_precision_bits: u32,
@@ -211,14 +217,19 @@ pub fn size(sigma_max: f64) -> Result<usize> {
 }
 
 /// Runs the atlas up to `sigma_max`; `progress(done, total)` after each point.
-pub fn run(sigma_max: f64, mut progress: impl FnMut(usize, usize)) -> Result<Atlas> {
+pub fn run(sigma_max: f64, progress: impl FnMut(usize, usize)) -> Result<Atlas> {
+    run_for(Problem::PAPER, sigma_max, progress)
+}
+
+/// [`run`] for `problem`.
+pub fn run_for(problem: Problem, sigma_max: f64, mut progress: impl FnMut(usize, usize)) -> Result<Atlas> {
     let start = Instant::now();
     let grid = sigmas(sigma_max)?;
     let total = size(sigma_max)?;
     let opts = ReferenceOptions::default();
     let references = grid
         .iter()
-        .map(|&s| reference_column(s, COUNT + EXTRA, &opts))
+        .map(|&s| reference_column_for(problem, s, COUNT + EXTRA, &opts))
         .collect::<Result<Vec<_>>>()?;
     let mut methods = Vec::new();
     let mut notes = Vec::new();
@@ -244,6 +255,7 @@ pub fn run(sigma_max: f64, mut progress: impl FnMut(usize, usize)) -> Result<Atl
         });
     }
     Ok(Atlas {
+        problem,
         methods,
         count: COUNT,
         reference_precision_bits: opts.precision_bits,
@@ -260,13 +272,24 @@ pub fn run(sigma_max: f64, mut progress: impl FnMut(usize, usize)) -> Result<Atl
 /// Shooting's `count` leading eigenvalues at `sigma`, each polished at 256 bits (the
 /// upper member of each pair; the lower one is its conjugate, the operator being real).
 pub fn reference_column(sigma: f64, count: usize, opts: &ReferenceOptions) -> Result<ReferenceColumn> {
+    reference_column_for(Problem::PAPER, sigma, count, opts)
+}
+
+/// [`reference_column`] for `problem` (a pinned base's rigid mode included: it is an
+/// eigenvalue every method must list).
+pub fn reference_column_for(
+    problem: Problem,
+    sigma: f64,
+    count: usize,
+    opts: &ReferenceOptions,
+) -> Result<ReferenceColumn> {
     validate_sigma(sigma)?;
-    let seeds = Shooting::default().spectrum(sigma, count)?;
+    let seeds = Shooting::for_problem(problem)?.spectrum(sigma, count)?;
     let mut values = Vec::new();
     let mut worst: f64 = 0.0;
     let mut bits = opts.precision_bits;
     for seed in seeds.upper() {
-        let (r, used) = polished(sigma, seed, opts)?;
+        let (r, used) = polished(problem, sigma, seed, opts)?;
         bits = bits.max(used);
         let eta = C64::new(r.re.approx, r.im.approx);
         let scale = eta.norm().max(1.0);
@@ -293,6 +316,7 @@ pub fn reference_column(sigma: f64, count: usize, opts: &ReferenceOptions) -> Re
         ));
     }
     Ok(ReferenceColumn {
+        problem,
         sigma,
         eigenvalues: sort_leading(values).iter().map(|z| [z.re, z.im]).collect(),
         worst_estimate: worst,
@@ -303,7 +327,7 @@ pub fn reference_column(sigma: f64, count: usize, opts: &ReferenceOptions) -> Re
 /// The 256-bit Newton solve of `seed`, repeated at twice and four times the precision
 /// where it does not converge: high modes at small sigma (|eta| ~ 1e6) lose more bits
 /// to cancellation in the fundamental matrix than 256 leave. Returns the bits used.
-fn polished(sigma: f64, seed: C64, opts: &ReferenceOptions) -> Result<(reference::EigenvalueReference, u32)> {
+fn polished(problem: Problem, sigma: f64, seed: C64, opts: &ReferenceOptions) -> Result<(reference::EigenvalueReference, u32)> {
     let mut last = None;
     for factor in [1, 2, 4] {
         let o = ReferenceOptions {
@@ -311,7 +335,7 @@ fn polished(sigma: f64, seed: C64, opts: &ReferenceOptions) -> Result<(reference
             check_precision_bits: opts.check_precision_bits * factor,
             ..opts.clone()
         };
-        match reference::eigenvalue(sigma, seed, &o) {
+        match reference::eigenvalue_for(problem, sigma, seed, &o) {
             Ok(r) => return Ok((r, o.precision_bits)),
             Err(e @ Error::NoConvergence { .. }) => last = Some(e),
             Err(e) => return Err(e),
@@ -341,7 +365,7 @@ pub fn judge(kind: MethodKind, n: Option<usize>, column: &ReferenceColumn) -> Re
     };
     let start = Instant::now();
     let answer = kind
-        .build(n)
+        .build_for(column.problem, n, crate::budget::TimeLimit::DEFAULT)
         .and_then(|m| accuracy::assess(m.as_ref(), sigma, COUNT, None));
     let seconds = start.elapsed().as_secs_f64();
     let mut point = Point {

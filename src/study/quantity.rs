@@ -123,7 +123,32 @@ impl Quantity {
         if problem.is_paper() {
             return self.reference();
         }
-        Err(problem.unsupported("the 256-bit reference"))
+        let opts = ReferenceOptions::default();
+        let seeds = CriticalSeeds::of(problem)?;
+        let hopf = |i: usize| -> Result<reference::HopfReference> {
+            let (s, w) = seeds.hopf(problem, i)?;
+            reference::hopf_for(problem, s, w, &opts)
+        };
+        Ok(match *self {
+            Quantity::Sigma0 => hopf(0)?.sigma.approx,
+            Quantity::Omega0 => hopf(0)?.omega.approx,
+            Quantity::A => hopf(0)?.a.approx,
+            Quantity::B => hopf(0)?.b.approx,
+            Quantity::SecondCrossing => hopf(1)?.sigma.approx,
+            Quantity::Exceptional => {
+                let (s, e) = seeds.exceptional(problem)?;
+                reference::exceptional_for(problem, s, e, &opts)?.sigma.approx
+            }
+            Quantity::Eigenvalue { k, sigma, part } => {
+                let count = if problem.has_rigid_mode() { k + 1 } else { k };
+                let seed = non_rigid(&Shooting::for_problem(problem)?.spectrum(sigma, count)?, k)?;
+                let r = reference::eigenvalue_for(problem, sigma, seed, &opts)?;
+                match part {
+                    Part::Re => r.re.approx,
+                    Part::Im => r.im.approx,
+                }
+            }
+        })
     }
 
     /// The 256-bit reference value (the paper's problem).
