@@ -326,3 +326,27 @@ fn pinned_condition_numbers_use_the_right_adjoint() {
     }
     assert!(condition_number_for(CLAMPED_DISTRIBUTED, 10.0, C64::new(-20.0, 0.0)).is_err());
 }
+
+/// SkellySim's clamped filament with a uniform follower density
+/// (examples/stokes_tests/clamped_buckling): its tests assert decaying oscillations at
+/// sigma = 72 and growing ones at 80. The leading pair of the clamped/distributed
+/// operator crosses `Re eta = 0` in between, at the Hopf point the reference solves
+/// (seeded from shooting's leading pair at 76).
+#[test]
+fn skellysim_bracket_holds_and_the_onset_lies_inside() {
+    let shoot = Shooting::for_problem(CLAMPED_DISTRIBUTED).unwrap();
+    let leading = |sigma: f64| shoot.spectrum(sigma, 2).unwrap().eigenvalues[0];
+    assert!(leading(72.0).re < 0.0 && leading(72.0).im > 0.0);
+    assert!(leading(80.0).re > 0.0 && leading(80.0).im > 0.0);
+    let seed = leading(76.0);
+    let h = follower::reference::hopf_for(CLAMPED_DISTRIBUTED, 76.0, seed.im, &ReferenceOptions::default()).unwrap();
+    eprintln!(
+        "clamped/distributed Hopf: sigma {}, omega {}, a {}",
+        h.sigma.decimal, h.omega.decimal, h.a.decimal
+    );
+    assert!((72.0..80.0).contains(&h.sigma.approx));
+    assert!(h.a.approx > 0.0, "the pair moves right through the axis");
+    // Shooting's leading pair at the reference onset sits on the axis.
+    let at = leading(h.sigma.approx);
+    assert!(at.re.abs() <= 1e-9 * at.norm() && (at.im - h.omega.approx).abs() <= 1e-9 * h.omega.approx);
+}
