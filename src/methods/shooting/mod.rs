@@ -20,10 +20,10 @@
 //! `eta = 0` of a pinned base is a root of `D` like any other (seeded, found by Newton,
 //! counted by the contour). The seeds use the unloaded beam of the base (cantilever or
 //! pinned-free wavenumbers) shifted by the mean tension (`sigma`, or `sigma/2` for the
-//! distributed load). Measured on this machine (release, count 6, certified): the
-//! distributed load costs 20-40 ms at sigma = 0-100, 0.2 s at 500, 1.3 s at 2000,
-//! 6-9 s at 1e4 (the paper's: 10-40 ms up to 500, 0.2 s at 1e4), since each `D` is
-//! ~`||A'||/4` Taylor steps instead of one exponential.
+//! distributed load). Measured on this machine (`follower spectrum --method shoot
+//! --load distributed --count 6`, the whole command, load average 8 on 2 cores): 0.06 s
+//! at sigma = 100, 0.11 s at 500, 0.6 s at 2000, 3.6 s at 1e4 (the paper's problem:
+//! 0.2 s at 1e4), since each `D` is ~`||A'||/4` Taylor steps instead of one exponential.
 
 pub mod characteristic;
 pub mod contour;
