@@ -147,12 +147,14 @@ fn the_pinned_rigid_mode_is_listed_at_zero_to_rounding_at_every_sigma() {
     }
 }
 
+/// `eta' = w^H A_1 v / w^H v` (`B_1` on a pinned base) against the eigenvalue's own
+/// centred difference in sigma, at the paper's Hopf point too.
 #[test]
 fn deta_dsigma_matches_a_centred_difference_in_sigma_on_every_problem() {
     for problem in Problem::ALL {
         for (order, n) in [(Order::Second, 300), (Order::Fourth, 120)] {
             let method = fd(problem, order, n);
-            for sigma in [20.0, 50.0, 100.0] {
+            for sigma in [20.0, 37.7, 50.0, 100.0] {
                 for guess in elastic_modes(&method, sigma, 2) {
                     let t = method.eigenvalue_near(sigma, guess).unwrap();
                     let quotient = |d: f64| {

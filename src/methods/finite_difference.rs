@@ -1162,34 +1162,6 @@ mod tests {
     }
 
     #[test]
-    fn eigenvalue_near_derivative_matches_a_centred_difference_quotient() {
-        for (order, n) in [(Order::Second, 300), (Order::Fourth, 120)] {
-            let fd = FiniteDifference::new(order, n).unwrap();
-            for (sigma, guess) in [
-                (30.0, C64::new(-150.0, 150.0)),
-                (37.7, C64::new(0.0, 191.0)),
-                (100.0, C64::new(-3000.0, 0.0)),
-            ] {
-                let t = fd.eigenvalue_near(sigma, guess).unwrap();
-                let quotient = |d: f64| {
-                    let p = fd.eigenvalue_near(sigma + d, t.eta).unwrap().eta;
-                    let m = fd.eigenvalue_near(sigma - d, t.eta).unwrap().eta;
-                    (p - m) / (2.0 * d)
-                };
-                let d = 1e-3;
-                let (q1, q2) = (quotient(d), quotient(2.0 * d));
-                // Truncation O(d²): q(d) - q(2d) ~ -3 err(d); roundoff ~ eps|eta|/d.
-                let own_error = (q1 - q2).norm() / 3.0 + 1e-12 * t.eta.norm() / d;
-                assert!(
-                    (t.deta_dsigma - q1).norm() <= 2.0 * own_error,
-                    "{order:?} sigma {sigma}: eta' = {} vs quotient {q1} (own error {own_error:e})",
-                    t.deta_dsigma
-                );
-            }
-        }
-    }
-
-    #[test]
     fn shift_invert_agrees_with_the_dense_spectrum() {
         for order in [Order::Second, Order::Fourth] {
             let fd = FiniteDifference::new(order, 120).unwrap();
