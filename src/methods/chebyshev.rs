@@ -30,6 +30,70 @@
 //! constants (`T_k(+-1) = (+-1)^k`), and evaluation `T_k(x_j) = cos(pi jk/N)` with
 //! `jk` reduced mod `2N`. No differentiation matrix appears anywhere.
 //!
+//! # The four problems (issue 12)
+//!
+//! **Distributed load.** A uniform tangential follower density `q` (`sigma = q L^3/B`)
+//! pushing toward the base: the tangential balance `T' = q` with `T(1) = 0` gives the
+//! tension `T = -sigma (1 - s)`; the normal balance has the tension term
+//! `(T y')' = sigma y' - sigma (1 - s) y''` and the density's normal component
+//! `-sigma y'`, whose `y'` parts cancel: `eta y = -y'''' - sigma (1 - s) y''`. The
+//! basis is unchanged; only `A1 = -diag(a(s_j)) J2` with `a = Problem::tension`, so
+//! `A(sigma)` stays linear in `sigma` and `eta' = w^H A1 v / w^H B v` as before.
+//!
+//! **Pinned base**, `y(0) = y''(0) = 0`. `y'''` and `y''` are fixed by the free end as
+//! before; `y' = c + int_0^s y''` and `y = c s + int_0^s y'` with one free slope
+//! `c = y'(0)`, and `y''(0) = -int_0^1 y''' = int_0^1 t u(t) dt = r^T u = 0` is one
+//! linear constraint (`r` = the row of `J2` at `s = 0`). Rather than border the pencil
+//! with an extra row (two zero rows of `B`, one of them an `eta = infinity` that
+//! rounding leaves among the true `mu ~ 1e-16` at N >= 150, measured), `u = Q z` with
+//! `Q` the `N` columns `!= p` of the Householder reflector `H` that maps `r` to a
+//! multiple of `e_p` (an orthonormal basis of `r^T u = 0`, so nothing is amplified),
+//! and column `p` carries `c`:
+//!
+//! ```text
+//! A(sigma) = -[Q + sigma diag(a) J2 Q, 0],   B = [J0 Q, s],     unknowns (z, c)
+//! ```
+//!
+//! Same order `N + 1` as the clamped pencil, one zero row of `B` (`s = 0`) as before.
+//! `A`'s column `c` is zero (`L s = 0`): the rigid rotation `y = s`, `eta = 0`, is an
+//! exact eigenpair for every sigma, and `A` is singular. A pinned filament also has
+//! real eigenvalues crossing 0 (divergence; e.g. pinned/tip `eta = -2.31` at
+//! `sigma = 20`, `+221.6` at 37.7). So the inverted problem is shifted,
+//! `M = (A - tau B)^{-1} B`, `eta = tau + 1/mu`, with `tau = 2 b + 100`,
+//! `b = problem::max_real_part(sigma) = sigma^2/4` (the rigid mode is then *computed*,
+//! to `~ eps tau`, and listed; `Spectrum::rigid_mode` finds it). Why that `tau`: the
+//! absolute error of `eta_j` is `~ eps |eta_j - tau|^2 / d`, `d` the distance from
+//! `tau` to the spectrum (`||M|| ~ 1/d`); every eigenvalue has `Re eta <= b`, so
+//! `d >= tau - b`, and the worst case `(b + x)^2 / x` over `x = tau - b` is least at
+//! `x = b`. The constant 100 is of the order of the pinned-free beam's first
+//! `|eta| = 237.7` at sigma = 0 and balances the rigid mode's `eps tau` against the
+//! first mode's `eps (237.7 + tau)^2 / tau` (100 vs 10 and 1000 measured: rigid mode
+//! 6e-14 / 5e-15 / 1e-12 at sigma = 0, first mode 1e-16 .. 4e-15 relative).
+//! The slope column's scale (`s`, or 0.1 s, or 10 s) changed no error by more than
+//! rounding noise. A clamped base keeps `tau = 0`: no clamped eigenvalue is 0 (Beck's
+//! and Leipholz's columns have no divergence), and the paper's path is bit for bit
+//! the one before issue 12.
+//!
+//! Measured (`chebyshev::tests::measure_problems`, release build): worst difference
+//! of the six leading eigenvalues from N = 300, relative to `max(|eta|, 1)` (so the
+//! rigid mode and values near 0 count absolutely):
+//!
+//! | problem, sigma | N = 12 | 16 | 20 | 24 | 32 | 50 | 100 | 200 |
+//! |---|---|---|---|---|---|---|---|---|
+//! | clamped/tip, 0 / 20 / 37.7 / 100 | 2e-3 .. 3e-3 | 4e-7 .. 7e-7 | 1e-10 .. 2e-10 | 1e-13 .. 4e-13 | 1e-13 .. 3e-13 | 2e-13 .. 4e-13 | 2e-14 .. 3e-13 | 1e-13 .. 4e-13 |
+//! | pinned/tip, 0 / 20 / 37.7 | 5e-4 .. 6e-4 | 2e-8 | 8e-11 .. 9e-11 | 2e-14 .. 1e-12 | 1e-13 .. 3e-12 | 4e-14 .. 3e-12 | 2e-14 .. 2e-12 | 9e-14 .. 2e-12 |
+//! | pinned/tip, 100 | 7e-4 | 2e-8 | 1e-10 | 1e-11 | 9e-12 | 2e-11 | 6e-12 | 8e-12 |
+//! | clamped/distributed, 0 / 20 / 37.7 / 100 | 2e-3 | 2e-7 .. 4e-7 | 1e-10 .. 4e-10 | 2e-13 .. 1e-12 | 7e-14 .. 7e-13 | 7e-14 .. 9e-13 | 6e-14 .. 5e-13 | 8e-14 .. 4e-13 |
+//! | pinned/distributed, 0 / 20 / 37.7 | 2e-4 .. 5e-4 | 2e-8 .. 9e-8 | 8e-11 .. 1e-10 | 2e-14 .. 6e-13 | 1e-13 .. 7e-13 | 4e-14 .. 6e-13 | 3e-14 .. 2e-13 | 6e-14 .. 8e-13 |
+//! | pinned/distributed, 100 | 6e-4 | 3e-7 | 1e-10 | 1e-11 | 5e-12 | 6e-12 | 1e-11 | 1e-11 |
+//!
+//! Geometric convergence to N ~ 24 on every problem, then a flat floor. The pinned
+//! floor at sigma = 100 (~1e-11) is the rigid mode's absolute `eps tau`,
+//! `tau = 5100`: relative to the leading `|eta| ~ 2087` it is 5e-15, and the
+//! non-rigid values sit at the clamped floor. At [`DEFAULT_N`] every problem trusts
+//! at least 8 eigenvalues at every sigma in `[0, 200]` (step 0.5; fewest at
+//! sigma = 0), and `spectrum(37.7, 6)` costs 1.5e-4 .. 1.6e-4 s on all four.
+//!
 //! # Why this and not row replacement or elimination with `D^4`
 //!
 //! Both textbook variants carry `D^4` (entries ~ `N^8`) into the eigenproblem: the
@@ -84,7 +148,7 @@
 //! `Error::TooManyEigenvalues`.
 
 use super::{validate_count, Convergence, Method, Tracked};
-use crate::problem::{finite, validate_sigma, Error, Problem, Result};
+use crate::problem::{finite, max_real_part, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::spectrum::{sort_leading, Spectrum};
 use faer::linalg::solvers::Solve;
 use faer::{Col, Mat};
@@ -135,13 +199,21 @@ const MAX_SWEEPS: usize = 60;
 /// `||A||_F + |eta| ||B||_F`: a few hundred `eps` (LU backward error ~ N eps).
 const BACKWARD_TOL: f64 = 1e-13;
 
-/// The two integration matrices of one resolution.
+/// The pinned base's shift beyond twice the numerical-range bound (see [`Pencil::shift`]).
+const PINNED_SHIFT: f64 = 100.0;
+
+/// The pencil `(A(sigma), B)` of one resolution and problem.
 #[derive(Debug, Clone)]
 struct Pencil {
     n: usize,
-    /// `J0`: nodal `y''''` -> nodal `y` (row `s = 0` exactly zero).
+    /// `A0` of a pinned base, `-[H, 0]` (see [`pinned_basis`]); `None` for a
+    /// clamped base, whose `A0 = -I`.
+    a0: Option<Mat<f64>>,
+    /// `B`: nodal `y''''` -> nodal `y` (row `s = 0` exactly zero); for a pinned
+    /// base `[J0 H, s]`.
     j0: Mat<f64>,
-    /// `J2`: nodal `y''''` -> nodal `y''` (row `s = 1` exactly zero).
+    /// `-A1 = diag(a(s_j)) J2`: nodal `y''''` -> nodal `a y''` (row `s = 1`
+    /// exactly zero); for a pinned base `[diag(a) J2 H, 0]`.
     j2: Mat<f64>,
     /// `||B||_F`, `||J2||_F` for backward-error tests.
     j0_norm: f64,
@@ -193,8 +265,52 @@ fn evaluate(c: &Mat<f64>, n: usize) -> Mat<f64> {
     &t * c
 }
 
+/// `s_j = (1 + x_j)/2` at the Lobatto point `x_j = cos(pi j / N)`.
+fn node_s(j: usize, n: usize) -> f64 {
+    0.5 * (1.0 + cos_pi_frac(j, n))
+}
+
+/// An orthonormal basis of the pinned base's admissible `u`, `{u : r^T u = 0}`
+/// (`r` the row of `y''(0)`), as the columns `!= p` of the Householder reflector
+/// `H = I - 2 v v^T / v^T v`, `v = r + sign(r_p) ||r|| e_p` with `p` the largest
+/// `|r_p|` (then `H r = -sign(r_p) ||r|| e_p`, so the other columns are
+/// orthogonal to `r`). Column `p` is given to the slope `c`.
+struct PinnedBasis {
+    v: Vec<f64>,
+    /// `2 / v^T v`.
+    beta: f64,
+    p: usize,
+}
+
+fn pinned_basis(r: &[f64], n: usize) -> PinnedBasis {
+    let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let p = (0..=n).max_by(|&i, &j| r[i].abs().total_cmp(&r[j].abs())).unwrap_or(0);
+    let mut v = r.to_vec();
+    v[p] += r[p].signum() * norm;
+    let beta = 2.0 / v.iter().map(|x| x * x).sum::<f64>();
+    PinnedBasis { v, beta, p }
+}
+
+impl PinnedBasis {
+    /// `X H` with column `p` replaced by the slope's column: `s_j` if
+    /// `slope_in` is `Some(n)` (in `B`: `y = c s + ...`), else zero (`A` does not
+    /// see `c`: `L s = 0`).
+    fn apply(&self, x: &Mat<f64>, slope_in: Option<usize>) -> Mat<f64> {
+        let xv: Vec<f64> = (0..x.nrows())
+            .map(|i| (0..x.ncols()).map(|j| x[(i, j)] * self.v[j]).sum())
+            .collect();
+        Mat::from_fn(x.nrows(), x.ncols(), |i, j| {
+            if j == self.p {
+                slope_in.map_or(0.0, |n| node_s(i, n))
+            } else {
+                x[(i, j)] - self.beta * xv[i] * self.v[j]
+            }
+        })
+    }
+}
+
 impl Pencil {
-    fn new(n: usize) -> Pencil {
+    fn new(problem: Problem, n: usize) -> Pencil {
         // Nodal values -> coefficients: a_k = 2/(N c_k) sum_j u_j cos(pi jk/N) / c_j,
         // c_0 = c_N = 2, else 1.
         let weight = |i: usize| if i == 0 || i == n { 2.0 } else { 1.0 };
@@ -205,9 +321,9 @@ impl Pencil {
         vanish_at(&mut c3, true);
         let mut c2 = integrate(&c3); // y'' = -int_s^1 y'''
         vanish_at(&mut c2, true);
-        let mut c1 = integrate(&c2); // y' = int_0^s y''
+        let mut c1 = integrate(&c2); // y' = int_0^s y'' (+ c, pinned)
         vanish_at(&mut c1, false);
-        let mut c0 = integrate(&c1); // y = int_0^s y'
+        let mut c0 = integrate(&c1); // y = int_0^s y' (+ c s, pinned)
         vanish_at(&mut c0, false);
         let mut j2 = evaluate(&c2, n);
         let mut j0 = evaluate(&c0, n);
@@ -217,9 +333,31 @@ impl Pencil {
             j2[(0, col)] = 0.0;
             j0[(n, col)] = 0.0;
         }
+        // y''(0) = int_0^1 t u(t) dt: the row of J2 at s = 0, before any weighting
+        // (a(0) = 1 for both loads anyway).
+        let constraint: Vec<f64> = (0..=n).map(|col| j2[(n, col)]).collect();
+        if problem.load != Load::Tip {
+            for i in 0..=n {
+                let tension = problem.tension(node_s(i, n));
+                for col in 0..=n {
+                    j2[(i, col)] *= tension;
+                }
+            }
+        }
+        let mut a0 = None;
+        if problem.base == Base::Pinned {
+            let basis = pinned_basis(&constraint, n);
+            j0 = basis.apply(&j0, Some(n));
+            j2 = basis.apply(&j2, None);
+            a0 = Some(basis.apply(
+                &Mat::from_fn(n + 1, n + 1, |i, j| if i == j { -1.0 } else { 0.0 }),
+                None,
+            ));
+        }
         let (j0_norm, j2_norm) = (j0.norm_l2(), j2.norm_l2());
         Pencil {
             n,
+            a0,
             j0,
             j2,
             j0_norm,
@@ -227,19 +365,42 @@ impl Pencil {
         }
     }
 
-    /// `A(sigma) = A0 + sigma A1 = -I - sigma J2`.
+    /// `A(sigma) = A0 + sigma A1`: `-I - sigma J2` (clamped), `-[H, 0] - sigma
+    /// [J2 H, 0]` (pinned).
     fn a(&self, sigma: f64) -> Mat<f64> {
         let m = self.n + 1;
-        Mat::from_fn(m, m, |i, j| {
-            let identity = if i == j { 1.0 } else { 0.0 };
-            -identity - sigma * self.j2[(i, j)]
-        })
+        match &self.a0 {
+            None => Mat::from_fn(m, m, |i, j| {
+                let identity = if i == j { 1.0 } else { 0.0 };
+                -identity - sigma * self.j2[(i, j)]
+            }),
+            Some(a0) => Mat::from_fn(m, m, |i, j| a0[(i, j)] - sigma * self.j2[(i, j)]),
+        }
     }
 
-    /// All `N` finite eigenvalues `eta = 1/mu` of `M = A^{-1} B`, unsorted (the
-    /// exact zero `mu` from the `s = 0` row is dropped as the smallest `|mu|`).
+    /// The real shift `tau` of the inverted problem `M = (A - tau B)^{-1} B`:
+    /// 0 for a clamped base (`A` is invertible: no eigenvalue of a clamped
+    /// filament is 0), `sigma^2/2 + PINNED_SHIFT` for a pinned one, which has
+    /// `eta = 0` for every sigma and real eigenvalues crossing 0 (see the module
+    /// documentation).
+    fn shift(&self, sigma: f64) -> f64 {
+        if self.a0.is_some() {
+            2.0 * max_real_part(sigma) + PINNED_SHIFT
+        } else {
+            0.0
+        }
+    }
+
+    /// All `N` finite eigenvalues `eta = tau + 1/mu` of `M = (A - tau B)^{-1} B`,
+    /// unsorted (the exact zero `mu` from the `s = 0` row is dropped as the
+    /// smallest `|mu|`); the rigid `eta = 0` among them for a pinned base.
     fn eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
-        let m = self.a(sigma).partial_piv_lu().solve(&self.j0);
+        let tau = self.shift(sigma);
+        let mut a = self.a(sigma);
+        if tau != 0.0 {
+            a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * self.j0[(i, j)]);
+        }
+        let m = a.partial_piv_lu().solve(&self.j0);
         let mut mu = m
             .eigenvalues()
             .map_err(|e| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e:?}", self.n)))?;
@@ -247,7 +408,11 @@ impl Pencil {
             .min_by(|&i, &j| mu[i].norm().total_cmp(&mu[j].norm()))
             .ok_or_else(|| Error::LinearAlgebra("cheb: empty spectrum".into()))?;
         mu.swap_remove(smallest);
-        let eta: Vec<C64> = mu.into_iter().map(|z| z.inv()).collect();
+        let eta: Vec<C64> = if tau == 0.0 {
+            mu.into_iter().map(|z| z.inv()).collect()
+        } else {
+            mu.into_iter().map(|z| z.inv() + tau).collect()
+        };
         if eta.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
             return Err(Error::LinearAlgebra(format!(
                 "cheb: singular A^-1 B at N = {}, sigma = {sigma}",
@@ -260,13 +425,25 @@ impl Pencil {
     /// `A x` for real `A` and complex `x`.
     fn a_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
         let j2x = Self::real_times(&self.j2, x, false);
-        x.iter().zip(j2x).map(|(x, y)| -x - sigma * y).collect()
+        match &self.a0 {
+            None => x.iter().zip(j2x).map(|(x, y)| -x - sigma * y).collect(),
+            Some(a0) => {
+                let a0x = Self::real_times(a0, x, false);
+                a0x.into_iter().zip(j2x).map(|(x, y)| x - sigma * y).collect()
+            }
+        }
     }
 
     /// `A^T x`.
     fn at_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
         let j2tx = Self::real_times(&self.j2, x, true);
-        x.iter().zip(j2tx).map(|(x, y)| -x - sigma * y).collect()
+        match &self.a0 {
+            None => x.iter().zip(j2tx).map(|(x, y)| -x - sigma * y).collect(),
+            Some(a0) => {
+                let a0tx = Self::real_times(a0, x, true);
+                a0tx.into_iter().zip(j2tx).map(|(x, y)| x - sigma * y).collect()
+            }
+        }
     }
 
     /// `M x` (or `M^T x`) for a real matrix `M` and a complex `x`: two real
@@ -286,10 +463,8 @@ impl Pencil {
     /// `Ok(Err(residual))` when it does not converge in `sweeps`.
     fn inverse_iteration(&self, sigma: f64, shift: C64, sweeps: usize) -> Result<std::result::Result<Triple, f64>> {
         let m = self.n + 1;
-        let k = Mat::<C64>::from_fn(m, m, |i, j| {
-            let identity = if i == j { 1.0 } else { 0.0 };
-            C64::new(-identity - sigma * self.j2[(i, j)], 0.0) - shift * self.j0[(i, j)]
-        });
+        let a = self.a(sigma);
+        let k = Mat::<C64>::from_fn(m, m, |i, j| C64::new(a[(i, j)], 0.0) - shift * self.j0[(i, j)]);
         let lu = k.partial_piv_lu();
         let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
         // Deterministic complex start vectors with components along every mode.
@@ -381,9 +556,6 @@ impl Chebyshev {
 
     /// The method for `problem` at degree `n`.
     pub fn for_problem(problem: Problem, n: usize) -> Result<Self> {
-        if !problem.is_paper() {
-            return Err(problem.unsupported("method cheb"));
-        }
         if !(MIN_N..=MAX_N).contains(&n) {
             return Err(Error::InvalidResolution {
                 method: "cheb",
@@ -398,8 +570,8 @@ impl Chebyshev {
         Ok(Chebyshev {
             problem,
             n,
-            fine: Pencil::new(n),
-            coarse: Pencil::new(Self::companion(n)),
+            fine: Pencil::new(problem, n),
+            coarse: Pencil::new(problem, Self::companion(n)),
         })
     }
 
@@ -567,7 +739,7 @@ mod tests {
 
     /// Raw discrete eigenvalue nearest `target` (no trust filter).
     fn raw_nearest(n: usize, sigma: f64, target: C64) -> C64 {
-        Pencil::new(n)
+        Pencil::new(Problem::PAPER, n)
             .eigenvalues(sigma)
             .unwrap()
             .into_iter()
@@ -636,7 +808,7 @@ mod tests {
         }
         assert!(rel(s.leading().unwrap(), C64::new(beam_eta(1), 0.0)) < 1e-13);
         // The raw spectrum too: no eigenvalue to the right of the first mode.
-        let raw = Pencil::new(150).eigenvalues(0.0).unwrap();
+        let raw = Pencil::new(Problem::PAPER, 150).eigenvalues(0.0).unwrap();
         assert!(raw.iter().all(|z| z.re <= beam_eta(1) * (1.0 - 1e-12)));
     }
 
@@ -745,5 +917,59 @@ mod tests {
             small.spectrum(crate::problem::SIGMA_MAX, 1),
             Err(Error::TooManyEigenvalues { .. })
         ));
+    }
+
+    /// Development measurement (not a test): the tables of the module documentation.
+    /// `cargo test --release --lib chebyshev::tests::measure_problems -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_problems() {
+        let lead = |p: Problem, n: usize, sigma: f64| -> Vec<C64> {
+            let bound = max_real_part(sigma);
+            let v: Vec<C64> = Pencil::new(p, n)
+                .eigenvalues(sigma)
+                .unwrap()
+                .into_iter()
+                .filter(|z| z.re <= bound + 1e-8 * bound.max(1.0))
+                .collect();
+            sort_leading(v)
+        };
+        for p in Problem::ALL {
+            for sigma in [0.0, 20.0, 37.7, 100.0] {
+                let r = lead(p, 300, sigma);
+                let mut line = format!("{} sigma {sigma}:", p.label());
+                for n in [12, 16, 20, 24, 32, 50, 100, 150, 200] {
+                    let e = lead(p, n, sigma);
+                    let worst = (0..6)
+                        .map(|j| (e[j] - r[j]).norm() / r[j].norm().max(1.0))
+                        .fold(0.0, f64::max);
+                    line += &format!(" {n}:{worst:.0e}");
+                }
+                println!("{line}");
+            }
+            let c = Chebyshev::for_problem(p, DEFAULT_N).unwrap();
+            let (mut fewest, mut at) = (usize::MAX, 0.0);
+            for k in 0..=400 {
+                let sigma = 0.5 * k as f64;
+                let t = c.trusted(sigma).unwrap().len();
+                if t < fewest {
+                    fewest = t;
+                    at = sigma;
+                }
+            }
+            println!(
+                "{}: N = 24 trusts at least {fewest} on [0, 200] (fewest at sigma = {at})",
+                p.label()
+            );
+            let mut times: Vec<f64> = (0..51)
+                .map(|_| {
+                    let start = std::time::Instant::now();
+                    std::hint::black_box(c.spectrum(37.7, 6).unwrap());
+                    start.elapsed().as_secs_f64()
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            println!("{}: spectrum(37.7, 6) at N = 24, median {:.2e} s", p.label(), times[25]);
+        }
     }
 }

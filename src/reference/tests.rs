@@ -43,6 +43,7 @@ fn slope_matches_richardson_centred_difference_of_the_eigenvalue() {
     // Independent route to d eta/d sigma: follow the eigenvalue itself.
     let bits = 256;
     let run = hopf_run(
+        Problem::PAPER,
         hp::real(37.7, bits).unwrap(),
         hp::real(191.0, bits).unwrap(),
         bits,
@@ -56,7 +57,7 @@ fn slope_matches_richardson_centred_difference_of_the_eigenvalue() {
         let h = hp::shift(&hp::one(bits), -30);
         let s = s0 + &h * Real::from(ds as i64);
         let start = Cx::new(hp::zero(bits), w0.clone());
-        let r = eigenvalue_run(&s, start, bits, 40, "test").unwrap();
+        let r = eigenvalue_run(Problem::PAPER, &s, start, bits, 40, "test").unwrap();
         Cx::new(r.x[0].clone(), r.x[1].clone())
     };
     let (p2, p1, m1, m2) = (eig(2), eig(1), eig(-1), eig(-2));
@@ -85,6 +86,7 @@ fn slope_matches_richardson_centred_difference_of_the_eigenvalue() {
 fn precisions_agree_to_30_digits_with_a_third_precision() {
     let run = |bits: usize| {
         hopf_run(
+            Problem::PAPER,
             hp::real(37.7, bits).unwrap(),
             hp::real(191.0, bits).unwrap(),
             bits,
@@ -356,4 +358,30 @@ fn high_modes_converge_with_the_digits_the_minor_leaves() {
         "{} vs shooting {z}",
         r.re.approx
     );
+}
+
+/// With no load the distributed problem is the tip problem: the power series of
+/// [`super::variable`] and the matrix exponential of [`hp::expm_jet`], two independent
+/// routes, give the same `D` and derivatives at 256 bits (both bases; complex eta, and
+/// eta large enough that the series takes many steps).
+#[test]
+fn the_power_series_agrees_with_the_exponential_without_load() {
+    use crate::problem::{Base, Load, Problem};
+    let bits = 256;
+    for base in [Base::Clamped, Base::Pinned] {
+        for (re, im) in [(-12.0, 0.0), (30.0, 190.0), (-2.0e4, 5.0e3)] {
+            let eta = Cx::new(hp::real(re, bits).unwrap(), hp::real(im, bits).unwrap());
+            let d = |load| {
+                hp::characteristic_for(Problem::new(base, load), &eta, &hp::zero(bits), bits, Order::Second).unwrap()
+            };
+            let (a, b) = (d(Load::Tip), d(Load::Distributed));
+            for (x, y) in [(&a.d, &b.d), (&a.d_eta, &b.d_eta), (&a.d_eta_eta, &b.d_eta_eta)] {
+                let diff = x.sub(y).mag();
+                assert!(diff <= 1e-60 * y.mag(), "{base:?} eta = {re} + {im}i: {diff:e}");
+            }
+            // d/d sigma differs (the load enters): at sigma = 0, D_sigma of the
+            // distributed load weighs the tension 1 - s, so it is smaller.
+            assert!(b.d_sigma.mag() < a.d_sigma.mag() || a.d_sigma.mag() == 0.0);
+        }
+    }
 }
