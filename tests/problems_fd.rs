@@ -261,3 +261,42 @@ fn the_pinned_real_crossing_is_a_simple_zero_of_the_deflated_eigenvalue() {
     let (d1, d2) = ((c200 - c400).abs(), (c400 - c800).abs());
     assert!(d2 <= 2.0 * d1 / 16.0 && d2 >= d1 / 32.0, "differences {d1:e}, {d2:e}");
 }
+
+/// fd4 against the independent methods: shooting on the exact characteristic equation
+/// and Chebyshev collocation (default resolutions), at the three leading elastic
+/// modes. Each must lie within fd4's own error estimate at N = 800 (Richardson over
+/// 800, 400, 200), which must call the eigenvalue resolved.
+#[test]
+fn fd4_agrees_with_shooting_and_chebyshev_within_its_estimate_on_every_problem() {
+    use follower::budget::TimeLimit;
+    use follower::methods::MethodKind;
+    for problem in Problem::ALL {
+        let shoot = MethodKind::Shoot.build_for(problem, None, TimeLimit::DEFAULT).unwrap();
+        let cheb = MethodKind::Cheb.build_for(problem, None, TimeLimit::DEFAULT).unwrap();
+        let method = fd(problem, Order::Fourth, 800);
+        for sigma in [20.0, 50.0, 100.0] {
+            let a = assess(&method, sigma, 6, None).unwrap();
+            let rigid = a.spectrum.rigid_mode();
+            let mut compared = 0;
+            for (k, &eta) in a.spectrum.eigenvalues.iter().enumerate() {
+                if Some(k) == rigid || eta.im < 0.0 || compared == 3 {
+                    continue;
+                }
+                compared += 1;
+                assert!(a.resolved[k], "{} sigma {sigma}: {eta} not resolved", problem.label());
+                let estimate = a.errors[k].unwrap();
+                for other in [&shoot, &cheb] {
+                    let z = other.eigenvalue_near(sigma, eta).unwrap().eta;
+                    assert!(
+                        (z - eta).norm() <= estimate,
+                        "{} sigma {sigma}: fd4 {eta} vs {} {z} (|diff| {:e}, estimate {estimate:e})",
+                        problem.label(),
+                        other.name(),
+                        (z - eta).norm()
+                    );
+                }
+            }
+            assert_eq!(compared, 3, "{} sigma {sigma}", problem.label());
+        }
+    }
+}
