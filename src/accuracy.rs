@@ -200,9 +200,15 @@ fn finish(
     // Two listed values closer than their estimates allow cannot be told apart: at
     // fd4 N = 8192 rounding split the first real eigenvalue into a false pair
     // -12.36239 +- 4e-7 i (estimate 9e-5) and the sixth mode fell off the list.
+    // A pinned base's rigid mode is exactly 0, known without error: an eigenvalue
+    // crossing it (a real crossing) is told apart from it by that, not by estimates.
     let etas = &spectrum.eigenvalues;
+    let rigid = spectrum.rigid_mode();
     for i in 0..etas.len() {
         for j in i + 1..etas.len() {
+            if rigid == Some(i) || rigid == Some(j) {
+                continue;
+            }
             let (Some(ei), Some(ej)) = (errors[i], errors[j]) else {
                 continue;
             };

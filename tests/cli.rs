@@ -1094,3 +1094,48 @@ fn atlas_json_contract_on_one_column() {
         assert!(workdir().join("atlas0").join(f).is_file(), "{f}");
     }
 }
+
+#[test]
+fn problem_flags_name_bad_choices_and_every_json_names_its_problem() {
+    bad_input(&["spectrum", "--sigma", "10", "--base", "hinged"], &["--base", "hinged"]);
+    bad_input(&["critical", "--load", "uniform"], &["--load", "uniform"]);
+    // The JSON of spectrum, critical and the viscoelastic layer names the operator.
+    let json = |args: &[&str]| -> serde_json::Value {
+        let (ok, out, err) = follower(args);
+        assert!(ok, "{args:?}: {err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let s = json(&["spectrum", "--sigma", "20", "--base", "pinned", "--count", "3", "--json"]);
+    assert_eq!(s["problem"]["base"], "pinned");
+    let c = json(&["critical", "--method", "cheb", "--load", "distributed", "--sigma-max", "80", "--json"]);
+    assert_eq!(c["problem"]["load"], "distributed");
+    // Leipholz's column (literature: q L^3/EI ~ 40.05) and a Hopf point near SkellySim's ~76.
+    assert_eq!((c["exceptional"][0]["sigma"].as_f64().unwrap() * 100.0).round() / 100.0, 40.05);
+    assert_eq!(c["hopf"][0]["sigma"].as_f64().unwrap().round(), 76.0);
+    // The viscoelastic layer is algebraic over the viscous spectrum of the same problem.
+    let b = json(&["bifurcation", "--beta", "0.5", "--load", "distributed", "--points", "16", "--json"]);
+    assert_eq!(b["problem"]["load"], "distributed");
+}
+
+#[test]
+fn a_pinned_base_has_real_crossings_and_its_rigid_mode_is_marked() {
+    let (ok, out, err) = follower(&["critical", "--base", "pinned", "--sigma-max", "25", "--json"]);
+    assert!(ok, "{err}");
+    let c: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let crossings = c["real_crossings"].as_array().unwrap();
+    // Independent check: fd4 on the same problem (cross-validated in tests/problems_fd.rs).
+    let (ok, fd, err) = follower(&[
+        "critical", "--method", "fd4", "--base", "pinned", "--sigma-max", "25", "--json",
+    ]);
+    assert!(ok, "{err}");
+    let fd: serde_json::Value = serde_json::from_str(&fd).unwrap();
+    assert_eq!(crossings.len(), 1, "{out}");
+    let (a, b) = (
+        crossings[0]["sigma"].as_f64().unwrap(),
+        fd["real_crossings"][0]["sigma"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 1e-8 * a, "shoot {a} vs fd4 {b}");
+    assert!(c["hopf"].as_array().unwrap().is_empty() && c["exceptional"].as_array().unwrap().is_empty());
+    let (ok, table, _) = follower(&["spectrum", "--sigma", "5", "--base", "pinned", "--count", "3"]);
+    assert!(ok && table.contains("rigid mode"), "{table}");
+}
