@@ -87,6 +87,13 @@
 //! | pinned/distributed, 0 / 20 / 37.7 | 2e-4 .. 5e-4 | 2e-8 .. 9e-8 | 8e-11 .. 1e-10 | 2e-14 .. 6e-13 | 1e-13 .. 7e-13 | 4e-14 .. 6e-13 | 3e-14 .. 2e-13 | 6e-14 .. 8e-13 |
 //! | pinned/distributed, 100 | 6e-4 | 3e-7 | 1e-10 | 1e-11 | 5e-12 | 6e-12 | 1e-11 | 1e-11 |
 //!
+//! Near a real crossing of a pinned base (pinned/tip: between sigma = 20.19 and
+//! 20.20) the crossing eigenvalue and the rigid one meet at 0 in a Jordan block of `L`
+//! (0 has geometric multiplicity 1: `y = s` is the only static solution), so each is
+//! conditioned like `1/|eta|`: measured ~5e-10 absolute at `eta = -2.8e-3`
+//! (sigma = 20.1905, N = 24 and 40), against 1e-12 at `eta = -0.13` (sigma = 20.18).
+//! Their sum is well conditioned (what `critical` tracks there).
+//!
 //! Geometric convergence to N ~ 24 on every problem, then a flat floor. The pinned
 //! floor at sigma = 100 (~1e-11) is the rigid mode's absolute `eps tau`,
 //! `tau = 5100`: relative to the leading `|eta| ~ 2087` it is 5e-15, and the
@@ -917,6 +924,44 @@ mod tests {
             small.spectrum(crate::problem::SIGMA_MAX, 1),
             Err(Error::TooManyEigenvalues { .. })
         ));
+    }
+
+    /// The pinned pencil's structure, exactly: `A e_p = 0` (the slope column: `L s = 0`),
+    /// `B e_p = s`, the row `s = 0` of `B` zero; and the basis `Q` (columns `!= p` of
+    /// `H`) orthonormal and orthogonal to the constraint row `r`, to rounding
+    /// (`~ eps sqrt(N)`; bound 100 eps).
+    #[test]
+    fn pinned_basis_is_orthonormal_and_the_slope_column_is_the_rigid_mode() {
+        for load in [Load::Tip, Load::Distributed] {
+            for n in [MIN_N, DEFAULT_N, 100] {
+                let p = Pencil::new(Problem::new(Base::Pinned, load), n);
+                let clamped = Pencil::new(Problem::new(Base::Clamped, Load::Tip), n);
+                let r: Vec<f64> = (0..=n).map(|col| clamped.j2[(n, col)]).collect();
+                let basis = pinned_basis(&r, n);
+                let col = basis.p;
+                let a = p.a(37.7);
+                for i in 0..=n {
+                    assert_eq!(a[(i, col)], 0.0);
+                    assert_eq!(p.j0[(i, col)], node_s(i, n));
+                    assert_eq!(p.j0[(n, i)], 0.0);
+                }
+                // H = -A0 outside column p (A0 = -[H, 0]); H^T H = I, r^T H e_j = 0 for j != p.
+                let a0 = p.a0.as_ref().unwrap();
+                let rnorm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+                for j in (0..=n).filter(|&j| j != col) {
+                    let dot_r: f64 = (0..=n).map(|i| -a0[(i, j)] * r[i]).sum();
+                    assert!(
+                        dot_r.abs() <= 100.0 * f64::EPSILON * rnorm,
+                        "N = {n}, column {j}: {dot_r:e}"
+                    );
+                    for k in (0..=n).filter(|&k| k != col) {
+                        let g: f64 = (0..=n).map(|i| a0[(i, j)] * a0[(i, k)]).sum();
+                        let want = if j == k { 1.0 } else { 0.0 };
+                        assert!((g - want).abs() <= 100.0 * f64::EPSILON, "N = {n}, ({j}, {k}): {g}");
+                    }
+                }
+            }
+        }
     }
 
     /// Development measurement (not a test): the tables of the module documentation.
