@@ -18,9 +18,22 @@
 //!   at `sigma = 37.7` on the negative real axis (where the eigenvalues are):
 //!   relative error 4e-12 at `eta = -1e4`, 1e-3 at `-1e6`, none left at `-1e7`; the
 //!   compound form stays at 6e-13, 6e-11, 1e-9. Kept to show that failure.
+//!
+//! # The other problems ([`Problem`])
+//!
+//! A pinned base `y(0) = y''(0) = 0` leaves `Y(0) = c1 e1 + c3 e3`, so the 2-form starts
+//! from `e1 ^ e3` and `D = Phi_21 Phi_33 - Phi_23 Phi_31`, the `(23, 13)` entry of the
+//! compound ([`free_start`]). The rigid rotation `y = s` (`Y = e0 s + e1`, `A e1 = e0`
+//! and `A e0 = -eta e3`) solves the problem at `eta = 0` for every `sigma`, so
+//! `D(0, sigma) = 0` identically. The distributed load `y'''' + sigma (1 - s) y'' + eta y = 0`
+//! has `A(s) = P + (1 - s) Q`: no single exponential; the compound system (linear in
+//! `A`, so also `P^(2) + (1 - s) Q^(2)`) is propagated by the piecewise Taylor
+//! recursion of [`super::taylor`]. Every problem but the paper's takes that recursion
+//! ([`uses_recursion`]); the paper's keeps its exponential, bit for bit.
 
 use super::jet::Ring;
-use crate::problem::{Error, Result};
+use super::taylor::Balanced;
+use crate::problem::{Base, Error, Load, Problem, Result};
 use num_complex::Complex64 as C64;
 
 /// Norm bound on the scaled matrix before the Taylor series is summed.
@@ -202,27 +215,36 @@ pub struct Determinant<T> {
     pub roundoff_eta: f64,
 }
 
-/// `D(eta, sigma)` in the jet ring of the arguments (seed `eta`, `sigma` as jets).
+/// The 0-based components `(j, k)` of `Y(0) = (y, y', y'', y''')` left free by the base:
+/// `y''(0), y'''(0)` when clamped (`y = y' = 0`), `y'(0), y'''(0)` when pinned
+/// (`y = y'' = 0`). The free end always asks rows `(2, 3)` of `Y(1)` to vanish, so
+/// `D = det [[Phi_2j, Phi_2k], [Phi_3j, Phi_3k]]`, the `(23, jk)` entry of the second
+/// compound of `Phi`.
+pub fn free_start(base: Base) -> (usize, usize) {
+    match base {
+        Base::Clamped => (2, 3),
+        Base::Pinned => (1, 3),
+    }
+}
+
+/// `D(eta, sigma)` of the paper's problem in the jet ring of the arguments (seed
+/// `eta`, `sigma` as jets).
 pub fn determinant<T: Ring>(eta: T, sigma: T, formulation: Formulation) -> Result<Determinant<T>> {
-    let a = companion(eta, sigma);
-    let largest = |v: &mut dyn Iterator<Item = C64>| v.map(|x| x.norm()).fold(0.0_f64, f64::max);
-    let (d, big, big_eta) = match formulation {
-        Formulation::Compound => {
-            let e = expm(&second_compound(&a))?;
-            let big = largest(&mut e.iter().flatten().map(|x| x.value()));
-            let big_eta = largest(&mut e.iter().flatten().map(|x| x.eta_part()));
-            (e[5][5], big, big_eta)
-        }
-        Formulation::FundamentalMatrix => {
-            let phi = expm(&a)?;
-            let big = largest(&mut phi.iter().flatten().map(|x| x.value()));
-            let big_eta = largest(&mut phi.iter().flatten().map(|x| x.eta_part()));
-            (
-                phi[2][2] * phi[3][3] - phi[2][3] * phi[3][2],
-                big * big,
-                2.0 * big * big_eta,
-            )
-        }
+    determinant_for(Problem::PAPER, eta, sigma, formulation)
+}
+
+/// `D(eta, sigma)` of `problem`: one matrix exponential for the paper's problem, the
+/// piecewise Taylor recursion ([`super::taylor`]) for the others ([`uses_recursion`]).
+pub fn determinant_for<T: Ring>(
+    problem: Problem,
+    eta: T,
+    sigma: T,
+    formulation: Formulation,
+) -> Result<Determinant<T>> {
+    let (d, big, big_eta) = if uses_recursion(problem) {
+        integrated(problem, eta, sigma, formulation)?
+    } else {
+        constant_coefficient(problem.base, eta, sigma, formulation)?
     };
     // Measured against the 256-bit reference: |D| at the exact Hopf point and
     // exceptional points is 0.5-1 eps * big; four times that is the noise level used.
@@ -236,6 +258,177 @@ pub fn determinant<T: Ring>(eta: T, sigma: T, formulation: Formulation) -> Resul
         roundoff,
         roundoff_eta,
     })
+}
+
+fn largest(v: &mut dyn Iterator<Item = C64>) -> f64 {
+    v.map(|x| x.norm()).fold(0.0_f64, f64::max)
+}
+
+/// `D`, and the largest entries (value and eta part) it was formed from, for
+/// `y'''' + sigma y'' + eta y = 0`: `Phi = expm(A)`.
+fn constant_coefficient<T: Ring>(base: Base, eta: T, sigma: T, formulation: Formulation) -> Result<(T, f64, f64)> {
+    let a = companion(eta, sigma);
+    let (j, k) = free_start(base);
+    Ok(match formulation {
+        Formulation::Compound => {
+            let e = expm(&second_compound(&a))?;
+            let big = largest(&mut e.iter().flatten().map(|x| x.value()));
+            let big_eta = largest(&mut e.iter().flatten().map(|x| x.eta_part()));
+            (e[5][pair_index(j, k)], big, big_eta)
+        }
+        Formulation::FundamentalMatrix => {
+            let phi = expm(&a)?;
+            let big = largest(&mut phi.iter().flatten().map(|x| x.value()));
+            let big_eta = largest(&mut phi.iter().flatten().map(|x| x.eta_part()));
+            (
+                phi[2][j] * phi[3][k] - phi[2][k] * phi[3][j],
+                big * big,
+                2.0 * big * big_eta,
+            )
+        }
+    })
+}
+
+/// The balancing radius `max(|eta|^(1/4), |sigma|^(1/2), 1)`: the size of the roots
+/// of `r^4 + sigma r^2 + eta`.
+fn radius<T: Ring>(eta: T, sigma: T) -> f64 {
+    eta.value().norm().powf(0.25).max(sigma.value().norm().sqrt()).max(1.0)
+}
+
+/// `P` and `Q` of `A(s) = P + (1 - s) Q`: for the distributed load `P` is the companion
+/// matrix without the load and `Q` holds the load's `-sigma` in place `(3, 2)`
+/// (`y'''' + sigma (1 - s) y'' + eta y = 0`); for the tip load `P` is the whole
+/// companion matrix and `Q = 0`.
+fn parts<T: Ring>(load: Load, eta: T, sigma: T) -> (Mat<T, 4>, Mat<T, 4>) {
+    let mut q = [[T::zero(); 4]; 4];
+    match load {
+        Load::Tip => (companion(eta, sigma), q),
+        Load::Distributed => {
+            q[3][2] = T::zero() - sigma;
+            (companion(eta, T::zero()), q)
+        }
+    }
+}
+
+/// Which entries of a matrix can be non-zero (probed at `eta = 1 + i`, `sigma = 1`,
+/// where no structural entry vanishes; a jet with zero value may carry a derivative).
+fn pattern<const N: usize>(m: &Mat<C64, N>) -> [[bool; N]; N] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[i][j] != C64::new(0.0, 0.0)))
+}
+
+fn probe(load: Load) -> (Mat<C64, 4>, Mat<C64, 4>) {
+    parts(load, C64::new(1.0, 1.0), C64::new(1.0, 0.0))
+}
+
+/// The balanced 4x4 system of `load` (also used for eigenfunctions).
+pub(crate) fn system<T: Ring>(load: Load, eta: T, sigma: T) -> Result<Balanced<T, 4>> {
+    let (p, q) = parts(load, eta, sigma);
+    let (pp, pq) = probe(load);
+    let (theta, terms) = (super::taylor::THETA, super::taylor::TERMS);
+    Balanced::with_step(
+        &p,
+        &q,
+        &pattern(&pp),
+        &pattern(&pq),
+        [0, 1, 2, 3],
+        radius(eta, sigma),
+        theta,
+        terms,
+    )
+}
+
+/// The balanced compound (2-form) system of `load`, weights `i + j`.
+fn compound_system<T: Ring>(load: Load, eta: T, sigma: T, theta: f64, terms: usize) -> Result<Balanced<T, 6>> {
+    let (p, q) = parts(load, eta, sigma);
+    let (pp, pq) = probe(load);
+    let (pp, pq) = (pattern(&second_compound(&pp)), pattern(&second_compound(&pq)));
+    let weights = PAIRS.map(|(a, b)| (a + b) as i32);
+    let (p, q) = (second_compound(&p), second_compound(&q));
+    Balanced::with_step(&p, &q, &pp, &pq, weights, radius(eta, sigma), theta, terms)
+}
+
+/// `D` of `problem` by the recursion (compound form) with the step bound `theta` and
+/// `terms` Taylor terms per step in place of the defaults, and the steps taken: the
+/// measurements behind the choices in [`super::taylor`].
+#[doc(hidden)]
+pub fn integrated_determinant_with(
+    problem: Problem,
+    eta: C64,
+    sigma: f64,
+    theta: f64,
+    terms: usize,
+) -> Result<(C64, usize)> {
+    let (j, k) = free_start(problem.base);
+    let out = compound_system(problem.load, eta, C64::new(sigma, 0.0), theta, terms)?
+        .propagate(&[unit(pair_index(j, k))], 1.0)?;
+    Ok((out.columns[0][5], out.steps))
+}
+
+/// The unit vector `e_i`.
+fn unit<T: Ring, const N: usize>(i: usize) -> [T; N] {
+    std::array::from_fn(|m| if m == i { T::one() } else { T::zero() })
+}
+
+fn max_of(v: &[f64]) -> f64 {
+    v.iter().fold(0.0_f64, |a, &b| a.max(b))
+}
+
+/// `D` by the piecewise Taylor recursion: the 2-form `e_j ^ e_k` propagated by the
+/// compound system (or the two columns by the 4x4 one). Returns `D` and the scale of
+/// its rounding (value and eta part): the largest component met on the way, and
+/// `|eta D_eta|`, the change of `D` under a relative perturbation `eps` of the
+/// coefficients, which each product of the recursion makes (measured against the
+/// 256-bit reference: `|delta D|` up to 8 eps `|eta D_eta|` where the components stay
+/// far below it, at the leading eigenvalues of the distributed load at sigma = 500-2000).
+fn integrated<T: Ring>(problem: Problem, eta: T, sigma: T, formulation: Formulation) -> Result<(T, f64, f64)> {
+    let (j, k) = free_start(problem.base);
+    let (theta, terms) = (super::taylor::THETA, super::taylor::TERMS);
+    let (d, big, big_eta) = match formulation {
+        Formulation::Compound => {
+            let out =
+                compound_system(problem.load, eta, sigma, theta, terms)?.propagate(&[unit(pair_index(j, k))], 1.0)?;
+            (out.columns[0][5], max_of(&out.largest), max_of(&out.largest_eta))
+        }
+        Formulation::FundamentalMatrix => {
+            let out = system(problem.load, eta, sigma)?.propagate(&[unit(j), unit(k)], 1.0)?;
+            let (u, v) = (out.columns[0], out.columns[1]);
+            let (big, big_eta) = (max_of(&out.largest), max_of(&out.largest_eta));
+            (u[2] * v[3] - v[2] * u[3], big * big, 2.0 * big * big_eta)
+        }
+    };
+    let backward = eta.value().norm() * d.eta_part().norm();
+    Ok((d, big + backward, big_eta))
+}
+
+/// The steps the recursion takes on `[0, 1]` for `load` at `(eta, sigma)` (compound form).
+pub fn steps_for(load: Load, eta: C64, sigma: f64) -> Result<usize> {
+    let (theta, terms) = (super::taylor::THETA, super::taylor::TERMS);
+    Ok(compound_system(load, eta, C64::new(sigma, 0.0), theta, terms)?.steps_per_unit)
+}
+
+/// Whether `D` of `problem` is formed by the recursion rather than one matrix
+/// exponential: every problem but the paper's. The distributed load needs it; for the
+/// pinned base with the tip load the exponential's rounding is not covered by its
+/// `roundoff` (measured against the 256-bit reference at sigma = 500, eta = 5.32e4:
+/// `|delta D|` = 71 roundoff with 17 squarings, where the recursion stays within
+/// 2 eps `|eta D_eta|`), so it takes the recursion too. The paper's problem keeps its
+/// exponential (its estimates are covered, tests/error_estimates.rs).
+pub fn uses_recursion(problem: Problem) -> bool {
+    !problem.is_paper()
+}
+
+/// The factor by which the rounding of `D` at `(eta, sigma)` may exceed its
+/// [`Determinant::roundoff`] in an eigenvalue estimate (`accuracy`): the matrix
+/// exponential's squarings plus one, each squaring adding a few eps relative; for
+/// the recursion `sqrt(steps) + 1`, the growth of independent roundings over the
+/// steps (measured: `|delta D|` at most 2 roundoff at the leading eigenvalues of the
+/// three other problems, sigma = 20-2000, where `sqrt(steps) + 1` is 3.2-9).
+pub fn amplification_for(problem: Problem, eta: C64, sigma: f64) -> f64 {
+    if uses_recursion(problem) {
+        steps_for(problem.load, eta, sigma).map_or(f64::INFINITY, |n| (n as f64).sqrt() + 1.0)
+    } else {
+        squarings_for(eta, sigma) as f64 + 1.0
+    }
 }
 
 #[cfg(test)]
@@ -286,6 +479,28 @@ mod tests {
             "compound keeps 6 digits at eta = -1e7"
         );
         assert!((b.d - truth).norm() >= truth.norm(), "the 4x4 minor has no digit left");
+    }
+
+    /// The distributed load's two formulations (the propagated 2-form and the minor of
+    /// two propagated columns) agree with the 256-bit reference within their own
+    /// rounding levels, on both bases, where the minor does not cancel.
+    #[test]
+    fn both_formulations_of_the_recursion_meet_the_reference() {
+        for base in [Base::Clamped, Base::Pinned] {
+            let problem = Problem::new(base, Load::Distributed);
+            for (eta, sigma) in [(C64::new(-50.0, 80.0), 30.0), (C64::new(-900.0, 0.0), 120.0)] {
+                let truth = crate::reference::determinant_for(problem, eta, sigma, 256).unwrap().d;
+                for f in [Formulation::Compound, Formulation::FundamentalMatrix] {
+                    let d = determinant_for(problem, eta, C64::new(sigma, 0.0), f).unwrap();
+                    assert!(
+                        (d.d - truth).norm() <= d.roundoff,
+                        "{base:?} {f:?} eta {eta}: {} vs {truth} (roundoff {:e})",
+                        d.d,
+                        d.roundoff
+                    );
+                }
+            }
+        }
     }
 
     /// The jet derivatives agree with central difference quotients of the value.
