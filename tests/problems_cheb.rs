@@ -9,10 +9,13 @@
 //! textbook collocation (an independent construction: assembled `D^k`, boundary rows,
 //! QZ) at its best N.
 
+use follower::accuracy::assess;
 use follower::methods::chebyshev::{Chebyshev, DEFAULT_N};
-use follower::methods::shooting::cantilever_wavenumbers;
+use follower::methods::finite_difference::{FiniteDifference, Order};
+use follower::methods::shooting::{cantilever_wavenumbers, Shooting};
 use follower::methods::textbook::Textbook;
 use follower::problem::{Base, Load, Problem};
+use follower::reference::{eigenvalue_for, ReferenceOptions};
 use follower::{Method, C64};
 use std::f64::consts::PI;
 
@@ -277,6 +280,85 @@ fn textbook_at_its_best_n_agrees_with_cheb_on_every_problem() {
                 );
             }
             assert_eq!(a.rigid_mode(), b.rigid_mode(), "{problem}, sigma = {sigma}");
+        }
+    }
+}
+
+/// cheb at its default N against the 256-bit characteristic equation (`reference`,
+/// an independent construction) on the three new problems, with cheb's own error
+/// estimates (`accuracy::assess`) required to cover the true error. Bound on the
+/// error itself: `1e-11 max(|eta|, 1) + 1e-13 scale`. The first term is N = 24's
+/// worst over the leading six (the module doc's table: up to 1e-11; the fifth and
+/// sixth values still carry some truncation, the leading ones sit at 1e-13 .. 1e-12),
+/// the second the shifted problem's absolute `~ eps |eta - tau|^2 / d` for values
+/// near 0 (`tau = sigma^2/2 + 100`). The rigid mode (no reference: it is exactly 0)
+/// is checked against 0 with the second term only.
+#[test]
+fn cheb_matches_the_256_bit_reference_and_its_estimates_cover_the_error() {
+    let opts = ReferenceOptions::default();
+    let mut failures = Vec::new();
+    for problem in Problem::ALL.into_iter().filter(|p| !p.is_paper()) {
+        let c = Chebyshev::for_problem(problem, DEFAULT_N).unwrap();
+        for sigma in [0.0, 20.0, 50.0, 100.0, 150.0] {
+            let a = assess(&c, sigma, 6, None).unwrap();
+            let sc = scale(&a.spectrum.eigenvalues);
+            for (k, &z) in a.spectrum.eigenvalues.iter().enumerate() {
+                let truth = if Some(k) == a.spectrum.rigid_mode() {
+                    C64::new(0.0, 0.0)
+                } else {
+                    let r = eigenvalue_for(problem, sigma, z, &opts).unwrap();
+                    C64::new(r.re.approx, r.im.approx)
+                };
+                let error = (truth - z).norm();
+                let estimate = a.errors[k].unwrap_or(0.0);
+                let bound = 1e-11 * truth.norm().max(1.0) + 1e-13 * sc;
+                println!(
+                    "{} sigma {sigma}: {z}: error {error:.1e} estimate {estimate:.1e}",
+                    problem.label()
+                );
+                if error > bound || error > estimate {
+                    failures.push(format!(
+                        "{} sigma {sigma}: {z} vs {truth}: error {error:e}, bound {bound:e}, estimate {estimate:e}",
+                        problem.label()
+                    ));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// cheb against shooting (exact equation, 2-form propagation / Taylor recursion) and
+/// fd4 (centred differences, its own pinned closures) on the three new problems:
+/// shooting to cheb's floor (bound as in the reference test), fd4 to its own
+/// accuracy at N = 1400 (8e-12 on the paper's Hopf point; bound 1e-8 relative,
+/// `1e-8` absolute for the rigid mode as tests/problems_fd.rs allows it).
+#[test]
+fn cheb_agrees_with_shooting_and_fd4_on_the_new_problems() {
+    for problem in Problem::ALL.into_iter().filter(|p| !p.is_paper()) {
+        let c = Chebyshev::for_problem(problem, DEFAULT_N).unwrap();
+        let shoot = Shooting::for_problem(problem).unwrap();
+        let fd4 = FiniteDifference::for_problem(problem, Order::Fourth, 1400).unwrap();
+        for sigma in [10.0, 37.7, 100.0] {
+            let a = c.spectrum(sigma, 6).unwrap();
+            let b = shoot.spectrum(sigma, 6).unwrap();
+            let f = fd4.spectrum(sigma, 4).unwrap();
+            let sc = scale(&b.eigenvalues);
+            assert_eq!(a.rigid_mode(), b.rigid_mode(), "{problem}, sigma = {sigma}");
+            for (x, y) in a.eigenvalues.iter().zip(&b.eigenvalues) {
+                let d = (x - y).norm();
+                assert!(
+                    d <= 1e-11 * y.norm().max(1.0) + 1e-13 * sc,
+                    "{problem}, sigma = {sigma}: cheb {x} vs shoot {y}"
+                );
+            }
+            for (x, y) in a.eigenvalues.iter().zip(&f.eigenvalues) {
+                let d = (x - y).norm();
+                assert!(
+                    d <= 1e-8 * x.norm().max(1.0),
+                    "{problem}, sigma = {sigma}: cheb {x} vs fd4 {y}"
+                );
+            }
         }
     }
 }
