@@ -619,8 +619,13 @@ impl Chebyshev {
             v.sort_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()));
             (v[0], v.get(1).copied().unwrap_or(v[0]))
         };
+        // Values near 0 of a pinned base carry the shifted problem's absolute rounding
+        // (~ eps tau, amplified next to a real crossing, where 0 is a Jordan block):
+        // they are measured against tau, as the rigid mode is against the spectrum's
+        // scale. A clamped base has tau = 0: max(|z|, 1) as always.
+        let floor = self.fine.shift(sigma).max(1.0);
         let agrees = |z: &C64| {
-            let scale = z.norm().max(1.0);
+            let scale = z.norm().max(floor);
             let (c0, c1) = nearest_two(*z, &coarse);
             if (z - c0).norm() <= AGREEMENT_TOL * scale {
                 return true;
