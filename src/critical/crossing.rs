@@ -108,7 +108,7 @@ fn nearest_zero_sum(method: &dyn Method, sigma: f64, count: usize) -> Result<f64
 /// Step of the centred differences for `d eta/d sigma` on a matrix method, relative
 /// to `max(1, sigma)`: Richardson on steps `h` and `h/2` leaves `~ h^4 f^(5)`
 /// truncation against the method's noise `/ h`.
-const SLOPE_STEP: f64 = 1e-2;
+const SLOPE_STEP: f64 = 1e-3;
 
 /// The zero of [`nearest_zero_sum`] on `bracket` (a matrix method), and its slope by a
 /// centred difference (the rigid mode's contribution is constant).
