@@ -48,6 +48,8 @@ pub struct Simulate {
     /// Linear phase: a 1e-9 perturbation, the fitted eigenvalue against the linear analysis.
     #[arg(long)]
     linear: bool,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
     /// Print the summary as JSON instead of text.
     #[arg(long)]
     json: bool,
@@ -83,6 +85,18 @@ impl Simulate {
             }
         }
         let c = ViscousCritical::from_references()?;
+        let problem = self.problem.problem();
+        if let (Some(ratio), false) = (self.sigma_over_sigma0, problem.is_paper()) {
+            return Err(Error::InvalidParameter {
+                name: "sigma-over-sigma0",
+                value: ratio,
+                reason: format!(
+                    "sigma0 is the paper's onset (clamped/tip); for --base {} --load {} give --sigma",
+                    problem.base.name(),
+                    problem.load.name()
+                ),
+            });
+        }
         let sigma = match self.sigma {
             Some(sigma) => sigma,
             None => sigma_from_ratio(self.sigma_over_sigma0.expect("clap requires one of the two"), &c)?,
@@ -94,6 +108,7 @@ impl Simulate {
             ks: self.ks,
             scheme: self.scheme,
             time_limit: TimeLimit::unless(self.no_time_limit),
+            problem,
             ..Default::default()
         };
         let bar = progress_bar(0, self.json);
@@ -131,7 +146,13 @@ impl Simulate {
         }
         let drawn = self.plot(&result, sigma / c.sigma0, lam * c.omega0)?;
         if self.json {
-            emit_json(&result.summary)?;
+            // every JSON output names its problem (the library omits the paper's)
+            let mut value = serde_json::to_value(&result.summary).map_err(|e| Error::data("JSON output", e))?;
+            let named = serde_json::to_value(problem).map_err(|e| Error::data("JSON output", e))?;
+            if let Some(map) = value.as_object_mut() {
+                map.insert("problem".into(), named);
+            }
+            emit_json(&value)?;
         } else {
             emit(&format!("{}\n", result.summary.describe()))?;
         }
@@ -224,10 +245,17 @@ pub struct SweepSim {
     /// Output folder (created) for the JSON, markdown and SVG files.
     #[arg(long, default_value = "verification/simulation")]
     out: PathBuf,
+    #[command(flatten)]
+    problem: args::ProblemArgs,
 }
 
 impl SweepSim {
     pub fn run(self) -> Result<ExitCode, Error> {
+        let problem = self.problem.problem();
+        if !problem.is_paper() {
+            // Both sweeps are the paper's figures, parametrised by its sigma0 and omega0.
+            return Err(problem.unsupported("sweep-sim (the paper's Figs. fig_shapes and fig_vcc)"));
+        }
         let options = SimulationOptions {
             ns: self.ns,
             dt: self.dt,

@@ -68,6 +68,7 @@ pub fn stability_limit(ns: usize, ks: f64, r: f64) -> Result<StabilityLimit> {
         r,
         sigma: 18.85,
         tip: TipControl::FullSegment,
+        load: crate::problem::Load::Tip,
     };
     let predicted = (ds.powi(4) / 8.0).min(r * ds * ds / (2.0 * ks));
     let steps = 3000;

@@ -32,6 +32,28 @@
 //! module), so `ds` is the default. (The last node has no curvature of its own, so the
 //! energy gradient at `X_N` already spans a whole segment's worth of elastic forces.)
 //!
+//! # A distributed follower load (`--load distributed`)
+//! SkellySim's density `f = -sigma x_s` (`sigma = f L^3/B` in total, pushing toward the
+//! base) replaces the tip force. At every free node it is a *density*, taken along the
+//! same unnormalised node tangent as the drag below: `f_i = -sigma (X_hi - X_lo)/((hi -
+//! lo) ds)`, the centred difference `(X_{i+1} - X_{i-1})/(2 ds)` at interior nodes and the
+//! last segment `(X_N - X_{N-1})/ds` at the tip. It is added to the force density after
+//! the energy gradient is divided by `w_i`, so the node's applied force is `w_i f_i`, the
+//! density times the same control length the drag is weighted by. As `ds -> 0` the
+//! tip's share `w_N f_N = O(ds)` vanishes: no point force at the free end, i.e. the
+//! continuum's `T(1) = 0` and `X_sss(1) = 0`. Its Jacobian is constant: `d f_i/d X_hi =
+//! -sigma/((hi - lo) ds) I`, `d f_i/d X_lo = +sigma/((hi - lo) ds) I`.
+//!
+//! The continuum limit, from the force balance (drag = `-B X_ssss + (T X_s)_s + f`,
+//! `|X_s| = 1`): the axial balance of the straight state, `T_s - sigma = 0`, `T(1) = 0`,
+//! gives `T(s) = -sigma (1 - s)`; linearised in `y`, the transverse balance is
+//! `y_t = -y_ssss + (T y_s)_s - sigma y_s = -y_ssss - sigma (1 - s) y_ss + sigma y_s - sigma y_s`:
+//! the `y_s` of the tension's gradient and the normal component of `f` cancel, leaving
+//! `L = -d^4/ds^4 - sigma (1 - s) d^2/ds^2` ([`crate::problem::Load::Distributed`]).
+//! The penalty carries the tension as a strain that now varies along the filament
+//! (`T_{j+1/2} = k_s e_{j+1/2}`; the initial state solves the discrete axial balance for
+//! it, see `Simulation::new`).
+//!
 //! # Drag
 //! `C_i = R t_i t_i + n_i n_i = I + (R-1) t_i t_i` with the node tangent
 //! `t_i = unit(X_{i+1} - X_{i-1})` (the direction of the average of the two adjacent
@@ -43,6 +65,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::TipControl;
+use crate::problem::Load;
 
 /// A 2x2 block, row-major.
 pub(crate) type Block = [[f64; 2]; 2];
@@ -56,6 +79,8 @@ pub(crate) struct Model {
     pub r: f64,
     pub sigma: f64,
     pub tip: TipControl,
+    /// Where the follower force acts (the base is the SI's clamp).
+    pub load: Load,
 }
 
 /// The coefficients of one implicit step, `X_t ~ (alpha0 X + hist)/dt` and
@@ -131,11 +156,20 @@ impl Model {
                 f[j][d] += p * u[d];
             }
         }
-        let t = sub(x[n], x[n - 1]);
-        for d in 0..2 {
-            f[n][d] -= self.sigma * t[d] / self.ds;
+        if self.load == Load::Tip {
+            let t = sub(x[n], x[n - 1]);
+            for d in 0..2 {
+                f[n][d] -= self.sigma * t[d] / self.ds;
+            }
         }
         f
+    }
+
+    /// The distributed follower density's coefficient at node `i`: `f_i = -c (X_hi - X_lo)`
+    /// with `c = sigma/((hi - lo) ds)` (see the module doc), and the two nodes.
+    fn follower_density(&self, i: usize) -> (f64, usize, usize) {
+        let (hi, lo) = self.tangent_nodes(i);
+        (self.sigma / ((hi - lo) as f64 * self.ds), hi, lo)
     }
 
     /// Force densities `f_i = (-dE/dX_i + P_i)/w_i` at the free nodes (fixed ones 0).
@@ -147,6 +181,14 @@ impl Model {
             let w = self.weight(i);
             fi[0] /= w;
             fi[1] /= w;
+        }
+        if self.load == Load::Distributed {
+            for i in 2..=self.ns {
+                let (c, hi, lo) = self.follower_density(i);
+                for d in 0..2 {
+                    f[i][d] -= c * (x[hi][d] - x[lo][d]);
+                }
+            }
         }
         f
     }
@@ -290,10 +332,12 @@ impl Model {
             add(&mut kf, j, j + 1, k, 1.0);
             add(&mut kf, j + 1, j, k, 1.0);
         }
-        let s = self.sigma / self.ds;
-        let id: Block = [[1.0, 0.0], [0.0, 1.0]];
-        add(&mut kf, n, n, id, -s);
-        add(&mut kf, n, n - 1, id, s);
+        if self.load == Load::Tip {
+            let s = self.sigma / self.ds;
+            let id: Block = [[1.0, 0.0], [0.0, 1.0]];
+            add(&mut kf, n, n, id, -s);
+            add(&mut kf, n, n - 1, id, s);
+        }
 
         let v = self.velocity(x, sd);
         let mut blocks = vec![[[[0.0; 2]; 2]; 5]; n - 1];
@@ -308,6 +352,17 @@ impl Model {
                 for a in 0..2 {
                     for b in 0..2 {
                         blk[a][b] = -kf[i][off][a][b] / w;
+                    }
+                }
+            }
+            if self.load == Load::Distributed {
+                // G_i = ... - f_i with f_i = -c (X_hi - X_lo)
+                let (c, hi, lo) = self.follower_density(i);
+                for (node, sgn) in [(hi, 1.0), (lo, -1.0)] {
+                    if node >= 2 {
+                        let off = node + 2 - i;
+                        row[off][0][0] += sgn * c;
+                        row[off][1][1] += sgn * c;
                     }
                 }
             }

@@ -87,7 +87,7 @@ pub use analysis::{
 };
 
 use crate::budget::{Progress, Silent, TimeLimit};
-use crate::problem::{finite, no_convergence, validate_sigma, Error, Result};
+use crate::problem::{finite, no_convergence, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::viscoelastic::Fluid;
 use band_lu::BandLu;
 use mechanics::{Model, StepData};
@@ -168,6 +168,15 @@ pub struct SimulationOptions {
     /// of a run's description.
     #[serde(skip)]
     pub time_limit: TimeLimit,
+    /// The filament's load (and base: only the SI's clamp is built). Written to JSON
+    /// only when it is not the paper's, so the committed sweeps read and round-trip unchanged.
+    #[serde(default, skip_serializing_if = "is_paper")]
+    pub problem: Problem,
+}
+
+/// Whether `problem` is the paper's (serde's `skip_serializing_if`).
+pub(crate) fn is_paper(problem: &Problem) -> bool {
+    problem.is_paper()
 }
 
 impl Default for SimulationOptions {
@@ -183,6 +192,7 @@ impl Default for SimulationOptions {
             newton_max_iter: 20,
             store_shapes: false,
             time_limit: TimeLimit::DEFAULT,
+            problem: Problem::PAPER,
         }
     }
 }
@@ -212,6 +222,19 @@ impl SimulationOptions {
         positive("ks", self.ks)?;
         positive("R", self.r)?;
         positive("newton-tol", self.newton_tol)?;
+        if self.problem.base == Base::Pinned {
+            // The discrete hinge itself is easy (X_0 fixed, X_1 free, no curvature at
+            // node 0), but its rigid rotation is neutral (eta = 0) and dominates the tip's
+            // transverse displacement, which every measurement here fits: a pinned linear
+            // phase needs the rotation projected out first.
+            return Err(Error::InvalidText {
+                name: "base",
+                value: "pinned".into(),
+                reason: "the simulation models the SI's clamped base only (the pinned filament's neutral rigid \
+                         rotation would dominate the tip measurements); use --base clamped"
+                    .into(),
+            });
+        }
         if self.newton_max_iter == 0 {
             return Err(Error::InvalidParameter {
                 name: "newton-max-iter",
@@ -290,6 +313,27 @@ fn x_max(x: &[[f64; 2]]) -> f64 {
     x.iter().flatten().fold(0.0, |m, v| m.max(v.abs()))
 }
 
+/// The straight equilibrium of the discrete filament under the distributed load
+/// (`mechanics`): the node balances `k_s (e_b - e_a) = sigma w_i (2 + e_a + e_b)/2` at
+/// interior node `i` (segments `a = i-1`, `b = i`) and `-k_s e = sigma w_N (1 + e)` at
+/// the tip, solved from the tip down; the clamped segment keeps length `ds`.
+fn straight_under_distributed_load(model: &Model) -> Vec<[f64; 2]> {
+    let (ns, ds, ks, sigma) = (model.ns, model.ds, model.ks, model.sigma);
+    let mut e = vec![0.0; ns];
+    let w = model.weight(ns);
+    e[ns - 1] = -sigma * w / (ks + sigma * w);
+    for i in (2..ns).rev() {
+        let w = model.weight(i);
+        e[i - 1] = (ks * e[i] - 0.5 * sigma * w * (2.0 + e[i])) / (ks + 0.5 * sigma * w);
+    }
+    let mut x = vec![[0.0; 2], [ds, 0.0]];
+    for j in 1..ns {
+        let last = x[j][0];
+        x.push([last + ds * (1.0 + e[j]), 0.0]);
+    }
+    x
+}
+
 /// A factorised Newton matrix and the step coefficients `(alpha0/dt, gamma)` it belongs to.
 struct NewtonMatrix {
     lu: BandLu,
@@ -311,6 +355,7 @@ impl Simulation {
             r: options.r,
             sigma,
             tip: options.tip,
+            load: options.problem.load,
         };
         let x = match initial {
             InitialShape::Parabola { amplitude } => {
@@ -322,19 +367,26 @@ impl Simulation {
                         reason: "the initial perturbation must be small (|A| <= 0.5)".into(),
                     });
                 }
-                let e = -sigma / (options.ks + sigma);
-                (0..=ns)
-                    .map(|j| {
-                        if j == 0 {
-                            [0.0, 0.0]
-                        } else {
-                            let s = j as f64 * ds;
-                            let xi = ds + (j - 1) as f64 * ds * (1.0 + e);
-                            let z = (s - ds) / (1.0 - ds);
-                            [xi, amplitude * z * z]
-                        }
-                    })
-                    .collect()
+                let mut x: Vec<[f64; 2]> = match options.problem.load {
+                    Load::Tip => {
+                        let e = -sigma / (options.ks + sigma);
+                        (0..=ns)
+                            .map(|j| {
+                                if j == 0 {
+                                    [0.0, 0.0]
+                                } else {
+                                    [ds + (j - 1) as f64 * ds * (1.0 + e), 0.0]
+                                }
+                            })
+                            .collect()
+                    }
+                    Load::Distributed => straight_under_distributed_load(&model),
+                };
+                for (j, p) in x.iter_mut().enumerate().skip(1) {
+                    let z = (j as f64 * ds - ds) / (1.0 - ds);
+                    p[1] = amplitude * z * z;
+                }
+                x
             }
             InitialShape::Nodes(mut nodes) => {
                 if nodes.len() != ns + 1 {

@@ -9,12 +9,24 @@ use super::analysis::{
 };
 use super::{InitialShape, Simulation, SimulationOptions, Trajectory};
 use crate::budget::{Progress, Silent};
-use crate::problem::{Error, Result};
+use crate::problem::{Error, Problem, Result};
 use crate::spectrum::serialize_complex;
 use crate::viscoelastic::{leading_viscous, Fluid};
 use num_complex::Complex64 as C64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+
+/// The leading eigenvalue of `L` for the simulated problem (upper member of a pair):
+/// the paper's through [`leading_viscous`] (unchanged), the others by cheb built for them.
+pub fn leading_eigenvalue(problem: Problem, sigma: f64) -> Result<C64> {
+    if problem.is_paper() {
+        return leading_viscous(sigma);
+    }
+    let cheb = crate::methods::MethodKind::Cheb.build_for(problem, None, crate::budget::TimeLimit::DEFAULT)?;
+    let s = cheb.spectrum(crate::problem::validate_sigma(sigma)?, 1)?;
+    let eta = s.eigenvalues[0];
+    Ok(C64::new(eta.re, eta.im.abs()))
+}
 
 /// Samples recorded per linear period.
 pub const SAMPLES_PER_PERIOD: f64 = 64.0;
@@ -68,6 +80,10 @@ pub const SNAPSHOTS: usize = 20;
 /// What a simulation measured, with the linear prediction beside it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SimulationSummary {
+    /// The filament's base and load (written only when not the paper's, so the
+    /// committed sweeps round-trip; `follower simulate --json` always names it).
+    #[serde(default, skip_serializing_if = "super::is_paper")]
+    pub problem: Problem,
     pub sigma: f64,
     pub beta: f64,
     pub lam: f64,
@@ -127,8 +143,13 @@ fn serialize_option_complex<S: serde::Serializer>(z: &Option<C64>, s: S) -> std:
 
 impl SimulationSummary {
     pub fn describe(&self) -> String {
+        let problem = if self.problem.is_paper() {
+            String::new()
+        } else {
+            format!("{}: ", self.problem.label())
+        };
         let head = format!(
-            "sigma = {:.6}, beta = {}, lambda = {:.6e}; N_s = {}, dt = {:e}, k_s = {:e}, {}; {} steps in {:.2} s",
+            "{problem}sigma = {:.6}, beta = {}, lambda = {:.6e}; N_s = {}, dt = {:e}, k_s = {:e}, {}; {} steps in {:.2} s",
             self.sigma, self.beta, self.lam, self.ns, self.dt, self.ks, self.scheme, self.steps, self.seconds
         );
         let lin = format!(
@@ -299,7 +320,7 @@ pub fn run_observed(
             "a settled beat needs at least 2 recorded periods (the two halves are compared)".into(),
         ));
     }
-    let eta_v = leading_viscous(sigma)?;
+    let eta_v = leading_eigenvalue(options.problem, sigma)?;
     let lsa_eta = fluid.to_viscoelastic(eta_v).physical;
     let (period, sample_every) = period_and_stride(lsa_eta, options.dt);
     if options.dt > period / MIN_STEPS_PER_PERIOD {
@@ -315,6 +336,7 @@ pub fn run_observed(
     let amplitude = if linear { 1e-9 } else { 1e-3 };
     let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude })?;
     let mut summary = SimulationSummary {
+        problem: options.problem,
         sigma,
         beta: fluid.beta,
         lam: fluid.lambda,
@@ -400,7 +422,7 @@ fn record_real_decay(
     let (eta1, dt) = (summary.lsa_eta, summary.dt);
     let fluid = Fluid::new(summary.beta, summary.lam)?;
     let viscous = crate::methods::MethodKind::Cheb
-        .build(None)?
+        .build_for(summary.problem, None, sim.options.time_limit)?
         .spectrum(summary.sigma, 2)?
         .eigenvalues;
     let others: Vec<C64> = viscous
@@ -553,6 +575,11 @@ pub fn amplitude_scaling(
 ) -> Result<AmplitudeScaling> {
     options.validate()?;
     let sigma0 = crate::viscoelastic::ViscousCritical::from_references()?.sigma0;
+    if !options.problem.is_paper() {
+        return Err(options
+            .problem
+            .unsupported("the amplitude scaling (about the paper's sigma0)"));
+    }
     let growth = |sigma: f64| -> Result<f64> {
         let eta = fluid.to_viscoelastic(leading_viscous(sigma)?).physical;
         let (period, every) = period_and_stride(eta, options.dt);
@@ -603,7 +630,9 @@ pub fn amplitude_scaling(
 /// The linear-phase eigenvalue of the simulation at one resolution (a 1e-9
 /// perturbation, fitted on periods 1 to 5).
 pub fn linear_phase(sigma: f64, fluid: Fluid, options: SimulationOptions) -> Result<C64> {
-    let eta = fluid.to_viscoelastic(leading_viscous(sigma)?).physical;
+    let eta = fluid
+        .to_viscoelastic(leading_eigenvalue(options.problem, sigma)?)
+        .physical;
     let (period, every) = period_and_stride(eta, options.dt);
     let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude: 1e-9 })?;
     let t = sim.run(5.0 * period, every)?;
@@ -643,6 +672,11 @@ pub fn linear_phase_extrapolated(sigma: f64, fluid: Fluid, options: SimulationOp
 /// nodes' continuum positions `(j - 1/2) ds` (fitted, see the parent module; `j ds`
 /// would add an O(ds) misfit of its own).
 pub fn shape_misfit(sigma: f64, fluid: Fluid, options: SimulationOptions, periods: usize) -> Result<f64> {
+    if !options.problem.is_paper() {
+        return Err(options
+            .problem
+            .unsupported("the shape comparison (the paper's eigenfunction)"));
+    }
     let result = run(sigma, fluid, options, false, periods)?;
     let (Some(omega), Some(t)) = (result.summary.frequency, result.window.as_ref()) else {
         return Err(crate::problem::no_convergence(

@@ -3,6 +3,7 @@
 
 use super::mechanics::{Model, StepData};
 use super::*;
+use crate::problem::Load;
 use crate::viscoelastic::leading_viscous;
 use num_complex::Complex64 as C64;
 
@@ -15,7 +16,10 @@ fn critical() -> crate::viscoelastic::ViscousCritical {
 fn jacobian_matches_finite_differences() {
     let ns = 10;
     let ds = 1.0 / ns as f64;
-    for tip in [TipControl::HalfSegment, TipControl::FullSegment] {
+    let cases = [TipControl::HalfSegment, TipControl::FullSegment]
+        .into_iter()
+        .flat_map(|tip| [Load::Tip, Load::Distributed].map(|load| (tip, load)));
+    for (tip, load) in cases {
         let model = Model {
             ns,
             ds,
@@ -23,6 +27,7 @@ fn jacobian_matches_finite_differences() {
             r: DRAG_RATIO_PRINTED,
             sigma: 50.0,
             tip,
+            load,
         };
         let mut st = crate::stats::SplitMix64::new(7);
         // a bent, stretched random state
@@ -73,7 +78,7 @@ fn jacobian_matches_finite_differences() {
         }
         assert!(
             worst < 1e-8,
-            "{tip:?}: Jacobian vs central differences, worst {worst:e} (relative to max entry {jmax:e})"
+            "{tip:?}, {load:?}: Jacobian vs central differences, worst {worst:e} (relative to max entry {jmax:e})"
         );
     }
 }
