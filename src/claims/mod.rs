@@ -10,6 +10,7 @@ use crate::problem::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
+mod literature;
 pub mod rules;
 pub mod scenes;
 mod simulation;
@@ -21,7 +22,12 @@ pub use simulation::{SHAPES_JSON, VCC_JSON};
 /// The claims file, embedded.
 pub const CLAIMS_TOML: &str = include_str!("../../paper_checks/claims.toml");
 
+/// The literature's claims on the same filament and its neighbours (SkellySim, Beck's and
+/// Leipholz's columns), run after the paper's in a section of their own; embedded.
+pub const LITERATURE_TOML: &str = include_str!("../../paper_checks/literature.toml");
+
 const CLAIMS_PATH: &str = "paper_checks/claims.toml";
+const LITERATURE_PATH: &str = "paper_checks/literature.toml";
 
 /// One claim as written in `paper_checks/claims.toml`.
 #[derive(Debug, Clone)]
@@ -77,7 +83,17 @@ fn claim_error(id: &str, detail: impl fmt::Display) -> Error {
 
 /// Reads a claims file; an unknown rule or scene is an [`Error::Data`] naming the claim.
 pub fn parse_claims(text: &str) -> Result<Claims> {
-    let f: RawFile = toml::from_str(text).map_err(|e| Error::data(CLAIMS_PATH, e))?;
+    parse_file(text, CLAIMS_PATH)
+}
+
+/// Reads the literature's claims file (same schema as the paper's).
+pub fn parse_literature(text: &str) -> Result<Claims> {
+    parse_file(text, LITERATURE_PATH)
+}
+
+fn parse_file(text: &str, path: &str) -> Result<Claims> {
+    let claim_error = |id: &str, detail: String| Error::data(path, format!("claim {id}: {detail}"));
+    let f: RawFile = toml::from_str(text).map_err(|e| Error::data(path, e))?;
     let mut claims = Vec::with_capacity(f.claim.len());
     for c in f.claim {
         let rule: Rule = c
@@ -86,10 +102,10 @@ pub fn parse_claims(text: &str) -> Result<Claims> {
             .map_err(|e| claim_error(&c.id, format!("rule: {e}")))?;
         match (&rule, &c.scene) {
             (Rule::Pending, _) if c.needs.is_none() => {
-                return Err(claim_error(&c.id, "a pending claim says what it needs"))
+                return Err(claim_error(&c.id, "a pending claim says what it needs".into()))
             }
             (Rule::Pending, _) => {}
-            (_, None) => return Err(claim_error(&c.id, "no scene")),
+            (_, None) => return Err(claim_error(&c.id, "no scene".into())),
             (_, Some(name)) if scenes::scene(name).is_none() => {
                 return Err(claim_error(&c.id, format!("unknown scene '{name}'")))
             }
@@ -117,6 +133,11 @@ pub fn parse_claims(text: &str) -> Result<Claims> {
 /// Every claim in the file.
 pub fn specs() -> Result<Vec<ClaimSpec>> {
     Ok(parse_claims(CLAIMS_TOML)?.claims)
+}
+
+/// Every claim of the literature's file.
+pub fn literature_specs() -> Result<Vec<ClaimSpec>> {
+    Ok(parse_literature(LITERATURE_TOML)?.claims)
 }
 
 /// The outcome of one claim.
@@ -297,30 +318,45 @@ fn run(spec: &ClaimSpec, ctx: &scenes::Context, reading: Reading) -> Result<Verd
     Ok(verdict(c.text, short, status, c.methods, note))
 }
 
-/// Runs every claim (or those in `only`).
-pub fn check(only: Option<&[String]>) -> Result<Report> {
-    check_claims(&parse_claims(CLAIMS_TOML)?, only)
+/// Runs every claim of the paper, then of the literature (or those in `only`, from either).
+pub fn check(only: Option<&[String]>) -> Result<CheckReport> {
+    let (paper, literature) = (parse_claims(CLAIMS_TOML)?, parse_literature(LITERATURE_TOML)?);
+    unknown_ids(&[&paper, &literature], only)?;
+    let ctx = scenes::Context::default();
+    let Report { claims, summary } = run_claims(&paper, only, &ctx)?;
+    Ok(CheckReport {
+        claims,
+        summary,
+        literature: run_claims(&literature, only, &ctx)?,
+    })
+}
+
+/// An id of `only` that no file has is an error naming it (`--only`).
+fn unknown_ids(files: &[&Claims], only: Option<&[String]>) -> Result<()> {
+    for id in only.unwrap_or_default() {
+        if !files.iter().flat_map(|f| &f.claims).any(|s| &s.id == id) {
+            return Err(Error::InvalidText {
+                name: "only",
+                value: id.clone(),
+                reason: "unknown claim id".into(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Runs the claims of a parsed file (or those in `only`).
 pub fn check_claims(file: &Claims, only: Option<&[String]>) -> Result<Report> {
+    unknown_ids(&[file], only)?;
+    run_claims(file, only, &scenes::Context::default())
+}
+
+fn run_claims(file: &Claims, only: Option<&[String]>, ctx: &scenes::Context) -> Result<Report> {
     let specs = &file.claims;
-    if let Some(ids) = only {
-        for id in ids {
-            if !specs.iter().any(|s| &s.id == id) {
-                return Err(Error::InvalidText {
-                    name: "only",
-                    value: id.clone(),
-                    reason: "unknown claim id".into(),
-                });
-            }
-        }
-    }
-    let ctx = scenes::Context::default();
     let mut claims = Vec::new();
     let mut summary = Summary::default();
     for spec in specs.iter().filter(|s| only.is_none_or(|ids| ids.contains(&s.id))) {
-        let v = run(spec, &ctx, file.reading)?;
+        let v = run(spec, ctx, file.reading)?;
         match v.verdict {
             Status::Reproduced => summary.reproduced += 1,
             Status::Erratum => summary.erratum += 1,
@@ -332,10 +368,59 @@ pub fn check_claims(file: &Claims, only: Option<&[String]>) -> Result<Report> {
     Ok(Report { claims, summary })
 }
 
-/// The verdict on one claim, by id.
+/// The verdict on one claim (the paper's or the literature's), by id.
 pub fn verdict(id: &str) -> Result<Verdict> {
-    let mut r = check(Some(&[id.to_string()]))?;
-    Ok(r.claims.remove(0))
+    let r = check(Some(&[id.to_string()]))?;
+    Ok(r.claims.into_iter().chain(r.literature.claims).next().expect("the id is known"))
+}
+
+/// The whole check: the paper's claims and their summary, then the literature's in a
+/// section of their own (JSON: `claims`, `summary`, `literature: {claims, summary}`).
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckReport {
+    pub claims: Vec<Verdict>,
+    pub summary: Summary,
+    pub literature: Report,
+}
+
+impl CheckReport {
+    /// The paper's section as a [`Report`] of its own.
+    pub fn paper(&self) -> Report {
+        Report {
+            claims: self.claims.clone(),
+            summary: self.summary,
+        }
+    }
+
+    /// The ids of the paper's claims not reproduced, in file order.
+    pub fn not_reproduced_ids(&self) -> Vec<&str> {
+        self.claims
+            .iter()
+            .filter(|c| c.verdict == Status::NotReproduced)
+            .map(|c| c.id.as_str())
+            .collect()
+    }
+
+    /// The ids of every claim not reproduced, the paper's first.
+    pub fn all_not_reproduced_ids(&self) -> Vec<&str> {
+        let mut ids = self.not_reproduced_ids();
+        ids.extend(self.literature.not_reproduced_ids());
+        ids
+    }
+
+    /// paper_checks/REPORT.md: the paper's section, then the literature's.
+    pub fn to_markdown(&self) -> String {
+        let s = self.literature.summary;
+        let mut md = self.paper().to_markdown();
+        md.push_str(&format!(
+            "\n# Literature checks\n\nFrom `paper_checks/literature.toml`: printed numbers of other sources on this filament and its \
+             neighbours (a distributed follower load, the undamped columns of Beck and Leipholz), judged by the same rules and \
+             reading of \"~\".\n\n**{} reproduced, {} errata, {} not reproduced, {} pending.**\n\n",
+            s.reproduced, s.erratum, s.not_reproduced, s.pending
+        ));
+        md.push_str(&self.literature.markdown_body());
+        md
+    }
 }
 
 impl Report {
@@ -355,10 +440,16 @@ impl Report {
             "# Paper checks\n\nGenerated by `follower check --report paper_checks/REPORT.md` from `paper_checks/claims.toml`. \
              Each claim is judged by the rule beside its printed value there, \
              with one reading of the paper's \"~\" and \"<~\" (its `[reading]` table); the note of each claim states its rule.\n\n\
-             **{} reproduced, {} errata, {} not reproduced, {} pending.**\n\n\
-             | id | where | printed | verdict |\n|---|---|---|---|\n",
+             **{} reproduced, {} errata, {} not reproduced, {} pending.**\n\n",
             s.reproduced, s.erratum, s.not_reproduced, s.pending
         );
+        md.push_str(&self.markdown_body());
+        md
+    }
+
+    /// The table of verdicts and one section per claim.
+    fn markdown_body(&self) -> String {
+        let mut md = String::from("| id | where | printed | verdict |\n|---|---|---|---|\n");
         for c in &self.claims {
             md.push_str(&format!(
                 "| [{}](#{}) | {} | {} | **{}** |\n",

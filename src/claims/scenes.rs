@@ -8,7 +8,7 @@
 //! viscoelastic from one interpolant of the viscous branch and the algebraic map;
 //! properties over a seeded sample whose size and seeds are data (`sample` in the TOML).
 
-use super::simulation;
+use super::{literature, simulation};
 use crate::asymptotics::Asymptotics;
 use crate::critical::{polish_hopf, HopfPoint, SpectrumScan, EXCEPTIONAL_SEEDS, HOPF_SEEDS};
 use crate::experiments::{is_non_monotonic, Rheology};
@@ -318,6 +318,17 @@ pub const SCENES: &[(&str, Scene)] = &[
     }),
     ("sim_vcc_above_lsa", |_, _| simulation::vcc_above_lsa()),
     ("sim_vcc_de_agreement", |_, _| simulation::vcc_de_agreement()),
+    // paper_checks/literature.toml
+    ("beck_flutter_load", |_, _| literature::flutter_load(crate::problem::Problem::PAPER)),
+    ("leipholz_flutter_load", |_, _| {
+        literature::flutter_load(crate::problem::Problem::new(
+            crate::problem::Base::Clamped,
+            crate::problem::Load::Distributed,
+        ))
+    }),
+    ("skellysim_onset", literature::skellysim_onset),
+    ("skellysim_bracket_linear", literature::skellysim_bracket_linear),
+    ("skellysim_bracket_simulation", literature::skellysim_bracket_simulation),
 ];
 
 /// The scene called `name`.

@@ -3,7 +3,6 @@
 use super::{args, emit, emit_json, progress_bar};
 use clap::Args;
 use follower::budget::TimeLimit;
-use follower::claims::Status;
 use follower::critical::{estimate_errors, find_critical_observed, ScanOptions};
 use follower::methods::MethodKind;
 use follower::{accuracy, claims, problem, reference, report, Error};
@@ -225,14 +224,21 @@ impl Check {
         if self.json {
             emit_json(&report)?;
         } else {
-            emit(&report::table::claims_table_fitted(&report, terminal_width()))?;
+            let width = terminal_width();
+            let mut text = String::new();
+            if !report.claims.is_empty() {
+                text.push_str(&report::table::claims_table_fitted(&report.paper(), width));
+            }
+            if !report.literature.claims.is_empty() {
+                if !text.is_empty() {
+                    text.push('\n');
+                }
+                text.push_str("The literature (paper_checks/literature.toml):\n");
+                text.push_str(&report::table::claims_table_fitted(&report.literature, width));
+            }
+            emit(&text)?;
         }
-        let failed: Vec<&str> = report
-            .claims
-            .iter()
-            .filter(|c| c.verdict == Status::NotReproduced)
-            .map(|c| c.id.as_str())
-            .collect();
+        let failed = report.all_not_reproduced_ids();
         if failed.is_empty() {
             return Ok(ExitCode::SUCCESS);
         }

@@ -495,3 +495,24 @@ fn printed_drag_ratio_is_the_si_formula_rounded_to_its_four_digits() {
     // SI Sec. A: R = (1/2)(ln(2L/a) + 1/2)/(ln(2L/a) - 1/2), L = 10, a = 0.15, printed 0.6138.
     assert_eq!((drag_ratio_si() * 1e4).round() / 1e4, DRAG_RATIO_PRINTED);
 }
+
+#[test]
+#[ignore]
+fn dev_distributed_growth() {
+    for &(ns, ks) in &[(10usize, 1e4), (20, 1e4), (40, 1e4), (80, 1e4), (40, 1e5)] {
+        for sigma in [72.0, 80.0] {
+            let opt = SimulationOptions {
+                ns,
+                dt: 2e-5,
+                ks,
+                scheme: Scheme::Bdf2,
+                problem: Problem::new(Base::Clamped, Load::Distributed),
+                ..Default::default()
+            };
+            let mut sim = Simulation::new(sigma, Fluid::new(1.0, 0.0).unwrap(), opt, InitialShape::Parabola { amplitude: 1e-9 }).unwrap();
+            let t = sim.run(0.12, 5).unwrap();
+            let fit = fit_growth(&t.times, &t.tip_y(), 0.02, 0.119).unwrap();
+            println!("ns {ns} ks {ks:e} sigma {sigma}: eta = {} (res {:.1e})", fit.eta, fit.relative_residual);
+        }
+    }
+}
