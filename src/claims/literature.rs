@@ -76,8 +76,10 @@ pub(super) fn flutter_load(problem: Problem) -> Result<Computed> {
         .copied();
     let Some(ep) = first else {
         let text = format!("no exceptional point on [{}, {}]", SCAN.0, SCAN.1);
-        return Ok(Computed::new(Value::Numbers(Vec::new()), text, &[&label(c.as_ref(), problem)], "")
-            .check("an exceptional point in the scan", false));
+        return Ok(
+            Computed::new(Value::Numbers(Vec::new()), text, &[&label(c.as_ref(), problem)], "")
+                .check("an exceptional point in the scan", false),
+        );
     };
     let by_shoot = polish_exceptional(s.as_ref(), (ep.sigma - SCAN.2, ep.sigma + SCAN.2), ep.eta, 4)?;
     let (lc, ls) = (label(c.as_ref(), problem), label(s.as_ref(), problem));
@@ -107,7 +109,10 @@ pub(super) fn flutter_load(problem: Problem) -> Result<Computed> {
             (ep.sigma - by_shoot.sigma).abs()
         ),
     )
-    .check("two real negative eigenvalues just below (real frequencies)", real_below)
+    .check(
+        "two real negative eigenvalues just below (real frequencies)",
+        real_below,
+    )
     .check("a complex pair just above (flutter)", pair_above))
 }
 
@@ -147,9 +152,18 @@ pub(super) fn skellysim_bracket_linear(_: &Context, _: &Input) -> Result<Compute
     for sigma in SKELLYSIM_SIGMAS {
         let eta = c.spectrum(sigma, 2)?.eigenvalues[0];
         parts.push(Value::Numbers(vec![Num::new(&format!("Re eta at {sigma}"), eta.re)]));
-        text.push(format!("sigma = {sigma}: leading eta = {:.6} {:+.6} i", eta.re, eta.im.abs()));
+        text.push(format!(
+            "sigma = {sigma}: leading eta = {:.6} {:+.6} i",
+            eta.re,
+            eta.im.abs()
+        ));
     }
-    Ok(Computed::new(Value::Parts(parts), text.join("; "), &[&lc], "decay below the onset, growth above"))
+    Ok(Computed::new(
+        Value::Parts(parts),
+        text.join("; "),
+        &[&lc],
+        "decay below the onset, growth above",
+    ))
 }
 
 /// The simulation's options for SkellySim's bracket: the SI's penalty k_s = 1e4, BDF2
@@ -182,7 +196,10 @@ pub(super) fn skellysim_bracket_simulation(_: &Context, _: &Input) -> Result<Com
         };
         let (coarse, fine) = (rate(20)?, rate(40)?);
         settled &= coarse.signum() == fine.signum();
-        parts.push(Value::Numbers(vec![Num::new(&format!("growth rate at {sigma}"), coarse)]));
+        parts.push(Value::Numbers(vec![Num::new(
+            &format!("growth rate at {sigma}"),
+            coarse,
+        )]));
         text.push(format!(
             "sigma = {sigma}: growth rate {coarse:.4} (N_s = 20), {fine:.4} (N_s = 40)"
         ));

@@ -371,7 +371,11 @@ fn run_claims(file: &Claims, only: Option<&[String]>, ctx: &scenes::Context) -> 
 /// The verdict on one claim (the paper's or the literature's), by id.
 pub fn verdict(id: &str) -> Result<Verdict> {
     let r = check(Some(&[id.to_string()]))?;
-    Ok(r.claims.into_iter().chain(r.literature.claims).next().expect("the id is known"))
+    Ok(r.claims
+        .into_iter()
+        .chain(r.literature.claims)
+        .next()
+        .expect("the id is known"))
 }
 
 /// The whole check: the paper's claims and their summary, then the literature's in a

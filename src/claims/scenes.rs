@@ -319,7 +319,9 @@ pub const SCENES: &[(&str, Scene)] = &[
     ("sim_vcc_above_lsa", |_, _| simulation::vcc_above_lsa()),
     ("sim_vcc_de_agreement", |_, _| simulation::vcc_de_agreement()),
     // paper_checks/literature.toml
-    ("beck_flutter_load", |_, _| literature::flutter_load(crate::problem::Problem::PAPER)),
+    ("beck_flutter_load", |_, _| {
+        literature::flutter_load(crate::problem::Problem::PAPER)
+    }),
     ("leipholz_flutter_load", |_, _| {
         literature::flutter_load(crate::problem::Problem::new(
             crate::problem::Base::Clamped,

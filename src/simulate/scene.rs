@@ -11,22 +11,10 @@ use super::{InitialShape, Simulation, SimulationOptions, Trajectory};
 use crate::budget::{Progress, Silent};
 use crate::problem::{Error, Problem, Result};
 use crate::spectrum::serialize_complex;
-use crate::viscoelastic::{leading_viscous, Fluid};
+use crate::viscoelastic::{leading_viscous, leading_viscous_for, Fluid};
 use num_complex::Complex64 as C64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-
-/// The leading eigenvalue of `L` for the simulated problem (upper member of a pair):
-/// the paper's through [`leading_viscous`] (unchanged), the others by cheb built for them.
-pub fn leading_eigenvalue(problem: Problem, sigma: f64) -> Result<C64> {
-    if problem.is_paper() {
-        return leading_viscous(sigma);
-    }
-    let cheb = crate::methods::MethodKind::Cheb.build_for(problem, None, crate::budget::TimeLimit::DEFAULT)?;
-    let s = cheb.spectrum(crate::problem::validate_sigma(sigma)?, 1)?;
-    let eta = s.eigenvalues[0];
-    Ok(C64::new(eta.re, eta.im.abs()))
-}
 
 /// Samples recorded per linear period.
 pub const SAMPLES_PER_PERIOD: f64 = 64.0;
@@ -320,7 +308,7 @@ pub fn run_observed(
             "a settled beat needs at least 2 recorded periods (the two halves are compared)".into(),
         ));
     }
-    let eta_v = leading_eigenvalue(options.problem, sigma)?;
+    let eta_v = leading_viscous_for(options.problem, sigma)?;
     let lsa_eta = fluid.to_viscoelastic(eta_v).physical;
     let (period, sample_every) = period_and_stride(lsa_eta, options.dt);
     if options.dt > period / MIN_STEPS_PER_PERIOD {
@@ -631,7 +619,7 @@ pub fn amplitude_scaling(
 /// perturbation, fitted on periods 1 to 5).
 pub fn linear_phase(sigma: f64, fluid: Fluid, options: SimulationOptions) -> Result<C64> {
     let eta = fluid
-        .to_viscoelastic(leading_eigenvalue(options.problem, sigma)?)
+        .to_viscoelastic(leading_viscous_for(options.problem, sigma)?)
         .physical;
     let (period, every) = period_and_stride(eta, options.dt);
     let mut sim = Simulation::new(sigma, fluid, options, InitialShape::Parabola { amplitude: 1e-9 })?;

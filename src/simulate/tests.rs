@@ -3,7 +3,7 @@
 
 use super::mechanics::{Model, StepData};
 use super::*;
-use crate::problem::Load;
+use crate::problem::{Base, Load, Problem};
 use crate::viscoelastic::leading_viscous;
 use num_complex::Complex64 as C64;
 
@@ -496,23 +496,57 @@ fn printed_drag_ratio_is_the_si_formula_rounded_to_its_four_digits() {
     assert_eq!((drag_ratio_si() * 1e4).round() / 1e4, DRAG_RATIO_PRINTED);
 }
 
+/// The straight state built for the distributed load (`straight_under_distributed_load`,
+/// the axial balance solved by hand) is an equilibrium of the force code: a step from it
+/// moves no node (a wrong strain profile would start an axial transient of O(sigma/k_s)).
 #[test]
-#[ignore]
-fn dev_distributed_growth() {
-    for &(ns, ks) in &[(10usize, 1e4), (20, 1e4), (40, 1e4), (80, 1e4), (40, 1e5)] {
-        for sigma in [72.0, 80.0] {
-            let opt = SimulationOptions {
-                ns,
-                dt: 2e-5,
-                ks,
-                scheme: Scheme::Bdf2,
-                problem: Problem::new(Base::Clamped, Load::Distributed),
-                ..Default::default()
-            };
-            let mut sim = Simulation::new(sigma, Fluid::new(1.0, 0.0).unwrap(), opt, InitialShape::Parabola { amplitude: 1e-9 }).unwrap();
-            let t = sim.run(0.12, 5).unwrap();
-            let fit = fit_growth(&t.times, &t.tip_y(), 0.02, 0.119).unwrap();
-            println!("ns {ns} ks {ks:e} sigma {sigma}: eta = {} (res {:.1e})", fit.eta, fit.relative_residual);
-        }
+fn the_straight_state_under_the_distributed_load_is_an_equilibrium() {
+    for tip in [TipControl::HalfSegment, TipControl::FullSegment] {
+        let opt = SimulationOptions {
+            ns: 16,
+            dt: 1e-4,
+            tip,
+            problem: Problem::new(Base::Clamped, Load::Distributed),
+            ..Default::default()
+        };
+        let fluid = Fluid::new(1.0, 0.0).unwrap();
+        let mut sim = Simulation::new(80.0, fluid, opt, InitialShape::Parabola { amplitude: 0.0 }).unwrap();
+        let before = sim.nodes().to_vec();
+        // the base tension balances the whole load: k_s e of the first free segment
+        let first = (before[2][0] - before[1][0]) * 16.0 - 1.0;
+        assert!(
+            (opt.ks * first + 80.0).abs() < 80.0 * 2.0 / 16.0,
+            "{tip:?}: base tension {}",
+            opt.ks * first
+        );
+        sim.step().unwrap();
+        let moved = sim
+            .nodes()
+            .iter()
+            .zip(&before)
+            .fold(0.0f64, |m, (a, b)| m.max((a[0] - b[0]).abs() + (a[1] - b[1]).abs()));
+        assert!(
+            moved < 1e-13,
+            "{tip:?}: a step from the straight state moved a node by {moved:e}"
+        );
     }
+}
+
+/// `--base pinned` is refused by name (exit 2), not simulated with a clamp.
+#[test]
+fn a_pinned_base_is_refused_naming_base() {
+    let opt = SimulationOptions {
+        problem: Problem::new(Base::Pinned, Load::Tip),
+        ..Default::default()
+    };
+    let e = Simulation::new(
+        40.0,
+        Fluid::new(1.0, 0.0).unwrap(),
+        opt,
+        InitialShape::Parabola { amplitude: 1e-3 },
+    )
+    .err()
+    .expect("refused");
+    assert!(e.to_string().starts_with("invalid --base 'pinned'"), "{e}");
+    assert_eq!(e.exit_code(), 2);
 }

@@ -1,0 +1,120 @@
+//! The literature's claims (paper_checks/literature.toml): each reproduced at its source's
+//! printed precision, in its own section of `follower check`'s table, JSON and report;
+//! and the nonlinear simulation's linear phase under the distributed load against the
+//! linear analysis of the same problem.
+
+use follower::claims::{check, literature_specs, rounds_to_printed, Status};
+use follower::critical::{find_critical, polish_exceptional, Merge, ScanOptions};
+use follower::methods::MethodKind;
+use std::process::Command;
+
+/// Every literature claim reaches the verdict recorded beside it; the paper's section
+/// is the paper's claims alone.
+#[test]
+fn every_literature_claim_reaches_its_recorded_verdict() {
+    let ids: Vec<String> = literature_specs().unwrap().iter().map(|c| c.id.clone()).collect();
+    let report = check(Some(&ids)).unwrap();
+    assert!(
+        report.claims.is_empty(),
+        "the paper's section holds only the paper's claims"
+    );
+    assert_eq!(report.literature.claims.len(), ids.len());
+    for c in &report.literature.claims {
+        assert_eq!(
+            c.verdict, c.expected,
+            "{}: {} — {}; {}",
+            c.id, c.verdict, c.computed, c.note
+        );
+        assert!(c.verdict == Status::Pending || !c.methods.is_empty(), "{}", c.id);
+    }
+}
+
+/// Beck's column: the flutter load of the undamped clamped-free column under a tip
+/// follower force, `P_k = 20,05 EI/l^2` as Beck (ZAMP 3, 1952) prints it in his summary,
+/// is the first exceptional point of the paper's L (-Omega^2 y = L y): cheb and shoot
+/// both round to it.
+#[test]
+fn becks_flutter_load_is_the_first_exceptional_point_at_the_printed_20_05() {
+    let v = follower::claims::verdict("beck_flutter_load").unwrap();
+    assert_eq!(v.verdict, Status::Reproduced, "{}", v.computed);
+    assert_eq!(v.methods.len(), 2, "cheb and shoot: {:?}", v.methods);
+    // the same point from the library: cheb's scan, polished again by shoot
+    let cheb = MethodKind::Cheb.build(None).unwrap();
+    let scan = ScanOptions {
+        sigma_min: 0.0,
+        sigma_max: 100.0,
+        step: 0.5,
+        ..ScanOptions::default()
+    };
+    let points = find_critical(cheb.as_ref(), &scan).unwrap();
+    let ep = points
+        .exceptional
+        .iter()
+        .find(|p| p.merge == Merge::RealToComplex)
+        .unwrap();
+    let shoot = MethodKind::Shoot.build(None).unwrap();
+    let by_shoot = polish_exceptional(shoot.as_ref(), (ep.sigma - 0.5, ep.sigma + 0.5), ep.eta, 4).unwrap();
+    assert!(rounds_to_printed(ep.sigma, "20.05") && rounds_to_printed(by_shoot.sigma, "20.05"));
+    assert!(
+        (ep.sigma - by_shoot.sigma).abs() < 1e-9,
+        "{} vs {}",
+        ep.sigma,
+        by_shoot.sigma
+    );
+    // no merger of real eigenvalues before it: it is the first
+    assert!(points.exceptional.iter().all(|p| p.sigma >= ep.sigma));
+    // Omega^2 = -eta at the merger: a real frequency of the undamped column
+    assert!(v.computed.contains("Omega = sqrt(-eta)"), "{}", v.computed);
+}
+
+/// `check --json` keeps the paper's `claims` and `summary` at the top and adds
+/// `literature: {claims, summary}` with the same fields; the table gets a section.
+#[test]
+fn check_has_a_literature_section_in_its_json_and_table() {
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_follower"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let out = run(&["check", "--only", "sigma0,beck_flutter_load", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["claims"].as_array().unwrap().len(), 1);
+    assert_eq!(v["claims"][0]["id"], "sigma0");
+    let lit = v["literature"]["claims"].as_array().unwrap();
+    assert_eq!(lit.len(), 1);
+    for key in ["id", "location", "quote", "printed", "computed", "short", "verdict"] {
+        assert!(lit[0][key].is_string(), "{key}");
+    }
+    assert_eq!(lit[0]["verdict"], "reproduced");
+    assert_eq!(v["literature"]["summary"]["reproduced"], 1);
+
+    let out = run(&["check", "--only", "sigma0,beck_flutter_load"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let (paper, literature) = text
+        .split_once("The literature (paper_checks/literature.toml):")
+        .expect("a section");
+    assert!(
+        paper.contains("sigma0") && !paper.contains("beck_flutter_load"),
+        "{text}"
+    );
+    assert!(
+        literature.contains("beck_flutter_load") && literature.contains("1 reproduced"),
+        "{text}"
+    );
+}
+
+/// paper_checks/REPORT.md carries the literature's section after the paper's, every
+/// literature claim with its own heading and its source.
+#[test]
+fn the_report_has_the_literature_section_after_the_papers() {
+    let md = check(None).unwrap().to_markdown();
+    let (paper, literature) = md.split_once("\n# Literature checks\n").expect("a literature section");
+    assert!(paper.contains("## sigma0\n"));
+    for spec in literature_specs().unwrap() {
+        assert!(literature.contains(&format!("\n## {}\n", spec.id)), "{}", spec.id);
+        assert!(literature.contains(&spec.location), "{}", spec.id);
+        assert!(!paper.contains(&format!("## {}\n", spec.id)), "{}", spec.id);
+    }
+}
