@@ -67,16 +67,44 @@ fn becks_flutter_load_is_the_first_exceptional_point_at_the_printed_20_05() {
     assert!(v.computed.contains("Omega = sqrt(-eta)"), "{}", v.computed);
 }
 
+/// `follower` run in a temporary directory (a command that wrote a file by mistake
+/// would not touch the repository).
+fn follower(args: &[&str]) -> std::process::Output {
+    let dir = std::env::temp_dir().join(format!("follower-literature-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    Command::new(env!("CARGO_BIN_EXE_follower"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+/// What the simulation does not model is refused by the user's flag, exit 2: a pinned
+/// base, the paper's sweeps on another problem, and a force relative to the paper's
+/// sigma0 on another problem.
+#[test]
+fn the_simulation_refuses_what_it_does_not_model_by_flag() {
+    for (args, flag) in [
+        (vec!["simulate", "--sigma", "40", "--base", "pinned", "--linear"], "invalid --base 'pinned'"),
+        (
+            vec!["simulate", "--sigma-over-sigma0", "1.1", "--load", "distributed", "--linear"],
+            "invalid --sigma-over-sigma0 1.1",
+        ),
+        (vec!["sweep-sim", "shapes", "--load", "distributed"], "invalid --load 'distributed'"),
+    ] {
+        let out = follower(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(flag), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}
+
 /// `check --json` keeps the paper's `claims` and `summary` at the top and adds
 /// `literature: {claims, summary}` with the same fields; the table gets a section.
 #[test]
 fn check_has_a_literature_section_in_its_json_and_table() {
-    let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_follower"))
-            .args(args)
-            .output()
-            .unwrap()
-    };
+    let run = follower;
     let out = run(&["check", "--only", "sigma0,beck_flutter_load", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
