@@ -85,12 +85,25 @@ fn follower(args: &[&str]) -> std::process::Output {
 #[test]
 fn the_simulation_refuses_what_it_does_not_model_by_flag() {
     for (args, flag) in [
-        (vec!["simulate", "--sigma", "40", "--base", "pinned", "--linear"], "invalid --base 'pinned'"),
         (
-            vec!["simulate", "--sigma-over-sigma0", "1.1", "--load", "distributed", "--linear"],
+            vec!["simulate", "--sigma", "40", "--base", "pinned", "--linear"],
+            "invalid --base 'pinned'",
+        ),
+        (
+            vec![
+                "simulate",
+                "--sigma-over-sigma0",
+                "1.1",
+                "--load",
+                "distributed",
+                "--linear",
+            ],
             "invalid --sigma-over-sigma0 1.1",
         ),
-        (vec!["sweep-sim", "shapes", "--load", "distributed"], "invalid --load 'distributed'"),
+        (
+            vec!["sweep-sim", "shapes", "--load", "distributed"],
+            "invalid --load 'distributed'",
+        ),
     ] {
         let out = follower(&args);
         let stderr = String::from_utf8_lossy(&out.stderr);
