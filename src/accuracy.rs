@@ -340,10 +340,20 @@ pub fn estimate_errors(
     let sigma = spectrum.sigma;
     let etas = &spectrum.eigenvalues;
     match (method.convergence(), method.resolution()) {
-        (Convergence::Exact, _) | (_, None) => Ok((
-            etas.iter().map(|&z| shoot_estimate(method, sigma, z)).collect(),
-            format!("exact characteristic equation: {SHOOT_ESTIMATE}"),
-        )),
+        (Convergence::Exact, _) | (_, None) => {
+            // The paper's D is one matrix exponential; the other problems' D comes
+            // from the Taylor recursion, whose rounding grows with sqrt(steps)
+            // (methods::shooting::characteristic::amplification_for).
+            let text = if crate::methods::shooting::characteristic::uses_recursion(method.problem()) {
+                "(sqrt(steps) + 1) x roundoff(D)/|D_eta| + |D/D_eta|"
+            } else {
+                SHOOT_ESTIMATE
+            };
+            Ok((
+                etas.iter().map(|&z| shoot_estimate(method, sigma, z)).collect(),
+                format!("exact characteristic equation: {text}"),
+            ))
+        }
         (Convergence::Algebraic { order }, Some(n)) => algebraic_estimates(method, sigma, etas, n, order),
         (Convergence::Geometric, Some(n)) => geometric_estimates(method, sigma, etas, condition, n),
     }
@@ -353,8 +363,8 @@ pub fn estimate_errors(
 fn shoot_estimate(method: &dyn Method, sigma: f64, eta: C64) -> Option<f64> {
     let characteristic = method.characteristic()?;
     let d = characteristic.derivatives(eta, sigma).ok()?;
-    let squarings = crate::methods::shooting::characteristic::squarings_for(eta, sigma) as f64;
-    let estimate = (squarings + 1.0) * d.roundoff / d.d_eta.norm() + (d.d / d.d_eta).norm();
+    let factor = crate::methods::shooting::characteristic::amplification_for(method.problem(), eta, sigma);
+    let estimate = factor * d.roundoff / d.d_eta.norm() + (d.d / d.d_eta).norm();
     estimate.is_finite().then_some(estimate)
 }
 
