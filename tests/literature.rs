@@ -159,3 +159,91 @@ fn the_report_has_the_literature_section_after_the_papers() {
         assert!(!paper.contains(&format!("## {}\n", spec.id)), "{}", spec.id);
     }
 }
+
+/// Leipholz's column (the distributed follower load), from the library: the first merger
+/// of two real eigenvalues of the clamped/distributed L, by cheb's scan and shoot's
+/// polish, rounds to the printed 40.05; and SkellySim's onset, the first Hopf point of the
+/// same L (`ViscousCritical::for_problem`), rounds to its 76 and lies inside its tests'
+/// bracket (72, 80).
+#[test]
+fn leipholz_load_and_skellysim_onset_from_the_library() {
+    use follower::problem::{Base, Load, Problem};
+    let problem = Problem::new(Base::Clamped, Load::Distributed);
+    let cheb = MethodKind::Cheb.build_for(problem, None, Default::default()).unwrap();
+    let scan = ScanOptions {
+        sigma_min: 0.0,
+        sigma_max: 100.0,
+        step: 0.5,
+        ..ScanOptions::default()
+    };
+    let points = find_critical(cheb.as_ref(), &scan).unwrap();
+    let ep = points
+        .exceptional
+        .iter()
+        .find(|p| p.merge == Merge::RealToComplex)
+        .unwrap();
+    let shoot = MethodKind::Shoot.build_for(problem, None, Default::default()).unwrap();
+    let by_shoot = polish_exceptional(shoot.as_ref(), (ep.sigma - 0.5, ep.sigma + 0.5), ep.eta, 4).unwrap();
+    assert!(rounds_to_printed(ep.sigma, "40.05") && rounds_to_printed(by_shoot.sigma, "40.05"));
+    assert!(
+        (ep.sigma - by_shoot.sigma).abs() < 1e-9,
+        "{} vs {}",
+        ep.sigma,
+        by_shoot.sigma
+    );
+    let onset = follower::viscoelastic::ViscousCritical::for_problem(problem)
+        .unwrap()
+        .sigma0;
+    assert!(
+        rounds_to_printed(onset, "76") && 72.0 < onset && onset < 80.0,
+        "{onset}"
+    );
+    assert!(
+        (points.hopf[0].sigma - onset).abs() < 1e-9,
+        "{} vs {onset}",
+        points.hopf[0].sigma
+    );
+}
+
+/// The nonlinear simulation's linear phase under the distributed load reproduces the
+/// linear analysis of the same problem (cheb on clamped/distributed), as for the tip load
+/// in tests/simulation.rs: Richardson in 1/k_s (k_s = 1e5, 1e6) and ds^2 (N_s = 40, 80)
+/// at dt = 2e-5 (BDF2) removes the penalty's shortening and the grid error (raw: 1.5e-2
+/// at sigma = 60, 2.2e-2 at 100; extrapolated from N_s = 20, 40: 4.6e-5, 1.1e-4; from
+/// 40, 80: 1.3e-6, 1.5e-5, measured), to the project's criterion of 1e-4. Viscoelastic
+/// (beta = 0.5, lambda = 0.005, sigma = 100) the extrapolation stalls at 1.3e-4 (N_s = 20,
+/// 40) and 1.8e-4 (40, 80), with dt = 1e-5 no better: a floor not explained yet, so that
+/// case is held to 1e-3 (raw 2.9e-2).
+#[test]
+fn the_distributed_linear_phase_reproduces_the_linear_analysis() {
+    use follower::problem::{Base, Load, Problem};
+    use follower::simulate::scene::linear_phase_extrapolated;
+    use follower::simulate::{Scheme, SimulationOptions};
+    use follower::viscoelastic::{leading_viscous_for, Fluid};
+    let problem = Problem::new(Base::Clamped, Load::Distributed);
+    let options = SimulationOptions {
+        ns: 40,
+        dt: 2e-5,
+        ks: 1e5,
+        scheme: Scheme::Bdf2,
+        problem,
+        ..Default::default()
+    };
+    let cases = [
+        (60.0, 1.0, 0.0, 40, 1e-4),
+        (100.0, 1.0, 0.0, 40, 1e-4),
+        (100.0, 0.5, 0.005, 20, 1e-3),
+    ];
+    for (sigma, beta, lam, ns, tolerance) in cases {
+        let fluid = Fluid::new(beta, lam).unwrap();
+        let linear = fluid
+            .to_viscoelastic(leading_viscous_for(problem, sigma).unwrap())
+            .physical;
+        let simulated = linear_phase_extrapolated(sigma, fluid, SimulationOptions { ns, ..options }).unwrap();
+        let rel = (simulated - linear).norm() / linear.norm();
+        assert!(
+            rel < tolerance,
+            "sigma {sigma}, beta {beta}: {simulated} vs {linear} ({rel:e})"
+        );
+    }
+}

@@ -168,8 +168,9 @@ pub(super) fn skellysim_bracket_linear(_: &Context, _: &Input) -> Result<Compute
 
 /// The simulation's options for SkellySim's bracket: the SI's penalty k_s = 1e4, BDF2
 /// at dt = 1e-4 (~320 steps per period), and the cheapest N_s that settles the sign:
-/// N_s = 10 does not (its growth rate at sigma = 72 is +0.13, measured), N_s = 20 does
-/// (-8.5 at 72, +21.0 at 80; N_s = 40: -10.4, +18.8; N_s = 80: -10.8, +18.3).
+/// N_s = 10 does not (its growth rate at sigma = 72 is +0.13, measured at dt = 2e-5),
+/// N_s = 20 does (-8.5 at 72, +21.0 at 80; N_s = 40: -10.4, +18.7; N_s = 80: -10.8,
+/// +18.3; the continuum's -14.43, +13.93: the penalty's sigma/k_s moves the discrete onset).
 pub fn skellysim_simulation_options(ns: usize) -> SimulationOptions {
     SimulationOptions {
         ns,

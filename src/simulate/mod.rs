@@ -70,6 +70,13 @@
 //! clamp at the clamped segment's midpoint), so the tip node is at `1 - ds/2`, an O(ds)
 //! offset in the measured tip amplitude (`1.5 y_N - 0.5 y_{N-1}` removes it). At the
 //! resolutions used here (`N_s <= 160`) Richardson in `ds^2` removes the dominant error.
+//!
+//! With the distributed load (`mechanics`) the same holds for `L = -d^4 - sigma (1 - s) d^2`:
+//! the raw linear-phase eigenvalue differs from cheb's by 1.5e-2 (sigma = 60) and 2.2e-2
+//! (sigma = 100) at N_s = 20, k_s = 1e5; Richardson in 1/k_s and ds^2 from N_s = 20, 40
+//! leaves 4.6e-5 and 1.1e-4, from N_s = 40, 80 1.3e-6 and 1.5e-5 (BDF2, dt = 2e-5;
+//! `tests/literature.rs`). Viscoelastic (beta = 0.5, lambda = 0.005, sigma = 100) it
+//! stalls near 1.5e-4, with N_s and dt alike: not explained yet.
 
 mod analysis;
 mod band_lu;
