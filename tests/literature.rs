@@ -113,6 +113,28 @@ fn the_simulation_refuses_what_it_does_not_model_by_flag() {
     }
 }
 
+/// `simulate --json` names its problem, the paper's too, and the distributed load's
+/// linear phase runs from the command line next to its linear analysis.
+#[test]
+fn simulate_json_names_its_problem() {
+    for (load, sigma) in [("tip", "40"), ("distributed", "80")] {
+        let args = [
+            "simulate", "--sigma", sigma, "--load", load, "--linear", "--ns", "20", "--dt", "1e-4",
+        ];
+        let out = follower(&[&args[..], &["--scheme", "bdf2", "--json"]].concat());
+        assert!(out.status.success(), "{load}: {}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["problem"]["base"], "clamped", "{load}");
+        assert_eq!(v["problem"]["load"], load);
+        assert!(
+            v["linear_eta"].is_object() || v["linear_eta"].is_array(),
+            "{load}: {}",
+            v["linear_eta"]
+        );
+        assert!(v["lsa_eta"].is_object() || v["lsa_eta"].is_array(), "{load}");
+    }
+}
+
 /// `check --json` keeps the paper's `claims` and `summary` at the top and adds
 /// `literature: {claims, summary}` with the same fields; the table gets a section.
 #[test]

@@ -146,13 +146,22 @@ impl Simulate {
         }
         let drawn = self.plot(&result, sigma / c.sigma0, lam * c.omega0)?;
         if self.json {
-            // every JSON output names its problem (the library omits the paper's)
-            let mut value = serde_json::to_value(&result.summary).map_err(|e| Error::data("JSON output", e))?;
-            let named = serde_json::to_value(problem).map_err(|e| Error::data("JSON output", e))?;
-            if let Some(map) = value.as_object_mut() {
-                map.insert("problem".into(), named);
+            // every JSON output names its problem; the library's summary omits the paper's
+            // (so the committed sweeps round-trip), which is named here in front of it
+            #[derive(serde::Serialize)]
+            struct Named<'a> {
+                problem: follower::problem::Problem,
+                #[serde(flatten)]
+                summary: &'a scene::SimulationSummary,
             }
-            emit_json(&value)?;
+            if problem.is_paper() {
+                emit_json(&Named {
+                    problem,
+                    summary: &result.summary,
+                })?;
+            } else {
+                emit_json(&result.summary)?;
+            }
         } else {
             emit(&format!("{}\n", result.summary.describe()))?;
         }
