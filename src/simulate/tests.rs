@@ -3,6 +3,7 @@
 
 use super::mechanics::{Model, StepData};
 use super::*;
+use crate::problem::{Base, Load, Problem};
 use crate::viscoelastic::leading_viscous;
 use num_complex::Complex64 as C64;
 
@@ -15,7 +16,10 @@ fn critical() -> crate::viscoelastic::ViscousCritical {
 fn jacobian_matches_finite_differences() {
     let ns = 10;
     let ds = 1.0 / ns as f64;
-    for tip in [TipControl::HalfSegment, TipControl::FullSegment] {
+    let cases = [TipControl::HalfSegment, TipControl::FullSegment]
+        .into_iter()
+        .flat_map(|tip| [Load::Tip, Load::Distributed].map(|load| (tip, load)));
+    for (tip, load) in cases {
         let model = Model {
             ns,
             ds,
@@ -23,6 +27,7 @@ fn jacobian_matches_finite_differences() {
             r: DRAG_RATIO_PRINTED,
             sigma: 50.0,
             tip,
+            load,
         };
         let mut st = crate::stats::SplitMix64::new(7);
         // a bent, stretched random state
@@ -73,7 +78,7 @@ fn jacobian_matches_finite_differences() {
         }
         assert!(
             worst < 1e-8,
-            "{tip:?}: Jacobian vs central differences, worst {worst:e} (relative to max entry {jmax:e})"
+            "{tip:?}, {load:?}: Jacobian vs central differences, worst {worst:e} (relative to max entry {jmax:e})"
         );
     }
 }
@@ -489,4 +494,59 @@ fn bad_inputs_are_errors() {
 fn printed_drag_ratio_is_the_si_formula_rounded_to_its_four_digits() {
     // SI Sec. A: R = (1/2)(ln(2L/a) + 1/2)/(ln(2L/a) - 1/2), L = 10, a = 0.15, printed 0.6138.
     assert_eq!((drag_ratio_si() * 1e4).round() / 1e4, DRAG_RATIO_PRINTED);
+}
+
+/// The straight state built for the distributed load (`straight_under_distributed_load`,
+/// the axial balance solved by hand) is an equilibrium of the force code: a step from it
+/// moves no node (a wrong strain profile would start an axial transient of O(sigma/k_s)).
+#[test]
+fn the_straight_state_under_the_distributed_load_is_an_equilibrium() {
+    for tip in [TipControl::HalfSegment, TipControl::FullSegment] {
+        let opt = SimulationOptions {
+            ns: 16,
+            dt: 1e-4,
+            tip,
+            problem: Problem::new(Base::Clamped, Load::Distributed),
+            ..Default::default()
+        };
+        let fluid = Fluid::new(1.0, 0.0).unwrap();
+        let mut sim = Simulation::new(80.0, fluid, opt, InitialShape::Parabola { amplitude: 0.0 }).unwrap();
+        let before = sim.nodes().to_vec();
+        // the base tension balances the whole load: k_s e of the first free segment
+        let first = (before[2][0] - before[1][0]) * 16.0 - 1.0;
+        assert!(
+            (opt.ks * first + 80.0).abs() < 80.0 * 2.0 / 16.0,
+            "{tip:?}: base tension {}",
+            opt.ks * first
+        );
+        sim.step().unwrap();
+        let moved = sim
+            .nodes()
+            .iter()
+            .zip(&before)
+            .fold(0.0f64, |m, (a, b)| m.max((a[0] - b[0]).abs() + (a[1] - b[1]).abs()));
+        assert!(
+            moved < 1e-13,
+            "{tip:?}: a step from the straight state moved a node by {moved:e}"
+        );
+    }
+}
+
+/// `--base pinned` is refused by name (exit 2), not simulated with a clamp.
+#[test]
+fn a_pinned_base_is_refused_naming_base() {
+    let opt = SimulationOptions {
+        problem: Problem::new(Base::Pinned, Load::Tip),
+        ..Default::default()
+    };
+    let e = Simulation::new(
+        40.0,
+        Fluid::new(1.0, 0.0).unwrap(),
+        opt,
+        InitialShape::Parabola { amplitude: 1e-3 },
+    )
+    .err()
+    .expect("refused");
+    assert!(e.to_string().starts_with("invalid --base 'pinned'"), "{e}");
+    assert_eq!(e.exit_code(), 2);
 }
