@@ -1097,7 +1097,10 @@ fn atlas_json_contract_on_one_column() {
 
 #[test]
 fn problem_flags_name_bad_choices_and_every_json_names_its_problem() {
-    bad_input(&["spectrum", "--sigma", "10", "--base", "hinged"], &["--base", "hinged"]);
+    bad_input(
+        &["spectrum", "--sigma", "10", "--base", "hinged"],
+        &["--base", "hinged"],
+    );
     bad_input(&["critical", "--load", "uniform"], &["--load", "uniform"]);
     // The JSON of spectrum, critical and the viscoelastic layer names the operator.
     let json = |args: &[&str]| -> serde_json::Value {
@@ -1105,15 +1108,38 @@ fn problem_flags_name_bad_choices_and_every_json_names_its_problem() {
         assert!(ok, "{args:?}: {err}");
         serde_json::from_str(&out).unwrap()
     };
-    let s = json(&["spectrum", "--sigma", "20", "--base", "pinned", "--count", "3", "--json"]);
+    let s = json(&[
+        "spectrum", "--sigma", "20", "--base", "pinned", "--count", "3", "--json",
+    ]);
     assert_eq!(s["problem"]["base"], "pinned");
-    let c = json(&["critical", "--method", "cheb", "--load", "distributed", "--sigma-max", "80", "--json"]);
+    let c = json(&[
+        "critical",
+        "--method",
+        "cheb",
+        "--load",
+        "distributed",
+        "--sigma-max",
+        "80",
+        "--json",
+    ]);
     assert_eq!(c["problem"]["load"], "distributed");
     // Leipholz's column (literature: q L^3/EI ~ 40.05) and a Hopf point near SkellySim's ~76.
-    assert_eq!((c["exceptional"][0]["sigma"].as_f64().unwrap() * 100.0).round() / 100.0, 40.05);
+    assert_eq!(
+        (c["exceptional"][0]["sigma"].as_f64().unwrap() * 100.0).round() / 100.0,
+        40.05
+    );
     assert_eq!(c["hopf"][0]["sigma"].as_f64().unwrap().round(), 76.0);
     // The viscoelastic layer is algebraic over the viscous spectrum of the same problem.
-    let b = json(&["bifurcation", "--beta", "0.5", "--load", "distributed", "--points", "16", "--json"]);
+    let b = json(&[
+        "bifurcation",
+        "--beta",
+        "0.5",
+        "--load",
+        "distributed",
+        "--points",
+        "16",
+        "--json",
+    ]);
     assert_eq!(b["problem"]["load"], "distributed");
 }
 
@@ -1125,7 +1151,14 @@ fn a_pinned_base_has_real_crossings_and_its_rigid_mode_is_marked() {
     let crossings = c["real_crossings"].as_array().unwrap();
     // Independent check: fd4 on the same problem (cross-validated in tests/problems_fd.rs).
     let (ok, fd, err) = follower(&[
-        "critical", "--method", "fd4", "--base", "pinned", "--sigma-max", "25", "--json",
+        "critical",
+        "--method",
+        "fd4",
+        "--base",
+        "pinned",
+        "--sigma-max",
+        "25",
+        "--json",
     ]);
     assert!(ok, "{err}");
     let fd: serde_json::Value = serde_json::from_str(&fd).unwrap();

@@ -327,7 +327,12 @@ pub fn reference_column_for(
 /// The 256-bit Newton solve of `seed`, repeated at twice and four times the precision
 /// where it does not converge: high modes at small sigma (|eta| ~ 1e6) lose more bits
 /// to cancellation in the fundamental matrix than 256 leave. Returns the bits used.
-fn polished(problem: Problem, sigma: f64, seed: C64, opts: &ReferenceOptions) -> Result<(reference::EigenvalueReference, u32)> {
+fn polished(
+    problem: Problem,
+    sigma: f64,
+    seed: C64,
+    opts: &ReferenceOptions,
+) -> Result<(reference::EigenvalueReference, u32)> {
     let mut last = None;
     for factor in [1, 2, 4] {
         let o = ReferenceOptions {
