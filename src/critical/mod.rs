@@ -886,8 +886,9 @@ pub fn scanned_seeds(problem: Problem) -> Result<CriticalPoints> {
     found
 }
 
-/// Re-polishes another method's critical points with `method`.
-fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<CriticalPoints> {
+/// Re-polishes another method's critical points with `method` (each value the
+/// method's own: the seed only selects which root its Newton finds).
+pub fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<CriticalPoints> {
     let hopf = seeds
         .hopf
         .iter()

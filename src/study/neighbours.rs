@@ -16,7 +16,7 @@ use super::convergence::ConvergenceStudy;
 use super::quantity::{Cache, Part, Quantity};
 use super::{converge, default_ladder};
 use crate::budget::TimeLimit;
-use crate::critical::{estimate_errors, find_critical, polish_real_crossing, CriticalPoints, ScanOptions};
+use crate::critical::{estimate_errors, find_critical, polish_from, CriticalPoints, ScanOptions};
 use crate::methods::MethodKind;
 use crate::problem::{Problem, Result};
 use crate::report::table::method_label;
@@ -56,40 +56,10 @@ pub fn critical_points(problem: Problem) -> Result<Vec<CriticalPoints>> {
         out.push(points);
     }
     let fd4 = MethodKind::Fd4.build_for(problem, None, TimeLimit::DEFAULT)?;
-    let mut points = polished_from(fd4.as_ref(), &out[1])?;
+    let mut points = polish_from(fd4.as_ref(), &out[1])?;
     estimate_errors(fd4.as_ref(), &mut points)?;
     out.push(points);
     Ok(out)
-}
-
-/// `seeds`' points re-polished by `method` (each value the method's own).
-fn polished_from(method: &dyn crate::methods::Method, seeds: &CriticalPoints) -> Result<CriticalPoints> {
-    use crate::critical::{polish_exceptional, polish_hopf};
-    let hopf = seeds
-        .hopf
-        .iter()
-        .map(|h| polish_hopf(method, h.sigma, h.omega))
-        .collect::<Result<Vec<_>>>()?;
-    let exceptional = seeds
-        .exceptional
-        .iter()
-        .map(|e| polish_exceptional(method, (e.sigma - 0.5, e.sigma + 0.5), e.eta, 4))
-        .collect::<Result<Vec<_>>>()?;
-    let real_crossings = seeds
-        .real_crossings
-        .iter()
-        .map(|c| polish_real_crossing(method, ((c.sigma - 0.5).max(0.0), c.sigma + 0.5), 6))
-        .collect::<Result<Vec<_>>>()?;
-    Ok(CriticalPoints {
-        problem: method.problem(),
-        method: method.name().into(),
-        n: method.resolution(),
-        hopf,
-        exceptional,
-        real_crossings,
-        error_estimate: "none".into(),
-        ..seeds.clone()
-    })
 }
 
 /// The quantities converged on `problem` (sigma0 only where it has a Hopf point).
