@@ -291,7 +291,10 @@ impl CriticalSeeds {
         self.hopf.get(i).copied().ok_or_else(|| Error::InvalidText {
             name: "quantity",
             value: if i == 0 { "sigma0" } else { "second-crossing" }.into(),
-            reason: format!("the {problem} problem has fewer than {} Hopf points in [0, 200]", i + 1),
+            reason: format!(
+                "the {problem} problem has no {}Hopf point in [0, 200]",
+                if i == 0 { "" } else { "second " }
+            ),
         })
     }
 
