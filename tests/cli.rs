@@ -1172,3 +1172,24 @@ fn a_pinned_base_has_real_crossings_and_its_rigid_mode_is_marked() {
     let (ok, table, _) = follower(&["spectrum", "--sigma", "5", "--base", "pinned", "--count", "3"]);
     assert!(ok && table.contains("rigid mode"), "{table}");
 }
+
+#[test]
+fn fd2_on_a_pinned_base_reports_no_false_exceptional_points() {
+    // Once: fd2 at N = 6400 duplicated the leading eigenvalue of pinned/tip into a
+    // false pair (58.8167 +- 1.7e-6 i at sigma = 25) and `critical` reported false
+    // exceptional points at 25, 26.5, 27 and 34. Shooting finds none on [0, 40].
+    let (ok, out, err) = follower(&[
+        "critical",
+        "--method",
+        "fd2",
+        "--base",
+        "pinned",
+        "--sigma-max",
+        "40",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let c: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(c["exceptional"].as_array().unwrap().is_empty(), "{out}");
+    assert_eq!(c["real_crossings"].as_array().unwrap().len(), 1, "{out}");
+}

@@ -148,6 +148,19 @@ impl MethodKind {
         }
     }
 
+    /// The default resolution for `problem`: [`MethodKind::default_resolution`], except
+    /// fd2 on a pinned base, N = 3200: at 6400 the rounding of the deflated matrix
+    /// (the rigid mode removed by a rank-one update, `finite_difference`) duplicates
+    /// the leading eigenvalue into a false complex pair (58.8167 +- 1.7e-6 i at
+    /// sigma = 25, measured), and `critical` then reports false exceptional points;
+    /// N = 3200 is clean on [0, 200] (4 times 6400's truncation error, order 2).
+    pub fn default_resolution_for(self, problem: Problem) -> Option<usize> {
+        match self {
+            MethodKind::Fd2 if problem.has_rigid_mode() => Some(3200),
+            _ => self.default_resolution(),
+        }
+    }
+
     /// [`MethodKind::build`] with fd2/fd4 under `limit` (the other methods' costs are
     /// bounded by their count caps).
     pub fn build_within(self, n: Option<usize>, limit: crate::budget::TimeLimit) -> Result<Box<dyn Method>> {
@@ -167,7 +180,7 @@ impl MethodKind {
         n: Option<usize>,
         limit: crate::budget::TimeLimit,
     ) -> Result<Box<dyn Method>> {
-        let n_or_default = n.or(self.default_resolution());
+        let n_or_default = n.or(self.default_resolution_for(problem));
         Ok(match self {
             MethodKind::Shoot => {
                 if let Some(n) = n {
