@@ -247,6 +247,27 @@ pub(crate) struct ExpmStats {
     pub taylor_terms: usize,
 }
 
+/// The exact power-of-two balancing `p` of the companion matrix (`2^p ~ max(|eta|^(1/4),
+/// sigma^(1/2), 1)`) and the 1-norm of the balanced matrix `A'`, whose entries are
+/// the superdiagonal `2^p`, `(3,0) = -eta 2^-3p` and `(3,2) = -sigma 2^-p`.
+pub(crate) fn balancing(eta: &Cx, sigma: &Real) -> Result<(isize, f64)> {
+    let eta_mag = eta.mag();
+    let sig_mag = to_f64(sigma).abs();
+    if !eta_mag.is_finite() || !sig_mag.is_finite() {
+        return Err(Error::InvalidParameter {
+            name: "eta",
+            value: eta_mag,
+            reason: "characteristic determinant needs finite arguments".into(),
+        });
+    }
+    let rho = eta_mag.powf(0.25).max(sig_mag.sqrt()).max(1.0);
+    let p = rho.log2().round() as isize;
+    let norm1 = (2f64.powi(p as i32) + eta_mag * 2f64.powi(-3 * p as i32))
+        .max(2f64.powi(p as i32) + sig_mag * 2f64.powi(-p as i32))
+        .max(1.0);
+    Ok((p, norm1))
+}
+
 /// `Phi = expm(A)` as jets in `(delta eta, delta sigma)` around `(eta, sigma)`,
 /// with `A = [[0,1,0,0],[0,0,1,0],[0,0,0,1],[-eta,0,-sigma,0]]`.
 ///
@@ -260,21 +281,7 @@ pub(crate) struct ExpmStats {
 /// 4. `s` squarings of the jet matrix.
 pub(crate) fn expm_jet(ctx: &Ctx, eta: &Cx, sigma: &Real) -> Result<(JetMat, ExpmStats)> {
     let bits = ctx.bits;
-    let eta_mag = eta.mag();
-    let sig_mag = to_f64(sigma).abs();
-    if !eta_mag.is_finite() || !sig_mag.is_finite() {
-        return Err(Error::InvalidParameter {
-            name: "eta",
-            value: eta_mag,
-            reason: "characteristic determinant needs finite arguments".into(),
-        });
-    }
-    let rho = eta_mag.powf(0.25).max(sig_mag.sqrt()).max(1.0);
-    let p = rho.log2().round() as isize;
-    // Entries of A': superdiagonal 2^p, (3,0) = -eta 2^-3p, (3,2) = -sigma 2^-p.
-    let norm1 = (2f64.powi(p as i32) + eta_mag * 2f64.powi(-3 * p as i32))
-        .max(2f64.powi(p as i32) + sig_mag * 2f64.powi(-p as i32))
-        .max(1.0);
+    let (p, norm1) = balancing(eta, sigma)?;
     let s = (norm1.log2().ceil() as isize + 1).max(0);
     // X = A' / 2^s, as jets (d/d eta of eta is 1, d/d sigma of sigma is 1).
     let sup = shift(&one(bits), p - s);
@@ -308,7 +315,7 @@ pub(crate) fn expm_jet(ctx: &Ctx, eta: &Cx, sigma: &Real) -> Result<(JetMat, Exp
                 what: "Taylor series of the matrix exponential".into(),
                 iterations: k,
                 residual: f64::NAN,
-                start: format!("eta = {eta_mag:e} (magnitude), sigma = {sig_mag}"),
+                start: format!("eta = {:e} (magnitude), sigma = {}", eta.mag(), to_f64(sigma)),
             });
         }
         let inv_k = one(bits) / Real::from(k as u64);

@@ -14,7 +14,7 @@
 //! columns are carried (the free components of the base); `D` is their 2x2 minor in
 //! rows `(2, 3)`, as for the tip load.
 
-use super::hp::{one, shift, to_f64, Ctx, Cx, Jet, JetMat, Real};
+use super::hp::{one, shift, Ctx, Cx, Jet, JetMat, Real};
 use crate::problem::{Error, Result};
 
 /// Largest `h ||M'||_1` of one step.
@@ -24,20 +24,7 @@ const THETA: f64 = 4.0;
 /// `2 i + c` is row `i` of column `c`), around `(eta, sigma)`.
 pub(super) fn columns(ctx: &Ctx, eta: &Cx, sigma: &Real, start: (usize, usize)) -> Result<JetMat> {
     let bits = ctx.bits;
-    let eta_mag = eta.mag();
-    let sig_mag = to_f64(sigma).abs();
-    if !eta_mag.is_finite() || !sig_mag.is_finite() {
-        return Err(Error::InvalidParameter {
-            name: "eta",
-            value: eta_mag,
-            reason: "characteristic determinant needs finite arguments".into(),
-        });
-    }
-    let rho = eta_mag.powf(0.25).max(sig_mag.sqrt()).max(1.0);
-    let p = rho.log2().round() as isize;
-    let norm1 = (2f64.powi(p as i32) + eta_mag * 2f64.powi(-3 * p as i32))
-        .max(2f64.powi(p as i32) + sig_mag * 2f64.powi(-p as i32))
-        .max(1.0);
+    let (p, norm1) = super::hp::balancing(eta, sigma)?;
     let m = ((norm1 / THETA).log2().ceil() as isize).max(0);
     // h times the balanced entries: superdiagonal, (3, 0) and (3, 2).
     let sup = shift(&one(bits), p - m);
