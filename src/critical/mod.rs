@@ -490,12 +490,13 @@ impl SpectrumScan {
         let top = method.spectrum(hi, count)?.eigenvalues;
         let each = clock.elapsed().as_secs_f64();
         progress.advance(1);
+        let estimate = method.scan_estimate(sigmas.len(), each);
         limit.check(
-            factor * sigmas.len() as f64 * each,
+            factor * estimate,
             "step",
             step,
             &format!(
-                "{} spectra of {}{} at ~{each:.2} s each{}",
+                "{} spectra of {}{} (~{estimate:.2} s){}",
                 sigmas.len(),
                 method.name(),
                 method.resolution().map_or(String::new(), |n| format!(" at N = {n}")),
@@ -507,14 +508,7 @@ impl SpectrumScan {
             ),
             "raise --step, lower --n or narrow the range",
         )?;
-        let mut eigenvalues = sigmas[..sigmas.len() - 1]
-            .iter()
-            .map(|&sigma| {
-                let values = method.spectrum(sigma, count)?.eigenvalues;
-                progress.advance(1);
-                Ok(values)
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let mut eigenvalues = method.scan(&sigmas[..sigmas.len() - 1], count, progress)?;
         eigenvalues.push(top);
         Ok(SpectrumScan {
             method: method.name().to_string(),
@@ -713,10 +707,7 @@ fn polish_events(
     found.exceptional.truncate(before.1);
     found.real_crossings.truncate(before.2);
     let grid: Vec<f64> = (0..=8).map(|i| s0 + (s1 - s0) * i as f64 / 8.0).collect();
-    let spectra = grid
-        .iter()
-        .map(|&s| method.spectrum(s, count).map(|sp| sp.eigenvalues))
-        .collect::<Result<Vec<_>>>()?;
+    let spectra = method.scan(&grid, count, &Silent)?;
     for i in 0..8 {
         let (a, b) = (
             (grid[i], spectra[i].as_slice()),

@@ -17,6 +17,7 @@ pub mod finite_difference;
 pub mod shooting;
 pub mod textbook;
 
+use crate::budget::Progress;
 use crate::problem::{Error, Problem, Result};
 use crate::spectrum::Spectrum;
 use num_complex::Complex64 as C64;
@@ -73,6 +74,27 @@ pub trait Method: Send + Sync {
     /// points are then solved on `D` directly instead of by tracking eigenvalues.
     fn characteristic(&self) -> Option<&dyn Characteristic> {
         None
+    }
+    /// The `count` leading eigenvalues at each of `sigmas` (ascending), each list in
+    /// [`crate::spectrum`] order, reporting one unit per point to `progress`: what a
+    /// critical-point scan needs. The default solves afresh at every point; a method
+    /// may instead follow its eigenvalues from one point to the next, provided each
+    /// list is the one [`Method::spectrum`] gives, to the method's accuracy.
+    fn scan(&self, sigmas: &[f64], count: usize, progress: &dyn Progress) -> Result<Vec<Vec<C64>>> {
+        sigmas
+            .iter()
+            .map(|&sigma| {
+                let values = self.spectrum(sigma, count)?.eigenvalues;
+                progress.advance(1);
+                Ok(values)
+            })
+            .collect()
+    }
+    /// The estimated wall time of [`Method::scan`] over `points` grid points, given
+    /// `each`, the seconds one [`Method::spectrum`] took at the top of the range (the
+    /// dearest point): `points * each` unless the method's scan is cheaper per point.
+    fn scan_estimate(&self, points: usize, each: f64) -> f64 {
+        points as f64 * each
     }
 }
 
