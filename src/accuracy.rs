@@ -70,14 +70,18 @@ const GEOMETRIC_MARGIN: f64 = 2.0;
 /// small multiple of `eps ||A||` (measured up to 3 times `eps ||A||_F` at N = 64).
 const FLOOR_EPS: f64 = 10.0;
 
-/// Factor on shooting's rounding estimate `roundoff(D)/|D_eta|`. The rounding level
+/// Factor on shooting's rounding estimate `roundoff(D)/|D_eta|`: 1 where the tip load's
+/// closed form gives `D` (its rounding scale covers the error,
+/// `methods::shooting::characteristic::amplification_for`). Near the roots'
+/// coincidence `eta = sigma^2/4` the exponential takes over; there the rounding level
 /// of `D` is taken as 4 eps times the largest entry of the exponential, which covers
 /// the error of `D` at moderate `|eta|`; at large `|eta|` scaling and squaring takes
 /// up to ~26 squarings (sigma = 1e4) and the error of the exponential grows with them.
 /// Measured against the 512-bit reference (tests/cross_validation.rs), the true error
 /// at sigma = 1e4 is ~9 times the bare estimate; the factor is the number of squarings
 /// plus one, applied in [`shoot_estimate`].
-pub const SHOOT_ESTIMATE: &str = "(squarings + 1) x roundoff(D)/|D_eta| + |D/D_eta|";
+pub const SHOOT_ESTIMATE: &str =
+    "roundoff(D)/|D_eta| + |D/D_eta| (closed form; (squarings + 1) x the first term where the exponential takes over)";
 
 /// How the resolution was chosen.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -347,13 +351,13 @@ pub fn estimate_errors(
     let etas = &spectrum.eigenvalues;
     match (method.convergence(), method.resolution()) {
         (Convergence::Exact, _) | (_, None) => {
-            // The paper's D is one matrix exponential; the other problems' D comes
-            // from the Taylor recursion, whose rounding grows with sqrt(steps)
+            // The tip load's D is a closed form (one matrix exponential or, on a
+            // pinned base, the recursion near eta = sigma^2/4); the distributed load's
+            // comes from the Taylor recursion, whose rounding grows with sqrt(steps)
             // (methods::shooting::characteristic::amplification_for).
-            let text = if crate::methods::shooting::characteristic::uses_recursion(method.problem()) {
-                "(sqrt(steps) + 1) x roundoff(D)/|D_eta| + |D/D_eta|"
-            } else {
-                SHOOT_ESTIMATE
+            let text = match method.problem().load {
+                crate::problem::Load::Tip => SHOOT_ESTIMATE,
+                crate::problem::Load::Distributed => "(sqrt(steps) + 1) x roundoff(D)/|D_eta| + |D/D_eta|",
             };
             Ok((
                 etas.iter().map(|&z| shoot_estimate(method, sigma, z)).collect(),

@@ -8,8 +8,15 @@
 //! form in the roots of `r^4 + sigma r^2 + eta = 0`, the fundamental matrix has no
 //! trouble where roots coincide (at `eta = sigma^2/4`, at `eta = 0`).
 //!
-//! Two formulations:
-//! - [`Formulation::Compound`] (default): `D` is the `(23, 23)` entry of
+//! Three formulations:
+//! - [`Formulation::ClosedForm`] (default): for the tip load, `D` in closed form in the
+//!   roots of `r^4 + sigma r^2 + eta` ([`super::closed_form`]): a few complex `cosh`,
+//!   ~1 us for `D` and `D_eta` against ~50-80 us for the exponential below (load 10
+//!   on 2 cores), and more accurate (the exponential's eigenvalues were 1e-13 to
+//!   6e-11 relative off the 256-bit reference, the closed form's are within a few
+//!   eps). Near the roots' coincidence `eta = sigma^2/4`, and for the distributed
+//!   load, it falls back to:
+//! - [`Formulation::Compound`]: `D` is the `(23, 23)` entry of
 //!   `expm(A^(2))`, with `A^(2)` the 6x6 second additive compound of `A`
 //!   (`d/ds (u ^ v) = A u ^ v + u ^ A v`). It grows like `e^(r1 + r2)`, as `D` does.
 //! - [`Formulation::FundamentalMatrix`]: the 2x2 minor of `expm(A)`. Both columns are
@@ -46,8 +53,12 @@ type Mat<T, const N: usize> = [[T; N]; N];
 /// How `D` is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Formulation {
-    /// The 2x2 minor propagated as a 2-form (second compound matrix).
+    /// The tip load's closed form in the roots of `r^4 + sigma r^2 + eta`
+    /// ([`super::closed_form`]) away from their coincidence, [`Formulation::Compound`]
+    /// there and for the distributed load.
     #[default]
+    ClosedForm,
+    /// The 2x2 minor propagated as a 2-form (second compound matrix).
     Compound,
     /// The 2x2 minor of the 4x4 fundamental matrix (cancels at large |eta|).
     FundamentalMatrix,
@@ -241,10 +252,14 @@ pub fn determinant_for<T: Ring>(
     sigma: T,
     formulation: Formulation,
 ) -> Result<Determinant<T>> {
-    let (d, big, big_eta) = if uses_recursion(problem) {
-        integrated(problem, eta, sigma, formulation)?
-    } else {
-        constant_coefficient(problem.base, eta, sigma, formulation)?
+    let closed = match (formulation, problem.load) {
+        (Formulation::ClosedForm, Load::Tip) => super::closed_form::determinant(problem.base, eta, sigma),
+        _ => None,
+    };
+    let (d, big, big_eta) = match closed {
+        Some(found) => found,
+        None if uses_recursion(problem) => integrated(problem, eta, sigma, formulation)?,
+        None => constant_coefficient(problem.base, eta, sigma, formulation)?,
     };
     // Measured against the 256-bit reference: |D| at the exact Hopf point and
     // exceptional points is 0.5-1 eps * big; four times that is the noise level used.
@@ -270,7 +285,7 @@ fn constant_coefficient<T: Ring>(base: Base, eta: T, sigma: T, formulation: Form
     let a = companion(eta, sigma);
     let (j, k) = free_start(base);
     Ok(match formulation {
-        Formulation::Compound => {
+        Formulation::ClosedForm | Formulation::Compound => {
             let e = expm(&second_compound(&a))?;
             let big = largest(&mut e.iter().flatten().map(|x| x.value()));
             let big_eta = largest(&mut e.iter().flatten().map(|x| x.eta_part()));
@@ -384,7 +399,7 @@ fn integrated<T: Ring>(problem: Problem, eta: T, sigma: T, formulation: Formulat
     let (j, k) = free_start(problem.base);
     let (theta, terms) = (super::taylor::THETA, super::taylor::TERMS);
     let (d, big, big_eta) = match formulation {
-        Formulation::Compound => {
+        Formulation::ClosedForm | Formulation::Compound => {
             let out =
                 compound_system(problem.load, eta, sigma, theta, terms)?.propagate(&[unit(pair_index(j, k))], 1.0)?;
             (out.columns[0][5], max_of(&out.largest), max_of(&out.largest_eta))
@@ -423,8 +438,16 @@ pub fn uses_recursion(problem: Problem) -> bool {
 /// the recursion `sqrt(steps) + 1`, the growth of independent roundings over the
 /// steps (measured: `|delta D|` at most 2 roundoff at the leading eigenvalues of the
 /// three other problems, sigma = 20-2000, where `sqrt(steps) + 1` is 3.2-9).
+///
+/// Where the closed form of the tip load applies ([`super::closed_form`], the default
+/// formulation) the factor is 1: its rounding scale already carries the roots'
+/// rounding, and measured against the 256-bit reference (38 points per sigma at
+/// sigma = 0-1e4, both bases, the leading 8 eigenvalues and random points of the
+/// enclosure) `|delta D|` stays below 0.37 of it.
 pub fn amplification_for(problem: Problem, eta: C64, sigma: f64) -> f64 {
-    if uses_recursion(problem) {
+    if problem.load == Load::Tip && super::closed_form::closed_form_applies(eta, sigma) {
+        1.0
+    } else if uses_recursion(problem) {
         steps_for(problem.load, eta, sigma).map_or(f64::INFINITY, |n| (n as f64).sqrt() + 1.0)
     } else {
         squarings_for(eta, sigma) as f64 + 1.0

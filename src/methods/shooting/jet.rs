@@ -20,6 +20,8 @@ pub trait Ring: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     /// The `d/d eta` coefficient (zero for plain numbers).
     fn eta_part(self) -> C64;
     fn is_finite(self) -> bool;
+    /// The jet of `g(self)` for an analytic `g` with `[g, g', g'']` = `f` at the value.
+    fn compose(self, f: [C64; 3]) -> Self;
 }
 
 impl Ring for C64 {
@@ -40,6 +42,9 @@ impl Ring for C64 {
     }
     fn is_finite(self) -> bool {
         self.re.is_finite() && self.im.is_finite()
+    }
+    fn compose(self, f: [C64; 3]) -> Self {
+        f[0]
     }
 }
 
@@ -114,6 +119,12 @@ impl Ring for Jet1 {
     }
     fn is_finite(self) -> bool {
         self.v.is_finite() && self.e.is_finite()
+    }
+    fn compose(self, f: [C64; 3]) -> Self {
+        Jet1 {
+            v: f[0],
+            e: f[1] * self.e,
+        }
     }
 }
 
@@ -202,6 +213,22 @@ impl Ring for Jet2 {
     fn is_finite(self) -> bool {
         self.c.iter().all(|z| z.is_finite())
     }
+    /// `g(v + delta) = g + g' delta + g''/2 delta^2`, with `delta^2` truncated to
+    /// `c1^2 de^2 + 2 c1 c2 de ds + c2^2 ds^2`.
+    fn compose(self, f: [C64; 3]) -> Self {
+        let c = self.c;
+        let half = 0.5 * f[2];
+        Jet2 {
+            c: [
+                f[0],
+                f[1] * c[1],
+                f[1] * c[2],
+                f[1] * c[3] + half * c[1] * c[1],
+                f[1] * c[4] + f[2] * c[1] * c[2],
+                f[1] * c[5] + half * c[2] * c[2],
+            ],
+        }
+    }
 }
 
 #[cfg(test)]
@@ -217,5 +244,20 @@ mod tests {
         let f = e * e * s;
         let re: Vec<f64> = f.c.iter().map(|z| z.re).collect();
         assert_eq!(re, vec![12.0, 12.0, 4.0, 3.0, 4.0, 0.0]);
+    }
+
+    /// Composition agrees with the ring's own product: `g(x) = x^2` through
+    /// `compose` is `x * x`, for a jet in both variables.
+    #[test]
+    fn compose_of_the_square_is_the_product() {
+        let x = Jet2::eta(C64::new(2.0, 1.0)) * Jet2::sigma(C64::new(3.0, -0.5)) + Jet2::eta(C64::new(0.5, 0.0));
+        let v = x.value();
+        let g = x.compose([v * v, 2.0 * v, C64::new(2.0, 0.0)]);
+        let p = x * x;
+        for (a, b) in g.c.iter().zip(p.c) {
+            assert!((a - b).norm() <= 1e-14 * b.norm().max(1.0), "{a} vs {b}");
+        }
+        let j = Jet1::variable(v);
+        assert_eq!(j.compose([v * v, 2.0 * v, C64::new(2.0, 0.0)]), j * j);
     }
 }

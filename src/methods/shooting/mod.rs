@@ -26,6 +26,7 @@
 //! 0.2 s at 1e4), since each `D` is ~`||A'||/4` Taylor steps instead of one exponential.
 
 pub mod characteristic;
+pub mod closed_form;
 pub mod contour;
 pub mod jet;
 pub mod taylor;
@@ -218,14 +219,19 @@ impl Shooting {
                 .sample(eta, sigma)
                 .map_err(|e| no_convergence(&format!("Newton on D(eta, {sigma}) ({e})"), it, f64::NAN, guess))?;
             let floor = s.roundoff / s.d_eta.norm();
+            let step = ratio(s.d, s.d_eta);
             if s.d.norm() <= s.roundoff {
+                // At the noise level the Newton step is still the best correction
+                // available (it costs nothing more): take it.
+                if step.re.is_finite() && step.im.is_finite() && step.norm() <= floor {
+                    eta -= step;
+                }
                 return Ok(Root {
                     eta,
                     uncertainty: floor + last_step.min(floor),
                     iterations: it,
                 });
             }
-            let step = ratio(s.d, s.d_eta);
             if !step.re.is_finite() || !step.im.is_finite() {
                 return Err(no_convergence("Newton on D (zero derivative)", it, s.d.norm(), guess));
             }
