@@ -45,7 +45,33 @@ const COINCIDENCE: f64 = 0.25;
 /// Whether the closed form is used at `(eta, sigma)`: away from the double root
 /// `eta = sigma^2/4` of `mu^2 + sigma mu + eta` (module docs).
 pub fn closed_form_applies(eta: C64, sigma: f64) -> bool {
-    (0.25 * sigma * sigma - eta).norm() >= COINCIDENCE * (0.5 * sigma).max(1.0)
+    applies(0.25 * sigma * sigma - eta, sigma)
+}
+
+/// [`closed_form_applies`] for `d2 = sigma^2/4 - eta`.
+fn applies(d2: C64, sigma: f64) -> bool {
+    d2.norm() >= COINCIDENCE * (0.5 * sigma).max(1.0)
+}
+
+/// The principal square root of `z` given `r = |z|`, without the polar form (whose
+/// `atan2`, `hypot` and `sincos` dominated a profile of the scan): `sqrt((r + x)/2)`
+/// for the larger part, `y / 2` over it for the other.
+fn principal_sqrt(z: C64, r: f64) -> C64 {
+    if r == 0.0 {
+        return z;
+    }
+    if z.re >= 0.0 {
+        let a = (0.5 * (r + z.re)).sqrt();
+        C64::new(a, 0.5 * z.im / a)
+    } else {
+        let b = (0.5 * (r - z.re)).sqrt().copysign(z.im);
+        C64::new(0.5 * z.im / b, b)
+    }
+}
+
+/// `|re| + |im|`: an upper bound on `|z|` within a factor `sqrt 2`, for rounding scales.
+fn l1(z: C64) -> f64 {
+    z.re.abs() + z.im.abs()
 }
 
 /// `1/n!` for `n < 2 SERIES_TERMS`.
@@ -60,8 +86,8 @@ const INVERSE_FACTORIALS: [f64; 2 * SERIES_TERMS] = {
 };
 
 /// `[g, g', g'']` of `C(mu) = cosh sqrt(mu)` and of `S(mu) = sinh sqrt(mu)/sqrt(mu)`.
-/// They satisfy `C' = S/2`, `S' = (C - S)/(2 mu)` and `4 mu S'' + 6 S' - S = 0`.
-fn cosh_sinh(mu: C64) -> ([C64; 3], [C64; 3]) {
+/// `t = sqrt(mu)`. They satisfy `C' = S/2`, `S' = (C - S)/(2 mu)` and `4 mu S'' + 6 S' - S = 0`.
+fn cosh_sinh(mu: C64, t: C64) -> ([C64; 3], [C64; 3]) {
     if mu.norm_sqr() <= SERIES_RADIUS * SERIES_RADIUS {
         // C = sum mu^k/(2k)!, S = sum mu^k/(2k+1)!, summed by Horner with derivatives:
         // (value, first, second) of p(mu) = coef + mu q(mu).
@@ -79,8 +105,11 @@ fn cosh_sinh(mu: C64) -> ([C64; 3], [C64; 3]) {
         }
         return (c, s);
     }
-    let t = mu.sqrt();
-    let (ch, sh) = (t.cosh(), t.sinh() / t);
+    // cosh and sinh of t = x + iy share cosh x, sinh x, cos y and sin y.
+    let (sin_y, cos_y) = t.im.sin_cos();
+    let (cosh_x, sinh_x) = (t.re.cosh(), t.re.sinh());
+    let ch = C64::new(cosh_x * cos_y, sinh_x * sin_y);
+    let sh = C64::new(sinh_x * cos_y, cosh_x * sin_y) / t;
     let s1 = (ch - sh) / (2.0 * mu);
     ([ch, 0.5 * sh, 0.5 * s1], [sh, s1, (sh - 6.0 * s1) / (4.0 * mu)])
 }
@@ -91,8 +120,9 @@ fn recip<T: Ring>(x: T) -> T {
     x.compose([r, -r * r, 2.0 * r * r * r])
 }
 
-fn sqrt<T: Ring>(x: T) -> T {
-    let w = x.value().sqrt();
+/// The principal square root of a jet whose value has modulus `r`.
+fn sqrt<T: Ring>(x: T, r: f64) -> T {
+    let w = principal_sqrt(x.value(), r);
     x.compose([w, 0.5 / w, -0.25 / (w * x.value())])
 }
 
@@ -110,27 +140,25 @@ fn sqrt<T: Ring>(x: T) -> T {
 /// bound over the denominator, times `1 + |p| + |q|` for the roots' rounding inside
 /// `cosh` and `sinh` (an error `eps |p|` in `p` is a relative error `eps |p|` in `e^p`).
 pub fn determinant<T: Ring>(base: Base, eta: T, sigma: T) -> Option<(T, f64, f64)> {
-    if !closed_form_applies(eta.value(), sigma.value().re) {
+    let d2 = sigma * sigma.scale(0.25) - eta;
+    let r2 = d2.value().norm();
+    if !applies(d2.value(), sigma.value().re) {
         return None;
     }
     // d^2 = sigma^2/4 - eta; mu_1 = -(sigma/2 + d) (|.| >= |sigma/2 - d| as Re d >= 0
     // and sigma >= 0), mu_2 = eta/mu_1 without cancellation.
-    let d = sqrt(sigma * sigma.scale(0.25) - eta);
+    let d = sqrt(d2, r2);
     let mu1 = T::zero() - (sigma.scale(0.5) + d);
     let mu2 = eta * recip(mu1);
-    let family = |mu: T| {
-        let (c, s) = cosh_sinh(mu.value());
-        let t = mu.value().sqrt();
-        // |cosh t| and |sinh t| are at most cosh(Re t); |sinh t / t| then over |t|.
-        let bound = t.re.abs().cosh();
-        (
-            mu.compose(c),
-            mu.compose(s),
-            (bound, bound / t.norm().max(1.0), t.norm()),
-        )
-    };
-    let ((c1, s1, m1), (c2, s2, m2)) = (family(mu1), family(mu2));
     let (a1, a2) = (mu1.value().norm(), mu2.value().norm());
+    let family = |mu: T, modulus: f64| {
+        let t = principal_sqrt(mu.value(), modulus);
+        let (c, s) = cosh_sinh(mu.value(), t);
+        // |cosh t| and |sinh t| are at most cosh(Re t); |sinh t / t| then over |t|.
+        let (bound, size) = (t.re.abs().cosh(), modulus.sqrt());
+        (mu.compose(c), mu.compose(s), (bound, bound / size.max(1.0), size))
+    };
+    let ((c1, s1, m1), (c2, s2, m2)) = (family(mu1, a1), family(mu2, a2));
     let product = mu1 * mu2;
     let diff = mu1 - mu2;
     // Terms of the numerator (at most three; the pinned base's third is zero) with
@@ -161,8 +189,7 @@ pub fn determinant<T: Ring>(base: Base, eta: T, sigma: T) -> Option<(T, f64, f64
     let growth = 1.0 + m1.2 + m2.2;
     let big = growth * bounds.iter().fold(0.0, |a: f64, &b| a.max(b)) / scale;
     let big_eta = growth
-        * (terms.iter().map(|t| t.eta_part().norm()).fold(0.0, f64::max)
-            + value.value().norm() * denominator.eta_part().norm())
+        * (terms.iter().map(|t| l1(t.eta_part())).fold(0.0, f64::max) + l1(value.value()) * l1(denominator.eta_part()))
         / scale;
     Some((value, big, big_eta))
 }
@@ -202,7 +229,7 @@ mod tests {
                 }
                 (c, s)
             };
-            let (closed_c, closed_s) = cosh_sinh(mu);
+            let (closed_c, closed_s) = cosh_sinh(mu, mu.sqrt());
             assert!((closed_c[0] - c).norm() <= 1e-14 * c.norm());
             assert!((closed_s[0] - s).norm() <= 1e-14 * s.norm());
             for i in 0..3 {

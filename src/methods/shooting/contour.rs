@@ -79,8 +79,9 @@ pub fn ratio(a: C64, b: C64) -> C64 {
     }
     // 2^-e with e the binary exponent of `big`, so that the scaled `|b|` lies in [1, 2);
     // clamped so that `2^-e` itself is a normal number (subnormal `b`).
-    let e = (big.log2().floor() as i32).clamp(-1020, 1020);
-    let k = 2.0_f64.powi(-e);
+    // (Read from the bits: `log2` and `powi` showed in a profile of the scan.)
+    let e = ((((big.to_bits() >> 52) & 0x7ff) as i32) - 1023).clamp(-1020, 1020);
+    let k = f64::from_bits(((1023 - e) as u64) << 52);
     (a * k) / (b * k)
 }
 
