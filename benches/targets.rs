@@ -179,10 +179,19 @@ fn cheb(c: &mut Criterion) {
     group.finish();
 }
 
+/// fd4 and fd2: `critical` over [0, 200] at the default N; fd2 also one eigenvalue
+/// near the guess at N = 1600 and 6400, beside SciPy's sparse shift-invert.
 fn finite_differences(c: &mut Criterion) {
+    let hopf = hopf_point();
     for kind in [MethodKind::Fd4, MethodKind::Fd2] {
         let m = method(kind, None);
-        let mut group = c.benchmark_group(kind.name());
+        let mut group = fast(c, kind.name(), 20);
+        if kind == MethodKind::Fd2 {
+            for n in [1600, 6400] {
+                let mn = method(kind, Some(n));
+                bench_eigenvalue_near(&mut group, &format!("eigenvalue_near_n{n}"), mn.as_ref(), hopf.0);
+            }
+        }
         slow(&mut group);
         bench_critical(&mut group, "critical_0_200", m.as_ref(), 200.0);
         group.finish();
