@@ -54,7 +54,7 @@ fn record(bench: &str, value: Value) {
 
 fn method(kind: MethodKind, n: Option<usize>) -> Box<dyn Method> {
     faer::set_global_parallelism(faer::Par::Seq);
-    kind.build_for(Problem::PAPER, n, TimeLimit::DEFAULT).expect("the bench's method builds")
+    kind.build_for(Problem::PAPER, n, TimeLimit::NONE).expect("the bench's method builds")
 }
 
 /// Shooting's Hopf point: the `(sigma0, omega0)` every result is compared with.
@@ -83,9 +83,12 @@ fn hopf_json(sigma: f64, omega: f64) -> Value {
 
 /// `follower critical` as src/cli/linear.rs runs it: the scan and polish, then the
 /// error estimates (the CLI's progress bar is hidden with --json; here it is silent).
+/// Without the time limit (`--no-time-limit`): it is a guard on an estimate, and on a
+/// loaded machine the estimate for [0, 1000] passes 180 s and refuses the scan.
 fn critical_cli(m: &dyn Method, sigma_max: f64) -> CriticalPoints {
     let options = ScanOptions {
         sigma_max,
+        time_limit: TimeLimit::NONE,
         ..Default::default()
     };
     let mut points = find_critical(m, &options).expect("critical scan");
