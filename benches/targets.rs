@@ -54,7 +54,8 @@ fn record(bench: &str, value: Value) {
 
 fn method(kind: MethodKind, n: Option<usize>) -> Box<dyn Method> {
     faer::set_global_parallelism(faer::Par::Seq);
-    kind.build_for(Problem::PAPER, n, TimeLimit::NONE).expect("the bench's method builds")
+    kind.build_for(Problem::PAPER, n, TimeLimit::NONE)
+        .expect("the bench's method builds")
 }
 
 /// Shooting's Hopf point: the `(sigma0, omega0)` every result is compared with.
@@ -116,12 +117,16 @@ fn bench_hopf_polish(group: &mut Group, name: &str, m: &dyn Method) {
         let p = polish_hopf(m, sigma, omega).expect("Hopf polish");
         hopf_json(p.sigma, p.omega)
     };
-    bench(group, m, name, result, || polish_hopf(m, black_box(sigma), omega).unwrap());
+    bench(group, m, name, result, || {
+        polish_hopf(m, black_box(sigma), omega).unwrap()
+    });
 }
 
 fn bench_eigenvalue_near(group: &mut Group, name: &str, m: &dyn Method, sigma0: f64) {
     let result = || eta_json(m.eigenvalue_near(sigma0, GUESS).unwrap().eta, sigma0);
-    bench(group, m, name, result, || m.eigenvalue_near(black_box(sigma0), GUESS).unwrap());
+    bench(group, m, name, result, || {
+        m.eigenvalue_near(black_box(sigma0), GUESS).unwrap()
+    });
 }
 
 fn bench_spectrum(group: &mut Group, name: &str, m: &dyn Method, (sigma0, omega0): (f64, f64), count: usize) {
@@ -174,7 +179,11 @@ fn cheb(c: &mut Criterion) {
     let m = method(MethodKind::Cheb, None);
     let mut group = fast(c, "cheb", 30);
     bench_hopf_polish(&mut group, "hopf_polish_n16", m16.as_ref());
-    bench_hopf_polish(&mut group, &format!("hopf_polish_n{}", m.resolution().unwrap()), m.as_ref());
+    bench_hopf_polish(
+        &mut group,
+        &format!("hopf_polish_n{}", m.resolution().unwrap()),
+        m.as_ref(),
+    );
     bench_eigenvalue_near(&mut group, "eigenvalue_near_n16", m16.as_ref(), hopf.0);
     bench_spectrum(&mut group, "spectrum_n16", m16.as_ref(), hopf, 2);
     slow(&mut group);
