@@ -89,7 +89,7 @@ pub struct Workprecision {
 
 impl Workprecision {
     pub fn run(self) -> Result<ExitCode, Error> {
-        let plan = verify::work_plan();
+        let plan = verify::work_plan(self.quantity);
         let bar = progress_bar(plan.iter().map(|p| p.1.len()).sum(), self.json);
         let w = workprecision::run_for(self.problem.problem(), self.quantity, &plan, || bar.inc(1))?;
         bar.finish_and_clear();

@@ -7,6 +7,7 @@ use crate::nonnormality::pseudospectra::{self, Options, Pseudospectra, Window};
 use crate::nonnormality::{kappa_curve, KappaCurve};
 use crate::problem::Result;
 use crate::report::chart::{heat_map, line_chart, Axes, Chart, ColorMap, HeatMap, RGBColor, Series, SeriesStyle};
+use rayon::prelude::*;
 use std::path::Path;
 
 /// Eigenvalue markers (visible on every viridis colour and on the legend's white).
@@ -106,29 +107,61 @@ pub const GALLERY_POINTS: usize = 61;
 /// Writes the pseudospectra of [`GALLERY`] and the kappa chart into `dir`;
 /// returns the file names and the markdown that shows them.
 pub fn write_gallery(dir: &Path) -> Result<(Vec<String>, String)> {
-    let mut files = Vec::new();
+    gallery()?.write(dir)
+}
+
+/// The charts of the committed gallery, computed and not yet written (so that
+/// `follower verify` computes them beside its other studies).
+pub struct Gallery {
+    /// `(file name, chart)`, the kappa chart first.
+    pub charts: Vec<(String, Chart)>,
+    /// The markdown that shows them (REPORT.md's section).
+    pub markdown: String,
+}
+
+impl Gallery {
+    /// Writes the charts into `dir`; returns the file names and the markdown.
+    pub fn write(&self, dir: &Path) -> Result<(Vec<String>, String)> {
+        for (name, chart) in &self.charts {
+            chart.write(&dir.join(name))?;
+        }
+        Ok((self.charts.iter().map(|c| c.0.clone()).collect(), self.markdown.clone()))
+    }
+}
+
+/// Computes the pseudospectra of [`GALLERY`] and the kappa chart.
+pub fn gallery() -> Result<Gallery> {
+    let mut charts = Vec::new();
     let mut md = String::from(
         "## Conditioning and pseudospectra\n\nFrom the continuous problem (`follower::nonnormality`): exact \
          eigenfunctions of L and of its bilinear adjoint, kappa = ||phi|| ||psi|| / |<psi, phi>| in L2(0,1), and \
          the L2(0,1) pseudospectra through the Gram matrix of the K leading eigenfunctions \
          (`follower pseudospectra`). kappa blows up like |sigma - sigma_ep|^(-1/2) at the exceptional points.\n\n",
     );
-    let curve = kappa_curve(200.0, 0.5, 4)?;
-    kappa_chart(&curve).write(&dir.join("kappa.svg"))?;
-    files.push("kappa.svg".to_string());
+    // The kappa curve and the four pseudospectra are independent: computed in parallel.
+    let (curve, spectra) = rayon::join(
+        || kappa_curve(200.0, 0.5, 4),
+        || {
+            GALLERY
+                .par_iter()
+                .map(|&(sigma, window)| {
+                    let options = Options {
+                        points: GALLERY_POINTS,
+                        window,
+                        ..Options::default()
+                    };
+                    pseudospectra::compute(sigma, &options)
+                })
+                .collect::<Result<Vec<_>>>()
+        },
+    );
+    charts.push(("kappa.svg".to_string(), kappa_chart(&curve?)));
     md.push_str("![kappa of the leading eigenvalues against sigma](figures/kappa.svg)\n\n");
-    for (sigma, window) in GALLERY {
-        let options = Options {
-            points: GALLERY_POINTS,
-            window,
-            ..Options::default()
-        };
-        let p = pseudospectra::compute(sigma, &options)?;
+    for ((sigma, window), p) in GALLERY.into_iter().zip(spectra?) {
         let name = match window {
             None => format!("pseudospectra-{sigma}.svg"),
             Some(_) => format!("pseudospectra-{sigma}-zoom.svg"),
         };
-        pseudospectra_chart(&p).write(&dir.join(&name))?;
         let (j, kmax) = p
             .kappa
             .iter()
@@ -145,7 +178,7 @@ pub fn write_gallery(dir: &Path) -> Result<(Vec<String>, String)> {
              cond(G) = {:.3e}; kappa {:.4} for the leading eigenvalue, largest {:.4} at eta = {:.4}{:+.4}i.\n\n",
             p.count, p.gram_condition, p.kappa[0], kmax, p.eigenvalues[j].re, p.eigenvalues[j].im
         ));
-        files.push(name);
+        charts.push((name, pseudospectra_chart(&p)));
     }
-    Ok((files, md))
+    Ok(Gallery { charts, markdown: md })
 }

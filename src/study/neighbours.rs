@@ -16,10 +16,11 @@ use super::convergence::ConvergenceStudy;
 use super::quantity::{Cache, Part, Quantity};
 use super::{converge, default_ladder};
 use crate::budget::TimeLimit;
-use crate::critical::{estimate_errors, find_critical, polish_from, CriticalPoints, ScanOptions};
+use crate::critical::{estimate_errors, find_critical, polish_from, scanned_seeds, CriticalPoints, ScanOptions};
 use crate::methods::MethodKind;
 use crate::problem::{Problem, Result};
 use crate::report::table::method_label;
+use rayon::prelude::*;
 use std::fmt::Write;
 
 /// The force at which the leading eigenvalue is converged.
@@ -46,20 +47,34 @@ pub struct ProblemStudy {
 }
 
 /// The critical points of `problem` by shoot, cheb, and fd4 polished from cheb's.
+/// Shooting's scan runs beside cheb's (and fd4's polish from it); cheb's scan is
+/// [`scanned_seeds`], the one the problem's quantities are polished from, so it runs once.
 pub fn critical_points(problem: Problem) -> Result<Vec<CriticalPoints>> {
-    let mut out = Vec::new();
-    let scan = ScanOptions::default();
-    for kind in [MethodKind::Shoot, MethodKind::Cheb] {
-        let method = kind.build_for(problem, None, TimeLimit::DEFAULT)?;
-        let mut points = find_critical(method.as_ref(), &scan)?;
-        estimate_errors(method.as_ref(), &mut points)?;
-        out.push(points);
-    }
-    let fd4 = MethodKind::Fd4.build_for(problem, None, TimeLimit::DEFAULT)?;
-    let mut points = polish_from(fd4.as_ref(), &out[1])?;
-    estimate_errors(fd4.as_ref(), &mut points)?;
-    out.push(points);
-    Ok(out)
+    let (shoot, rest) = rayon::join(
+        || -> Result<CriticalPoints> {
+            let t0 = std::time::Instant::now();
+            let method = MethodKind::Shoot.build_for(problem, None, TimeLimit::DEFAULT)?;
+            let mut points = find_critical(method.as_ref(), &ScanOptions::default())?;
+            estimate_errors(method.as_ref(), &mut points)?;
+            super::verify::scene_time(&format!("neighbours {problem}: shoot scan"), t0);
+            Ok(points)
+        },
+        || -> Result<[CriticalPoints; 2]> {
+            let t0 = std::time::Instant::now();
+            let method = MethodKind::Cheb.build_for(problem, None, TimeLimit::DEFAULT)?;
+            let mut cheb = scanned_seeds(problem)?;
+            estimate_errors(method.as_ref(), &mut cheb)?;
+            super::verify::scene_time(&format!("neighbours {problem}: cheb scan"), t0);
+            let t0 = std::time::Instant::now();
+            let fd4 = MethodKind::Fd4.build_for(problem, None, TimeLimit::DEFAULT)?;
+            let mut points = polish_from(fd4.as_ref(), &cheb)?;
+            estimate_errors(fd4.as_ref(), &mut points)?;
+            super::verify::scene_time(&format!("neighbours {problem}: fd4 polish"), t0);
+            Ok([cheb, points])
+        },
+    );
+    let [cheb, fd4] = rest?;
+    Ok(vec![shoot?, cheb, fd4])
 }
 
 /// The quantities converged on `problem` (sigma0 only where it has a Hopf point).
@@ -77,35 +92,44 @@ pub fn quantities(critical: &[CriticalPoints]) -> Vec<Quantity> {
 }
 
 /// The study of every problem but the paper's (whose studies are the report's main
-/// part); `progress()` after each rung.
-pub fn run(mut progress: impl FnMut()) -> Result<Vec<ProblemStudy>> {
+/// part), the problems in parallel; `progress()` after each rung.
+pub fn run(progress: &(dyn Fn() + Sync)) -> Result<Vec<ProblemStudy>> {
     Problem::ALL[1..]
-        .iter()
-        .map(|&problem| {
-            let critical = critical_points(problem)?;
-            let mut cache = Cache::for_problem(problem);
-            let mut studies = Vec::new();
-            for q in quantities(&critical) {
-                let reference = q.reference_for(problem)?;
-                for kind in MethodKind::ALL {
-                    studies.push(converge(
-                        kind,
-                        q,
-                        &ladder(kind),
-                        Some(reference),
-                        &mut cache,
-                        TimeLimit::NONE,
-                        &mut progress,
-                    )?);
-                }
-            }
-            Ok(ProblemStudy {
-                problem,
-                critical,
-                studies,
-            })
-        })
+        .par_iter()
+        .map(|&problem| study(problem, progress))
         .collect()
+}
+
+/// One problem's critical points and its convergence studies (quantity-major, methods
+/// in [`MethodKind::ALL`]'s order), each method's ladders in parallel with its own cache
+/// (the cache is keyed by method, so no polish is lost by splitting it).
+fn study(problem: Problem, progress: &(dyn Fn() + Sync)) -> Result<ProblemStudy> {
+    let critical = critical_points(problem)?;
+    let qs = quantities(&critical);
+    let references = qs
+        .iter()
+        .map(|q| q.reference_for(problem))
+        .collect::<Result<Vec<_>>>()?;
+    let t0 = std::time::Instant::now();
+    let per_kind = MethodKind::ALL
+        .par_iter()
+        .map(|&kind| {
+            let mut cache = Cache::for_problem(problem);
+            qs.iter()
+                .zip(&references)
+                .map(|(&q, &r)| converge(kind, q, &ladder(kind), Some(r), &mut cache, TimeLimit::NONE, progress))
+                .collect::<Result<Vec<_>>>()
+        })
+        .collect::<Result<Vec<_>>>()?;
+    super::verify::scene_time(&format!("neighbours {problem}: convergence"), t0);
+    let studies = (0..qs.len())
+        .flat_map(|i| per_kind.iter().map(move |s| s[i].clone()))
+        .collect();
+    Ok(ProblemStudy {
+        problem,
+        critical,
+        studies,
+    })
 }
 
 fn err(x: Option<f64>) -> String {

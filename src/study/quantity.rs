@@ -72,50 +72,60 @@ impl Quantity {
 
     /// The method's value of this quantity.
     pub fn compute(&self, method: &dyn Method) -> Result<f64> {
-        self.compute_with(method, &mut |_, f| f())
+        Ok(self.extract(&self.solve(method)?))
     }
 
-    /// Same, with the Hopf / exceptional polish routed through `memo(key, solve)` so
-    /// that a cache can share one polish between sigma0, omega0, a and b.
-    fn compute_with(&self, method: &dyn Method, memo: &mut Memo) -> Result<f64> {
+    /// What this quantity is read from: one polished point or one eigenvalue, shared
+    /// by the quantities with the same [`Point`] (sigma0, omega0, a and b are one Hopf
+    /// polish; the two parts of an eigenvalue are one spectrum).
+    pub fn point(&self) -> Point {
+        match *self {
+            Quantity::Sigma0 | Quantity::Omega0 | Quantity::A | Quantity::B => Point::FirstHopf,
+            Quantity::SecondCrossing => Point::SecondHopf,
+            Quantity::Exceptional => Point::Exceptional,
+            Quantity::Eigenvalue { k, sigma, .. } => Point::Eigenvalue {
+                k,
+                sigma_bits: sigma.to_bits(),
+            },
+        }
+    }
+
+    /// The method's [`Point`] of this quantity (the Hopf / exceptional point polished
+    /// from its seed, or the eigenvalue).
+    pub fn solve(&self, method: &dyn Method) -> Result<Polished> {
         let problem = method.problem();
         let seeds = || CriticalSeeds::of(problem);
-        let first = || {
-            let (s0, w0) = seeds()?.hopf(problem, 0)?;
-            polish_hopf(method, s0, w0).map(Polished::Hopf)
-        };
-        let second = || {
-            let (s1, w1) = seeds()?.hopf(problem, 1)?;
-            polish_hopf(method, s1, w1).map(Polished::Hopf)
-        };
-        let beck = || {
-            let (sigma, eta) = seeds()?.exceptional(problem)?;
-            let w = 0.5;
-            polish_exceptional(method, (sigma - w, sigma + w), eta, 4).map(Polished::Exceptional)
-        };
-        let hopf = |p: Polished| match p {
-            Polished::Hopf(h) => h,
-            Polished::Exceptional(_) => unreachable!("key 0 and 1 hold Hopf points"),
-        };
-        Ok(match *self {
-            Quantity::Sigma0 => hopf(memo(0, &first)?).sigma,
-            Quantity::Omega0 => hopf(memo(0, &first)?).omega,
-            Quantity::A => hopf(memo(0, &first)?).deta_dsigma.re,
-            Quantity::B => hopf(memo(0, &first)?).deta_dsigma.im,
-            Quantity::SecondCrossing => hopf(memo(1, &second)?).sigma,
-            Quantity::Exceptional => match memo(2, &beck)? {
-                Polished::Exceptional(e) => e.sigma,
-                Polished::Hopf(_) => unreachable!("key 2 holds the exceptional point"),
-            },
-            Quantity::Eigenvalue { k, sigma, part } => {
-                let count = if problem.has_rigid_mode() { k + 1 } else { k };
-                let eta = non_rigid(&method.spectrum(sigma, count)?, k)?;
-                match part {
-                    Part::Re => eta.re,
-                    Part::Im => eta.im,
-                }
+        match self.point() {
+            Point::FirstHopf | Point::SecondHopf => {
+                let i = usize::from(self.point() == Point::SecondHopf);
+                let (s, w) = seeds()?.hopf(problem, i)?;
+                polish_hopf(method, s, w).map(Polished::Hopf)
             }
-        })
+            Point::Exceptional => {
+                let (sigma, eta) = seeds()?.exceptional(problem)?;
+                let w = 0.5;
+                polish_exceptional(method, (sigma - w, sigma + w), eta, 4).map(Polished::Exceptional)
+            }
+            Point::Eigenvalue { k, sigma_bits } => {
+                let count = if problem.has_rigid_mode() { k + 1 } else { k };
+                let eta = non_rigid(&method.spectrum(f64::from_bits(sigma_bits), count)?, k)?;
+                Ok(Polished::Eigenvalue(eta))
+            }
+        }
+    }
+
+    /// This quantity's number in `point` (which must be of [`Quantity::point`]'s kind).
+    fn extract(&self, point: &Polished) -> f64 {
+        match (*self, point) {
+            (Quantity::Sigma0 | Quantity::SecondCrossing, Polished::Hopf(h)) => h.sigma,
+            (Quantity::Omega0, Polished::Hopf(h)) => h.omega,
+            (Quantity::A, Polished::Hopf(h)) => h.deta_dsigma.re,
+            (Quantity::B, Polished::Hopf(h)) => h.deta_dsigma.im,
+            (Quantity::Exceptional, Polished::Exceptional(e)) => e.sigma,
+            (Quantity::Eigenvalue { part: Part::Re, .. }, Polished::Eigenvalue(eta)) => eta.re,
+            (Quantity::Eigenvalue { part: Part::Im, .. }, Polished::Eigenvalue(eta)) => eta.im,
+            (q, p) => unreachable!("{q} is not read from {p:?}"),
+        }
     }
 
     /// The 256-bit reference value of `problem`'s quantity.
@@ -307,25 +317,36 @@ impl CriticalSeeds {
     }
 }
 
-/// Routes a polish through a cache: `memo(key, solve)` returns the cached point for
-/// `key` or runs `solve`.
-type Memo<'a> = dyn FnMut(u8, &dyn Fn() -> Result<Polished>) -> Result<Polished> + 'a;
+/// What a quantity is read from ([`Quantity::point`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Point {
+    /// The Hopf point polished from the first seed (sigma0, omega0, a, b).
+    FirstHopf,
+    /// The second Hopf point (the second crossing).
+    SecondHopf,
+    /// Beck's exceptional point.
+    Exceptional,
+    /// The `k`-th eigenvalue at the force whose bits are `sigma_bits`.
+    Eigenvalue { k: usize, sigma_bits: u64 },
+}
 
-/// A polished critical point, as cached.
+/// A method's [`Point`], as cached.
 #[derive(Debug, Clone, Copy)]
 pub enum Polished {
     Hopf(HopfPoint),
     Exceptional(ExceptionalPoint),
+    Eigenvalue(C64),
 }
 
-/// Shares one polish per (method, rung, point) between the quantities derived from it.
+/// Shares one polish (or one spectrum) per (method, rung, point) between the
+/// quantities derived from it; the method is built only when a point is not cached.
 #[derive(Default)]
 pub struct Cache {
     /// The operator every method of this cache is built for.
     problem: Problem,
     /// Failures too: a polish that did not converge (textbook past its optimum) is
     /// not repeated for each quantity derived from it.
-    points: HashMap<(MethodKind, usize, u8), Result<Polished>>,
+    points: HashMap<(MethodKind, usize, Point), Result<Polished>>,
 }
 
 impl Cache {
@@ -344,16 +365,15 @@ impl Cache {
 
     /// The value of `quantity` for `kind` at rung `n`.
     pub fn value(&mut self, kind: MethodKind, n: usize, quantity: Quantity) -> Result<f64> {
+        let key = (kind, n, quantity.point());
+        if let Some(p) = self.points.get(&key) {
+            return p.clone().map(|p| quantity.extract(&p));
+        }
+        // A rung the method cannot build is not cached (it is bad input, reported as such).
         let method = method_at_for(self.problem, kind, n)?;
-        let points = &mut self.points;
-        quantity.compute_with(method.as_ref(), &mut |key, solve| {
-            if let Some(p) = points.get(&(kind, n, key)) {
-                return p.clone();
-            }
-            let p = solve();
-            points.insert((kind, n, key), p.clone());
-            p
-        })
+        let p = quantity.solve(method.as_ref());
+        self.points.insert(key, p.clone());
+        p.map(|p| quantity.extract(&p))
     }
 }
 

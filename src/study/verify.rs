@@ -6,15 +6,18 @@
 //! work-precision section, whose timings depend on the machine (it is labelled).
 
 use super::convergence::ConvergenceStudy;
-use super::quantity::{Cache, Part, Quantity};
+use super::quantity::{Cache, Part, Point, Quantity};
 use super::workprecision::{self, WorkPrecision};
 use super::{chart, converge, default_ladder};
 use crate::budget::TimeLimit;
 use crate::methods::MethodKind;
 use crate::problem::{Error, Result};
+use crate::report::nonnormality::Gallery;
 use crate::report::table::method_label;
+use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
+use std::sync::Mutex;
 
 /// The quantities of the standard report: the critical points, and the leading
 /// eigenvalue at sigma = 40 (fixed sigma, no polish involved).
@@ -33,14 +36,49 @@ pub fn standard_quantities() -> Vec<Quantity> {
     q
 }
 
-/// Work-precision plan: each method's ladder up to just past its floor.
-pub fn work_plan() -> Vec<(MethodKind, Vec<usize>)> {
+/// The quantities of the work-precision section: the Hopf point, and the leading
+/// eigenvalue at sigma = 1000, where every method needs far more resolution
+/// (its real part: the growth rate, and |Re eta| / |eta| = 1 - 1e-4 there, so its relative error
+/// is the eigenvalue's; the imaginary part, 3352 beside |eta| = 2.3e5, would carry the
+/// whole eigenvalue's rounding as a 70 times larger relative error; and the real part is the same for
+/// both members of the conjugate pair).
+pub fn work_quantities() -> Vec<Quantity> {
     vec![
-        (MethodKind::Shoot, vec![3, 4, 6, 8, 10, 12, 14, 15]),
-        (MethodKind::Cheb, vec![8, 10, 12, 14, 16, 20, 24, 32]),
-        (MethodKind::Fd4, vec![16, 32, 64, 100, 200, 400, 800, 1400]),
-        (MethodKind::Fd2, vec![50, 100, 200, 400, 800, 1600, 3200, 6400]),
-        (MethodKind::Textbook, vec![8, 12, 16, 20, 22, 32, 64]),
+        Quantity::Sigma0,
+        Quantity::Eigenvalue {
+            k: 1,
+            sigma: 1000.0,
+            part: Part::Re,
+        },
+    ]
+}
+
+/// Work-precision plan for `quantity`: each method's ladder up to its floor.
+/// An eigenvalue at sigma > 500 gets the plan measured at sigma = 1000
+/// ([`large_sigma_plan`]); every other quantity the plan measured on sigma0.
+pub fn work_plan(quantity: Quantity) -> Vec<(MethodKind, Vec<usize>)> {
+    match quantity {
+        Quantity::Eigenvalue { sigma, .. } if sigma > 500.0 => large_sigma_plan(),
+        _ => vec![
+            (MethodKind::Shoot, vec![3, 4, 6, 8, 10, 12, 14, 15]),
+            (MethodKind::Cheb, vec![8, 10, 12, 14, 16, 20, 24, 32]),
+            (MethodKind::Fd4, vec![16, 32, 64, 100, 200, 400, 800, 1400]),
+            (MethodKind::Fd2, vec![50, 100, 200, 400, 800, 1600, 3200, 6400]),
+            (MethodKind::Textbook, vec![8, 12, 16, 20, 22, 32, 64]),
+        ],
+    }
+}
+
+/// The plan for the leading eigenvalue at sigma = 1000, from `follower converge
+/// --quantity eigenvalue-1-re@1000` against the 256-bit reference (2026-12-15):
+/// PLACEHOLDER
+pub fn large_sigma_plan() -> Vec<(MethodKind, Vec<usize>)> {
+    vec![
+        (MethodKind::Shoot, vec![4, 5, 7, 8, 10, 12, 15]),
+        (MethodKind::Cheb, vec![24, 28, 32, 40, 48, 64]),
+        (MethodKind::Fd4, vec![64, 128, 256, 512, 1024, 2048, 4096, 8192]),
+        (MethodKind::Fd2, vec![100, 400, 1600, 6400, 12800, 25600]),
+        (MethodKind::Textbook, vec![28, 32, 36, 40, 48, 64]),
     ]
 }
 
@@ -80,20 +118,48 @@ const WHERE_METHODS_STOP: &str = "## Where each method stops improving, and why
 /// Everything `verify` computed.
 pub struct Verification {
     pub studies: Vec<ConvergenceStudy>,
-    pub work: WorkPrecision,
+    /// One study per [`work_quantities`].
+    pub work: Vec<WorkPrecision>,
     /// The other three problems ([`super::neighbours`]).
     pub neighbours: Vec<super::neighbours::ProblemStudy>,
+    /// The conditioning and pseudospectra charts.
+    pub gallery: Gallery,
 }
 
 fn io(path: &Path, e: std::io::Error) -> Error {
     Error::io(path, e)
 }
 
+/// TEMPORARY: a scene's wall time on stderr (profiling).
+pub(crate) fn scene_time(label: &str, t0: std::time::Instant) {
+    eprintln!("TIMING {label}: {:.2} s", t0.elapsed().as_secs_f64());
+}
+
+/// Counts finished computations for a progress callback shared between threads.
+struct Ticker<F> {
+    state: Mutex<(usize, F)>,
+    total: usize,
+}
+
+impl<F: FnMut(usize, usize) + Send> Ticker<F> {
+    fn tick(&self) {
+        let mut state = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        state.0 += 1;
+        let done = state.0;
+        (state.1)(done, self.total);
+    }
+}
+
 /// Runs every standard study; `progress(done, total)` after each computation.
-pub fn run(mut progress: impl FnMut(usize, usize)) -> Result<Verification> {
+///
+/// The convergence studies, the neighbours and the gallery are independent and run in
+/// parallel (every number is computed by the same calls as serially, with the dense
+/// algebra single-threaded, so the report does not depend on it); the work-precision
+/// studies run last and alone, so their timings have the cores to themselves.
+pub fn run(progress: impl FnMut(usize, usize) + Send) -> Result<Verification> {
     let quantities = standard_quantities();
     let rungs: usize = MethodKind::ALL.iter().map(|k| default_ladder(*k).len()).sum::<usize>() * quantities.len();
-    let plan = work_plan();
+    let plans: Vec<_> = work_quantities().into_iter().map(|q| (q, work_plan(q))).collect();
     // The neighbours converge at most two quantities per problem.
     let neighbour_rungs: usize = MethodKind::ALL
         .iter()
@@ -101,41 +167,94 @@ pub fn run(mut progress: impl FnMut(usize, usize)) -> Result<Verification> {
         .sum::<usize>()
         * 2
         * 3;
-    let total = rungs + plan.iter().map(|p| p.1.len()).sum::<usize>() + neighbour_rungs;
-    let mut done = 0;
-    let mut cache = Cache::default();
-    let mut studies = Vec::new();
-    for q in &quantities {
-        let reference = q.reference()?;
-        for kind in MethodKind::ALL {
-            let study = converge(
-                kind,
-                *q,
-                &default_ladder(kind),
-                Some(reference),
-                &mut cache,
-                TimeLimit::NONE,
+    let plan_rows: usize = plans.iter().flat_map(|p| &p.1).map(|p| p.1.len()).sum();
+    let ticker = Ticker {
+        state: Mutex::new((0, progress)),
+        total: rungs + plan_rows + neighbour_rungs,
+    };
+    let tick = || ticker.tick();
+    let t0 = std::time::Instant::now();
+    let (studies, (neighbours, gallery)) = rayon::join(
+        || paper_studies(&quantities, &tick),
+        || {
+            rayon::join(
+                || super::neighbours::run(&tick),
                 || {
-                    done += 1;
-                    progress(done, total);
+                    let t0 = std::time::Instant::now();
+                    let g = crate::report::nonnormality::gallery();
+                    scene_time("gallery", t0);
+                    g
                 },
-            )?;
-            studies.push(study);
+            )
+        },
+    );
+    scene_time("parallel part", t0);
+    let t0 = std::time::Instant::now();
+    let work = plans
+        .iter()
+        .map(|(q, plan)| workprecision::run(*q, plan, tick))
+        .collect::<Result<Vec<_>>>()?;
+    scene_time("workprecision", t0);
+    Ok(Verification {
+        studies: studies?,
+        work,
+        neighbours: neighbours?,
+        gallery: gallery?,
+    })
+}
+
+/// The convergence studies of the paper's problem, quantity-major in
+/// [`MethodKind::ALL`]'s order. One task per method and per [`Quantity::point`] (the
+/// quantities read from one polish share a cache; the others could not share one).
+fn paper_studies(quantities: &[Quantity], tick: &(dyn Fn() + Sync)) -> Result<Vec<ConvergenceStudy>> {
+    let references = quantities
+        .par_iter()
+        .map(|q| q.reference())
+        .collect::<Result<Vec<_>>>()?;
+    let mut points: Vec<Point> = Vec::new();
+    for q in quantities {
+        if !points.contains(&q.point()) {
+            points.push(q.point());
         }
     }
-    let neighbours = super::neighbours::run(|| {
-        done += 1;
-        progress(done, total);
-    })?;
-    let work = workprecision::run(Quantity::Sigma0, &plan, || {
-        done += 1;
-        progress(done, total);
-    })?;
-    Ok(Verification {
-        studies,
-        work,
-        neighbours,
-    })
+    let tasks: Vec<(MethodKind, Point)> = MethodKind::ALL
+        .iter()
+        .flat_map(|&k| points.iter().map(move |&p| (k, p)))
+        .collect();
+    let mut done = tasks
+        .par_iter()
+        .map(|&(kind, point)| {
+            let t0 = std::time::Instant::now();
+            let mut cache = Cache::default();
+            let mut out = Vec::new();
+            for (i, (q, r)) in quantities.iter().zip(&references).enumerate() {
+                if q.point() == point {
+                    let study = converge(
+                        kind,
+                        *q,
+                        &default_ladder(kind),
+                        Some(*r),
+                        &mut cache,
+                        TimeLimit::NONE,
+                        tick,
+                    )?;
+                    out.push(((i, kind_index(kind)), study));
+                }
+            }
+            scene_time(&format!("paper {kind} {point:?}"), t0);
+            Ok(out)
+        })
+        .collect::<Result<Vec<_>>>()?
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>();
+    done.sort_by_key(|d| d.0);
+    Ok(done.into_iter().map(|d| d.1).collect())
+}
+
+/// Position of `kind` in [`MethodKind::ALL`].
+fn kind_index(kind: MethodKind) -> usize {
+    MethodKind::ALL.iter().position(|&k| k == kind).unwrap_or(usize::MAX)
 }
 
 /// First rung whose relative error is at most `target`.
@@ -226,10 +345,21 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
         }
     }
     md.push_str(&super::neighbours::to_markdown(&v.neighbours));
-    let (_, conditioning) = crate::report::nonnormality::write_gallery(&figures)?;
+    let (_, conditioning) = v.gallery.write(&figures)?;
     md.push_str(&conditioning);
     // Work-precision: the only machine-dependent part.
-    let w = &v.work;
+    for w in &v.work {
+        work_section(&mut md, w, &figures)?;
+    }
+    let report = out.join("REPORT.md");
+    std::fs::write(&report, md).map_err(|e| io(&report, e))?;
+    Ok(())
+}
+
+/// The work-precision section of `w` (machine-dependent), its chart written to `figures`.
+fn work_section(md: &mut String, w: &WorkPrecision, figures: &Path) -> Result<()> {
+    let file = format!("workprecision-{}.svg", w.quantity.replace('@', "-at-"));
+    w.chart().write(&figures.join(&file))?;
     let _ = writeln!(md, "## Work-precision ({}) — machine-dependent\n", w.quantity);
     let _ = writeln!(
         md,
@@ -237,7 +367,7 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
          stable; spread = (p90 - p10)/median. For shoot, N is the Newton tolerance exponent (10^-N).\n",
         w.machine, w.quantity
     );
-    let _ = writeln!(md, "![work-precision](figures/workprecision-{}.svg)\n", w.quantity);
+    let _ = writeln!(md, "![work-precision {}](figures/{file})\n", w.quantity);
     let _ = writeln!(
         md,
         "| method | N | error | seconds | spread | repeats |\n|---|---|---|---|---|---|"
@@ -284,9 +414,5 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
             b.1
         );
     }
-    w.chart()
-        .write(&figures.join(format!("workprecision-{}.svg", w.quantity)))?;
-    let report = out.join("REPORT.md");
-    std::fs::write(&report, md).map_err(|e| io(&report, e))?;
     Ok(())
 }

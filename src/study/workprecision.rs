@@ -116,9 +116,12 @@ pub fn run_for(
     let mut rows = Vec::new();
     for (kind, ladder) in plan {
         for &n in ladder {
-            let value = quantity.compute(method_at_for(problem, *kind, n)?.as_ref())?;
-            let (seconds, spread, repeats) =
-                time_median(|| quantity.compute(method_at_for(problem, *kind, n)?.as_ref()))?;
+            // The value is the timed runs' own (each run computes the same number).
+            let mut value = f64::NAN;
+            let (seconds, spread, repeats) = time_median(|| {
+                value = quantity.compute(method_at_for(problem, *kind, n)?.as_ref())?;
+                Ok(value)
+            })?;
             rows.push(WorkRow {
                 method: kind.name().into(),
                 // For shooting the rung is the Newton tolerance exponent (10^-n).
