@@ -2,10 +2,12 @@
 //! theoretical ones (2 for fd2, 4 for fd4), geometric convergence to a floor for
 //! Chebyshev, errors measured against the 256-bit references.
 
+use follower::accuracy::assess;
+use follower::methods::shooting::Shooting;
 use follower::methods::MethodKind;
 use follower::study::convergence::{ConvergenceStudy, Kind};
-use follower::study::quantity::{Cache, Part, Quantity};
-use follower::study::{converge, default_ladder};
+use follower::study::quantity::{method_at, Cache, Part, Quantity};
+use follower::study::{converge, default_ladder, verify};
 
 fn study(kind: MethodKind, q: Quantity) -> ConvergenceStudy {
     let reference = q.reference().unwrap();
@@ -88,6 +90,41 @@ fn chebyshev_converges_geometrically_to_a_floor_below_1e_14_relative() {
             s.floor_from.is_some_and(|n| n <= 24),
             "{q}: floor from {:?}",
             s.floor_from
+        );
+    }
+}
+
+/// The work-precision study's second quantity, the real part of the leading eigenvalue
+/// at sigma = 1000: its 256-bit reference agrees with shooting (double precision on the
+/// same characteristic equation, Newton from its own scan) to shooting's own error
+/// estimate, and each method's best error over its work-precision plan is within that
+/// method's own error estimate at that N (`accuracy::assess`, which knows no reference).
+#[test]
+fn eigenvalue_at_sigma_1000_reference_and_every_methods_best_error_are_within_their_estimates() {
+    let q = verify::work_quantities()[1];
+    let Quantity::Eigenvalue { k: 1, sigma, part: Part::Re } = q else {
+        panic!("the second work-precision quantity is {q}")
+    };
+    assert_eq!(sigma, 1000.0);
+    let reference = q.reference().unwrap();
+    let shoot = assess(&Shooting::default(), sigma, 1, None).unwrap();
+    let estimate = shoot.errors[0].expect("shooting estimates its error");
+    let error = (shoot.spectrum.eigenvalues[0].re - reference).abs();
+    assert!(error <= estimate, "shoot: error {error:e}, estimate {estimate:e}");
+    for (kind, plan) in verify::work_plan(q) {
+        let (n, error) = plan
+            .iter()
+            .map(|&n| {
+                let value = q.compute(method_at(kind, n).unwrap().as_ref()).unwrap();
+                (n, (value - reference).abs())
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        let a = assess(method_at(kind, n).unwrap().as_ref(), sigma, 1, None).unwrap();
+        let estimate = a.errors[0].unwrap_or_else(|| panic!("{kind} N = {n}: no estimate"));
+        assert!(
+            error <= estimate,
+            "{kind}: best error {error:e} at N = {n}, its estimate {estimate:e}"
         );
     }
 }

@@ -70,16 +70,35 @@ pub fn work_plan(quantity: Quantity) -> Vec<(MethodKind, Vec<usize>)> {
 }
 
 /// The plan for the leading eigenvalue at sigma = 1000, from `follower converge
-/// --quantity eigenvalue-1-re@1000` against the 256-bit reference (2026-12-15):
-/// PLACEHOLDER
+/// --quantity eigenvalue-1-re@1000` against the 256-bit reference (2026-12-15; absolute
+/// errors, |eta| = 2.3e5): shoot at its floor 1.3e-7 from tolerance 1e-7; cheb from
+/// N = 24 (below, it resolves no eigenvalue), floor ~4e-8 from N = 32; fd4 at order 4
+/// to its floor 5.9e-7 at N = 6000 (8192, its largest N, is already worse: 1.8e-6);
+/// fd2 at order 2 to its floor 3.1e-3 at N = 25600 (32768 jumps to 0.19); textbook
+/// from N = 28 (N = 24 returns a wrong leading eigenvalue) to its optimum 7.8e-7 at
+/// N = 36, then growing. The rungs are spaced to keep the dearest few: fd2's N = 25600
+/// alone is a second per computation.
 pub fn large_sigma_plan() -> Vec<(MethodKind, Vec<usize>)> {
     vec![
-        (MethodKind::Shoot, vec![4, 5, 7, 8, 10, 12, 15]),
+        (MethodKind::Shoot, vec![4, 5, 7, 10, 15]),
         (MethodKind::Cheb, vec![24, 28, 32, 40, 48, 64]),
-        (MethodKind::Fd4, vec![64, 128, 256, 512, 1024, 2048, 4096, 8192]),
-        (MethodKind::Fd2, vec![100, 400, 1600, 6400, 12800, 25600]),
+        (MethodKind::Fd4, vec![64, 128, 256, 512, 1024, 2048, 4096, 6000]),
+        (MethodKind::Fd2, vec![100, 400, 1600, 6400, 25600]),
         (MethodKind::Textbook, vec![28, 32, 36, 40, 48, 64]),
     ]
+}
+
+/// The ladder of `kind` on `quantity` in the report: the default ladder, except that
+/// on the exceptional point the finite differences stop at the neighbours' tops
+/// (fd2 3200, fd4 1400; [`super::neighbours::ladder`]): their floor there is at
+/// N = 1600 and 400, two rungs below, and the default ladder's rungs past it (fd2 to
+/// 25600, fd4 to 4800) cost 85 % of the report's exceptional-point time and change
+/// neither the fitted order nor the floor.
+pub fn ladder(kind: MethodKind, quantity: Quantity) -> Vec<usize> {
+    match (kind, quantity) {
+        (MethodKind::Fd2 | MethodKind::Fd4, Quantity::Exceptional) => super::neighbours::ladder(kind),
+        _ => default_ladder(kind),
+    }
 }
 
 /// Why each method stops improving (the mechanisms; the numbers are in the tables).
@@ -130,9 +149,33 @@ fn io(path: &Path, e: std::io::Error) -> Error {
     Error::io(path, e)
 }
 
-/// TEMPORARY: a scene's wall time on stderr (profiling).
-pub(crate) fn scene_time(label: &str, t0: std::time::Instant) {
-    eprintln!("TIMING {label}: {:.2} s", t0.elapsed().as_secs_f64());
+/// TEMPORARY: a scene's wall and thread CPU time on stderr (profiling).
+pub(crate) struct SceneClock(std::time::Instant, f64);
+
+impl SceneClock {
+    pub(crate) fn new() -> Self {
+        SceneClock(std::time::Instant::now(), thread_cpu())
+    }
+    pub(crate) fn done(&self, label: &str) {
+        eprintln!(
+            "TIMING {label}: wall {:.2} s, cpu {:.2} s",
+            self.0.elapsed().as_secs_f64(),
+            thread_cpu() - self.1
+        );
+    }
+}
+
+/// TEMPORARY: this thread's user+system CPU seconds (/proc/thread-self/stat, 10 ms ticks).
+pub(crate) fn thread_cpu() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/stat")
+        .ok()
+        .and_then(|s| {
+            let rest = s.rsplit_once(')')?.1.split_whitespace().collect::<Vec<_>>();
+            let u: f64 = rest.get(11)?.parse().ok()?;
+            let k: f64 = rest.get(12)?.parse().ok()?;
+            Some((u + k) / 100.0)
+        })
+        .unwrap_or(f64::NAN)
 }
 
 /// Counts finished computations for a progress callback shared between threads.
@@ -158,7 +201,10 @@ impl<F: FnMut(usize, usize) + Send> Ticker<F> {
 /// studies run last and alone, so their timings have the cores to themselves.
 pub fn run(progress: impl FnMut(usize, usize) + Send) -> Result<Verification> {
     let quantities = standard_quantities();
-    let rungs: usize = MethodKind::ALL.iter().map(|k| default_ladder(*k).len()).sum::<usize>() * quantities.len();
+    let rungs: usize = quantities
+        .iter()
+        .flat_map(|&q| MethodKind::ALL.iter().map(move |&k| ladder(k, q).len()))
+        .sum();
     let plans: Vec<_> = work_quantities().into_iter().map(|q| (q, work_plan(q))).collect();
     // The neighbours converge at most two quantities per problem.
     let neighbour_rungs: usize = MethodKind::ALL
@@ -173,28 +219,28 @@ pub fn run(progress: impl FnMut(usize, usize) + Send) -> Result<Verification> {
         total: rungs + plan_rows + neighbour_rungs,
     };
     let tick = || ticker.tick();
-    let t0 = std::time::Instant::now();
+    let t0 = SceneClock::new();
     let (studies, (neighbours, gallery)) = rayon::join(
         || paper_studies(&quantities, &tick),
         || {
             rayon::join(
                 || super::neighbours::run(&tick),
                 || {
-                    let t0 = std::time::Instant::now();
+                    let t0 = SceneClock::new();
                     let g = crate::report::nonnormality::gallery();
-                    scene_time("gallery", t0);
+                    t0.done("gallery");
                     g
                 },
             )
         },
     );
-    scene_time("parallel part", t0);
-    let t0 = std::time::Instant::now();
+    t0.done("parallel part");
+    let t0 = SceneClock::new();
     let work = plans
         .iter()
         .map(|(q, plan)| workprecision::run(*q, plan, tick))
         .collect::<Result<Vec<_>>>()?;
-    scene_time("workprecision", t0);
+    t0.done("workprecision");
     Ok(Verification {
         studies: studies?,
         work,
@@ -224,7 +270,7 @@ fn paper_studies(quantities: &[Quantity], tick: &(dyn Fn() + Sync)) -> Result<Ve
     let mut done = tasks
         .par_iter()
         .map(|&(kind, point)| {
-            let t0 = std::time::Instant::now();
+            let t0 = SceneClock::new();
             let mut cache = Cache::default();
             let mut out = Vec::new();
             for (i, (q, r)) in quantities.iter().zip(&references).enumerate() {
@@ -232,7 +278,7 @@ fn paper_studies(quantities: &[Quantity], tick: &(dyn Fn() + Sync)) -> Result<Ve
                     let study = converge(
                         kind,
                         *q,
-                        &default_ladder(kind),
+                        &ladder(kind, *q),
                         Some(*r),
                         &mut cache,
                         TimeLimit::NONE,
@@ -241,7 +287,7 @@ fn paper_studies(quantities: &[Quantity], tick: &(dyn Fn() + Sync)) -> Result<Ve
                     out.push(((i, kind_index(kind)), study));
                 }
             }
-            scene_time(&format!("paper {kind} {point:?}"), t0);
+            t0.done(&format!("paper {kind} {point:?}"));
             Ok(out)
         })
         .collect::<Result<Vec<_>>>()?

@@ -1,8 +1,9 @@
 //! Work-precision: error against the median wall time of one computation.
 //!
 //! Each computation is repeated until the timing is stable (at least
-//! [`MIN_REPEATS`] runs and [`MIN_SECONDS`] in total, at most [`MAX_REPEATS`]); the
-//! median is reported with the spread `(p90 - p10) / median`. Timings depend on the
+//! [`MIN_REPEATS`] runs and [`MIN_SECONDS`] in total, at most [`MAX_REPEATS`]; a
+//! computation whose first run takes longer than [`LONG_SECONDS`] runs
+//! [`LONG_REPEATS`] times); the median is reported with the spread `(p90 - p10) / median`. Timings depend on the
 //! machine and its load: they are labelled with the machine wherever they are written.
 
 use crate::methods::MethodKind;
@@ -16,6 +17,13 @@ use std::time::Instant;
 pub const MIN_REPEATS: usize = 5;
 pub const MAX_REPEATS: usize = 200;
 pub const MIN_SECONDS: f64 = 0.2;
+/// A first run longer than this (fd2 at N = 25600 on the eigenvalue at sigma = 1000
+/// takes ~1 s) needs fewer repeats: timer resolution and scheduling jitter are
+/// a few milliseconds, far below it.
+pub const LONG_SECONDS: f64 = 0.25;
+/// Runs of a long computation: the median of three is robust to one outlier (a
+/// run slowed by another process).
+pub const LONG_REPEATS: usize = 3;
 
 /// One method at one resolution.
 #[derive(Debug, Clone, Serialize)]
@@ -68,9 +76,17 @@ impl WorkPrecision {
 
 /// Median and relative p10-p90 spread of repeated runs of `f`, and the count.
 pub fn time_median<T>(mut f: impl FnMut() -> Result<T>) -> Result<(f64, f64, usize)> {
-    let mut times = Vec::new();
+    let mut times: Vec<f64> = Vec::new();
     let start = Instant::now();
-    while times.len() < MIN_REPEATS || (start.elapsed().as_secs_f64() < MIN_SECONDS && times.len() < MAX_REPEATS) {
+    let enough = |times: &[f64]| {
+        let min = if times.first().is_some_and(|&t| t > LONG_SECONDS) {
+            LONG_REPEATS
+        } else {
+            MIN_REPEATS
+        };
+        times.len() >= min && (start.elapsed().as_secs_f64() >= MIN_SECONDS || times.len() >= MAX_REPEATS)
+    };
+    while !enough(&times) {
         let t = Instant::now();
         std::hint::black_box(f()?);
         times.push(t.elapsed().as_secs_f64());
