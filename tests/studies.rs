@@ -102,7 +102,12 @@ fn chebyshev_converges_geometrically_to_a_floor_below_1e_14_relative() {
 #[test]
 fn eigenvalue_at_sigma_1000_reference_and_every_methods_best_error_are_within_their_estimates() {
     let q = verify::work_quantities()[1];
-    let Quantity::Eigenvalue { k: 1, sigma, part: Part::Re } = q else {
+    let Quantity::Eigenvalue {
+        k: 1,
+        sigma,
+        part: Part::Re,
+    } = q
+    else {
         panic!("the second work-precision quantity is {q}")
     };
     assert_eq!(sigma, 1000.0);

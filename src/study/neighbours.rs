@@ -14,7 +14,6 @@
 
 use super::convergence::ConvergenceStudy;
 use super::quantity::{Cache, Part, Quantity};
-use super::verify::SceneClock;
 use super::{converge, default_ladder};
 use crate::budget::TimeLimit;
 use crate::critical::{estimate_errors, find_critical, polish_from, scanned_seeds, CriticalPoints, ScanOptions};
@@ -53,24 +52,18 @@ pub struct ProblemStudy {
 pub fn critical_points(problem: Problem) -> Result<Vec<CriticalPoints>> {
     let (shoot, rest) = rayon::join(
         || -> Result<CriticalPoints> {
-            let t0 = SceneClock::new();
             let method = MethodKind::Shoot.build_for(problem, None, TimeLimit::DEFAULT)?;
             let mut points = find_critical(method.as_ref(), &ScanOptions::default())?;
             estimate_errors(method.as_ref(), &mut points)?;
-            t0.done(&format!("neighbours {problem}: shoot scan"));
             Ok(points)
         },
         || -> Result<[CriticalPoints; 2]> {
-            let t0 = SceneClock::new();
             let method = MethodKind::Cheb.build_for(problem, None, TimeLimit::DEFAULT)?;
             let mut cheb = scanned_seeds(problem)?;
             estimate_errors(method.as_ref(), &mut cheb)?;
-            t0.done(&format!("neighbours {problem}: cheb scan"));
-            let t0 = SceneClock::new();
             let fd4 = MethodKind::Fd4.build_for(problem, None, TimeLimit::DEFAULT)?;
             let mut points = polish_from(fd4.as_ref(), &cheb)?;
             estimate_errors(fd4.as_ref(), &mut points)?;
-            t0.done(&format!("neighbours {problem}: fd4 polish"));
             Ok([cheb, points])
         },
     );
@@ -111,7 +104,6 @@ fn study(problem: Problem, progress: &(dyn Fn() + Sync)) -> Result<ProblemStudy>
         .iter()
         .map(|q| q.reference_for(problem))
         .collect::<Result<Vec<_>>>()?;
-    let t0 = SceneClock::new();
     let per_kind = MethodKind::ALL
         .par_iter()
         .map(|&kind| {
@@ -122,7 +114,6 @@ fn study(problem: Problem, progress: &(dyn Fn() + Sync)) -> Result<ProblemStudy>
                 .collect::<Result<Vec<_>>>()
         })
         .collect::<Result<Vec<_>>>()?;
-    t0.done(&format!("neighbours {problem}: convergence"));
     let studies = (0..qs.len())
         .flat_map(|i| per_kind.iter().map(move |s| s[i].clone()))
         .collect();

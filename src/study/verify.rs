@@ -1,9 +1,10 @@
 //! `follower verify`: the standard studies, written to `verification/REPORT.md` with
 //! charts under `verification/figures/`.
 //!
-//! Every method runs its default ladder on each standard quantity against the 256-bit
-//! references. Everything in the report regenerates identically except the
-//! work-precision section, whose timings depend on the machine (it is labelled).
+//! Every method runs its ladder ([`ladder`]) on each standard quantity against the
+//! 256-bit references. Everything in the report regenerates identically except the
+//! work-precision sections (sigma0 and the leading eigenvalue at sigma = 1000), whose timings
+//! depend on the machine (they are labelled).
 
 use super::convergence::ConvergenceStudy;
 use super::quantity::{Cache, Part, Point, Quantity};
@@ -91,9 +92,10 @@ pub fn large_sigma_plan() -> Vec<(MethodKind, Vec<usize>)> {
 /// The ladder of `kind` on `quantity` in the report: the default ladder, except that
 /// on the exceptional point the finite differences stop at the neighbours' tops
 /// (fd2 3200, fd4 1400; [`super::neighbours::ladder`]): their floor there is at
-/// N = 1600 and 400, two rungs below, and the default ladder's rungs past it (fd2 to
-/// 25600, fd4 to 4800) cost 85 % of the report's exceptional-point time and change
-/// neither the fitted order nor the floor.
+/// N = 1600 (fd2) and 400 (fd4), so one and two rungs past it remain, and the fitted
+/// order, the floor and Richardson/GCI are the same as on the default ladder. Its rungs
+/// past those (fd2 6400-25600, fd4 2400, 4800) cost about 6 of the 11 CPU seconds of
+/// the two studies (2026-12-15).
 pub fn ladder(kind: MethodKind, quantity: Quantity) -> Vec<usize> {
     match (kind, quantity) {
         (MethodKind::Fd2 | MethodKind::Fd4, Quantity::Exceptional) => super::neighbours::ladder(kind),
@@ -149,35 +151,6 @@ fn io(path: &Path, e: std::io::Error) -> Error {
     Error::io(path, e)
 }
 
-/// TEMPORARY: a scene's wall and thread CPU time on stderr (profiling).
-pub(crate) struct SceneClock(std::time::Instant, f64);
-
-impl SceneClock {
-    pub(crate) fn new() -> Self {
-        SceneClock(std::time::Instant::now(), thread_cpu())
-    }
-    pub(crate) fn done(&self, label: &str) {
-        eprintln!(
-            "TIMING {label}: wall {:.2} s, cpu {:.2} s",
-            self.0.elapsed().as_secs_f64(),
-            thread_cpu() - self.1
-        );
-    }
-}
-
-/// TEMPORARY: this thread's user+system CPU seconds (/proc/thread-self/stat, 10 ms ticks).
-pub(crate) fn thread_cpu() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/stat")
-        .ok()
-        .and_then(|s| {
-            let rest = s.rsplit_once(')')?.1.split_whitespace().collect::<Vec<_>>();
-            let u: f64 = rest.get(11)?.parse().ok()?;
-            let k: f64 = rest.get(12)?.parse().ok()?;
-            Some((u + k) / 100.0)
-        })
-        .unwrap_or(f64::NAN)
-}
-
 /// Counts finished computations for a progress callback shared between threads.
 struct Ticker<F> {
     state: Mutex<(usize, F)>,
@@ -219,28 +192,14 @@ pub fn run(progress: impl FnMut(usize, usize) + Send) -> Result<Verification> {
         total: rungs + plan_rows + neighbour_rungs,
     };
     let tick = || ticker.tick();
-    let t0 = SceneClock::new();
     let (studies, (neighbours, gallery)) = rayon::join(
         || paper_studies(&quantities, &tick),
-        || {
-            rayon::join(
-                || super::neighbours::run(&tick),
-                || {
-                    let t0 = SceneClock::new();
-                    let g = crate::report::nonnormality::gallery();
-                    t0.done("gallery");
-                    g
-                },
-            )
-        },
+        || rayon::join(|| super::neighbours::run(&tick), crate::report::nonnormality::gallery),
     );
-    t0.done("parallel part");
-    let t0 = SceneClock::new();
     let work = plans
         .iter()
         .map(|(q, plan)| workprecision::run(*q, plan, tick))
         .collect::<Result<Vec<_>>>()?;
-    t0.done("workprecision");
     Ok(Verification {
         studies: studies?,
         work,
@@ -270,24 +229,14 @@ fn paper_studies(quantities: &[Quantity], tick: &(dyn Fn() + Sync)) -> Result<Ve
     let mut done = tasks
         .par_iter()
         .map(|&(kind, point)| {
-            let t0 = SceneClock::new();
             let mut cache = Cache::default();
             let mut out = Vec::new();
             for (i, (q, r)) in quantities.iter().zip(&references).enumerate() {
                 if q.point() == point {
-                    let study = converge(
-                        kind,
-                        *q,
-                        &ladder(kind, *q),
-                        Some(*r),
-                        &mut cache,
-                        TimeLimit::NONE,
-                        tick,
-                    )?;
+                    let study = converge(kind, *q, &ladder(kind, *q), Some(*r), &mut cache, TimeLimit::NONE, tick)?;
                     out.push(((i, kind_index(kind)), study));
                 }
             }
-            t0.done(&format!("paper {kind} {point:?}"));
             Ok(out)
         })
         .collect::<Result<Vec<_>>>()?
@@ -325,9 +274,10 @@ pub fn write(v: &Verification, out: &Path) -> Result<()> {
     let _ = writeln!(md, "# Verification report\n");
     let _ = writeln!(
         md,
-        "Generated by `follower verify`. Every method runs its default ladder on each quantity; errors are \
+        "Generated by `follower verify`. Every method runs its default ladder on each quantity (on the \
+         exceptional point fd2 and fd4 stop at N = 3200 and 1400, past their floors there); errors are \
          `|value - reference|` against the 256-bit references in `references.toml`. Everything above the \
-         work-precision section regenerates identically; timings depend on the machine.\n"
+         work-precision sections regenerates identically; timings depend on the machine.\n"
     );
     let _ = writeln!(md, "## Summary (sigma0)\n");
     let _ = writeln!(md, "| method | best error | at N | N for 1e-6 rel. | N for 1e-10 rel. | floor | floor from N | fitted order / rate |");
