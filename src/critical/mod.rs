@@ -188,7 +188,7 @@ pub fn hopf_on_characteristic(ch: &dyn Characteristic, sigma_seed: f64, omega_se
     finite("omega", omega_seed)?;
     let residual = |x: [f64; 2]| -> Result<Residual2> {
         validate_sigma(x[0])?;
-        let d = ch.derivatives(C64::new(0.0, x[1]), x[0])?;
+        let d = ch.first_derivatives(C64::new(0.0, x[1]), x[0])?;
         let i_de = C64::i() * d.d_eta;
         Ok((
             [d.d.re, d.d.im],
@@ -209,7 +209,7 @@ pub fn hopf_on_characteristic(ch: &dyn Characteristic, sigma_seed: f64, omega_se
         residual,
     )?;
     let [sigma, omega] = solution.x;
-    let d = ch.derivatives(C64::new(0.0, omega), sigma)?;
+    let d = ch.first_derivatives(C64::new(0.0, omega), sigma)?;
     Ok(HopfPoint {
         sigma,
         omega,

@@ -111,11 +111,31 @@ pub struct Derivatives {
     pub roundoff_eta: f64,
 }
 
+/// `D` and its first derivatives at one point, with the rounding level of `D`.
+#[derive(Debug, Clone, Copy)]
+pub struct FirstDerivatives {
+    pub d: C64,
+    pub d_eta: C64,
+    pub d_sigma: C64,
+    pub roundoff: f64,
+}
+
 /// A characteristic function `D(eta, sigma)`: analytic in both, zero in `eta` exactly
 /// at the eigenvalues, real for real `(eta, sigma)`.
 pub trait Characteristic: Send + Sync {
     /// `D` with first and second derivatives at `(eta, sigma)`.
     fn derivatives(&self, eta: C64, sigma: f64) -> Result<Derivatives>;
+    /// `D` with first derivatives only (what the Hopf point's Newton needs); by default
+    /// the first-order part of [`Characteristic::derivatives`].
+    fn first_derivatives(&self, eta: C64, sigma: f64) -> Result<FirstDerivatives> {
+        let d = self.derivatives(eta, sigma)?;
+        Ok(FirstDerivatives {
+            d: d.d,
+            d_eta: d.d_eta,
+            d_sigma: d.d_sigma,
+            roundoff: d.roundoff,
+        })
+    }
     /// Relative step at which Newton on `D` stops.
     fn tolerance(&self) -> f64;
     /// Newton iterations allowed per solve.

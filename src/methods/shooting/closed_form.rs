@@ -48,9 +48,14 @@ pub fn closed_form_applies(eta: C64, sigma: f64) -> bool {
     applies(0.25 * sigma * sigma - eta, sigma)
 }
 
+/// The radius of the disc about `eta = sigma^2/4` where the closed form gives way.
+pub fn coincidence_radius(sigma: f64) -> f64 {
+    COINCIDENCE * (0.5 * sigma).max(1.0)
+}
+
 /// [`closed_form_applies`] for `d2 = sigma^2/4 - eta`.
 fn applies(d2: C64, sigma: f64) -> bool {
-    d2.norm() >= COINCIDENCE * (0.5 * sigma).max(1.0)
+    d2.norm() >= coincidence_radius(sigma)
 }
 
 /// The principal square root of `z` given `r = |z|`, without the polar form (whose

@@ -128,6 +128,98 @@ impl Ring for Jet1 {
     }
 }
 
+/// First-order jet in `(eta, sigma)`: `f + f_eta de + f_sigma ds`. What Newton on the
+/// Hopf point and `eta' = -D_sigma/D_eta` need, at about half the cost of [`Jet2`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jet11 {
+    pub v: C64,
+    pub e: C64,
+    pub s: C64,
+}
+
+impl Jet11 {
+    pub fn constant(v: C64) -> Self {
+        let z = C64::new(0.0, 0.0);
+        Jet11 { v, e: z, s: z }
+    }
+    /// `v + de` (the variable eta).
+    pub fn eta(v: C64) -> Self {
+        Jet11 {
+            e: C64::new(1.0, 0.0),
+            ..Jet11::constant(v)
+        }
+    }
+    /// `v + ds` (the variable sigma).
+    pub fn sigma(v: C64) -> Self {
+        Jet11 {
+            s: C64::new(1.0, 0.0),
+            ..Jet11::constant(v)
+        }
+    }
+}
+
+impl Add for Jet11 {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Jet11 {
+            v: self.v + o.v,
+            e: self.e + o.e,
+            s: self.s + o.s,
+        }
+    }
+}
+impl Sub for Jet11 {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        Jet11 {
+            v: self.v - o.v,
+            e: self.e - o.e,
+            s: self.s - o.s,
+        }
+    }
+}
+impl Mul for Jet11 {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        Jet11 {
+            v: self.v * o.v,
+            e: self.v * o.e + self.e * o.v,
+            s: self.v * o.s + self.s * o.v,
+        }
+    }
+}
+impl Ring for Jet11 {
+    fn zero() -> Self {
+        Jet11::constant(C64::new(0.0, 0.0))
+    }
+    fn one() -> Self {
+        Jet11::constant(C64::new(1.0, 0.0))
+    }
+    fn scale(self, k: f64) -> Self {
+        Jet11 {
+            v: self.v * k,
+            e: self.e * k,
+            s: self.s * k,
+        }
+    }
+    fn value(self) -> C64 {
+        self.v
+    }
+    fn eta_part(self) -> C64 {
+        self.e
+    }
+    fn is_finite(self) -> bool {
+        self.v.is_finite() && self.e.is_finite() && self.s.is_finite()
+    }
+    fn compose(self, f: [C64; 3]) -> Self {
+        Jet11 {
+            v: f[0],
+            e: f[1] * self.e,
+            s: f[1] * self.s,
+        }
+    }
+}
+
 /// Second-order jet in `(eta, sigma)`: Taylor coefficients of
 /// `1, de, ds, de^2, de ds, ds^2` (so `f_ee = 2 c[3]`, `f_es = c[4]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -244,6 +336,15 @@ mod tests {
         let f = e * e * s;
         let re: Vec<f64> = f.c.iter().map(|z| z.re).collect();
         assert_eq!(re, vec![12.0, 12.0, 4.0, 3.0, 4.0, 0.0]);
+    }
+
+    /// The first-order jet is the first-order part of the second-order one.
+    #[test]
+    fn jet11_is_the_first_order_part_of_jet2() {
+        let (e, s) = (C64::new(2.0, 1.0), C64::new(3.0, -0.5));
+        let f2 = Jet2::eta(e) * Jet2::eta(e) * Jet2::sigma(s) - Jet2::sigma(s).scale(4.0);
+        let f1 = Jet11::eta(e) * Jet11::eta(e) * Jet11::sigma(s) - Jet11::sigma(s).scale(4.0);
+        assert_eq!([f1.v, f1.e, f1.s], [f2.c[0], f2.c[1], f2.c[2]]);
     }
 
     /// Composition agrees with the ring's own product: `g(x) = x^2` through

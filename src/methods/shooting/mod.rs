@@ -24,6 +24,10 @@
 //! --load distributed --count 6`, the whole command, load average 8 on 2 cores): 0.06 s
 //! at sigma = 100, 0.11 s at 500, 0.6 s at 2000, 3.6 s at 1e4 (the paper's problem:
 //! 0.2 s at 1e4), since each `D` is ~`||A'||/4` Taylor steps instead of one exponential.
+//! The tip load's `D` is a closed form in the roots of `r^4 + sigma r^2 + eta`
+//! ([`closed_form`], ~1 us with `D_eta`), which made `follower critical --method shoot`
+//! 20-30 times faster: [0, 200] in 0.1 s wall, [0, 1000] in 0.5-0.7 s of CPU (under
+//! load 10 on 2 cores), against 2.2-4.5 s and 41 s with the exponential.
 
 pub mod characteristic;
 pub mod closed_form;
@@ -33,8 +37,8 @@ pub mod taylor;
 
 use self::characteristic::{determinant_for, Formulation};
 use self::contour::{count_zeros, ratio, Rect, Sample};
-use self::jet::{Jet1, Jet2};
-use super::{Characteristic, Convergence, Derivatives, Method, Tracked};
+use self::jet::{Jet1, Jet11, Jet2};
+use super::{Characteristic, Convergence, Derivatives, FirstDerivatives, Method, Tracked};
 use crate::problem::{no_convergence, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::spectrum::{close_under_conjugation, Spectrum};
 use num_complex::Complex64 as C64;
@@ -134,9 +138,11 @@ pub fn enclosure(sigma: f64, r: f64) -> Rect {
     // Any taller box is as good (its left edge still cuts at Re = -r); a minimum
     // height keeps the contour away from the real eigenvalues when sigma -> 0.
     let h = (sigma * y_max).max(0.25 * r.max(0.0));
+    // The right edge clears the disc about sigma^2/4 where the closed form of D gives
+    // way to the exponential (50 times dearer), so the count never evaluates there.
     Rect {
         re0: -r,
-        re1: crate::problem::max_real_part(sigma) + 1.0,
+        re1: crate::problem::max_real_part(sigma) + 1.0 + closed_form::coincidence_radius(sigma),
         im0: -(h + 1.0),
         im1: h + 1.0,
     }
@@ -207,6 +213,22 @@ impl Shooting {
             d_eta_sigma: c[4],
             roundoff: det.roundoff,
             roundoff_eta: det.roundoff_eta,
+        })
+    }
+
+    /// `D` with its first derivatives in `eta` and `sigma` at `(eta, sigma)`.
+    pub fn first_derivatives(&self, eta: C64, sigma: f64) -> Result<FirstDerivatives> {
+        let det = determinant_for(
+            self.problem,
+            Jet11::eta(eta),
+            Jet11::sigma(C64::new(sigma, 0.0)),
+            self.formulation,
+        )?;
+        Ok(FirstDerivatives {
+            d: det.d.v,
+            d_eta: det.d.e,
+            d_sigma: det.d.s,
+            roundoff: det.roundoff,
         })
     }
 
@@ -436,7 +458,7 @@ impl Method for Shooting {
             });
         }
         let root = self.newton(sigma, guess)?;
-        let d = self.derivatives(root.eta, sigma)?;
+        let d = self.first_derivatives(root.eta, sigma)?;
         Ok(Tracked {
             eta: root.eta,
             deta_dsigma: -ratio(d.d_sigma, d.d_eta),
@@ -455,6 +477,9 @@ impl Method for Shooting {
 impl Characteristic for Shooting {
     fn derivatives(&self, eta: C64, sigma: f64) -> Result<Derivatives> {
         Shooting::derivatives(self, eta, sigma)
+    }
+    fn first_derivatives(&self, eta: C64, sigma: f64) -> Result<FirstDerivatives> {
+        Shooting::first_derivatives(self, eta, sigma)
     }
     fn tolerance(&self) -> f64 {
         self.options.tolerance
