@@ -154,11 +154,17 @@
 //! rather than leaving a hole in it. More than that prefix is
 //! `Error::TooManyEigenvalues`.
 
+mod hqr;
+mod iteration;
+mod lu;
+
+use iteration::{dot, Sides};
+
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::problem::{finite, max_real_part, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::spectrum::{sort_leading, Spectrum};
 use faer::linalg::solvers::Solve;
-use faer::{Col, Mat};
+use faer::Mat;
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
 
@@ -206,6 +212,16 @@ const MAX_SWEEPS: usize = 60;
 /// `||A||_F + |eta| ||B||_F`: a few hundred `eps` (LU backward error ~ N eps).
 const BACKWARD_TOL: f64 = 1e-13;
 
+/// Up to this many trusted values asked for (`spectrum`'s `count`), the trust test
+/// confirms each by inverse iteration on the companion (one LU each, conjugates
+/// free); beyond, one dense companion eigensolve is cheaper. Measured
+/// (`cheb::tests::time_parts`): FIXME.
+const FAST_CHECKS: usize = 8;
+
+/// Inverse-iteration sweeps of a companion confirmation (see
+/// [`Chebyshev::companion_confirms`]; 1 or 2 are used when it succeeds).
+const COMPANION_SWEEPS: usize = 6;
+
 /// The pinned base's shift beyond twice the numerical-range bound (see [`Pencil::shift`]).
 const PINNED_SHIFT: f64 = 100.0;
 
@@ -225,6 +241,21 @@ struct Pencil {
     /// `||B||_F`, `||J2||_F` for backward-error tests.
     j0_norm: f64,
     j2_norm: f64,
+    /// Row-major copies of `j0`, `j2` and `a0` for the small loops of inverse
+    /// iteration (built once: nothing here depends on sigma).
+    rows: RowMajor,
+}
+
+/// Row-major `B`, `-A1` and (pinned) `A0`, `(N + 1)^2` entries each.
+#[derive(Debug, Clone)]
+struct RowMajor {
+    j0: Vec<f64>,
+    j2: Vec<f64>,
+    a0: Option<Vec<f64>>,
+}
+
+fn row_major(x: &Mat<f64>) -> Vec<f64> {
+    (0..x.nrows()).flat_map(|i| (0..x.ncols()).map(move |j| x[(i, j)])).collect()
 }
 
 /// `cos(pi m / n)`, with `m` reduced mod `2n` so the argument stays in `[0, 2 pi)`.
@@ -362,6 +393,11 @@ impl Pencil {
             ));
         }
         let (j0_norm, j2_norm) = (j0.norm_l2(), j2.norm_l2());
+        let rows = RowMajor {
+            j0: row_major(&j0),
+            j2: row_major(&j2),
+            a0: a0.as_ref().map(row_major),
+        };
         Pencil {
             n,
             a0,
@@ -369,6 +405,7 @@ impl Pencil {
             j2,
             j0_norm,
             j2_norm,
+            rows,
         }
     }
 
@@ -400,7 +437,9 @@ impl Pencil {
 
     /// All `N` finite eigenvalues `eta = tau + 1/mu` of `M = (A - tau B)^{-1} B`,
     /// unsorted (the exact zero `mu` from the `s = 0` row is dropped as the
-    /// smallest `|mu|`); the rigid `eta = 0` among them for a pinned base.
+    /// smallest `|mu|`); the rigid `eta = 0` among them for a pinned base. `M` is
+    /// real for real sigma; up to [`lu::SMALL`] rows its eigenvalues come from
+    /// [`hqr`], above from faer.
     fn eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
         let tau = self.shift(sigma);
         let mut a = self.a(sigma);
@@ -408,9 +447,13 @@ impl Pencil {
             a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * self.j0[(i, j)]);
         }
         let m = a.partial_piv_lu().solve(&self.j0);
-        let mut mu = m
-            .eigenvalues()
-            .map_err(|e| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e:?}", self.n)))?;
+        let rows = m.nrows();
+        let failed = |e: String| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e}", self.n));
+        let mut mu = if rows <= lu::SMALL {
+            hqr::eigenvalues(rows, &mut row_major(&m)).ok_or_else(|| failed("QR iteration did not converge".into()))?
+        } else {
+            m.eigenvalues().map_err(|e| failed(format!("{e:?}")))?
+        };
         let smallest = (0..mu.len())
             .min_by(|&i, &j| mu[i].norm().total_cmp(&mu[j].norm()))
             .ok_or_else(|| Error::LinearAlgebra("cheb: empty spectrum".into()))?;
@@ -427,120 +470,6 @@ impl Pencil {
             )));
         }
         Ok(eta)
-    }
-
-    /// `A x` for real `A` and complex `x`.
-    fn a_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
-        let j2x = Self::real_times(&self.j2, x, false);
-        match &self.a0 {
-            None => x.iter().zip(j2x).map(|(x, y)| -x - sigma * y).collect(),
-            Some(a0) => {
-                let a0x = Self::real_times(a0, x, false);
-                a0x.into_iter().zip(j2x).map(|(x, y)| x - sigma * y).collect()
-            }
-        }
-    }
-
-    /// `A^T x`.
-    fn at_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
-        let j2tx = Self::real_times(&self.j2, x, true);
-        match &self.a0 {
-            None => x.iter().zip(j2tx).map(|(x, y)| -x - sigma * y).collect(),
-            Some(a0) => {
-                let a0tx = Self::real_times(a0, x, true);
-                a0tx.into_iter().zip(j2tx).map(|(x, y)| x - sigma * y).collect()
-            }
-        }
-    }
-
-    /// `M x` (or `M^T x`) for a real matrix `M` and a complex `x`: two real
-    /// matrix-vector products, for the real and the imaginary part.
-    fn real_times(mat: &Mat<f64>, x: &[C64], transpose: bool) -> Vec<C64> {
-        let m = if transpose { mat.transpose() } else { mat.as_ref() };
-        let re = m * Col::from_fn(x.len(), |j| x[j].re);
-        let im = m * Col::from_fn(x.len(), |j| x[j].im);
-        (0..m.nrows()).map(|i| C64::new(re[i], im[i])).collect()
-    }
-
-    /// Two-sided inverse iteration with one complex LU of `A - g B` (`g = shift`):
-    /// `v <- (A - g B)^{-1} B v`, `w <- (A - g B)^{-H} B^T w`, with the estimate
-    /// `eta = g + v^H v / v^H x` (`x = v/(eta - g)` for an eigenvector), until both
-    /// backward errors `||(A - eta B) v|| / ((||A|| + |eta| ||B||) ||v||)` and the
-    /// same for `w^H` are below [`BACKWARD_TOL`] on two consecutive sweeps.
-    /// `Ok(Err(residual))` when it does not converge in `sweeps`.
-    fn inverse_iteration(&self, sigma: f64, shift: C64, sweeps: usize) -> Result<std::result::Result<Triple, f64>> {
-        let m = self.n + 1;
-        let a = self.a(sigma);
-        let k = Mat::<C64>::from_fn(m, m, |i, j| C64::new(a[(i, j)], 0.0) - shift * self.j0[(i, j)]);
-        let lu = k.partial_piv_lu();
-        let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
-        // Deterministic complex start vectors with components along every mode.
-        let mut v: Vec<C64> = (0..m).map(|j| C64::new(1.0, 0.3 + j as f64 / m as f64)).collect();
-        let mut w = v.clone();
-        normalise(&mut v);
-        normalise(&mut w);
-        let mut converged_sweeps = 0;
-        let mut residual = f64::INFINITY;
-        for _ in 0..sweeps {
-            let bv = Self::real_times(&self.j0, &v, false);
-            let btw = Self::real_times(&self.j0, &w, true);
-            let mut x = Mat::<C64>::from_fn(m, 1, |i, _| bv[i]);
-            lu.solve_in_place(&mut x);
-            let mut y = Mat::<C64>::from_fn(m, 1, |i, _| btw[i]);
-            lu.solve_adjoint_in_place(&mut y);
-            let x: Vec<C64> = (0..m).map(|i| x[(i, 0)]).collect();
-            let y: Vec<C64> = (0..m).map(|i| y[(i, 0)]).collect();
-            if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
-                return Err(Error::LinearAlgebra(format!(
-                    "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
-                )));
-            }
-            let eta = shift + dot(&v, &x).inv();
-            v = x;
-            w = y;
-            normalise(&mut v);
-            normalise(&mut w);
-            let scale = a_norm + eta.norm() * self.j0_norm;
-            let bv = Self::real_times(&self.j0, &v, false);
-            let av = self.a_times(sigma, &v);
-            let right = norm(av.iter().zip(&bv).map(|(a, b)| a - eta * b));
-            let btw = Self::real_times(&self.j0, &w, true);
-            let atw = self.at_times(sigma, &w);
-            let left = norm(atw.iter().zip(&btw).map(|(a, b)| a - eta.conj() * b));
-            residual = right.max(left) / scale;
-            if residual <= BACKWARD_TOL {
-                converged_sweeps += 1;
-                if converged_sweeps == 2 {
-                    return Ok(Ok(Triple { v, w }));
-                }
-            } else {
-                converged_sweeps = 0;
-            }
-        }
-        Ok(Err(residual))
-    }
-}
-
-/// Right and left eigenvectors, unit 2-norm.
-struct Triple {
-    v: Vec<C64>,
-    w: Vec<C64>,
-}
-
-/// Euclidean norm.
-fn norm(x: impl Iterator<Item = C64>) -> f64 {
-    x.map(|z| z.norm_sqr()).sum::<f64>().sqrt()
-}
-
-/// `x^H y`.
-fn dot(x: &[C64], y: &[C64]) -> C64 {
-    x.iter().zip(y).map(|(a, b)| a.conj() * b).sum()
-}
-
-fn normalise(x: &mut [C64]) {
-    let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-    for z in x.iter_mut() {
-        *z /= norm;
     }
 }
 
@@ -602,43 +531,93 @@ impl Chebyshev {
     /// Checked against N = 200 on `0 <= sigma <= 200` (step 0.5) for
     /// N = 16, 20, 24, 40, 100: every trusted list is the leading part of the
     /// N = 200 one (worst relative difference 2e-9).
-    fn trusted(&self, sigma: f64) -> Result<Vec<C64>> {
+    ///
+    /// At most the first `limit` trusted values are looked for (the prefix is the
+    /// same whatever `limit`); a shorter list means the next one failed. Each fine
+    /// eigenvalue `z` is first checked by inverse iteration on the companion pencil
+    /// shifted to `z` ([`Chebyshev::companion_confirms`]); a value it cannot confirm
+    /// (and, from then on, every value) is judged by the full companion spectrum as
+    /// described above, so the decisions are those of the full test: a confirmation
+    /// is an eigenvalue of the companion within the tolerance, and the full test
+    /// accepts whenever such an eigenvalue exists.
+    fn trusted(&self, sigma: f64, limit: usize) -> Result<Vec<C64>> {
         // Past N ~ 300 rounding leaves a few discrete eigenvalues with a real part above
         // what L allows; leading the sort, they stopped the trusted prefix at 0 (the
         // atlas: "resolves only 0" at N = 300-500 while eta_1 agreed to 2e-15).
-        let admissible = |v: Vec<C64>| -> Vec<C64> {
-            let bound = crate::problem::max_real_part(sigma);
-            v.into_iter()
-                .filter(|z| z.re <= bound + 1e-8 * bound.max(1.0))
-                .collect()
-        };
-        let fine = admissible(self.fine.eigenvalues(sigma)?);
-        let coarse = admissible(self.coarse.eigenvalues(sigma)?);
-        let nearest_two = |z: C64, list: &[C64]| -> (C64, C64) {
-            let mut v: Vec<C64> = list.to_vec();
-            v.sort_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()));
-            (v[0], v.get(1).copied().unwrap_or(v[0]))
-        };
+        let bound = crate::problem::max_real_part(sigma);
+        let admissible = |z: &C64| z.re <= bound + 1e-8 * bound.max(1.0);
+        let fine: Vec<C64> = self.fine.eigenvalues(sigma)?.into_iter().filter(admissible).collect();
+        let sorted = sort_leading(fine.clone());
         // Values near 0 of a pinned base carry the shifted problem's absolute rounding
         // (~ eps tau, amplified next to a real crossing, where 0 is a Jordan block):
         // they are measured against tau, as the rigid mode is against the spectrum's
         // scale. A clamped base has tau = 0: max(|z|, 1) as always.
         let floor = self.fine.shift(sigma).max(1.0);
-        let agrees = |z: &C64| {
-            let scale = z.norm().max(floor);
-            let (c0, c1) = nearest_two(*z, &coarse);
-            if (z - c0).norm() <= AGREEMENT_TOL * scale {
-                return true;
+        let mut coarse: Option<Vec<C64>> = None;
+        if limit > FAST_CHECKS {
+            coarse = Some(self.coarse.eigenvalues(sigma)?.into_iter().filter(admissible).collect());
+        }
+        let mut trusted = Vec::with_capacity(limit.min(sorted.len()));
+        for (i, z) in sorted.iter().enumerate() {
+            if trusted.len() == limit {
+                break;
             }
-            // Near an exceptional point each member of the coalescing pair is only
-            // O(sqrt eps) accurate, but the pair's mean is O(eps) accurate: accept a
-            // close pair whose mean agrees with the coarse pair's mean.
-            let (_, partner) = nearest_two(*z, &fine);
-            let close = (z - partner).norm() <= CLUSTER_GAP * scale && (c0 - c1).norm() <= CLUSTER_GAP * scale;
-            close && (0.5 * (z + partner) - 0.5 * (c0 + c1)).norm() <= AGREEMENT_TOL * 1e-3 * scale
-        };
-        Ok(sort_leading(fine.clone()).into_iter().take_while(agrees).collect())
+            let scale = z.norm().max(floor);
+            // The lower member of a pair whose upper member (just before it) passed:
+            // real pencils, so the companion spectrum is closed under conjugation too.
+            let mirror = z.im < 0.0 && i > 0 && sorted[i - 1] == z.conj();
+            let confirmed = mirror || (coarse.is_none() && self.companion_confirms(sigma, *z, scale, &admissible));
+            if !confirmed {
+                if coarse.is_none() {
+                    coarse = Some(self.coarse.eigenvalues(sigma)?.into_iter().filter(admissible).collect());
+                }
+                if !agrees_with_companion(*z, scale, &fine, coarse.as_deref().unwrap_or_default()) {
+                    break;
+                }
+            }
+            trusted.push(*z);
+        }
+        Ok(trusted)
     }
+
+    /// Whether inverse iteration on the companion pencil, shifted to the fine
+    /// eigenvalue `z`, converges (backward error [`BACKWARD_TOL`]) within
+    /// [`COMPANION_SWEEPS`] to an admissible eigenvalue within
+    /// `AGREEMENT_TOL * scale` of `z`. When the companion has an eigenvalue that
+    /// close and the next one is farther by more than a factor ~10, each sweep
+    /// gains that factor; a resolved value agrees to ~1e-10 or better while the
+    /// nearest other eigenvalue is at relative distance >= 1e-3 (outside
+    /// [`CLUSTER_GAP`]), so one or two sweeps suffice.
+    fn companion_confirms(&self, sigma: f64, z: C64, scale: f64, admissible: &dyn Fn(&C64) -> bool) -> bool {
+        match self.coarse.inverse_iteration(sigma, z, COMPANION_SWEEPS, Sides::Right, 1) {
+            Ok(Ok(t)) => admissible(&t.eta) && (z - t.eta).norm() <= AGREEMENT_TOL * scale,
+            _ => false,
+        }
+    }
+}
+
+/// The full agreement test of one fine eigenvalue `z` against the whole companion
+/// spectrum `coarse` (see [`Chebyshev::trusted`]); `fine` is the whole fine spectrum.
+fn agrees_with_companion(z: C64, scale: f64, fine: &[C64], coarse: &[C64]) -> bool {
+    let nearest_two = |z: C64, list: &[C64]| -> Option<(C64, C64)> {
+        let mut v: Vec<C64> = list.to_vec();
+        v.sort_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()));
+        v.first().map(|&c0| (c0, v.get(1).copied().unwrap_or(c0)))
+    };
+    let Some((c0, c1)) = nearest_two(z, coarse) else {
+        return false;
+    };
+    if (z - c0).norm() <= AGREEMENT_TOL * scale {
+        return true;
+    }
+    // Near an exceptional point each member of the coalescing pair is only
+    // O(sqrt eps) accurate, but the pair's mean is O(eps) accurate: accept a
+    // close pair whose mean agrees with the coarse pair's mean.
+    let Some((_, partner)) = nearest_two(z, fine) else {
+        return false;
+    };
+    let close = (z - partner).norm() <= CLUSTER_GAP * scale && (c0 - c1).norm() <= CLUSTER_GAP * scale;
+    close && (0.5 * (z + partner) - 0.5 * (c0 + c1)).norm() <= AGREEMENT_TOL * 1e-3 * scale
 }
 
 impl Method for Chebyshev {
@@ -664,7 +643,7 @@ impl Method for Chebyshev {
             // The count is checked before any work.
             validate_count("cheb", 0, 0)?;
         }
-        let trusted = self.trusted(sigma)?;
+        let trusted = self.trusted(sigma, count)?;
         validate_count("cheb", count, trusted.len())?;
         Ok(Spectrum::new(self.problem, sigma, "cheb", Some(self.n), trusted, count))
     }
@@ -684,7 +663,7 @@ impl Method for Chebyshev {
         // Fast path; a singular `A - g B` means `guess` is an eigenvalue to
         // roundoff, which the fallback handles.
         let mut outcome = p
-            .inverse_iteration(sigma, guess, MAX_SWEEPS)
+            .inverse_iteration(sigma, guess, MAX_SWEEPS, Sides::Both, 2)
             .unwrap_or(Err(f64::INFINITY));
         let mut start = guess;
         if outcome.is_err() {
@@ -693,17 +672,18 @@ impl Method for Chebyshev {
             // Just off the eigenvalue (relative 1e-10, far inside its isolation
             // from the others) so that the LU is not exactly singular.
             start = nearest + C64::new(1e-10, 1e-10) * nearest.norm().max(1.0);
-            outcome = p.inverse_iteration(sigma, start, MAX_SWEEPS)?;
+            outcome = p.inverse_iteration(sigma, start, MAX_SWEEPS, Sides::Both, 2)?;
         }
-        let Triple { v, w } = outcome.map_err(|residual| Error::NoConvergence {
+        let iteration::Triple { v, w, .. } = outcome.map_err(|residual| Error::NoConvergence {
             what: format!("cheb two-sided inverse iteration (N = {}, sigma = {sigma})", self.n),
             iterations: MAX_SWEEPS,
             residual,
             start: format!("{start}"),
         })?;
-        let bv = Pencil::real_times(&p.j0, &v, false);
+        let mut bv = vec![C64::new(0.0, 0.0); v.len()];
+        p.b_times(&v, &mut bv, false);
         let av = p.a_times(sigma, &v);
-        let j2v = Pencil::real_times(&p.j2, &v, false);
+        let j2v = p.j2_times(&v);
         let wbv = dot(&w, &bv);
         if wbv.norm() <= 1e3 * f64::EPSILON * p.j0_norm {
             return Err(Error::LinearAlgebra(format!(
@@ -1001,7 +981,7 @@ mod tests {
             let (mut fewest, mut at) = (usize::MAX, 0.0);
             for k in 0..=400 {
                 let sigma = 0.5 * k as f64;
-                let t = c.trusted(sigma).unwrap().len();
+                let t = c.trusted(sigma, usize::MAX).unwrap().len();
                 if t < fewest {
                     fewest = t;
                     at = sigma;
@@ -1020,6 +1000,74 @@ mod tests {
                 .collect();
             times.sort_by(f64::total_cmp);
             println!("{}: spectrum(37.7, 6) at N = 24, median {:.2e} s", p.label(), times[25]);
+        }
+    }
+
+    /// Median seconds of `f` over `runs` calls.
+    fn median_time(runs: usize, mut f: impl FnMut()) -> f64 {
+        let mut times: Vec<f64> = (0..runs)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                f();
+                start.elapsed().as_secs_f64()
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times[runs / 2]
+    }
+
+    /// Development measurement (not a test): the costs behind the choices of this module.
+    /// `cargo test --release --lib chebyshev::tests::time_parts -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn time_parts() {
+        faer::set_global_parallelism(faer::Par::Seq);
+        for m in [17, 25, 33, 65, 81, 121] {
+            let k: Vec<C64> = (0..m * m)
+                .map(|i| C64::new(((i * 7919) % 101) as f64 - 50.0, ((i * 31) % 17) as f64))
+                .collect();
+            let mut x = vec![C64::new(1.0, 0.0); m];
+            let mut scratch = x.clone();
+            let hand = median_time(2001, || {
+                let f = lu::Lu::new(m.min(lu::SMALL) , k[..m.min(lu::SMALL) * m.min(lu::SMALL)].to_vec());
+                let _ = f;
+            });
+            let hand_full = if m <= lu::SMALL {
+                median_time(2001, || {
+                    let f = lu::Lu::new(m, k.clone());
+                    f.solve(&mut x, &mut scratch);
+                    f.solve_adjoint(&mut x, &mut scratch);
+                })
+            } else {
+                f64::NAN
+            };
+            let mat = Mat::<C64>::from_fn(m, m, |i, j| k[i * m + j]);
+            let faer = median_time(2001, || {
+                let f = mat.partial_piv_lu();
+                let mut b = Mat::<C64>::from_fn(m, 1, |i, _| x[i]);
+                f.solve_in_place(&mut b);
+                f.solve_adjoint_in_place(&mut b);
+                std::hint::black_box(&b);
+            });
+            println!("m = {m}: hand LU {hand:.2e} (+solves {hand_full:.2e}), faer LU + solves {faer:.2e}");
+        }
+        for n in [14, 16, 20, 24] {
+            let p = Pencil::new(Problem::PAPER, n);
+            let eig = median_time(501, || {
+                std::hint::black_box(p.eigenvalues(37.7).unwrap());
+            });
+            let m = p.a(37.7).partial_piv_lu().solve(&p.j0);
+            let only = median_time(501, || {
+                std::hint::black_box(m.eigenvalues().unwrap());
+            });
+            let c = Chebyshev::new(n).unwrap();
+            let spec = median_time(501, || {
+                std::hint::black_box(c.spectrum(37.7, 2).unwrap());
+            });
+            let near = median_time(501, || {
+                std::hint::black_box(c.eigenvalue_near(37.7, C64::new(1.0, 190.0)).unwrap());
+            });
+            println!("N = {n}: Pencil::eigenvalues {eig:.2e}, faer eigenvalues of M {only:.2e}, spectrum(count 2) {spec:.2e}, near {near:.2e}");
         }
     }
 }

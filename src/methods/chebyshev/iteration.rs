@@ -1,0 +1,200 @@
+//! Inverse iteration on the pencil `(A(sigma), B)` with one LU of `K = A - g B` per
+//! shift `g`: the right iteration `v <- K^{-1} B v` and, for `eigenvalue_near`, the
+//! left one `w <- K^{-H} B^T w`.
+//!
+//! The backward errors are read off the solves instead of recomputed: from
+//! `K x = B v` and `v' = x / ||x||`,
+//!
+//! ```text
+//! (A - eta B) v' = B v / ||x|| - (eta - g) B v',     (A - eta B)^H w' = B^T w / ||y|| - conj(eta - g) B^T w',
+//! ```
+//!
+//! so a sweep costs the two triangular solves and the products `B v'`, `B^T w'` the
+//! next sweep needs anyway. The identity holds up to the LU's backward error
+//! `~ m eps ||K||`, far below [`super::BACKWARD_TOL`] relative to
+//! `||A|| + |eta| ||B||`.
+
+use super::lu::Lu;
+use super::Pencil;
+use crate::problem::{Error, Result};
+use num_complex::Complex64 as C64;
+
+/// Which eigenvectors to iterate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Sides {
+    /// The right eigenvector only (the trust test's companion check).
+    Right,
+    /// Right and left (`eigenvalue_near`: the Rayleigh quotient and `eta'`).
+    Both,
+}
+
+/// Converged eigenvectors (unit 2-norm; `w` empty for [`Sides::Right`]) and the
+/// last estimate `eta = g + 1 / (v^H K^{-1} B v)`.
+pub(super) struct Triple {
+    pub(super) v: Vec<C64>,
+    pub(super) w: Vec<C64>,
+    pub(super) eta: C64,
+}
+
+const ZERO: C64 = C64::new(0.0, 0.0);
+
+impl Pencil {
+    /// `y = B x` (`transpose`: `B^T x`) for the real row-major `B` and complex `x`.
+    pub(super) fn b_times(&self, x: &[C64], y: &mut [C64], transpose: bool) {
+        real_times(&self.rows.j0, x, y, transpose);
+    }
+
+    /// `A x = A0 x - sigma J2 x` (`A0 = -I` clamped).
+    pub(super) fn a_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
+        let mut y = vec![ZERO; x.len()];
+        real_times(&self.rows.j2, x, &mut y, false);
+        match &self.rows.a0 {
+            None => x.iter().zip(&mut y).for_each(|(x, y)| *y = -x - sigma * *y),
+            Some(a0) => {
+                let mut a0x = vec![ZERO; x.len()];
+                real_times(a0, x, &mut a0x, false);
+                a0x.iter().zip(&mut y).for_each(|(a, y)| *y = a - sigma * *y);
+            }
+        }
+        y
+    }
+
+    /// `J2 x`.
+    pub(super) fn j2_times(&self, x: &[C64]) -> Vec<C64> {
+        let mut y = vec![ZERO; x.len()];
+        real_times(&self.rows.j2, x, &mut y, false);
+        y
+    }
+
+    /// The row-major `K = A(sigma) - g B`.
+    fn shifted(&self, sigma: f64, g: C64) -> Vec<C64> {
+        let m = self.n + 1;
+        let r = &self.rows;
+        (0..m * m)
+            .map(|ij| {
+                let a0 = match &r.a0 {
+                    Some(a0) => a0[ij],
+                    None if ij % (m + 1) == 0 => -1.0,
+                    None => 0.0,
+                };
+                C64::new(a0 - sigma * r.j2[ij], 0.0) - g * r.j0[ij]
+            })
+            .collect()
+    }
+
+    /// Inverse iteration with one LU of `A - g B` (`g = shift`) until the backward
+    /// error `||(A - eta B) v|| / (||A|| + |eta| ||B||)` (and, with [`Sides::Both`],
+    /// the same for `w^H`) is at most [`super::BACKWARD_TOL`] on `needed`
+    /// consecutive sweeps. `Ok(Err(residual))` when it does not converge in `sweeps`;
+    /// `Err` when `A - g B` is singular to rounding (`g` an eigenvalue).
+    pub(super) fn inverse_iteration(
+        &self,
+        sigma: f64,
+        shift: C64,
+        sweeps: usize,
+        sides: Sides,
+        needed: usize,
+    ) -> Result<std::result::Result<Triple, f64>> {
+        let m = self.n + 1;
+        let both = sides == Sides::Both;
+        let lu = Lu::new(m, self.shifted(sigma, shift));
+        let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
+        // Deterministic complex start vectors with components along every mode.
+        let mut v: Vec<C64> = (0..m).map(|j| C64::new(1.0, 0.3 + j as f64 / m as f64)).collect();
+        normalise(&mut v);
+        let mut w = if both { v.clone() } else { Vec::new() };
+        let (mut bv, mut bv_next) = (vec![ZERO; m], vec![ZERO; m]);
+        let (mut btw, mut btw_next) = (vec![ZERO; w.len()], vec![ZERO; w.len()]);
+        let (mut x, mut y, mut scratch) = (vec![ZERO; m], vec![ZERO; w.len()], vec![ZERO; m]);
+        self.b_times(&v, &mut bv, false);
+        if both {
+            self.b_times(&w, &mut btw, true);
+        }
+        let mut converged_sweeps = 0;
+        let mut residual = f64::INFINITY;
+        for _ in 0..sweeps {
+            x.copy_from_slice(&bv);
+            lu.solve(&mut x, &mut scratch);
+            if both {
+                y.copy_from_slice(&btw);
+                lu.solve_adjoint(&mut y, &mut scratch);
+            }
+            if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                return Err(Error::LinearAlgebra(format!(
+                    "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
+                )));
+            }
+            let eta = shift + dot(&v, &x).inv();
+            let d = eta - shift;
+            let nx = normalise_into(&x, &mut v);
+            self.b_times(&v, &mut bv_next, false);
+            let right = norm(bv.iter().zip(&bv_next).map(|(old, new)| old / nx - d * new));
+            let mut left = 0.0;
+            if both {
+                let ny = normalise_into(&y, &mut w);
+                self.b_times(&w, &mut btw_next, true);
+                left = norm(btw.iter().zip(&btw_next).map(|(old, new)| old / ny - d.conj() * new));
+                std::mem::swap(&mut btw, &mut btw_next);
+            }
+            std::mem::swap(&mut bv, &mut bv_next);
+            residual = right.max(left) / (a_norm + eta.norm() * self.j0_norm);
+            if residual <= super::BACKWARD_TOL {
+                converged_sweeps += 1;
+                if converged_sweeps == needed {
+                    return Ok(Ok(Triple { v, w, eta }));
+                }
+            } else {
+                converged_sweeps = 0;
+            }
+        }
+        Ok(Err(residual))
+    }
+}
+
+/// `y = M x` (`transpose`: `M^T x`), `M` real row-major and square.
+fn real_times(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
+    let m = x.len();
+    if transpose {
+        y.fill(ZERO);
+        for (row, xi) in mat.chunks_exact(m).zip(x) {
+            for (yj, &a) in y.iter_mut().zip(row) {
+                *yj += xi * a;
+            }
+        }
+    } else {
+        for (row, yi) in mat.chunks_exact(m).zip(y.iter_mut()) {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (&a, xj) in row.iter().zip(x) {
+                re += a * xj.re;
+                im += a * xj.im;
+            }
+            *yi = C64::new(re, im);
+        }
+    }
+}
+
+/// Euclidean norm.
+fn norm(x: impl Iterator<Item = C64>) -> f64 {
+    x.map(|z| z.norm_sqr()).sum::<f64>().sqrt()
+}
+
+/// `x^H y`.
+pub(super) fn dot(x: &[C64], y: &[C64]) -> C64 {
+    x.iter().zip(y).map(|(a, b)| a.conj() * b).sum()
+}
+
+fn normalise(x: &mut [C64]) {
+    let n = norm(x.iter().copied());
+    for z in x.iter_mut() {
+        *z /= n;
+    }
+}
+
+/// `out = x / ||x||`; returns `||x||`.
+fn normalise_into(x: &[C64], out: &mut [C64]) -> f64 {
+    let n = norm(x.iter().copied());
+    for (o, z) in out.iter_mut().zip(x) {
+        *o = z / n;
+    }
+    n
+}
