@@ -34,6 +34,8 @@ pub(super) struct Triple {
     pub(super) v: Vec<C64>,
     pub(super) w: Vec<C64>,
     pub(super) eta: C64,
+    /// Sweeps used.
+    pub(super) sweeps: usize,
 }
 
 const ZERO: C64 = C64::new(0.0, 0.0);
@@ -112,7 +114,7 @@ impl Pencil {
         }
         let mut converged_sweeps = 0;
         let mut residual = f64::INFINITY;
-        for _ in 0..sweeps {
+        for sweep in 1..=sweeps {
             x.copy_from_slice(&bv);
             lu.solve(&mut x, &mut scratch);
             if both {
@@ -141,7 +143,7 @@ impl Pencil {
             if residual <= super::BACKWARD_TOL {
                 converged_sweeps += 1;
                 if converged_sweeps == needed {
-                    return Ok(Ok(Triple { v, w, eta }));
+                    return Ok(Ok(Triple { v, w, eta, sweeps: sweep }));
                 }
             } else {
                 converged_sweeps = 0;
@@ -162,13 +164,20 @@ fn real_times(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
             }
         }
     } else {
+        // Four partial sums per row (see `lu::dot`).
         for (row, yi) in mat.chunks_exact(m).zip(y.iter_mut()) {
-            let (mut re, mut im) = (0.0, 0.0);
-            for (&a, xj) in row.iter().zip(x) {
-                re += a * xj.re;
-                im += a * xj.im;
+            let mut acc = [ZERO; 4];
+            let (r4, x4) = (row.chunks_exact(4), x.chunks_exact(4));
+            let (rr, rx) = (r4.remainder(), x4.remainder());
+            for (a, z) in r4.zip(x4) {
+                for k in 0..4 {
+                    acc[k] += z[k] * a[k];
+                }
             }
-            *yi = C64::new(re, im);
+            for (&a, z) in rr.iter().zip(rx) {
+                acc[0] += z * a;
+            }
+            *yi = (acc[0] + acc[1]) + (acc[2] + acc[3]);
         }
     }
 }

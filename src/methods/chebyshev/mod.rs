@@ -153,6 +153,25 @@
 //! eigenvalues, so an unresolved mode with a large real part ends the list
 //! rather than leaving a hole in it. More than that prefix is
 //! `Error::TooManyEigenvalues`.
+//!
+//! The test does not need the companion's whole spectrum: for a `count` up to
+//! [`FAST_CHECKS`] each leading fine eigenvalue `z` is confirmed by inverse iteration
+//! on the companion pencil shifted to `z` itself (one small LU; a resolved `z` is
+//! within ~1e-10 of a companion eigenvalue and far from the others, so one or two
+//! sweeps reach the backward-error tolerance), the lower member of a pair by
+//! symmetry; only a value not confirmed that way (an unresolved mode, or a
+//! coalescing pair near an exceptional point) calls for the full companion
+//! spectrum and the test above. A confirmation is a companion eigenvalue within
+//! the tolerance, so the decisions are the full test's; checked on the four
+//! problems, `0 <= sigma <= 200`, N = 16 .. 100 (`tests::measure_trust`).
+//!
+//! # Cost (issue 13)
+//!
+//! Nothing that depends only on `N` is rebuilt per call (the pencil's matrices and
+//! their row-major copies are built once). `M = A(sigma)^{-1} B` is real for real
+//! sigma and its eigenvalues come from a small real Hessenberg QR ([`hqr`]); inverse
+//! iteration uses a small complex LU ([`lu`]) and reads its backward errors off the
+//! solves ([`iteration`]).
 
 mod hqr;
 mod iteration;
@@ -215,8 +234,10 @@ const BACKWARD_TOL: f64 = 1e-13;
 /// Up to this many trusted values asked for (`spectrum`'s `count`), the trust test
 /// confirms each by inverse iteration on the companion (one LU each, conjugates
 /// free); beyond, one dense companion eigensolve is cheaper. Measured
-/// (`cheb::tests::time_parts`): FIXME.
-const FAST_CHECKS: usize = 8;
+/// (`cheb::tests::time_parts`, fastest of 301, N = 16 .. 24, sigma = 5, 37.7, 150):
+/// count 2 takes 0.6 .. 0.75 of the dense companion's time, count 4 0.75 .. 1.0,
+/// count 6 1.0 .. 1.5, count 8 1.1 .. 1.5.
+const FAST_CHECKS: usize = 4;
 
 /// Inverse-iteration sweeps of a companion confirmation (see
 /// [`Chebyshev::companion_confirms`]; 1 or 2 are used when it succeeds).
@@ -541,6 +562,12 @@ impl Chebyshev {
     /// is an eigenvalue of the companion within the tolerance, and the full test
     /// accepts whenever such an eigenvalue exists.
     fn trusted(&self, sigma: f64, limit: usize) -> Result<Vec<C64>> {
+        self.trusted_by(sigma, limit, limit > FAST_CHECKS)
+    }
+
+    /// [`Chebyshev::trusted`], with the whole companion spectrum from the start if
+    /// `dense_companion` (the same decisions; only the cost differs).
+    fn trusted_by(&self, sigma: f64, limit: usize, dense_companion: bool) -> Result<Vec<C64>> {
         // Past N ~ 300 rounding leaves a few discrete eigenvalues with a real part above
         // what L allows; leading the sort, they stopped the trusted prefix at 0 (the
         // atlas: "resolves only 0" at N = 300-500 while eta_1 agreed to 2e-15).
@@ -554,7 +581,7 @@ impl Chebyshev {
         // scale. A clamped base has tau = 0: max(|z|, 1) as always.
         let floor = self.fine.shift(sigma).max(1.0);
         let mut coarse: Option<Vec<C64>> = None;
-        if limit > FAST_CHECKS {
+        if dense_companion {
             coarse = Some(self.coarse.eigenvalues(sigma)?.into_iter().filter(admissible).collect());
         }
         let mut trusted = Vec::with_capacity(limit.min(sorted.len()));
@@ -1003,8 +1030,9 @@ mod tests {
         }
     }
 
-    /// Median seconds of `f` over `runs` calls.
-    fn median_time(runs: usize, mut f: impl FnMut()) -> f64 {
+    /// Minimum seconds of `f` over `runs` calls (the machine is shared: the minimum
+    /// is the stable statistic for comparing two codes; criterion gives medians).
+    fn fastest(runs: usize, mut f: impl FnMut()) -> f64 {
         let mut times: Vec<f64> = (0..runs)
             .map(|_| {
                 let start = std::time::Instant::now();
@@ -1013,7 +1041,7 @@ mod tests {
             })
             .collect();
         times.sort_by(f64::total_cmp);
-        times[runs / 2]
+        times[0]
     }
 
     /// Development measurement (not a test): the costs behind the choices of this module.
@@ -1028,12 +1056,12 @@ mod tests {
                 .collect();
             let mut x = vec![C64::new(1.0, 0.0); m];
             let mut scratch = x.clone();
-            let hand = median_time(2001, || {
+            let hand = fastest(2001, || {
                 let f = lu::Lu::new(m.min(lu::SMALL) , k[..m.min(lu::SMALL) * m.min(lu::SMALL)].to_vec());
                 let _ = f;
             });
             let hand_full = if m <= lu::SMALL {
-                median_time(2001, || {
+                fastest(2001, || {
                     let f = lu::Lu::new(m, k.clone());
                     f.solve(&mut x, &mut scratch);
                     f.solve_adjoint(&mut x, &mut scratch);
@@ -1042,7 +1070,7 @@ mod tests {
                 f64::NAN
             };
             let mat = Mat::<C64>::from_fn(m, m, |i, j| k[i * m + j]);
-            let faer = median_time(2001, || {
+            let faer = fastest(2001, || {
                 let f = mat.partial_piv_lu();
                 let mut b = Mat::<C64>::from_fn(m, 1, |i, _| x[i]);
                 f.solve_in_place(&mut b);
@@ -1053,21 +1081,99 @@ mod tests {
         }
         for n in [14, 16, 20, 24] {
             let p = Pencil::new(Problem::PAPER, n);
-            let eig = median_time(501, || {
+            let eig = fastest(501, || {
                 std::hint::black_box(p.eigenvalues(37.7).unwrap());
             });
             let m = p.a(37.7).partial_piv_lu().solve(&p.j0);
-            let only = median_time(501, || {
+            let only = fastest(501, || {
                 std::hint::black_box(m.eigenvalues().unwrap());
             });
             let c = Chebyshev::new(n).unwrap();
-            let spec = median_time(501, || {
+            let spec = fastest(501, || {
                 std::hint::black_box(c.spectrum(37.7, 2).unwrap());
             });
-            let near = median_time(501, || {
+            let near = fastest(501, || {
                 std::hint::black_box(c.eigenvalue_near(37.7, C64::new(1.0, 190.0)).unwrap());
             });
+            let sweeps = |g: C64| match p.inverse_iteration(37.7, g, MAX_SWEEPS, Sides::Both, 2) {
+                Ok(Ok(t)) => t.sweeps,
+                _ => 0,
+            };
+            let lead = c.spectrum(37.7, 2).unwrap().eigenvalues[0];
+            let warm = lead + C64::new(1e-6, 1e-6) * lead.norm();
+            println!(
+                "N = {n}: sweeps from 1 + 190i: {}, from eta (1 + 1e-6): {}, companion check: {:?}",
+                sweeps(C64::new(1.0, 190.0)),
+                sweeps(warm),
+                c.coarse.inverse_iteration(37.7, lead, COMPANION_SWEEPS, Sides::Right, 1).map(|r| r.map(|t| t.sweeps))
+            );
+            for sigma in [5.0, 37.7, 150.0] {
+                for count in [2, 4, 6, 8, 10] {
+                    let fast = fastest(301, || {
+                        std::hint::black_box(c.trusted_by(sigma, count, false).unwrap());
+                    });
+                    let dense = fastest(301, || {
+                        std::hint::black_box(c.trusted_by(sigma, count, true).unwrap());
+                    });
+                    assert_eq!(c.trusted_by(sigma, count, false).unwrap(), c.trusted_by(sigma, count, true).unwrap());
+                    println!("N = {n}, sigma {sigma}, count {count}: companion checks {fast:.2e}, dense companion {dense:.2e}");
+                }
+            }
             println!("N = {n}: Pencil::eigenvalues {eig:.2e}, faer eigenvalues of M {only:.2e}, spectrum(count 2) {spec:.2e}, near {near:.2e}");
+        }
+    }
+
+    /// The trust test's guarantee, as the documentation of [`Chebyshev::trusted`]
+    /// states it: on `0 <= sigma <= 200` every trusted list at N = 16 .. 100 is the
+    /// leading part of the N = 200 one, each value within `AGREEMENT_TOL` (relative,
+    /// as the test measures it) of N = 200's; and the companion confirmations take
+    /// the same decisions as the full companion spectrum (the list for `count` 4
+    /// equals the full test's first 4). Step 10 here (21 points; the documented
+    /// check uses step 0.5, `measure_trust`).
+    #[test]
+    fn trusted_lists_are_leading_parts_of_n_200_and_confirmations_match_the_full_test() {
+        check_trust(10.0, false);
+    }
+
+    /// `cargo test --release --lib chebyshev::tests::measure_trust -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_trust() {
+        check_trust(0.5, true);
+    }
+
+    fn check_trust(step: f64, print: bool) {
+        for problem in Problem::ALL {
+            let reference = Chebyshev::for_problem(problem, 200).unwrap();
+            let methods: Vec<Chebyshev> = [16, 20, 24, 40, 100]
+                .iter()
+                .map(|&n| Chebyshev::for_problem(problem, n).unwrap())
+                .collect();
+            let mut worst = vec![0.0f64; methods.len()];
+            let points = (200.0 / step) as usize;
+            for k in 0..=points {
+                let sigma = step * k as f64;
+                let truth = reference.trusted(sigma, usize::MAX).unwrap();
+                let floor = reference.fine.shift(sigma).max(1.0);
+                for (c, worst) in methods.iter().zip(&mut worst) {
+                    let full = c.trusted_by(sigma, usize::MAX, true).unwrap();
+                    for limit in 1..=FAST_CHECKS {
+                        let fast = c.trusted_by(sigma, limit, false).unwrap();
+                        let want = &full[..limit.min(full.len())];
+                        assert_eq!(fast, want, "{} N = {} sigma = {sigma} count {limit}", problem.label(), c.n);
+                    }
+                    assert!(full.len() <= truth.len(), "{} N = {} sigma = {sigma}", problem.label(), c.n);
+                    for (z, t) in full.iter().zip(&truth) {
+                        let d = (z - t).norm() / t.norm().max(floor);
+                        *worst = worst.max(d);
+                        assert!(d <= AGREEMENT_TOL, "{} N = {} sigma = {sigma}: {z} vs {t}", problem.label(), c.n);
+                    }
+                }
+            }
+            if print {
+                let line: Vec<String> = methods.iter().zip(&worst).map(|(c, w)| format!("N = {}: {w:.0e}", c.n)).collect();
+                println!("{}: worst relative difference from N = 200: {}", problem.label(), line.join(", "));
+            }
         }
     }
 }
