@@ -33,9 +33,10 @@ fn targets(c: &mut Criterion) {
     });
     for problem in Problem::ALL {
         let m = Chebyshev::for_problem(problem, 24).unwrap();
-        group.bench_function(format!("spectrum_n24_count8_{}", problem.label().replace('/', "-")), |b| {
-            b.iter(|| m.spectrum(black_box(SIGMA), 8).unwrap())
-        });
+        group.bench_function(
+            format!("spectrum_n24_count8_{}", problem.label().replace('/', "-")),
+            |b| b.iter(|| m.spectrum(black_box(SIGMA), 8).unwrap()),
+        );
     }
     group.finish();
 }

@@ -10,10 +10,14 @@
 //! against 9e-6 s here. Both are backward stable (orthogonal similarity
 //! transformations only), so the eigenvalues agree to the conditioning of each;
 //! tested against faer in this module's tests and, through `spectrum`, against the
-//! 256-bit reference (`tests/cheb_speed_accuracy.rs`). Above [`super::lu::SMALL`]
-//! rows faer's blocked algorithm is used instead.
+//! 256-bit reference (`tests/cheb_accuracy.rs`). Above [`SMALL`] rows faer's
+//! blocked algorithm is used instead.
 
 use num_complex::Complex64 as C64;
+
+/// Order up to which [`eigenvalues`] is used for `M` (N <= 64): measured faster
+/// than faer up to there (`chebyshev::tests::time_parts`: FIXME).
+pub(super) const SMALL: usize = 65;
 
 /// Iterations allowed per eigenvalue (EISPACK: 30, with exceptional shifts at 10 and 20).
 const MAX_ITERATIONS: usize = 30;
@@ -90,11 +94,7 @@ fn francis(n: usize, h: &mut [f64]) -> Option<Vec<C64>> {
         // Find l, the start of the unreduced block ending at `top`.
         let mut l = top;
         while l > 0 {
-            let mut s = h[at(l - 1, l - 1)].abs() + h[at(l, l)].abs();
-            if s == 0.0 {
-                s = norm;
-            }
-            if h[at(l, l - 1)].abs() + s == s {
+            if negligible(n, h, l, top, norm) {
                 h[at(l, l - 1)] = 0.0;
                 break;
             }
@@ -145,6 +145,43 @@ fn francis(n: usize, h: &mut [f64]) -> Option<Vec<C64>> {
         double_shift_sweep(n, h, l, top, [x, y, w]);
     }
     Some(values)
+}
+
+/// Whether the subdiagonal entry `h[k][k-1]` of the block ending at `top` may be set
+/// to zero: LAPACK `dlahqr`'s test (Ahues and Tisseur), which compares it with its
+/// neighbours in a way that keeps small eigenvalues of graded matrices relatively
+/// accurate (EISPACK's `|h[k][k-1]| + s == s` alone lost up to a factor 5 on the
+/// non-leading eigenvalues of `M`, measured with `tests/cheb_accuracy.rs`).
+fn negligible(n: usize, h: &[f64], k: usize, top: usize, norm: f64) -> bool {
+    let at = |i: usize, j: usize| i * n + j;
+    let ulp = f64::EPSILON;
+    let small = f64::MIN_POSITIVE * (n as f64 / ulp);
+    let sub = h[at(k, k - 1)].abs();
+    if sub <= small {
+        return true;
+    }
+    let mut tst = h[at(k - 1, k - 1)].abs() + h[at(k, k)].abs();
+    if tst == 0.0 {
+        if k >= 2 {
+            tst += h[at(k - 1, k - 2)].abs();
+        }
+        if k < top {
+            tst += h[at(k + 1, k)].abs();
+        }
+        if tst == 0.0 {
+            tst = norm;
+        }
+    }
+    if sub > ulp * tst {
+        return false;
+    }
+    let sup = h[at(k - 1, k)].abs();
+    let (ab, ba) = (sub.max(sup), sub.min(sup));
+    let diff = (h[at(k - 1, k - 1)] - h[at(k, k)]).abs();
+    let hkk = h[at(k, k)].abs();
+    let (aa, bb) = (hkk.max(diff), hkk.min(diff));
+    let s = aa + ab;
+    ba * (ab / s) <= small.max(ulp * (bb * (aa / s)))
 }
 
 /// One implicit double-shift QR sweep on the block `l..=top` with the shifts the
@@ -242,7 +279,9 @@ mod tests {
         let mut state = seed;
         (0..n * n)
             .map(|_| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
             })
             .collect()
@@ -270,7 +309,10 @@ mod tests {
                         .map(|(k, r)| (k, (r - z).norm()))
                         .min_by(|a, b| a.1.total_cmp(&b.1))
                         .unwrap();
-                    assert!(d <= 100.0 * n as f64 * f64::EPSILON * norm, "n = {n}, seed {seed}: {z} off by {d:e}");
+                    assert!(
+                        d <= 100.0 * n as f64 * f64::EPSILON * norm,
+                        "n = {n}, seed {seed}: {z} off by {d:e}"
+                    );
                     reference.swap_remove(k);
                 }
             }
@@ -289,7 +331,12 @@ mod tests {
         }
         let mut got = eigenvalues(4, &mut c).unwrap();
         got.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
-        let want = [C64::new(0.0, -1.0), C64::new(0.0, 1.0), C64::new(1.0, 0.0), C64::new(2.0, 0.0)];
+        let want = [
+            C64::new(0.0, -1.0),
+            C64::new(0.0, 1.0),
+            C64::new(1.0, 0.0),
+            C64::new(2.0, 0.0),
+        ];
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).norm() <= 1e-14, "{g} vs {w}");
         }

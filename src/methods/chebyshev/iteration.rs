@@ -34,7 +34,8 @@ pub(super) struct Triple {
     pub(super) v: Vec<C64>,
     pub(super) w: Vec<C64>,
     pub(super) eta: C64,
-    /// Sweeps used.
+    /// Sweeps used (read by the development measurement `tests::time_parts`).
+    #[cfg_attr(not(test), allow(dead_code))]
     pub(super) sweeps: usize,
 }
 
@@ -143,7 +144,12 @@ impl Pencil {
             if residual <= super::BACKWARD_TOL {
                 converged_sweeps += 1;
                 if converged_sweeps == needed {
-                    return Ok(Ok(Triple { v, w, eta, sweeps: sweep }));
+                    return Ok(Ok(Triple {
+                        v,
+                        w,
+                        eta,
+                        sweeps: sweep,
+                    }));
                 }
             } else {
                 converged_sweeps = 0;

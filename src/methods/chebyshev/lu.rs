@@ -2,28 +2,32 @@
 //! `K = A(sigma) - g B` that inverse iteration factors once per shift.
 //!
 //! Written out rather than taken from faer because the matrices are tiny (17 x 17
-//! at N = 16): measured `cheb::tests::time_lu`, release build, the factorisation of
-//! a 17 x 17 complex matrix with one solve and one adjoint solve costs ~1.5 us here
-//! against ~6 us through `faer::Mat::partial_piv_lu` (its allocations, permutation
-//! objects and column-blocked kernels are built for large matrices). Same
-//! algorithm (row interchanges to the largest modulus in the column, Doolittle
-//! elimination), so the same backward error `|dK| <= p(m) eps |L| |U|`; tested
-//! against faer's factorisation in the module's tests. Above [`SMALL`] rows the
-//! unblocked `O(m^3)` loop falls behind faer's blocked one and faer is used.
+//! at N = 16): measured (`chebyshev::tests::time_parts`, fastest of 2001, release
+//! build, load ~7 on 2 cores) the factorisation of a 17 x 17 complex matrix with one
+//! solve and one adjoint solve costs 2.8e-6 s here against 3.6e-6 s through
+//! `faer::Mat::partial_piv_lu` (25 x 25: 6.8e-6 against 6.6e-6; 33 x 33: 1.4e-5
+//! against 1.2e-5). Same algorithm (row interchanges to the largest modulus in the
+//! column, Doolittle elimination), so the same backward error
+//! `|dK| <= p(m) eps |L| |U|`; tested against faer's factorisation in the module's
+//! tests. Above [`SMALL`] rows faer's blocked LU is used.
 
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::Mat;
 use num_complex::Complex64 as C64;
 
-/// Order up to which the hand-written factorisation is used (N = 64): measured
-/// break-even with faer between m = 80 and 120.
-pub(super) const SMALL: usize = 65;
+/// Order up to which the hand-written factorisation is used (N <= 24, the default):
+/// measured break-even with faer at m ~ 25 (see above).
+pub(super) const SMALL: usize = 25;
 
 /// `P K = L U` of a square complex matrix, or faer's for a large one.
 pub(super) enum Lu {
     /// Row-major `L` (unit lower, below the diagonal) and `U` in one array; `perm[i]`
     /// is the row of `K` that became row `i`.
-    Small { m: usize, lu: Vec<C64>, perm: Vec<usize> },
+    Small {
+        m: usize,
+        lu: Vec<C64>,
+        perm: Vec<usize>,
+    },
     Large(PartialPivLu<C64>),
 }
 
@@ -132,9 +136,8 @@ impl Lu {
     }
 }
 
-/// `sum a_i b_i` with four partial sums: the triangular solves are chains of
-/// these, and one accumulator would serialise them on the adder's latency
-/// (measured 1.6x on the whole `eigenvalue_near` at N = 16).
+/// `sum a_i b_i` with four partial sums (the triangular solves are chains of these;
+/// one accumulator would serialise them on the adder's latency).
 pub(super) fn dot(a: &[C64], b: &[C64]) -> C64 {
     let mut acc = [C64::new(0.0, 0.0); 4];
     let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
@@ -164,7 +167,9 @@ mod tests {
     fn matrix(m: usize, seed: u64) -> Vec<C64> {
         let mut state = seed;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         let mut k: Vec<C64> = (0..m * m).map(|_| C64::new(next(), next())).collect();
@@ -187,13 +192,19 @@ mod tests {
             lu.solve_adjoint(&mut y, &mut scratch);
             let k_norm = k.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
             let norm = |v: &[C64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-            let kx: Vec<C64> = (0..m).map(|i| (0..m).map(|j| k[i * m + j] * x[j]).sum::<C64>() - b[i]).collect();
+            let kx: Vec<C64> = (0..m)
+                .map(|i| (0..m).map(|j| k[i * m + j] * x[j]).sum::<C64>() - b[i])
+                .collect();
             let khy: Vec<C64> = (0..m)
                 .map(|i| (0..m).map(|j| k[j * m + i].conj() * y[j]).sum::<C64>() - b[i])
                 .collect();
             let bound = 10.0 * (m as f64).sqrt() * f64::EPSILON;
             assert!(norm(&kx) <= bound * k_norm * norm(&x), "m = {m}: solve {:e}", norm(&kx));
-            assert!(norm(&khy) <= bound * k_norm * norm(&y), "m = {m}: adjoint {:e}", norm(&khy));
+            assert!(
+                norm(&khy) <= bound * k_norm * norm(&y),
+                "m = {m}: adjoint {:e}",
+                norm(&khy)
+            );
         }
     }
 
@@ -210,7 +221,12 @@ mod tests {
         mat.partial_piv_lu().solve_in_place(&mut reference);
         let scale = (0..m).map(|i| reference[(i, 0)].norm()).fold(0.0, f64::max);
         for i in 0..m {
-            assert!((x[i] - reference[(i, 0)]).norm() <= 1e-10 * scale, "{i}: {} vs {}", x[i], reference[(i, 0)]);
+            assert!(
+                (x[i] - reference[(i, 0)]).norm() <= 1e-10 * scale,
+                "{i}: {} vs {}",
+                x[i],
+                reference[(i, 0)]
+            );
         }
     }
 }

@@ -276,7 +276,9 @@ struct RowMajor {
 }
 
 fn row_major(x: &Mat<f64>) -> Vec<f64> {
-    (0..x.nrows()).flat_map(|i| (0..x.ncols()).map(move |j| x[(i, j)])).collect()
+    (0..x.nrows())
+        .flat_map(|i| (0..x.ncols()).map(move |j| x[(i, j)]))
+        .collect()
 }
 
 /// `cos(pi m / n)`, with `m` reduced mod `2n` so the argument stays in `[0, 2 pi)`.
@@ -459,7 +461,7 @@ impl Pencil {
     /// All `N` finite eigenvalues `eta = tau + 1/mu` of `M = (A - tau B)^{-1} B`,
     /// unsorted (the exact zero `mu` from the `s = 0` row is dropped as the
     /// smallest `|mu|`); the rigid `eta = 0` among them for a pinned base. `M` is
-    /// real for real sigma; up to [`lu::SMALL`] rows its eigenvalues come from
+    /// real for real sigma; up to [`hqr::SMALL`] rows its eigenvalues come from
     /// [`hqr`], above from faer.
     fn eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
         let tau = self.shift(sigma);
@@ -469,8 +471,9 @@ impl Pencil {
         }
         let m = a.partial_piv_lu().solve(&self.j0);
         let rows = m.nrows();
-        let failed = |e: String| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e}", self.n));
-        let mut mu = if rows <= lu::SMALL {
+        let failed =
+            |e: String| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e}", self.n));
+        let mut mu = if rows <= hqr::SMALL {
             hqr::eigenvalues(rows, &mut row_major(&m)).ok_or_else(|| failed("QR iteration did not converge".into()))?
         } else {
             m.eigenvalues().map_err(|e| failed(format!("{e:?}")))?
@@ -616,7 +619,10 @@ impl Chebyshev {
     /// nearest other eigenvalue is at relative distance >= 1e-3 (outside
     /// [`CLUSTER_GAP`]), so one or two sweeps suffice.
     fn companion_confirms(&self, sigma: f64, z: C64, scale: f64, admissible: &dyn Fn(&C64) -> bool) -> bool {
-        match self.coarse.inverse_iteration(sigma, z, COMPANION_SWEEPS, Sides::Right, 1) {
+        match self
+            .coarse
+            .inverse_iteration(sigma, z, COMPANION_SWEEPS, Sides::Right, 1)
+        {
             Ok(Ok(t)) => admissible(&t.eta) && (z - t.eta).norm() <= AGREEMENT_TOL * scale,
             _ => false,
         }
@@ -1050,25 +1056,18 @@ mod tests {
     #[ignore]
     fn time_parts() {
         faer::set_global_parallelism(faer::Par::Seq);
-        for m in [17, 25, 33, 65, 81, 121] {
+        for m in [17, 25, 33] {
             let k: Vec<C64> = (0..m * m)
                 .map(|i| C64::new(((i * 7919) % 101) as f64 - 50.0, ((i * 31) % 17) as f64))
                 .collect();
             let mut x = vec![C64::new(1.0, 0.0); m];
             let mut scratch = x.clone();
+            // `lu::Lu` itself hands orders above `lu::SMALL` to faer.
             let hand = fastest(2001, || {
-                let f = lu::Lu::new(m.min(lu::SMALL) , k[..m.min(lu::SMALL) * m.min(lu::SMALL)].to_vec());
-                let _ = f;
+                let f = lu::Lu::new(m, k.clone());
+                f.solve(&mut x, &mut scratch);
+                f.solve_adjoint(&mut x, &mut scratch);
             });
-            let hand_full = if m <= lu::SMALL {
-                fastest(2001, || {
-                    let f = lu::Lu::new(m, k.clone());
-                    f.solve(&mut x, &mut scratch);
-                    f.solve_adjoint(&mut x, &mut scratch);
-                })
-            } else {
-                f64::NAN
-            };
             let mat = Mat::<C64>::from_fn(m, m, |i, j| k[i * m + j]);
             let faer = fastest(2001, || {
                 let f = mat.partial_piv_lu();
@@ -1077,9 +1076,9 @@ mod tests {
                 f.solve_adjoint_in_place(&mut b);
                 std::hint::black_box(&b);
             });
-            println!("m = {m}: hand LU {hand:.2e} (+solves {hand_full:.2e}), faer LU + solves {faer:.2e}");
+            println!("m = {m}: lu::Lu + solves {hand:.2e}, faer LU + solves {faer:.2e}");
         }
-        for n in [14, 16, 20, 24] {
+        for n in [14, 16, 20, 24, 40, 64, 80] {
             let p = Pencil::new(Problem::PAPER, n);
             let eig = fastest(501, || {
                 std::hint::black_box(p.eigenvalues(37.7).unwrap());
@@ -1105,7 +1104,9 @@ mod tests {
                 "N = {n}: sweeps from 1 + 190i: {}, from eta (1 + 1e-6): {}, companion check: {:?}",
                 sweeps(C64::new(1.0, 190.0)),
                 sweeps(warm),
-                c.coarse.inverse_iteration(37.7, lead, COMPANION_SWEEPS, Sides::Right, 1).map(|r| r.map(|t| t.sweeps))
+                c.coarse
+                    .inverse_iteration(37.7, lead, COMPANION_SWEEPS, Sides::Right, 1)
+                    .map(|r| r.map(|t| t.sweeps))
             );
             for sigma in [5.0, 37.7, 150.0] {
                 for count in [2, 4, 6, 8, 10] {
@@ -1115,7 +1116,10 @@ mod tests {
                     let dense = fastest(301, || {
                         std::hint::black_box(c.trusted_by(sigma, count, true).unwrap());
                     });
-                    assert_eq!(c.trusted_by(sigma, count, false).unwrap(), c.trusted_by(sigma, count, true).unwrap());
+                    assert_eq!(
+                        c.trusted_by(sigma, count, false).unwrap(),
+                        c.trusted_by(sigma, count, true).unwrap()
+                    );
                     println!("N = {n}, sigma {sigma}, count {count}: companion checks {fast:.2e}, dense companion {dense:.2e}");
                 }
             }
@@ -1160,19 +1164,43 @@ mod tests {
                     for limit in 1..=FAST_CHECKS {
                         let fast = c.trusted_by(sigma, limit, false).unwrap();
                         let want = &full[..limit.min(full.len())];
-                        assert_eq!(fast, want, "{} N = {} sigma = {sigma} count {limit}", problem.label(), c.n);
+                        assert_eq!(
+                            fast,
+                            want,
+                            "{} N = {} sigma = {sigma} count {limit}",
+                            problem.label(),
+                            c.n
+                        );
                     }
-                    assert!(full.len() <= truth.len(), "{} N = {} sigma = {sigma}", problem.label(), c.n);
+                    assert!(
+                        full.len() <= truth.len(),
+                        "{} N = {} sigma = {sigma}",
+                        problem.label(),
+                        c.n
+                    );
                     for (z, t) in full.iter().zip(&truth) {
                         let d = (z - t).norm() / t.norm().max(floor);
                         *worst = worst.max(d);
-                        assert!(d <= AGREEMENT_TOL, "{} N = {} sigma = {sigma}: {z} vs {t}", problem.label(), c.n);
+                        assert!(
+                            d <= AGREEMENT_TOL,
+                            "{} N = {} sigma = {sigma}: {z} vs {t}",
+                            problem.label(),
+                            c.n
+                        );
                     }
                 }
             }
             if print {
-                let line: Vec<String> = methods.iter().zip(&worst).map(|(c, w)| format!("N = {}: {w:.0e}", c.n)).collect();
-                println!("{}: worst relative difference from N = 200: {}", problem.label(), line.join(", "));
+                let line: Vec<String> = methods
+                    .iter()
+                    .zip(&worst)
+                    .map(|(c, w)| format!("N = {}: {w:.0e}", c.n))
+                    .collect();
+                println!(
+                    "{}: worst relative difference from N = 200: {}",
+                    problem.label(),
+                    line.join(", ")
+                );
             }
         }
     }
