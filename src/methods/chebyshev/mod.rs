@@ -99,7 +99,7 @@
 //! `tau = 5100`: relative to the leading `|eta| ~ 2087` it is 5e-15, and the
 //! non-rigid values sit at the clamped floor. At [`DEFAULT_N`] every problem trusts
 //! at least 8 eigenvalues at every sigma in `[0, 200]` (step 0.5; fewest at
-//! sigma = 0), and `spectrum(37.7, 6)` costs 1.5e-4 .. 1.6e-4 s on all four.
+//! sigma = 0); the cost per call is in `# Cost` below.
 //!
 //! # Why this and not row replacement or elimination with `D^4`
 //!
@@ -192,8 +192,7 @@ use std::f64::consts::PI;
 /// but there only 4 eigenvalues pass the agreement test at `sigma0`. N = 24 is
 /// the smallest N with margin for the paper's range: at least 8 trusted
 /// eigenvalues at every `sigma` in `[0, 200]` (N = 21..23 give 6 or 7), and the
-/// second Hopf pair (`sigma ~ 174.6`) at 6e-14. Cost: ~0.2 ms per
-/// `spectrum(sigma0, 6)`.
+/// second Hopf pair (`sigma ~ 174.6`) at 6e-14. Cost: see the module's `# Cost`.
 pub const DEFAULT_N: usize = 24;
 
 /// Smallest accepted `N`. The construction itself works for any `N >= 1`, but
