@@ -5,19 +5,20 @@
 //!
 //! Why not faer's `eigenvalues()`: at the orders `spectrum` meets (17 x 17 at
 //! N = 16, 25 x 25 at N = 24) its multishift machinery, scaled Householder norms and
-//! workspace set-up cost more than the arithmetic; measured
-//! (`cheb::tests::time_parts`, release build, same minutes) 17 x 17: 3.5e-5 s faer
-//! against 9e-6 s here. Both are backward stable (orthogonal similarity
-//! transformations only), so the eigenvalues agree to the conditioning of each;
+//! workspace set-up cost more than the arithmetic (measured: see [`SMALL`]). Both
+//! are backward stable (orthogonal similarity transformations only), so the
+//! eigenvalues agree to the conditioning of each;
 //! tested against faer in this module's tests and, through `spectrum`, against the
 //! 256-bit reference (`tests/cheb_accuracy.rs`). Above [`SMALL`] rows faer's
 //! blocked algorithm is used instead.
 
 use num_complex::Complex64 as C64;
 
-/// Order up to which [`eigenvalues`] is used for `M` (N <= 64): measured faster
-/// than faer up to there (`chebyshev::tests::time_parts`: FIXME).
-pub(super) const SMALL: usize = 65;
+/// Order up to which [`eigenvalues`] is used for `M` (N <= 24, the default): the
+/// range measured faster than faer (`chebyshev::tests::time_parts`, fastest of 501:
+/// the whole `Pencil::eigenvalues` 1.7e-5 s at N = 16 and 3.9e-5 s at N = 24 against
+/// faer's eigenvalues of `M` alone, 3.5e-5 s and 7.4e-5 s).
+pub(super) const SMALL: usize = 25;
 
 /// Iterations allowed per eigenvalue (EISPACK: 30, with exceptional shifts at 10 and 20).
 const MAX_ITERATIONS: usize = 30;

@@ -172,6 +172,13 @@
 //! sigma and its eigenvalues come from a small real Hessenberg QR ([`hqr`]); inverse
 //! iteration uses a small complex LU ([`lu`]) and reads its backward errors off the
 //! solves ([`iteration`]).
+//!
+//! Measured (`benches/cheb_speed.rs`, criterion medians, 2 cores at load 3-5,
+//! before / after in the same minutes): `spectrum(37.7, 2)` at N = 16 91 / 25 us;
+//! `eigenvalue_near` at N = 16 from `1 + 190i` 43 / 15 us (7 sweeps from that guess,
+//! 4 from a Newton prediction); `critical::polish_hopf` 104 / 36 us at N = 16 and
+//! 138 / 79 us at N = 24; `spectrum(37.7, 8)` at N = 24 174 .. 209 / 83 .. 174 us
+//! on the four problems.
 
 mod hqr;
 mod iteration;
