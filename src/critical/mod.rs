@@ -785,13 +785,26 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     let coarse = method.with_resolution(companion_n)?;
     // Where the companion cannot polish a point (too coarse for it: at large sigma a
     // coarser grid may not resolve that pair at all) the point has no estimate.
+    let geometric = matches!(method.convergence(), Convergence::Geometric);
     for h in points.hopf.iter_mut() {
         let Ok(c) = polish_hopf(coarse.as_ref(), h.sigma, h.omega) else {
             (h.sigma_error, h.omega_error) = (None, None);
             continue;
         };
-        h.sigma_error = Some(factor * (h.sigma - c.sigma).abs() + h.sigma_error.unwrap_or(0.0));
-        h.omega_error = Some(factor * (h.omega - c.omega).abs() + h.omega_error.unwrap_or(0.0));
+        // A geometric method's difference from its companion can fall below its
+        // rounding (cheb at the second crossing: 2.7e-13 true, 1.1e-13 estimated): at
+        // least the eigenvalue's rounding level eps |eta|^1.5 (`accuracy`'s floor
+        // without its margin of 10; 6.9e-13 there), carried to the Hopf point by the
+        // slope, d sigma = d(Re eta)/a and d omega = d(Im eta) + b d sigma.
+        let (sigma_floor, omega_floor) = if geometric {
+            let floor = crate::accuracy::geometric_rounding(C64::new(0.0, h.omega)) / 10.0;
+            let ratio = h.deta_dsigma.im.abs() / h.deta_dsigma.re.abs();
+            (floor / h.deta_dsigma.re.abs(), floor * (1.0 + ratio))
+        } else {
+            (0.0, 0.0)
+        };
+        h.sigma_error = Some((factor * (h.sigma - c.sigma).abs()).max(sigma_floor) + h.sigma_error.unwrap_or(0.0));
+        h.omega_error = Some((factor * (h.omega - c.omega).abs()).max(omega_floor) + h.omega_error.unwrap_or(0.0));
     }
     for e in points.exceptional.iter_mut() {
         let width = 1e-3 * e.sigma.abs().max(1.0);
@@ -816,7 +829,11 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         c.sigma_error = crossing_companion(coarse.as_ref(), c.sigma)
             .map(|other| factor * (c.sigma - other).abs() + c.sigma_error.unwrap_or(0.0));
     }
-    points.error_estimate = how;
+    points.error_estimate = if geometric {
+        format!("{how}; Hopf points at least the rounding level eps |eta|^1.5 carried by d eta/d sigma")
+    } else {
+        how
+    };
     Ok(())
 }
 
