@@ -122,15 +122,20 @@
 //! eta = 950.9 at N = 50. No problem loses an order at the boundary, so the closures
 //! are kept as above.
 
+mod band_lu;
+
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::budget::TimeLimit;
 use crate::problem::{validate_sigma, Base, Error, Problem, Result};
 use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum, RIGID_TOLERANCE};
+use band_lu::{BandLu, Scalar};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
 use faer::matrix_free::LinOp;
+#[cfg(test)]
 use faer::sparse::linalg::solvers::Lu;
+#[cfg(test)]
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, MatMut, MatRef, Par};
 use num_complex::Complex64 as C64;
@@ -221,6 +226,43 @@ pub struct FiniteDifference {
     right_curvature: Vec<GhostRow>,
     /// Refuses a spectrum estimated past it ([`spectrum_seconds`]).
     time_limit: TimeLimit,
+    /// The eigensolvers' matrix and its band shape, built once.
+    structure: Structure,
+}
+
+/// The entries `(row, col, B_0, B_1)` of the matrix the eigensolvers see
+/// ([`FiniteDifference::operator_entries`]) and the shape [`BandLu`] factors them in.
+#[derive(Debug, Clone, Default)]
+struct Structure {
+    entries: Vec<(usize, usize, f64, f64)>,
+    kl: usize,
+    ku: usize,
+    /// Trailing dense columns: on a pinned base those of the rank-one deflation term.
+    border: usize,
+}
+
+impl Structure {
+    fn of(entries: Vec<(usize, usize, f64, f64)>, dim: usize, pinned: bool) -> Structure {
+        // The deflation term -s_i A_Nj fills whole columns j; every other entry is banded.
+        let split = if pinned {
+            let mut per_column = vec![0usize; dim];
+            entries.iter().for_each(|e| per_column[e.1] += 1);
+            (0..dim).find(|&c| per_column[c] == dim).unwrap_or(dim)
+        } else {
+            dim
+        };
+        let (mut kl, mut ku) = (0, 0);
+        for &(r, c, _, _) in entries.iter().filter(|e| e.1 < split) {
+            kl = kl.max(r.saturating_sub(c));
+            ku = ku.max(c.saturating_sub(r));
+        }
+        Structure {
+            entries,
+            kl,
+            ku,
+            border: dim - split,
+        }
+    }
 }
 
 impl FiniteDifference {
@@ -288,7 +330,16 @@ impl FiniteDifference {
             right,
             right_curvature,
             time_limit: TimeLimit::DEFAULT,
-        })
+            structure: Structure::default(),
+        }
+        .with_structure())
+    }
+
+    /// Builds the eigensolvers' matrix once (it is sigma-independent: `B_0`, `B_1`).
+    fn with_structure(mut self) -> Self {
+        let entries = self.operator_entries();
+        self.structure = Structure::of(entries, self.dim(), self.problem.has_rigid_mode());
+        self
     }
 
     /// The coefficient `a(s_j)` of the sigma term in row `j` ([`Problem::tension`]; 1
@@ -363,7 +414,7 @@ impl FiniteDifference {
     /// `||A(sigma)||_inf`, the scale of the LU's backward error.
     fn norm_inf(&self, sigma: f64) -> f64 {
         let mut rows = vec![0.0f64; self.dim()];
-        for (r, _, a0, a1) in self.operator_entries() {
+        for &(r, _, a0, a1) in &self.structure.entries {
             rows[r] += (a0 + sigma * a1).abs();
         }
         rows.into_iter().fold(0.0, f64::max)
@@ -499,6 +550,7 @@ impl FiniteDifference {
         }
     }
 
+    #[cfg(test)]
     fn sparse<T: Copy + faer::traits::ComplexField>(
         &self,
         entries: &[(usize, usize, T)],
@@ -508,8 +560,9 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} sparse assembly: {e:?}", self.name())))
     }
 
-    /// Complex sparse LU of `A(sigma) - shift I`.
-    fn complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
+    /// Complex sparse LU of `A(sigma) - shift I` (kept to check and time [`BandLu`]).
+    #[cfg(test)]
+    fn sparse_complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
         let entries: Vec<(usize, usize, C64)> = self
             .operator_entries()
             .into_iter()
@@ -523,16 +576,27 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
     }
 
-    /// Real sparse LU of `A(sigma) - shift I`.
-    fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
-        let entries: Vec<(usize, usize, f64)> = self
-            .operator_entries()
-            .into_iter()
-            .map(|(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
-            .collect();
-        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
-            .sp_lu()
-            .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
+    /// Band LU of `A(sigma) - shift I` (the pinned base's rank-one columns as its border).
+    fn band_lu<T: Scalar>(&self, sigma: f64, shift: T, real: impl Fn(f64) -> T) -> Result<BandLu<T>> {
+        let s = &self.structure;
+        let n = self.dim();
+        let entries = s
+            .entries
+            .iter()
+            .map(|&(r, c, a0, a1)| (r, c, real(a0 + sigma * a1)))
+            .chain((0..n).map(|i| (i, i, T::ZERO - shift)));
+        BandLu::factor(n, s.kl, s.ku, s.border, entries)
+            .map_err(|e| Error::LinearAlgebra(format!("{} LU of A - sI at sigma = {sigma}: {e}", self.name())))
+    }
+
+    /// Complex band LU of `A(sigma) - shift I`.
+    fn complex_lu(&self, sigma: f64, shift: C64) -> Result<BandLu<C64>> {
+        self.band_lu(sigma, shift, |x| C64::new(x, 0.0))
+    }
+
+    /// Real band LU of `A(sigma) - shift I`.
+    fn real_lu(&self, sigma: f64, shift: f64) -> Result<BandLu<f64>> {
+        self.band_lu(sigma, shift, |x| x)
     }
 
     /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
@@ -609,7 +673,7 @@ impl FiniteDifference {
     /// All eigenvalues by a dense eigensolver (small N only).
     fn dense_eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
         let mut a = Mat::<f64>::zeros(self.dim(), self.dim());
-        for (r, c, a0, a1) in self.operator_entries() {
+        for &(r, c, a0, a1) in &self.structure.entries {
             a[(r, c)] = a0 + sigma * a1;
         }
         let mut values = a
@@ -649,13 +713,13 @@ impl FiniteDifference {
         };
         let v0 = faer::Col::<f64>::from_fn(n, |i| seed_real(i, 0x2545_f491_4f6c_dd1d));
         // |mu| scale for the (absolute) Ritz residual tolerance.
-        let mut x = Mat::<f64>::from_fn(n, 1, |i, _| v0[i]);
+        let mut x: Vec<f64> = (0..n).map(|i| v0[i]).collect();
         for _ in 0..3 {
-            let nrm = x.norm_l2();
-            x = Mat::from_fn(n, 1, |i, _| x[(i, 0)] / nrm);
-            op.lu.solve_in_place(x.as_mut());
+            let nrm = x.iter().map(|t| t * t).sum::<f64>().sqrt();
+            x.iter_mut().for_each(|t| *t /= nrm);
+            op.lu.solve(&mut x);
         }
-        let mu_scale = x.norm_l2();
+        let mu_scale = x.iter().map(|t| t * t).sum::<f64>().sqrt();
         let cap = n / 2;
         let mut m = (count + 2).min(cap);
         loop {
@@ -880,6 +944,7 @@ fn forward_difference(m: usize, j0: i64) -> Condition {
 
 /// Adds `value` on the diagonal positions missing from `entries` (so a shift
 /// reaches every row even where `A` has a structural zero on the diagonal).
+#[cfg(test)]
 fn with_diagonal<T: Copy>(mut entries: Vec<(usize, usize, T)>, n: usize, value: T) -> Vec<(usize, usize, T)> {
     let mut has = vec![false; n];
     for &(r, c, _) in &entries {
@@ -894,7 +959,7 @@ fn with_diagonal<T: Copy>(mut entries: Vec<(usize, usize, T)>, n: usize, value: 
 /// `(A - sI)^{-1}` as an operator for the Krylov–Schur eigensolver.
 #[derive(Debug)]
 struct ShiftInvert {
-    lu: Lu<usize, f64>,
+    lu: BandLu<f64>,
     n: usize,
 }
 
@@ -909,8 +974,16 @@ impl LinOp<f64> for ShiftInvert {
         self.n
     }
     fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
-        out.copy_from(rhs);
-        self.lu.solve_in_place(out);
+        let mut x = vec![0.0; self.n];
+        for j in 0..rhs.ncols() {
+            for (i, t) in x.iter_mut().enumerate() {
+                *t = rhs[(i, j)];
+            }
+            self.lu.solve(&mut x);
+            for (i, t) in x.iter().enumerate() {
+                out[(i, j)] = *t;
+            }
+        }
     }
     fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
         self.apply(out, rhs, par, stack);
@@ -918,23 +991,19 @@ impl LinOp<f64> for ShiftInvert {
 }
 
 /// `x <- M^{-1} x` (or `M^{-T} x`), then `x <- x/||x||`.
-fn solve(lu: &Lu<usize, C64>, x: &mut [C64], transpose: bool) -> Result<()> {
-    let n = x.len();
-    let mut m = Mat::<C64>::from_fn(n, 1, |i, _| x[i]);
+fn solve(lu: &BandLu<C64>, x: &mut [C64], transpose: bool) -> Result<()> {
     if transpose {
-        lu.solve_transpose_in_place(m.as_mut());
+        lu.solve_transpose(x);
     } else {
-        lu.solve_in_place(m.as_mut());
+        lu.solve(x);
     }
-    let norm = (0..n).map(|i| m[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
+    let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
     if !(norm.is_finite() && norm > 0.0) {
         return Err(Error::LinearAlgebra(format!(
-            "sparse LU solve gave a vector of norm {norm}"
+            "band LU solve gave a vector of norm {norm}"
         )));
     }
-    for (i, xi) in x.iter_mut().enumerate() {
-        *xi = m[(i, 0)] / norm;
-    }
+    x.iter_mut().for_each(|z| *z /= norm);
     Ok(())
 }
 
@@ -1258,6 +1327,124 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// The band LU (with the pinned base's dense border) is backward stable on every
+    /// operator, as faer's general sparse LU is: residual `||(A - sI) x - b||_inf <=
+    /// 10 N eps ||A - sI||_inf ||x||_inf`, for `x = (A - sI)^{-1} b` and `(A - sI)^{-T} b`.
+    #[test]
+    fn the_band_lu_is_backward_stable_on_every_operator() {
+        for (problem, order, n) in Problem::ALL
+            .into_iter()
+            .flat_map(|p| [(p, Order::Second, 40), (p, Order::Fourth, 60), (p, Order::Fourth, 400)])
+        {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let (sigma, shift) = (37.7, C64::new(3.0, 191.0));
+            let band = fd.complex_lu(sigma, shift).unwrap();
+            let sparse = fd.sparse_complex_lu(sigma, shift).unwrap();
+            let dim = fd.dim();
+            let b = seed_vector(dim, 11);
+            let residual = |x: &[C64], transpose: bool| {
+                let mut r: Vec<C64> = (0..dim).map(|i| -b[i] - shift * x[i]).collect();
+                for &(row, col, a0, a1) in &fd.structure.entries {
+                    let (i, j) = if transpose { (col, row) } else { (row, col) };
+                    r[i] += x[j] * (a0 + sigma * a1);
+                }
+                r.iter().map(|z| z.norm()).fold(0.0, f64::max)
+            };
+            let bound = |x: &[C64]| {
+                10.0 * dim as f64
+                    * f64::EPSILON
+                    * (fd.norm_inf(sigma) + shift.norm())
+                    * x.iter().map(|z| z.norm()).fold(0.0, f64::max)
+            };
+            for transpose in [false, true] {
+                let mut x = b.clone();
+                let mut m = Mat::<C64>::from_fn(dim, 1, |i, _| b[i]);
+                if transpose {
+                    band.solve_transpose(&mut x);
+                    sparse.solve_transpose_in_place(m.as_mut());
+                } else {
+                    band.solve(&mut x);
+                    sparse.solve_in_place(m.as_mut());
+                }
+                let y: Vec<C64> = (0..dim).map(|i| m[(i, 0)]).collect();
+                let (rb, rs) = (residual(&x, transpose), residual(&y, transpose));
+                assert!(
+                    rb <= bound(&x) && rs <= bound(&y),
+                    "{} {order:?} N {n} transpose {transpose}: residual band {rb:e} sparse {rs:e}, bound {:e}",
+                    problem.label(),
+                    bound(&x)
+                );
+            }
+        }
+    }
+
+    /// Development measurement (not a check): band against sparse LU, factor and solve.
+    /// `cargo test --release --lib finite_difference::tests::measure_band -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_band_against_sparse_lu() {
+        let median = |mut t: Vec<f64>| {
+            t.sort_by(f64::total_cmp);
+            t[t.len() / 2]
+        };
+        for (problem, order, n) in [
+            (Problem::PAPER, Order::Fourth, 1400),
+            (Problem::PAPER, Order::Second, 6400),
+            (
+                Problem::new(Base::Pinned, crate::problem::Load::Tip),
+                Order::Fourth,
+                1400,
+            ),
+            (
+                Problem::new(Base::Pinned, crate::problem::Load::Tip),
+                Order::Second,
+                3200,
+            ),
+        ] {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let (sigma, shift) = (37.7, C64::new(3.0, 191.0));
+            let time = |f: &mut dyn FnMut()| {
+                median(
+                    (0..21)
+                        .map(|_| {
+                            let t = std::time::Instant::now();
+                            f();
+                            t.elapsed().as_secs_f64()
+                        })
+                        .collect(),
+                )
+            };
+            let band_factor = time(&mut || {
+                fd.complex_lu(sigma, shift).unwrap();
+            });
+            let sparse_factor = time(&mut || {
+                fd.sparse_complex_lu(sigma, shift).unwrap();
+            });
+            let band = fd.complex_lu(sigma, shift).unwrap();
+            let sparse = fd.sparse_complex_lu(sigma, shift).unwrap();
+            let mut x = seed_vector(fd.dim(), 3);
+            let band_solve = time(&mut || band.solve(&mut x));
+            let mut m = Mat::<C64>::from_fn(fd.dim(), 1, |i, _| x[i]);
+            let sparse_solve = time(&mut || sparse.solve_in_place(m.as_mut()));
+            let near_band = time(&mut || {
+                fd.eigenvalue_near(sigma, C64::new(0.0, 191.0)).unwrap();
+            });
+            println!(
+                "{} {} N {n}: complex factor band {:.3e} s sparse {:.3e} s; solve band {:.3e} s sparse {:.3e} s; eigenvalue_near {:.3e} s; band kl {} ku {} border {}",
+                problem.label(),
+                fd.name(),
+                band_factor,
+                sparse_factor,
+                band_solve,
+                sparse_solve,
+                near_band,
+                fd.structure.kl,
+                fd.structure.ku,
+                fd.structure.border
+            );
         }
     }
 
