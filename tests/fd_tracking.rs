@@ -114,3 +114,104 @@ fn measure_where_critical_spends_its_time() {
         drop(timed_half);
     }
 }
+
+/// Development measurement: eta' at shooting's Hopf point against shooting's.
+#[test]
+#[ignore]
+fn measure_slope_against_shooting() {
+    // follower critical --method shoot: sigma0, omega0, eta'.
+    let (s0, w0) = (37.695430840318394, 191.25863576525086);
+    let slope = C64::new(7.344802561137416, 5.342850285135589);
+    for (order, n) in [(Order::Fourth, 1400), (Order::Second, 6400), (Order::Fourth, 400)] {
+        let fd = FiniteDifference::for_problem(Problem::PAPER, order, n).unwrap();
+        let t = fd.eigenvalue_near(s0, C64::new(0.0, w0)).unwrap();
+        println!(
+            "{} N {n}: eta {} (err {:.2e}), eta' {} (rel err {:.2e})",
+            fd.name(),
+            t.eta,
+            (t.eta - C64::new(0.0, w0)).norm() / w0,
+            t.deta_dsigma,
+            (t.deta_dsigma - slope).norm() / slope.norm()
+        );
+    }
+}
+
+/// Development measurement: the tracked scan's guards over [0, 200] and [0, 1000]
+/// (step 1, count 8) on every problem, and its time against fresh spectra.
+#[test]
+#[ignore]
+fn measure_tracking_fallbacks() {
+    let order = match std::env::var("FD_ORDER").as_deref() {
+        Ok("2") => Order::Second,
+        _ => Order::Fourth,
+    };
+    let top: f64 = std::env::var("FD_TOP")
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(200.0);
+    for problem in Problem::ALL {
+        let n = match order {
+            Order::Second if problem.has_rigid_mode() => 3200,
+            Order::Second => 6400,
+            Order::Fourth => 1400,
+        };
+        let fd = FiniteDifference::for_problem(problem, order, n)
+            .unwrap()
+            .with_time_limit(follower::budget::TimeLimit::NONE);
+        let sigmas: Vec<f64> = (0..=top as usize).map(|i| i as f64).collect();
+        let t = Instant::now();
+        let (values, stats) = fd.tracked_scan(&sigmas, 8, &follower::budget::Silent).unwrap();
+        let tracked = t.elapsed().as_secs_f64();
+        let mut worst = 0.0f64;
+        let t = Instant::now();
+        for (s, list) in sigmas.iter().zip(&values).step_by(if top > 300.0 { 25 } else { 5 }) {
+            let fresh = fd.spectrum(*s, 8).unwrap().eigenvalues;
+            let scale = fresh.iter().map(|z| z.norm()).fold(1.0, f64::max);
+            for (a, b) in list.iter().zip(&fresh) {
+                worst = worst.max((a - b).norm() / scale);
+            }
+        }
+        println!(
+            "{} {} N {n} [0, {top}]: tracked scan {tracked:.3} s ({:?}); fresh spectra at every 5th/25th point {:.3} s; worst difference {worst:.1e}",
+            problem.label(),
+            fd.name(),
+            stats,
+            t.elapsed().as_secs_f64()
+        );
+    }
+}
+
+/// The tracked scan lists, at every grid point, the leading values a fresh certified
+/// spectrum lists (the reference: `spectrum`'s Krylov–Schur with the energy-bound
+/// certificate), on every problem, through the exceptional points below sigma = 60
+/// (clamped/tip at 20.05, Leipholz's clamped/distributed at 40.05) and the pinned
+/// real crossing at 20.19.
+#[test]
+fn the_tracked_scan_lists_what_fresh_spectra_list_on_every_problem() {
+    let sigmas: Vec<f64> = (0..=60).map(|i| i as f64).collect();
+    for problem in Problem::ALL {
+        for (order, n) in [(Order::Fourth, 300), (Order::Second, 400)] {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let (values, stats) = fd.tracked_scan(&sigmas, 8, &follower::budget::Silent).unwrap();
+            assert!(
+                stats.tracked > 0,
+                "{} {order:?}: nothing tracked ({stats:?})",
+                problem.label()
+            );
+            for (s, list) in sigmas.iter().zip(&values) {
+                let fresh = fd.spectrum(*s, 8).unwrap().eigenvalues;
+                assert_eq!(list.len(), fresh.len());
+                let scale = fresh.iter().map(|z| z.norm()).fold(1.0, f64::max);
+                for (a, b) in list.iter().zip(&fresh) {
+                    // The band and sparse LUs' rounding enter the Rayleigh quotients
+                    // to second order: ~1e-12 relative here.
+                    assert!(
+                        (a - b).norm() <= 1e-9 * scale,
+                        "{} {order:?} N {n} sigma {s}: tracked {list:?} fresh {fresh:?}",
+                        problem.label()
+                    );
+                }
+            }
+        }
+    }
+}

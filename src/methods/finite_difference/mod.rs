@@ -123,9 +123,12 @@
 //! are kept as above.
 
 mod band_lu;
+mod tracking;
+
+pub use tracking::{ScanStats, RECERTIFY_EVERY, TRACK_EXTRA};
 
 use super::{validate_count, Convergence, Method, Tracked};
-use crate::budget::TimeLimit;
+use crate::budget::{Progress, TimeLimit};
 use crate::problem::{validate_sigma, Base, Error, Problem, Result};
 use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum, RIGID_TOLERANCE};
 use band_lu::{BandLu, Scalar};
@@ -133,9 +136,7 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
 use faer::matrix_free::LinOp;
-#[cfg(test)]
 use faer::sparse::linalg::solvers::Lu;
-#[cfg(test)]
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, MatMut, MatRef, Par};
 use num_complex::Complex64 as C64;
@@ -184,6 +185,10 @@ pub fn spectrum_seconds(n: usize, count: usize) -> f64 {
     let (per_nm2, per_m3) = SHIFT_INVERT_SECONDS;
     per_nm2 * n as f64 * m * m + per_m3 * m * m * m
 }
+
+/// Time of a tracked scan point relative to a certified spectrum's (measured, see
+/// the `tracking` module; re-certification and fallbacks included).
+const TRACKING_FRACTION: f64 = 0.3;
 
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
@@ -550,7 +555,6 @@ impl FiniteDifference {
         }
     }
 
-    #[cfg(test)]
     fn sparse<T: Copy + faer::traits::ComplexField>(
         &self,
         entries: &[(usize, usize, T)],
@@ -560,8 +564,7 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} sparse assembly: {e:?}", self.name())))
     }
 
-    /// Complex sparse LU of `A(sigma) - shift I` (kept to check and time [`BandLu`]).
-    #[cfg(test)]
+    /// Complex sparse LU of `A(sigma) - shift I`.
     fn sparse_complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
         let entries: Vec<(usize, usize, C64)> = self
             .operator_entries()
@@ -599,24 +602,56 @@ impl FiniteDifference {
         self.band_lu(sigma, shift, |x| x)
     }
 
-    /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
-    /// Rayleigh quotient if convergence is slow): `v <- (A - gI)^{-1} v`,
-    /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
-    /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
+    /// Two-sided inverse iteration with `A - g I` from seeded vectors, with faer's
+    /// sparse LU ([`Self::iterate`]): every polish and [`Method::eigenvalue_near`].
+    ///
+    /// Why not the band LU here: its eigenvalues agree (the Rayleigh quotient is
+    /// second order in the vectors' errors), but `eta'` is first order, and the band
+    /// LU's vectors carry more of the `~ eps ||A||` rounding: at the Hopf point against
+    /// shooting's `eta'`, fd4 N = 1400 is off by 4.6e-7 relative with it, 9e-9 with
+    /// the sparse LU (fd2 N = 6400: 6.5e-5 against 2e-5), and the exceptional points'
+    /// measured noise grows alike. One step of refinement of `v` by the accurate
+    /// residual (nested differences) took fd4 only to 2.5e-7: `u`, for which no
+    /// accurate `A^T u` exists, dominates.
     fn inverse_iteration(&self, sigma: f64, guess: C64) -> Result<Tracked> {
         let n = self.dim();
+        let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
+        let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
+        self.iterate(sigma, guess, Solver::Sparse, v, u, MAX_INVERSE_ITERATIONS)
+            .map(|found| found.tracked)
+    }
+
+    /// The LU of `A(sigma) - shift I` by `solver`.
+    fn factor(&self, sigma: f64, shift: C64, solver: Solver) -> Result<Factored> {
+        Ok(match solver {
+            Solver::Band => Factored::Band(self.complex_lu(sigma, shift)?),
+            Solver::Sparse => Factored::Sparse(self.sparse_complex_lu(sigma, shift)?),
+        })
+    }
+
+    /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
+    /// Rayleigh quotient if convergence is slow) from `v` and `u`: `v <- (A - gI)^{-1} v`,
+    /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
+    /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
+    fn iterate(
+        &self,
+        sigma: f64,
+        guess: C64,
+        solver: Solver,
+        mut v: Vec<C64>,
+        mut u: Vec<C64>,
+        max_iterations: usize,
+    ) -> Result<Found> {
         let mut shift = guess;
-        let mut lu = self.complex_lu(sigma, shift)?;
+        let mut lu = self.factor(sigma, shift, solver)?;
         let norm_a = self.norm_inf(sigma);
-        let mut v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
-        let mut u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
         let mut eta = guess;
         let mut previous_step = f64::INFINITY;
         let mut refactors = 0;
         let mut step = f64::INFINITY;
-        for iteration in 1..=MAX_INVERSE_ITERATIONS {
-            solve(&lu, &mut v, false)?;
-            solve(&lu, &mut u, true)?;
+        for iteration in 1..=max_iterations {
+            lu.solve(&mut v, false)?;
+            lu.solve(&mut u, true)?;
             let (a0v, a1v) = self.operator_apply(&v);
             let uv = dot(&u, &v);
             let ua1v = dot(&u, &a1v);
@@ -646,14 +681,19 @@ impl FiniteDifference {
                 && step <= 1e-6 * scale
                 && residual <= 1e3 * f64::EPSILON * norm_a;
             if iteration >= 2 && (converged || stagnated) {
-                return Ok(Tracked {
-                    eta,
-                    deta_dsigma: ua1v / uv,
+                return Ok(Found {
+                    tracked: Tracked {
+                        eta,
+                        deta_dsigma: ua1v / uv,
+                    },
+                    v,
+                    u,
+                    iterations: iteration,
                 });
             }
             if iteration % REFACTOR_EVERY == 0 && refactors < 2 {
                 shift = eta;
-                lu = self.complex_lu(sigma, shift)?;
+                lu = self.factor(sigma, shift, solver)?;
                 refactors += 1;
             }
             previous_step = step;
@@ -664,7 +704,7 @@ impl FiniteDifference {
                 self.name(),
                 self.n
             ),
-            iterations: MAX_INVERSE_ITERATIONS,
+            iterations: max_iterations,
             residual: step / eta.norm().max(1.0),
             start: format!("guess {guess}, last shift {shift}"),
         })
@@ -944,7 +984,6 @@ fn forward_difference(m: usize, j0: i64) -> Condition {
 
 /// Adds `value` on the diagonal positions missing from `entries` (so a shift
 /// reaches every row even where `A` has a structural zero on the diagonal).
-#[cfg(test)]
 fn with_diagonal<T: Copy>(mut entries: Vec<(usize, usize, T)>, n: usize, value: T) -> Vec<(usize, usize, T)> {
     let mut has = vec![false; n];
     for &(r, c, _) in &entries {
@@ -990,21 +1029,55 @@ impl LinOp<f64> for ShiftInvert {
     }
 }
 
-/// `x <- M^{-1} x` (or `M^{-T} x`), then `x <- x/||x||`.
-fn solve(lu: &BandLu<C64>, x: &mut [C64], transpose: bool) -> Result<()> {
-    if transpose {
-        lu.solve_transpose(x);
-    } else {
-        lu.solve(x);
+/// Which LU the inverse iteration solves with ([`FiniteDifference::inverse_iteration`]
+/// says why both).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Solver {
+    /// [`BandLu`]: the scan's tracking (eigenvalues only).
+    Band,
+    /// faer's sparse LU: the polish and `eigenvalue_near` (`eta'` too).
+    Sparse,
+}
+
+/// A factorisation of `A - shift I`.
+enum Factored {
+    Band(BandLu<C64>),
+    Sparse(Lu<usize, C64>),
+}
+
+impl Factored {
+    /// `x <- M^{-1} x` (or `M^{-T} x`), then `x <- x/||x||`.
+    fn solve(&self, x: &mut [C64], transpose: bool) -> Result<()> {
+        match self {
+            Factored::Band(lu) if transpose => lu.solve_transpose(x),
+            Factored::Band(lu) => lu.solve(x),
+            Factored::Sparse(lu) => {
+                let mut m = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
+                if transpose {
+                    lu.solve_transpose_in_place(m.as_mut());
+                } else {
+                    lu.solve_in_place(m.as_mut());
+                }
+                x.iter_mut().enumerate().for_each(|(i, z)| *z = m[(i, 0)]);
+            }
+        }
+        let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
+        }
+        x.iter_mut().for_each(|z| *z /= norm);
+        Ok(())
     }
-    let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-    if !(norm.is_finite() && norm > 0.0) {
-        return Err(Error::LinearAlgebra(format!(
-            "band LU solve gave a vector of norm {norm}"
-        )));
-    }
-    x.iter_mut().for_each(|z| *z /= norm);
-    Ok(())
+}
+
+/// A converged inverse iteration: the eigenvalue, its right and (transposed) left
+/// vectors, and the steps it took.
+#[derive(Debug, Clone)]
+struct Found {
+    tracked: Tracked,
+    v: Vec<C64>,
+    u: Vec<C64>,
+    iterations: usize,
 }
 
 /// Bilinear `u^T v` (no conjugation).
@@ -1106,6 +1179,29 @@ impl Method for FiniteDifference {
         Ok(Box::new(
             FiniteDifference::for_problem(self.problem, self.order, n)?.with_time_limit(self.time_limit),
         ))
+    }
+    /// By tracking ([`FiniteDifference::tracked_scan`], its guards in the `tracking`
+    /// module doc) where shift-invert is the path (`N > 150`); a dense spectrum per
+    /// point below, where one costs milliseconds.
+    fn scan(&self, sigmas: &[f64], count: usize, progress: &dyn Progress) -> Result<Vec<Vec<C64>>> {
+        if self.n <= DENSE_MAX_N || count + TRACK_EXTRA > self.n / 4 {
+            return sigmas
+                .iter()
+                .map(|&sigma| {
+                    let values = self.spectrum(sigma, count)?.eigenvalues;
+                    progress.advance(1);
+                    Ok(values)
+                })
+                .collect();
+        }
+        self.tracked_scan(sigmas, count, progress).map(|(values, _)| values)
+    }
+    /// A tracked point costs about [`TRACKING_FRACTION`] of a certified spectrum.
+    fn scan_estimate(&self, points: usize, each: f64) -> f64 {
+        if self.n <= DENSE_MAX_N {
+            return points as f64 * each;
+        }
+        points as f64 * each * TRACKING_FRACTION
     }
 }
 

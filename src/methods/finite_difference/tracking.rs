@@ -1,0 +1,213 @@
+//! The critical-point scan by tracking: the leading eigenvalues followed from one grid
+//! point to the next by banded shift-invert steps, instead of a fresh certified
+//! spectrum per point ([`Method::scan`]).
+//!
+//! Each tracked eigenvalue (upper member of its pair) is predicted at the next point,
+//! `eta + h eta'` (`eta' = u^T A_1 v / u^T v`), and converged there by two-sided
+//! inverse iteration with a complex band LU of `A(sigma) - pred I` from its previous
+//! vectors (two or three steps). Nothing is seeded from another method: every value
+//! is fd's own, from fd's own certified spectrum at the first point.
+//!
+//! Completeness (each list must be the `count` leading values that
+//! [`Method::spectrum`] returns) is guarded: [`TRACK_EXTRA`] more values than `count`
+//! are followed, and a full certified spectrum is taken instead at a point where a
+//! step fails to converge, a value leaves its prediction's neighbourhood, two values
+//! meet or one changes between real and complex (an exceptional point), or the
+//! values beyond the `count`-th would no longer guard the window; and every
+//! [`RECERTIFY_EVERY`] points regardless, where the tracked list is compared with the
+//! certified one and, if they differ, the points since the last certified one are
+//! recomputed by full spectra. The counts are in [`ScanStats`].
+
+use super::{FiniteDifference, Solver};
+use crate::budget::Progress;
+use crate::methods::Method;
+use crate::problem::Result;
+use crate::spectrum::{close_under_conjugation, is_real, Spectrum};
+use num_complex::Complex64 as C64;
+
+/// Values followed beyond the `count` a scan asks for: the guard band of the window.
+pub const TRACK_EXTRA: usize = 4;
+/// Grid points between two certified spectra.
+pub const RECERTIFY_EVERY: usize = 20;
+/// Inverse-iteration steps a tracking step may take before it counts as failed.
+const TRACK_ITERATIONS: usize = 8;
+
+/// How a tracked scan went: points solved by tracking, by a full spectrum after a
+/// guard fired, by the periodic re-certification, and re-certifications that found
+/// the tracked list wrong (and recomputed the points since the previous one).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ScanStats {
+    pub tracked: usize,
+    pub fallbacks: usize,
+    pub recertified: usize,
+    pub misses: usize,
+    /// Inverse-iteration steps of the tracked points, all values together.
+    pub iterations: usize,
+}
+
+/// One followed eigenvalue with its right and transposed-left vectors.
+#[derive(Debug, Clone)]
+struct Track {
+    eta: C64,
+    slope: C64,
+    v: Vec<C64>,
+    u: Vec<C64>,
+}
+
+impl FiniteDifference {
+    /// [`Method::scan`] by tracking, with the statistics of its guards.
+    pub fn tracked_scan(
+        &self,
+        sigmas: &[f64],
+        count: usize,
+        progress: &dyn Progress,
+    ) -> Result<(Vec<Vec<C64>>, ScanStats)> {
+        let watch = count + TRACK_EXTRA;
+        let mut stats = ScanStats::default();
+        let mut out: Vec<Vec<C64>> = Vec::with_capacity(sigmas.len());
+        let mut tracks: Option<Vec<Track>> = None;
+        let mut certified_at = 0;
+        for (k, &sigma) in sigmas.iter().enumerate() {
+            let due = k > 0 && k - certified_at >= RECERTIFY_EVERY;
+            let stepped = match (&tracks, k) {
+                (Some(t), k) if k > 0 => self
+                    .step(t, sigmas[k - 1], sigma, watch, &mut stats.iterations)
+                    .ok()
+                    .flatten(),
+                _ => None,
+            };
+            let values = match stepped {
+                Some(next) if !due => {
+                    stats.tracked += 1;
+                    let values = self.listed(sigma, &next, count);
+                    tracks = Some(next);
+                    values
+                }
+                _ => {
+                    let full = self.spectrum(sigma, watch)?;
+                    let certified = truncated(&full, count);
+                    if let (true, Some(next)) = (due, &stepped) {
+                        stats.recertified += 1;
+                        if !same_values(&self.listed(sigma, next, count), &certified) {
+                            stats.misses += 1;
+                            for (j, s) in sigmas.iter().enumerate().take(k).skip(certified_at + 1) {
+                                out[j] = self.spectrum(*s, count)?.eigenvalues;
+                            }
+                        }
+                    } else if k > 0 {
+                        stats.fallbacks += 1;
+                    }
+                    tracks = Some(self.start_tracks(sigma, &full)?);
+                    certified_at = k;
+                    certified
+                }
+            };
+            out.push(values);
+            progress.advance(1);
+        }
+        Ok((out, stats))
+    }
+
+    /// Tracks from a certified spectrum: each non-rigid upper value converged with
+    /// the band LU from seeded vectors (which also gives its vectors).
+    fn start_tracks(&self, sigma: f64, full: &Spectrum) -> Result<Vec<Track>> {
+        let rigid = full.rigid_mode();
+        let n = self.dim();
+        let mut tracks = Vec::new();
+        for (k, &z) in full.eigenvalues.iter().enumerate() {
+            if Some(k) == rigid || z.im < 0.0 {
+                continue;
+            }
+            let v = super::seed_vector(n, 0x9e37_79b9_7f4a_7c15);
+            let u = super::seed_vector(n, 0xd1b5_4a32_d192_ed03);
+            let found = self.iterate(sigma, z, Solver::Band, v, u, super::MAX_INVERSE_ITERATIONS)?;
+            tracks.push(Track {
+                eta: z,
+                slope: found.tracked.deta_dsigma,
+                v: found.v,
+                u: found.u,
+            });
+        }
+        Ok(tracks)
+    }
+
+    /// The tracks moved from `from` to `to`, or `None` where a guard fires (module doc).
+    fn step(
+        &self,
+        tracks: &[Track],
+        from: f64,
+        to: f64,
+        watch: usize,
+        iterations: &mut usize,
+    ) -> Result<Option<Vec<Track>>> {
+        let h = to - from;
+        let predicted: Vec<C64> = tracks.iter().map(|t| t.eta + t.slope * h).collect();
+        let mut next = Vec::with_capacity(tracks.len());
+        for (i, t) in tracks.iter().enumerate() {
+            let pred = predicted[i];
+            let found = self.iterate(to, pred, Solver::Band, t.v.clone(), t.u.clone(), TRACK_ITERATIONS)?;
+            *iterations += found.iterations;
+            let mut eta = found.tracked.eta;
+            let mut slope = found.tracked.deta_dsigma;
+            let (mut v, mut u) = (found.v, found.u);
+            if eta.im < 0.0 {
+                // The conjugate pair's other member: follow the upper one.
+                eta = eta.conj();
+                slope = slope.conj();
+                v.iter_mut().for_each(|z| *z = z.conj());
+                u.iter_mut().for_each(|z| *z = z.conj());
+            }
+            // The value must be its own prediction's: nearer it than half the way
+            // to any other track's prediction (or that one's conjugate).
+            let moved = (eta - pred).norm();
+            let nearest_other = predicted
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .flat_map(|(_, p)| [*p, p.conj()])
+                .map(|p| (p - pred).norm())
+                .fold(f64::INFINITY, f64::min);
+            let changed_kind = is_real(eta) != is_real(t.eta);
+            if moved >= 0.25 * nearest_other || changed_kind {
+                return Ok(None);
+            }
+            next.push(Track { eta, slope, v, u });
+        }
+        let scale = next.iter().map(|t| t.eta.norm()).fold(1.0, f64::max);
+        for i in 0..next.len() {
+            for j in 0..i {
+                if (next[i].eta - next[j].eta).norm() <= 1e-8 * scale {
+                    return Ok(None);
+                }
+            }
+        }
+        // The guard band: at least TRACK_EXTRA - 2 listed values below the count-th.
+        let listed: usize = next.iter().map(|t| if is_real(t.eta) { 1 } else { 2 }).sum::<usize>()
+            + usize::from(self.problem.has_rigid_mode());
+        if listed + 2 < watch {
+            return Ok(None);
+        }
+        Ok(Some(next))
+    }
+
+    /// The `count` leading values of the tracks at `sigma`, by the post-processing of
+    /// [`Method::spectrum`] (conjugates closed, the rigid value added, sorted).
+    fn listed(&self, sigma: f64, tracks: &[Track], count: usize) -> Vec<C64> {
+        let mut values: Vec<C64> = tracks.iter().map(|t| C64::new(t.eta.re, t.eta.im.abs())).collect();
+        values.extend(self.rigid_value(sigma));
+        let values = close_under_conjugation(&values);
+        Spectrum::new(self.problem, sigma, self.name(), Some(self.n), values, count).eigenvalues
+    }
+}
+
+/// The leading `count` of a spectrum's values.
+fn truncated(s: &Spectrum, count: usize) -> Vec<C64> {
+    s.eigenvalues.iter().copied().take(count).collect()
+}
+
+/// Two lists that agree value by value to `1e-9` relative (the scan's use: which
+/// eigenvalues are listed, not their last digits).
+fn same_values(a: &[C64], b: &[C64]) -> bool {
+    let scale = a.iter().chain(b).map(|z| z.norm()).fold(1.0, f64::max);
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).norm() <= 1e-9 * scale)
+}
