@@ -105,13 +105,10 @@ fn measure_where_critical_spends_its_time() {
             fd.name(),
             found.as_secs_f64()
         ));
-        let half = fd.with_resolution(n / 2).unwrap();
-        let timed_half = Timed::new(half.as_ref());
         let t = Instant::now();
-        // estimate_errors builds its own companion; time it whole, then its calls at N/2.
+        // estimate_errors builds its own companion at N/2: timed whole.
         estimate_errors(&fd, &mut points).unwrap();
         println!("  estimate_errors {:.3} s", t.elapsed().as_secs_f64());
-        drop(timed_half);
     }
 }
 

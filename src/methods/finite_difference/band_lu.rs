@@ -15,6 +15,9 @@
 //! sparse LU spends most of its time on the symbolic reach of each column (the
 //! simulation's band LU, `simulate::band_lu`, measured the same); the timings are in
 //! the [`super`] module doc.
+// The triangular sweeps read and write `x` at indices set by the band's reach: index
+// loops say that more plainly than iterator chains.
+#![allow(clippy::needless_range_loop)]
 
 use crate::problem::{Error, Result};
 use num_complex::Complex64 as C64;
@@ -317,15 +320,11 @@ mod tests {
         (SplitMix64::nth(seed, i) >> 11) as f64 / (1u64 << 52) as f64 - 1.0
     }
 
+    type Entry = (usize, usize, C64);
+
     /// A random band-plus-border matrix (entries in the band with probability ~1/2,
     /// so pivoting and fill occur) as entries and as a dense matrix.
-    fn random_matrix(
-        m: usize,
-        kl: usize,
-        ku: usize,
-        border: usize,
-        seed: u64,
-    ) -> (Vec<(usize, usize, C64)>, Vec<Vec<C64>>) {
+    fn random_matrix(m: usize, kl: usize, ku: usize, border: usize, seed: u64) -> (Vec<Entry>, Vec<Vec<C64>>) {
         let mut dense = vec![vec![C64::new(0.0, 0.0); m]; m];
         let mut entries = Vec::new();
         let mut t = 0u64;

@@ -94,7 +94,16 @@
 //! - `N <= 150`: dense eigenvalues of `A` (faer), then each reported eigenvalue is
 //!   polished by two-sided inverse iteration;
 //! - larger `N`: Krylov–Schur ([`partial_eigen`]) on `(A - s I)^{-1}` with a real
-//!   sparse LU, then the same polishing with a complex sparse LU of `A - eta I`.
+//!   band LU ([`band_lu`]), then the same polishing with a complex sparse LU of
+//!   `A - eta I` (faer's general one: see [`POLISH_SOLVER`] and
+//!   [`FiniteDifference::inverse_iteration`] for why not the band LU there).
+//! - [`Method::scan`] follows the leading values from point to point (the
+//!   `tracking` module: banded shift-invert steps, guarded, re-certified).
+//!
+//! Band against sparse LU (complex, `A - sI`, release build, median of 21, load ~6
+//! on 2 cores): fd4 N = 1400 factor 0.12 ms against 1.0 ms, solve 0.030 against
+//! 0.024 ms; fd2 N = 6400 0.53 ms against 7.8 ms; pinned fd4 N = 1400 (border of
+//! 5 dense columns) 0.16 against 1.7 ms; pinned fd2 N = 3200 0.26 against 2.7 ms.
 //!
 //! The leading (largest real part) set is certified by an energy estimate, see
 //! [`leading_set_is_certified`].
@@ -189,6 +198,14 @@ pub fn spectrum_seconds(n: usize, count: usize) -> f64 {
 /// Time of a tracked scan point relative to a certified spectrum's (measured, see
 /// the `tracking` module; re-certification and fallbacks included).
 const TRACKING_FRACTION: f64 = 0.3;
+
+/// The LU of a spectrum's polish. The band LU would make `critical --method fd4` ~1.7x
+/// faster (3.9 s against 6.8 s under load ~8-10), but near an exceptional point, where
+/// the pair is nearly defective and the Rayleigh quotient is no longer second order
+/// in the vectors, its noisier vectors raised the measured noise of the exceptional
+/// point at sigma = 20.05 from 1e-5 to 2.4e-4 (its error against shooting from 9e-6
+/// to 2e-5): a lost digit, so the polish keeps the sparse LU.
+const POLISH_SOLVER: Solver = Solver::Sparse;
 
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
@@ -621,6 +638,16 @@ impl FiniteDifference {
             .map(|found| found.tracked)
     }
 
+    /// A spectrum's polish of one value: [`Self::inverse_iteration`] with the
+    /// [`POLISH_SOLVER`] LU (the eigenvalue only is kept, second order in the vectors).
+    fn polish_one(&self, sigma: f64, guess: C64) -> Result<Tracked> {
+        let n = self.dim();
+        let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
+        let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
+        self.iterate(sigma, guess, POLISH_SOLVER, v, u, MAX_INVERSE_ITERATIONS)
+            .map(|found| found.tracked)
+    }
+
     /// The LU of `A(sigma) - shift I` by `solver`.
     fn factor(&self, sigma: f64, shift: C64, solver: Solver) -> Result<Factored> {
         Ok(match solver {
@@ -837,7 +864,7 @@ impl FiniteDifference {
         };
         let mut refined: Vec<C64> = upper
             .iter()
-            .map(|&z| match self.inverse_iteration(sigma, z) {
+            .map(|&z| match self.polish_one(sigma, z) {
                 Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
                 _ => z,
             })
