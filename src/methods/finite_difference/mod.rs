@@ -94,9 +94,10 @@
 //! - `N <= 150`: dense eigenvalues of `A` (faer), then each reported eigenvalue is
 //!   polished by two-sided inverse iteration;
 //! - larger `N`: Krylov–Schur ([`partial_eigen`]) on `(A - s I)^{-1}` with a real
-//!   band LU ([`band_lu`]), then the same polishing with a complex sparse LU of
-//!   `A - eta I` (faer's general one: see [`POLISH_SOLVER`] and
-//!   [`FiniteDifference::inverse_iteration`] for why not the band LU there).
+//!   sparse LU, then the same polishing with a complex sparse LU of `A - eta I`
+//!   (faer's general one: see [`POLISH_SOLVER`] and
+//!   [`FiniteDifference::inverse_iteration`] for why not the band LU there), so
+//!   `spectrum` and `eigenvalue_near` are bit for bit what they were before the band LU.
 //! - [`Method::scan`] follows the leading values from point to point (the
 //!   `tracking` module: banded shift-invert steps, guarded, re-certified).
 //!
@@ -614,9 +615,19 @@ impl FiniteDifference {
         self.band_lu(sigma, shift, |x| C64::new(x, 0.0))
     }
 
-    /// Real band LU of `A(sigma) - shift I`.
-    fn real_lu(&self, sigma: f64, shift: f64) -> Result<BandLu<f64>> {
-        self.band_lu(sigma, shift, |x| x)
+    /// Real sparse LU of `A(sigma) - shift I`: one per spectrum, so the band LU would
+    /// save ~1 ms of a spectrum's ~15 (fd4 N = 1400) but change its last bits, which
+    /// the committed atlas pins.
+    fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
+        let entries: Vec<(usize, usize, f64)> = self
+            .structure
+            .entries
+            .iter()
+            .map(|&(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
+            .collect();
+        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
+            .sp_lu()
+            .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
     }
 
     /// Two-sided inverse iteration with `A - g I` from seeded vectors, with faer's
@@ -780,13 +791,13 @@ impl FiniteDifference {
         };
         let v0 = faer::Col::<f64>::from_fn(n, |i| seed_real(i, 0x2545_f491_4f6c_dd1d));
         // |mu| scale for the (absolute) Ritz residual tolerance.
-        let mut x: Vec<f64> = (0..n).map(|i| v0[i]).collect();
+        let mut x = Mat::<f64>::from_fn(n, 1, |i, _| v0[i]);
         for _ in 0..3 {
-            let nrm = x.iter().map(|t| t * t).sum::<f64>().sqrt();
-            x.iter_mut().for_each(|t| *t /= nrm);
-            op.lu.solve(&mut x);
+            let nrm = x.norm_l2();
+            x = Mat::from_fn(n, 1, |i, _| x[(i, 0)] / nrm);
+            op.lu.solve_in_place(x.as_mut());
         }
-        let mu_scale = x.iter().map(|t| t * t).sum::<f64>().sqrt();
+        let mu_scale = x.norm_l2();
         let cap = n / 2;
         let mut m = (count + 2).min(cap);
         loop {
@@ -1025,7 +1036,7 @@ fn with_diagonal<T: Copy>(mut entries: Vec<(usize, usize, T)>, n: usize, value: 
 /// `(A - sI)^{-1}` as an operator for the Krylov–Schur eigensolver.
 #[derive(Debug)]
 struct ShiftInvert {
-    lu: BandLu<f64>,
+    lu: Lu<usize, f64>,
     n: usize,
 }
 
@@ -1040,16 +1051,8 @@ impl LinOp<f64> for ShiftInvert {
         self.n
     }
     fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
-        let mut x = vec![0.0; self.n];
-        for j in 0..rhs.ncols() {
-            for (i, t) in x.iter_mut().enumerate() {
-                *t = rhs[(i, j)];
-            }
-            self.lu.solve(&mut x);
-            for (i, t) in x.iter().enumerate() {
-                out[(i, j)] = *t;
-            }
-        }
+        out.copy_from(rhs);
+        self.lu.solve_in_place(out);
     }
     fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
         self.apply(out, rhs, par, stack);

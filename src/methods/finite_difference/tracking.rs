@@ -97,7 +97,9 @@ impl FiniteDifference {
                     } else if k > 0 {
                         stats.fallbacks += 1;
                     }
-                    tracks = Some(self.start_tracks(sigma, &full)?);
+                    // Where a start fails (an exactly singular shift), the next point
+                    // takes a full spectrum too.
+                    tracks = self.start_tracks(sigma, &full).ok();
                     certified_at = k;
                     certified
                 }
@@ -120,7 +122,10 @@ impl FiniteDifference {
             }
             let v = super::seed_vector(n, 0x9e37_79b9_7f4a_7c15);
             let u = super::seed_vector(n, 0xd1b5_4a32_d192_ed03);
-            let found = self.iterate(sigma, z, Solver::Band, v, u, super::MAX_INVERSE_ITERATIONS)?;
+            // The polished value itself can make `A - zI` singular to the last bit
+            // (an exactly zero pivot, seen on pinned fd2 at N = 400): shift off it.
+            let guess = z * (1.0 + 1e-12) + 1e-12;
+            let found = self.iterate(sigma, guess, Solver::Band, v, u, super::MAX_INVERSE_ITERATIONS)?;
             tracks.push(Track {
                 eta: z,
                 slope: found.tracked.deta_dsigma,
