@@ -94,7 +94,17 @@
 //! - `N <= 150`: dense eigenvalues of `A` (faer), then each reported eigenvalue is
 //!   polished by two-sided inverse iteration;
 //! - larger `N`: Krylov–Schur ([`partial_eigen`]) on `(A - s I)^{-1}` with a real
-//!   sparse LU, then the same polishing with a complex sparse LU of `A - eta I`.
+//!   sparse LU, then the same polishing with a complex sparse LU of `A - eta I`
+//!   (faer's general one: see [`POLISH_SOLVER`] and
+//!   [`FiniteDifference::inverse_iteration`] for why not the band LU there), so
+//!   `spectrum` and `eigenvalue_near` are bit for bit what they were before the band LU.
+//! - [`Method::scan`] follows the leading values from point to point (the
+//!   `tracking` module: banded shift-invert steps, guarded, re-certified).
+//!
+//! Band against sparse LU (complex, `A - sI`, release build, median of 21, load ~6
+//! on 2 cores): fd4 N = 1400 factor 0.12 ms against 1.0 ms, solve 0.030 against
+//! 0.024 ms; fd2 N = 6400 0.53 ms against 7.8 ms; pinned fd4 N = 1400 (border of
+//! 5 dense columns) 0.16 against 1.7 ms; pinned fd2 N = 3200 0.26 against 2.7 ms.
 //!
 //! The leading (largest real part) set is certified by an energy estimate, see
 //! [`leading_set_is_certified`].
@@ -122,10 +132,16 @@
 //! eta = 950.9 at N = 50. No problem loses an order at the boundary, so the closures
 //! are kept as above.
 
+mod band_lu;
+mod tracking;
+
+pub use tracking::{ScanStats, RECERTIFY_EVERY, TRACK_EXTRA};
+
 use super::{validate_count, Convergence, Method, Tracked};
-use crate::budget::TimeLimit;
+use crate::budget::{Progress, TimeLimit};
 use crate::problem::{validate_sigma, Base, Error, Problem, Result};
 use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum, RIGID_TOLERANCE};
+use band_lu::{BandLu, Scalar};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
@@ -180,6 +196,18 @@ pub fn spectrum_seconds(n: usize, count: usize) -> f64 {
     per_nm2 * n as f64 * m * m + per_m3 * m * m * m
 }
 
+/// Time of a tracked scan point relative to a certified spectrum's (measured, see
+/// the `tracking` module; re-certification and fallbacks included).
+const TRACKING_FRACTION: f64 = 0.3;
+
+/// The LU of a spectrum's polish. The band LU would make `critical --method fd4` ~1.7x
+/// faster (3.9 s against 6.8 s under load ~8-10), but near an exceptional point, where
+/// the pair is nearly defective and the Rayleigh quotient is no longer second order
+/// in the vectors, its noisier vectors raised the measured noise of the exceptional
+/// point at sigma = 20.05 from 1e-5 to 2.4e-4 (its error against shooting from 9e-6
+/// to 2e-5): a lost digit, so the polish keeps the sparse LU.
+const POLISH_SOLVER: Solver = Solver::Sparse;
+
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
 /// Inverse iteration re-factors at the current Rayleigh quotient every this many
@@ -221,6 +249,43 @@ pub struct FiniteDifference {
     right_curvature: Vec<GhostRow>,
     /// Refuses a spectrum estimated past it ([`spectrum_seconds`]).
     time_limit: TimeLimit,
+    /// The eigensolvers' matrix and its band shape, built once.
+    structure: Structure,
+}
+
+/// The entries `(row, col, B_0, B_1)` of the matrix the eigensolvers see
+/// ([`FiniteDifference::operator_entries`]) and the shape [`BandLu`] factors them in.
+#[derive(Debug, Clone, Default)]
+struct Structure {
+    entries: Vec<(usize, usize, f64, f64)>,
+    kl: usize,
+    ku: usize,
+    /// Trailing dense columns: on a pinned base those of the rank-one deflation term.
+    border: usize,
+}
+
+impl Structure {
+    fn of(entries: Vec<(usize, usize, f64, f64)>, dim: usize, pinned: bool) -> Structure {
+        // The deflation term -s_i A_Nj fills whole columns j; every other entry is banded.
+        let split = if pinned {
+            let mut per_column = vec![0usize; dim];
+            entries.iter().for_each(|e| per_column[e.1] += 1);
+            (0..dim).find(|&c| per_column[c] == dim).unwrap_or(dim)
+        } else {
+            dim
+        };
+        let (mut kl, mut ku) = (0, 0);
+        for &(r, c, _, _) in entries.iter().filter(|e| e.1 < split) {
+            kl = kl.max(r.saturating_sub(c));
+            ku = ku.max(c.saturating_sub(r));
+        }
+        Structure {
+            entries,
+            kl,
+            ku,
+            border: dim - split,
+        }
+    }
 }
 
 impl FiniteDifference {
@@ -288,7 +353,16 @@ impl FiniteDifference {
             right,
             right_curvature,
             time_limit: TimeLimit::DEFAULT,
-        })
+            structure: Structure::default(),
+        }
+        .with_structure())
+    }
+
+    /// Builds the eigensolvers' matrix once (it is sigma-independent: `B_0`, `B_1`).
+    fn with_structure(mut self) -> Self {
+        let entries = self.operator_entries();
+        self.structure = Structure::of(entries, self.dim(), self.problem.has_rigid_mode());
+        self
     }
 
     /// The coefficient `a(s_j)` of the sigma term in row `j` ([`Problem::tension`]; 1
@@ -363,7 +437,7 @@ impl FiniteDifference {
     /// `||A(sigma)||_inf`, the scale of the LU's backward error.
     fn norm_inf(&self, sigma: f64) -> f64 {
         let mut rows = vec![0.0f64; self.dim()];
-        for (r, _, a0, a1) in self.operator_entries() {
+        for &(r, _, a0, a1) in &self.structure.entries {
             rows[r] += (a0 + sigma * a1).abs();
         }
         rows.into_iter().fold(0.0, f64::max)
@@ -509,7 +583,7 @@ impl FiniteDifference {
     }
 
     /// Complex sparse LU of `A(sigma) - shift I`.
-    fn complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
+    fn sparse_complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
         let entries: Vec<(usize, usize, C64)> = self
             .operator_entries()
             .into_iter()
@@ -523,36 +597,99 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
     }
 
-    /// Real sparse LU of `A(sigma) - shift I`.
+    /// Band LU of `A(sigma) - shift I` (the pinned base's rank-one columns as its border).
+    fn band_lu<T: Scalar>(&self, sigma: f64, shift: T, real: impl Fn(f64) -> T) -> Result<BandLu<T>> {
+        let s = &self.structure;
+        let n = self.dim();
+        let entries = s
+            .entries
+            .iter()
+            .map(|&(r, c, a0, a1)| (r, c, real(a0 + sigma * a1)))
+            .chain((0..n).map(|i| (i, i, T::ZERO - shift)));
+        BandLu::factor(n, s.kl, s.ku, s.border, entries)
+            .map_err(|e| Error::LinearAlgebra(format!("{} LU of A - sI at sigma = {sigma}: {e}", self.name())))
+    }
+
+    /// Complex band LU of `A(sigma) - shift I`.
+    fn complex_lu(&self, sigma: f64, shift: C64) -> Result<BandLu<C64>> {
+        self.band_lu(sigma, shift, |x| C64::new(x, 0.0))
+    }
+
+    /// Real sparse LU of `A(sigma) - shift I`: one per spectrum, so the band LU would
+    /// save ~1 ms of a spectrum's ~15 (fd4 N = 1400) but change its last bits, which
+    /// the committed atlas pins.
     fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
         let entries: Vec<(usize, usize, f64)> = self
-            .operator_entries()
-            .into_iter()
-            .map(|(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
+            .structure
+            .entries
+            .iter()
+            .map(|&(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
             .collect();
         self.sparse(&with_diagonal(entries, self.dim(), -shift))?
             .sp_lu()
             .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
     }
 
-    /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
-    /// Rayleigh quotient if convergence is slow): `v <- (A - gI)^{-1} v`,
-    /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
-    /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
+    /// Two-sided inverse iteration with `A - g I` from seeded vectors, with faer's
+    /// sparse LU ([`Self::iterate`]): every polish and [`Method::eigenvalue_near`].
+    ///
+    /// Why not the band LU here: its eigenvalues agree (the Rayleigh quotient is
+    /// second order in the vectors' errors), but `eta'` is first order, and the band
+    /// LU's vectors carry more of the `~ eps ||A||` rounding: at the Hopf point against
+    /// shooting's `eta'`, fd4 N = 1400 is off by 4.6e-7 relative with it, 9e-9 with
+    /// the sparse LU (fd2 N = 6400: 6.5e-5 against 2e-5), and the exceptional points'
+    /// measured noise grows alike. One step of refinement of `v` by the accurate
+    /// residual (nested differences) took fd4 only to 2.5e-7: `u`, for which no
+    /// accurate `A^T u` exists, dominates.
     fn inverse_iteration(&self, sigma: f64, guess: C64) -> Result<Tracked> {
         let n = self.dim();
+        let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
+        let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
+        self.iterate(sigma, guess, Solver::Sparse, v, u, MAX_INVERSE_ITERATIONS)
+            .map(|found| found.tracked)
+    }
+
+    /// A spectrum's polish of one value: [`Self::inverse_iteration`] with the
+    /// [`POLISH_SOLVER`] LU (the eigenvalue only is kept, second order in the vectors).
+    fn polish_one(&self, sigma: f64, guess: C64) -> Result<Tracked> {
+        let n = self.dim();
+        let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
+        let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
+        self.iterate(sigma, guess, POLISH_SOLVER, v, u, MAX_INVERSE_ITERATIONS)
+            .map(|found| found.tracked)
+    }
+
+    /// The LU of `A(sigma) - shift I` by `solver`.
+    fn factor(&self, sigma: f64, shift: C64, solver: Solver) -> Result<Factored> {
+        Ok(match solver {
+            Solver::Band => Factored::Band(self.complex_lu(sigma, shift)?),
+            Solver::Sparse => Factored::Sparse(self.sparse_complex_lu(sigma, shift)?),
+        })
+    }
+
+    /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
+    /// Rayleigh quotient if convergence is slow) from `v` and `u`: `v <- (A - gI)^{-1} v`,
+    /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
+    /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
+    fn iterate(
+        &self,
+        sigma: f64,
+        guess: C64,
+        solver: Solver,
+        mut v: Vec<C64>,
+        mut u: Vec<C64>,
+        max_iterations: usize,
+    ) -> Result<Found> {
         let mut shift = guess;
-        let mut lu = self.complex_lu(sigma, shift)?;
+        let mut lu = self.factor(sigma, shift, solver)?;
         let norm_a = self.norm_inf(sigma);
-        let mut v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
-        let mut u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
         let mut eta = guess;
         let mut previous_step = f64::INFINITY;
         let mut refactors = 0;
         let mut step = f64::INFINITY;
-        for iteration in 1..=MAX_INVERSE_ITERATIONS {
-            solve(&lu, &mut v, false)?;
-            solve(&lu, &mut u, true)?;
+        for iteration in 1..=max_iterations {
+            lu.solve(&mut v, false)?;
+            lu.solve(&mut u, true)?;
             let (a0v, a1v) = self.operator_apply(&v);
             let uv = dot(&u, &v);
             let ua1v = dot(&u, &a1v);
@@ -582,14 +719,19 @@ impl FiniteDifference {
                 && step <= 1e-6 * scale
                 && residual <= 1e3 * f64::EPSILON * norm_a;
             if iteration >= 2 && (converged || stagnated) {
-                return Ok(Tracked {
-                    eta,
-                    deta_dsigma: ua1v / uv,
+                return Ok(Found {
+                    tracked: Tracked {
+                        eta,
+                        deta_dsigma: ua1v / uv,
+                    },
+                    v,
+                    u,
+                    iterations: iteration,
                 });
             }
             if iteration % REFACTOR_EVERY == 0 && refactors < 2 {
                 shift = eta;
-                lu = self.complex_lu(sigma, shift)?;
+                lu = self.factor(sigma, shift, solver)?;
                 refactors += 1;
             }
             previous_step = step;
@@ -600,7 +742,7 @@ impl FiniteDifference {
                 self.name(),
                 self.n
             ),
-            iterations: MAX_INVERSE_ITERATIONS,
+            iterations: max_iterations,
             residual: step / eta.norm().max(1.0),
             start: format!("guess {guess}, last shift {shift}"),
         })
@@ -609,7 +751,7 @@ impl FiniteDifference {
     /// All eigenvalues by a dense eigensolver (small N only).
     fn dense_eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
         let mut a = Mat::<f64>::zeros(self.dim(), self.dim());
-        for (r, c, a0, a1) in self.operator_entries() {
+        for &(r, c, a0, a1) in &self.structure.entries {
             a[(r, c)] = a0 + sigma * a1;
         }
         let mut values = a
@@ -733,7 +875,7 @@ impl FiniteDifference {
         };
         let mut refined: Vec<C64> = upper
             .iter()
-            .map(|&z| match self.inverse_iteration(sigma, z) {
+            .map(|&z| match self.polish_one(sigma, z) {
                 Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
                 _ => z,
             })
@@ -917,25 +1059,55 @@ impl LinOp<f64> for ShiftInvert {
     }
 }
 
-/// `x <- M^{-1} x` (or `M^{-T} x`), then `x <- x/||x||`.
-fn solve(lu: &Lu<usize, C64>, x: &mut [C64], transpose: bool) -> Result<()> {
-    let n = x.len();
-    let mut m = Mat::<C64>::from_fn(n, 1, |i, _| x[i]);
-    if transpose {
-        lu.solve_transpose_in_place(m.as_mut());
-    } else {
-        lu.solve_in_place(m.as_mut());
+/// Which LU the inverse iteration solves with ([`FiniteDifference::inverse_iteration`]
+/// says why both).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Solver {
+    /// [`BandLu`]: the scan's tracking (eigenvalues only).
+    Band,
+    /// faer's sparse LU: the polish and `eigenvalue_near` (`eta'` too).
+    Sparse,
+}
+
+/// A factorisation of `A - shift I`.
+enum Factored {
+    Band(BandLu<C64>),
+    Sparse(Lu<usize, C64>),
+}
+
+impl Factored {
+    /// `x <- M^{-1} x` (or `M^{-T} x`), then `x <- x/||x||`.
+    fn solve(&self, x: &mut [C64], transpose: bool) -> Result<()> {
+        match self {
+            Factored::Band(lu) if transpose => lu.solve_transpose(x),
+            Factored::Band(lu) => lu.solve(x),
+            Factored::Sparse(lu) => {
+                let mut m = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
+                if transpose {
+                    lu.solve_transpose_in_place(m.as_mut());
+                } else {
+                    lu.solve_in_place(m.as_mut());
+                }
+                x.iter_mut().enumerate().for_each(|(i, z)| *z = m[(i, 0)]);
+            }
+        }
+        let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
+        }
+        x.iter_mut().for_each(|z| *z /= norm);
+        Ok(())
     }
-    let norm = (0..n).map(|i| m[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
-    if !(norm.is_finite() && norm > 0.0) {
-        return Err(Error::LinearAlgebra(format!(
-            "sparse LU solve gave a vector of norm {norm}"
-        )));
-    }
-    for (i, xi) in x.iter_mut().enumerate() {
-        *xi = m[(i, 0)] / norm;
-    }
-    Ok(())
+}
+
+/// A converged inverse iteration: the eigenvalue, its right and (transposed) left
+/// vectors, and the steps it took.
+#[derive(Debug, Clone)]
+struct Found {
+    tracked: Tracked,
+    v: Vec<C64>,
+    u: Vec<C64>,
+    iterations: usize,
 }
 
 /// Bilinear `u^T v` (no conjugation).
@@ -1037,6 +1209,29 @@ impl Method for FiniteDifference {
         Ok(Box::new(
             FiniteDifference::for_problem(self.problem, self.order, n)?.with_time_limit(self.time_limit),
         ))
+    }
+    /// By tracking ([`FiniteDifference::tracked_scan`], its guards in the `tracking`
+    /// module doc) where shift-invert is the path (`N > 150`); a dense spectrum per
+    /// point below, where one costs milliseconds.
+    fn scan(&self, sigmas: &[f64], count: usize, progress: &dyn Progress) -> Result<Vec<Vec<C64>>> {
+        if self.n <= DENSE_MAX_N || count + TRACK_EXTRA > self.n / 4 {
+            return sigmas
+                .iter()
+                .map(|&sigma| {
+                    let values = self.spectrum(sigma, count)?.eigenvalues;
+                    progress.advance(1);
+                    Ok(values)
+                })
+                .collect();
+        }
+        self.tracked_scan(sigmas, count, progress).map(|(values, _)| values)
+    }
+    /// A tracked point costs about [`TRACKING_FRACTION`] of a certified spectrum.
+    fn scan_estimate(&self, points: usize, each: f64) -> f64 {
+        if self.n <= DENSE_MAX_N {
+            return points as f64 * each;
+        }
+        points as f64 * each * TRACKING_FRACTION
     }
 }
 
@@ -1258,6 +1453,124 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// The band LU (with the pinned base's dense border) is backward stable on every
+    /// operator, as faer's general sparse LU is: residual `||(A - sI) x - b||_inf <=
+    /// 10 N eps ||A - sI||_inf ||x||_inf`, for `x = (A - sI)^{-1} b` and `(A - sI)^{-T} b`.
+    #[test]
+    fn the_band_lu_is_backward_stable_on_every_operator() {
+        for (problem, order, n) in Problem::ALL
+            .into_iter()
+            .flat_map(|p| [(p, Order::Second, 40), (p, Order::Fourth, 60), (p, Order::Fourth, 400)])
+        {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let (sigma, shift) = (37.7, C64::new(3.0, 191.0));
+            let band = fd.complex_lu(sigma, shift).unwrap();
+            let sparse = fd.sparse_complex_lu(sigma, shift).unwrap();
+            let dim = fd.dim();
+            let b = seed_vector(dim, 11);
+            let residual = |x: &[C64], transpose: bool| {
+                let mut r: Vec<C64> = (0..dim).map(|i| -b[i] - shift * x[i]).collect();
+                for &(row, col, a0, a1) in &fd.structure.entries {
+                    let (i, j) = if transpose { (col, row) } else { (row, col) };
+                    r[i] += x[j] * (a0 + sigma * a1);
+                }
+                r.iter().map(|z| z.norm()).fold(0.0, f64::max)
+            };
+            let bound = |x: &[C64]| {
+                10.0 * dim as f64
+                    * f64::EPSILON
+                    * (fd.norm_inf(sigma) + shift.norm())
+                    * x.iter().map(|z| z.norm()).fold(0.0, f64::max)
+            };
+            for transpose in [false, true] {
+                let mut x = b.clone();
+                let mut m = Mat::<C64>::from_fn(dim, 1, |i, _| b[i]);
+                if transpose {
+                    band.solve_transpose(&mut x);
+                    sparse.solve_transpose_in_place(m.as_mut());
+                } else {
+                    band.solve(&mut x);
+                    sparse.solve_in_place(m.as_mut());
+                }
+                let y: Vec<C64> = (0..dim).map(|i| m[(i, 0)]).collect();
+                let (rb, rs) = (residual(&x, transpose), residual(&y, transpose));
+                assert!(
+                    rb <= bound(&x) && rs <= bound(&y),
+                    "{} {order:?} N {n} transpose {transpose}: residual band {rb:e} sparse {rs:e}, bound {:e}",
+                    problem.label(),
+                    bound(&x)
+                );
+            }
+        }
+    }
+
+    /// Development measurement (not a check): band against sparse LU, factor and solve.
+    /// `cargo test --release --lib finite_difference::tests::measure_band -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_band_against_sparse_lu() {
+        let median = |mut t: Vec<f64>| {
+            t.sort_by(f64::total_cmp);
+            t[t.len() / 2]
+        };
+        for (problem, order, n) in [
+            (Problem::PAPER, Order::Fourth, 1400),
+            (Problem::PAPER, Order::Second, 6400),
+            (
+                Problem::new(Base::Pinned, crate::problem::Load::Tip),
+                Order::Fourth,
+                1400,
+            ),
+            (
+                Problem::new(Base::Pinned, crate::problem::Load::Tip),
+                Order::Second,
+                3200,
+            ),
+        ] {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let (sigma, shift) = (37.7, C64::new(3.0, 191.0));
+            let time = |f: &mut dyn FnMut()| {
+                median(
+                    (0..21)
+                        .map(|_| {
+                            let t = std::time::Instant::now();
+                            f();
+                            t.elapsed().as_secs_f64()
+                        })
+                        .collect(),
+                )
+            };
+            let band_factor = time(&mut || {
+                fd.complex_lu(sigma, shift).unwrap();
+            });
+            let sparse_factor = time(&mut || {
+                fd.sparse_complex_lu(sigma, shift).unwrap();
+            });
+            let band = fd.complex_lu(sigma, shift).unwrap();
+            let sparse = fd.sparse_complex_lu(sigma, shift).unwrap();
+            let mut x = seed_vector(fd.dim(), 3);
+            let band_solve = time(&mut || band.solve(&mut x));
+            let mut m = Mat::<C64>::from_fn(fd.dim(), 1, |i, _| x[i]);
+            let sparse_solve = time(&mut || sparse.solve_in_place(m.as_mut()));
+            let near_band = time(&mut || {
+                fd.eigenvalue_near(sigma, C64::new(0.0, 191.0)).unwrap();
+            });
+            println!(
+                "{} {} N {n}: complex factor band {:.3e} s sparse {:.3e} s; solve band {:.3e} s sparse {:.3e} s; eigenvalue_near {:.3e} s; band kl {} ku {} border {}",
+                problem.label(),
+                fd.name(),
+                band_factor,
+                sparse_factor,
+                band_solve,
+                sparse_solve,
+                near_band,
+                fd.structure.kl,
+                fd.structure.ku,
+                fd.structure.border
+            );
         }
     }
 
