@@ -509,8 +509,10 @@ pub struct Chebyshev {
     problem: Problem,
     n: usize,
     fine: Pencil,
-    /// The companion resolution `N' = N - max(2, N/5)` for the agreement test.
-    coarse: Pencil,
+    /// The companion resolution `N' = N - max(2, N/5)` for the agreement test, built on
+    /// first use: a polish (`eigenvalue_near` only) never needs it, and the
+    /// work-precision study times the build with the polish.
+    coarse: std::sync::OnceLock<Pencil>,
 }
 
 impl Chebyshev {
@@ -537,8 +539,14 @@ impl Chebyshev {
             problem,
             n,
             fine: Pencil::new(problem, n),
-            coarse: Pencil::new(problem, Self::companion(n)),
+            coarse: std::sync::OnceLock::new(),
         })
+    }
+
+    /// The companion pencil at `N'`, built on first use.
+    fn coarse(&self) -> &Pencil {
+        self.coarse
+            .get_or_init(|| Pencil::new(self.problem, Self::companion(self.n)))
     }
 
     /// `N' = N - max(2, N/5)`.
@@ -591,7 +599,13 @@ impl Chebyshev {
         let floor = self.fine.shift(sigma).max(1.0);
         let mut coarse: Option<Vec<C64>> = None;
         if dense_companion {
-            coarse = Some(self.coarse.eigenvalues(sigma)?.into_iter().filter(admissible).collect());
+            coarse = Some(
+                self.coarse()
+                    .eigenvalues(sigma)?
+                    .into_iter()
+                    .filter(admissible)
+                    .collect(),
+            );
         }
         let mut trusted = Vec::with_capacity(limit.min(sorted.len()));
         for (i, z) in sorted.iter().enumerate() {
@@ -605,7 +619,13 @@ impl Chebyshev {
             let confirmed = mirror || (coarse.is_none() && self.companion_confirms(sigma, *z, scale, &admissible));
             if !confirmed {
                 if coarse.is_none() {
-                    coarse = Some(self.coarse.eigenvalues(sigma)?.into_iter().filter(admissible).collect());
+                    coarse = Some(
+                        self.coarse()
+                            .eigenvalues(sigma)?
+                            .into_iter()
+                            .filter(admissible)
+                            .collect(),
+                    );
                 }
                 if !agrees_with_companion(*z, scale, &fine, coarse.as_deref().unwrap_or_default()) {
                     break;
@@ -626,7 +646,7 @@ impl Chebyshev {
     /// [`CLUSTER_GAP`]), so one or two sweeps suffice.
     fn companion_confirms(&self, sigma: f64, z: C64, scale: f64, admissible: &dyn Fn(&C64) -> bool) -> bool {
         match self
-            .coarse
+            .coarse()
             .inverse_iteration(sigma, z, COMPANION_SWEEPS, Sides::Right, 1)
         {
             Ok(Ok(t)) => admissible(&t.eta) && (z - t.eta).norm() <= AGREEMENT_TOL * scale,
@@ -1110,7 +1130,7 @@ mod tests {
                 "N = {n}: sweeps from 1 + 190i: {}, from eta (1 + 1e-6): {}, companion check: {:?}",
                 sweeps(C64::new(1.0, 190.0)),
                 sweeps(warm),
-                c.coarse
+                c.coarse()
                     .inverse_iteration(37.7, lead, COMPANION_SWEEPS, Sides::Right, 1)
                     .map(|r| r.map(|t| t.sweeps))
             );
