@@ -794,8 +794,13 @@ fn work_past_its_bound_is_refused_at_once() {
         (&["simulate", "--sigma", "50", "--dt", "1e-7"], "--dt 1e-7"),
         (&["sweep-sim", "vcc", "--ns", "100000", "--out", "sw"], "--ns 100000"),
         // A scan estimated from one timed spectrum (~0.6 s at N = 32768 on an idle
-        // machine): 201 of them and as much again to polish are past the limit.
-        (&["critical", "--method", "fd2", "--n", "32768"], "--step 1"),
+        // machine): 2001 points, tracked at ~0.3 of a spectrum each (issue 13), and as
+        // many fresh spectra again to polish are past the limit. (At --step 1 the
+        // tracked scan's estimate, ~157 s, now lies under it.)
+        (
+            &["critical", "--method", "fd2", "--n", "32768", "--step", "0.1"],
+            "--step 0.1",
+        ),
     ];
     for (args, flag) in cases {
         let err = bad_input(args, &[flag, limit[0], limit[1]]);

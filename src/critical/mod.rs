@@ -490,9 +490,11 @@ impl SpectrumScan {
         let top = method.spectrum(hi, count)?.eigenvalues;
         let each = clock.elapsed().as_secs_f64();
         progress.advance(1);
-        let estimate = method.scan_estimate(sigmas.len(), each);
+        // The polish (`factor - 1` times the scan's fresh spectra) takes full spectra
+        // even where the scan itself follows its eigenvalues more cheaply.
+        let estimate = method.scan_estimate(sigmas.len(), each) + (factor - 1.0) * sigmas.len() as f64 * each;
         limit.check(
-            factor * estimate,
+            estimate,
             "step",
             step,
             &format!(

@@ -597,15 +597,17 @@ impl Chebyshev {
         // they are measured against tau, as the rigid mode is against the spectrum's
         // scale. A clamped base has tau = 0: max(|z|, 1) as always.
         let floor = self.fine.shift(sigma).max(1.0);
+        let companion_spectrum = || -> Result<Vec<C64>> {
+            Ok(self
+                .coarse()
+                .eigenvalues(sigma)?
+                .into_iter()
+                .filter(admissible)
+                .collect())
+        };
         let mut coarse: Option<Vec<C64>> = None;
         if dense_companion {
-            coarse = Some(
-                self.coarse()
-                    .eigenvalues(sigma)?
-                    .into_iter()
-                    .filter(admissible)
-                    .collect(),
-            );
+            coarse = Some(companion_spectrum()?);
         }
         let mut trusted = Vec::with_capacity(limit.min(sorted.len()));
         for (i, z) in sorted.iter().enumerate() {
@@ -619,13 +621,7 @@ impl Chebyshev {
             let confirmed = mirror || (coarse.is_none() && self.companion_confirms(sigma, *z, scale, &admissible));
             if !confirmed {
                 if coarse.is_none() {
-                    coarse = Some(
-                        self.coarse()
-                            .eigenvalues(sigma)?
-                            .into_iter()
-                            .filter(admissible)
-                            .collect(),
-                    );
+                    coarse = Some(companion_spectrum()?);
                 }
                 if !agrees_with_companion(*z, scale, &fine, coarse.as_deref().unwrap_or_default()) {
                     break;
