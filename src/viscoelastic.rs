@@ -678,7 +678,16 @@ impl BifurcationCurve {
 /// `D(eta_v(i omega), sigma) = 0`, with `eta_v(i omega)` from eq. ve_eig_at_bif and
 /// `d eta_v/d omega = i (beta + (1-beta)/(1 + i lambda omega)^2)`.
 pub fn direct_bifurcation(fluid: Fluid, sigma_seed: f64, omega_seed: f64) -> Result<(f64, f64)> {
-    let sh = Shooting::default();
+    // The exponential's D, not the closed form's: on a fold of the curve the
+    // fixed-lambda system has a root only to the accuracy of the seed's lambda
+    // (measured at beta = 0.1: |D| stays >= 2e-13 along Newton's path, 20 times the
+    // closed form's rounding level, and Newton wandered for 60 steps); the
+    // exponential's coarser noise level (4 eps times its largest entry) accepts the
+    // algebraic route's seed there, as before the closed form existed.
+    let sh = Shooting {
+        formulation: crate::methods::shooting::characteristic::Formulation::Compound,
+        ..Shooting::default()
+    };
     let (beta, lambda) = (fluid.beta, fluid.lambda);
     let seed = [validate_sigma(sigma_seed)?, finite("omega", omega_seed)?];
     let residual = |x: [f64; 2]| -> Result<Residual2> {
