@@ -432,10 +432,10 @@ fn algebraic_estimates(
     ))
 }
 
-/// The rounding level of a geometrically convergent method's eigenvalue `eta` (before
-/// the condition number and the margin [`FLOOR_EPS`]): `eps |eta| sqrt(max(|eta|, 1))`.
+/// The rounding floor of a geometrically convergent method's eigenvalue `eta` (before
+/// the condition number): `FLOOR_EPS eps |eta| sqrt(max(|eta|, 1))` (see [`FLOOR_EPS`]).
 pub fn geometric_rounding(eta: C64) -> f64 {
-    f64::EPSILON * eta.norm() * eta.norm().max(1.0).sqrt()
+    FLOOR_EPS * f64::EPSILON * eta.norm() * eta.norm().max(1.0).sqrt()
 }
 
 fn geometric_estimates(
@@ -457,7 +457,7 @@ fn geometric_estimates(
         .map(|(k, &eta)| {
             let e = follow(other.as_ref(), sigma, eta)?;
             let kappa = condition.get(k).copied().flatten().unwrap_or(1.0);
-            let floor = FLOOR_EPS * geometric_rounding(eta).max(rounding) * kappa;
+            let floor = FLOOR_EPS * (geometric_rounding(eta) / FLOOR_EPS).max(rounding) * kappa;
             Some((GEOMETRIC_MARGIN * (eta - e).norm()).max(floor))
         })
         .collect();

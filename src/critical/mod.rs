@@ -799,7 +799,7 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         // without its margin of 10; 6.9e-13 there), carried to the Hopf point by the
         // slope, d sigma = d(Re eta)/a and d omega = d(Im eta) + b d sigma.
         let (sigma_floor, omega_floor) = if geometric {
-            let floor = crate::accuracy::geometric_rounding(C64::new(0.0, h.omega));
+            let floor = crate::accuracy::geometric_rounding(C64::new(0.0, h.omega)) / 10.0;
             let ratio = h.deta_dsigma.im.abs() / h.deta_dsigma.re.abs();
             (floor / h.deta_dsigma.re.abs(), floor * (1.0 + ratio))
         } else {
