@@ -11,12 +11,12 @@
 //!   Richardson value when `q` lies within a factor 2 of `2^p` and the difference is
 //!   below [`UNRESOLVED`] relative; otherwise the ladder is not in its asymptotic
 //!   regime (too coarse, or at the rounding floor) and the estimate is
-//!   [`PREASYMPTOTIC`] times the whole difference `max(|eta_N - eta_N/2|, |eta_N/2 - eta_N/4|)`.
+//!   `PREASYMPTOTIC` (4) times the whole difference `max(|eta_N - eta_N/2|, |eta_N/2 - eta_N/4|)`.
 //! - **geometric** (`cheb`): the eigenvalue is followed to a coarser companion
 //!   `N' = N - max(2, N/5)` (finer, `N + max(2, N/5)`, where `N'` is below the method's
 //!   minimum). With geometric convergence the error at `N` is below the error at `N'`,
 //!   which the difference measures, so `|eta_N - eta_N'|` bounds the error at `N`
-//!   (twice it, [`GEOMETRIC_MARGIN`], where convergence slows near the floor); a
+//!   (twice it, `GEOMETRIC_MARGIN`, where convergence slows near the floor); a
 //!   rounding term scaled by the condition number keeps it honest once both sit at
 //!   the floor.
 //! - **exact** (`shoot`): Newton's last correction `|D / D_eta|` plus the rounding
@@ -79,7 +79,7 @@ const FLOOR_EPS: f64 = 10.0;
 /// up to ~26 squarings (sigma = 1e4) and the error of the exponential grows with them.
 /// Measured against the 512-bit reference (tests/cross_validation.rs), the true error
 /// at sigma = 1e4 is ~9 times the bare estimate; the factor is the number of squarings
-/// plus one, applied in [`shoot_estimate`].
+/// plus one, applied by the shooting estimate.
 pub const SHOOT_ESTIMATE: &str =
     "roundoff(D)/|D_eta| + |D/D_eta| (closed form; (squarings + 1) x the first term where the exponential takes over)";
 
@@ -109,6 +109,7 @@ pub enum Stop {
 #[derive(Debug, Clone, Serialize)]
 pub struct Assessed {
     #[serde(flatten)]
+    /// The eigenvalues and their provenance (flattened into the JSON object).
     pub spectrum: Spectrum,
     /// Absolute error estimate per eigenvalue (same order), `None` where none can be had.
     pub errors: Vec<Option<f64>>,
@@ -122,6 +123,7 @@ pub struct Assessed {
     pub tolerance: Option<f64>,
     /// True when a tolerance was given and every estimate meets it.
     pub tolerance_met: Option<bool>,
+    /// Whether the resolution was given or chosen automatically.
     pub resolution_choice: Choice,
     /// Why the automatic choice stopped climbing (`None` for a fixed resolution).
     pub stopped: Option<Stop>,
@@ -433,7 +435,7 @@ fn algebraic_estimates(
 }
 
 /// The rounding floor of a geometrically convergent method's eigenvalue `eta` (before
-/// the condition number): `FLOOR_EPS eps |eta| sqrt(max(|eta|, 1))` (see [`FLOOR_EPS`]).
+/// the condition number): `FLOOR_EPS eps |eta| sqrt(max(|eta|, 1))` (`FLOOR_EPS` = 10).
 pub fn geometric_rounding(eta: C64) -> f64 {
     FLOOR_EPS * f64::EPSILON * eta.norm() * eta.norm().max(1.0).sqrt()
 }

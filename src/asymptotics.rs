@@ -8,10 +8,12 @@ use serde::Serialize;
 /// The asymptotic formulas of one viscous critical point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Asymptotics {
+    /// The viscous critical point (`sigma0`, `omega0`, `a + b i`) the formulas are built on.
     pub critical: ViscousCritical,
 }
 
 impl Asymptotics {
+    /// The formulas of `critical`.
     pub fn new(critical: ViscousCritical) -> Asymptotics {
         Asymptotics { critical }
     }
@@ -83,33 +85,47 @@ impl Asymptotics {
 /// One numerical bifurcation point next to the formulas at the same `lambda omega0`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ComparisonRow {
+    /// `lambda omega0` of the row (dimensionless).
     pub lam_w0: f64,
+    /// The numerical critical force over `sigma0`.
     pub sigma_over_sigma0: f64,
+    /// Eq. sigma_asym_small_beta's critical force over `sigma0`.
     pub sigma_over_sigma0_asym: f64,
+    /// The numerical frequency over `omega0`.
     pub omega_over_omega0: f64,
+    /// Eq. omega_asym_small_beta's frequency over `omega0`.
     pub omega_over_omega0_asym: f64,
 }
 
 /// The formulas against the numerical curve for one beta (`follower asymptotics`).
 #[derive(Debug, Clone, Serialize)]
 pub struct Comparison {
+    /// Viscosity ratio `beta = mu_s/(mu_s + mu_p)`.
     pub beta: f64,
+    /// One row per point of the numerical curve.
     pub rows: Vec<ComparisonRow>,
-    /// Numerical force peak (polished, De = 1/sqrt(beta)) and the formula's (lambda omega0 = 1).
+    /// The numerical force peak (polished, `De = 1/sqrt(beta)`).
     pub force_peak: BifurcationPoint,
+    /// The formula's force peak: (`lambda omega0`, `sigma/sigma0`) = `(1, 1 + (1-beta) omega0/(2 a sigma0))`.
     pub force_peak_asym: (f64, f64),
-    /// Numerical frequency peak (polished, d omega/d De = 0) and the formula's lambda omega0.
+    /// The numerical frequency peak (polished, `d omega/d De = 0`), if the curve has one.
     pub frequency_peak: Option<BifurcationPoint>,
+    /// The formula's frequency peak, `lambda omega0 = a/b + sqrt(a^2/b^2 + 1)`.
     pub frequency_peak_asym_lam_w0: f64,
-    /// omega/omega0 at the largest lambda of the curve, and the limit 1/beta.
+    /// `omega/omega0` at the largest lambda of the curve.
     pub omega_large_lambda: f64,
+    /// The limit `1/beta` of eq. freq_asym_large_lambda.
     pub omega_large_lambda_limit: f64,
-    /// The two-Hopf interval's upper end: as printed, the formula's peak, the numerical peak.
+    /// The two-Hopf interval's upper end in `sigma/sigma0`, as printed: `1 + (1-beta)/(2 a sigma0)`
+    /// (the next two fields are the same end from the formula's peak and the numerical peak).
     pub two_hopf_printed: f64,
+    /// The formula's peak height `1 + (1-beta) omega0/(2 a sigma0)`.
     pub two_hopf_formula_peak: f64,
+    /// The numerical curve's peak `sigma/sigma0`.
     pub two_hopf_numerical: f64,
-    /// Largest |sigma - sigma_asym|/sigma0 and |omega - omega_asym|/omega0 over the rows.
+    /// Largest `|sigma - sigma_asym|/sigma0` over the rows.
     pub max_sigma_error: f64,
+    /// Largest `|omega - omega_asym|/omega0` over the rows.
     pub max_omega_error: f64,
 }
 

@@ -19,8 +19,11 @@ pub const REAL_TOLERANCE: f64 = 1e-9;
 pub struct Spectrum {
     /// The operator (base condition and load).
     pub problem: Problem,
+    /// The follower force `sigma` (dimensionless, `F L^2/k_b`).
     pub sigma: f64,
+    /// The method that computed it, as on the command line (`cheb`, `fd4`, ...).
     pub method: String,
+    /// Its resolution (grid intervals or polynomial degree); `None` for `shoot`.
     pub n: Option<usize>,
     /// Sorted by the conventions above.
     #[serde(serialize_with = "serialize_complex_list")]

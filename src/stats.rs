@@ -4,7 +4,9 @@
 /// The least-squares line `y ~ intercept + slope x` through some points.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineFit {
+    /// `d y/d x` of the fitted line.
     pub slope: f64,
+    /// `y` of the fitted line at `x = 0`.
     pub intercept: f64,
     /// Sum of squared residuals.
     pub residual_ss: f64,
@@ -72,6 +74,7 @@ fn mix(mut z: u64) -> u64 {
 }
 
 impl SplitMix64 {
+    /// The stream that starts from `seed` (the same `seed`, the same numbers).
     pub fn new(seed: u64) -> Self {
         SplitMix64 { state: seed }
     }
@@ -82,6 +85,7 @@ impl SplitMix64 {
         mix(seed.wrapping_add((index + 1).wrapping_mul(GOLDEN_GAMMA)))
     }
 
+    /// The next 64 random bits (`SplitMix64::nth(seed, k)` for the `k`-th call).
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(GOLDEN_GAMMA);
         mix(self.state)

@@ -32,16 +32,23 @@ const LITERATURE_PATH: &str = "paper_checks/literature.toml";
 /// One claim as written in `paper_checks/claims.toml`.
 #[derive(Debug, Clone)]
 pub struct ClaimSpec {
+    /// Short name of the claim (`sigma0`), unique in its file.
     pub id: String,
+    /// Where the paper states it (`Sec. 3.2`, `Fig. 4`).
     pub location: String,
+    /// The paper's words.
     pub quote: String,
+    /// The printed value(s) the rule judges against (comma-separated when several).
     pub printed: String,
     /// The scene that computes it (none for a pending claim).
     pub scene: Option<String>,
+    /// How the computed value is judged against `printed`.
     pub rule: Rule,
     /// How the paper's wording is read, where the rule alone does not say it.
     pub reading: Option<String>,
+    /// The random sample of a property claim.
     pub sample: Option<Sample>,
+    /// What a pending claim needs (a scene that does not exist yet).
     pub needs: Option<String>,
     /// The verdict a careful check reaches (tests fail when it changes).
     pub expected: Status,
@@ -73,7 +80,9 @@ struct RawFile {
 /// A claims file: the reading of "~" and its claims.
 #[derive(Debug, Clone)]
 pub struct Claims {
+    /// The one reading of "~", "<~", ">~" for every claim in the file.
     pub reading: Reading,
+    /// The claims, in file order.
     pub claims: Vec<ClaimSpec>,
 }
 
@@ -144,9 +153,11 @@ pub fn literature_specs() -> Result<Vec<ClaimSpec>> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
+    /// The printed statement holds.
     Reproduced,
     /// The statement as printed is wrong; a corrected form is reproduced.
     Erratum,
+    /// Neither the printed statement nor a corrected form holds.
     NotReproduced,
     /// Needs a scene that does not exist yet.
     Pending,
@@ -166,35 +177,48 @@ impl fmt::Display for Status {
 /// A claim with its verdict.
 #[derive(Debug, Clone, Serialize)]
 pub struct Verdict {
+    /// The claim's id.
     pub id: String,
+    /// Where the paper states it.
     pub location: String,
+    /// The paper's words.
     pub quote: String,
+    /// The printed value(s).
     pub printed: String,
+    /// Everything the scene computed, in words.
     pub computed: String,
     /// The primary value(s) of `computed` on one line (at most [`SHORT_WIDTH`] characters).
     pub short: String,
+    /// The outcome of the rule.
     pub verdict: Status,
     /// The methods (and resolutions) that produced the computed values.
     pub methods: Vec<String>,
     /// How it was settled: the rule and its reading, the corrected form, what is needed.
     pub note: String,
     #[serde(skip)]
+    /// The verdict recorded in the TOML (not written: tests compare it with `verdict`).
     pub expected: Status,
 }
 
 /// Verdict counts.
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct Summary {
+    /// Claims reproduced as printed.
     pub reproduced: usize,
+    /// Claims wrong as printed, reproduced in a corrected form.
     pub erratum: usize,
+    /// Claims not reproduced.
     pub not_reproduced: usize,
+    /// Claims waiting for a scene.
     pub pending: usize,
 }
 
 /// The whole check.
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
+    /// Every claim's verdict, in file order.
     pub claims: Vec<Verdict>,
+    /// The verdict counts.
     pub summary: Summary,
 }
 
@@ -382,8 +406,11 @@ pub fn verdict(id: &str) -> Result<Verdict> {
 /// section of their own (JSON: `claims`, `summary`, `literature: {claims, summary}`).
 #[derive(Debug, Clone, Serialize)]
 pub struct CheckReport {
+    /// The paper's claims (`paper_checks/claims.toml`).
     pub claims: Vec<Verdict>,
+    /// Their verdict counts.
     pub summary: Summary,
+    /// The literature's claims and counts (`paper_checks/literature.toml`).
     pub literature: Report,
 }
 

@@ -23,14 +23,19 @@ pub struct Reading {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Direction {
+    /// Each value larger than the one before.
     Increasing,
+    /// Each value smaller than the one before.
     Decreasing,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
+/// The sign every value must have (strictly).
 pub enum Sign {
+    /// `v > 0`.
     Positive,
+    /// `v < 0`.
     Negative,
 }
 
@@ -38,9 +43,13 @@ pub enum Sign {
 #[derive(Debug, Clone, Copy, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bounds {
+    /// `v >= at_least`.
     pub at_least: Option<f64>,
+    /// `v > above`.
     pub above: Option<f64>,
+    /// `v <= at_most`.
     pub at_most: Option<f64>,
+    /// `v < below`.
     pub below: Option<f64>,
 }
 
@@ -72,7 +81,12 @@ pub enum Rule {
     All(Vec<Rule>),
     /// The printed statement is judged by `printed`, its corrected form by `corrected`:
     /// reproduced if the printed one holds, an erratum if only the corrected one does.
-    Erratum { printed: Box<Rule>, corrected: Box<Rule> },
+    Erratum {
+        /// The rule for the statement as printed.
+        printed: Box<Rule>,
+        /// The rule for its corrected form.
+        corrected: Box<Rule>,
+    },
     /// Needs a scene that does not exist yet.
     Pending,
 }

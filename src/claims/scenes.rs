@@ -27,15 +27,20 @@ use std::cell::OnceCell;
 /// A computed number with its error bar (0 where the value is exact to the claim's digits).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Num {
+    /// What the number is (a method, a quantity); empty when the claim says it.
     pub label: String,
+    /// The value.
     pub value: f64,
+    /// Its absolute error bar (0: exact to the claim's digits).
     pub error: f64,
 }
 
 impl Num {
+    /// A value exact to the claim's digits (error bar 0).
     pub fn new(label: &str, value: f64) -> Num {
         Num::with_error(label, value, 0.0)
     }
+    /// A value with an absolute error bar.
     pub fn with_error(label: &str, value: f64, error: f64) -> Num {
         Num {
             label: label.to_string(),
@@ -50,19 +55,24 @@ impl Num {
 pub enum Value {
     /// One quantity by several methods, or several quantities (paired with printed numbers).
     Numbers(Vec<Num>),
+    /// Counts of things (crossings, points), judged exactly.
     Counts(Vec<usize>),
     /// Sequences in the increasing order of their parameter.
     Sequences(Vec<(String, Vec<f64>)>),
     /// A property over random (or enumerated) cases.
     Property {
+        /// Cases that broke the property.
         violations: usize,
+        /// Cases tried.
         cases: usize,
     },
     /// Judged part by part (rule `all`).
     Parts(Vec<Value>),
     /// An erratum's printed and corrected forms, judged by its two rules.
     Forms {
+        /// The value of the statement as printed.
         printed: Box<Value>,
+        /// The value of its corrected form.
         corrected: Box<Value>,
     },
     /// Nothing computed (pending claims).
@@ -70,6 +80,7 @@ pub enum Value {
 }
 
 impl Value {
+    /// The variant's name, for a message when a rule gets a value it cannot judge.
     pub fn kind(&self) -> &'static str {
         match self {
             Value::Numbers(_) => "numbers",
@@ -82,6 +93,7 @@ impl Value {
         }
     }
 
+    /// Unlabelled numbers without error bars.
     pub fn numbers(values: &[f64]) -> Value {
         Value::Numbers(values.iter().map(|&v| Num::new("", v)).collect())
     }
@@ -139,12 +151,15 @@ pub fn short_number(v: f64) -> String {
 /// A scene's result.
 #[derive(Debug, Clone)]
 pub struct Computed {
+    /// The typed value the rule judges.
     pub value: Value,
     /// Everything it computed, in words (the report's "computed").
     pub text: String,
     /// A short form where [`Value::short`] would not say the primary value.
     pub short: Option<String>,
+    /// The methods (and resolutions) behind the value.
     pub methods: Vec<String>,
+    /// How it was computed, for the report's note.
     pub note: String,
     /// Structure the computation must find to show what its text describes (two folds,
     /// an interior minimum, ...); a failed check means not reproduced.
@@ -152,6 +167,7 @@ pub struct Computed {
 }
 
 impl Computed {
+    /// A result without a short form or checks.
     pub fn new(value: Value, text: String, methods: &[&str], note: impl Into<String>) -> Computed {
         Computed {
             value,
@@ -162,10 +178,12 @@ impl Computed {
             checks: Vec::new(),
         }
     }
+    /// Sets the short form.
     pub fn short(mut self, short: String) -> Computed {
         self.short = Some(short);
         self
     }
+    /// Adds a structural check `what` that must hold (`ok`).
     pub fn check(mut self, what: &str, ok: bool) -> Computed {
         self.checks.push((what.to_string(), ok));
         self
@@ -176,14 +194,19 @@ impl Computed {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sample {
+    /// Number of random cases drawn.
     pub cases: usize,
+    /// Seeds of the random streams ([`crate::stats::SplitMix64`]): a scene's stream `k` takes seed `k`.
     pub seeds: Vec<u64>,
 }
 
 /// What a scene is given from its claim.
 pub struct Input<'a> {
+    /// The claim's id.
     pub id: &'a str,
+    /// Its printed value(s).
     pub printed: &'a str,
+    /// Its random sample, if it has one.
     pub sample: Option<&'a Sample>,
 }
 
@@ -271,6 +294,7 @@ impl Context {
     }
 }
 
+/// A named computation: the shared context and the claim's input in, a typed value out.
 pub type Scene = fn(&Context, &Input) -> Result<Computed>;
 
 /// Every scene by name.

@@ -14,7 +14,9 @@ use crate::simulate::SimulationOptions;
 use crate::viscoelastic::{direct_bifurcation, Fluid, ViscousCritical};
 use serde::de::DeserializeOwned;
 
+/// The committed shapes scene, `verification/simulation/fig_shapes.json`, embedded.
 pub const SHAPES_JSON: &str = include_str!("../../verification/simulation/fig_shapes.json");
+/// The committed concentration sweep, `verification/simulation/fig_vcc.json`, embedded.
 pub const VCC_JSON: &str = include_str!("../../verification/simulation/fig_vcc.json");
 
 fn parse<T: DeserializeOwned>(text: &str, name: &str) -> Result<T> {

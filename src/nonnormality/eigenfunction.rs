@@ -182,7 +182,9 @@ impl Eigenfunction {
 /// A composite Gauss-Legendre rule on `[0, 1]`.
 #[derive(Debug, Clone)]
 pub struct Quadrature {
+    /// Quadrature points in `[0, 1]`.
     pub nodes: Vec<f64>,
+    /// Their weights (summing to 1).
     pub weights: Vec<f64>,
 }
 

@@ -231,6 +231,7 @@ pub fn condition_number_for(problem: Problem, sigma: f64, eta: C64) -> Result<f6
 /// `sigma` of a grid.
 #[derive(Debug, Clone, Serialize)]
 pub struct KappaCurve {
+    /// The follower forces of the grid.
     pub sigma: Vec<f64>,
     /// `kappa[i][m]`: the `m`-th leading eigenvalue at `sigma[i]`.
     pub kappa: Vec<Vec<f64>>,

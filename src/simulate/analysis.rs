@@ -13,8 +13,9 @@ pub struct GrowthFit {
     /// RMS of the linear-prediction residual over RMS of the predicted samples: small
     /// (`<~ 1e-6`) when one complex pair dominates the window.
     pub relative_residual: f64,
-    /// Samples in the window and the prediction stride (in samples).
+    /// Samples in the window.
     pub samples: usize,
+    /// The prediction stride (in samples).
     pub stride: usize,
 }
 
@@ -351,8 +352,9 @@ pub struct Beat {
     pub amplitude: f64,
     /// The level the crossings are taken about (`(max + min)/2` of the last half).
     pub mean: f64,
-    /// Periods used, and the relative spread of the individual periods.
+    /// Periods used.
     pub periods: usize,
+    /// The relative spread of the individual periods.
     pub period_spread: f64,
     /// The last upward crossing of the mid level (a phase reference).
     pub last_crossing: f64,
@@ -361,7 +363,7 @@ pub struct Beat {
 /// Frequency and amplitude of the last `periods` periods of a beating signal: the
 /// upward crossings of its mid level (`(max + min)/2` over the last half of the
 /// record, so that a small mean offset does not bias them) and the extrema, both on
-/// local interpolating polynomials ([`measure_beat`]).
+/// local interpolating polynomials (`measure_beat`).
 pub fn settled_beat(times: &[f64], y: &[f64], periods: usize) -> Result<Beat> {
     check_beat_signal(times, y, periods)?;
     let half = &y[y.len() / 2..];
@@ -391,6 +393,7 @@ pub fn settled_beat(times: &[f64], y: &[f64], periods: usize) -> Result<Beat> {
 /// The FFT estimate of a beat's angular frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SpectralPeak {
+    /// Angular frequency of the interpolated peak.
     pub omega: f64,
     /// Half the spacing of the zero-padded frequency grid: a bound on the error of the
     /// interpolated peak for a signal whose fundamental dominates.
@@ -464,7 +467,7 @@ fn parabola_vertex(a: f64, b: f64, c: f64) -> (f64, f64) {
 }
 
 /// The largest `|kappa|` over a grid `kappa[time][node]`, refined along time and
-/// along arc length by the extremum of the local quartic ([`refined_extremum`]; a
+/// along arc length by the extremum of the local quartic (`refined_extremum`; a
 /// parabola within two samples of an edge). The sampled maximum alone is low by up to
 /// `(pi/samples per period)^2/2`, 1.2e-3 at 64 per period.
 pub fn peak_of_grid(kappa: &[Vec<f64>]) -> f64 {

@@ -1,7 +1,7 @@
 //! Measurements for convergence studies of the settled beat ([`super::studies`], asserted by
 //! `tests/simulation_convergence.rs`).
 //!
-//! The measurements themselves ([`measure_beat`]: crossings and extrema on local
+//! The measurements themselves (`measure_beat`: crossings and extrema on local
 //! interpolating polynomials) are in the analysis module, shared with the scenes.
 //!
 //! A run ([`run_beat`]) steps the simulation, records the tip's transverse position at
@@ -93,16 +93,19 @@ pub fn settle_to_tip_maximum(sim: &mut Simulation, t_settle: f64) -> Result<Vec<
 /// A measured run: the beat over its window and the largest segment strain in it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BeatRun {
+    /// The beat measured over the window.
     pub beat: BeatWindow,
     /// Largest `|segment length / ds - 1|` over the nodes at the steps in the window.
     pub max_strain: f64,
+    /// Time steps taken.
     pub steps: usize,
+    /// Newton iterations over those steps.
     pub newton_iterations: usize,
 }
 
 /// Steps `sim` from its current time to `t_end`, recording the tip's `y` and the largest
 /// segment strain at every step, and measures `periods` periods from the upward
-/// crossing of 0 numbered `skip` ([`measure_beat`]).
+/// crossing of 0 numbered `skip` (`measure_beat`).
 pub fn run_beat(sim: &mut Simulation, t_end: f64, skip: usize, periods: usize) -> Result<BeatRun> {
     let dt = sim.options().dt;
     let steps = ((t_end - sim.time()) / dt).round();

@@ -16,7 +16,9 @@ use serde::Serialize;
 /// The measured and predicted stability limits at one resolution.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct StabilityLimit {
+    /// Number of segments `N_s`.
     pub ns: usize,
+    /// Stretching penalty `k_s`.
     pub ks: f64,
     /// Largest dt (to 0.2%) for which forward Euler stays bounded over the test run.
     pub measured: f64,

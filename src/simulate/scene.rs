@@ -59,7 +59,9 @@ fn check_work(options: &SimulationOptions, steps: f64, what: &str) -> Result<()>
 /// [`SETTLED_AMPLITUDE_DRIFT`]; otherwise the window is recorded again, at most
 /// [`SETTLE_ATTEMPTS`] times.
 pub const SETTLED_PERIOD_SPREAD: f64 = 5e-3;
+/// Largest relative change of the tip amplitude between the window's halves of a settled beat.
 pub const SETTLED_AMPLITUDE_DRIFT: f64 = 1e-3;
+/// Most recordings of the window before a beat is reported unsettled.
 pub const SETTLE_ATTEMPTS: usize = 6;
 
 /// Snapshots of the shape per period.
@@ -72,13 +74,21 @@ pub struct SimulationSummary {
     /// committed sweeps round-trip; `follower simulate --json` always names it).
     #[serde(default, skip_serializing_if = "super::is_paper")]
     pub problem: Problem,
+    /// Follower force `sigma`.
     pub sigma: f64,
+    /// Viscosity ratio `beta`.
     pub beta: f64,
+    /// Relaxation time `lambda` (dimensionless).
     pub lam: f64,
+    /// Number of segments `N_s`.
     pub ns: usize,
+    /// Time step (dimensionless).
     pub dt: f64,
+    /// Stretching penalty `k_s`.
     pub ks: f64,
+    /// Time-stepping scheme (`be`, `bdf2`).
     pub scheme: String,
+    /// `linear` (growth from a small perturbation) or `beat` (the settled limit cycle).
     pub mode: String,
     /// The linear stability analysis: the physical viscoelastic eigenvalue of the leading mode.
     #[serde(
@@ -87,38 +97,46 @@ pub struct SimulationSummary {
     )]
     pub lsa_eta: C64,
     /// Linear mode: the measured growth rate + i angular frequency (Prony fit of the
-    /// tip), its relative difference from `lsa_eta`, and the fit's relative residual.
+    /// tip's transverse displacement).
     #[serde(
         serialize_with = "serialize_option_complex",
         deserialize_with = "crate::spectrum::deserialize_option_complex"
     )]
     pub linear_eta: Option<C64>,
+    /// Linear mode: `|linear_eta - lsa_eta|/|lsa_eta|`.
     pub relative_difference: Option<f64>,
+    /// Linear mode: the Prony fit's relative residual ([`super::GrowthFit`]).
     pub fit_residual: Option<f64>,
-    /// Beat mode: whether the beat settled (and if not, why).
+    /// Beat mode: whether the beat settled ([`SETTLED_PERIOD_SPREAD`], [`SETTLED_AMPLITUDE_DRIFT`]).
     pub settled: bool,
+    /// Beat mode: why it did not settle.
     pub unsettled_reason: Option<String>,
     /// Angular frequency from the interpolated upward zero crossings of the tip's
     /// transverse displacement (null unless settled).
     pub frequency: Option<f64>,
-    /// The FFT peak of the same window and its resolution bound.
+    /// The angular frequency of the FFT peak of the same window.
     pub frequency_fft: Option<f64>,
+    /// Its resolution bound ([`super::SpectralPeak::resolution`]).
     pub frequency_fft_resolution: Option<f64>,
     /// Half the peak-to-peak transverse tip displacement (units of L).
     pub tip_amplitude: Option<f64>,
-    /// Largest |curvature| (units of 1/L, turning angle per ds) over the window, and
-    /// the same with the SI's discrete curvature (see [`super::analysis::curvature_si`]).
+    /// Largest |curvature| (units of 1/L, turning angle per ds) over the window.
     pub max_curvature: Option<f64>,
+    /// The same with the SI's discrete curvature `(X_j - X_{j-1}) x (X_{j+1} - X_j)/ds^3` (eq. disc_curv).
     pub max_curvature_si: Option<f64>,
-    /// Largest relative deviation of a period from the mean, and the relative change
-    /// of the amplitude between the window's halves.
+    /// Largest relative deviation of a period from the mean.
     pub period_spread: Option<f64>,
+    /// The relative change of the amplitude between the window's halves.
     pub amplitude_drift: Option<f64>,
     /// Largest segment strain `|l/ds - 1|` over the window (the penalty's O(sigma/k_s)).
     pub max_strain: Option<f64>,
+    /// Time steps taken.
     pub steps: usize,
+    /// Newton iterations over the run.
     pub newton_iterations: usize,
+    /// Jacobian factorisations over the run.
     pub factorisations: usize,
+    /// Wall time of the run (s); the only field that varies between runs.
     pub seconds: f64,
 }
 
@@ -130,6 +148,7 @@ fn serialize_option_complex<S: serde::Serializer>(z: &Option<C64>, s: S) -> std:
 }
 
 impl SimulationSummary {
+    /// The summary in a few lines of text (the CLI's output).
     pub fn describe(&self) -> String {
         let problem = if self.problem.is_paper() {
             String::new()
@@ -181,17 +200,21 @@ impl SimulationSummary {
 pub struct BeatShapes {
     /// `(phase in [0, 1), nodes)` per snapshot, interpolated in time.
     pub snapshots: Vec<(f64, Vec<[f64; 2]>)>,
-    /// Kymograph over the last two periods: `times` (rows), the interior nodes' arc
-    /// lengths (columns) and the curvature divided by its largest |value| there.
+    /// Kymograph over the last two periods: its times (rows).
     pub kymograph_times: Vec<f64>,
+    /// The interior nodes' arc lengths (columns, units of L).
     pub kymograph_s: Vec<f64>,
+    /// The curvature divided by its largest |value| there, `kymograph[row][column]`.
     pub kymograph: Vec<Vec<f64>>,
 }
 
 /// A simulation result: the summary, the tip trajectory, and (a settled beat) its shapes.
 pub struct SceneResult {
+    /// What was measured.
     pub summary: SimulationSummary,
+    /// The tip trajectory of the whole run.
     pub trajectory: Trajectory,
+    /// A settled beat's shapes and kymograph.
     pub shapes: Option<BeatShapes>,
     /// The settled recorded window, with full shapes.
     pub window: Option<Trajectory>,

@@ -82,7 +82,9 @@ pub fn settled_state(opts: SimulationOptions, t_settle: f64) -> Result<Vec<[f64;
 /// after it at every dt, never near t = 0: the crossings counted, and so the stretch of
 /// the beat measured, are the same on every rung (to within the phase error).
 pub const RUN: f64 = 0.17;
+/// The upward crossing of `y = 0` the measured periods start from (0-based: the second).
 pub const SKIP: usize = 1;
+/// Periods measured per run.
 pub const PERIODS: usize = 4;
 
 /// A run counts as settled when its periods agree to this (relative) ...
@@ -118,6 +120,7 @@ pub fn series(runs: &[(usize, BeatRun)], f: impl Fn(&BeatRun) -> f64) -> Vec<(us
 pub const DT_NS: usize = 20;
 /// The ladder is `dt = DT_BASE / n`, `n` in [`DT_LADDER`] (omega dt = 0.025 .. 1.5e-3).
 pub const DT_BASE: f64 = 1e-4;
+/// The divisors `n` of the dt ladder, `dt = DT_BASE / n`.
 pub const DT_LADDER: [usize; 5] = [1, 2, 4, 8, 16];
 /// The common start is settled by BDF2 at this step.
 pub const DT_START: f64 = 1.25e-5;
@@ -127,19 +130,24 @@ pub const KS: f64 = 1e4;
 /// One scheme on the dt ladder.
 #[derive(Debug, Clone)]
 pub struct SchemeLadder {
+    /// The time-stepping scheme.
     pub scheme: Scheme,
     /// `(n, run)` at `dt = DT_BASE / n`.
     pub runs: Vec<(usize, BeatRun)>,
-    /// Self-convergence of the refined frequency and amplitude, and of the sampled amplitude.
+    /// Self-convergence of the refined frequency.
     pub omega: ConvergenceStudy,
+    /// Self-convergence of the refined amplitude.
     pub amplitude: ConvergenceStudy,
+    /// Self-convergence of the sampled (unrefined) peak-to-peak amplitude, for comparison.
     pub sampled: ConvergenceStudy,
 }
 
 /// The dt study: backward Euler, then BDF2.
 #[derive(Debug, Clone)]
 pub struct DtStudy {
+    /// `N_s` of every rung ([`DT_NS`]).
     pub ns: usize,
+    /// One ladder per scheme: backward Euler, then BDF2.
     pub schemes: Vec<SchemeLadder>,
 }
 
@@ -211,7 +219,9 @@ pub const DS_DT: f64 = 2.5e-5;
 /// A least-squares fit `v = sum_k c_k ds^(p_k)` over the rungs `N_s = from ..= to`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolyFit {
+    /// The coarsest `N_s` fitted.
     pub from: usize,
+    /// The finest `N_s` fitted.
     pub to: usize,
     /// `(p_k, c_k)`.
     pub terms: Vec<(i32, f64)>,
@@ -293,23 +303,29 @@ pub fn richardson_ds2(v: &[(usize, f64)], from: usize, to: usize) -> Result<Vec<
 /// The ds study.
 #[derive(Debug, Clone)]
 pub struct DsStudy {
+    /// The BDF2 step of every rung ([`DS_DT`]).
     pub dt: f64,
+    /// `(N_s, run)` on [`DS_LADDER`].
     pub runs: Vec<(usize, BeatRun)>,
-    /// Raw omega on N_s = 12 .. 48 (the first five rungs) and on the whole ladder.
+    /// Raw omega on N_s = 12 .. 48 (the first five rungs).
     pub omega_coarse: ConvergenceStudy,
+    /// Raw omega on the whole ladder.
     pub omega: ConvergenceStudy,
-    /// Raw amplitude on the whole ladder, and its successive differences.
+    /// Raw amplitude on the whole ladder.
     pub amplitude: ConvergenceStudy,
+    /// The amplitude's successive differences along the ladder.
     pub amplitude_differences: Vec<f64>,
-    /// The Richardson-combined sequences (`ds^2` removed): amplitude on N_s = 12 .. 128,
-    /// omega on N_s = 24 .. 128.
+    /// The Richardson-combined amplitude (`ds^2` removed) on N_s = 12 .. 128.
     pub amplitude_ds2_removed: ConvergenceStudy,
+    /// The Richardson-combined omega (`ds^2` removed) on N_s = 24 .. 128.
     pub omega_ds2_removed: ConvergenceStudy,
-    /// Least squares over N_s = 48 .. 256: omega in `1, ds, ds^2, ds^3` and without the
-    /// `ds` term; amplitude in `1, ds, ds^2` and without the `ds` term.
+    /// Least squares over N_s = 48 .. 256: omega in `1, ds, ds^2, ds^3`.
     pub omega_fit: PolyFit,
+    /// The same without the `ds` term.
     pub omega_fit_no_ds: PolyFit,
+    /// Least squares over N_s = 48 .. 256: amplitude in `1, ds, ds^2`.
     pub amplitude_fit: PolyFit,
+    /// The same without the `ds` term.
     pub amplitude_fit_no_ds: PolyFit,
 }
 
@@ -363,13 +379,17 @@ pub fn ds_study() -> Result<DsStudy> {
 
 /// The penalties of the k_s study, at N_s = 20, BDF2, dt = [`KS_DT`].
 pub const KS_LADDER: [f64; 4] = [1e3, 1e4, 1e5, 1e6];
+/// N_s of the k_s study.
 pub const KS_NS: usize = 20;
+/// BDF2 step of the k_s study.
 pub const KS_DT: f64 = 5e-5;
 
 /// One penalty.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KsRung {
+    /// The penalty `k_s`.
     pub ks: f64,
+    /// The settled beat at this penalty.
     pub run: BeatRun,
     /// The straight compressed filament's strain `sigma/(k_s + sigma)`.
     pub static_strain: f64,
@@ -377,8 +397,10 @@ pub struct KsRung {
     pub ratio: f64,
 }
 
+/// The k_s study: the penalty's stretching against `k_s`.
 #[derive(Debug, Clone)]
 pub struct KsStudy {
+    /// One rung per penalty of [`KS_LADDER`].
     pub rungs: Vec<KsRung>,
     /// The max strain against the reference 0, `n = k_s`.
     pub strain: ConvergenceStudy,
@@ -410,12 +432,17 @@ pub fn ks_study() -> Result<KsStudy> {
 // ---------------------------------------------------------------------------------------
 // forward Euler
 
+/// N_s of the forward-Euler study.
 pub const EXPLICIT_NS: [usize; 5] = [16, 32, 64, 128, 256];
 
+/// The forward-Euler stability limit against N_s.
 #[derive(Debug, Clone)]
 pub struct ExplicitStudy {
+    /// The penalty `k_s` ([`KS`]).
     pub ks: f64,
+    /// The drag ratio `R`.
     pub r: f64,
+    /// The limit at each N_s of [`EXPLICIT_NS`].
     pub limits: Vec<StabilityLimit>,
     /// `(N_a, N_b, measured exponent, predicted exponent)` of `dt_max ~ ds^p` between
     /// successive resolutions.
@@ -472,24 +499,32 @@ pub fn linear_options() -> SimulationOptions {
 /// One fluid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearCase {
+    /// Viscosity ratio `beta`.
     pub beta: f64,
+    /// `lambda omega0`.
     pub lam_w0: f64,
     /// The linear analysis (physical viscoelastic eigenvalue of the leading mode).
     pub linear: C64,
     /// The simulation's fitted eigenvalue at `[N_s = n, 2n][k_s = k, 10k]`.
     pub corners: [[C64; 2]; 2],
-    /// [`linear_phase_extrapolated`] and its relative difference from `linear`.
+    /// The eigenvalue extrapolated by [`linear_phase_extrapolated`].
     pub extrapolated: C64,
+    /// `|extrapolated - linear|/|linear|`.
     pub relative_difference: f64,
-    /// The corrections the extrapolation applied (grid, penalty), relative to |linear|.
+    /// The grid correction the extrapolation applied, relative to |linear|.
     pub grid_correction: f64,
+    /// The penalty correction the extrapolation applied, relative to |linear|.
     pub penalty_correction: f64,
 }
 
+/// The linear phase of the simulation against the linear analysis.
 #[derive(Debug, Clone)]
 pub struct LinearStudy {
+    /// The follower force (`1.3 sigma0`).
     pub sigma: f64,
+    /// The discretisation the extrapolation starts from ([`linear_options`]).
     pub options: SimulationOptions,
+    /// One case per fluid.
     pub cases: Vec<LinearCase>,
 }
 
@@ -541,6 +576,7 @@ pub fn amplitude_options() -> SimulationOptions {
     }
 }
 
+/// `sigma/sigma_c - 1` of the amplitude exponent as `claims.rs` computes it.
 pub const AMPLITUDE_EPS: [f64; 3] = [0.02, 0.04, 0.08];
 
 /// The cross-check of `tests/simulation.rs`: N_s = 20, dt = 1e-4, BDF2,
@@ -554,6 +590,7 @@ pub fn amplitude_options_finer() -> SimulationOptions {
     }
 }
 
+/// `sigma/sigma_c - 1` of the cross-check in `tests/simulation.rs`.
 pub const AMPLITUDE_EPS_FINER: [f64; 4] = [0.01, 0.02, 0.04, 0.08];
 
 /// The exponent at both settings.
@@ -565,6 +602,7 @@ pub struct AmplitudeStudy {
     pub finer: AmplitudeScaling,
 }
 
+/// The amplitude exponent near onset (`A ~ (sigma - sigma_c)^(1/2)` at a supercritical Hopf point) at both settings.
 pub fn amplitude_study() -> Result<AmplitudeStudy> {
     let (claims, finer) = rayon::join(
         || amplitude_scaling(viscous(), amplitude_options(), &AMPLITUDE_EPS, 3),
@@ -582,11 +620,17 @@ pub fn amplitude_study() -> Result<AmplitudeStudy> {
 /// Every study, with its wall time.
 #[derive(Debug, Clone)]
 pub struct SimulationStudies {
+    /// Order in dt.
     pub dt: DtStudy,
+    /// Order in ds.
     pub ds: DsStudy,
+    /// The penalty's stretching.
     pub ks: KsStudy,
+    /// The forward-Euler stability limit.
     pub explicit: ExplicitStudy,
+    /// The linear phase against the linear analysis.
     pub linear: LinearStudy,
+    /// The amplitude exponent near onset.
     pub amplitude: AmplitudeStudy,
     /// `(study, seconds)`: machine-dependent.
     pub seconds: Vec<(String, f64)>,

@@ -30,14 +30,18 @@ use serde::{Deserialize, Serialize};
 pub struct SweepPoint {
     /// The swept parameter (`lambda omega0`, or `c` in ppm).
     pub x: f64,
+    /// Viscosity ratio `beta`.
     pub beta: f64,
+    /// Relaxation time `lambda` (dimensionless).
     pub lam: f64,
-    /// Linear analysis at this force: `Im eta_ve` of the leading mode, and whether it grows.
+    /// Linear analysis at this force: `Im eta_ve` of the leading mode.
     pub lsa_frequency: f64,
+    /// Linear analysis: whether that mode grows (`Re eta_ve > 0`).
     pub lsa_unstable: bool,
     /// The simulation; `None` where the linear analysis says the rest state is stable
     /// (nothing to settle), with the reason in `note`.
     pub simulation: Option<SimulationSummary>,
+    /// Why there is no simulation.
     pub note: Option<String>,
 }
 
@@ -45,10 +49,14 @@ pub struct SweepPoint {
 /// kymograph), and extrapolated to `k_s -> infinity`, `ds -> 0`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Highlight {
+    /// `lambda omega0` of the run.
     pub lam_w0: f64,
+    /// The run at the sweep's resolution.
     pub at_resolution: SimulationSummary,
+    /// Its settled beat's shapes and kymograph (not written to JSON).
     #[serde(skip)]
     pub shapes: Option<BeatShapes>,
+    /// The beat extrapolated to `k_s -> infinity`, `ds -> 0`.
     pub extrapolated: Option<ExtrapolatedBeat>,
     /// The same run at the SI's defaults (`N_s = 100`, backward Euler, `dt = 1e-5`, `k_s = 1e4`).
     pub at_si_defaults: Option<SimulationSummary>,
@@ -72,6 +80,7 @@ pub struct ExtrapolatedBeat {
 }
 
 impl ExtrapolatedBeat {
+    /// `(extrapolated value, grid correction, penalty correction)` of the quantity `name`.
     pub fn get(&self, name: &str) -> Option<(f64, f64, f64)> {
         self.quantities.iter().find(|q| q.0 == name).map(|q| (q.1, q.2, q.3))
     }
@@ -83,33 +92,49 @@ pub const SHAPES_HIGHLIGHTS: [f64; 3] = [0.0, 0.75, 3.5];
 /// Fig. fig_shapes.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ShapesScene {
+    /// Viscosity ratio `beta`.
     pub beta: f64,
+    /// The follower force over `sigma0`.
     pub sigma_over_sigma0: f64,
+    /// The discretisation of every run.
     pub options: SimulationOptions,
+    /// Periods measured per run.
     pub periods: usize,
+    /// The sweep in `lambda omega0`.
     pub sweep: Vec<SweepPoint>,
+    /// The highlighted runs ([`SHAPES_HIGHLIGHTS`]).
     pub highlights: Vec<Highlight>,
 }
 
 /// Fig. fig_vcc / fig_vcc_simlsa: the simulation and the linear analysis per concentration.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct VccScene {
+    /// The follower force over `sigma0`.
     pub sigma_over_sigma0: f64,
+    /// The assumed `k_b/L^4` that turns `tau(c)` into `lambda(c)` (Sec. 4.3).
     pub kb_over_l4: f64,
+    /// The discretisation of every run.
     pub options: SimulationOptions,
+    /// Periods measured per run.
     pub periods: usize,
+    /// The rheology fits of SI Sec. B.
     pub rheology: Rheology,
+    /// One point per concentration.
     pub points: Vec<VccPoint>,
 }
 
+/// One concentration of [`VccScene`]: the run, the linear prediction, and the simulation's ratios.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct VccPoint {
+    /// The run (`x` is the concentration `c`, ppm).
     pub run: SweepPoint,
+    /// The linear analysis' prediction at this concentration.
     pub lsa: Prediction,
-    /// Simulation: `omega(c)/omega(0)` (dimensional, Fig. fig_vcc(a)),
-    /// `omega_ve/omega_N` at the same viscosity and `De = lambda omega_ve` (Fig. fig_vcc(b)).
+    /// Simulation: `omega(c)/omega(0)` (dimensional, Fig. fig_vcc(a)).
     pub omega_ratio: Option<f64>,
+    /// Simulation: `omega_ve/omega_N` at the same viscosity (Fig. fig_vcc(b)).
     pub ve_over_newtonian: Option<f64>,
+    /// Simulation: `De = lambda omega_ve` (Fig. fig_vcc(b)).
     pub de: Option<f64>,
 }
 

@@ -48,13 +48,18 @@ pub enum ColorMap {
 /// cells are uniform in the axes' scale (in log10 on a log axis).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeatMap {
+    /// `(x_min, x_max)` spanned by the cells, in data units.
     pub x_range: (f64, f64),
+    /// `(y_min, y_max)` spanned by the cells, in data units.
     pub y_range: (f64, f64),
+    /// `values[j][i]`: the cell in column `i`, row `j` (row 0 at the bottom); NaN cells are grey.
     pub values: Vec<Vec<f64>>,
+    /// The colour bar's label (the quantity and its units).
     pub value_label: String,
     /// Values drawn at the colour bar's ends (and, diverging, white at the midpoint;
     /// a signed quantity wants it symmetric, e.g. (-1, 1)). Values beyond are clamped.
     pub value_range: (f64, f64),
+    /// Sequential or diverging colours.
     pub colors: ColorMap,
 }
 

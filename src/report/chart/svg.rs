@@ -12,7 +12,9 @@ use std::fmt::Write as _;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct RGBColor(pub u8, pub u8, pub u8);
 
+/// `#ffffff`.
 pub const WHITE: RGBColor = RGBColor(0xff, 0xff, 0xff);
+/// `#000000`.
 pub const BLACK: RGBColor = RGBColor(0, 0, 0);
 
 impl std::fmt::Display for RGBColor {

@@ -1,6 +1,6 @@
 //! The report of the simulation's verification studies ([`crate::simulate::studies`]):
 //! `verification/simulation/STUDIES.md` ([`markdown`]) and its SVG charts ([`charts`]),
-//! both written by [`write`] (`follower verify-sim`).
+//! both written by [`write()`] (`follower verify-sim`).
 //!
 //! Every sentence that states a result (an order, a sign, an agreement, a trend) is
 //! derived from the numbers it describes by the functions of [`prose`], with the
