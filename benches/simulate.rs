@@ -35,11 +35,7 @@ fn steps(c: &mut Criterion) {
         ),
         ("viscous_bdf2", Fluid::new(1.0, 0.0).unwrap(), Scheme::Bdf2, 40),
     ] {
-        let options = SimulationOptions {
-            ns,
-            scheme,
-            ..Default::default()
-        };
+        let options = SimulationOptions::default().with_ns(ns).with_scheme(scheme);
         let mut sim = settled(fluid, options);
         group.bench_function(BenchmarkId::new(name, ns), |b| {
             b.iter(|| {

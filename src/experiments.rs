@@ -21,15 +21,18 @@ use crate::problem::{finite, Error, Result};
 use crate::viscoelastic::ViscousBranch;
 use serde::{Deserialize, Serialize};
 
-/// The rheology model and the mechanical parameters of Sec. 4.3.
+/// The rheology model and the mechanical parameters of Sec. 4.3: `Default` (the SI's fits),
+/// fields changed on it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct Rheology {
     /// Solvent viscosity (assumed 1: water, mPa s).
     pub mu_s: f64,
     /// `tau = tau_per_ppm c` (SI B: 0.0015 s/ppm).
     pub tau_per_ppm: f64,
-    /// `mu_p = mu_p_linear c + mu_p_quadratic c^2` (SI B: 0.026, 0.00024).
+    /// `mu_p = mu_p_linear c + mu_p_quadratic c^2` (SI B: 0.026 mPa s/ppm).
     pub mu_p_linear: f64,
+    /// The quadratic coefficient of the same fit (SI B: 0.00024 mPa s/ppm^2).
     pub mu_p_quadratic: f64,
 }
 
@@ -47,22 +50,28 @@ impl Default for Rheology {
 /// One concentration's prediction.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Prediction {
+    /// Polymer concentration `c` (ppm).
     pub c: f64,
+    /// `mu_s + mu_p(c)` (mPa s).
     pub total_viscosity: f64,
+    /// Viscosity ratio `beta(c) = mu_s/(mu_s + mu_p(c))`.
     pub beta: f64,
+    /// Dimensionless relaxation time `lambda(c) = tau(c) k_b/(L^4 (mu_s + mu_p(c)))`.
     pub lam: f64,
     /// `omega(c)/omega(0)`.
     pub omega_ratio: f64,
     /// Newtonian fluid of the same viscosity: `mu_s/(mu_s + mu_p)`.
     pub newtonian_ratio: f64,
-    /// `omega_ve/omega_N` at the same total viscosity, and `De = lambda omega_ve`.
+    /// `omega_ve/omega_N` at the same total viscosity.
     pub ve_over_newtonian: f64,
+    /// Deborah number `De = lambda omega_ve`.
     pub de: f64,
     /// Re eta_ve > 0: the filament beats at this concentration.
     pub unstable: bool,
 }
 
 impl Rheology {
+    /// Every coefficient finite and non-negative, `mu_s > 0` (flags `--mu-s`, `--tau-per-ppm`, ...).
     pub fn validate(&self) -> Result<()> {
         for (name, v) in [
             ("mu-s", self.mu_s),

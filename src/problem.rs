@@ -27,37 +27,53 @@ pub enum Error {
     /// A numeric parameter was NaN, infinite or outside its range.
     #[error("invalid --{name} {}: {reason}", fmt_number(*.value))]
     InvalidParameter {
+        /// The flag, as on the command line (`sigma`, `lam-w0`).
         name: &'static str,
+        /// The value given.
         value: f64,
+        /// What the value must be.
         reason: String,
     },
     /// A text input (a name, a choice, a list) that is not accepted.
     #[error("invalid --{name} '{value}': {reason}")]
     InvalidText {
+        /// The flag, as on the command line (`method`, `base`).
         name: &'static str,
+        /// The text given.
         value: String,
+        /// What is accepted.
         reason: String,
     },
     /// A resolution too small for the method (or too large to be useful).
     #[error("invalid --n {n} for method {method}: {reason}")]
     InvalidResolution {
+        /// The method's name (`fd2`, `cheb`, ...).
         method: &'static str,
+        /// The resolution given.
         n: usize,
+        /// What the method needs.
         reason: String,
     },
     /// More eigenvalues asked for than the discretisation has.
     #[error("--count {requested}: method {method} at this resolution resolves only {available} eigenvalues")]
     TooManyEigenvalues {
+        /// The method's name.
         method: &'static str,
+        /// Eigenvalues asked for (`--count`).
         requested: usize,
+        /// Eigenvalues the discretisation resolves.
         available: usize,
     },
     /// An iterative solver stopped without meeting its tolerance.
     #[error("{what} did not converge after {iterations} iterations ({}start {start})", residual_text(*.residual))]
     NoConvergence {
+        /// What was being solved.
         what: String,
+        /// Iterations made.
         iterations: usize,
+        /// The last residual (NaN when none was measured).
         residual: f64,
+        /// Where the iteration started (a guess, a bracket).
         start: String,
     },
     /// A linear-algebra backend failure (singular factorisation, eigen failure).
@@ -76,12 +92,19 @@ pub enum Error {
     Measurement(String),
     /// Data that does not parse or does not fit its schema (claims, references, results).
     #[error("{what}: {detail}")]
-    Data { what: String, detail: String },
+    Data {
+        /// The file or record.
+        what: String,
+        /// What is wrong with it.
+        detail: String,
+    },
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file or folder.
         path: PathBuf,
         #[source]
+        /// The operating system's error.
         source: Arc<std::io::Error>,
     },
 }
@@ -163,6 +186,7 @@ pub fn create_dir(dir: impl AsRef<Path>) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
 }
 
+/// The crate's result type: [`Error`](enum@Error) says what failed.
 pub type Result<T> = std::result::Result<T, Error>;
 
 /// The error of an iteration that stopped short: what it solved, how far it got,
@@ -246,10 +270,14 @@ pub enum Load {
 
 /// Which linear operator `L` is meant: the base condition and the load. The free
 /// end is always `y''(1) = y'''(1) = 0`; unit length, unit bending stiffness,
-/// resistive-force drag, as in the paper. `Problem::default()` is the paper's.
+/// resistive-force drag, as in the paper. `Problem::default()` is the paper's; the others
+/// are [`Problem::new`] or `Problem::default().with_base(..).with_load(..)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct Problem {
+    /// How the filament is held at `s = 0`.
     pub base: Base,
+    /// Where the follower force acts.
     pub load: Load,
 }
 
@@ -268,8 +296,19 @@ impl Problem {
         Problem::new(Base::Pinned, Load::Distributed),
     ];
 
+    /// The problem with this base and load.
     pub const fn new(base: Base, load: Load) -> Problem {
         Problem { base, load }
+    }
+
+    /// The same problem with base `base`.
+    pub const fn with_base(self, base: Base) -> Problem {
+        Problem { base, ..self }
+    }
+
+    /// The same problem with load `load`.
+    pub const fn with_load(self, load: Load) -> Problem {
+        Problem { load, ..self }
     }
 
     /// Whether this is the paper's problem.
@@ -320,6 +359,7 @@ impl std::fmt::Display for Problem {
 }
 
 impl Base {
+    /// The command-line name (`clamped`, `pinned`).
     pub fn name(self) -> &'static str {
         match self {
             Base::Clamped => "clamped",
@@ -329,6 +369,7 @@ impl Base {
 }
 
 impl Load {
+    /// The command-line name (`tip`, `distributed`).
     pub fn name(self) -> &'static str {
         match self {
             Load::Tip => "tip",

@@ -50,11 +50,13 @@ pub fn illinois<T>(
 /// rounding level of each component of `F`.
 pub type Residual2 = ([f64; 2], [[f64; 2]; 2], [f64; 2]);
 
-/// When [`newton2`] stops.
+/// When [`newton2`] stops: [`Newton2Options::new`] and the `with_*` methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Newton2Options {
     /// Converged when every step component is below `tolerance * max(1, |x_k|)`.
     pub tolerance: f64,
+    /// Most Newton steps before [`crate::Error::NoConvergence`].
     pub max_iterations: usize,
     /// Also converged when `F` is at its rounding level, `sum_k (F_k / noise_k)^2 <= 1`: past
     /// that point a step is noise (at a fold the Jacobian is singular and steps from
@@ -66,12 +68,39 @@ pub struct Newton2Options {
     pub stagnation: f64,
 }
 
+impl Newton2Options {
+    /// Stops on the step test alone: `tolerance`, at most `max_iterations` steps, no noise
+    /// or stagnation test.
+    pub fn new(tolerance: f64, max_iterations: usize) -> Self {
+        Newton2Options {
+            tolerance,
+            max_iterations,
+            stop_at_noise: false,
+            stagnation: 0.0,
+        }
+    }
+
+    /// The same options, also stopping at the rounding level of `F` (or not).
+    pub fn with_stop_at_noise(mut self, stop_at_noise: bool) -> Self {
+        self.stop_at_noise = stop_at_noise;
+        self
+    }
+
+    /// The same options, also stopping when the relative step stagnates below `stagnation`.
+    pub fn with_stagnation(mut self, stagnation: f64) -> Self {
+        self.stagnation = stagnation;
+        self
+    }
+}
+
 /// A solution of `F(x) = 0` from [`newton2`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Newton2Solution {
+    /// The root `x` with `F(x) ~ 0`.
     pub x: [f64; 2],
     /// Rounding-limited uncertainty `|J^-1| noise(F)` (componentwise) plus the last step.
     pub uncertainty: [f64; 2],
+    /// Newton steps taken.
     pub iterations: usize,
 }
 

@@ -31,14 +31,19 @@ use num_complex::Complex64 as C64;
 use serde::Serialize;
 
 /// A linearly viscoelastic fluid: viscosity ratio `beta = mu_s/(mu_s + mu_p)` in
-/// `(0, 1]` and dimensionless relaxation time `lambda >= 0`.
+/// `(0, 1]` and dimensionless relaxation time `lambda >= 0`. Built by [`Fluid::new`], which
+/// validates both.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Fluid {
+    /// Viscosity ratio `beta = mu_s/(mu_s + mu_p)`, in `(0, 1]` (1: Newtonian).
     pub beta: f64,
+    /// Dimensionless relaxation time `lambda = tau k_b/(L^4 (xi_s + xi_p))` (time in units of the viscous time scale), `>= 0`.
     pub lambda: f64,
 }
 
 impl Fluid {
+    /// A validated fluid: `beta` in `(0, 1]` (`--beta`), `lambda` finite and `>= 0` (`--lam`).
     pub fn new(beta: f64, lambda: f64) -> Result<Fluid> {
         validate_beta(beta)?;
         finite("lam", lambda)?;
@@ -130,9 +135,13 @@ pub struct ViscousCritical {
     pub problem: Problem,
     /// Where the numbers come from.
     pub source: &'static str,
+    /// The Hopf force `sigma0` (dimensionless, `F L^2/k_b`).
     pub sigma0: f64,
+    /// The Hopf frequency `omega0`: `eta_v = i omega0` at `sigma0`.
     pub omega0: f64,
+    /// `a = Re d eta_v/d sigma` at `sigma0` (`> 0`: the pair crosses into `Re eta > 0`).
     pub a: f64,
+    /// `b = Im d eta_v/d sigma` at `sigma0`.
     pub b: f64,
     /// The second crossing (174.6 for the paper's problem): above it a second pair is
     /// unstable. For a problem with no second crossing below 200, the scan's end, 200.
@@ -227,12 +236,16 @@ impl ViscousCritical {
 /// member) on `[sigma0, sigma1]`, where it is analytic and the only unstable one.
 #[derive(Debug, Clone)]
 pub struct ViscousBranch {
+    /// Lower end of the interval in sigma, `sigma0`.
     pub lo: f64,
+    /// Upper end of the interval in sigma, `sigma1` (the second crossing).
     pub hi: f64,
     coefficients: Vec<C64>,
     /// `|c_{n-1}| + |c_{n-2}|`: the size of the neglected tail.
     pub tail: f64,
+    /// How the eigenvalue was obtained (method, resolution, interpolation nodes).
     pub method: String,
+    /// The critical point the branch starts from.
     pub critical: ViscousCritical,
 }
 
@@ -416,12 +429,19 @@ impl ViscousBranch {
 /// One point of the bifurcation curve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BifurcationPoint {
+    /// Relaxation time `lambda` (dimensionless).
     pub lam: f64,
+    /// `lambda omega0`, the paper's horizontal axis.
     pub lam_w0: f64,
+    /// Critical follower force `sigma_c(lambda, beta)`.
     pub sigma: f64,
+    /// `sigma_c/sigma0`.
     pub sigma_over_sigma0: f64,
+    /// Frequency at the bifurcation, `eta_ve = i omega`.
     pub omega: f64,
+    /// `omega/omega0`.
     pub omega_over_omega0: f64,
+    /// Deborah number `De = lambda omega`.
     pub de: f64,
 }
 
@@ -648,9 +668,13 @@ fn bisect_secant(f: impl Fn(f64) -> Result<f64>, a: f64, b: f64, fa: f64, fb: f6
 pub struct BifurcationCurve {
     /// The operator of the viscous spectrum underneath.
     pub problem: Problem,
+    /// Viscosity ratio `beta`.
     pub beta: f64,
+    /// The curve in increasing `De`, split at the folds into branches monotone in `lambda`.
     pub branches: Vec<Vec<BifurcationPoint>>,
+    /// The force maximum, at `De = 1/sqrt(beta)` exactly (polished).
     pub peak: BifurcationPoint,
+    /// The folds in `lambda omega0` (where `d lambda/d De = 0`), in increasing `De`.
     pub folds: Vec<BifurcationPoint>,
     /// How the viscous eigenvalue was obtained.
     pub viscous: String,
@@ -725,17 +749,25 @@ pub fn direct_bifurcation(fluid: Fluid, sigma_seed: f64, omega_seed: f64) -> Res
 pub struct FixedForce {
     /// The operator of the viscous spectrum underneath.
     pub problem: Problem,
+    /// Viscosity ratio `beta`.
     pub beta: f64,
+    /// Relaxation time `lambda` (dimensionless).
     pub lam: f64,
+    /// `lambda omega0`.
     pub lam_w0: f64,
+    /// The fixed follower force `sigma`.
     pub sigma: f64,
+    /// `sigma/sigma0`.
     pub sigma_over_sigma0: f64,
     #[serde(serialize_with = "crate::spectrum::serialize_complex")]
+    /// The leading viscous eigenvalue at `sigma` (`Im > 0` member).
     pub eta_v: C64,
     #[serde(serialize_with = "crate::spectrum::serialize_complex")]
+    /// Its physical viscoelastic image (eq. ve_eig_val, larger real part).
     pub eta_ve: C64,
     /// `Im eta_ve / Im eta_v`: the viscoelastic frequency over the viscous one at the same force.
     pub omega_ratio: f64,
+    /// `Im eta_ve / omega0`.
     pub omega_over_omega0: f64,
     /// `Re eta_ve > 0`: the rest state is unstable, and the frequency is the emergent one.
     pub unstable: bool,

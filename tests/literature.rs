@@ -243,14 +243,12 @@ fn the_distributed_linear_phase_reproduces_the_linear_analysis() {
     use follower::simulate::{Scheme, SimulationOptions};
     use follower::viscoelastic::{leading_viscous_for, Fluid};
     let problem = Problem::new(Base::Clamped, Load::Distributed);
-    let options = SimulationOptions {
-        ns: 40,
-        dt: 2e-5,
-        ks: 1e5,
-        scheme: Scheme::Bdf2,
-        problem,
-        ..Default::default()
-    };
+    let options = SimulationOptions::default()
+        .with_ns(40)
+        .with_dt(2e-5)
+        .with_ks(1e5)
+        .with_scheme(Scheme::Bdf2)
+        .with_problem(problem);
     let cases = [
         (60.0, 1.0, 0.0, 40, 1e-4),
         (100.0, 1.0, 0.0, 40, 1e-4),
@@ -261,7 +259,7 @@ fn the_distributed_linear_phase_reproduces_the_linear_analysis() {
         let linear = fluid
             .to_viscoelastic(leading_viscous_for(problem, sigma).unwrap())
             .physical;
-        let simulated = linear_phase_extrapolated(sigma, fluid, SimulationOptions { ns, ..options }).unwrap();
+        let simulated = linear_phase_extrapolated(sigma, fluid, options.with_ns(ns)).unwrap();
         let rel = (simulated - linear).norm() / linear.norm();
         assert!(
             rel < tolerance,

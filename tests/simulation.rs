@@ -8,12 +8,10 @@ use follower::viscoelastic::Fluid;
 
 #[test]
 fn settled_amplitude_grows_like_the_square_root_of_the_distance_to_onset() {
-    let options = SimulationOptions {
-        ns: 20,
-        dt: 1e-4,
-        scheme: Scheme::Bdf2,
-        ..Default::default()
-    };
+    let options = SimulationOptions::default()
+        .with_ns(20)
+        .with_dt(1e-4)
+        .with_scheme(Scheme::Bdf2);
     let a = amplitude_scaling(Fluid::new(1.0, 0.0).unwrap(), options, &[0.01, 0.02, 0.04, 0.08], 4).unwrap();
     // Normal form: exponent 1/2 plus O(sigma - sigma_c) corrections over the range.
     assert!((a.exponent - 0.5).abs() < 0.02, "exponent {}", a.exponent);
@@ -40,13 +38,11 @@ fn extrapolated_linear_phase_reproduces_the_linear_eigenvalue_to_1e_4() {
     use follower::viscoelastic::leading_viscous;
     let c = follower::viscoelastic::ViscousCritical::from_references().unwrap();
     let sigma = 1.3 * c.sigma0;
-    let options = SimulationOptions {
-        ns: 20,
-        dt: 2e-5,
-        ks: 1e5,
-        scheme: Scheme::Bdf2,
-        ..Default::default()
-    };
+    let options = SimulationOptions::default()
+        .with_ns(20)
+        .with_dt(2e-5)
+        .with_ks(1e5)
+        .with_scheme(Scheme::Bdf2);
     for (beta, lam_w0) in [(1.0, 0.0), (0.5, 1.0)] {
         let fluid = Fluid::new(beta, lam_w0 / c.omega0).unwrap();
         let linear = fluid.to_viscoelastic(leading_viscous(sigma).unwrap()).physical;
@@ -62,12 +58,10 @@ fn settled_shape_tends_to_the_eigenfunction_of_l_near_onset() {
     // The misfit (after the best complex scaling) falls as sigma -> sigma0.
     use follower::simulate::scene::shape_misfit;
     let c = follower::viscoelastic::ViscousCritical::from_references().unwrap();
-    let options = SimulationOptions {
-        ns: 20,
-        dt: 1e-4,
-        scheme: Scheme::Bdf2,
-        ..Default::default()
-    };
+    let options = SimulationOptions::default()
+        .with_ns(20)
+        .with_dt(1e-4)
+        .with_scheme(Scheme::Bdf2);
     let misfit = |r: f64| shape_misfit(r * c.sigma0, Fluid::new(1.0, 0.0).unwrap(), options, 3).unwrap();
     let (near, mid, far) = (misfit(1.02), misfit(1.1), misfit(1.3));
     assert!(near < mid && mid < far, "{near} {mid} {far}");

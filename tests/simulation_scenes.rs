@@ -12,17 +12,16 @@ use serde_json::Value;
 
 fn options(scene: &Value) -> SimulationOptions {
     let o = &scene["options"];
-    SimulationOptions {
-        ns: o["ns"].as_u64().unwrap() as usize,
-        dt: o["dt"].as_f64().unwrap(),
-        ks: o["ks"].as_f64().unwrap(),
-        scheme: match o["scheme"].as_str().unwrap() {
-            "bdf2" => Scheme::Bdf2,
-            "be" => Scheme::BackwardEuler,
-            other => panic!("unknown scheme '{other}' in the committed scene"),
-        },
-        ..Default::default()
-    }
+    let scheme = match o["scheme"].as_str().unwrap() {
+        "bdf2" => Scheme::Bdf2,
+        "be" => Scheme::BackwardEuler,
+        other => panic!("unknown scheme '{other}' in the committed scene"),
+    };
+    SimulationOptions::default()
+        .with_ns(o["ns"].as_u64().unwrap() as usize)
+        .with_dt(o["dt"].as_f64().unwrap())
+        .with_ks(o["ks"].as_f64().unwrap())
+        .with_scheme(scheme)
 }
 
 fn same(committed: &Value, key: &str, now: Option<f64>) {

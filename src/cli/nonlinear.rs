@@ -102,15 +102,13 @@ impl Simulate {
             None => sigma_from_ratio(self.sigma_over_sigma0.expect("clap requires one of the two"), &c)?,
         };
         let lam = self.lam.unwrap_or(self.lam_w0.unwrap_or(0.0) / c.omega0);
-        let options = SimulationOptions {
-            ns: self.ns,
-            dt: self.dt,
-            ks: self.ks,
-            scheme: self.scheme,
-            time_limit: TimeLimit::unless(self.no_time_limit),
-            problem,
-            ..Default::default()
-        };
+        let options = SimulationOptions::default()
+            .with_ns(self.ns)
+            .with_dt(self.dt)
+            .with_ks(self.ks)
+            .with_scheme(self.scheme)
+            .with_time_limit(TimeLimit::unless(self.no_time_limit))
+            .with_problem(problem);
         let bar = progress_bar(0, self.json);
         let result = scene::run_observed(
             sigma,
@@ -265,14 +263,12 @@ impl SweepSim {
             // Both sweeps are the paper's figures, parametrised by its sigma0 and omega0.
             return Err(problem.unsupported("sweep-sim (the paper's Figs. fig_shapes and fig_vcc)"));
         }
-        let options = SimulationOptions {
-            ns: self.ns,
-            dt: self.dt,
-            ks: self.ks,
-            scheme: self.scheme,
-            time_limit: TimeLimit::unless(self.no_time_limit),
-            ..Default::default()
-        };
+        let options = SimulationOptions::default()
+            .with_ns(self.ns)
+            .with_dt(self.dt)
+            .with_ks(self.ks)
+            .with_scheme(self.scheme)
+            .with_time_limit(TimeLimit::unless(self.no_time_limit));
         options.validate()?;
         problem::create_dir(&self.out)?;
         let files = match self.scene {

@@ -67,11 +67,10 @@ impl Pseudospectra {
         if let Some(path) = &self.plot {
             check_writable(path)?;
         }
-        let options = Options {
-            count: self.count as usize,
-            points: self.grid as usize,
-            window: self.window.as_deref().map(window).transpose()?,
-        };
+        let options = Options::default()
+            .with_count(self.count as usize)
+            .with_points(self.grid as usize)
+            .with_window(self.window.as_deref().map(window).transpose()?);
         let p = pseudospectra::compute(self.sigma, &options)?;
         if let Some(path) = &self.plot {
             pseudospectra_chart(&p).write(path)?;

@@ -46,6 +46,7 @@ pub const MAX_COUNT: usize = 40;
 pub const MIN_COUNT: usize = 4;
 /// Grid points per axis: bounds.
 pub const MIN_POINTS: usize = 8;
+/// Most grid points per axis.
 pub const MAX_POINTS: usize = 400;
 /// Largest Gram-matrix condition number accepted: `sigma_min` then keeps ~6 digits.
 pub const MAX_GRAM_CONDITION: f64 = 1e10;
@@ -55,12 +56,16 @@ const MAX_CHEB_N: usize = 768;
 /// A rectangle of the complex plane.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Window {
+    /// The real-part range `(min, max)`.
     pub re: (f64, f64),
+    /// The imaginary-part range `(min, max)`.
     pub im: (f64, f64),
 }
 
-/// What to compute.
+/// What to compute: `Options::default()` (12 eigenpairs, 81 x 81 points, the default window),
+/// changed by the `with_*` methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Options {
     /// Eigenpairs `K` kept.
     pub count: usize,
@@ -80,13 +85,35 @@ impl Default for Options {
     }
 }
 
+impl Options {
+    /// The same options keeping `count` eigenpairs.
+    pub fn with_count(mut self, count: usize) -> Self {
+        self.count = count;
+        self
+    }
+
+    /// The same options with `points` grid points per axis.
+    pub fn with_points(mut self, points: usize) -> Self {
+        self.points = points;
+        self
+    }
+
+    /// The same options over `window` (`None`: around the leading eigenvalues).
+    pub fn with_window(mut self, window: Option<Window>) -> Self {
+        self.window = window;
+        self
+    }
+}
+
 /// `sigma_min(z I - L)` on a grid, with what it was computed from.
 #[derive(Debug, Clone, Serialize)]
 pub struct Pseudospectra {
+    /// The follower force `sigma`.
     pub sigma: f64,
     /// `K`, the eigenpairs the resolvent is restricted to.
     pub count: usize,
     #[serde(serialize_with = "serialize_complex_list")]
+    /// The `K` leading eigenvalues, in [`crate::spectrum`] order.
     pub eigenvalues: Vec<C64>,
     /// Each eigenvalue's condition number ([`super::condition_number`]).
     pub kappa: Vec<f64>,
@@ -96,10 +123,13 @@ pub struct Pseudospectra {
     pub gram_condition: f64,
     /// The `cheb` degree whose eigenvalues were polished.
     pub eigenvalue_n: usize,
+    /// How `sigma_min` was computed, in words.
     pub how: String,
+    /// The window of the grid.
     pub window: Window,
-    /// Grid abscissae (real parts) and ordinates (imaginary parts).
+    /// Grid abscissae (real parts).
     pub re: Vec<f64>,
+    /// Grid ordinates (imaginary parts), ascending.
     pub im: Vec<f64>,
     /// `log10 sigma_min` at `(re[i], im[j])` as `log10_sigma_min[j][i]`.
     pub log10_sigma_min: Vec<Vec<f64>>,
@@ -185,7 +215,9 @@ fn similarity(l: &[Vec<C64>], lambda: &[C64]) -> Mat<C64> {
 pub struct Compressed {
     /// `R Lambda R^{-1}`.
     pub a: Mat<C64>,
+    /// The `K` eigenvalues, diagonal of `Lambda`.
     pub eigenvalues: Vec<C64>,
+    /// The Gram matrix `G = R^H R` of the unit eigenfunctions in `L2(0, 1)`.
     pub gram: Vec<Vec<C64>>,
 }
 

@@ -34,7 +34,7 @@
 //! (0-based), and `D(0, sigma) = 0` for every sigma (the rigid rotation `y = s`). The
 //! distributed load `y'''' + sigma (1 - s) y'' + eta y = 0` has no single exponential:
 //! its two columns are summed as power series on `2^m` steps of `[0, 1]`
-//! ([`variable`]). A real crossing (a real eigenvalue through 0) solves
+//! (module `variable`). A real crossing (a real eigenvalue through 0) solves
 //! `D(0, sigma) = 0` (clamped) or, since `D = eta G` with the rigid mode,
 //! `G(0, sigma) = D_eta(0, sigma) = 0` (pinned): [`real_crossing_for`].
 //!
@@ -50,7 +50,7 @@
 //!
 //! `expm(A)` by exact power-of-two balancing, scaling and squaring, and a
 //! Taylor series summed until its terms fall below the working precision
-//! ([`hp`]). Derivatives are carried as truncated Taylor *jets* in
+//! (module `hp`). Derivatives are carried as truncated Taylor *jets* in
 //! `(delta eta, delta sigma)` (total degree 2) through the same exponential
 //! and the determinant. Jets were chosen over the block-triangular Fréchet
 //! trick because one pass gives all first and second derivatives of the
@@ -73,8 +73,10 @@ use crate::C64;
 use hp::{characteristic_for, reprec, to_f64, Cx, Order, Real};
 use serde::{Deserialize, Serialize};
 
-/// Working precisions and stopping rules for the high-precision solves.
+/// Working precisions and stopping rules for the high-precision solves: `Default` and the
+/// `with_*` methods.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct ReferenceOptions {
     /// Working precision in bits (default 256, ~77 decimal digits).
     pub precision_bits: u32,
@@ -99,6 +101,30 @@ impl Default for ReferenceOptions {
 }
 
 impl ReferenceOptions {
+    /// The same options at a working precision of `bits`.
+    pub fn with_precision_bits(mut self, bits: u32) -> Self {
+        self.precision_bits = bits;
+        self
+    }
+
+    /// The same options with the error-estimating solve at `bits`.
+    pub fn with_check_precision_bits(mut self, bits: u32) -> Self {
+        self.check_precision_bits = bits;
+        self
+    }
+
+    /// The same options allowing `max_iterations` Newton iterations per solve.
+    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
+        self.max_iterations = max_iterations;
+        self
+    }
+
+    /// The same options writing `digits` significant digits.
+    pub fn with_digits(mut self, digits: usize) -> Self {
+        self.digits = digits;
+        self
+    }
+
     fn validate(&self) -> Result<()> {
         let bad = |name: &'static str, value: f64, reason: &str| {
             Err(Error::InvalidParameter {
@@ -167,20 +193,26 @@ pub struct Provenance {
 /// A Hopf point `D(i omega, sigma) = 0` and `a + b i = d eta/d sigma` there.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HopfReference {
+    /// The Hopf force `sigma0`.
     pub sigma: HpValue,
+    /// The Hopf frequency `omega0` (`eta = i omega0`).
     pub omega: HpValue,
     /// `Re d eta/d sigma` (speed at which the pair crosses the imaginary axis).
     pub a: HpValue,
     /// `Im d eta/d sigma` (for the root with `Im eta = +omega > 0`).
     pub b: HpValue,
+    /// How it was solved.
     pub provenance: Provenance,
 }
 
 /// An exceptional point: a real double zero of `D` (`D = D_eta = 0`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExceptionalReference {
+    /// The force at the exceptional point.
     pub sigma: HpValue,
+    /// The real double eigenvalue there.
     pub eta: HpValue,
+    /// How it was solved.
     pub provenance: Provenance,
 }
 
@@ -189,42 +221,56 @@ pub struct ExceptionalReference {
 /// the crossing is `G(0, sigma) = D_eta(0, sigma) = 0`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RealCrossingReference {
+    /// The force at which the real eigenvalue reaches 0.
     pub sigma: HpValue,
     /// `d eta/d sigma` of the crossing eigenvalue: `-D_sigma/D_eta` (clamped),
     /// `-G_sigma/G_eta = -2 D_eta_sigma/D_eta_eta` at `eta = 0` (pinned).
     pub deta_dsigma: HpValue,
+    /// How it was solved.
     pub provenance: Provenance,
 }
 
 /// One eigenvalue `eta` (a zero of `D(., sigma)`) at a given double `sigma`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EigenvalueReference {
+    /// The follower force (a double, given).
     pub sigma: f64,
+    /// `Re eta`.
     pub re: HpValue,
+    /// `Im eta`.
     pub im: HpValue,
+    /// How it was solved.
     pub provenance: Provenance,
 }
 
 /// Everything recorded in `verification/references.toml`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct References {
+    /// What the file is and how it was made.
     pub note: String,
+    /// The Hopf points.
     pub hopf: Vec<HopfReference>,
+    /// The exceptional points.
     pub exceptional: Vec<ExceptionalReference>,
 }
 
 /// Double-precision seeds: Hopf `(sigma, omega)`, exceptional `(sigma, eta)`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Seeds {
+    /// Hopf points `(sigma, omega)`.
     pub hopf: Vec<(f64, f64)>,
+    /// Exceptional points `(sigma, eta)`.
     pub exceptional: Vec<(f64, f64)>,
 }
 
 /// `D` and its first derivatives, rounded to doubles.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Determinant {
+    /// `D(eta, sigma)`.
     pub d: C64,
+    /// `dD/d eta`.
     pub d_eta: C64,
+    /// `dD/d sigma`.
     pub d_sigma: C64,
 }
 

@@ -153,8 +153,10 @@ pub enum TipControl {
 }
 
 /// Discretisation options. Defaults as in the SI: `ns = 100`, `dt = 1e-5`,
-/// `ks = 1e4`, `R = 0.6138`, backward Euler.
+/// `ks = 1e4`, `R = 0.6138`, backward Euler. Built from `Default` and the `with_*`
+/// methods (`SimulationOptions::default().with_ns(20).with_scheme(Scheme::Bdf2)`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct SimulationOptions {
     /// Number of segments (`>= 8`).
     pub ns: usize,
@@ -164,10 +166,13 @@ pub struct SimulationOptions {
     pub ks: f64,
     /// Drag ratio `R` (tangential/normal).
     pub r: f64,
+    /// Time-stepping scheme (backward Euler, as in the SI, or BDF2).
     pub scheme: Scheme,
+    /// Control length of the tip node.
     pub tip: TipControl,
     /// Newton residual tolerance relative to the force scale.
     pub newton_tol: f64,
+    /// Most Newton iterations per time step.
     pub newton_max_iter: usize,
     /// Record full shapes in [`Simulation::run`].
     pub store_shapes: bool,
@@ -217,6 +222,73 @@ fn positive(name: &'static str, value: f64) -> Result<f64> {
 }
 
 impl SimulationOptions {
+    /// The same options with `ns` segments.
+    pub fn with_ns(mut self, ns: usize) -> Self {
+        self.ns = ns;
+        self
+    }
+
+    /// The same options with time step `dt`.
+    pub fn with_dt(mut self, dt: f64) -> Self {
+        self.dt = dt;
+        self
+    }
+
+    /// The same options with stretching penalty `k_s = ks`.
+    pub fn with_ks(mut self, ks: f64) -> Self {
+        self.ks = ks;
+        self
+    }
+
+    /// The same options with drag ratio `R = r`.
+    pub fn with_r(mut self, r: f64) -> Self {
+        self.r = r;
+        self
+    }
+
+    /// The same options stepped by `scheme`.
+    pub fn with_scheme(mut self, scheme: Scheme) -> Self {
+        self.scheme = scheme;
+        self
+    }
+
+    /// The same options with the tip node's control length `tip`.
+    pub fn with_tip(mut self, tip: TipControl) -> Self {
+        self.tip = tip;
+        self
+    }
+
+    /// The same options with Newton tolerance `newton_tol` (relative to the force scale).
+    pub fn with_newton_tol(mut self, newton_tol: f64) -> Self {
+        self.newton_tol = newton_tol;
+        self
+    }
+
+    /// The same options with at most `newton_max_iter` Newton iterations per step.
+    pub fn with_newton_max_iter(mut self, newton_max_iter: usize) -> Self {
+        self.newton_max_iter = newton_max_iter;
+        self
+    }
+
+    /// The same options, recording full shapes or not.
+    pub fn with_store_shapes(mut self, store_shapes: bool) -> Self {
+        self.store_shapes = store_shapes;
+        self
+    }
+
+    /// The same options with the bound `time_limit` on a scene's estimated time.
+    pub fn with_time_limit(mut self, time_limit: TimeLimit) -> Self {
+        self.time_limit = time_limit;
+        self
+    }
+
+    /// The same options for the filament `problem` (only the clamped base is built).
+    pub fn with_problem(mut self, problem: Problem) -> Self {
+        self.problem = problem;
+        self
+    }
+
+    /// Checks every field's range; the error names the flag (`--ns`, `--dt`, ...).
     pub fn validate(&self) -> Result<()> {
         if self.ns < 8 || self.ns > 100_000 {
             return Err(Error::InvalidParameter {
@@ -257,7 +329,10 @@ impl SimulationOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub enum InitialShape {
     /// Pre-compressed straight filament plus `y = amplitude ((s - ds)/(1 - ds))^2`.
-    Parabola { amplitude: f64 },
+    Parabola {
+        /// The tip's deflection `y(1)` (units of the length `L`).
+        amplitude: f64,
+    },
     /// All `ns + 1` nodes given (`X_0 = (0,0)`, `X_1 = (ds,0)` are enforced, not read).
     Nodes(Vec<[f64; 2]>),
 }
@@ -265,6 +340,7 @@ pub enum InitialShape {
 /// A recorded run.
 #[derive(Debug, Clone, Serialize)]
 pub struct Trajectory {
+    /// The recorded times (dimensionless, the viscous time scale).
     pub times: Vec<f64>,
     /// Tip position `X_N` at each recorded time.
     pub tip: Vec<[f64; 2]>,
@@ -274,6 +350,7 @@ pub struct Trajectory {
     pub newton_iterations: usize,
     /// Jacobian factorisations during the run.
     pub factorisations: usize,
+    /// Time steps taken.
     pub steps: usize,
 }
 
@@ -348,6 +425,7 @@ struct NewtonMatrix {
 }
 
 impl Simulation {
+    /// A filament at rest in `initial` shape under follower force `sigma` in `fluid`; validates all three.
     pub fn new(sigma: f64, fluid: Fluid, options: SimulationOptions, initial: InitialShape) -> Result<Simulation> {
         validate_sigma(sigma)?;
         options.validate()?;
@@ -438,14 +516,17 @@ impl Simulation {
         })
     }
 
+    /// The current time (dimensionless).
     pub fn time(&self) -> f64 {
         self.time
     }
 
+    /// The current node positions `X_0 ... X_N` (units of `L`).
     pub fn nodes(&self) -> &[[f64; 2]] {
         &self.x
     }
 
+    /// The tip node `X_N`.
     pub fn tip(&self) -> [f64; 2] {
         self.x[self.model.ns]
     }
@@ -455,6 +536,7 @@ impl Simulation {
         &self.fp
     }
 
+    /// The options it was built with.
     pub fn options(&self) -> &SimulationOptions {
         &self.options
     }

@@ -124,8 +124,11 @@ impl SeriesStyle {
 /// One method (or curve, or set of highlighted points).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
+    /// The legend entry.
     pub label: String,
+    /// The `(x, y)` points in data units, in drawing order.
     pub points: Vec<(f64, f64)>,
+    /// Line, markers or both.
     pub style: SeriesStyle,
     /// Overrides the palette colour of the series' index (e.g. red highlight dots).
     pub color: Option<RGBColor>,
@@ -142,11 +145,13 @@ impl Series {
         }
     }
 
+    /// The same series drawn in `style`.
     pub fn with_style(mut self, style: SeriesStyle) -> Self {
         self.style = style;
         self
     }
 
+    /// The same series in `color` instead of its palette colour.
     pub fn with_color(mut self, color: RGBColor) -> Self {
         self.color = Some(color);
         self
@@ -157,11 +162,14 @@ impl Series {
 /// (`order` = rho) on [`Axes::SemiLogY`]. Anchoring: see the module docs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReferenceSlope {
+    /// The exponent (algebraic, `x^-order`) or the base `rho` (geometric, `rho^-x`).
     pub order: f64,
+    /// The legend entry.
     pub label: String,
 }
 
 impl ReferenceSlope {
+    /// A guide of this `order`, labelled `label`.
     pub fn new(order: f64, label: impl Into<String>) -> Self {
         ReferenceSlope {
             order,
@@ -206,14 +214,21 @@ impl Axes {
     }
 }
 
-/// A chart, rendered by [`Chart::to_svg`].
+/// A chart, rendered by [`Chart::to_svg`]: `Chart::default()` with its fields set.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct Chart {
+    /// Title above the plot.
     pub title: String,
+    /// The x axis' label (with its units).
     pub x_label: String,
+    /// The y axis' label (with its units).
     pub y_label: String,
+    /// Linear or logarithmic axes.
     pub axes: Axes,
+    /// The data, coloured by index ([`series_color`]).
     pub series: Vec<Series>,
+    /// Dashed guide slopes, anchored as in the module docs.
     pub slopes: Vec<ReferenceSlope>,
     /// Width and height in pixels (at least 320 x 240 is used).
     pub size: (u32, u32),
@@ -228,6 +243,7 @@ pub struct Chart {
     /// Fixed axis ranges (data units, exactly these, no padding; data outside is not
     /// clipped). `None`: fitted to the data, or to the heat map's extent.
     pub x_range: Option<(f64, f64)>,
+    /// Fixed y range, as `x_range`.
     pub y_range: Option<(f64, f64)>,
     /// One unit spans as many pixels on x as on y (in plot coordinates), the frame
     /// shrunk and centred to fit: undistorted shapes.
@@ -237,6 +253,7 @@ pub struct Chart {
     /// Categorical axes (non-empty: linear axes over `[0, len]`, category `i` labelling
     /// the unit cell `[i, i + 1]`, e.g. a heat map over an uneven grid of parameters).
     pub x_categories: Vec<String>,
+    /// Categories along y, as `x_categories`.
     pub y_categories: Vec<String>,
 }
 
