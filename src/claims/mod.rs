@@ -157,7 +157,7 @@ pub enum Status {
     Reproduced,
     /// The statement as printed is wrong; a corrected form is reproduced.
     Erratum,
-    /// Neither the printed statement nor a corrected form holds.
+    /// The printed statement does not hold (nor, under an erratum rule, its corrected form).
     NotReproduced,
     /// Needs a scene that does not exist yet.
     Pending,
