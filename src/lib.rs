@@ -18,7 +18,8 @@
 //! ## The problems
 //!
 //! A [`problem::Problem`] is a base condition at `s = 0` and a load; the free end is always
-//! `y''(1) = y'''(1) = 0`, and `sigma` (dimensionless, `F L^2 / k_b`) is the only parameter.
+//! `y''(1) = y'''(1) = 0`, and `sigma` is the only parameter (dimensionless: `Gamma L^2/k_b`
+//! for a tip force `Gamma`, `f L^3/k_b` for a follower density `f`).
 //!
 //! | [`problem::Base`] / [`problem::Load`] | operator, conditions at `s = 0` | critical points on `[0, 200]` |
 //! |---|---|---|

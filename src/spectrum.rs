@@ -19,7 +19,7 @@ pub const REAL_TOLERANCE: f64 = 1e-9;
 pub struct Spectrum {
     /// The operator (base condition and load).
     pub problem: Problem,
-    /// The follower force `sigma` (dimensionless, `F L^2/k_b`).
+    /// The follower force `sigma` (dimensionless, `Gamma L^2/k_b` for a tip force `Gamma`).
     pub sigma: f64,
     /// The method that computed it, as on the command line (`cheb`, `fd4`, ...).
     pub method: String,

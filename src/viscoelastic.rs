@@ -135,7 +135,7 @@ pub struct ViscousCritical {
     pub problem: Problem,
     /// Where the numbers come from.
     pub source: &'static str,
-    /// The Hopf force `sigma0` (dimensionless, `F L^2/k_b`).
+    /// The Hopf force `sigma0` (dimensionless, `Gamma L^2/k_b` for a tip force `Gamma`).
     pub sigma0: f64,
     /// The Hopf frequency `omega0`: `eta_v = i omega0` at `sigma0`.
     pub omega0: f64,
