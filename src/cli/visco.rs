@@ -3,9 +3,7 @@
 use super::{args, emit, emit_json, emit_written};
 use clap::Args;
 use follower::problem::{self, SIGMA_MAX};
-use follower::viscoelastic::{
-    fixed_force_from, leading_viscous_for, BifurcationCurve, FixedForce, ViscousBranch, ViscousCritical,
-};
+use follower::viscoelastic::{fixed_force_from, leading_viscous_for, FixedForce, ViscousBranch, ViscousCritical};
 use follower::{report, Error};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -58,25 +56,12 @@ impl Bifurcation {
         if self.json {
             emit_json(&curve)?;
         } else if self.csv {
-            emit(&csv(&curve))?;
+            emit(&report::bifurcation_csv(&curve))?;
         } else {
             emit(&report::bifurcation_table(&curve))?;
         }
         Ok(ExitCode::SUCCESS)
     }
-}
-
-fn csv(curve: &BifurcationCurve) -> String {
-    let mut text = String::from("branch,lam,lam_w0,sigma,sigma_over_sigma0,omega,omega_over_omega0,de\n");
-    for (i, b) in curve.branches.iter().enumerate() {
-        for p in b {
-            text.push_str(&format!(
-                "{i},{},{},{},{},{},{},{}\n",
-                p.lam, p.lam_w0, p.sigma, p.sigma_over_sigma0, p.omega, p.omega_over_omega0, p.de
-            ));
-        }
-    }
-    text
 }
 
 #[derive(Args)]

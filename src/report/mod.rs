@@ -8,4 +8,6 @@ pub mod nonnormality;
 pub mod simulation_studies;
 pub mod table;
 
-pub use table::{assessed_table, asymptotics_table, bifurcation_table, claims_table, critical_table, spectrum_table};
+pub use table::{
+    assessed_table, asymptotics_table, bifurcation_csv, bifurcation_table, claims_table, critical_table, spectrum_table,
+};

@@ -231,6 +231,21 @@ pub fn bifurcation_table(c: &crate::viscoelastic::BifurcationCurve) -> String {
     out
 }
 
+/// The bifurcation curve as CSV, one row per point with its branch (0-based):
+/// `branch,lam,lam_w0,sigma,sigma_over_sigma0,omega,omega_over_omega0,de`.
+pub fn bifurcation_csv(c: &crate::viscoelastic::BifurcationCurve) -> String {
+    let mut text = String::from("branch,lam,lam_w0,sigma,sigma_over_sigma0,omega,omega_over_omega0,de\n");
+    for (i, b) in c.branches.iter().enumerate() {
+        for p in b {
+            text.push_str(&format!(
+                "{i},{},{},{},{},{},{},{}\n",
+                p.lam, p.lam_w0, p.sigma, p.sigma_over_sigma0, p.omega, p.omega_over_omega0, p.de
+            ));
+        }
+    }
+    text
+}
+
 /// The asymptotic formulas against the numerical curve.
 pub fn asymptotics_table(a: &crate::asymptotics::Comparison) -> String {
     let mut t = table(vec![
