@@ -337,6 +337,48 @@ pub fn automatic(
     }
 }
 
+/// The spectrum as `follower spectrum` computes it (the CLI and the Python module
+/// both call this): without `n`, a method with a [`ladder`] chooses its resolution
+/// ([`automatic`]); with `n` (or for `shoot`) the spectrum at that resolution is
+/// [`assess`]ed. A fixed `n` too coarse for `count` eigenvalues is told that omitting
+/// it lets the method choose.
+pub fn spectrum_for(
+    kind: MethodKind,
+    problem: Problem,
+    sigma: f64,
+    n: Option<usize>,
+    count: usize,
+    tol: Option<f64>,
+    limit: crate::budget::TimeLimit,
+) -> Result<Assessed> {
+    if n.is_none() && !ladder(kind).is_empty() {
+        return automatic(kind, problem, sigma, count, tol, limit);
+    }
+    let method = kind.build_for(problem, n, limit)?;
+    assess(method.as_ref(), sigma, count, tol).map_err(|e| with_hint(e, n))
+}
+
+/// A fixed `--n` that cannot list the requested eigenvalues: say that omitting it
+/// lets the method choose its resolution.
+fn with_hint(e: Error, n: Option<usize>) -> Error {
+    match e {
+        Error::TooManyEigenvalues {
+            method,
+            requested,
+            available,
+        } if n.is_some() => Error::InvalidParameter {
+            name: "n",
+            value: n.unwrap_or_default() as f64,
+            reason: format!(
+                "{method} at this resolution resolves only {available} of the {requested} eigenvalues asked \
+                 (--count); raise --n (or lower it where rounding defeats the agreement between resolutions: the \
+                 atlas shows where), or omit it to let {method} choose its resolution"
+            ),
+        },
+        other => other,
+    }
+}
+
 /// Absolute error estimates for the eigenvalues of `spectrum` (computed by `method`)
 /// and a sentence saying how they were obtained.
 ///

@@ -3,7 +3,7 @@
 use super::{args, emit, emit_json, progress_bar};
 use clap::Args;
 use follower::budget::TimeLimit;
-use follower::critical::{estimate_errors, find_critical_observed, ScanOptions};
+use follower::critical::{find_critical_for, ScanOptions};
 use follower::methods::MethodKind;
 use follower::{accuracy, claims, problem, reference, report, Error};
 use std::io::IsTerminal;
@@ -45,19 +45,15 @@ impl Spectrum {
     pub fn run(self) -> Result<ExitCode, Error> {
         let limit = TimeLimit::unless(self.no_time_limit);
         let automatic = self.n.is_none() && !accuracy::ladder(self.method).is_empty();
-        let a = if automatic {
-            accuracy::automatic(
-                self.method,
-                self.problem.problem(),
-                self.sigma,
-                self.count,
-                self.tol,
-                limit,
-            )?
-        } else {
-            let method = self.method.build_for(self.problem.problem(), self.n, limit)?;
-            accuracy::assess(method.as_ref(), self.sigma, self.count, self.tol).map_err(|e| with_hint(e, self.n))?
-        };
+        let a = accuracy::spectrum_for(
+            self.method,
+            self.problem.problem(),
+            self.sigma,
+            self.n,
+            self.count,
+            self.tol,
+            limit,
+        )?;
         if self.json {
             emit_json(&a)?;
         } else {
@@ -88,36 +84,11 @@ impl Spectrum {
                 accuracy::UNRESOLVED,
             );
         }
-        if a.tolerance_met == Some(false) {
-            let label = report::table::method_label(&a.spectrum.method, a.spectrum.n);
-            eprintln!(
-                "error: --tol {:e} not met by {label} (see the error estimates)",
-                a.tolerance.unwrap_or_default()
-            );
+        if let Some(message) = report::table::tolerance_not_met(&a) {
+            eprintln!("error: {message}");
             return Ok(ExitCode::from(1));
         }
         Ok(ExitCode::SUCCESS)
-    }
-}
-
-/// A fixed `--n` that cannot list the requested eigenvalues: say that omitting it
-/// lets the method choose its resolution.
-fn with_hint(e: Error, n: Option<usize>) -> Error {
-    match e {
-        Error::TooManyEigenvalues {
-            method,
-            requested,
-            available,
-        } if n.is_some() => Error::InvalidParameter {
-            name: "n",
-            value: n.unwrap_or_default() as f64,
-            reason: format!(
-                "{method} at this resolution resolves only {available} of the {requested} eigenvalues asked \
-                 (--count); raise --n (or lower it where rounding defeats the agreement between resolutions: the \
-                 atlas shows where), or omit it to let {method} choose its resolution"
-            ),
-        },
-        other => other,
     }
 }
 
@@ -153,7 +124,6 @@ pub struct Critical {
 impl Critical {
     pub fn run(self) -> Result<ExitCode, Error> {
         let limit = TimeLimit::unless(self.no_time_limit);
-        let m = self.method.build_for(self.problem.problem(), self.n, limit)?;
         let options = ScanOptions {
             sigma_min: self.sigma_min,
             sigma_max: self.sigma_max,
@@ -162,9 +132,9 @@ impl Critical {
             ..Default::default()
         };
         let bar = progress_bar(0, self.json);
-        let mut points = find_critical_observed(m.as_ref(), &options, &bar).map_err(|e| scan_hint(e, self.n))?;
+        let points = find_critical_for(self.method, self.problem.problem(), self.n, &options, &bar);
         bar.finish_and_clear();
-        estimate_errors(m.as_ref(), &mut points)?;
+        let points = points?;
         if self.json {
             emit_json(&points)?;
         } else {
@@ -172,36 +142,11 @@ impl Critical {
         }
         if !points.unpolished.is_empty() {
             for u in &points.unpolished {
-                eprintln!(
-                    "error: a {} event in sigma [{}, {}] could not be polished: {}",
-                    u.kind, u.sigma_bracket.0, u.sigma_bracket.1, u.reason
-                );
+                eprintln!("error: {u}");
             }
             return Ok(ExitCode::from(1));
         }
         Ok(ExitCode::SUCCESS)
-    }
-}
-
-/// The scan needs its eigenvalues at every sigma of the range: a method that resolves
-/// too few there is told by its resolution, not by a --count the user never typed.
-fn scan_hint(e: Error, n: Option<usize>) -> Error {
-    match e {
-        Error::TooManyEigenvalues {
-            method,
-            requested,
-            available,
-        } => Error::InvalidText {
-            name: "n",
-            value: n.map_or("(default)".into(), |n| n.to_string()),
-            reason: format!(
-                "the scan needs {requested} eigenvalues at every sigma up to --sigma-max and {method} at this \
-                 resolution resolves only {available} somewhere in the range; raise --n (see \
-                 `follower spectrum --sigma SIGMA_MAX --method {method} --count {requested}`, which \
-                 chooses and reports an N) or lower --sigma-max"
-            ),
-        },
-        other => other,
     }
 }
 

@@ -720,6 +720,45 @@ fn polish_events(
     Ok(())
 }
 
+/// Every critical point as `follower critical` finds them (the CLI and the Python
+/// module both call this): `kind` built at `n` (its default without) under the
+/// options' time limit, the scan and polish of [`find_critical_observed`], then the
+/// error estimates at a companion resolution ([`estimate_errors`]). A method that
+/// resolves too few eigenvalues somewhere in the range is told by its resolution, not
+/// by a `--count` the user never typed.
+pub fn find_critical_for(
+    kind: MethodKind,
+    problem: Problem,
+    n: Option<usize>,
+    options: &ScanOptions,
+    progress: &dyn Progress,
+) -> Result<CriticalPoints> {
+    let method = kind.build_for(problem, n, options.time_limit)?;
+    let mut points = find_critical_observed(method.as_ref(), options, progress).map_err(|e| scan_hint(e, n))?;
+    estimate_errors(method.as_ref(), &mut points)?;
+    Ok(points)
+}
+
+fn scan_hint(e: Error, n: Option<usize>) -> Error {
+    match e {
+        Error::TooManyEigenvalues {
+            method,
+            requested,
+            available,
+        } => Error::InvalidText {
+            name: "n",
+            value: n.map_or("(default)".into(), |n| n.to_string()),
+            reason: format!(
+                "the scan needs {requested} eigenvalues at every sigma up to --sigma-max and {method} at this \
+                 resolution resolves only {available} somewhere in the range; raise --n (see \
+                 `follower spectrum --sigma SIGMA_MAX --method {method} --count {requested}`, which \
+                 chooses and reports an N) or lower --sigma-max"
+            ),
+        },
+        other => other,
+    }
+}
+
 /// An event the scan saw but could not polish, with the reason.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct UnpolishedEvent {
@@ -742,6 +781,17 @@ impl UnpolishedEvent {
             sigma_bracket,
             reason: error.to_string(),
         }
+    }
+}
+
+/// `a hopf event in sigma [lo, hi] could not be polished: reason` (the CLI's message).
+impl std::fmt::Display for UnpolishedEvent {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "a {} event in sigma [{}, {}] could not be polished: {}",
+            self.kind, self.sigma_bracket.0, self.sigma_bracket.1, self.reason
+        )
     }
 }
 

@@ -40,6 +40,18 @@ pub fn spectrum_table(s: &Spectrum) -> String {
     format!("sigma = {}, method {}\n{t}\n", s.sigma, method_label(&s.method, s.n))
 }
 
+/// `--tol T not met by METHOD N = n (see the error estimates)` when a tolerance was
+/// given and missed (the CLI's exit-1 message and the Python module's `NotConverged`).
+pub fn tolerance_not_met(a: &Assessed) -> Option<String> {
+    (a.tolerance_met == Some(false)).then(|| {
+        format!(
+            "--tol {:e} not met by {} (see the error estimates)",
+            a.tolerance.unwrap_or_default(),
+            method_label(&a.spectrum.method, a.spectrum.n)
+        )
+    })
+}
+
 /// A spectrum with its per-eigenvalue error estimates and condition numbers; an
 /// eigenvalue whose estimate says it is not resolved (or misses the tolerance) is
 /// marked next to it, and the lines below say how the numbers were obtained.
