@@ -16,7 +16,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion};
 use follower::budget::TimeLimit;
 use follower::critical::{estimate_errors, find_critical, polish_hopf, CriticalPoints, ScanOptions, HOPF_SEEDS};
 use follower::methods::{Method, MethodKind};
-use follower::problem::Problem;
+use follower::problem::{Base, Load, Problem};
 use follower::C64;
 use serde_json::{json, Map, Value};
 use std::hint::black_box;
@@ -170,7 +170,23 @@ fn shoot(c: &mut Criterion) {
     slow(&mut group);
     bench_critical(&mut group, "critical_0_200", m.as_ref(), 200.0);
     bench_critical(&mut group, "critical_0_1000", m.as_ref(), 1000.0);
+    bench_spectrum_distributed(&mut group);
     group.finish();
+}
+
+/// The clamped filament under the distributed load at sigma = 1e4, count 6 (`follower
+/// spectrum --method shoot --load distributed --sigma 1e4`): no closed form, every `D`
+/// is the Taylor recursion. Records the leading eigenvalue.
+fn bench_spectrum_distributed(group: &mut Group) {
+    let problem = Problem::new(Base::Clamped, Load::Distributed);
+    let m = MethodKind::Shoot
+        .build_for(problem, None, TimeLimit::NONE)
+        .expect("the bench's method builds");
+    let sigma = 1e4;
+    let result = || eta_json(m.spectrum(sigma, 6).unwrap().eigenvalues[0], sigma);
+    bench(group, m.as_ref(), "spectrum_distributed_1e4", result, || {
+        m.spectrum(black_box(sigma), 6).unwrap()
+    });
 }
 
 fn cheb(c: &mut Criterion) {

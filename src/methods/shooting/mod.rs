@@ -20,10 +20,17 @@
 //! `eta = 0` of a pinned base is a root of `D` like any other (seeded, found by Newton,
 //! counted by the contour). The seeds use the unloaded beam of the base (cantilever or
 //! pinned-free wavenumbers) shifted by the mean tension (`sigma`, or `sigma/2` for the
-//! distributed load). Measured on this machine (`follower spectrum --method shoot
-//! --load distributed --count 6`, the whole command, load average 8 on 2 cores): 0.06 s
-//! at sigma = 100, 0.11 s at 500, 0.6 s at 2000, 3.6 s at 1e4 (the paper's problem:
-//! 0.2 s at 1e4), since each `D` is ~`||A'||/4` Taylor steps instead of one exponential.
+//! distributed load). These seeds miss the leading eigenvalues of the distributed load
+//! at large sigma (they sit near `(sigma (1 - s))^2/4` at the base, not at the mean
+//! tension's peak), and the count then found more roots than the seeds: Newton on `D`
+//! deflated by the roots found ([`Shooting::deflated_search`]) completes the list
+//! against the count already made, where the bisection of the enclosure took 5-8
+//! times more evaluations of `D` (clamped, sigma = 1e4: 1984 against 10130; pinned:
+//! 1605 against 8664). Measured on this machine (`follower spectrum --method shoot
+//! --load distributed --count 6`, the whole command, load average 7-10 on 2 cores):
+//! 0.09 s at sigma = 100, 0.12 s at 500, 0.4 s at 2000, 1.2 s at 1e4 (before the
+//! deflation, in the same conditions: 7.2 s at 1e4), since each `D` is ~`||A'||/4`
+//! Taylor steps instead of one exponential.
 //! The tip load's `D` is a closed form in the roots of `r^4 + sigma r^2 + eta`
 //! ([`closed_form`], ~1 us with `D_eta`), which made `follower critical --method shoot`
 //! 20-30 times faster: [0, 200] in 0.1 s wall, [0, 1000] in 0.5-0.7 s of CPU (under
@@ -383,6 +390,50 @@ impl Shooting {
         roots
     }
 
+    /// Newton on `D(eta) / prod (eta - r)` over the known roots `r` (with their
+    /// conjugates): the known zeros are divided out, so Newton is drawn to the others.
+    /// Seeds lie just above the real axis across `rect` (the leading eigenvalues of a
+    /// strongly loaded filament sit near it), right to left, until `rect` holds `n`
+    /// roots. Each root found is polished by plain Newton on `D` (as every other
+    /// root) and kept only if that lands on a root not yet known. Returns the known
+    /// roots with those found, closed under conjugation and sorted.
+    fn deflated_search(&self, sigma: f64, rect: &Rect, n: i64, mut known: Vec<C64>) -> Vec<C64> {
+        let seeds = 2 * (n as usize).saturating_sub(known.iter().filter(|z| rect.contains(**z)).count()) + 4;
+        let width = rect.width() / seeds as f64;
+        let is_known = |known: &[C64], z: C64| known.iter().any(|r| (r - z).norm() <= 1e-8 * z.norm().max(1.0));
+        for j in 0..seeds {
+            if known.iter().filter(|z| rect.contains(**z)).count() as i64 >= n {
+                break;
+            }
+            let mut z = C64::new(rect.re1 - (j as f64 + 0.5) * width, 0.25 * width);
+            let mut converged = false;
+            for _ in 0..self.options.max_iterations {
+                let Ok(s) = self.sample(z, sigma) else { break };
+                let pole: C64 = known.iter().map(|r| 1.0 / (z - r)).sum();
+                let step = 1.0 / (ratio(s.d_eta, s.d) - pole);
+                if !(step.re.is_finite() && step.im.is_finite()) {
+                    break;
+                }
+                z -= step;
+                if step.norm() <= 1e-10 * z.norm().max(1.0) {
+                    converged = true;
+                    break;
+                }
+            }
+            if !converged {
+                continue;
+            }
+            if let Ok(root) = self.newton(sigma, z) {
+                let z = if root.eta.im < 0.0 { root.eta.conj() } else { root.eta };
+                if !is_known(&known, z) {
+                    let upper: Vec<C64> = known.iter().copied().filter(|r| r.im >= 0.0).chain([z]).collect();
+                    known = close_under_conjugation(&upper);
+                }
+            }
+        }
+        known
+    }
+
     /// The seeded roots, if the argument principle confirms that they are all the
     /// eigenvalues with real part above a cut past the `count`-th one.
     fn certified_roots(&self, sigma: f64, count: usize, thorough: bool) -> Result<Option<Vec<C64>>> {
@@ -400,6 +451,15 @@ impl Shooting {
         let n = self.count_in(sigma, &rect)?;
         if n == inside {
             return Ok(Some(all));
+        }
+        // The count says some roots in the rectangle were missed: look for them with
+        // Newton on D deflated by the roots found (the count already made certifies the
+        // completed list; a double root is not found this way and is left to `isolate`).
+        if n > inside {
+            let completed = self.deflated_search(sigma, &rect, n, all.clone());
+            if completed.iter().filter(|z| rect.contains(**z)).count() as i64 == n {
+                return Ok(Some(completed));
+            }
         }
         if !thorough {
             return Ok(None);
