@@ -23,7 +23,7 @@
 //! distributed load). These seeds miss the leading eigenvalues of the distributed load
 //! at large sigma (they sit near `(sigma (1 - s))^2/4` at the base, not at the mean
 //! tension's peak), and the count then found more roots than the seeds: Newton on `D`
-//! deflated by the roots found ([`Shooting::deflated_search`]) completes the list
+//! deflated by the roots found (`Shooting::deflated_search`) completes the list
 //! against the count already made, where the bisection of the enclosure took 5-8
 //! times more evaluations of `D` (clamped, sigma = 1e4: 1984 against 10130; pinned:
 //! 1605 against 8664). Measured on this machine (`follower spectrum --method shoot
