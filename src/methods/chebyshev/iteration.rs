@@ -37,6 +37,9 @@ pub(super) struct Triple {
     /// Sweeps used (read by the development measurement `tests::time_parts`).
     #[cfg_attr(not(test), allow(dead_code))]
     pub(super) sweeps: usize,
+    /// LU factorisations used (as `sweeps`).
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(super) factorisations: usize,
 }
 
 const ZERO: C64 = C64::new(0.0, 0.0);
@@ -47,19 +50,17 @@ impl Pencil {
         real_times(&self.rows.j0, x, y, transpose);
     }
 
-    /// `A x = A0 x - sigma J2 x` (`A0 = -I` clamped).
-    pub(super) fn a_times(&self, sigma: f64, x: &[C64]) -> Vec<C64> {
-        let mut y = vec![ZERO; x.len()];
-        real_times(&self.rows.j2, x, &mut y, false);
+    /// `A x = A0 x - sigma J2 x` (`A0 = -I` clamped), given `j2x = J2 x`.
+    pub(super) fn a_times_given_j2(&self, sigma: f64, x: &[C64], j2x: &[C64]) -> Vec<C64> {
         match &self.rows.a0 {
-            None => x.iter().zip(&mut y).for_each(|(x, y)| *y = -x - sigma * *y),
+            None => x.iter().zip(j2x).map(|(x, j)| -x - sigma * j).collect(),
             Some(a0) => {
-                let mut a0x = vec![ZERO; x.len()];
-                real_times(a0, x, &mut a0x, false);
-                a0x.iter().zip(&mut y).for_each(|(a, y)| *y = a - sigma * *y);
+                let mut y = vec![ZERO; x.len()];
+                real_times(a0, x, &mut y, false);
+                y.iter_mut().zip(j2x).for_each(|(y, j)| *y -= sigma * j);
+                y
             }
         }
-        y
     }
 
     /// `J2 x`.
@@ -69,20 +70,38 @@ impl Pencil {
         y
     }
 
-    /// The row-major `K = A(sigma) - g B`.
-    fn shifted(&self, sigma: f64, g: C64) -> Vec<C64> {
+    /// The row-major `K = A(sigma) - g B` (the development measurements).
+    #[cfg(test)]
+    pub(super) fn shifted(&self, sigma: f64, g: C64) -> Vec<C64> {
+        let (re, im) = self.shifted_parts(sigma, g);
+        re.into_iter().zip(im).map(|(r, i)| C64::new(r, i)).collect()
+    }
+
+    /// `K = A(sigma) - g B` as its real and imaginary parts (row-major), entry by
+    /// entry `(a0 - sigma j2 - g.re j0, 0 - g.im j0)`.
+    fn shifted_parts(&self, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) {
         let m = self.n + 1;
         let r = &self.rows;
-        (0..m * m)
-            .map(|ij| {
-                let a0 = match &r.a0 {
-                    Some(a0) => a0[ij],
-                    None if ij % (m + 1) == 0 => -1.0,
-                    None => 0.0,
-                };
-                C64::new(a0 - sigma * r.j2[ij], 0.0) - g * r.j0[ij]
-            })
-            .collect()
+        let mut re: Vec<f64> = match &r.a0 {
+            Some(a0) => a0.iter().zip(&r.j2).map(|(a, j)| a - sigma * j).collect(),
+            None => r.j2.iter().map(|j| 0.0 - sigma * j).collect(),
+        };
+        if r.a0.is_none() {
+            for i in 0..m {
+                re[i * (m + 1)] = -1.0 - sigma * r.j2[i * (m + 1)];
+            }
+        }
+        for (x, j) in re.iter_mut().zip(&r.j0) {
+            *x -= g.re * j;
+        }
+        let im = r.j0.iter().map(|j| 0.0 - g.im * j).collect();
+        (re, im)
+    }
+
+    /// The LU of `K = A(sigma) - g B`.
+    fn factor_shifted(&self, sigma: f64, g: C64) -> Lu {
+        let (re, im) = self.shifted_parts(sigma, g);
+        Lu::from_parts(self.n + 1, re, im)
     }
 
     /// Inverse iteration with one LU of `A - g B` (`g = shift`) until the backward
@@ -100,7 +119,7 @@ impl Pencil {
     ) -> Result<std::result::Result<Triple, f64>> {
         let m = self.n + 1;
         let both = sides == Sides::Both;
-        let lu = Lu::new(m, self.shifted(sigma, shift));
+        let lu = self.factor_shifted(sigma, shift);
         let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
         // Deterministic complex start vectors with components along every mode.
         let mut v: Vec<C64> = (0..m).map(|j| C64::new(1.0, 0.3 + j as f64 / m as f64)).collect();
@@ -108,7 +127,7 @@ impl Pencil {
         let mut w = if both { v.clone() } else { Vec::new() };
         let (mut bv, mut bv_next) = (vec![ZERO; m], vec![ZERO; m]);
         let (mut btw, mut btw_next) = (vec![ZERO; w.len()], vec![ZERO; w.len()]);
-        let (mut x, mut y, mut scratch) = (vec![ZERO; m], vec![ZERO; w.len()], vec![ZERO; m]);
+        let (mut x, mut y) = (vec![ZERO; m], vec![ZERO; w.len()]);
         self.b_times(&v, &mut bv, false);
         if both {
             self.b_times(&w, &mut btw, true);
@@ -117,10 +136,10 @@ impl Pencil {
         let mut residual = f64::INFINITY;
         for sweep in 1..=sweeps {
             x.copy_from_slice(&bv);
-            lu.solve(&mut x, &mut scratch);
+            lu.solve(&mut x);
             if both {
                 y.copy_from_slice(&btw);
-                lu.solve_adjoint(&mut y, &mut scratch);
+                lu.solve_adjoint(&mut y);
             }
             if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
                 return Err(Error::LinearAlgebra(format!(
@@ -149,10 +168,112 @@ impl Pencil {
                         w,
                         eta,
                         sweeps: sweep,
+                        factorisations: 1,
                     }));
                 }
             } else {
                 converged_sweeps = 0;
+            }
+        }
+        Ok(Err(residual))
+    }
+}
+
+/// When [`Pencil::rayleigh_iteration`] moves its shift to the Rayleigh quotient.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ShiftPolicy {
+    /// The quotient replaces the shift only once the backward error is at most this:
+    /// the vectors are then dominated by one eigenvector (the one the fixed-shift
+    /// iteration is converging to), so the quotient lies next to that eigenvalue and
+    /// the new shift keeps the iteration on it.
+    pub(super) switch_below: f64,
+    /// ... and only while it is above this: below, one or two more sweeps at the old
+    /// shift finish the job for less than a new factorisation.
+    pub(super) refactor_above: f64,
+}
+
+impl Pencil {
+    /// Two-sided Rayleigh-quotient iteration from `guess`: right and left inverse
+    /// iteration with `K = A - g B`, the shift `g` moved to the two-sided quotient of
+    /// the new vectors when `policy` says so, until the backward error of the pair
+    /// (as [`Pencil::inverse_iteration`]'s, with the quotient as the eigenvalue) is at
+    /// most [`super::BACKWARD_TOL`] once. From `K x = B v`, `K^H y = B^T w`:
+    ///
+    /// ```text
+    /// rho = y^H A x / y^H B x = g + y^H B v / y^H B x,
+    /// (A - rho B) x = B v - (rho - g) B x,   (A - rho B)^H y = B^T w - conj(rho - g) B^T y,
+    /// ```
+    ///
+    /// so the quotient and both residuals cost two dot products beyond the solves and
+    /// the products `B x`, `B^T y` the next sweep needs. The two-sided quotient's error
+    /// is the product of the two vectors' errors, so after a shift update the
+    /// convergence is cubic. Returns the pair, unit 2-norm, and `eta = rho`.
+    pub(super) fn rayleigh_iteration(
+        &self,
+        sigma: f64,
+        guess: C64,
+        sweeps: usize,
+        policy: ShiftPolicy,
+    ) -> Result<std::result::Result<Triple, f64>> {
+        let m = self.n + 1;
+        let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
+        let mut shift = guess;
+        let mut lu = self.factor_shifted(sigma, shift);
+        let mut v: Vec<C64> = (0..m).map(|j| C64::new(1.0, 0.3 + j as f64 / m as f64)).collect();
+        normalise(&mut v);
+        let mut w = v.clone();
+        let (mut bv, mut bx) = (vec![ZERO; m], vec![ZERO; m]);
+        let (mut btw, mut bty) = (vec![ZERO; m], vec![ZERO; m]);
+        let (mut x, mut y) = (vec![ZERO; m], vec![ZERO; m]);
+        self.b_times(&v, &mut bv, false);
+        self.b_times(&w, &mut btw, true);
+        let mut residual = f64::INFINITY;
+        let mut factorisations = 1;
+        for sweep in 1..=sweeps {
+            x.copy_from_slice(&bv);
+            lu.solve(&mut x);
+            y.copy_from_slice(&btw);
+            lu.solve_adjoint(&mut y);
+            if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                return Err(Error::LinearAlgebra(format!(
+                    "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
+                )));
+            }
+            self.b_times(&x, &mut bx, false);
+            self.b_times(&y, &mut bty, true);
+            let ybx = dot(&y, &bx);
+            let mut d = dot(&y, &bv) / ybx;
+            if !(d.re.is_finite() && d.im.is_finite()) {
+                // y ⟂ B x (a defective pair, or a start with no left component):
+                // the right vector's own estimate, x ~ v / (eta - g).
+                d = dot(&v, &x).inv();
+            }
+            let eta = shift + d;
+            let (nx, ny) = (norm(x.iter().copied()), norm(y.iter().copied()));
+            let right = norm(bv.iter().zip(&bx).map(|(old, new)| old - d * new)) / nx;
+            let left = norm(btw.iter().zip(&bty).map(|(old, new)| old - d.conj() * new)) / ny;
+            for ((vi, bvi), (xi, bxi)) in v.iter_mut().zip(bv.iter_mut()).zip(x.iter().zip(&bx)) {
+                *vi = xi / nx;
+                *bvi = bxi / nx;
+            }
+            for ((wi, btwi), (yi, btyi)) in w.iter_mut().zip(btw.iter_mut()).zip(y.iter().zip(&bty)) {
+                *wi = yi / ny;
+                *btwi = btyi / ny;
+            }
+            residual = right.max(left) / (a_norm + eta.norm() * self.j0_norm);
+            if residual <= super::BACKWARD_TOL {
+                return Ok(Ok(Triple {
+                    v,
+                    w,
+                    eta,
+                    sweeps: sweep,
+                    factorisations,
+                }));
+            }
+            if residual <= policy.switch_below && residual > policy.refactor_above && eta != shift {
+                shift = eta;
+                lu = self.factor_shifted(sigma, shift);
+                factorisations += 1;
             }
         }
         Ok(Err(residual))

@@ -21,73 +21,97 @@ pub(super) const SMALL: usize = 25;
 
 /// `P K = L U` of a square complex matrix, or faer's for a large one.
 pub(super) enum Lu {
-    /// Row-major `L` (unit lower, below the diagonal) and `U` in one array; `perm[i]`
-    /// is the row of `K` that became row `i`.
+    /// Row-major `L` (unit lower, below the diagonal) and `U` in one array, real and
+    /// imaginary parts apart (so the elimination's updates and the solves' dot
+    /// products run on plain `f64` slices, which the compiler vectorises; measured at
+    /// load ~10, `chebyshev::tests::measure_rayleigh`: the 25 x 25 factorisation 7.0e-6 s
+    /// against 1.2e-5 s on `Complex64` pairs, and `time_parts`' factorisation with
+    /// both solves 0.75 (m = 17) and 0.95 (m = 25) of faer's time, against 0.78 and
+    /// 1.03 before); `perm[i]`
+    /// is the row of `K` that became row `i`. The arithmetic is `num_complex`'s, term
+    /// for term, so the factors are those of the same elimination on `Complex64`.
     Small {
         m: usize,
-        lu: Vec<C64>,
+        re: Vec<f64>,
+        im: Vec<f64>,
         perm: Vec<usize>,
     },
     Large(PartialPivLu<C64>),
 }
 
 impl Lu {
-    /// Factors the row-major `m x m` matrix `k` (consumed).
-    pub(super) fn new(m: usize, mut k: Vec<C64>) -> Lu {
+    /// Factors the row-major `m x m` matrix `k` (consumed; the tests).
+    #[cfg(test)]
+    pub(super) fn new(m: usize, k: Vec<C64>) -> Lu {
         debug_assert_eq!(k.len(), m * m);
+        Lu::from_parts(m, k.iter().map(|z| z.re).collect(), k.iter().map(|z| z.im).collect())
+    }
+
+    /// Factors the row-major `m x m` matrix `re + i im` (consumed).
+    pub(super) fn from_parts(m: usize, mut re: Vec<f64>, mut im: Vec<f64>) -> Lu {
+        debug_assert!(re.len() == m * m && im.len() == m * m);
         if m > SMALL {
-            let mat = Mat::<C64>::from_fn(m, m, |i, j| k[i * m + j]);
+            let mat = Mat::<C64>::from_fn(m, m, |i, j| C64::new(re[i * m + j], im[i * m + j]));
             return Lu::Large(mat.partial_piv_lu());
         }
         let mut perm: Vec<usize> = (0..m).collect();
         for c in 0..m {
-            let pivot = (c..m)
-                .max_by(|&a, &b| l1(k[a * m + c]).total_cmp(&l1(k[b * m + c])))
-                .unwrap_or(c);
+            let size = |r: usize| re[r * m + c].abs() + im[r * m + c].abs();
+            let pivot = (c..m).max_by(|&a, &b| size(a).total_cmp(&size(b))).unwrap_or(c);
             if pivot != c {
                 for j in 0..m {
-                    k.swap(c * m + j, pivot * m + j);
+                    re.swap(c * m + j, pivot * m + j);
+                    im.swap(c * m + j, pivot * m + j);
                 }
                 perm.swap(c, pivot);
             }
-            let d = k[c * m + c];
+            let d = C64::new(re[c * m + c], im[c * m + c]);
             if d == C64::new(0.0, 0.0) {
                 continue; // singular: the solves return non-finite values
             }
             let inv = d.inv();
-            let (top, rest) = k.split_at_mut((c + 1) * m);
-            let row_c = &top[c * m..c * m + m];
-            for row in rest.chunks_exact_mut(m) {
-                let f = row[c] * inv;
-                row[c] = f;
+            let (top_re, rest_re) = re.split_at_mut((c + 1) * m);
+            let (top_im, rest_im) = im.split_at_mut((c + 1) * m);
+            let (u_re, u_im) = (&top_re[c * m + c + 1..(c + 1) * m], &top_im[c * m + c + 1..(c + 1) * m]);
+            for (row_re, row_im) in rest_re.chunks_exact_mut(m).zip(rest_im.chunks_exact_mut(m)) {
+                let f = C64::new(row_re[c], row_im[c]) * inv;
+                (row_re[c], row_im[c]) = (f.re, f.im);
                 if f != C64::new(0.0, 0.0) {
-                    for (x, &u) in row[c + 1..].iter_mut().zip(&row_c[c + 1..]) {
-                        *x -= f * u;
+                    // x -= f u, as num_complex computes f u.
+                    let (xr, xi) = (&mut row_re[c + 1..], &mut row_im[c + 1..]);
+                    for ((xr, xi), (ur, ui)) in xr.iter_mut().zip(xi.iter_mut()).zip(u_re.iter().zip(u_im)) {
+                        *xr -= f.re * ur - f.im * ui;
+                        *xi -= f.re * ui + f.im * ur;
                     }
                 }
             }
         }
-        Lu::Small { m, lu: k, perm }
+        Lu::Small { m, re, im, perm }
     }
 
-    /// `x <- K^{-1} x`, with `scratch` of length `m`.
-    pub(super) fn solve(&self, x: &mut [C64], scratch: &mut [C64]) {
+    /// `x <- K^{-1} x`.
+    pub(super) fn solve(&self, x: &mut [C64]) {
         match self {
-            Lu::Small { m, lu, perm } => {
+            Lu::Small { m, re, im, perm } => {
                 let m = *m;
-                for (s, &p) in scratch.iter_mut().zip(perm) {
-                    *s = x[p];
+                let (mut sr, mut si) = ([0.0; SMALL], [0.0; SMALL]);
+                for ((r, i), &p) in sr.iter_mut().zip(si.iter_mut()).zip(perm) {
+                    (*r, *i) = (x[p].re, x[p].im);
                 }
                 for i in 0..m {
-                    let sum = dot(&lu[i * m..i * m + i], &scratch[..i]);
-                    scratch[i] -= sum;
+                    let (dr, di) = dot_parts(&re[i * m..i * m + i], &im[i * m..i * m + i], &sr[..i], &si[..i]);
+                    sr[i] -= dr;
+                    si[i] -= di;
                 }
                 for i in (0..m).rev() {
-                    let row = &lu[i * m..(i + 1) * m];
-                    let sum = dot(&row[i + 1..], &scratch[i + 1..m]);
-                    scratch[i] = (scratch[i] - sum) / row[i];
+                    let row = i * m + i + 1..(i + 1) * m;
+                    let (dr, di) = dot_parts(&re[row.clone()], &im[row], &sr[i + 1..m], &si[i + 1..m]);
+                    let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
+                    (sr[i], si[i]) = (z.re, z.im);
                 }
-                x.copy_from_slice(&scratch[..m]);
+                for ((z, r), i) in x.iter_mut().zip(&sr).zip(&si) {
+                    *z = C64::new(*r, *i);
+                }
             }
             Lu::Large(lu) => {
                 let mut b = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
@@ -99,30 +123,35 @@ impl Lu {
         }
     }
 
-    /// `x <- K^{-H} x` (`K^H = U^H L^H P`), with `scratch` of length `m`.
-    pub(super) fn solve_adjoint(&self, x: &mut [C64], scratch: &mut [C64]) {
+    /// `x <- K^{-H} x` (`K^H = U^H L^H P`).
+    pub(super) fn solve_adjoint(&self, x: &mut [C64]) {
         match self {
-            Lu::Small { m, lu, perm } => {
+            Lu::Small { m, re, im, perm } => {
                 let m = *m;
-                let y = &mut scratch[..m];
-                y.copy_from_slice(&x[..m]);
+                let (mut yr, mut yi) = ([0.0; SMALL], [0.0; SMALL]);
+                for ((r, i), z) in yr.iter_mut().zip(yi.iter_mut()).zip(&x[..m]) {
+                    (*r, *i) = (z.re, z.im);
+                }
                 // U^H z = x: forward, column i of U is row i of U^H.
                 for i in 0..m {
-                    let zi = y[i] / lu[i * m + i].conj();
-                    y[i] = zi;
-                    for (yj, u) in y[i + 1..].iter_mut().zip(&lu[i * m + i + 1..(i + 1) * m]) {
-                        *yj -= u.conj() * zi;
-                    }
+                    let z = C64::new(yr[i], yi[i]) / C64::new(re[i * m + i], im[i * m + i]).conj();
+                    (yr[i], yi[i]) = (z.re, z.im);
+                    let row = i * m + i + 1..(i + 1) * m;
+                    conj_axpy(&re[row.clone()], &im[row], z, &mut yr[i + 1..m], &mut yi[i + 1..m]);
                 }
                 // L^H t = z: backward.
                 for i in (0..m).rev() {
-                    let ti = y[i];
-                    for (yj, l) in y[..i].iter_mut().zip(&lu[i * m..i * m + i]) {
-                        *yj -= l.conj() * ti;
-                    }
+                    let t = C64::new(yr[i], yi[i]);
+                    conj_axpy(
+                        &re[i * m..i * m + i],
+                        &im[i * m..i * m + i],
+                        t,
+                        &mut yr[..i],
+                        &mut yi[..i],
+                    );
                 }
                 for (i, &p) in perm.iter().enumerate() {
-                    x[p] = y[i];
+                    x[p] = C64::new(yr[i], yi[i]);
                 }
             }
             Lu::Large(lu) => {
@@ -136,26 +165,31 @@ impl Lu {
     }
 }
 
-/// `sum a_i b_i` with four partial sums (the triangular solves are chains of these;
-/// one accumulator would serialise them on the adder's latency).
-pub(super) fn dot(a: &[C64], b: &[C64]) -> C64 {
-    let mut acc = [C64::new(0.0, 0.0); 4];
-    let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (a4.remainder(), b4.remainder());
-    for (x, y) in a4.zip(b4) {
+/// `sum a_j b_j` for `a = ar + i ai`, `b = br + i bi`, with four partial sums (the
+/// triangular solves are chains of these; one accumulator would serialise them on
+/// the adder's latency); each product as `num_complex` forms it.
+fn dot_parts(ar: &[f64], ai: &[f64], br: &[f64], bi: &[f64]) -> (f64, f64) {
+    let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
+    let n4 = ar.len() / 4 * 4;
+    for j in (0..n4).step_by(4) {
         for k in 0..4 {
-            acc[k] += x[k] * y[k];
+            re[k] += ar[j + k] * br[j + k] - ai[j + k] * bi[j + k];
+            im[k] += ar[j + k] * bi[j + k] + ai[j + k] * br[j + k];
         }
     }
-    for (x, y) in ra.iter().zip(rb) {
-        acc[0] += x * y;
+    for j in n4..ar.len() {
+        re[0] += ar[j] * br[j] - ai[j] * bi[j];
+        im[0] += ar[j] * bi[j] + ai[j] * br[j];
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
+    ((re[0] + re[1]) + (re[2] + re[3]), (im[0] + im[1]) + (im[2] + im[3]))
 }
 
-/// `|re| + |im|`, the pivot size (as LAPACK's `izamax`).
-fn l1(z: C64) -> f64 {
-    z.re.abs() + z.im.abs()
+/// `y -= conj(u) z` for the row `u = ur + i ui` (as `num_complex` forms `conj(u) z`).
+fn conj_axpy(ur: &[f64], ui: &[f64], z: C64, yr: &mut [f64], yi: &mut [f64]) {
+    for ((yr, yi), (ur, ui)) in yr.iter_mut().zip(yi.iter_mut()).zip(ur.iter().zip(ui)) {
+        *yr -= ur * z.re - (-ui) * z.im;
+        *yi -= ur * z.im + (-ui) * z.re;
+    }
 }
 
 #[cfg(test)]
@@ -186,10 +220,9 @@ mod tests {
             let k = matrix(m, m as u64);
             let b: Vec<C64> = (0..m).map(|i| C64::new(1.0 + i as f64, -0.5)).collect();
             let lu = Lu::new(m, k.clone());
-            let mut scratch = vec![C64::new(0.0, 0.0); m];
             let (mut x, mut y) = (b.clone(), b.clone());
-            lu.solve(&mut x, &mut scratch);
-            lu.solve_adjoint(&mut y, &mut scratch);
+            lu.solve(&mut x);
+            lu.solve_adjoint(&mut y);
             let k_norm = k.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
             let norm = |v: &[C64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
             let kx: Vec<C64> = (0..m)
@@ -215,7 +248,7 @@ mod tests {
         let k = matrix(m, 7);
         let b: Vec<C64> = (0..m).map(|i| C64::new(i as f64, 1.0)).collect();
         let mut x = b.clone();
-        Lu::new(m, k.clone()).solve(&mut x, &mut vec![C64::new(0.0, 0.0); m]);
+        Lu::new(m, k.clone()).solve(&mut x);
         let mat = Mat::<C64>::from_fn(m, m, |i, j| k[i * m + j]);
         let mut reference = Mat::<C64>::from_fn(m, 1, |i, _| b[i]);
         mat.partial_piv_lu().solve_in_place(&mut reference);

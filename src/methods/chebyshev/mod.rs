@@ -233,6 +233,17 @@ const CLUSTER_GAP: f64 = 1e-3;
 /// full eigendecomposition (convergence factor |eta1-g|/|eta2-g| <= 0.6 suffices).
 const MAX_SWEEPS: usize = 60;
 
+/// `eigenvalue_near`'s shift updates (see [`iteration::ShiftPolicy`]). A new LU costs
+/// about two sweeps at N = 16 and three at N = 24 (`tests::measure_rayleigh`), so the
+/// shift moves only while the backward error is above 1e-6: from there a fixed shift
+/// within ~1e-6 of the eigenvalue gains >= 6 digits a sweep and finishes in two. From
+/// the cold guess `1 + 190i` at N = 16: 3 sweeps and 2 LUs (fixed shift: 6 sweeps);
+/// from a guess within 1e-9 (Newton's late steps): 2 sweeps, 1 LU.
+const RAYLEIGH: iteration::ShiftPolicy = iteration::ShiftPolicy {
+    switch_below: 1e-2,
+    refactor_above: 1e-6,
+};
+
 /// Backward-error tolerance of inverse iteration, relative to
 /// `||A||_F + |eta| ||B||_F`: a few hundred `eps` (LU backward error ~ N eps).
 const BACKWARD_TOL: f64 = 1e-13;
@@ -703,10 +714,13 @@ impl Method for Chebyshev {
         Ok(Spectrum::new(self.problem, sigma, "cheb", Some(self.n), trusted, count))
     }
 
-    /// Inverse iteration from `guess` (fast path, the Newton use); if that does not
-    /// converge in 60 sweeps (guess nearly equidistant from two eigenvalues,
-    /// e.g. a real guess and a conjugate pair) the nearest eigenvalue is taken from
-    /// the full spectrum (ties: the `im >= 0` member) and refined the same way.
+    /// Two-sided Rayleigh-quotient iteration from `guess` (fast path, the Newton use:
+    /// [`Pencil::rayleigh_iteration`] with [`RAYLEIGH`]; the shift moves only once the
+    /// iteration is dominated by one eigenvector, the one inverse iteration at
+    /// `guess` converges to); if that does not converge in 60 sweeps (guess nearly
+    /// equidistant from two eigenvalues, e.g. a real guess and a conjugate pair) the
+    /// nearest eigenvalue is taken from the full spectrum (ties: the `im >= 0`
+    /// member) and refined by inverse iteration.
     /// Then `eta = w^H A v / w^H B v` (two-sided Rayleigh quotient) and
     /// `eta' = w^H A1 v / w^H B v` with `A1 = -J2`: differentiate `A v = eta B v`
     /// and multiply by the left eigenvector, `w^H (A - eta B) = 0`.
@@ -715,10 +729,10 @@ impl Method for Chebyshev {
         finite("guess (real part)", guess.re)?;
         finite("guess (imaginary part)", guess.im)?;
         let p = &self.fine;
-        // Fast path; a singular `A - g B` means `guess` is an eigenvalue to
-        // roundoff, which the fallback handles.
+        // Fast path; a singular `A - g B` means `guess` (or a quotient) is an
+        // eigenvalue to roundoff, which the fallback handles.
         let mut outcome = p
-            .inverse_iteration(sigma, guess, MAX_SWEEPS, Sides::Both, 2)
+            .rayleigh_iteration(sigma, guess, MAX_SWEEPS, RAYLEIGH)
             .unwrap_or(Err(f64::INFINITY));
         let mut start = guess;
         if outcome.is_err() {
@@ -737,8 +751,8 @@ impl Method for Chebyshev {
         })?;
         let mut bv = vec![C64::new(0.0, 0.0); v.len()];
         p.b_times(&v, &mut bv, false);
-        let av = p.a_times(sigma, &v);
         let j2v = p.j2_times(&v);
+        let av = p.a_times_given_j2(sigma, &v, &j2v);
         let wbv = dot(&w, &bv);
         if wbv.norm() <= 1e3 * f64::EPSILON * p.j0_norm {
             return Err(Error::LinearAlgebra(format!(
@@ -908,6 +922,47 @@ mod tests {
                 "sigma = {sigma}: eta' = {} vs q = {q1}, err {err:e}, bound {bound:e}",
                 t.deta_dsigma
             );
+        }
+    }
+
+    /// The Rayleigh-quotient shifts keep `eigenvalue_near` on the eigenvalue nearest
+    /// the guess: on the four problems, from cold guesses (the bench's `1 + 190i`,
+    /// points between modes) and from guesses 1e-2 .. 1e-9 off each of the six leading
+    /// values, the result is the dense spectrum's (`Pencil::eigenvalues`, an
+    /// independent eigensolver) nearest eigenvalue to 1e-9 relative, wherever that one
+    /// is nearer than the runner-up by a factor 2 (otherwise "nearest" is the
+    /// fallback's tie). 1e-9: the dense values of the higher modes are only good to
+    /// `eps |eta_j / eta_1|` and more (1.1e-12 measured at `eta = -7.6e4`,
+    /// clamped/distributed, sigma = 100), while a wrong eigenvalue is off by at least
+    /// the relative gap, >= 1e-2 here.
+    #[test]
+    fn eigenvalue_near_returns_the_dense_spectrums_nearest_eigenvalue() {
+        for problem in Problem::ALL {
+            let c = Chebyshev::for_problem(problem, DEFAULT_N).unwrap();
+            for sigma in [0.0, 10.0, 37.7, 100.0, 174.6] {
+                let dense = c.fine.eigenvalues(sigma).unwrap();
+                let lead = c.spectrum(sigma, 6).unwrap().eigenvalues;
+                let mut guesses = vec![C64::new(1.0, 190.0), C64::new(-300.0, 50.0), C64::new(-2000.0, 0.0)];
+                for z in &lead {
+                    for off in [1e-2, 1e-5, 1e-9] {
+                        guesses.push(z + C64::new(off, 0.7 * off) * z.norm().max(1.0));
+                    }
+                }
+                for g in guesses {
+                    let mut by_distance = dense.clone();
+                    by_distance.sort_by(|a, b| (a - g).norm().total_cmp(&(b - g).norm()));
+                    let (first, second) = (by_distance[0], by_distance[1]);
+                    if (second - g).norm() < 2.0 * (first - g).norm() {
+                        continue;
+                    }
+                    let eta = c.eigenvalue_near(sigma, g).unwrap().eta;
+                    assert!(
+                        (eta - first).norm() <= 1e-9 * first.norm().max(c.fine.shift(sigma)).max(1.0),
+                        "{} sigma = {sigma}, guess {g}: {eta} vs nearest {first}",
+                        problem.label()
+                    );
+                }
+            }
         }
     }
 
@@ -1083,12 +1138,11 @@ mod tests {
                 .map(|i| C64::new(((i * 7919) % 101) as f64 - 50.0, ((i * 31) % 17) as f64))
                 .collect();
             let mut x = vec![C64::new(1.0, 0.0); m];
-            let mut scratch = x.clone();
             // `lu::Lu` itself hands orders above `lu::SMALL` to faer.
             let hand = fastest(2001, || {
                 let f = lu::Lu::new(m, k.clone());
-                f.solve(&mut x, &mut scratch);
-                f.solve_adjoint(&mut x, &mut scratch);
+                f.solve(&mut x);
+                f.solve_adjoint(&mut x);
             });
             let mat = Mat::<C64>::from_fn(m, m, |i, j| k[i * m + j]);
             let faer = fastest(2001, || {
@@ -1146,6 +1200,92 @@ mod tests {
                 }
             }
             println!("N = {n}: Pencil::eigenvalues {eig:.2e}, faer eigenvalues of M {only:.2e}, spectrum(count 2) {spec:.2e}, near {near:.2e}");
+        }
+    }
+
+    /// Development measurement (not a test): sweeps, factorisations and time of
+    /// `eigenvalue_near`'s iteration, fixed shift against Rayleigh-quotient shifts,
+    /// and the Hopf polish.
+    /// `cargo test --release --lib chebyshev::tests::measure_rayleigh -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_rayleigh() {
+        faer::set_global_parallelism(faer::Par::Seq);
+        for problem in Problem::ALL {
+            for n in [16, 24, 40] {
+                let p = Pencil::new(problem, n);
+                let c = Chebyshev::for_problem(problem, n).unwrap();
+                let lead = c.spectrum(37.7, 2).unwrap().eigenvalues[0];
+                for (label, g) in [
+                    ("1 + 190i", C64::new(1.0, 190.0)),
+                    ("1e-2", lead * C64::new(1.0 + 1e-2, 1e-2)),
+                    ("1e-5", lead * C64::new(1.0 + 1e-5, 1e-5)),
+                    ("1e-9", lead * C64::new(1.0 + 1e-9, 1e-9)),
+                ] {
+                    let old = p.inverse_iteration(37.7, g, MAX_SWEEPS, Sides::Both, 2).unwrap().ok();
+                    let new = p.rayleigh_iteration(37.7, g, MAX_SWEEPS, RAYLEIGH).unwrap().ok();
+                    let fixed = iteration::ShiftPolicy {
+                        switch_below: 0.0,
+                        refactor_above: 0.0,
+                    };
+                    let once = p.rayleigh_iteration(37.7, g, MAX_SWEEPS, fixed).unwrap().ok();
+                    let t_once = fastest(301, || {
+                        let _ = std::hint::black_box(p.rayleigh_iteration(37.7, g, MAX_SWEEPS, fixed).unwrap());
+                    });
+                    println!(
+                        "  fixed shift, stop at once: {:?} sweeps {t_once:.2e} s",
+                        once.as_ref().map(|t| t.sweeps)
+                    );
+                    let t_old = fastest(301, || {
+                        let _ = std::hint::black_box(p.inverse_iteration(37.7, g, MAX_SWEEPS, Sides::Both, 2).unwrap());
+                    });
+                    let t_new = fastest(301, || {
+                        let _ = std::hint::black_box(p.rayleigh_iteration(37.7, g, MAX_SWEEPS, RAYLEIGH).unwrap());
+                    });
+                    let near = fastest(301, || {
+                        std::hint::black_box(c.eigenvalue_near(37.7, g).unwrap());
+                    });
+                    println!(
+                        "{} N = {n}, guess {label}: fixed {:?} sweeps {t_old:.2e} s; rayleigh {:?} sweeps/LUs {t_new:.2e} s, \
+                         |eta diff| {:.1e}; eigenvalue_near {near:.2e} s",
+                        problem.label(),
+                        old.as_ref().map(|t| t.sweeps),
+                        new.as_ref().map(|t| (t.sweeps, t.factorisations)),
+                        match (&old, &new) {
+                            (Some(a), Some(b)) => (a.eta - b.eta).norm() / a.eta.norm(),
+                            _ => f64::NAN,
+                        }
+                    );
+                }
+                if problem == Problem::PAPER {
+                    let polish = fastest(201, || {
+                        std::hint::black_box(crate::critical::polish_hopf(&c, 37.7, 191.0).unwrap());
+                    });
+                    let m = n + 1;
+                    let k = p.shifted(37.7, lead);
+                    let lu_time = fastest(1001, || {
+                        std::hint::black_box(lu::Lu::new(m, k.clone()));
+                    });
+                    let build = fastest(1001, || {
+                        std::hint::black_box(p.shifted(37.7, lead));
+                    });
+                    let f = lu::Lu::new(m, k.clone());
+                    let mut x = vec![C64::new(1.0, 0.5); m];
+                    let solves = fastest(1001, || {
+                        f.solve(&mut x);
+                        f.solve_adjoint(&mut x);
+                    });
+                    let mut y = x.clone();
+                    let products = fastest(1001, || {
+                        p.b_times(&x, &mut y, false);
+                        p.b_times(&y, &mut x, true);
+                    });
+                    println!(
+                        "N = {n}: polish_hopf {polish:.2e} s; K build {build:.2e}, LU {lu_time:.2e}, \
+                         solve + adjoint {solves:.2e}, B + B^T products {products:.2e} s"
+                    );
+                }
+            }
         }
     }
 
