@@ -177,9 +177,9 @@ fn dot_parts(ar: &[f64], ai: &[f64], br: &[f64], bi: &[f64]) -> (f64, f64) {
             im[k] += ar[j + k] * bi[j + k] + ai[j + k] * br[j + k];
         }
     }
-    for j in n4..ar.len() {
-        re[0] += ar[j] * br[j] - ai[j] * bi[j];
-        im[0] += ar[j] * bi[j] + ai[j] * br[j];
+    for ((ar, ai), (br, bi)) in ar[n4..].iter().zip(&ai[n4..]).zip(br[n4..].iter().zip(&bi[n4..])) {
+        re[0] += ar * br - ai * bi;
+        im[0] += ar * bi + ai * br;
     }
     ((re[0] + re[1]) + (re[2] + re[3]), (im[0] + im[1]) + (im[2] + im[3]))
 }

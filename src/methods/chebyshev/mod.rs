@@ -236,9 +236,11 @@ const MAX_SWEEPS: usize = 60;
 /// `eigenvalue_near`'s shift updates (see [`iteration::ShiftPolicy`]). A new LU costs
 /// about two sweeps at N = 16 and three at N = 24 (`tests::measure_rayleigh`), so the
 /// shift moves only while the backward error is above 1e-6: from there a fixed shift
-/// within ~1e-6 of the eigenvalue gains >= 6 digits a sweep and finishes in two. From
-/// the cold guess `1 + 190i` at N = 16: 3 sweeps and 2 LUs (fixed shift: 6 sweeps);
-/// from a guess within 1e-9 (Newton's late steps): 2 sweeps, 1 LU.
+/// within ~1e-6 of the eigenvalue gains >= 6 digits a sweep and finishes in two.
+/// Measured with the bound at 1e-9 instead (N = 16 .. 40, paper's problem): from the
+/// cold guess `1 + 190i` 3 sweeps and 3 LUs (fixed shift: 6 sweeps), from a guess
+/// 1e-5 off 2 and 2 (fixed: 3 sweeps), from 1e-9 off 2 and 1 (fixed: 2); 1e-6 was
+/// chosen to keep the fixed shift in the middle case (not re-measured).
 const RAYLEIGH: iteration::ShiftPolicy = iteration::ShiftPolicy {
     switch_below: 1e-2,
     refactor_above: 1e-6,
