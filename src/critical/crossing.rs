@@ -97,12 +97,10 @@ fn sigma_scale(a: f64, b: f64) -> f64 {
 }
 
 /// `f(sigma)`: the sum of the real parts of the one (clamped) or two (pinned)
-/// eigenvalues nearest 0 among the `count` leading ones.
+/// eigenvalues nearest 0 among the `count` leading ones ([`Method::values_near`] 0).
 fn nearest_zero_sum(method: &dyn Method, sigma: f64, count: usize) -> Result<f64> {
-    let mut values = method.spectrum(sigma, count)?.eigenvalues;
-    values.sort_by(|x, y| x.norm().total_cmp(&y.norm()));
     let take = if method.problem().has_rigid_mode() { 2 } else { 1 };
-    Ok(values.iter().take(take).map(|z| z.re).sum())
+    Ok(method.values_near(sigma, 0.0, take, count)?.iter().map(|z| z.re).sum())
 }
 
 /// Step of the centred differences for `d eta/d sigma` on a matrix method, relative

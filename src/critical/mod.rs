@@ -332,14 +332,11 @@ pub fn polish_hopf_by_tracking(method: &dyn Method, sigma_seed: f64, omega_seed:
     ))
 }
 
-/// The two eigenvalues of the method's spectrum nearest `eta`.
+/// The two eigenvalues of the method's spectrum nearest `eta` ([`Method::values_near`]).
 fn nearest_pair(method: &dyn Method, sigma: f64, eta: f64, count: usize) -> Result<(C64, C64)> {
-    let s = method.spectrum(sigma, count)?;
-    let mut v = s.eigenvalues.clone();
-    v.sort_by(|a, b| (a - eta).norm().total_cmp(&(b - eta).norm()));
-    match v.as_slice() {
+    match method.values_near(sigma, eta, 2, count)?.as_slice() {
         [a, b, ..] => Ok((*a, *b)),
-        _ => Err(Error::TooManyEigenvalues {
+        v => Err(Error::TooManyEigenvalues {
             method: method.name(),
             requested: 2,
             available: v.len(),

@@ -90,6 +90,15 @@ pub trait Method: Send + Sync {
             })
             .collect()
     }
+    /// The `k` eigenvalues nearest the real `target` at `sigma` among the `count`
+    /// leading ones, nearest first: what each step of a polish evaluates (the merging
+    /// pair of an exceptional point, `k = 2`; the values nearest 0 of a real crossing).
+    /// The default takes them from a full [`Method::spectrum`]; a method may find them
+    /// more cheaply (finite differences: block shift-invert at `target`), provided they
+    /// are the same values to the method's accuracy.
+    fn values_near(&self, sigma: f64, target: f64, k: usize, count: usize) -> Result<Vec<C64>> {
+        nearest_in_spectrum(self, sigma, target, k, count)
+    }
     /// The estimated wall time of [`Method::scan`] over `points` grid points, given
     /// `each`, the seconds one [`Method::spectrum`] took at the top of the range (the
     /// dearest point): `points * each` unless the method's scan is cheaper per point.
@@ -276,6 +285,29 @@ impl FromStr for MethodKind {
             )),
         }
     }
+}
+
+/// The `k` values of `method`'s spectrum (`count` leading) nearest `target`, nearest
+/// first: [`Method::values_near`]'s default, and a method's fallback where its cheaper
+/// path does not converge.
+pub fn nearest_in_spectrum<M: Method + ?Sized>(
+    method: &M,
+    sigma: f64,
+    target: f64,
+    k: usize,
+    count: usize,
+) -> Result<Vec<C64>> {
+    let mut v = method.spectrum(sigma, count)?.eigenvalues;
+    if v.len() < k {
+        return Err(Error::TooManyEigenvalues {
+            method: method.name(),
+            requested: k,
+            available: v.len(),
+        });
+    }
+    v.sort_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()));
+    v.truncate(k);
+    Ok(v)
 }
 
 /// Checks the requested eigenvalue count against what a method resolves.

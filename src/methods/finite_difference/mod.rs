@@ -133,11 +133,12 @@
 //! are kept as above.
 
 mod band_lu;
+mod near;
 mod tracking;
 
 pub use tracking::{ScanStats, RECERTIFY_EVERY, TRACK_EXTRA};
 
-use super::{validate_count, Convergence, Method, Tracked};
+use super::{nearest_in_spectrum, validate_count, Convergence, Method, Tracked};
 use crate::budget::{Progress, TimeLimit};
 use crate::problem::{validate_sigma, Base, Error, Problem, Result};
 use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum, RIGID_TOLERANCE};
@@ -1225,6 +1226,43 @@ impl Method for FiniteDifference {
                 .collect();
         }
         self.tracked_scan(sigmas, count, progress).map(|(values, _)| values)
+    }
+    /// By block shift-invert at `target` (the `near` module) for one or two values
+    /// where shift-invert is the path (`N > 150`), from a full spectrum otherwise or
+    /// where the block does not converge. On a pinned base the rigid value is a
+    /// candidate beside the deflated matrix's values; where it lies at the target
+    /// (a real crossing's values nearest 0) it is one of the `k` and the block follows
+    /// `k - 1` values of `B` (another value of `B` as near would be a double
+    /// eigenvalue at 0, which the deflation separates, module doc).
+    fn values_near(&self, sigma: f64, target: f64, k: usize, count: usize) -> Result<Vec<C64>> {
+        let sigma = validate_sigma(sigma)?;
+        validate_count(self.name(), count, self.n / 4)?;
+        if !target.is_finite() {
+            return Err(Error::InvalidParameter {
+                name: "target",
+                value: target,
+                reason: "must be finite".into(),
+            });
+        }
+        if self.n <= DENSE_MAX_N || !(1..=2).contains(&k) {
+            return nearest_in_spectrum(self, sigma, target, k, count);
+        }
+        let rigid = self.rigid_value(sigma);
+        let at_target = rigid.is_some_and(|r| (r - target).norm() <= RIGID_TOLERANCE * target.abs().max(1.0));
+        let m = k - usize::from(at_target);
+        let mut values = if m == 0 {
+            Vec::new()
+        } else {
+            match self.block_near(sigma, target, m) {
+                Ok(Some(v)) => v,
+                // Not converged, or an exactly singular shift twice: a full spectrum.
+                Ok(None) | Err(_) => return nearest_in_spectrum(self, sigma, target, k, count),
+            }
+        };
+        values.extend(rigid);
+        values.sort_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()));
+        values.truncate(k);
+        Ok(values)
     }
     /// A tracked point costs about [`TRACKING_FRACTION`] of a certified spectrum.
     fn scan_estimate(&self, points: usize, each: f64) -> f64 {
