@@ -87,11 +87,9 @@ fn hopf_json(sigma: f64, omega: f64) -> Value {
 /// Without the time limit (`--no-time-limit`): it is a guard on an estimate, and on a
 /// loaded machine the estimate for [0, 1000] passes 180 s and refuses the scan.
 fn critical_cli(m: &dyn Method, sigma_max: f64) -> CriticalPoints {
-    let options = ScanOptions {
-        sigma_max,
-        time_limit: TimeLimit::NONE,
-        ..Default::default()
-    };
+    let options = ScanOptions::default()
+        .with_range(0.0, sigma_max)
+        .with_time_limit(TimeLimit::NONE);
     let mut points = find_critical(m, &options).expect("critical scan");
     estimate_errors(m, &mut points).expect("critical error estimates");
     points

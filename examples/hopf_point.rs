@@ -8,7 +8,7 @@
 //! Run: `cargo run --release --example hopf_point` (about 0.5 s).
 
 use follower::critical::{estimate_errors, find_critical, polish_from, ScanOptions};
-use follower::methods::{Convergence, MethodKind};
+use follower::methods::MethodKind;
 
 fn main() -> follower::Result<()> {
     // Seeds: one scan of sigma in [0, 200] by shooting on the exact characteristic
@@ -53,11 +53,7 @@ fn main() -> follower::Result<()> {
             hopf.sigma,
             hopf.omega,
         );
-        let how = match method.convergence() {
-            Convergence::Exact => "the rounding of D carried through its Newton step (exact equation)".to_string(),
-            _ => points.error_estimate.clone(),
-        };
-        notes.push(format!("  {}: {how}", kind.name()));
+        notes.push(format!("  {}: {}", kind.name(), points.error_estimate));
     }
     println!("\nhow each estimate was obtained:\n{}", notes.join("\n"));
     Ok(())

@@ -40,12 +40,7 @@ fn becks_flutter_load_is_the_first_exceptional_point_at_the_printed_20_05() {
     assert_eq!(v.methods.len(), 2, "cheb and shoot: {:?}", v.methods);
     // the same point from the library: cheb's scan, polished again by shoot
     let cheb = MethodKind::Cheb.build(None).unwrap();
-    let scan = ScanOptions {
-        sigma_min: 0.0,
-        sigma_max: 100.0,
-        step: 0.5,
-        ..ScanOptions::default()
-    };
+    let scan = ScanOptions::default().with_range(0.0, 100.0).with_step(0.5);
     let points = find_critical(cheb.as_ref(), &scan).unwrap();
     let ep = points
         .exceptional
@@ -192,12 +187,7 @@ fn leipholz_load_and_skellysim_onset_from_the_library() {
     use follower::problem::{Base, Load, Problem};
     let problem = Problem::new(Base::Clamped, Load::Distributed);
     let cheb = MethodKind::Cheb.build_for(problem, None, Default::default()).unwrap();
-    let scan = ScanOptions {
-        sigma_min: 0.0,
-        sigma_max: 100.0,
-        step: 0.5,
-        ..ScanOptions::default()
-    };
+    let scan = ScanOptions::default().with_range(0.0, 100.0).with_step(0.5);
     let points = find_critical(cheb.as_ref(), &scan).unwrap();
     let ep = points
         .exceptional

@@ -124,13 +124,10 @@ pub struct Critical {
 impl Critical {
     pub fn run(self) -> Result<ExitCode, Error> {
         let limit = TimeLimit::unless(self.no_time_limit);
-        let options = ScanOptions {
-            sigma_min: self.sigma_min,
-            sigma_max: self.sigma_max,
-            step: self.step,
-            time_limit: limit,
-            ..Default::default()
-        };
+        let options = ScanOptions::default()
+            .with_range(self.sigma_min, self.sigma_max)
+            .with_step(self.step)
+            .with_time_limit(limit);
         let bar = progress_bar(0, self.json);
         let points = find_critical_for(self.method, self.problem.problem(), self.n, &options, &bar);
         bar.finish_and_clear();

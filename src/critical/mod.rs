@@ -106,8 +106,11 @@ pub struct RealCrossing {
     pub sigma_error: Option<f64>,
 }
 
-/// How the scan looks for events.
+/// How the scan looks for events. `#[non_exhaustive]`: start from
+/// [`ScanOptions::default`] (the paper's range [0, 200], step 1, 8 eigenvalues) and
+/// change it with the `with_*` methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ScanOptions {
     pub sigma_min: f64,
     pub sigma_max: f64,
@@ -119,6 +122,29 @@ pub struct ScanOptions {
     /// Bounds the scan and its polish, estimated as twice the scan's spectra (the
     /// polish and the CLI's error estimate at a companion resolution add about as much).
     pub time_limit: TimeLimit,
+}
+
+impl ScanOptions {
+    /// The force range `[sigma_min, sigma_max]` scanned (checked when the scan starts).
+    pub fn with_range(mut self, sigma_min: f64, sigma_max: f64) -> Self {
+        (self.sigma_min, self.sigma_max) = (sigma_min, sigma_max);
+        self
+    }
+    /// The grid step in sigma.
+    pub fn with_step(mut self, step: f64) -> Self {
+        self.step = step;
+        self
+    }
+    /// The eigenvalues followed at each grid point.
+    pub fn with_count(mut self, count: usize) -> Self {
+        self.count = count;
+        self
+    }
+    /// The bound on the scan's estimated time ([`TimeLimit::NONE`] opts out).
+    pub fn with_time_limit(mut self, time_limit: TimeLimit) -> Self {
+        self.time_limit = time_limit;
+        self
+    }
 }
 
 impl Default for ScanOptions {
@@ -646,8 +672,21 @@ pub fn find_critical_observed(
         sigma_min: lo,
         sigma_max: hi,
         scan_step: options.step,
-        error_estimate: "none".into(),
+        error_estimate: own_estimate(method),
     })
+}
+
+/// How the errors of freshly polished points were obtained: a method with a
+/// characteristic function (shooting) carries the rounding of `D` through its Newton
+/// solve; a matrix method has none until [`estimate_errors`] compares it with a
+/// companion resolution.
+fn own_estimate(method: &dyn Method) -> String {
+    if method.characteristic().is_some() {
+        "the rounding of D carried through the Newton solve (the characteristic equation is exact: no discretisation error)"
+            .into()
+    } else {
+        "none".into()
+    }
 }
 
 /// Levels of bracket refinement before an event is reported unpolished: 8^2 = 64
@@ -971,7 +1010,7 @@ pub fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<Critic
         hopf,
         exceptional,
         real_crossings,
-        error_estimate: "none".into(),
+        error_estimate: own_estimate(method),
         ..seeds.clone()
     })
 }
