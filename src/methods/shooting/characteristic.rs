@@ -220,7 +220,9 @@ pub fn squarings_for(eta: C64, sigma: f64) -> i32 {
 /// `D` as a jet, and the rounding level of its value: entries of the exponential
 /// carry errors of a few eps times the largest entry it holds.
 pub struct Determinant<T> {
+    /// `D(eta, sigma)` with the derivatives the jet type `T` carries.
     pub d: T,
+    /// Absolute rounding level of the value of `D`.
     pub roundoff: f64,
     /// The same for the `d/d eta` part of the jet.
     pub roundoff_eta: f64,

@@ -15,30 +15,41 @@ use std::f64::consts::PI;
 /// Value, eta-derivative and rounding level of `D` at a point.
 #[derive(Debug, Clone, Copy)]
 pub struct Sample {
+    /// `D(eta, sigma)`.
     pub d: C64,
+    /// `dD/d eta` at the same point.
     pub d_eta: C64,
+    /// Absolute rounding level of `d`: below it `|D|` is noise.
     pub roundoff: f64,
 }
 
 /// An axis-aligned rectangle `[re0, re1] x [im0, im1]` in the eta-plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {
+    /// Left edge, `Re eta`.
     pub re0: f64,
+    /// Right edge, `Re eta`.
     pub re1: f64,
+    /// Bottom edge, `Im eta`.
     pub im0: f64,
+    /// Top edge, `Im eta`.
     pub im1: f64,
 }
 
 impl Rect {
+    /// Whether `z` lies in the closed rectangle (edges included).
     pub fn contains(&self, z: C64) -> bool {
         (self.re0..=self.re1).contains(&z.re) && (self.im0..=self.im1).contains(&z.im)
     }
+    /// The midpoint `((re0 + re1)/2, (im0 + im1)/2)`.
     pub fn center(&self) -> C64 {
         C64::new(0.5 * (self.re0 + self.re1), 0.5 * (self.im0 + self.im1))
     }
+    /// `re1 - re0`.
     pub fn width(&self) -> f64 {
         self.re1 - self.re0
     }
+    /// `im1 - im0`.
     pub fn height(&self) -> f64 {
         self.im1 - self.im0
     }

@@ -11,7 +11,9 @@ use std::ops::{Add, Mul, Sub};
 
 /// The ring operations the matrix exponential needs.
 pub trait Ring: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+    /// The additive identity (a constant `0`).
     fn zero() -> Self;
+    /// The multiplicative identity (a constant `1`).
     fn one() -> Self;
     /// Multiplication by a real scalar.
     fn scale(self, s: f64) -> Self;
@@ -19,6 +21,7 @@ pub trait Ring: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     fn value(self) -> C64;
     /// The `d/d eta` coefficient (zero for plain numbers).
     fn eta_part(self) -> C64;
+    /// Whether every coefficient is finite (no overflow or NaN).
     fn is_finite(self) -> bool;
     /// The jet of `g(self)` for an analytic `g` with `[g, g', g'']` = `f` at the value.
     fn compose(self, f: [C64; 3]) -> Self;
@@ -52,17 +55,21 @@ impl Ring for C64 {
 /// on eigenvalues and for step control along argument-principle contours.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Jet1 {
+    /// The value `f`.
     pub v: C64,
+    /// The derivative `f_eta`.
     pub e: C64,
 }
 
 impl Jet1 {
+    /// `v + de` (the variable eta at `v`).
     pub fn variable(v: C64) -> Self {
         Jet1 {
             v,
             e: C64::new(1.0, 0.0),
         }
     }
+    /// `v` with zero derivative.
     pub fn constant(v: C64) -> Self {
         Jet1 {
             v,
@@ -132,12 +139,16 @@ impl Ring for Jet1 {
 /// Hopf point and `eta' = -D_sigma/D_eta` need, at about half the cost of [`Jet2`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Jet11 {
+    /// The value `f`.
     pub v: C64,
+    /// The derivative `f_eta`.
     pub e: C64,
+    /// The derivative `f_sigma`.
     pub s: C64,
 }
 
 impl Jet11 {
+    /// `v` with zero derivatives.
     pub fn constant(v: C64) -> Self {
         let z = C64::new(0.0, 0.0);
         Jet11 { v, e: z, s: z }
@@ -224,10 +235,12 @@ impl Ring for Jet11 {
 /// `1, de, ds, de^2, de ds, ds^2` (so `f_ee = 2 c[3]`, `f_es = c[4]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Jet2 {
+    /// The coefficients of `1, de, ds, de^2, de ds, ds^2`, in that order.
     pub c: [C64; 6],
 }
 
 impl Jet2 {
+    /// `v` with zero derivatives.
     pub fn constant(v: C64) -> Self {
         let z = C64::new(0.0, 0.0);
         Jet2 { c: [v, z, z, z, z, z] }

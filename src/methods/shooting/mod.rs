@@ -36,6 +36,9 @@
 //! 20-30 times faster: [0, 200] in 0.1 s wall, [0, 1000] in 0.5-0.7 s of CPU (under
 //! load 10 on 2 cores), against 2.2-4.5 s and 41 s with the exponential.
 
+// Fully documented (issue 14, round 2): the lint is on here while `methods` is still allowed in lib.rs.
+#![warn(missing_docs)]
+
 pub mod characteristic;
 pub mod closed_form;
 pub mod contour;
@@ -55,13 +58,30 @@ use std::f64::consts::PI;
 /// and the search box's contour costs more than the answer is worth.
 pub const MAX_COUNT: usize = 60;
 
-/// Tuning of the Newton iterations.
+/// Tuning of the Newton iterations. Build from `Default` (tolerance `1e-15`, 60
+/// iterations) and the `with_*` methods; [`Shooting::new`] validates them.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ShootingOptions {
     /// Newton stops when the step is below `tolerance * max(1, |eta|)`
     /// (or the residual is at the rounding level of `D`).
     pub tolerance: f64,
+    /// Most Newton steps per root before it reports no convergence.
     pub max_iterations: usize,
+}
+
+impl ShootingOptions {
+    /// The same options with Newton tolerance `tolerance` (relative step size).
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// The same options with at most `max_iterations` Newton steps per root.
+    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
+        self.max_iterations = max_iterations;
+        self
+    }
 }
 
 impl Default for ShootingOptions {
@@ -76,17 +96,22 @@ impl Default for ShootingOptions {
 /// The shooting method.
 #[derive(Debug, Clone, Default)]
 pub struct Shooting {
+    /// The base and load whose characteristic determinant `D(eta, sigma)` is solved.
     pub problem: Problem,
+    /// Newton tolerance and iteration limit.
     pub options: ShootingOptions,
+    /// How `D` is evaluated (closed form, second compound or fundamental matrix).
     pub formulation: Formulation,
 }
 
 /// A zero of `D` found by Newton.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Root {
+    /// The eigenvalue, a zero of `D(., sigma)`.
     pub eta: C64,
     /// Rounding-limited uncertainty `roundoff(D)/|D_eta|` plus the last step.
     pub uncertainty: f64,
+    /// Newton steps taken.
     pub iterations: usize,
 }
 
@@ -173,6 +198,8 @@ impl Shooting {
         })
     }
 
+    /// Shooting on the paper's problem with `options`; the tolerance must lie in
+    /// `(0, 1e-2)` (else [`Error::InvalidParameter`] naming `tolerance`).
     pub fn new(options: ShootingOptions) -> Result<Self> {
         if !(options.tolerance.is_finite() && options.tolerance > 0.0 && options.tolerance < 1e-2) {
             return Err(Error::InvalidParameter {
