@@ -155,7 +155,7 @@
 //! `Error::TooManyEigenvalues`.
 //!
 //! The test does not need the companion's whole spectrum: for a `count` up to
-//! [`FAST_CHECKS`] each leading fine eigenvalue `z` is confirmed by inverse iteration
+//! `FAST_CHECKS` (4) each leading fine eigenvalue `z` is confirmed by inverse iteration
 //! on the companion pencil shifted to `z` itself (one small LU; a resolved `z` is
 //! within ~1e-10 of a companion eigenvalue and far from the others, so one or two
 //! sweeps reach the backward-error tolerance), the lower member of a pair by
@@ -169,9 +169,9 @@
 //!
 //! Nothing that depends only on `N` is rebuilt per call (the pencil's matrices and
 //! their row-major copies are built once). `M = A(sigma)^{-1} B` is real for real
-//! sigma and its eigenvalues come from a small real Hessenberg QR ([`hqr`]); inverse
-//! iteration uses a small complex LU ([`lu`]) and reads its backward errors off the
-//! solves ([`iteration`]).
+//! sigma and its eigenvalues come from a small real Hessenberg QR (private module `hqr`);
+//! inverse iteration uses a small complex LU (`lu`) and reads its backward errors off the
+//! solves (`iteration`).
 //!
 //! Measured (`benches/cheb_speed.rs`, criterion medians, 2 cores at load 3-5,
 //! before / after in the same minutes): `spectrum(37.7, 2)` at N = 16 91 / 25 us;
@@ -179,6 +179,9 @@
 //! 4 from a Newton prediction); `critical::polish_hopf` 104 / 36 us at N = 16 and
 //! 138 / 79 us at N = 24; `spectrum(37.7, 8)` at N = 24 174 .. 209 / 83 .. 174 us
 //! on the four problems.
+
+// Fully documented (issue 14, round 2): the lint is on here while `methods` is still allowed in lib.rs.
+#![warn(missing_docs)]
 
 mod hqr;
 mod iteration;
