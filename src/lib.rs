@@ -100,7 +100,6 @@ pub mod roots;
 pub mod simulate;
 pub mod spectrum;
 pub mod stats;
-#[allow(missing_docs)] // documented in the second round of issue 14
 pub mod study;
 pub mod viscoelastic;
 

@@ -93,15 +93,23 @@ pub fn ladder(kind: MethodKind) -> Vec<Option<usize>> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Outcome {
+    /// An answer, every listed eigenvalue matched to a reference one.
     Ok,
+    /// Bad input at this point: a resolution outside the method's range, or more
+    /// eigenvalues asked than the discretisation resolves.
     Refused,
+    /// The solve did not converge (or linear algebra, overflow).
     Failed,
+    /// An answer with a listed eigenvalue farther than [`SPURIOUS`] (relative) from its
+    /// reference, or a leading mode missing from the list.
     Spurious,
 }
 
 impl Outcome {
+    /// Every outcome, in declaration order.
     pub const ALL: [Outcome; 4] = [Outcome::Ok, Outcome::Refused, Outcome::Failed, Outcome::Spurious];
 
+    /// The lowercase name used in atlas.json and on the page.
     pub fn name(self) -> &'static str {
         match self {
             Outcome::Ok => "ok",
@@ -115,7 +123,9 @@ impl Outcome {
 /// One `(sigma, N)` of one method.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Point {
+    /// The follower force.
     pub sigma: f64,
+    /// The resolution `N` (`None` for shooting, which has none).
     pub n: Option<usize>,
     /// Worst relative true error over the listed eigenvalues (`None` without an answer).
     pub error: Option<f64>,
@@ -123,38 +133,52 @@ pub struct Point {
     pub estimate: Option<f64>,
     /// Wall time of the spectrum with its error estimates.
     pub seconds: f64,
+    /// What the method did here.
     pub outcome: Outcome,
 }
 
 /// One method's points, sigma-major in the order of the grid, N ascending.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MethodAtlas {
+    /// The method's name (`MethodKind::name`).
     pub method: String,
+    /// Its points over the grid.
     pub points: Vec<Point>,
 }
 
 /// Why a point was not `ok`: the error's kind and message, or what made it spurious.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Note {
+    /// The method's name.
     pub method: String,
+    /// The point's follower force.
     pub sigma: f64,
+    /// The point's resolution (`None` for shooting).
     pub n: Option<usize>,
     /// `InvalidResolution`, `TooManyEigenvalues`, `NoConvergence`, .., or `spurious`.
     pub kind: String,
+    /// The error's message, or which eigenvalue was spurious or missing.
     pub message: String,
 }
 
 /// An eigenvalue whose estimate is below its true error (both absolute).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Miss {
+    /// The method's name.
     pub method: String,
+    /// The point's follower force.
     pub sigma: f64,
+    /// The point's resolution (`None` for shooting).
     pub n: Option<usize>,
     /// Position in the method's list (0 = leading).
     pub index: usize,
+    /// `Re eta` of the listed eigenvalue.
     pub re: f64,
+    /// `Im eta` of the listed eigenvalue.
     pub im: f64,
+    /// Absolute true error `|eta - eta*|` against its matched reference eigenvalue.
     pub error: f64,
+    /// The method's absolute error estimate (`None` where it gave none).
     pub estimate: Option<f64>,
     /// Whether the method called this eigenvalue resolved: a miss on a resolved
     /// eigenvalue is a broken promise, on an unresolved one the estimate was only a
@@ -168,6 +192,7 @@ pub struct ReferenceColumn {
     /// The operator (the paper's unless said).
     #[serde(default)]
     pub problem: Problem,
+    /// The follower force.
     pub sigma: f64,
     /// `[re, im]`, sorted leading first, both members of each pair.
     pub eigenvalues: Vec<[f64; 2]>,
@@ -183,12 +208,19 @@ pub struct Atlas {
     /// The operator (the paper's unless said).
     #[serde(default)]
     pub problem: Problem,
+    /// One entry per method, in [`MethodKind::ALL`]'s order.
     pub methods: Vec<MethodAtlas>,
+    /// Leading eigenvalues judged at each point ([`COUNT`]).
     pub count: usize,
+    /// Working precision of the reference solves, in bits (256).
     pub reference_precision_bits: u32,
+    /// The grid's follower forces ([`SIGMAS`]).
     pub sigmas: Vec<f64>,
+    /// Relative distance beyond which a listed eigenvalue is spurious ([`SPURIOUS`]).
     pub spurious_threshold: f64,
+    /// Error below which a method "works" on the page ([`WORKS`]).
     pub works_below: f64,
+    /// The reference list at each sigma of the grid.
     pub references: Vec<ReferenceColumn>,
     /// Why each point that is not `ok` is what it is, in point order.
     pub notes: Vec<Note>,
@@ -352,8 +384,11 @@ fn polished(
 /// A point with why it is what it is and the eigenvalues whose estimate missed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Judged {
+    /// The point with its errors, time and outcome.
     pub point: Point,
+    /// Why it is not `ok` (`None` when it is).
     pub note: Option<Note>,
+    /// Its eigenvalues whose estimate is below the true error.
     pub misses: Vec<Miss>,
 }
 

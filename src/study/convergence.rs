@@ -95,7 +95,9 @@ pub enum Kind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum KindHint {
+    /// Fit `e ~ C n^-p` ([`Kind::Algebraic`]).
     Algebraic,
+    /// Fit `e ~ C rho^-n` ([`Kind::Geometric`]).
     Geometric,
     /// Decide from the data (smaller residual of the two fits).
     Auto,
@@ -135,7 +137,9 @@ impl Kind {
 /// One rung of the ladder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Row {
+    /// The rung: resolution `N`, or for shooting the Newton tolerance exponent.
     pub n: usize,
+    /// The quantity computed at this rung.
     pub value: f64,
     /// `|value - reference|`, or the self-convergence estimate (`None` for the
     /// finest rung without a reference).
@@ -152,10 +156,15 @@ pub struct Row {
 pub struct ConvergenceStudy {
     /// The operator (the paper's unless the study says otherwise).
     pub problem: crate::problem::Problem,
+    /// The method's name (`MethodKind::name`).
     pub method: String,
+    /// The quantity's label.
     pub quantity: String,
+    /// The value errors are taken against (`None`: self-convergence).
     pub reference: Option<f64>,
+    /// The ladder, `n` ascending.
     pub rows: Vec<Row>,
+    /// The kind of convergence fitted (given, or chosen by [`KindHint::Auto`]).
     pub kind: Kind,
     /// Least-squares order `p` of `ln e` vs `ln n` over the asymptotic range (algebraic).
     pub fitted_order: Option<f64>,
@@ -167,6 +176,7 @@ pub struct ConvergenceStudy {
     pub floor_from: Option<usize>,
     /// First and last `n` used in the fit.
     pub asymptotic_range: Option<(usize, usize)>,
+    /// Why the asymptotic range is what it is (or why there is none).
     pub range_reason: String,
     /// Richardson-extrapolated value from the last three pre-floor rungs.
     pub richardson: Option<f64>,
@@ -176,6 +186,7 @@ pub struct ConvergenceStudy {
     pub observed_order: Option<f64>,
     /// Three-rung observed rate behind `richardson`/`gci` (geometric).
     pub observed_rate: Option<f64>,
+    /// Caveats of the analysis (kind assumed, no fit, oscillation, ...), one line each.
     pub notes: Vec<String>,
 }
 

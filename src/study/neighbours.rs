@@ -41,8 +41,13 @@ pub fn ladder(kind: MethodKind) -> Vec<usize> {
 
 /// One problem's critical points by each method and its convergence studies.
 pub struct ProblemStudy {
+    /// The base and load studied.
     pub problem: Problem,
+    /// Its critical points on `[0, 200]` by shoot, cheb and fd4, in that order
+    /// ([`critical_points`]).
     pub critical: Vec<CriticalPoints>,
+    /// The convergence studies of its [`quantities`], quantity-major, methods in
+    /// [`MethodKind::ALL`]'s order.
     pub studies: Vec<ConvergenceStudy>,
 }
 

@@ -23,7 +23,9 @@ use std::str::FromStr;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Part {
+    /// `Re eta` (the growth rate).
     Re,
+    /// `Im eta` (the angular frequency).
     Im,
 }
 
@@ -43,7 +45,14 @@ pub enum Quantity {
     /// Beck's exceptional point (sigma ~ 20.05).
     Exceptional,
     /// A part of the `k`-th eigenvalue (1-based, leading first) at a given sigma.
-    Eigenvalue { k: usize, sigma: f64, part: Part },
+    Eigenvalue {
+        /// Index in the spectrum, 1-based, leading (largest `Re eta`) first.
+        k: usize,
+        /// The follower force the eigenvalue is taken at.
+        sigma: f64,
+        /// Which part of `eta` is measured.
+        part: Part,
+    },
 }
 
 impl Quantity {
@@ -327,14 +336,22 @@ pub enum Point {
     /// Beck's exceptional point.
     Exceptional,
     /// The `k`-th eigenvalue at the force whose bits are `sigma_bits`.
-    Eigenvalue { k: usize, sigma_bits: u64 },
+    Eigenvalue {
+        /// Index in the spectrum, 1-based, leading first.
+        k: usize,
+        /// `sigma.to_bits()`, so that the point can be hashed.
+        sigma_bits: u64,
+    },
 }
 
 /// A method's [`Point`], as cached.
 #[derive(Debug, Clone, Copy)]
 pub enum Polished {
+    /// A polished Hopf point ([`Point::FirstHopf`], [`Point::SecondHopf`]).
     Hopf(HopfPoint),
+    /// A polished exceptional point ([`Point::Exceptional`]).
     Exceptional(ExceptionalPoint),
+    /// An eigenvalue `eta` at a given sigma ([`Point::Eigenvalue`]).
     Eigenvalue(C64),
 }
 
@@ -388,14 +405,14 @@ pub fn method_at_for(problem: Problem, kind: MethodKind, n: usize) -> Result<Box
     match kind {
         MethodKind::Shoot => {
             let tolerance = 10f64.powi(-(n.min(300) as i32));
-            let shooting = Shooting::new(ShootingOptions {
-                tolerance,
-                ..Default::default()
-            })
-            .map_err(|_| Error::InvalidText {
-                name: "ladder",
-                value: n.to_string(),
-                reason: format!("shooting's rungs are Newton tolerance exponents (10^-{n}); each must be at least 3"),
+            let shooting = Shooting::new(ShootingOptions::default().with_tolerance(tolerance)).map_err(|_| {
+                Error::InvalidText {
+                    name: "ladder",
+                    value: n.to_string(),
+                    reason: format!(
+                        "shooting's rungs are Newton tolerance exponents (10^-{n}); each must be at least 3"
+                    ),
+                }
             })?;
             // The options are the rung; the problem is checked by `for_problem`.
             let for_problem = Shooting::for_problem(problem)?;

@@ -138,6 +138,8 @@ const WHERE_METHODS_STOP: &str = "## Where each method stops improving, and why
 
 /// Everything `verify` computed.
 pub struct Verification {
+    /// The convergence studies of the paper's problem, quantity-major, methods in
+    /// [`MethodKind::ALL`]'s order.
     pub studies: Vec<ConvergenceStudy>,
     /// One study per [`work_quantities`].
     pub work: Vec<WorkPrecision>,

@@ -14,8 +14,12 @@ use crate::study::quantity::{method_at_for, Quantity};
 use serde::Serialize;
 use std::time::Instant;
 
+/// Fewest timed runs of one computation.
 pub const MIN_REPEATS: usize = 5;
+/// Most timed runs of one computation (a very fast one stops here before [`MIN_SECONDS`]).
 pub const MAX_REPEATS: usize = 200;
+/// Least total seconds of timed runs, so that a fast computation is timed well above
+/// the timer's resolution.
 pub const MIN_SECONDS: f64 = 0.2;
 /// A first run longer than this (fd2 at N = 25600 on the eigenvalue at sigma = 1000
 /// takes ~1 s) needs fewer repeats: timer resolution and scheduling jitter are
@@ -28,8 +32,12 @@ pub const LONG_REPEATS: usize = 3;
 /// One method at one resolution.
 #[derive(Debug, Clone, Serialize)]
 pub struct WorkRow {
+    /// The method's name (`MethodKind::name`).
     pub method: String,
+    /// The rung: the resolution `N`, or for shooting the Newton tolerance exponent
+    /// (`10^-n`); see `quantity::method_at`.
     pub n: Option<usize>,
+    /// The quantity computed at this rung.
     pub value: f64,
     /// `|value - reference|`.
     pub error: f64,
@@ -37,6 +45,7 @@ pub struct WorkRow {
     pub seconds: f64,
     /// `(p90 - p10) / median` of the repeated timings.
     pub spread: f64,
+    /// Timed runs the median is over.
     pub repeats: usize,
 }
 
@@ -45,9 +54,13 @@ pub struct WorkRow {
 pub struct WorkPrecision {
     /// The operator.
     pub problem: crate::problem::Problem,
+    /// The quantity's label (its `Display`).
     pub quantity: String,
+    /// The 256-bit reference value the errors are taken against.
     pub reference: f64,
+    /// The machine the timings were taken on ([`machine`]).
     pub machine: String,
+    /// One row per `(method, n)`, in the plan's order.
     pub rows: Vec<WorkRow>,
 }
 
