@@ -58,8 +58,9 @@ use std::f64::consts::PI;
 /// and the search box's contour costs more than the answer is worth.
 pub const MAX_COUNT: usize = 60;
 
-/// Tuning of the Newton iterations. Build from `Default` (tolerance `1e-15`, 60
-/// iterations) and the `with_*` methods; [`Shooting::new`] validates them.
+/// Tuning of the Newton iterations. Build by [`ShootingOptions::new`], or from `Default`
+/// (tolerance `1e-15`, 60 iterations) and the `with_*` methods; [`Shooting::new`]
+/// validates them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct ShootingOptions {
@@ -71,6 +72,15 @@ pub struct ShootingOptions {
 }
 
 impl ShootingOptions {
+    /// Newton tolerance `tolerance` (relative step size) and at most `max_iterations`
+    /// steps per root ([`Shooting::new`] validates them).
+    pub fn new(tolerance: f64, max_iterations: usize) -> Self {
+        ShootingOptions {
+            tolerance,
+            max_iterations,
+        }
+    }
+
     /// The same options with Newton tolerance `tolerance` (relative step size).
     pub fn with_tolerance(mut self, tolerance: f64) -> Self {
         self.tolerance = tolerance;
@@ -111,7 +121,7 @@ pub struct Root {
     pub eta: C64,
     /// Rounding-limited uncertainty `roundoff(D)/|D_eta|` plus the last step.
     pub uncertainty: f64,
-    /// Newton steps taken.
+    /// Newton iterations taken.
     pub iterations: usize,
 }
 
