@@ -720,7 +720,7 @@ impl Method for Chebyshev {
     }
 
     /// Two-sided Rayleigh-quotient iteration from `guess` (fast path, the Newton use:
-    /// [`Pencil::rayleigh_iteration`] with [`RAYLEIGH`]; the shift moves only once the
+    /// `Pencil::rayleigh_iteration` with `RAYLEIGH`; the shift moves only once the
     /// iteration is dominated by one eigenvector, the one inverse iteration at
     /// `guess` converges to); if that does not converge in 60 sweeps (guess nearly
     /// equidistant from two eigenvalues, e.g. a real guess and a conjugate pair) the
