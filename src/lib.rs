@@ -86,11 +86,9 @@ pub mod accuracy;
 pub mod asymptotics;
 pub mod budget;
 pub mod claims;
-#[allow(missing_docs)] // documented in the second round of issue 14
 pub mod critical;
 pub mod experiments;
 pub mod figures;
-#[allow(missing_docs)] // documented in the second round of issue 14
 pub mod methods;
 pub mod nonnormality;
 pub mod problem;

@@ -42,7 +42,7 @@ fn crossing_function(ch: &dyn Characteristic, problem: Problem, sigma: f64) -> R
     })
 }
 
-/// The zero of [`crossing_function`] in `bracket`, by Illinois down to its rounding
+/// The zero of `crossing_function` in `bracket`, by Illinois down to its rounding
 /// level; the error is `roundoff(g) / |g_sigma|` plus the last bracket.
 pub fn crossing_on_characteristic(
     ch: &dyn Characteristic,
@@ -108,7 +108,7 @@ fn nearest_zero_sum(method: &dyn Method, sigma: f64, count: usize) -> Result<f64
 /// truncation against the method's noise `/ h`.
 const SLOPE_STEP: f64 = 1e-3;
 
-/// The zero of [`nearest_zero_sum`] on `bracket` (a matrix method), and its slope by a
+/// The zero of `nearest_zero_sum` on `bracket` (a matrix method), and its slope by a
 /// centred difference (the rigid mode's contribution is constant).
 pub fn crossing_by_tracking(method: &dyn Method, (a, b): (f64, f64), count: usize) -> Result<RealCrossing> {
     let fa = nearest_zero_sum(method, a, count)?;

@@ -47,12 +47,16 @@ pub const EXCEPTIONAL_SEEDS: [(f64, f64); 2] = [(20.05, -121.0), (127.8, -1373.1
 /// A Hopf point: `eta = ±i omega` at `sigma`, with `d eta/d sigma` there.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HopfPoint {
+    /// The critical force `sigma` (dimensionless: `Gamma L^2 / k_b`).
     pub sigma: f64,
+    /// The angular frequency `omega > 0` of the crossing pair (time in the viscous unit `L^4 (xi_s + xi_p) / k_b`).
     pub omega: f64,
+    /// `d eta / d sigma = a + b i` of the upper member (`a > 0`: the pair goes unstable).
     #[serde(serialize_with = "serialize_complex")]
     pub deta_dsigma: C64,
-    /// Error estimates (see [`estimate_errors`]); `None` until estimated.
+    /// Absolute error estimate of `sigma` (see [`estimate_errors`]); `None` until estimated.
     pub sigma_error: Option<f64>,
+    /// Absolute error estimate of `omega`; `None` until estimated.
     pub omega_error: Option<f64>,
 }
 
@@ -90,10 +94,15 @@ pub const MAX_SCAN_POINTS: f64 = 1e5;
 /// An exceptional point: a double real eigenvalue `eta` at `sigma`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ExceptionalPoint {
+    /// The force `sigma` at which the pair merges.
     pub sigma: f64,
+    /// The double real eigenvalue there.
     pub eta: f64,
+    /// Which way the pair goes as `sigma` increases.
     pub merge: Merge,
+    /// Absolute error estimate of `sigma` (discretisation plus the polish's measured noise); `None` if none could be had.
     pub sigma_error: Option<f64>,
+    /// Absolute error estimate of `eta`.
     pub eta_error: Option<f64>,
 }
 
@@ -101,8 +110,11 @@ pub struct ExceptionalPoint {
 /// `d eta/d sigma` (divergence when positive).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RealCrossing {
+    /// The force at which the real eigenvalue passes through 0.
     pub sigma: f64,
+    /// Its slope `d eta / d sigma` there.
     pub deta_dsigma: f64,
+    /// Absolute error estimate of `sigma`; `None` until estimated.
     pub sigma_error: Option<f64>,
 }
 
@@ -112,7 +124,9 @@ pub struct RealCrossing {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct ScanOptions {
+    /// Lower end of the force range scanned (>= 0).
     pub sigma_min: f64,
+    /// Upper end of the force range scanned (<= 1e4).
     pub sigma_max: f64,
     /// Grid step; events closer together than this can be missed.
     pub step: f64,
@@ -164,15 +178,23 @@ impl Default for ScanOptions {
 pub struct CriticalPoints {
     /// The operator (base condition and load).
     pub problem: Problem,
+    /// The method's name (`--method`).
     pub method: String,
+    /// Its resolution, `None` for shooting.
     pub n: Option<usize>,
+    /// Hopf points, ascending in sigma.
     pub hopf: Vec<HopfPoint>,
+    /// Exceptional points, ascending in sigma.
     pub exceptional: Vec<ExceptionalPoint>,
+    /// Real crossings (divergence), ascending in sigma; the rigid mode of a pinned base is left out.
     pub real_crossings: Vec<RealCrossing>,
     /// Events the scan saw but could not polish even on a 64 times finer grid.
     pub unpolished: Vec<UnpolishedEvent>,
+    /// Lower end of the range scanned.
     pub sigma_min: f64,
+    /// Upper end of the range scanned.
     pub sigma_max: f64,
+    /// The scan's grid step.
     pub scan_step: f64,
     /// How the error estimates were obtained.
     pub error_estimate: String,
@@ -453,7 +475,9 @@ where
 /// critical-point search, the figures of the viscous spectrum and the claims about it.
 #[derive(Debug, Clone)]
 pub struct SpectrumScan {
+    /// The method's name (`--method`).
     pub method: String,
+    /// Its resolution, `None` for shooting.
     pub n: Option<usize>,
     /// The grid `lo, lo + step, ..., hi` (the last step may be shorter).
     pub sigmas: Vec<f64>,
@@ -802,6 +826,7 @@ pub struct UnpolishedEvent {
     pub kind: &'static str,
     /// The finest bracket it was seen in.
     pub sigma_bracket: (f64, f64),
+    /// Why the polish failed (the solver's error message).
     pub reason: String,
 }
 

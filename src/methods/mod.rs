@@ -29,7 +29,10 @@ use std::str::FromStr;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub enum Convergence {
     /// error ~ C N^-order
-    Algebraic { order: f64 },
+    Algebraic {
+        /// The order p of error ~ C N^-p (2 for fd2, 4 for fd4).
+        order: f64,
+    },
     /// error ~ C rho^-N
     Geometric,
     /// No discretisation error: the exact characteristic equation, roundoff only.
@@ -39,7 +42,9 @@ pub enum Convergence {
 /// One eigenvalue followed in `sigma`: its value and `d eta / d sigma`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tracked {
+    /// The eigenvalue eta (a growth rate: Re eta > 0 grows, Im eta is the angular frequency).
     pub eta: C64,
+    /// Its derivative along the force, `d eta / d sigma = a + b i`.
     pub deta_dsigma: C64,
 }
 
@@ -111,21 +116,32 @@ pub trait Method: Send + Sync {
 /// `(eta, sigma)`, with the rounding levels of `D` and `D_eta`.
 #[derive(Debug, Clone, Copy)]
 pub struct Derivatives {
+    /// The characteristic function `D(eta, sigma)`.
     pub d: C64,
+    /// `dD / d eta`.
     pub d_eta: C64,
+    /// `dD / d sigma`.
     pub d_sigma: C64,
+    /// `d^2 D / d eta^2` (zero with `D` and `D_eta` at no point but an exceptional one).
     pub d_eta_eta: C64,
+    /// `d^2 D / d eta d sigma`.
     pub d_eta_sigma: C64,
+    /// The absolute rounding level of `d` (what a computed zero of `D` can be trusted to).
     pub roundoff: f64,
+    /// The absolute rounding level of `d_eta`.
     pub roundoff_eta: f64,
 }
 
 /// `D` and its first derivatives at one point, with the rounding level of `D`.
 #[derive(Debug, Clone, Copy)]
 pub struct FirstDerivatives {
+    /// The characteristic function `D(eta, sigma)`.
     pub d: C64,
+    /// `dD / d eta`.
     pub d_eta: C64,
+    /// `dD / d sigma`.
     pub d_sigma: C64,
+    /// The absolute rounding level of `d`.
     pub roundoff: f64,
 }
 
@@ -169,6 +185,7 @@ pub enum MethodKind {
 }
 
 impl MethodKind {
+    /// Every method, in the order tables list them (exact first, the foil last).
     pub const ALL: [MethodKind; 5] = [
         MethodKind::Shoot,
         MethodKind::Cheb,
@@ -177,6 +194,7 @@ impl MethodKind {
         MethodKind::Textbook,
     ];
 
+    /// The method's name on the command line (`--method`).
     pub fn name(self) -> &'static str {
         match self {
             MethodKind::Shoot => "shoot",

@@ -77,9 +77,6 @@
 //! below the optimum (e.g. N - 4): a finer one past N ~ 22 is less accurate, not
 //! more, so the difference measures the finer value's rounding instead.
 
-// Fully documented (issue 14, round 2): the lint is on here while `methods` is still allowed in lib.rs.
-#![warn(missing_docs)]
-
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::problem::{finite, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::spectrum::Spectrum;

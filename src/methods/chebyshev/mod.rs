@@ -180,9 +180,6 @@
 //! 138 / 79 us at N = 24; `spectrum(37.7, 8)` at N = 24 174 .. 209 / 83 .. 174 us
 //! on the four problems.
 
-// Fully documented (issue 14, round 2): the lint is on here while `methods` is still allowed in lib.rs.
-#![warn(missing_docs)]
-
 mod hqr;
 mod iteration;
 mod lu;

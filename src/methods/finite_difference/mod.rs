@@ -95,8 +95,8 @@
 //!   polished by two-sided inverse iteration;
 //! - larger `N`: Krylov–Schur ([`partial_eigen`]) on `(A - s I)^{-1}` with a real
 //!   sparse LU, then the same polishing with a complex sparse LU of `A - eta I`
-//!   (faer's general one: see [`POLISH_SOLVER`] and
-//!   [`FiniteDifference::inverse_iteration`] for why not the band LU there), so
+//!   (faer's general one: see `POLISH_SOLVER` and
+//!   `FiniteDifference::inverse_iteration` for why not the band LU there), so
 //!   `spectrum` and `eigenvalue_near` are bit for bit what they were before the band LU.
 //! - [`Method::scan`] follows the leading values from point to point (the
 //!   `tracking` module: banded shift-invert steps, guarded, re-certified).
@@ -107,7 +107,7 @@
 //! 5 dense columns) 0.16 against 1.7 ms; pinned fd2 N = 3200 0.26 against 2.7 ms.
 //!
 //! The leading (largest real part) set is certified by an energy estimate, see
-//! [`leading_set_is_certified`].
+//! `leading_set_is_certified`.
 //!
 //! # Measured orders on the four problems
 //! `log2(|eta_N - eta_2N| / |eta_2N - eta_4N|)` of the three leading (non-rigid)
@@ -174,7 +174,7 @@ pub const MAX_N_FD2: usize = 32_768;
 /// Largest fd4 resolution (same reason; 9e-8 at 6400).
 pub const MAX_N_FD4: usize = 8_192;
 
-/// Factor on sigma in the disc bound of [`leading_set_is_certified`].
+/// Factor on sigma in the disc bound of `leading_set_is_certified`.
 const REGION_SAFETY: f64 = 1.25;
 /// Up to this size a dense eigensolve is cheaper than shift-invert Krylov.
 const DENSE_MAX_N: usize = 150;
@@ -187,7 +187,7 @@ const DENSE_MAX_N: usize = 150;
 const SHIFT_INVERT_SECONDS: (f64, f64) = (2.5e-8, 5e-7);
 
 /// The estimated time of the shift-invert path for `count` eigenvalues at `n` intervals
-/// (see [`SHIFT_INVERT_SECONDS`]); the dense path (`n <= 150`) takes milliseconds.
+/// (see `SHIFT_INVERT_SECONDS`); the dense path (`n <= 150`) takes milliseconds.
 pub fn spectrum_seconds(n: usize, count: usize) -> f64 {
     if n <= DENSE_MAX_N {
         return 0.0;
@@ -215,9 +215,12 @@ const MAX_INVERSE_ITERATIONS: usize = 60;
 /// steps (at most twice) when a poor guess makes the fixed-shift rate slow.
 const REFACTOR_EVERY: usize = 10;
 
+/// The order of the centred differences (and of the boundary closures).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Order {
+    /// Second order: the 5-point `y''''` and 3-point `y''` stencils (`fd2`, the paper's scheme).
     Second,
+    /// Fourth order: the 7-point `y''''` and 5-point `y''` stencils (`fd4`).
     Fourth,
 }
 
@@ -228,6 +231,8 @@ type GhostRow = Vec<(usize, f64)>;
 /// A linear condition `sum_t c_t y_{b+t} = 0` at boundary point `b` (0 or N).
 type Condition = Vec<(i64, f64)>;
 
+/// Finite differences on the uniform grid `s_j = j/N`, ghost points carrying the
+/// boundary conditions: the generalised eigenproblem `(A_0 + sigma A_1) y = eta y`.
 #[derive(Debug, Clone)]
 pub struct FiniteDifference {
     problem: Problem,
@@ -651,7 +656,7 @@ impl FiniteDifference {
     }
 
     /// A spectrum's polish of one value: [`Self::inverse_iteration`] with the
-    /// [`POLISH_SOLVER`] LU (the eigenvalue only is kept, second order in the vectors).
+    /// `POLISH_SOLVER` LU (the eigenvalue only is kept, second order in the vectors).
     fn polish_one(&self, sigma: f64, guess: C64) -> Result<Tracked> {
         let n = self.dim();
         let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
@@ -770,7 +775,7 @@ impl FiniteDifference {
 
     /// At least the `count` leading eigenvalues by shift-invert Krylov–Schur around
     /// `s = sigma²/4` (the largest real part any eigenvalue can have), enlarging the
-    /// computed set until [`leading_set_is_certified`] holds.
+    /// computed set until `leading_set_is_certified` holds.
     fn shift_invert_eigenvalues(&self, sigma: f64, count: usize) -> Result<Vec<C64>> {
         let n = self.dim();
         let mut shift = sigma * sigma / 4.0;
@@ -1060,7 +1065,7 @@ impl LinOp<f64> for ShiftInvert {
     }
 }
 
-/// Which LU the inverse iteration solves with ([`FiniteDifference::inverse_iteration`]
+/// Which LU the inverse iteration solves with (`FiniteDifference::inverse_iteration`
 /// says why both).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Solver {
@@ -1264,7 +1269,7 @@ impl Method for FiniteDifference {
         values.truncate(k);
         Ok(values)
     }
-    /// A tracked point costs about [`TRACKING_FRACTION`] of a certified spectrum.
+    /// A tracked point costs about `TRACKING_FRACTION` of a certified spectrum.
     fn scan_estimate(&self, points: usize, each: f64) -> f64 {
         if self.n <= DENSE_MAX_N {
             return points as f64 * each;
@@ -1459,7 +1464,7 @@ mod tests {
         }
     }
 
-    /// The certificate in [`leading_set_is_certified`] needs every discrete
+    /// The certificate in `leading_set_is_certified` needs every discrete
     /// eigenvalue inside `D(-t², REGION_SAFETY sigma t)` for some `t >= 0`
     /// (`D(-t², sigma t)` for the continuous L), resolved or not.
     #[test]

@@ -37,9 +37,13 @@ const TRACK_ITERATIONS: usize = 8;
 /// the tracked list wrong (and recomputed the points since the previous one).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ScanStats {
+    /// Points whose values came from tracking alone.
     pub tracked: usize,
+    /// Points where a guard fired and a full certified spectrum replaced tracking.
     pub fallbacks: usize,
+    /// Periodic re-certifications by a full spectrum.
     pub recertified: usize,
+    /// Re-certifications that found the tracked list wrong.
     pub misses: usize,
     /// Inverse-iteration steps of the tracked points, all values together.
     pub iterations: usize,

@@ -36,9 +36,6 @@
 //! 20-30 times faster: [0, 200] in 0.1 s wall, [0, 1000] in 0.5-0.7 s of CPU (under
 //! load 10 on 2 cores), against 2.2-4.5 s and 41 s with the exponential.
 
-// Fully documented (issue 14, round 2): the lint is on here while `methods` is still allowed in lib.rs.
-#![warn(missing_docs)]
-
 pub mod characteristic;
 pub mod closed_form;
 pub mod contour;
