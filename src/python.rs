@@ -561,7 +561,7 @@ impl Bifurcation {
 /// of eq. ve_eig_val over the viscous leading pair (Chebyshev-interpolated from sigma0
 /// to the second crossing), sampled on a log grid in the Deborah number.
 ///
-/// beta: viscosity ratio mu_s/(mu_s + mu_p), in (0, 1) (beta = 1 is Newtonian).
+/// beta: viscosity ratio mu_s/(mu_s + mu_p), in (0, 1] (beta = 1 is Newtonian).
 /// lam_w0_max: largest lambda omega0 (relaxation time in units of 1/omega0), >= 1e-3.
 /// points: samples of the curve, in [8, 100000].
 /// base: "clamped" or "pinned"; load: "tip" or "distributed".

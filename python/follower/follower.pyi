@@ -137,7 +137,7 @@ def bifurcation(
     base: BaseName = "clamped",
     load: LoadName = "tip",
 ) -> Bifurcation:
-    """The viscoelastic bifurcation curve for a viscosity ratio beta in (0, 1), up to
+    """The viscoelastic bifurcation curve for a viscosity ratio beta in (0, 1], up to
     lambda omega0 = lam_w0_max, sampled at `points` values of De, with peak and folds."""
 
 def check(only: Optional[Sequence[str]] = None) -> Check:
