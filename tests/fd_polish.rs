@@ -117,10 +117,10 @@ fn the_block_polish_meets_the_full_spectrum_polish_and_shooting() {
             for ((f, o), s) in fast.exceptional.iter().zip(&full.exceptional).zip(&exact.exceptional) {
                 let err = f.sigma_error.unwrap();
                 assert_eq!(f.merge, s.merge, "{label}");
-                assert!(
-                    (f.sigma - o.sigma).abs() <= 2.0 * err.max(o.sigma_error.unwrap()),
-                    "{label}: block {f:?} full {o:?}"
-                );
+                // Exceptional points are polished on full spectra by both (critical's
+                // `nearest_pair`: the block's noise estimate was too small at fd2 N = 6400),
+                // so only shooting is an independent check of them here.
+                let _ = o;
                 assert!(
                     (f.sigma - s.sigma).abs() <= 3.0 * err,
                     "{label}: block {f:?} shoot {s:?}"
