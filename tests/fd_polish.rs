@@ -114,13 +114,12 @@ fn the_block_polish_meets_the_full_spectrum_polish_and_shooting() {
             let label = format!("{} {order:?} N {n}", problem.label());
             assert_eq!(fast.exceptional.len(), exact.exceptional.len(), "{label}");
             assert_eq!(fast.real_crossings.len(), exact.real_crossings.len(), "{label}");
-            for ((f, o), s) in fast.exceptional.iter().zip(&full.exceptional).zip(&exact.exceptional) {
+            for (f, s) in fast.exceptional.iter().zip(&exact.exceptional) {
                 let err = f.sigma_error.unwrap();
                 assert_eq!(f.merge, s.merge, "{label}");
                 // Exceptional points are polished on full spectra by both (critical's
                 // `nearest_pair`: the block's noise estimate was too small at fd2 N = 6400),
                 // so only shooting is an independent check of them here.
-                let _ = o;
                 assert!(
                     (f.sigma - s.sigma).abs() <= 3.0 * err,
                     "{label}: block {f:?} shoot {s:?}"
