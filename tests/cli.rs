@@ -7,6 +7,20 @@ use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+
+thread_local! {
+    /// CPU seconds of the binaries this test thread has run ([`output`]): cargo runs
+    /// each test on a thread of its own, so the difference of two readings is the work
+    /// of the runs between them, whatever the machine's load.
+    static CHILD_CPU: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+}
+
+/// CPU seconds used so far by the binaries this test ran (see `CHILD_CPU`).
+fn child_cpu() -> f64 {
+    CHILD_CPU.with(|c| c.get())
+}
+
 /// The temporary directory the binary runs in (one per test process).
 fn workdir() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("follower-cli-{}", std::process::id()));
@@ -21,7 +35,9 @@ fn command(args: &[&str]) -> Command {
 }
 
 fn output(args: &[&str]) -> Output {
-    command(args).output().unwrap()
+    let run = common::run_measured(command(args), common::Bounds::NONE);
+    CHILD_CPU.with(|c| c.set(c.get() + run.cpu_seconds));
+    run.output
 }
 
 fn follower(args: &[&str]) -> (bool, String, String) {
@@ -569,12 +585,9 @@ fn unwritable_outputs_name_the_path() {
     bad_input(&["check", "--report", "/"], &["/:"]);
     bad_input(&["check", "--only", "sigma0", "--report", &under("r.md")], &["blocker"]);
     for cmd in ["figures", "verify", "verify-sim"] {
-        let start = Instant::now();
+        let start = child_cpu();
         bad_input(&[cmd, "--out", &under("out")], &["blocker"]);
-        assert!(
-            start.elapsed() < Duration::from_secs(5),
-            "{cmd} computed before failing"
-        );
+        assert!(child_cpu() - start < 5.0, "{cmd} computed before failing");
     }
     bad_input(&["sweep-sim", "vcc", "--out", &under("out")], &["blocker"]);
     bad_input(&["reference", "--out", &under("r.toml")], &["blocker"]);
@@ -644,12 +657,12 @@ fn large_forces_choose_their_resolution_or_say_how() {
         .map(|x| x.as_u64().unwrap())
         .collect();
     assert!(tried.contains(&(n as u64)) && n > 24, "n = {n}, tried {tried:?}");
-    let start = Instant::now();
+    let start = child_cpu();
     bad_input(
         &["spectrum", "--sigma", "2500", "--count", "6", "--n", "24"],
         &["--n 24", "resolves only", "omit it"],
     );
-    assert!(start.elapsed() < Duration::from_secs(10));
+    assert!(child_cpu() - start < 10.0, "{} CPU s", child_cpu() - start);
 }
 
 /// `spectrum --json` carries an error estimate and a condition number per eigenvalue,
@@ -779,7 +792,7 @@ fn check_names_the_claims_not_reproduced() {
 /// --count 1000` ran for minutes, `simulate --ns 100000` for hours).
 #[test]
 fn work_past_its_bound_is_refused_at_once() {
-    let start = std::time::Instant::now();
+    let start = child_cpu();
     let limit = ["past the 180 s time limit", "--no-time-limit"];
     let cases: [(&[&str], &str); 6] = [
         (
@@ -806,7 +819,7 @@ fn work_past_its_bound_is_refused_at_once() {
         let err = bad_input(args, &[flag, limit[0], limit[1]]);
         assert!(err.contains("estimated ~"), "{err}");
     }
-    assert!(start.elapsed().as_secs_f64() < 10.0, "{:?}", start.elapsed());
+    assert!(child_cpu() - start < 10.0, "{} CPU s", child_cpu() - start);
 }
 
 /// With --no-time-limit the same work starts instead of being refused: each is still
@@ -980,7 +993,7 @@ fn bad_pseudospectra_input_is_rejected() {
         &["--window"],
     );
     let b = blocker();
-    let start = Instant::now();
+    let start = child_cpu();
     bad_input(
         &[
             "pseudospectra",
@@ -991,7 +1004,7 @@ fn bad_pseudospectra_input_is_rejected() {
         ],
         &["--plot", "blocker"],
     );
-    assert!(start.elapsed() < Duration::from_secs(5));
+    assert!(child_cpu() - start < 5.0, "{} CPU s", child_cpu() - start);
     bad_input(&["pseudospectra", "--sigma", "37.7", "--plot", "/"], &["--plot"]);
 }
 
@@ -1019,7 +1032,7 @@ fn a_converge_ladder_past_the_time_limit_is_refused() {
         .chain((30000..32000).map(|n| n.to_string()))
         .collect();
     let ladder = ladder.join(",");
-    let start = Instant::now();
+    let start = child_cpu();
     bad_input(
         &[
             "converge",
@@ -1032,7 +1045,7 @@ fn a_converge_ladder_past_the_time_limit_is_refused() {
         ],
         &["--ladder", "--no-time-limit", "time limit"],
     );
-    assert!(start.elapsed() < Duration::from_secs(10));
+    assert!(child_cpu() - start < 10.0, "{} CPU s", child_cpu() - start);
 }
 
 /// Issue 11: `critical --method cheb --sigma-max 1000` said "--count 8: ... resolves
@@ -1052,7 +1065,7 @@ fn a_scan_past_the_resolution_names_n() {
 fn atlas_refuses_bad_input_before_computing() {
     let b = blocker();
     let under = b.join("atlas").to_str().unwrap().to_string();
-    let start = Instant::now();
+    let start = child_cpu();
     bad_input(&["atlas", "--sigma-max", "nan"], &["--sigma-max"]);
     bad_input(&["atlas", "--sigma-max", "inf"], &["--sigma-max"]);
     bad_input(&["atlas", "--sigma-max", "-1"], &["--sigma-max -1", "[0, 10000]"]);
@@ -1060,10 +1073,7 @@ fn atlas_refuses_bad_input_before_computing() {
     bad_input(&["atlas", "--out", b.to_str().unwrap()], &["--out", "blocker"]);
     bad_input(&["atlas", "--out", &under], &["--out", "blocker"]);
     bad_input(&["atlas", "--sigma-max", "-1", "--out", &under], &["--sigma-max"]);
-    assert!(
-        start.elapsed() < Duration::from_secs(5),
-        "atlas computed before failing"
-    );
+    assert!(child_cpu() - start < 5.0, "atlas computed before failing");
 }
 
 /// `atlas --sigma-max 0 --json`: one column of the grid, every method of
@@ -1197,4 +1207,22 @@ fn fd2_on_a_pinned_base_reports_no_false_exceptional_points() {
     let c: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(c["exceptional"].as_array().unwrap().is_empty(), "{out}");
     assert_eq!(c["real_crossings"].as_array().unwrap().len(), 1, "{out}");
+}
+
+/// The CPU clock the refusal bounds above read (`common::run_measured`) sees the
+/// child's work: `follower check` computes for a few tenths of a second, and a CPU
+/// reading of 0 would let every "refused before the work" bound pass vacuously.
+#[test]
+fn the_child_cpu_clock_counts_the_childs_work() {
+    let run = common::run_measured(command(&["check"]), common::Bounds::NONE);
+    assert!(run.output.status.success() || run.output.status.code() == Some(1));
+    if std::path::Path::new("/proc/self/stat").exists() {
+        // check is single-threaded: its CPU time is at most its wall time.
+        assert!(
+            run.cpu_seconds > 0.0 && run.cpu_seconds <= run.wall_seconds + 0.02,
+            "cpu {} s, wall {} s",
+            run.cpu_seconds,
+            run.wall_seconds
+        );
+    }
 }

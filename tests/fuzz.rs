@@ -1,7 +1,7 @@
 //! A fuzz test of the binary: `VECTORS` argument vectors generated from a fixed seed
 //! (printed; `SplitMix64`, so the same vectors on every run) over every subcommand of
 //! `follower --help`, each run in a fresh temporary directory (the current directory of
-//! the child) under a wall-clock bound of `BOUND`.
+//! the child) under a bound of `BOUND` CPU seconds (`common::run_measured`).
 //!
 //! The vectors mix cheap valid values with hostile ones: NaN, inf, -inf, 0, -0,
 //! negative, huge (1e300, 99999999999999999999) and tiny (1e-300) numbers, non-numbers,
@@ -45,16 +45,23 @@
 //!   list is removed with the fix).
 
 use std::collections::BTreeMap;
-use std::fs::File;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
+use std::time::Duration;
 
 use follower::stats::SplitMix64;
 
+mod common;
+
 const SEED: u64 = 0x00F0_11E4_F022;
 const VECTORS: usize = 1200;
-const BOUND: Duration = Duration::from_secs(6);
+/// CPU seconds a run may take (all its threads), and a wall-clock backstop for a run
+/// that blocks instead of working: CPU time, because a loaded machine stretches wall
+/// time (this bound was 6 s of wall time and failed at load 10).
+const BOUND: common::Bounds = common::Bounds {
+    cpu: 6.0,
+    wall: Duration::from_secs(120),
+};
 
 /// Generated vectors that fail today (a substring of the joined vector and the reason).
 /// Empty when the binary passes every generated case.
@@ -668,41 +675,18 @@ struct Run {
 fn run(dir: &Path, args: &[String]) -> Run {
     std::fs::create_dir_all(dir.join("adir")).unwrap();
     std::fs::write(dir.join("afile"), "a file\n").unwrap();
-    let out_path = dir.with_extension("stdout");
-    let err_path = dir.with_extension("stderr");
-    let start = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_follower"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stdout(File::create(&out_path).unwrap())
-        .stderr(File::create(&err_path).unwrap())
-        .spawn()
-        .unwrap();
-    let mut killed = false;
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        if start.elapsed() > BOUND {
-            killed = true;
-            let _ = child.kill();
-            break child.wait().unwrap();
-        }
-        std::thread::sleep(Duration::from_millis(2));
-    };
-    let seconds = start.elapsed().as_secs_f64();
-    let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
+    let mut command = Command::new(env!("CARGO_BIN_EXE_follower"));
+    command.args(args).current_dir(dir);
+    let m = common::run_measured(command, BOUND);
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
     let r = Run {
-        code: status.code(),
-        signal: signal(&status),
-        killed,
-        stdout: read(&out_path),
-        stderr: read(&err_path),
-        seconds,
+        code: m.output.status.code(),
+        signal: signal(&m.output.status),
+        killed: m.killed,
+        stdout: text(&m.output.stdout),
+        stderr: text(&m.output.stderr),
+        seconds: m.cpu_seconds,
     };
-    let _ = std::fs::remove_file(out_path);
-    let _ = std::fs::remove_file(err_path);
     let _ = std::fs::remove_dir_all(dir);
     r
 }
@@ -728,7 +712,11 @@ fn non_finite_word(s: &str) -> Option<String> {
 /// What is wrong with a run, if anything.
 fn violation(r: &Run) -> Option<String> {
     if r.killed {
-        return Some(format!("killed by the {} s bound", BOUND.as_secs()));
+        return Some(format!(
+            "killed by the bound ({} CPU s, {} wall s)",
+            BOUND.cpu,
+            BOUND.wall.as_secs()
+        ));
     }
     if let Some(s) = r.signal {
         return Some(format!("killed by signal {s}"));
@@ -777,7 +765,11 @@ fn vectors() -> Vec<(Vec<String>, bool)> {
 
 #[test]
 fn generated_argument_vectors_fail_cleanly_or_print_finite_numbers() {
-    println!("fuzz seed {SEED:#x}, {VECTORS} vectors, bound {BOUND:?}");
+    println!(
+        "fuzz seed {SEED:#x}, {VECTORS} vectors, bound {} CPU s ({} wall s)",
+        BOUND.cpu,
+        BOUND.wall.as_secs()
+    );
     let base = std::env::temp_dir().join(format!("follower-fuzz-{}", std::process::id()));
     std::fs::create_dir_all(&base).unwrap();
     let vs = vectors();
@@ -844,7 +836,7 @@ fn generated_argument_vectors_fail_cleanly_or_print_finite_numbers() {
     for (cmd, (n, ok, err, secs)) in &by_cmd {
         println!("{cmd:>14}: {n} runs, {ok} exit 0, {err} refused/failed, {secs:.1} s");
     }
-    println!("slowest run {:.2} s: {}", slowest.0, slowest.1);
+    println!("slowest run {:.2} CPU s: {}", slowest.0, slowest.1);
     assert!(by_cmd.len() == COMMANDS.len(), "not every subcommand was run");
     assert!(
         failures.is_empty(),
