@@ -101,9 +101,6 @@ pub mod stats;
 pub mod study;
 pub mod viscoelastic;
 
-#[cfg(feature = "python")]
-mod python;
-
 pub use methods::{Method, MethodKind};
 pub use num_complex::Complex64 as C64;
 pub use problem::{Error, Result};

@@ -1,4 +1,4 @@
-"""Type stubs of the extension module `follower.follower` (src/python.rs).
+"""Type stubs of the extension module `follower.follower` (python/src/lib.rs).
 
 Units: sigma is the dimensionless follower force (force L^2/B); eigenvalues eta
 (time dependence y e^{eta t}), omega and eta are in units B/(zeta L^4); lambda omega0 is

@@ -1,5 +1,5 @@
-//! The Python module `follower` (cargo feature `python`; `pip install .` builds it with
-//! maturin from pyproject.toml). Each function calls the library function its CLI
+//! The Python module `follower` (this crate, `follower-python`; `pip install .` at the
+//! repository's root builds it with maturin from pyproject.toml). Each function calls the library function its CLI
 //! subcommand calls and returns the same numbers as `follower SUBCOMMAND --json`:
 //! `to_json()` on a result is that JSON text (without the final newline), `to_dict()`
 //! its parsed form; the attributes give the same values as NumPy arrays where the
@@ -7,13 +7,13 @@
 //! for bad input (the CLI's exit 2), `follower.NotConverged` for a computation that did
 //! not succeed (exit 1). The interpreter lock is released while a computation runs.
 
-use crate::accuracy::{self, Assessed};
-use crate::budget::{Silent, TimeLimit};
-use crate::claims::{self, CheckReport};
-use crate::critical::{find_critical_for, CriticalPoints, ScanOptions};
-use crate::methods::MethodKind;
-use crate::problem::{Base, Error, Load, Problem};
-use crate::viscoelastic::{BifurcationCurve, ViscousBranch};
+use follower::accuracy::{self, Assessed};
+use follower::budget::{Silent, TimeLimit};
+use follower::claims::{self, CheckReport};
+use follower::critical::{find_critical_for, CriticalPoints, ScanOptions};
+use follower::methods::MethodKind;
+use follower::problem::{Base, Error, Load, Problem};
+use follower::viscoelastic::{BifurcationCurve, ViscousBranch};
 use numpy::{Complex64, PyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -284,7 +284,7 @@ fn spectrum(
         .detach(|| accuracy::spectrum_for(kind, problem, sigma, n, count, tol, limit))
         .map_err(raise)?;
     let result = Spectrum::new(py, &assessed)?;
-    match crate::report::table::tolerance_not_met(&assessed) {
+    match follower::report::table::tolerance_not_met(&assessed) {
         Some(message) => Err(not_converged(py, message, result)),
         None => Ok(result),
     }
@@ -432,13 +432,10 @@ fn critical(
     let kind = method_kind(method).map_err(raise)?;
     let problem = problem_of(base, load).map_err(raise)?;
     let n = n.map(|n| whole("n", n)).transpose().map_err(raise)?;
-    let options = ScanOptions {
-        sigma_min,
-        sigma_max,
-        step,
-        time_limit: TimeLimit::unless(no_time_limit),
-        ..Default::default()
-    };
+    let options = ScanOptions::default()
+        .with_range(sigma_min, sigma_max)
+        .with_step(step)
+        .with_time_limit(TimeLimit::unless(no_time_limit));
     let points = py
         .detach(|| find_critical_for(kind, problem, n, &options, &Silent))
         .map_err(raise)?;
@@ -665,7 +662,8 @@ fn check(py: Python<'_>, only: Option<Vec<String>>) -> PyResult<Check> {
 /// Functions: spectrum, critical, bifurcation, check; exceptions: ValueError (bad
 /// input), NotConverged.
 #[pymodule]
-fn follower(m: &Bound<'_, PyModule>) -> PyResult<()> {
+#[pyo3(name = "follower")]
+fn follower_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // One thread in faer, as the CLI: the same inputs give the same bits.
     faer::set_global_parallelism(faer::Par::Seq);
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
