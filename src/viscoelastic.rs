@@ -255,6 +255,12 @@ pub struct ViscousBranch {
 /// tail is at rounding level.
 pub const MAX_BRANCH_NODES: usize = 1024;
 
+/// Largest `lambda omega0` accepted. Past ~1e150 the quadratic of eq. ve_eig_val
+/// overflows; long before, the result equals its `lambda -> infinity` limit
+/// (omega_ve/omega_v -> 1/beta) to double precision (measured at beta = 0.9:
+/// omega_ve/omega_v to 10 digits from lambda omega0 = 1e6 on).
+pub const LAM_W0_MAX: f64 = 1e12;
+
 /// Chebyshev coefficients of the leading eigenvalue on `[sigma0, sigma1]` from its
 /// values at `n` points of the first kind: `c_k = (2/n) sum_j f_j T_k(x_j)`.
 fn chebyshev_coefficients(method: &dyn Method, critical: &ViscousCritical, n: usize) -> Result<Vec<C64>> {
@@ -594,6 +600,16 @@ impl ViscousBranch {
                 reason: "the largest lambda omega0 of the curve must be at least 1e-3 (below it the curve is sigma0 \
                          to (1 - beta) 1e-3 relative)"
                     .into(),
+            });
+        }
+        if lam_w0_max > LAM_W0_MAX {
+            return Err(Error::InvalidParameter {
+                name: "lam-w0-max",
+                value: lam_w0_max,
+                reason: format!(
+                    "must be at most {LAM_W0_MAX:e} (past it the curve equals its lambda -> infinity limit to double \
+                     precision)"
+                ),
             });
         }
         if !(8..=100_000).contains(&points) {

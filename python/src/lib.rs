@@ -559,7 +559,7 @@ impl Bifurcation {
 /// to the second crossing), sampled on a log grid in the Deborah number.
 ///
 /// beta: viscosity ratio mu_s/(mu_s + mu_p), in (0, 1] (beta = 1 is Newtonian).
-/// lam_w0_max: largest lambda omega0 (relaxation time in units of 1/omega0), >= 1e-3.
+/// lam_w0_max: largest lambda omega0 (relaxation time in units of 1/omega0), in [1e-3, 1e12].
 /// points: samples of the curve, in [8, 100000].
 /// base: "clamped" or "pinned"; load: "tip" or "distributed".
 ///

@@ -5,11 +5,9 @@
 
 use follower::problem::{fmt_number, SIGMA_MAX};
 
-/// Largest `lambda omega0` accepted. Past ~1e150 the quadratic of eq. ve_eig_val
-/// overflows; long before, the result equals its `lambda -> infinity` limit
-/// (omega_ve/omega_v -> 1/beta) to double precision (measured at beta = 0.9:
-/// omega_ve/omega_v to 10 digits from lambda omega0 = 1e6 on).
-pub const LAM_W0_MAX: f64 = 1e12;
+/// Largest `lambda omega0` accepted ([`follower::viscoelastic::LAM_W0_MAX`], which the
+/// library checks too).
+pub use follower::viscoelastic::LAM_W0_MAX;
 
 /// Largest `lambda` (in units of the viscous relaxation time), the same bound as
 /// [`LAM_W0_MAX`] for omega0 ~ 191.

@@ -136,6 +136,8 @@ def test_bad_input_is_a_value_error_with_the_clis_message(call, flags):
         (lambda: follower.spectrum(40.0, count=-1), "--count"),
         (lambda: follower.bifurcation(0.5, points=-5), "--points"),
         (lambda: follower.bifurcation(0.5, points=3), "--points"),
+        # Once only the CLI's parser bounded it: Python took 1e13 (issue 14's note).
+        (lambda: follower.bifurcation(0.5, lam_w0_max=1e13), "--lam-w0-max"),
     ],
 )
 def test_values_the_cli_refuses_at_its_flag_are_value_errors_naming_it(call, flag):
