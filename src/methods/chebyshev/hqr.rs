@@ -14,11 +14,14 @@
 
 use num_complex::Complex64 as C64;
 
-/// Order up to which [`eigenvalues`] is used for `M` (N <= 24, the default): the
-/// range measured faster than faer (`chebyshev::tests::time_parts`, fastest of 501:
-/// the whole `Pencil::eigenvalues` 1.7e-5 s at N = 16 and 3.9e-5 s at N = 24 against
-/// faer's eigenvalues of `M` alone, 3.5e-5 s and 7.4e-5 s).
-pub(super) const SMALL: usize = 25;
+/// Order up to which [`eigenvalues`] is used for `M` (N <= 40: the default N = 24,
+/// and N = 30, the companion `critical`'s error estimates polish at): measured
+/// (`chebyshev::tests::measure_dense_orders`, fastest of 301, load ~6 on 2 cores) the
+/// whole `Pencil::eigenvalues` by this QR and `lu::solve_real_in_place` takes 0.43 ..
+/// 0.50 of the time by faer's LU and eigenvalues at N = 16 .. 30, 0.60 at N = 36,
+/// 0.63 at N = 40, 0.70 at N = 48 and 0.85 at N = 64; the random matrices of this
+/// module's tests check it against faer up to order 40.
+pub(super) const SMALL: usize = 41;
 
 /// Iterations allowed per eigenvalue (EISPACK: 30, with exceptional shifts at 10 and 20).
 const MAX_ITERATIONS: usize = 30;
@@ -36,6 +39,7 @@ pub(super) fn eigenvalues(n: usize, a: &mut [f64]) -> Option<Vec<C64>> {
 fn hessenberg(n: usize, a: &mut [f64]) {
     let mut v = vec![0.0; n];
     let mut f = vec![0.0; n];
+    let mut av = vec![0.0; n];
     for k in 0..n.saturating_sub(2) {
         // Reflector for the column k below the subdiagonal, rows k+1..n.
         let scale: f64 = (k + 1..n).map(|i| a[i * n + k].abs()).sum();
@@ -63,12 +67,21 @@ fn hessenberg(n: usize, a: &mut [f64]) {
                 *aij -= fj * vi;
             }
         }
-        // Right: all rows, columns k+1..n.
-        for i in 0..n {
-            let row = &mut a[i * n..(i + 1) * n];
-            let f: f64 = (k + 1..n).map(|j| v[j] * row[j]).sum::<f64>() / h;
-            for j in k + 1..n {
-                row[j] -= f * v[j];
+        // Right: all rows, columns k+1..n. `av = A v` is accumulated a column at a time,
+        // each `av_i` over `j` in increasing order from -0.0 as `Iterator::sum` adds (so
+        // the same bits as one dot product per row), but the rows' sums are
+        // independent, so the additions overlap instead of waiting on each other.
+        av.fill(-0.0);
+        for j in k + 1..n {
+            let vj = v[j];
+            for (avi, row) in av.iter_mut().zip(a.chunks_exact(n)) {
+                *avi += vj * row[j];
+            }
+        }
+        for (row, avi) in a.chunks_exact_mut(n).zip(&av) {
+            let f = avi / h;
+            for (aij, vj) in row[k + 1..].iter_mut().zip(&v[k + 1..]) {
+                *aij -= f * vj;
             }
         }
         a[(k + 1) * n + k] = scale * g;

@@ -136,10 +136,11 @@ impl Pencil {
         let mut residual = f64::INFINITY;
         for sweep in 1..=sweeps {
             x.copy_from_slice(&bv);
-            lu.solve(&mut x);
             if both {
                 y.copy_from_slice(&btw);
-                lu.solve_adjoint(&mut y);
+                lu.solve_both(&mut x, &mut y);
+            } else {
+                lu.solve(&mut x);
             }
             if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
                 return Err(Error::LinearAlgebra(format!(
@@ -231,9 +232,8 @@ impl Pencil {
         let mut factorisations = 1;
         for sweep in 1..=sweeps {
             x.copy_from_slice(&bv);
-            lu.solve(&mut x);
             y.copy_from_slice(&btw);
-            lu.solve_adjoint(&mut y);
+            lu.solve_both(&mut x, &mut y);
             if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
                 return Err(Error::LinearAlgebra(format!(
                     "cheb: A - g B singular at g = {shift}, sigma = {sigma}"

@@ -123,6 +123,55 @@ impl Lu {
         }
     }
 
+    /// `x <- K^{-1} x` and `y <- K^{-H} y` together: the same arithmetic as
+    /// [`Lu::solve`] and [`Lu::solve_adjoint`] in the same order (so the same bits),
+    /// with the two forward and the two backward substitutions in one loop each, so
+    /// that the two independent chains overlap (what each sweep of the two-sided
+    /// iteration asks for).
+    pub(super) fn solve_both(&self, x: &mut [C64], y: &mut [C64]) {
+        let Lu::Small { m, re, im, perm } = self else {
+            self.solve(x);
+            self.solve_adjoint(y);
+            return;
+        };
+        let m = *m;
+        let (mut sr, mut si) = ([0.0; SMALL], [0.0; SMALL]);
+        let (mut yr, mut yi) = ([0.0; SMALL], [0.0; SMALL]);
+        for ((r, i), &p) in sr.iter_mut().zip(si.iter_mut()).zip(perm) {
+            (*r, *i) = (x[p].re, x[p].im);
+        }
+        for ((r, i), z) in yr.iter_mut().zip(yi.iter_mut()).zip(&y[..m]) {
+            (*r, *i) = (z.re, z.im);
+        }
+        // L s = P x and U^H z = y, forward.
+        for i in 0..m {
+            let lower = i * m..i * m + i;
+            let (dr, di) = dot_parts(&re[lower.clone()], &im[lower], &sr[..i], &si[..i]);
+            sr[i] -= dr;
+            si[i] -= di;
+            let z = C64::new(yr[i], yi[i]) / C64::new(re[i * m + i], im[i * m + i]).conj();
+            (yr[i], yi[i]) = (z.re, z.im);
+            let upper = i * m + i + 1..(i + 1) * m;
+            conj_axpy(&re[upper.clone()], &im[upper], z, &mut yr[i + 1..m], &mut yi[i + 1..m]);
+        }
+        // U x = s and L^H t = z, backward.
+        for i in (0..m).rev() {
+            let upper = i * m + i + 1..(i + 1) * m;
+            let (dr, di) = dot_parts(&re[upper.clone()], &im[upper], &sr[i + 1..m], &si[i + 1..m]);
+            let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
+            (sr[i], si[i]) = (z.re, z.im);
+            let t = C64::new(yr[i], yi[i]);
+            let lower = i * m..i * m + i;
+            conj_axpy(&re[lower.clone()], &im[lower], t, &mut yr[..i], &mut yi[..i]);
+        }
+        for ((z, r), i) in x.iter_mut().zip(&sr).zip(&si) {
+            *z = C64::new(*r, *i);
+        }
+        for (i, &p) in perm.iter().enumerate() {
+            y[p] = C64::new(yr[i], yi[i]);
+        }
+    }
+
     /// `x <- K^{-H} x` (`K^H = U^H L^H P`).
     pub(super) fn solve_adjoint(&self, x: &mut [C64]) {
         match self {
@@ -163,6 +212,70 @@ impl Lu {
             }
         }
     }
+}
+
+/// `X <- K^{-1} X` for the real row-major `m x m` matrix `k` (overwritten by its
+/// factors) and the real row-major `m x c` block `x`, by Gaussian elimination with
+/// partial pivoting (the largest `|k_ic|` in each column), the right-hand sides
+/// eliminated with `k` and then back-substituted row by row: every update is an axpy
+/// along a row, which the compiler vectorises. What `Pencil::eigenvalues` needs for
+/// `M = (A - tau B)^{-1} B` at the orders of its own QR, where faer's
+/// general-purpose LU and solve cost more in set-up than in arithmetic. Returns
+/// `false` (and leaves `x` undefined) if a pivot is exactly zero.
+pub(super) fn solve_real_in_place(m: usize, k: &mut [f64], x: &mut [f64]) -> bool {
+    debug_assert_eq!(k.len(), m * m);
+    let c = x.len() / m.max(1);
+    debug_assert_eq!(x.len(), m * c);
+    for col in 0..m {
+        let pivot = (col..m)
+            .max_by(|&a, &b| k[a * m + col].abs().total_cmp(&k[b * m + col].abs()))
+            .unwrap_or(col);
+        if pivot != col {
+            for j in 0..m {
+                k.swap(col * m + j, pivot * m + j);
+            }
+            for j in 0..c {
+                x.swap(col * c + j, pivot * c + j);
+            }
+        }
+        let d = k[col * m + col];
+        if d == 0.0 {
+            return false;
+        }
+        let (top_k, rest_k) = k.split_at_mut((col + 1) * m);
+        let pivot_row = &top_k[col * m + col + 1..];
+        let (top_x, rest_x) = x.split_at_mut((col + 1) * c);
+        let pivot_x = &top_x[col * c..];
+        for (row, row_x) in rest_k.chunks_exact_mut(m).zip(rest_x.chunks_exact_mut(c)) {
+            let f = row[col] / d;
+            if f == 0.0 {
+                continue;
+            }
+            for (a, u) in row[col + 1..].iter_mut().zip(pivot_row) {
+                *a -= f * u;
+            }
+            for (a, u) in row_x.iter_mut().zip(pivot_x) {
+                *a -= f * u;
+            }
+        }
+    }
+    for i in (0..m).rev() {
+        let (head, tail) = x.split_at_mut((i + 1) * c);
+        let row_x = &mut head[i * c..];
+        for (j, solved) in (i + 1..m).zip(tail.chunks_exact(c)) {
+            let u = k[i * m + j];
+            if u != 0.0 {
+                for (a, s) in row_x.iter_mut().zip(solved) {
+                    *a -= u * s;
+                }
+            }
+        }
+        let d = k[i * m + i];
+        for a in row_x.iter_mut() {
+            *a /= d;
+        }
+    }
+    true
 }
 
 /// `sum a_j b_j` for `a = ar + i ai`, `b = br + i bi`, with four partial sums (the

@@ -483,18 +483,45 @@ impl Pencil {
     /// real for real sigma; up to [`hqr::SMALL`] rows its eigenvalues come from
     /// [`hqr`], above from faer.
     fn eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
+        self.eigenvalues_by(sigma, self.n < hqr::SMALL)
+    }
+
+    /// [`Pencil::eigenvalues`] by this module's own LU and QR (`own`) or by faer's.
+    fn eigenvalues_by(&self, sigma: f64, own: bool) -> Result<Vec<C64>> {
         let tau = self.shift(sigma);
-        let mut a = self.a(sigma);
-        if tau != 0.0 {
-            a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * self.j0[(i, j)]);
-        }
-        let m = a.partial_piv_lu().solve(&self.j0);
-        let rows = m.nrows();
+        let rows = self.n + 1;
         let failed =
             |e: String| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e}", self.n));
-        let mut mu = if rows <= hqr::SMALL {
-            hqr::eigenvalues(rows, &mut row_major(&m)).ok_or_else(|| failed("QR iteration did not converge".into()))?
+        let mut mu = if own {
+            // Row-major throughout: `K = A - tau B` entry by entry as `a` builds it, then
+            // `M = K^{-1} B` by `lu::solve_real_in_place`, then the QR.
+            let r = &self.rows;
+            let mut k: Vec<f64> = match &r.a0 {
+                None => r.j2.iter().map(|j| -0.0 - sigma * j).collect(),
+                Some(a0) => a0.iter().zip(&r.j2).map(|(a, j)| a - sigma * j).collect(),
+            };
+            if r.a0.is_none() {
+                for i in 0..rows {
+                    k[i * (rows + 1)] = -1.0 - sigma * r.j2[i * (rows + 1)];
+                }
+            }
+            if tau != 0.0 {
+                k.iter_mut().zip(&r.j0).for_each(|(k, j)| *k -= tau * j);
+            }
+            let mut m = r.j0.clone();
+            if !lu::solve_real_in_place(rows, &mut k, &mut m) {
+                return Err(Error::LinearAlgebra(format!(
+                    "cheb: singular A^-1 B at N = {}, sigma = {sigma}",
+                    self.n
+                )));
+            }
+            hqr::eigenvalues(rows, &mut m).ok_or_else(|| failed("QR iteration did not converge".into()))?
         } else {
+            let mut a = self.a(sigma);
+            if tau != 0.0 {
+                a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * self.j0[(i, j)]);
+            }
+            let m = a.partial_piv_lu().solve(&self.j0);
             m.eigenvalues().map_err(|e| failed(format!("{e:?}")))?
         };
         let smallest = (0..mu.len())
@@ -1202,6 +1229,54 @@ mod tests {
                 }
             }
             println!("N = {n}: Pencil::eigenvalues {eig:.2e}, faer eigenvalues of M {only:.2e}, spectrum(count 2) {spec:.2e}, near {near:.2e}");
+        }
+    }
+
+    /// Development measurement (not a test): `Pencil::eigenvalues` by the module's own
+    /// LU and QR against faer's, by order (where `hqr::SMALL` should lie).
+    /// `cargo test --release --lib chebyshev::tests::measure_dense_orders -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_dense_orders() {
+        faer::set_global_parallelism(faer::Par::Seq);
+        for n in [16, 20, 24, 30, 36, 40, 48, 64] {
+            let p = Pencil::new(Problem::PAPER, n);
+            let own = fastest(301, || {
+                std::hint::black_box(p.eigenvalues_by(37.7, true).unwrap());
+            });
+            let faer = fastest(301, || {
+                std::hint::black_box(p.eigenvalues_by(37.7, false).unwrap());
+            });
+            let (a, b) = (
+                sort_leading(p.eigenvalues_by(37.7, true).unwrap()),
+                sort_leading(p.eigenvalues_by(37.7, false).unwrap()),
+            );
+            let worst = a
+                .iter()
+                .zip(&b)
+                .take(8)
+                .map(|(x, y)| (x - y).norm() / y.norm())
+                .fold(0.0, f64::max);
+            println!(
+                "N = {n}: own {own:.2e} s, faer {faer:.2e} s, ratio {:.2}, leading 8 differ by {worst:.1e}",
+                own / faer
+            );
+        }
+        // The Rayleigh iteration's backward error sweep by sweep from the bench's guess.
+        for n in [16, 24] {
+            let p = Pencil::new(Problem::PAPER, n);
+            let trace: Vec<String> = (1..=5)
+                .map(
+                    |k| match p.rayleigh_iteration(37.7, C64::new(1.0, 190.0), k, RAYLEIGH).unwrap() {
+                        Ok(t) => format!("done ({} sweeps, {} LUs)", t.sweeps, t.factorisations),
+                        Err(r) => format!("{r:.1e}"),
+                    },
+                )
+                .collect();
+            println!(
+                "N = {n}: residuals after 1..5 sweeps from 1 + 190i: {}",
+                trace.join(", ")
+            );
         }
     }
 
