@@ -694,10 +694,21 @@ impl Chebyshev {
 /// The full agreement test of one fine eigenvalue `z` against the whole companion
 /// spectrum `coarse` (see [`Chebyshev::trusted`]); `fine` is the whole fine spectrum.
 fn agrees_with_companion(z: C64, scale: f64, fine: &[C64], coarse: &[C64]) -> bool {
+    // The first two of `list` as a stable sort by distance from `z` orders them (ties
+    // to the earlier entry), by one pass instead of a sort.
     let nearest_two = |z: C64, list: &[C64]| -> Option<(C64, C64)> {
-        let mut v: Vec<C64> = list.to_vec();
-        v.sort_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()));
-        v.first().map(|&c0| (c0, v.get(1).copied().unwrap_or(c0)))
+        let mut first: Option<(f64, C64)> = None;
+        let mut second: Option<(f64, C64)> = None;
+        for &c in list {
+            let d = (c - z).norm();
+            if first.is_none_or(|(b, _)| d.total_cmp(&b).is_lt()) {
+                second = first;
+                first = Some((d, c));
+            } else if second.is_none_or(|(b, _)| d.total_cmp(&b).is_lt()) {
+                second = Some((d, c));
+            }
+        }
+        first.map(|(_, c0)| (c0, second.map_or(c0, |(_, c1)| c1)))
     };
     let Some((c0, c1)) = nearest_two(z, coarse) else {
         return false;
