@@ -179,6 +179,18 @@
 //! 4 from a Newton prediction); `critical::polish_hopf` 104 / 36 us at N = 16 and
 //! 138 / 79 us at N = 24; `spectrum(37.7, 8)` at N = 24 174 .. 209 / 83 .. 174 us
 //! on the four problems.
+//!
+//! Since then (2026-12-23, AMD EPYC, 2 cores at load 6-8; criterion medians of
+//! `benches/targets.rs`, the previous and this code's binaries alternately in the same
+//! minutes): `M` is formed row-major by a real LU of its own (`lu::solve_real_in_place`)
+//! instead of faer's LU, solve and copies, and the QR of `hqr` now serves up to N = 40
+//! (so also N = 30, the companion at which `critical` estimates its errors), which
+//! took `critical` over [0, 200] from 74 to 59 ms (x0.80) and `spectrum` at N = 16
+//! from 54 to 49 us (x0.90); the QR is 73% of the scan's time now
+//! (`perf record`). `eigenvalue_near` and the Hopf polish moved by x0.95 (the two
+//! solves of a sweep fused, same bits): their cost is the LUs and sweeps of the
+//! iteration (4 sweeps and 2 LUs from `1 + 190i` at N = 16; residuals 1e-3, 1.5e-8,
+//! 2.3e-13, then below `BACKWARD_TOL`: `tests::measure_dense_orders`).
 
 mod hqr;
 mod iteration;
