@@ -180,15 +180,16 @@
 //! 138 / 79 us at N = 24; `spectrum(37.7, 8)` at N = 24 174 .. 209 / 83 .. 174 us
 //! on the four problems.
 //!
-//! Since then (2026-12-23, AMD EPYC, 2 cores at load 6-8; criterion medians of
+//! Since then (2026-12-23, AMD EPYC, 2 cores at load 4-4.5; criterion medians of
 //! `benches/targets.rs`, the previous and this code's binaries alternately in the same
 //! minutes): `M` is formed row-major by a real LU of its own (`lu::solve_real_in_place`)
 //! instead of faer's LU, solve and copies, and the QR of `hqr` now serves up to N = 40
 //! (so also N = 30, the companion at which `critical` estimates its errors), which
-//! took `critical` over [0, 200] from 74 to 59 ms (x0.80) and `spectrum` at N = 16
-//! from 54 to 49 us (x0.90); the QR is 73% of the scan's time now
-//! (`perf record`). `eigenvalue_near` and the Hopf polish moved by x0.95 (the two
-//! solves of a sweep fused, same bits): their cost is the LUs and sweeps of the
+//! took `critical` over [0, 200] from 55 to 44 ms (x0.79, three alternations) and
+//! `spectrum` at N = 16 from 41 to 36 us (x0.88); the QR is 73% of the scan's time now
+//! (`perf record`). `eigenvalue_near` (18.3 to 17.4 us) and the Hopf polish (N = 16:
+//! 41 to 39.5 us; N = 24: 80 us both) moved by x0.95 .. 1.0 (the two solves of a sweep
+//! fused, same bits): their cost is the LUs and sweeps of the
 //! iteration (4 sweeps and 2 LUs from `1 + 190i` at N = 16; residuals 1e-3, 1.5e-8,
 //! 2.3e-13, then below `BACKWARD_TOL`: `tests::measure_dense_orders`).
 
