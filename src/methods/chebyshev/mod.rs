@@ -179,6 +179,19 @@
 //! 4 from a Newton prediction); `critical::polish_hopf` 104 / 36 us at N = 16 and
 //! 138 / 79 us at N = 24; `spectrum(37.7, 8)` at N = 24 174 .. 209 / 83 .. 174 us
 //! on the four problems.
+//!
+//! Since then (2026-12-23, AMD EPYC, 2 cores at load 4-4.5; criterion medians of
+//! `benches/targets.rs`, the previous and this code's binaries alternately in the same
+//! minutes): `M` is formed row-major by a real LU of its own (`lu::solve_real_in_place`)
+//! instead of faer's LU, solve and copies, and the QR of `hqr` now serves up to N = 40
+//! (so also N = 30, the companion at which `critical` estimates its errors), which
+//! took `critical` over [0, 200] from 55 to 44 ms (x0.79, three alternations) and
+//! `spectrum` at N = 16 from 41 to 36 us (x0.88); the QR is 73% of the scan's time now
+//! (`perf record`). `eigenvalue_near` (18.3 to 17.4 us) and the Hopf polish (N = 16:
+//! 41 to 39.5 us; N = 24: 80 us both) moved by x0.95 .. 1.0 (the two solves of a sweep
+//! fused, same bits): their cost is the LUs and sweeps of the
+//! iteration (4 sweeps and 2 LUs from `1 + 190i` at N = 16; residuals 1e-3, 1.5e-8,
+//! 2.3e-13, then below `BACKWARD_TOL`: `tests::measure_dense_orders`).
 
 mod hqr;
 mod iteration;
@@ -483,18 +496,45 @@ impl Pencil {
     /// real for real sigma; up to [`hqr::SMALL`] rows its eigenvalues come from
     /// [`hqr`], above from faer.
     fn eigenvalues(&self, sigma: f64) -> Result<Vec<C64>> {
+        self.eigenvalues_by(sigma, self.n < hqr::SMALL)
+    }
+
+    /// [`Pencil::eigenvalues`] by this module's own LU and QR (`own`) or by faer's.
+    fn eigenvalues_by(&self, sigma: f64, own: bool) -> Result<Vec<C64>> {
         let tau = self.shift(sigma);
-        let mut a = self.a(sigma);
-        if tau != 0.0 {
-            a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * self.j0[(i, j)]);
-        }
-        let m = a.partial_piv_lu().solve(&self.j0);
-        let rows = m.nrows();
+        let rows = self.n + 1;
         let failed =
             |e: String| Error::LinearAlgebra(format!("cheb: dense eigenvalues of A^-1 B at N = {}: {e}", self.n));
-        let mut mu = if rows <= hqr::SMALL {
-            hqr::eigenvalues(rows, &mut row_major(&m)).ok_or_else(|| failed("QR iteration did not converge".into()))?
+        let mut mu = if own {
+            // Row-major throughout: `K = A - tau B` entry by entry as `a` builds it, then
+            // `M = K^{-1} B` by `lu::solve_real_in_place`, then the QR.
+            let r = &self.rows;
+            let mut k: Vec<f64> = match &r.a0 {
+                None => r.j2.iter().map(|j| -0.0 - sigma * j).collect(),
+                Some(a0) => a0.iter().zip(&r.j2).map(|(a, j)| a - sigma * j).collect(),
+            };
+            if r.a0.is_none() {
+                for i in 0..rows {
+                    k[i * (rows + 1)] = -1.0 - sigma * r.j2[i * (rows + 1)];
+                }
+            }
+            if tau != 0.0 {
+                k.iter_mut().zip(&r.j0).for_each(|(k, j)| *k -= tau * j);
+            }
+            let mut m = r.j0.clone();
+            if !lu::solve_real_in_place(rows, &mut k, &mut m) {
+                return Err(Error::LinearAlgebra(format!(
+                    "cheb: singular A^-1 B at N = {}, sigma = {sigma}",
+                    self.n
+                )));
+            }
+            hqr::eigenvalues(rows, &mut m).ok_or_else(|| failed("QR iteration did not converge".into()))?
         } else {
+            let mut a = self.a(sigma);
+            if tau != 0.0 {
+                a -= Mat::from_fn(a.nrows(), a.ncols(), |i, j| tau * self.j0[(i, j)]);
+            }
+            let m = a.partial_piv_lu().solve(&self.j0);
             m.eigenvalues().map_err(|e| failed(format!("{e:?}")))?
         };
         let smallest = (0..mu.len())
@@ -667,10 +707,21 @@ impl Chebyshev {
 /// The full agreement test of one fine eigenvalue `z` against the whole companion
 /// spectrum `coarse` (see [`Chebyshev::trusted`]); `fine` is the whole fine spectrum.
 fn agrees_with_companion(z: C64, scale: f64, fine: &[C64], coarse: &[C64]) -> bool {
+    // The first two of `list` as a stable sort by distance from `z` orders them (ties
+    // to the earlier entry), by one pass instead of a sort.
     let nearest_two = |z: C64, list: &[C64]| -> Option<(C64, C64)> {
-        let mut v: Vec<C64> = list.to_vec();
-        v.sort_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()));
-        v.first().map(|&c0| (c0, v.get(1).copied().unwrap_or(c0)))
+        let mut first: Option<(f64, C64)> = None;
+        let mut second: Option<(f64, C64)> = None;
+        for &c in list {
+            let d = (c - z).norm();
+            if first.is_none_or(|(b, _)| d.total_cmp(&b).is_lt()) {
+                second = first;
+                first = Some((d, c));
+            } else if second.is_none_or(|(b, _)| d.total_cmp(&b).is_lt()) {
+                second = Some((d, c));
+            }
+        }
+        first.map(|(_, c0)| (c0, second.map_or(c0, |(_, c1)| c1)))
     };
     let Some((c0, c1)) = nearest_two(z, coarse) else {
         return false;
@@ -1202,6 +1253,54 @@ mod tests {
                 }
             }
             println!("N = {n}: Pencil::eigenvalues {eig:.2e}, faer eigenvalues of M {only:.2e}, spectrum(count 2) {spec:.2e}, near {near:.2e}");
+        }
+    }
+
+    /// Development measurement (not a test): `Pencil::eigenvalues` by the module's own
+    /// LU and QR against faer's, by order (where `hqr::SMALL` should lie).
+    /// `cargo test --release --lib chebyshev::tests::measure_dense_orders -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_dense_orders() {
+        faer::set_global_parallelism(faer::Par::Seq);
+        for n in [16, 20, 24, 30, 36, 40, 48, 64] {
+            let p = Pencil::new(Problem::PAPER, n);
+            let own = fastest(301, || {
+                std::hint::black_box(p.eigenvalues_by(37.7, true).unwrap());
+            });
+            let faer = fastest(301, || {
+                std::hint::black_box(p.eigenvalues_by(37.7, false).unwrap());
+            });
+            let (a, b) = (
+                sort_leading(p.eigenvalues_by(37.7, true).unwrap()),
+                sort_leading(p.eigenvalues_by(37.7, false).unwrap()),
+            );
+            let worst = a
+                .iter()
+                .zip(&b)
+                .take(8)
+                .map(|(x, y)| (x - y).norm() / y.norm())
+                .fold(0.0, f64::max);
+            println!(
+                "N = {n}: own {own:.2e} s, faer {faer:.2e} s, ratio {:.2}, leading 8 differ by {worst:.1e}",
+                own / faer
+            );
+        }
+        // The Rayleigh iteration's backward error sweep by sweep from the bench's guess.
+        for n in [16, 24] {
+            let p = Pencil::new(Problem::PAPER, n);
+            let trace: Vec<String> = (1..=5)
+                .map(
+                    |k| match p.rayleigh_iteration(37.7, C64::new(1.0, 190.0), k, RAYLEIGH).unwrap() {
+                        Ok(t) => format!("done ({} sweeps, {} LUs)", t.sweeps, t.factorisations),
+                        Err(r) => format!("{r:.1e}"),
+                    },
+                )
+                .collect();
+            println!(
+                "N = {n}: residuals after 1..5 sweeps from 1 + 190i: {}",
+                trace.join(", ")
+            );
         }
     }
 
