@@ -147,8 +147,8 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
 use faer::matrix_free::LinOp;
-use faer::sparse::linalg::solvers::Lu;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet};
 use faer::{Mat, MatMut, MatRef, Par};
 use num_complex::Complex64 as C64;
 
@@ -268,6 +268,71 @@ struct Structure {
     ku: usize,
     /// Trailing dense columns: on a pinned base those of the rank-one deflation term.
     border: usize,
+    /// The sparse LU's pattern and ordering, shared by every shift and sigma.
+    sparse: Option<SparsePattern>,
+}
+
+/// The sparsity pattern of `A - sI` (the entries plus the diagonal) with its symbolic
+/// LU (COLAMD ordering, elimination structure), computed once: both depend on the
+/// positions only, so an LU from them is the one `sp_lu` computes from triplets, bit
+/// for bit, without re-ordering (the ordering took ~11% of fd4 `critical`).
+#[derive(Debug, Clone)]
+struct SparsePattern {
+    pattern: SymbolicSparseColMat<usize>,
+    lu: SymbolicLu<usize>,
+    /// Where entry `k` of the structure's entries lands among the values.
+    slot: Vec<usize>,
+    /// The diagonal positions `with_diagonal` adds (a structural zero on the
+    /// diagonal), each with its value slot.
+    missing_diagonal: Vec<usize>,
+}
+
+impl SparsePattern {
+    /// The pattern of `entries` plus the missing diagonal positions, or `None` if two
+    /// entries share a position (then triplet assembly, which sums them, is used).
+    fn of(entries: &[(usize, usize, f64, f64)], dim: usize) -> Option<SparsePattern> {
+        let positions: Vec<(usize, usize, ())> = entries.iter().map(|&(r, c, _, _)| (r, c, ())).collect();
+        let all = with_diagonal(positions, dim, ());
+        // Label each triplet by its index (exact in f64) to read where it lands.
+        let triplets: Vec<Triplet<usize, usize, f64>> = all
+            .iter()
+            .enumerate()
+            .map(|(k, &(r, c, ()))| Triplet::new(r, c, k as f64))
+            .collect();
+        let labelled = SparseColMat::try_new_from_triplets(dim, dim, &triplets).ok()?;
+        if labelled.val().len() != all.len() {
+            return None;
+        }
+        let mut slot = vec![0usize; all.len()];
+        for (position, &label) in labelled.val().iter().enumerate() {
+            slot[label as usize] = position;
+        }
+        let lu = SymbolicLu::try_new(labelled.symbolic()).ok()?;
+        let missing_diagonal = slot.split_off(entries.len());
+        Some(SparsePattern {
+            pattern: labelled.symbolic().to_owned().ok()?,
+            lu,
+            slot,
+            missing_diagonal,
+        })
+    }
+
+    /// LU of the matrix with entry `k` equal to `value(k)` and `shift` subtracted on
+    /// the missing diagonal positions (the values `with_diagonal` would add).
+    fn factor<T: faer::traits::ComplexField + Copy>(
+        &self,
+        value: impl Fn(usize) -> T,
+        missing: T,
+    ) -> std::result::Result<Lu<usize, T>, faer::sparse::linalg::LuError> {
+        let mut values = vec![missing; self.pattern.row_idx().len()];
+        for (k, &s) in self.slot.iter().enumerate() {
+            values[s] = value(k);
+        }
+        for &s in &self.missing_diagonal {
+            values[s] = missing;
+        }
+        Lu::try_new_with_symbolic(self.lu.clone(), SparseColMatRef::new(self.pattern.as_ref(), &values))
+    }
 }
 
 impl Structure {
@@ -285,11 +350,13 @@ impl Structure {
             kl = kl.max(r.saturating_sub(c));
             ku = ku.max(c.saturating_sub(r));
         }
+        let sparse = SparsePattern::of(&entries, dim);
         Structure {
             entries,
             kl,
             ku,
             border: dim - split,
+            sparse,
         }
     }
 }
@@ -588,19 +655,28 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} sparse assembly: {e:?}", self.name())))
     }
 
-    /// Complex sparse LU of `A(sigma) - shift I`.
+    /// Complex sparse LU of `A(sigma) - shift I` (on the cached pattern where there is one).
     fn sparse_complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
-        let entries: Vec<(usize, usize, C64)> = self
-            .operator_entries()
-            .into_iter()
-            .map(|(r, c, a0, a1)| {
-                let a = C64::new(a0 + sigma * a1, 0.0);
-                (r, c, if r == c { a - shift } else { a })
-            })
-            .collect();
-        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
-            .sp_lu()
-            .map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
+        let entries = &self.structure.entries;
+        let value = |k: usize| {
+            let (r, c, a0, a1) = entries[k];
+            let a = C64::new(a0 + sigma * a1, 0.0);
+            if r == c {
+                a - shift
+            } else {
+                a
+            }
+        };
+        let lu = match &self.structure.sparse {
+            Some(pattern) => pattern.factor(value, -shift),
+            None => {
+                let entries: Vec<(usize, usize, C64)> = (0..entries.len())
+                    .map(|k| (entries[k].0, entries[k].1, value(k)))
+                    .collect();
+                self.sparse(&with_diagonal(entries, self.dim(), -shift))?.sp_lu()
+            }
+        };
+        lu.map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
     }
 
     /// Band LU of `A(sigma) - shift I` (the pinned base's rank-one columns as its border).
@@ -621,19 +697,25 @@ impl FiniteDifference {
         self.band_lu(sigma, shift, |x| C64::new(x, 0.0))
     }
 
-    /// Real sparse LU of `A(sigma) - shift I`: one per spectrum, so the band LU would
-    /// save ~1 ms of a spectrum's ~15 (fd4 N = 1400) but change its last bits, which
-    /// the committed atlas pins.
+    /// Real sparse LU of `A(sigma) - shift I` (on the cached pattern where there is
+    /// one): one per spectrum, so the band LU would save ~1 ms of a spectrum's ~15
+    /// (fd4 N = 1400) but change its last bits, which the committed atlas pins.
     fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
-        let entries: Vec<(usize, usize, f64)> = self
-            .structure
-            .entries
-            .iter()
-            .map(|&(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
-            .collect();
-        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
-            .sp_lu()
-            .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
+        let entries = &self.structure.entries;
+        let value = |k: usize| {
+            let (r, c, a0, a1) = entries[k];
+            a0 + sigma * a1 - if r == c { shift } else { 0.0 }
+        };
+        let lu = match &self.structure.sparse {
+            Some(pattern) => pattern.factor(value, -shift),
+            None => {
+                let entries: Vec<(usize, usize, f64)> = (0..entries.len())
+                    .map(|k| (entries[k].0, entries[k].1, value(k)))
+                    .collect();
+                self.sparse(&with_diagonal(entries, self.dim(), -shift))?.sp_lu()
+            }
+        };
+        lu.map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
     }
 
     /// Two-sided inverse iteration with `A - g I` from seeded vectors, with faer's
