@@ -380,15 +380,12 @@ pub fn polish_hopf_by_tracking(method: &dyn Method, sigma_seed: f64, omega_seed:
     ))
 }
 
-/// The two eigenvalues of the method's spectrum nearest `eta` ([`Method::values_near`]).
-///
-/// From the full spectrum ([`crate::methods::nearest_in_spectrum`]), not the method's
-/// [`Method::values_near`]: fd's block shift-invert starts from fixed vectors, so its
-/// rounding near a double eigenvalue is nearly the same at the five samples
-/// `noise_at_root` takes, and the scatter underestimated the noise (fd2 N = 6400 at
-/// 20.05: 2.8e-5 off the reference with an estimate of 6.3e-6, tests/cross_validation.rs).
+/// The two eigenvalues of the method's spectrum nearest `eta` ([`Method::values_near`]:
+/// fd's block shift-invert, whose start vectors depend on `(sigma, eta)` so that
+/// `noise_at_root`'s five samples scatter with its error, see
+/// `FiniteDifference::block_near`).
 fn nearest_pair(method: &dyn Method, sigma: f64, eta: f64, count: usize) -> Result<(C64, C64)> {
-    match crate::methods::nearest_in_spectrum(method, sigma, eta, 2, count)?.as_slice() {
+    match method.values_near(sigma, eta, 2, count)?.as_slice() {
         [a, b, ..] => Ok((*a, *b)),
         v => Err(Error::TooManyEigenvalues {
             method: method.name(),

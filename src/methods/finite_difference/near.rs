@@ -42,12 +42,13 @@ impl FiniteDifference {
             Ok(lu) => lu,
             Err(_) => self.real_band_lu(sigma, target * (1.0 + 1e-12) + 1e-12)?,
         };
-        let seeds = [
-            0x9e37_79b9_7f4a_7c15u64,
-            0xd1b5_4a32_d192_ed03,
-            0x2545_f491_4f6c_dd1d,
-            0xbf58_476d_1ce4_e5b9,
-        ];
+        // Start vectors drawn afresh for each (sigma, target): from fixed ones, the
+        // block's residual error (its stopping point and the LU's rounding along the
+        // way) was nearly the same at neighbouring sigma, so the scatter of the
+        // exceptional point's five noise samples (`critical::noise_at_root`) missed it
+        // (fd2 N = 6400 at 20.05: 2.8e-5 off the reference, 6.3e-6 estimated).
+        let base = crate::stats::SplitMix64::nth(sigma.to_bits() ^ target.to_bits().rotate_left(32), 0);
+        let seeds: Vec<u64> = (0..4).map(|c| crate::stats::SplitMix64::nth(base, c)).collect();
         let mut v: Block = (0..m)
             .map(|c| (0..n).map(|i| seed_real(i, seeds[c])).collect())
             .collect();
