@@ -211,6 +211,23 @@ const POLISH_SOLVER: Solver = Solver::Sparse;
 
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
+
+/// How long an inverse iteration may run, and from which step a stagnated one (steps
+/// no longer shrinking, the residual at the LU's backward error) counts as converged.
+#[derive(Debug, Clone, Copy)]
+struct Steps {
+    max: usize,
+    stagnation_from: usize,
+}
+
+impl Steps {
+    /// A polish from seeded vectors: up to [`MAX_INVERSE_ITERATIONS`], stagnation
+    /// judged from the fourth step.
+    const POLISH: Steps = Steps {
+        max: MAX_INVERSE_ITERATIONS,
+        stagnation_from: 4,
+    };
+}
 /// Inverse iteration re-factors at the current Rayleigh quotient every this many
 /// steps (at most twice) when a poor guess makes the fixed-shift rate slow.
 const REFACTOR_EVERY: usize = 10;
@@ -733,7 +750,7 @@ impl FiniteDifference {
         let n = self.dim();
         let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
         let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
-        self.iterate(sigma, guess, Solver::Sparse, v, u, MAX_INVERSE_ITERATIONS)
+        self.iterate(sigma, guess, Solver::Sparse, v, u, Steps::POLISH)
             .map(|found| found.tracked)
     }
 
@@ -743,7 +760,7 @@ impl FiniteDifference {
         let n = self.dim();
         let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
         let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
-        self.iterate(sigma, guess, POLISH_SOLVER, v, u, MAX_INVERSE_ITERATIONS)
+        self.iterate(sigma, guess, POLISH_SOLVER, v, u, Steps::POLISH)
             .map(|found| found.tracked)
     }
 
@@ -766,11 +783,13 @@ impl FiniteDifference {
         solver: Solver,
         mut v: Vec<C64>,
         mut u: Vec<C64>,
-        max_iterations: usize,
+        steps: Steps,
     ) -> Result<Found> {
+        let max_iterations = steps.max;
         let mut shift = guess;
         let mut lu = self.factor(sigma, shift, solver)?;
-        let norm_a = self.norm_inf(sigma);
+        // ||A||_inf, wanted only by the stagnation test (computed on first use).
+        let mut norm_a = None;
         let mut eta = guess;
         let mut previous_step = f64::INFINITY;
         let mut refactors = 0;
@@ -795,17 +814,21 @@ impl FiniteDifference {
             // Fixed point of the rounded iteration: steps stop shrinking while the
             // residual is at the LU's backward error (~eps ||A||); a slow but genuine
             // convergence from a poor guess keeps a large residual.
-            let residual = a0v
-                .iter()
-                .zip(&a1v)
-                .zip(&v)
-                .map(|((a, b), x)| (a + b * sigma - eta * x).norm_sqr())
-                .sum::<f64>()
-                .sqrt();
-            let stagnated = iteration >= 4
+            // (The residual and the norm only where the cheap tests pass.)
+            let stagnated = !converged
+                && iteration >= steps.stagnation_from
                 && step >= 0.5 * previous_step
                 && step <= 1e-6 * scale
-                && residual <= 1e3 * f64::EPSILON * norm_a;
+                && {
+                    let residual = a0v
+                        .iter()
+                        .zip(&a1v)
+                        .zip(&v)
+                        .map(|((a, b), x)| (a + b * sigma - eta * x).norm_sqr())
+                        .sum::<f64>()
+                        .sqrt();
+                    residual <= 1e3 * f64::EPSILON * *norm_a.get_or_insert_with(|| self.norm_inf(sigma))
+                };
             if iteration >= 2 && (converged || stagnated) {
                 return Ok(Found {
                     tracked: Tracked {

@@ -18,7 +18,7 @@
 //! certified one and, if they differ, the points since the last certified one are
 //! recomputed by full spectra. The counts are in [`ScanStats`].
 
-use super::{FiniteDifference, Solver};
+use super::{FiniteDifference, Solver, Steps};
 use crate::budget::Progress;
 use crate::methods::Method;
 use crate::problem::Result;
@@ -29,8 +29,15 @@ use num_complex::Complex64 as C64;
 pub const TRACK_EXTRA: usize = 4;
 /// Grid points between two certified spectra.
 pub const RECERTIFY_EVERY: usize = 20;
-/// Inverse-iteration steps a tracking step may take before it counts as failed.
-const TRACK_ITERATIONS: usize = 8;
+/// Inverse-iteration steps a tracking step may take before it counts as failed, and
+/// the step from which a stagnated one is converged: the third, since from the
+/// previous point's vectors the second step is usually already at the rounding
+/// level (~1e-14 relative, not always below the `1e-14` test), so the third step's
+/// change is the noise itself (the fourth, a polish's rule, cost ~25% more steps).
+const TRACK_STEPS: Steps = Steps {
+    max: 8,
+    stagnation_from: 3,
+};
 
 /// How a tracked scan went: points solved by tracking, by a full spectrum after a
 /// guard fired, by the periodic re-certification, and re-certifications that found
@@ -56,6 +63,34 @@ struct Track {
     slope: C64,
     v: Vec<C64>,
     u: Vec<C64>,
+    /// `(sigma, eta, slope)` at the previous point, if tracked there too.
+    before: Option<(f64, C64, C64)>,
+}
+
+impl Track {
+    /// The linear prediction `eta + h eta'` at `to` (the guards' reference).
+    fn linear(&self, from: f64, to: f64) -> C64 {
+        self.eta + self.slope * (to - from)
+    }
+
+    /// The cubic Hermite extrapolation through `(eta, eta')` here and at the previous
+    /// point, `eta + eta' x + c2 x² + c3 x³` (`x = to - from`), error `O(h⁴)` against
+    /// the linear `O(h²)`: the shift of the next LU, so that its inverse iteration
+    /// starts nearer the value and converges in fewer steps.
+    fn cubic(&self, from: f64, to: f64) -> Option<C64> {
+        let (s0, f0, d0) = self.before?;
+        let big_h = from - s0;
+        if big_h == 0.0 {
+            return None;
+        }
+        // p(-H) = f0 and p'(-H) = d0 give c2 H² - c3 H³ = a, -2 c2 H + 3 c3 H² = b.
+        let a = f0 - self.eta + self.slope * big_h;
+        let b = d0 - self.slope;
+        let c3 = (b + a * (2.0 / big_h)) / (big_h * big_h);
+        let c2 = a / (big_h * big_h) + c3 * big_h;
+        let x = to - from;
+        Some(self.eta + x * (self.slope + x * (c2 + x * c3)))
+    }
 }
 
 impl FiniteDifference {
@@ -129,12 +164,13 @@ impl FiniteDifference {
             // The polished value itself can make `A - zI` singular to the last bit
             // (an exactly zero pivot, seen on pinned fd2 at N = 400): shift off it.
             let guess = z * (1.0 + 1e-12) + 1e-12;
-            let found = self.iterate(sigma, guess, Solver::Band, v, u, super::MAX_INVERSE_ITERATIONS)?;
+            let found = self.iterate(sigma, guess, Solver::Band, v, u, Steps::POLISH)?;
             tracks.push(Track {
                 eta: z,
                 slope: found.tracked.deta_dsigma,
                 v: found.v,
                 u: found.u,
+                before: None,
             });
         }
         Ok(tracks)
@@ -149,12 +185,25 @@ impl FiniteDifference {
         watch: usize,
         iterations: &mut usize,
     ) -> Result<Option<Vec<Track>>> {
-        let h = to - from;
-        let predicted: Vec<C64> = tracks.iter().map(|t| t.eta + t.slope * h).collect();
+        let predicted: Vec<C64> = tracks.iter().map(|t| t.linear(from, to)).collect();
         let mut next = Vec::with_capacity(tracks.len());
         for (i, t) in tracks.iter().enumerate() {
             let pred = predicted[i];
-            let found = self.iterate(to, pred, Solver::Band, t.v.clone(), t.u.clone(), TRACK_ITERATIONS)?;
+            let nearest_other = predicted
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .flat_map(|(_, p)| [*p, p.conj()])
+                .map(|p| (p - pred).norm())
+                .fold(f64::INFINITY, f64::min);
+            // The cubic shift where it stays well inside the linear prediction's
+            // neighbourhood (near an exceptional point the higher derivatives blow up);
+            // the guards below judge the value against the linear prediction as before.
+            let shift = t
+                .cubic(from, to)
+                .filter(|c| (c - pred).norm() < 0.1 * nearest_other)
+                .unwrap_or(pred);
+            let found = self.iterate(to, shift, Solver::Band, t.v.clone(), t.u.clone(), TRACK_STEPS)?;
             *iterations += found.iterations;
             let mut eta = found.tracked.eta;
             let mut slope = found.tracked.deta_dsigma;
@@ -169,18 +218,17 @@ impl FiniteDifference {
             // The value must be its own prediction's: nearer it than half the way
             // to any other track's prediction (or that one's conjugate).
             let moved = (eta - pred).norm();
-            let nearest_other = predicted
-                .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != i)
-                .flat_map(|(_, p)| [*p, p.conj()])
-                .map(|p| (p - pred).norm())
-                .fold(f64::INFINITY, f64::min);
             let changed_kind = is_real(eta) != is_real(t.eta);
             if moved >= 0.25 * nearest_other || changed_kind {
                 return Ok(None);
             }
-            next.push(Track { eta, slope, v, u });
+            next.push(Track {
+                eta,
+                slope,
+                v,
+                u,
+                before: Some((from, t.eta, t.slope)),
+            });
         }
         let scale = next.iter().map(|t| t.eta.norm()).fold(1.0, f64::max);
         for i in 0..next.len() {
