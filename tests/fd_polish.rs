@@ -117,9 +117,8 @@ fn the_block_polish_meets_the_full_spectrum_polish_and_shooting() {
             for (f, s) in fast.exceptional.iter().zip(&exact.exceptional) {
                 let err = f.sigma_error.unwrap();
                 assert_eq!(f.merge, s.merge, "{label}");
-                // Exceptional points are polished on full spectra by both (critical's
-                // `nearest_pair`: the block's noise estimate was too small at fd2 N = 6400),
-                // so only shooting is an independent check of them here.
+                // The block's exceptional points against shooting's (the full polish's
+                // differ from the block's by the full spectra's larger noise).
                 assert!(
                     (f.sigma - s.sigma).abs() <= 3.0 * err,
                     "{label}: block {f:?} shoot {s:?}"

@@ -131,8 +131,35 @@ pub fn crossing_by_tracking(method: &dyn Method, (a, b): (f64, f64), count: usiz
     Ok(RealCrossing {
         sigma,
         deta_dsigma: slope,
-        sigma_error: None,
+        sigma_error: Some(crossing_noise(method, sigma, count)?),
     })
+}
+
+/// The noise a matrix method's eigenvalues put on a real crossing, as
+/// `critical::noise_at_root` measures it on an exceptional point: the scatter of five
+/// samples about their least-squares line, twice its RMS over the line's slope (fd's
+/// block draws its start vectors per sigma, so the samples' errors are not the
+/// same). The samples are `1e-7 sigma*` apart: `f`'s curvature then leaves
+/// `~ f'' h² / f'` (~1e-15 relative) in the scatter, far below the rounding, where
+/// `1e-5` apart (the exceptional points' spacing) it reached ~1e-9 at pinned fd4's
+/// second crossing and swamped it. Without it the estimate was the Richardson difference alone, which fell
+/// short where fd4 reaches its floor (pinned/tip N = 1400 at sigma = 20.19: 8.3e-11
+/// off shooting, 3.7e-11 estimated).
+fn crossing_noise(method: &dyn Method, sigma: f64, count: usize) -> Result<f64> {
+    let delta = 1e-7 * sigma.abs().max(1.0);
+    // Samples kept inside sigma >= 0 (a crossing at sigma ~ 0 is shifted right).
+    let start = (sigma - 2.0 * delta).max(0.0);
+    let xs: Vec<f64> = (0..5).map(|j| start + j as f64 * delta).collect();
+    let ys = xs
+        .iter()
+        .map(|&x| nearest_zero_sum(method, x, count))
+        .collect::<Result<Vec<_>>>()?;
+    let fit = crate::stats::line_fit(&xs, &ys)
+        .ok_or_else(|| no_convergence("real crossing noise fit", 0, f64::NAN, sigma))?;
+    if fit.slope == 0.0 || !fit.slope.is_finite() {
+        return Err(no_convergence("real crossing noise fit: no slope", 0, fit.slope, sigma));
+    }
+    Ok(2.0 * fit.residual_std() / fit.slope.abs())
 }
 
 /// Real crossings between two consecutive spectra: a real eigenvalue (the rigid mode

@@ -151,6 +151,7 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet};
 use faer::{Mat, MatMut, MatRef, Par};
 use num_complex::Complex64 as C64;
+use std::sync::OnceLock;
 
 /// fd2 resolution. Relative error of the Hopf eigenvalue at `sigma0` is `6.65/N²`
 /// (measured, release build: 1.04e-5 at 800, 2.60e-6 at 1600, 1.60e-7 at 6400);
@@ -285,8 +286,19 @@ struct Structure {
     ku: usize,
     /// Trailing dense columns: on a pinned base those of the rank-one deflation term.
     border: usize,
-    /// The sparse LU's pattern and ordering, shared by every shift and sigma.
-    sparse: Option<SparsePattern>,
+    /// The sparse LU's pattern and ordering, shared by every shift and sigma: built on
+    /// the first sparse LU, not with the scheme (a `converge` ladder constructs schemes
+    /// at thousands of N only to estimate their time).
+    sparse: OnceLock<Option<SparsePattern>>,
+}
+
+impl Structure {
+    /// The cached pattern ([`SparsePattern::of`]), computed on first use.
+    fn sparse_pattern(&self, dim: usize) -> Option<&SparsePattern> {
+        self.sparse
+            .get_or_init(|| SparsePattern::of(&self.entries, dim))
+            .as_ref()
+    }
 }
 
 /// The sparsity pattern of `A - sI` (the entries plus the diagonal) with its symbolic
@@ -367,13 +379,12 @@ impl Structure {
             kl = kl.max(r.saturating_sub(c));
             ku = ku.max(c.saturating_sub(r));
         }
-        let sparse = SparsePattern::of(&entries, dim);
         Structure {
             entries,
             kl,
             ku,
             border: dim - split,
-            sparse,
+            sparse: OnceLock::new(),
         }
     }
 }
@@ -684,7 +695,7 @@ impl FiniteDifference {
                 a
             }
         };
-        let lu = match &self.structure.sparse {
+        let lu = match self.structure.sparse_pattern(self.dim()) {
             Some(pattern) => pattern.factor(value, -shift),
             None => {
                 let entries: Vec<(usize, usize, C64)> = (0..entries.len())
@@ -723,7 +734,7 @@ impl FiniteDifference {
             let (r, c, a0, a1) = entries[k];
             a0 + sigma * a1 - if r == c { shift } else { 0.0 }
         };
-        let lu = match &self.structure.sparse {
+        let lu = match self.structure.sparse_pattern(self.dim()) {
             Some(pattern) => pattern.factor(value, -shift),
             None => {
                 let entries: Vec<(usize, usize, f64)> = (0..entries.len())
