@@ -147,10 +147,11 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
 use faer::matrix_free::LinOp;
-use faer::sparse::linalg::solvers::Lu;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet};
 use faer::{Mat, MatMut, MatRef, Par};
 use num_complex::Complex64 as C64;
+use std::sync::OnceLock;
 
 /// fd2 resolution. Relative error of the Hopf eigenvalue at `sigma0` is `6.65/N²`
 /// (measured, release build: 1.04e-5 at 800, 2.60e-6 at 1600, 1.60e-7 at 6400);
@@ -211,6 +212,23 @@ const POLISH_SOLVER: Solver = Solver::Sparse;
 
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
+
+/// How long an inverse iteration may run, and from which step a stagnated one (steps
+/// no longer shrinking, the residual at the LU's backward error) counts as converged.
+#[derive(Debug, Clone, Copy)]
+struct Steps {
+    max: usize,
+    stagnation_from: usize,
+}
+
+impl Steps {
+    /// A polish from seeded vectors: up to [`MAX_INVERSE_ITERATIONS`], stagnation
+    /// judged from the fourth step.
+    const POLISH: Steps = Steps {
+        max: MAX_INVERSE_ITERATIONS,
+        stagnation_from: 4,
+    };
+}
 /// Inverse iteration re-factors at the current Rayleigh quotient every this many
 /// steps (at most twice) when a poor guess makes the fixed-shift rate slow.
 const REFACTOR_EVERY: usize = 10;
@@ -268,6 +286,82 @@ struct Structure {
     ku: usize,
     /// Trailing dense columns: on a pinned base those of the rank-one deflation term.
     border: usize,
+    /// The sparse LU's pattern and ordering, shared by every shift and sigma: built on
+    /// the first sparse LU, not with the scheme (a `converge` ladder constructs schemes
+    /// at thousands of N only to estimate their time).
+    sparse: OnceLock<Option<SparsePattern>>,
+}
+
+impl Structure {
+    /// The cached pattern ([`SparsePattern::of`]), computed on first use.
+    fn sparse_pattern(&self, dim: usize) -> Option<&SparsePattern> {
+        self.sparse
+            .get_or_init(|| SparsePattern::of(&self.entries, dim))
+            .as_ref()
+    }
+}
+
+/// The sparsity pattern of `A - sI` (the entries plus the diagonal) with its symbolic
+/// LU (COLAMD ordering, elimination structure), computed once: both depend on the
+/// positions only, so an LU from them is the one `sp_lu` computes from triplets, bit
+/// for bit, without re-ordering (the ordering took ~11% of fd4 `critical`).
+#[derive(Debug, Clone)]
+struct SparsePattern {
+    pattern: SymbolicSparseColMat<usize>,
+    lu: SymbolicLu<usize>,
+    /// Where entry `k` of the structure's entries lands among the values.
+    slot: Vec<usize>,
+    /// The diagonal positions `with_diagonal` adds (a structural zero on the
+    /// diagonal), each with its value slot.
+    missing_diagonal: Vec<usize>,
+}
+
+impl SparsePattern {
+    /// The pattern of `entries` plus the missing diagonal positions, or `None` if two
+    /// entries share a position (then triplet assembly, which sums them, is used).
+    fn of(entries: &[(usize, usize, f64, f64)], dim: usize) -> Option<SparsePattern> {
+        let positions: Vec<(usize, usize, ())> = entries.iter().map(|&(r, c, _, _)| (r, c, ())).collect();
+        let all = with_diagonal(positions, dim, ());
+        // Label each triplet by its index (exact in f64) to read where it lands.
+        let triplets: Vec<Triplet<usize, usize, f64>> = all
+            .iter()
+            .enumerate()
+            .map(|(k, &(r, c, ()))| Triplet::new(r, c, k as f64))
+            .collect();
+        let labelled = SparseColMat::try_new_from_triplets(dim, dim, &triplets).ok()?;
+        if labelled.val().len() != all.len() {
+            return None;
+        }
+        let mut slot = vec![0usize; all.len()];
+        for (position, &label) in labelled.val().iter().enumerate() {
+            slot[label as usize] = position;
+        }
+        let lu = SymbolicLu::try_new(labelled.symbolic()).ok()?;
+        let missing_diagonal = slot.split_off(entries.len());
+        Some(SparsePattern {
+            pattern: labelled.symbolic().to_owned().ok()?,
+            lu,
+            slot,
+            missing_diagonal,
+        })
+    }
+
+    /// LU of the matrix with entry `k` equal to `value(k)` and `shift` subtracted on
+    /// the missing diagonal positions (the values `with_diagonal` would add).
+    fn factor<T: faer::traits::ComplexField + Copy>(
+        &self,
+        value: impl Fn(usize) -> T,
+        missing: T,
+    ) -> std::result::Result<Lu<usize, T>, faer::sparse::linalg::LuError> {
+        let mut values = vec![missing; self.pattern.row_idx().len()];
+        for (k, &s) in self.slot.iter().enumerate() {
+            values[s] = value(k);
+        }
+        for &s in &self.missing_diagonal {
+            values[s] = missing;
+        }
+        Lu::try_new_with_symbolic(self.lu.clone(), SparseColMatRef::new(self.pattern.as_ref(), &values))
+    }
 }
 
 impl Structure {
@@ -290,6 +384,7 @@ impl Structure {
             kl,
             ku,
             border: dim - split,
+            sparse: OnceLock::new(),
         }
     }
 }
@@ -588,19 +683,28 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} sparse assembly: {e:?}", self.name())))
     }
 
-    /// Complex sparse LU of `A(sigma) - shift I`.
+    /// Complex sparse LU of `A(sigma) - shift I` (on the cached pattern where there is one).
     fn sparse_complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
-        let entries: Vec<(usize, usize, C64)> = self
-            .operator_entries()
-            .into_iter()
-            .map(|(r, c, a0, a1)| {
-                let a = C64::new(a0 + sigma * a1, 0.0);
-                (r, c, if r == c { a - shift } else { a })
-            })
-            .collect();
-        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
-            .sp_lu()
-            .map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
+        let entries = &self.structure.entries;
+        let value = |k: usize| {
+            let (r, c, a0, a1) = entries[k];
+            let a = C64::new(a0 + sigma * a1, 0.0);
+            if r == c {
+                a - shift
+            } else {
+                a
+            }
+        };
+        let lu = match self.structure.sparse_pattern(self.dim()) {
+            Some(pattern) => pattern.factor(value, -shift),
+            None => {
+                let entries: Vec<(usize, usize, C64)> = (0..entries.len())
+                    .map(|k| (entries[k].0, entries[k].1, value(k)))
+                    .collect();
+                self.sparse(&with_diagonal(entries, self.dim(), -shift))?.sp_lu()
+            }
+        };
+        lu.map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
     }
 
     /// Band LU of `A(sigma) - shift I` (the pinned base's rank-one columns as its border).
@@ -621,19 +725,25 @@ impl FiniteDifference {
         self.band_lu(sigma, shift, |x| C64::new(x, 0.0))
     }
 
-    /// Real sparse LU of `A(sigma) - shift I`: one per spectrum, so the band LU would
-    /// save ~1 ms of a spectrum's ~15 (fd4 N = 1400) but change its last bits, which
-    /// the committed atlas pins.
+    /// Real sparse LU of `A(sigma) - shift I` (on the cached pattern where there is
+    /// one): one per spectrum, so the band LU would save ~1 ms of a spectrum's ~15
+    /// (fd4 N = 1400) but change its last bits, which the committed atlas pins.
     fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
-        let entries: Vec<(usize, usize, f64)> = self
-            .structure
-            .entries
-            .iter()
-            .map(|&(r, c, a0, a1)| (r, c, a0 + sigma * a1 - if r == c { shift } else { 0.0 }))
-            .collect();
-        self.sparse(&with_diagonal(entries, self.dim(), -shift))?
-            .sp_lu()
-            .map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
+        let entries = &self.structure.entries;
+        let value = |k: usize| {
+            let (r, c, a0, a1) = entries[k];
+            a0 + sigma * a1 - if r == c { shift } else { 0.0 }
+        };
+        let lu = match self.structure.sparse_pattern(self.dim()) {
+            Some(pattern) => pattern.factor(value, -shift),
+            None => {
+                let entries: Vec<(usize, usize, f64)> = (0..entries.len())
+                    .map(|k| (entries[k].0, entries[k].1, value(k)))
+                    .collect();
+                self.sparse(&with_diagonal(entries, self.dim(), -shift))?.sp_lu()
+            }
+        };
+        lu.map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
     }
 
     /// Two-sided inverse iteration with `A - g I` from seeded vectors, with faer's
@@ -651,7 +761,7 @@ impl FiniteDifference {
         let n = self.dim();
         let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
         let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
-        self.iterate(sigma, guess, Solver::Sparse, v, u, MAX_INVERSE_ITERATIONS)
+        self.iterate(sigma, guess, Solver::Sparse, v, u, Steps::POLISH)
             .map(|found| found.tracked)
     }
 
@@ -661,7 +771,7 @@ impl FiniteDifference {
         let n = self.dim();
         let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
         let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
-        self.iterate(sigma, guess, POLISH_SOLVER, v, u, MAX_INVERSE_ITERATIONS)
+        self.iterate(sigma, guess, POLISH_SOLVER, v, u, Steps::POLISH)
             .map(|found| found.tracked)
     }
 
@@ -684,11 +794,13 @@ impl FiniteDifference {
         solver: Solver,
         mut v: Vec<C64>,
         mut u: Vec<C64>,
-        max_iterations: usize,
+        steps: Steps,
     ) -> Result<Found> {
+        let max_iterations = steps.max;
         let mut shift = guess;
         let mut lu = self.factor(sigma, shift, solver)?;
-        let norm_a = self.norm_inf(sigma);
+        // ||A||_inf, wanted only by the stagnation test (computed on first use).
+        let mut norm_a = None;
         let mut eta = guess;
         let mut previous_step = f64::INFINITY;
         let mut refactors = 0;
@@ -713,17 +825,21 @@ impl FiniteDifference {
             // Fixed point of the rounded iteration: steps stop shrinking while the
             // residual is at the LU's backward error (~eps ||A||); a slow but genuine
             // convergence from a poor guess keeps a large residual.
-            let residual = a0v
-                .iter()
-                .zip(&a1v)
-                .zip(&v)
-                .map(|((a, b), x)| (a + b * sigma - eta * x).norm_sqr())
-                .sum::<f64>()
-                .sqrt();
-            let stagnated = iteration >= 4
+            // (The residual and the norm only where the cheap tests pass.)
+            let stagnated = !converged
+                && iteration >= steps.stagnation_from
                 && step >= 0.5 * previous_step
                 && step <= 1e-6 * scale
-                && residual <= 1e3 * f64::EPSILON * norm_a;
+                && {
+                    let residual = a0v
+                        .iter()
+                        .zip(&a1v)
+                        .zip(&v)
+                        .map(|((a, b), x)| (a + b * sigma - eta * x).norm_sqr())
+                        .sum::<f64>()
+                        .sqrt();
+                    residual <= 1e3 * f64::EPSILON * *norm_a.get_or_insert_with(|| self.norm_inf(sigma))
+                };
             if iteration >= 2 && (converged || stagnated) {
                 return Ok(Found {
                     tracked: Tracked {
