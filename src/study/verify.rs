@@ -12,7 +12,7 @@ use super::workprecision::{self, WorkPrecision};
 use super::{chart, converge, default_ladder};
 use crate::budget::TimeLimit;
 use crate::methods::MethodKind;
-use crate::problem::{Error, Result};
+use crate::problem::{Error, Problem, Result};
 use crate::report::nonnormality::Gallery;
 use crate::report::table::method_label;
 use rayon::prelude::*;
@@ -194,13 +194,21 @@ pub fn run(progress: impl FnMut(usize, usize) + Send) -> Result<Verification> {
         total: rungs + plan_rows + neighbour_rungs,
     };
     let tick = || ticker.tick();
-    let (studies, (neighbours, gallery)) = rayon::join(
-        || paper_studies(&quantities, &tick),
+    let ((studies, references), (neighbours, gallery)) = rayon::join(
+        || {
+            rayon::join(
+                || paper_studies(&quantities, &tick),
+                // The work-precision references (the 256-bit eigenvalue at sigma = 1000
+                // takes a while) are not timed: computed here, beside the rest.
+                || plans.par_iter().map(|(q, _)| q.reference()).collect::<Result<Vec<_>>>(),
+            )
+        },
         || rayon::join(|| super::neighbours::run(&tick), crate::report::nonnormality::gallery),
     );
     let work = plans
         .iter()
-        .map(|(q, plan)| workprecision::run(*q, plan, tick))
+        .zip(references?)
+        .map(|((q, plan), r)| workprecision::run_against(Problem::PAPER, *q, r, plan, tick))
         .collect::<Result<Vec<_>>>()?;
     Ok(Verification {
         studies: studies?,

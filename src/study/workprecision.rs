@@ -19,12 +19,15 @@ pub const MIN_REPEATS: usize = 5;
 /// Most timed runs of one computation (a very fast one stops here before [`MIN_SECONDS`]).
 pub const MAX_REPEATS: usize = 200;
 /// Least total seconds of timed runs, so that a fast computation is timed well above
-/// the timer's resolution.
-pub const MIN_SECONDS: f64 = 0.2;
+/// the timer's resolution (tens of nanoseconds; a 1 ms computation still gets 50
+/// runs). It was 0.2 s: of the 69 rows of `follower verify`, the ~30 that take 1-50 ms
+/// each ran to it, 6 of verify's 18 s, for medians that the shorter total gives within
+/// their own spread.
+pub const MIN_SECONDS: f64 = 0.05;
 /// A first run longer than this (fd2 at N = 25600 on the eigenvalue at sigma = 1000
-/// takes ~1 s) needs fewer repeats: timer resolution and scheduling jitter are
-/// a few milliseconds, far below it.
-pub const LONG_SECONDS: f64 = 0.25;
+/// takes ~1 s, fd4 at N = 4096-6000 and fd2 at 6400 0.1-0.25 s) needs fewer repeats:
+/// timer resolution and scheduling jitter are a few milliseconds, far below it.
+pub const LONG_SECONDS: f64 = 0.1;
 /// Runs of a long computation: the median of three is robust to one outlier (a
 /// run slowed by another process).
 pub const LONG_REPEATS: usize = 3;
@@ -139,9 +142,21 @@ pub fn run_for(
     problem: crate::problem::Problem,
     quantity: Quantity,
     plan: &[(MethodKind, Vec<usize>)],
-    mut progress: impl FnMut(),
+    progress: impl FnMut(),
 ) -> Result<WorkPrecision> {
     let reference = quantity.reference_for(problem)?;
+    run_against(problem, quantity, reference, plan, progress)
+}
+
+/// [`run_for`] against a `reference` already computed (`quantity.reference_for(problem)`;
+/// `follower verify` computes it beside its other studies, not in the timed part).
+pub fn run_against(
+    problem: crate::problem::Problem,
+    quantity: Quantity,
+    reference: f64,
+    plan: &[(MethodKind, Vec<usize>)],
+    mut progress: impl FnMut(),
+) -> Result<WorkPrecision> {
     let mut rows = Vec::new();
     for (kind, ladder) in plan {
         for &n in ladder {

@@ -25,6 +25,15 @@ pub trait Ring: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     fn is_finite(self) -> bool;
     /// The jet of `g(self)` for an analytic `g` with `[g, g', g'']` = `f` at the value.
     fn compose(self, f: [C64; 3]) -> Self;
+    /// `Some(r)` when `self` is the real constant `r` (imaginary part and every
+    /// derivative zero): then `self * x` is `x.scale(r)` to the bit (up to the sign of
+    /// a zero), and the scaling costs a fraction of the product.
+    fn real_constant(self) -> Option<f64>;
+}
+
+/// `Some(z.re)` when `z` is real and every `rest` is zero.
+fn real_if(z: C64, rest: &[C64]) -> Option<f64> {
+    (z.im == 0.0 && rest.iter().all(|x| x.re == 0.0 && x.im == 0.0)).then_some(z.re)
 }
 
 impl Ring for C64 {
@@ -48,6 +57,9 @@ impl Ring for C64 {
     }
     fn compose(self, f: [C64; 3]) -> Self {
         f[0]
+    }
+    fn real_constant(self) -> Option<f64> {
+        real_if(self, &[])
     }
 }
 
@@ -132,6 +144,9 @@ impl Ring for Jet1 {
             v: f[0],
             e: f[1] * self.e,
         }
+    }
+    fn real_constant(self) -> Option<f64> {
+        real_if(self.v, &[self.e])
     }
 }
 
@@ -228,6 +243,9 @@ impl Ring for Jet11 {
             e: f[1] * self.e,
             s: f[1] * self.s,
         }
+    }
+    fn real_constant(self) -> Option<f64> {
+        real_if(self.v, &[self.e, self.s])
     }
 }
 
@@ -334,6 +352,9 @@ impl Ring for Jet2 {
             ],
         }
     }
+    fn real_constant(self) -> Option<f64> {
+        real_if(self.c[0], &self.c[1..])
+    }
 }
 
 #[cfg(test)]
@@ -373,5 +394,48 @@ mod tests {
         }
         let j = Jet1::variable(v);
         assert_eq!(j.compose([v * v, 2.0 * v, C64::new(2.0, 0.0)]), j * j);
+    }
+
+    /// Where `real_constant` says a jet is the real `r`, the ring's product by it is
+    /// `scale(r)` bit for bit (the recursion of `taylor` relies on it), and a jet with
+    /// an imaginary part or a derivative is not a real constant.
+    #[test]
+    fn a_real_constant_multiplies_as_its_scaling_to_the_bit() {
+        let x = Jet2 {
+            c: [
+                C64::new(1.5e3, -2.25e-4),
+                C64::new(-3.0, 7.1),
+                C64::new(0.3, 1e-9),
+                C64::new(-8e5, 2.0),
+                C64::new(1.0 / 3.0, -0.7),
+                C64::new(9.9, 0.1),
+            ],
+        };
+        for r in [0.125, -1.0, 3.7e-3, -12345.678, 1.0 / 3.0] {
+            let k = Jet2::constant(C64::new(r, 0.0));
+            assert_eq!(k.real_constant(), Some(r));
+            let (a, b) = (k * x, x.scale(r));
+            for (p, q) in a.c.iter().zip(b.c) {
+                assert_eq!(
+                    (p.re.to_bits(), p.im.to_bits()),
+                    (q.re.to_bits(), q.im.to_bits()),
+                    "r = {r}"
+                );
+            }
+            let j1 = Jet1 { v: x.c[0], e: x.c[1] };
+            assert_eq!(Jet1::constant(C64::new(r, 0.0)) * j1, j1.scale(r));
+            let j11 = Jet11 {
+                v: x.c[0],
+                e: x.c[1],
+                s: x.c[2],
+            };
+            assert_eq!(Jet11::constant(C64::new(r, 0.0)) * j11, j11.scale(r));
+            assert_eq!(C64::new(r, 0.0) * x.c[3], x.c[3].scale(r));
+        }
+        assert_eq!(Jet2::constant(C64::new(1.0, 1e-300)).real_constant(), None);
+        assert_eq!(Jet2::eta(C64::new(2.0, 0.0)).real_constant(), None);
+        assert_eq!(Jet11::sigma(C64::new(2.0, 0.0)).real_constant(), None);
+        assert_eq!(Jet1::variable(C64::new(2.0, 0.0)).real_constant(), None);
+        assert_eq!(C64::new(2.0, -0.5).real_constant(), None);
     }
 }

@@ -49,6 +49,7 @@
 
 use super::jet::Ring;
 use crate::problem::{Error, Result};
+use num_complex::Complex64 as C64;
 
 /// Largest `h ||M'||_1` of one step.
 pub const THETA: f64 = 4.0;
@@ -57,13 +58,49 @@ pub const TERMS: usize = 34;
 
 type Mat<T, const N: usize> = [[T; N]; N];
 
+/// A structurally non-zero entry of the balanced system.
+#[derive(Clone, Copy)]
+enum Coef<T> {
+    /// A real constant (value real, every derivative zero): applied by scaling, which
+    /// is the jet product to the bit at a fraction of its cost.
+    Real(f64),
+    /// Any other entry (it carries `eta` or `sigma`): the full jet product.
+    Jet(T),
+}
+
+impl<T: Ring> Coef<T> {
+    fn of(x: T) -> Self {
+        x.real_constant().map_or(Coef::Jet(x), Coef::Real)
+    }
+}
+
+/// An entry of `P'` prepared for one step length `h`: `h p_ij x_j` either as one
+/// scaling by `h p_ij` (exact when `p_ij` is a power of two, as the balanced constants
+/// of the companion matrix are, so the same bits as scaling by `p_ij` then `h`),
+/// or as `(p_ij x_j) h`.
+#[derive(Clone, Copy)]
+enum Stepped<T> {
+    /// `x_j` scaled by `h p_ij` (exact product).
+    Scaled(f64),
+    /// `x_j` scaled by `p_ij`, then by `h`.
+    Real(f64),
+    /// `(p_ij x_j)` scaled by `h`.
+    Jet(T),
+}
+
+/// Whether `x` is `+-2^k` (a normal number with an empty mantissa): multiplying by
+/// it is exact barring overflow and underflow.
+fn power_of_two(x: f64) -> bool {
+    x.is_normal() && x.to_bits() & ((1u64 << 52) - 1) == 0
+}
+
 /// The balanced system `z' = (P' + (1 - s) Q') z`, kept as its structurally non-zero
 /// entries.
 pub struct Balanced<T, const N: usize> {
     /// `(i, j, p_ij)` for the non-zero entries of `P'`.
-    p: Vec<(usize, usize, T)>,
+    p: Vec<(usize, usize, Coef<T>)>,
     /// `(i, j, q_ij)` for the non-zero entries of `Q'`.
-    q: Vec<(usize, usize, T)>,
+    q: Vec<(usize, usize, Coef<T>)>,
     /// `S = diag(scale)`: `y_i = scale_i z_i`.
     pub scale: [f64; N],
     /// Steps of the uniform grid on `[0, 1]` (fewer on a shorter interval).
@@ -83,6 +120,61 @@ pub struct Propagated<T, const N: usize> {
     pub largest_eta: [f64; N],
     /// Steps taken.
     pub steps: usize,
+}
+
+/// The largest `|z|` met by one component, compared by `|z|^2` with the modulus
+/// (`hypot`) taken once at the end rather than at every step (`hypot` was a tenth of
+/// the recursion's profile); compared by `hypot` itself where `|z|^2` would overflow
+/// (`|z| > 1e154`) or lose digits (`|z| < 1e-150`). Like `f64::max`, NaN is passed over.
+#[derive(Clone, Copy)]
+enum Largest {
+    /// Nothing seen yet.
+    None,
+    /// The largest `|z|` is below `2^-500`: its modulus.
+    Tiny(f64),
+    /// `|z|^2` and `z`.
+    Square(f64, C64),
+    /// The largest `|z|^2` overflows: its modulus.
+    Huge(f64),
+}
+
+/// `2^-1000`: squares above it carry their full precision.
+const SMALLEST_SQUARE: f64 = 9.332636185032189e-302;
+
+impl Largest {
+    fn see(&mut self, z: C64) {
+        let square = z.norm_sqr();
+        if square.is_finite() && square >= SMALLEST_SQUARE {
+            match *self {
+                Largest::Square(s, _) if s >= square => {}
+                Largest::Huge(_) => {}
+                _ => *self = Largest::Square(square, z),
+            }
+        } else if !square.is_nan() {
+            let modulus = z.norm();
+            let tiny = square.is_finite();
+            match *self {
+                Largest::None => {
+                    *self = if tiny {
+                        Largest::Tiny(modulus)
+                    } else {
+                        Largest::Huge(modulus)
+                    }
+                }
+                Largest::Tiny(m) if tiny && modulus > m => *self = Largest::Tiny(modulus),
+                Largest::Huge(m) if !tiny && modulus > m => *self = Largest::Huge(modulus),
+                Largest::Tiny(_) | Largest::Square(..) if !tiny => *self = Largest::Huge(modulus),
+                _ => {}
+            }
+        }
+    }
+    fn norm(self) -> f64 {
+        match self {
+            Largest::None => 0.0,
+            Largest::Tiny(m) | Largest::Huge(m) => m,
+            Largest::Square(_, z) => z.norm(),
+        }
+    }
 }
 
 impl<T: Ring, const N: usize> Balanced<T, N> {
@@ -113,10 +205,10 @@ impl<T: Ring, const N: usize> Balanced<T, N> {
                 let (pij, qij) = (p[i][j].scale(f), q[i][j].scale(f));
                 norm[j] += (pij + qij).value().norm().max(pij.value().norm());
                 if p_pattern[i][j] {
-                    ps.push((i, j, pij));
+                    ps.push((i, j, Coef::of(pij)));
                 }
                 if q_pattern[i][j] {
-                    qs.push((i, j, qij));
+                    qs.push((i, j, Coef::of(qij)));
                 }
             }
         }
@@ -134,54 +226,91 @@ impl<T: Ring, const N: usize> Balanced<T, N> {
         })
     }
 
-    /// `(M0 x, M1 x)` at `s0` for one vector, from the sparse entries.
-    fn apply(&self, s0: f64, x: &[T; N], y: &[T; N], h: f64) -> [T; N] {
-        let mut out = [T::zero(); N];
-        let w = 1.0 - s0;
-        for &(i, j, pij) in &self.p {
-            out[i] = out[i] + (pij * x[j]).scale(h);
-        }
-        for &(i, j, qij) in &self.q {
-            // h (1 - s0) Q x_k - h^2 Q x_{k-1}
-            out[i] = out[i] + qij * (x[j].scale(h * w) - y[j].scale(h * h));
-        }
-        out
+    /// The entries of `P'` prepared for steps of length `h`.
+    fn stepped(&self, h: f64) -> Vec<(usize, usize, Stepped<T>)> {
+        self.p
+            .iter()
+            .map(|&(i, j, c)| {
+                let c = match c {
+                    Coef::Real(r) if power_of_two(r) && (r * h).is_normal() => Stepped::Scaled(r * h),
+                    Coef::Real(r) => Stepped::Real(r),
+                    Coef::Jet(x) => Stepped::Jet(x),
+                };
+                (i, j, c)
+            })
+            .collect()
     }
 
-    /// One step of length `h` from `s0`.
-    fn step(&self, s0: f64, h: f64, z: &[T; N]) -> [T; N] {
-        let mut sum = *z;
-        let (mut prev, mut cur) = ([T::zero(); N], *z);
+    /// `next = h M0 x + h^2 M1 y` at `s0` (`M0 = P' + (1 - s0) Q'`, `M1 = -Q'`) from the
+    /// sparse entries, `p` prepared by [`Balanced::stepped`] for this `h`.
+    #[allow(clippy::too_many_arguments)]
+    fn apply(
+        &self,
+        p: &[(usize, usize, Stepped<T>)],
+        h: f64,
+        hw: f64,
+        hh: f64,
+        x: &[T; N],
+        y: &[T; N],
+        next: &mut [T; N],
+    ) {
+        *next = [T::zero(); N];
+        for &(i, j, c) in p {
+            let t = match c {
+                Stepped::Scaled(rh) => x[j].scale(rh),
+                Stepped::Real(r) => x[j].scale(r).scale(h),
+                Stepped::Jet(pij) => (pij * x[j]).scale(h),
+            };
+            next[i] = next[i] + t;
+        }
+        for &(i, j, c) in &self.q {
+            // h (1 - s0) Q x_k - h^2 Q x_{k-1}
+            let d = x[j].scale(hw) - y[j].scale(hh);
+            let t = match c {
+                Coef::Real(r) => d.scale(r),
+                Coef::Jet(qij) => qij * d,
+            };
+            next[i] = next[i] + t;
+        }
+    }
+
+    /// One step of length `h` from `s0`, in place: `z <- sum_k d_k`.
+    fn step(&self, p: &[(usize, usize, Stepped<T>)], s0: f64, h: f64, z: &mut [T; N]) {
+        let (hw, hh) = (h * (1.0 - s0), h * h);
+        // d_k, d_(k-1), d_(k+1) rotate through three buffers (no copies).
+        let mut d = [*z, [T::zero(); N], [T::zero(); N]];
         for k in 0..self.terms {
-            let mut next = self.apply(s0, &cur, &prev, h);
+            let [a, b, c] = &mut d;
+            let (cur, prev, next) = match k % 3 {
+                0 => (&*a, &*c, b),
+                1 => (&*b, &*a, c),
+                _ => (&*c, &*b, a),
+            };
+            self.apply(p, h, hw, hh, cur, prev, next);
             let inv = 1.0 / (k + 1) as f64;
-            for x in next.iter_mut() {
+            for (s, x) in z.iter_mut().zip(next.iter_mut()) {
                 *x = x.scale(inv);
-            }
-            for (s, x) in sum.iter_mut().zip(&next) {
                 *s = *s + *x;
             }
-            prev = cur;
-            cur = next;
         }
-        sum
     }
 
     /// Propagates `columns` (original variables, at `s = 0`) to `s_end`.
     pub fn propagate(&self, columns: &[[T; N]], s_end: f64) -> Result<Propagated<T, N>> {
         let steps = ((self.steps_per_unit as f64 * s_end).ceil() as usize).max(1);
         let h = s_end / steps as f64;
+        let p = self.stepped(h);
         let mut zs: Vec<[T; N]> = columns
             .iter()
             .map(|c| std::array::from_fn(|i| c[i].scale(1.0 / self.scale[i])))
             .collect();
-        let mut largest = [0.0_f64; N];
-        let mut largest_eta = [0.0_f64; N];
+        let mut largest = [Largest::None; N];
+        let mut largest_eta = [Largest::None; N];
         let mut record = |zs: &[[T; N]]| {
             for z in zs {
                 for i in 0..N {
-                    largest[i] = largest[i].max(z[i].value().norm() * self.scale[i]);
-                    largest_eta[i] = largest_eta[i].max(z[i].eta_part().norm() * self.scale[i]);
+                    largest[i].see(z[i].value());
+                    largest_eta[i].see(z[i].eta_part());
                 }
             }
         };
@@ -189,10 +318,13 @@ impl<T: Ring, const N: usize> Balanced<T, N> {
         for n in 0..steps {
             let s0 = n as f64 * h;
             for z in zs.iter_mut() {
-                *z = self.step(s0, h, z);
+                self.step(&p, s0, h, z);
             }
             record(&zs);
         }
+        // The scales are powers of two: the largest modulus scaled is the largest scaled modulus.
+        let largest: [f64; N] = std::array::from_fn(|i| largest[i].norm() * self.scale[i]);
+        let largest_eta: [f64; N] = std::array::from_fn(|i| largest_eta[i].norm() * self.scale[i]);
         let columns: Vec<[T; N]> = zs
             .iter()
             .map(|z| std::array::from_fn(|i| z[i].scale(self.scale[i])))
@@ -210,5 +342,55 @@ impl<T: Ring, const N: usize> Balanced<T, N> {
             largest_eta,
             steps,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Largest` keeps the largest modulus of what it saw, as the running `max` of
+    /// `hypot` did, also past `|z| = 1e154` where `|z|^2` overflows, and passes NaN over.
+    #[test]
+    fn largest_is_the_running_maximum_of_the_modulus() {
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for decades in [1.0, 30.0, 320.0, 600.0] {
+            let mut largest = Largest::None;
+            let mut max = 0.0_f64;
+            for _ in 0..500 {
+                let z = C64::new(next(), next()) * 10f64.powf(decades * next());
+                largest.see(z);
+                max = max.max(z.norm());
+                assert_eq!(largest.norm(), max, "decades {decades}");
+            }
+            largest.see(C64::new(f64::NAN, 1.0));
+            assert_eq!(largest.norm(), max);
+        }
+        let mut big = Largest::None;
+        big.see(C64::new(1e200, 0.0));
+        big.see(C64::new(3e200, 1e200));
+        big.see(C64::new(1.0, 0.0));
+        assert_eq!(big.norm(), C64::new(3e200, 1e200).norm());
+        assert_eq!(Largest::None.norm(), 0.0);
+        let mut small = Largest::None;
+        small.see(C64::new(1e-170, 0.0));
+        small.see(C64::new(0.0, 3e-165));
+        small.see(C64::new(0.0, 0.0));
+        assert_eq!(small.norm(), 3e-165);
+    }
+
+    /// Powers of two, and only they, are recognised (scaling by them is exact).
+    #[test]
+    fn powers_of_two_are_recognised() {
+        for x in [1.0, 0.5, -4.0, 2f64.powi(-60), 2f64.powi(300)] {
+            assert!(power_of_two(x), "{x}");
+        }
+        for x in [3.0, -0.75, 0.0, f64::INFINITY, f64::NAN, 1e-310, 1.0 + f64::EPSILON] {
+            assert!(!power_of_two(x), "{x}");
+        }
     }
 }
