@@ -100,6 +100,7 @@ pub mod pseudospectra;
 use crate::problem::{finite, validate_sigma, Base, Error, Load, Problem, Result};
 use crate::C64;
 use eigenfunction::{Eigenfunction, Quadrature, Side, BOUNDARY_TOL};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// The conditioning of one eigenvalue.
@@ -242,6 +243,7 @@ pub struct KappaCurve {
 /// [`KappaCurve`] of the `modes` leading eigenvalues on `[0, sigma_max]`: a uniform
 /// grid of `step`, refined towards each exceptional point of the reference below
 /// `sigma_max` at distances `10^-1 .. 10^-5` on both sides (where kappa blows up).
+/// The grid's points are computed in parallel (rayon), each as it would be alone.
 pub fn kappa_curve(sigma_max: f64, step: f64, modes: usize) -> Result<KappaCurve> {
     let exceptional: Vec<f64> = crate::reference::embedded()?
         .exceptional
@@ -259,8 +261,10 @@ pub fn kappa_curve(sigma_max: f64, step: f64, modes: usize) -> Result<KappaCurve
         }
     }
     sigma.sort_by(f64::total_cmp);
+    // The points are independent (each its own spectrum and eigenfunctions): in
+    // parallel, in order.
     let kappa = sigma
-        .iter()
+        .par_iter()
         .map(|&s| {
             let (values, _) = pseudospectra::leading_eigenvalues(s, 2 * modes + 2)?;
             values

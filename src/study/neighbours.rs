@@ -106,7 +106,7 @@ fn study(problem: Problem, progress: &(dyn Fn() + Sync)) -> Result<ProblemStudy>
     let critical = critical_points(problem)?;
     let qs = quantities(&critical);
     let references = qs
-        .iter()
+        .par_iter()
         .map(|q| q.reference_for(problem))
         .collect::<Result<Vec<_>>>()?;
     let per_kind = MethodKind::ALL

@@ -20,9 +20,11 @@ pub const MIN_REPEATS: usize = 5;
 pub const MAX_REPEATS: usize = 200;
 /// Least total seconds of timed runs, so that a fast computation is timed well above
 /// the timer's resolution (tens of nanoseconds; a 1 ms computation still gets 50
-/// runs). It was 0.2 s: of the 69 rows of `follower verify`, the ~30 that take 1-50 ms
-/// each ran to it, 6 of verify's 18 s, for medians that the shorter total gives within
-/// their own spread.
+/// runs). It was 0.2 s, to which the rows of `follower verify` taking 1-50 ms each ran:
+/// the timed runs of its 69 rows summed to 12.8 s, now 7.8 s, 3.0 of them fd2's three
+/// runs at N = 25600 (2026-12-23, load 7 on 2 cores). The medians, old and new run
+/// back to back: ratio 0.99 in the median row, 0.87-1.08 in all but two (fd2 at N = 800
+/// and 3200, 2.7 and 0.6, rows whose spread was 0.5-1.8 in one run or the other).
 pub const MIN_SECONDS: f64 = 0.05;
 /// A first run longer than this (fd2 at N = 25600 on the eigenvalue at sigma = 1000
 /// takes ~1 s, fd4 at N = 4096-6000 and fd2 at 6400 0.1-0.25 s) needs fewer repeats:

@@ -46,6 +46,22 @@
 //! compound per step), a global power series (one step; its terms would peak near
 //! `e^(0.3 rho)` times the result, ~4 digits lost at `|eta| = 1e6`), a Chebyshev
 //! representation of the fundamental matrix (a dense solve per evaluation).
+//!
+//! # Cost, bit for bit
+//!
+//! Six of the compound's eight entries of `P'` are balanced ones, `+-2^k`: they scale
+//! the jet (`Ring::real_constant`), and `h 2^k` is folded into one scaling, where a
+//! jet product cost 3 (first-order jets) to 21 (second-order) complex products; the
+//! load's `-sigma` in `Q'` is real too for a jet in `eta` alone. The terms rotate through
+//! three buffers in place, and `|y_i|` is compared by its square, `hypot` taken once.
+//! Every sum is the former one to the bit (compared on 4800 random `(eta, sigma)`, all
+//! four problems, every jet type), and `shoot/spectrum_distributed_1e4` takes 0.58-0.69
+//! of its former time (2026-12-23, load 7). Not done: stopping a step's sum early. The
+//! last term to change a bit of the sum is mostly the 21st-25th of 34, but a stop that
+//! keeps every bit must bound the rest below half an ulp of the smallest part of the
+//! sum (an imaginary part near zero, a derivative): such a test stopped half the
+//! steps, at the 28th-34th term, and cost more than it saved; a stop on the size of the
+//! sum moves the last bits of `D`.
 
 use super::jet::Ring;
 use crate::problem::{Error, Result};
