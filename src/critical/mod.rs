@@ -31,7 +31,6 @@ use crate::problem::{
 };
 use crate::roots::{newton2, Newton2Options, Residual2};
 use crate::spectrum::{is_real, serialize_complex};
-use crate::stats::line_fit;
 use num_complex::Complex64 as C64;
 use serde::Serialize;
 
@@ -440,38 +439,109 @@ pub fn polish_exceptional_by_discriminant(
         |f, e| f.abs() <= 1e-12 * e * e,
         "exceptional point (regula falsi on the squared gap)",
     )?;
-    let (sigma_noise, eta_noise) = noise_at_root(&gap2, sigma, eta)?;
+    let at_root = noise_at_root(&gap2, sigma, eta)?;
+    // The parabola's root averages the noise of five samples; where the regula falsi
+    // stopped on a zero of the noise away from it, their distance is error too.
+    let disagreement = at_root.line_distance;
     Ok(ExceptionalPoint {
-        sigma,
-        eta,
+        sigma: at_root.sigma,
+        eta: at_root.eta,
         merge,
-        sigma_error: Some(sigma_noise),
-        eta_error: Some(eta_noise),
+        sigma_error: Some(at_root.sigma_noise + disagreement),
+        eta_error: Some(at_root.eta_noise + disagreement * at_root.eta_slope.abs()),
     })
 }
 
+/// The exceptional point re-read from five samples about a root, with the noise on it.
+struct AtRoot {
+    /// The root of the squared gap's least-squares parabola (the polished root where
+    /// the parabola's lies outside the samples).
+    sigma: f64,
+    /// The distance from the polished root to the parabola's.
+    line_distance: f64,
+    /// The pair's mean on its least-squares parabola at that root.
+    eta: f64,
+    /// `d eta / d sigma` of the mean's parabola there.
+    eta_slope: f64,
+    /// Twice the gap's RMS scatter about its parabola, mapped to sigma by the slope.
+    sigma_noise: f64,
+    /// Twice the mean's RMS scatter about its parabola.
+    eta_noise: f64,
+}
+
 /// The noise a method's eigenvalues put on the exceptional point. The squared gap
-/// and the pair's mean are smooth (linear to ~1e-10 relative) on `sigma* ± 2e-5 sigma*`,
-/// so the scatter of five samples about their least-squares lines is rounding noise:
-/// for matrix methods it grows like `eps ||A||` (~N^4 for finite differences), the
-/// conditioning of a nearly defective pair. Returns twice the RMS scatter mapped to
-/// sigma (through the gap's slope) and to eta.
-fn noise_at_root<F>(gap2: &F, sigma: f64, eta: f64) -> Result<(f64, f64)>
+/// and the pair's mean are smooth on `sigma* ± 2e-5 sigma*`, so the scatter of five
+/// samples about their least-squares parabolas is rounding noise: for matrix methods it
+/// grows like `eps ||A||` (~N^4 for finite differences), the conditioning of a nearly
+/// defective pair. The parabolas' root is the point with that noise averaged (fd2
+/// N = 6400 at 20.05: a regula falsi stopped 2.8e-5 from the reference on a zero of the
+/// noise, with a scatter of 3.9e-6). Parabolas, not lines: the gap's curvature biases a
+/// line's root by `c2 2 delta^2 / c1` (7e-10 for cheb at 20.05, 300 times its error).
+fn noise_at_root<F>(gap2: &F, sigma: f64, eta: f64) -> Result<AtRoot>
 where
     F: Fn(f64, f64) -> Result<(f64, f64)>,
 {
     let delta = 1e-5 * sigma.abs().max(1.0);
-    let xs: Vec<f64> = (-2..=2).map(|j| j as f64 * delta).collect();
-    let samples = xs.iter().map(|x| gap2(sigma + x, eta)).collect::<Result<Vec<_>>>()?;
-    let fit = |ys: &[f64]| -> Result<(f64, f64)> {
-        let f = line_fit(&xs, ys).ok_or_else(|| no_convergence("exceptional point noise fit", 0, f64::NAN, sigma))?;
-        Ok((f.slope, f.residual_std()))
-    };
-    let gaps: Vec<f64> = samples.iter().map(|s| s.0).collect();
-    let means: Vec<f64> = samples.iter().map(|s| s.1).collect();
-    let (slope, gap_rms) = fit(&gaps)?;
-    let (_, mean_rms) = fit(&means)?;
-    Ok((2.0 * gap_rms / slope.abs(), 2.0 * mean_rms))
+    let samples = (-2..=2)
+        .map(|j| gap2(sigma + j as f64 * delta, eta))
+        .collect::<Result<Vec<_>>>()?;
+    let gap = SymmetricParabola::fit(samples.iter().map(|s| s.0));
+    let mean = SymmetricParabola::fit(samples.iter().map(|s| s.1));
+    // The parabola's root nearest the polished one, by two Newton steps from 0 (in
+    // units of delta).
+    let mut j = 0.0;
+    for _ in 0..2 {
+        j -= gap.value(j) / gap.slope(j);
+    }
+    if !j.is_finite() {
+        return Err(no_convergence("exceptional point noise fit", 0, f64::NAN, sigma));
+    }
+    // A root outside the samples' span would be an extrapolation: the polished one
+    // stays, and the distance to the parabola's root is still counted as error.
+    let j_root = if j.abs() <= 2.0 { j } else { 0.0 };
+    let slope = gap.slope(j_root) / delta;
+    Ok(AtRoot {
+        sigma: sigma + j_root * delta,
+        line_distance: j.abs() * delta,
+        eta: mean.value(j_root),
+        eta_slope: mean.slope(j_root) / delta,
+        sigma_noise: 2.0 * gap.residual_std / slope.abs(),
+        eta_noise: 2.0 * mean.residual_std,
+    })
+}
+
+/// The least-squares parabola through samples at `j = -2, ..., 2`, in the orthogonal
+/// basis `1, j, j^2 - 2`, and the RMS of its residuals (2 degrees of freedom).
+struct SymmetricParabola {
+    c0: f64,
+    c1: f64,
+    c2: f64,
+    residual_std: f64,
+}
+
+impl SymmetricParabola {
+    fn fit(ys: impl Iterator<Item = f64>) -> Self {
+        let ys: Vec<f64> = ys.collect();
+        let js = [-2.0, -1.0, 0.0, 1.0, 2.0];
+        let c0 = ys.iter().sum::<f64>() / 5.0;
+        let c1 = js.iter().zip(&ys).map(|(j, y)| j * y).sum::<f64>() / 10.0;
+        let c2 = js.iter().zip(&ys).map(|(j, y)| (j * j - 2.0) * y).sum::<f64>() / 14.0;
+        let mut fit = SymmetricParabola {
+            c0,
+            c1,
+            c2,
+            residual_std: 0.0,
+        };
+        let ss: f64 = js.iter().zip(&ys).map(|(&j, y)| (y - fit.value(j)).powi(2)).sum();
+        fit.residual_std = (ss / 2.0).sqrt();
+        fit
+    }
+    fn value(&self, j: f64) -> f64 {
+        self.c0 + self.c1 * j + self.c2 * (j * j - 2.0)
+    }
+    fn slope(&self, j: f64) -> f64 {
+        self.c1 + 2.0 * self.c2 * j
+    }
 }
 
 /// A method's leading spectra on a uniform sigma grid: the one scan behind the
@@ -859,18 +929,32 @@ impl std::fmt::Display for UnpolishedEvent {
     }
 }
 
+/// Roache's safety factor of the grid convergence index where the observed order
+/// matches the formal one (P. J. Roache, Verification and Validation in Computational
+/// Science and Engineering, 1998).
+const GCI_SAFETY: f64 = 1.25;
+
 /// The resolution a method is compared with for its error estimate, and the factor
 /// that turns the difference into an estimate of the error at the method's own N.
 fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
     let n = method.resolution()?;
     match method.convergence() {
         Convergence::Algebraic { order } => {
+            // Richardson's |v(N) - v(N/2)| / (2^p - 1) equals the error only
+            // asymptotically: higher-order terms put it on either side (fd4's second
+            // Hopf point: 2.577e-8 off shooting, 2.572e-8 estimated; pinned fd2's
+            // crossings at 118.9 and 197.9: error/estimate 1.000). Roache's grid
+            // convergence index multiplies it by a safety factor, 1.25 where the order
+            // is verified (verification/REPORT.md fits 2.00 and 4.0 on these quantities).
             let coarse = n / 2;
-            let factor = 1.0 / (2f64.powf(order) - 1.0);
+            let factor = GCI_SAFETY / (2f64.powf(order) - 1.0);
             Some((
                 coarse,
                 factor,
-                format!("Richardson: |v(N) - v(N/2)| / (2^{order} - 1) with N = {n}"),
+                format!(
+                    "grid convergence index: {GCI_SAFETY} |v(N) - v(N/2)| / (2^{order} - 1) with N = {n} (Richardson \
+                     with Roache's safety factor for a verified order)"
+                ),
             ))
         }
         Convergence::Geometric => {
@@ -1122,6 +1206,21 @@ mod tests {
         assert_eq!((h.sigma * 10.0).round() / 10.0, 37.7);
         assert_eq!(h.omega.round(), 191.0);
         assert!(polish_hopf(&Shooting::default(), f64::INFINITY, 191.0).is_err());
+    }
+
+    #[test]
+    fn the_symmetric_parabola_recovers_a_parabola_and_its_root() {
+        // y = (j - 0.3)(j + 7) = j^2 + 6.7 j - 2.1: residual 0, root 0.3 (closed form).
+        let p = SymmetricParabola::fit(
+            [-2.0f64, -1.0, 0.0, 1.0, 2.0]
+                .into_iter()
+                .map(|j| (j - 0.3) * (j + 7.0)),
+        );
+        assert!(p.residual_std < 1e-14, "{}", p.residual_std);
+        assert!((p.value(0.3)).abs() < 1e-14 && (p.slope(0.3) - 7.3).abs() < 1e-14);
+        // A line gets no curvature; noise about it shows in the residual.
+        let noisy = SymmetricParabola::fit([1.0, -1.0, 1.0, -1.0, 1.0].into_iter());
+        assert!(noisy.residual_std > 0.5);
     }
 
     #[test]
