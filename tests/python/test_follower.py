@@ -242,7 +242,10 @@ def test_the_interpreter_lock_is_released_while_computing():
 
     def work():
         try:
-            follower.critical(method="cheb", step=0.1)  # ~1 s: 2000 spectra
+            # ~1.2-1.9 s (fd4's scan and polish at N = 1400; issue 13's target for it is
+            # 0.5 s, still past the 0.2 s this test needs); cheb's 2000 spectra at
+            # step 0.1 took 0.18 s once it was made faster, too short to tell.
+            follower.critical(method="fd4")
         except Exception as e:  # reported below, after the counting stops
             failed.append(e)
         finally:
