@@ -136,15 +136,15 @@ pub fn crossing_by_tracking(method: &dyn Method, (a, b): (f64, f64), count: usiz
 }
 
 /// The noise a matrix method's eigenvalues put on a real crossing, as
-/// `critical::noise_at_root` measures it on an exceptional point: the scatter of five
-/// samples about their least-squares line, twice its RMS over the line's slope (fd's
-/// block draws its start vectors per sigma, so the samples' errors are not the
-/// same). The samples are `1e-7 sigma*` apart: `f`'s curvature then leaves
-/// `~ f'' h² / f'` (~1e-15 relative) in the scatter, far below the rounding, where
-/// `1e-5` apart (the exceptional points' spacing) it reached ~1e-9 at pinned fd4's
-/// second crossing and swamped it. Without it the estimate was the Richardson difference alone, which fell
-/// short where fd4 reaches its floor (pinned/tip N = 1400 at sigma = 20.19: 8.3e-11
-/// off shooting, 3.7e-11 estimated).
+/// `critical::noise_at_root` measures it on an exceptional point but about a line,
+/// not a parabola: the scatter of five samples about their least-squares line, twice
+/// its RMS over the line's slope (fd's block draws its start vectors per sigma, so the
+/// samples' errors are not the same). The samples are `1e-7 sigma*` apart: `f`'s
+/// curvature then leaves `~ f'' h² / f'` (~1e-15 relative) in the scatter, far below
+/// the rounding, where `1e-5` apart (the exceptional points' spacing) it reached ~1e-9
+/// at pinned fd4's second crossing and swamped it. Without it the estimate was the
+/// Richardson difference alone, which fell short where fd4 reaches its floor
+/// (pinned/tip N = 1400 at sigma = 20.19: 8.3e-11 off shooting, 3.7e-11 estimated).
 fn crossing_noise(method: &dyn Method, sigma: f64, count: usize) -> Result<f64> {
     let delta = 1e-7 * sigma.abs().max(1.0);
     // Samples kept inside sigma >= 0 (a crossing at sigma ~ 0 is shifted right).

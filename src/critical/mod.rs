@@ -442,13 +442,13 @@ pub fn polish_exceptional_by_discriminant(
     let at_root = noise_at_root(&gap2, sigma, eta)?;
     // The parabola's root averages the noise of five samples; where the regula falsi
     // stopped on a zero of the noise away from it, their distance is error too.
-    let disagreement = at_root.line_distance;
+    let distance = at_root.root_distance;
     Ok(ExceptionalPoint {
         sigma: at_root.sigma,
         eta: at_root.eta,
         merge,
-        sigma_error: Some(at_root.sigma_noise + disagreement),
-        eta_error: Some(at_root.eta_noise + disagreement * at_root.eta_slope.abs()),
+        sigma_error: Some(at_root.sigma_noise + distance),
+        eta_error: Some(at_root.eta_noise + distance * at_root.eta_slope.abs()),
     })
 }
 
@@ -458,7 +458,7 @@ struct AtRoot {
     /// the parabola's lies outside the samples).
     sigma: f64,
     /// The distance from the polished root to the parabola's.
-    line_distance: f64,
+    root_distance: f64,
     /// The pair's mean on its least-squares parabola at that root.
     eta: f64,
     /// `d eta / d sigma` of the mean's parabola there.
@@ -502,7 +502,7 @@ where
     let slope = gap.slope(j_root) / delta;
     Ok(AtRoot {
         sigma: sigma + j_root * delta,
-        line_distance: j.abs() * delta,
+        root_distance: j.abs() * delta,
         eta: mean.value(j_root),
         eta_slope: mean.slope(j_root) / delta,
         sigma_noise: 2.0 * gap.residual_std / slope.abs(),

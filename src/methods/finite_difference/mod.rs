@@ -683,7 +683,30 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} sparse assembly: {e:?}", self.name())))
     }
 
-    /// Complex sparse LU of `A(sigma) - shift I` (on the cached pattern where there is one).
+    /// Sparse LU of the matrix whose entry `k` (of the structure's entries) is
+    /// `value(k)`, with `missing` on the diagonal positions the entries lack: on the
+    /// cached pattern where there is one, by triplet assembly otherwise. `what` names
+    /// the LU in an error.
+    fn sparse_lu<T: faer::traits::ComplexField + Copy>(
+        &self,
+        value: impl Fn(usize) -> T,
+        missing: T,
+        what: std::fmt::Arguments<'_>,
+    ) -> Result<Lu<usize, T>> {
+        let lu = match self.structure.sparse_pattern(self.dim()) {
+            Some(pattern) => pattern.factor(value, missing),
+            None => {
+                let entries = &self.structure.entries;
+                let entries: Vec<(usize, usize, T)> = (0..entries.len())
+                    .map(|k| (entries[k].0, entries[k].1, value(k)))
+                    .collect();
+                self.sparse(&with_diagonal(entries, self.dim(), missing))?.sp_lu()
+            }
+        };
+        lu.map_err(|e| Error::LinearAlgebra(format!("{} {what}: {e:?}", self.name())))
+    }
+
+    /// Complex sparse LU of `A(sigma) - shift I`.
     fn sparse_complex_lu(&self, sigma: f64, shift: C64) -> Result<Lu<usize, C64>> {
         let entries = &self.structure.entries;
         let value = |k: usize| {
@@ -695,16 +718,7 @@ impl FiniteDifference {
                 a
             }
         };
-        let lu = match self.structure.sparse_pattern(self.dim()) {
-            Some(pattern) => pattern.factor(value, -shift),
-            None => {
-                let entries: Vec<(usize, usize, C64)> = (0..entries.len())
-                    .map(|k| (entries[k].0, entries[k].1, value(k)))
-                    .collect();
-                self.sparse(&with_diagonal(entries, self.dim(), -shift))?.sp_lu()
-            }
-        };
-        lu.map_err(|e| Error::LinearAlgebra(format!("{} complex LU at shift {shift}: {e:?}", self.name())))
+        self.sparse_lu(value, -shift, format_args!("complex LU at shift {shift}"))
     }
 
     /// Band LU of `A(sigma) - shift I` (the pinned base's rank-one columns as its border).
@@ -725,25 +739,16 @@ impl FiniteDifference {
         self.band_lu(sigma, shift, |x| C64::new(x, 0.0))
     }
 
-    /// Real sparse LU of `A(sigma) - shift I` (on the cached pattern where there is
-    /// one): one per spectrum, so the band LU would save ~1 ms of a spectrum's ~15
-    /// (fd4 N = 1400) but change its last bits, which the committed atlas pins.
+    /// Real sparse LU of `A(sigma) - shift I`: one per spectrum, so the band LU would
+    /// save ~1 ms of a spectrum's ~15 (fd4 N = 1400) but change its last bits, which
+    /// the committed atlas pins.
     fn real_lu(&self, sigma: f64, shift: f64) -> Result<Lu<usize, f64>> {
         let entries = &self.structure.entries;
         let value = |k: usize| {
             let (r, c, a0, a1) = entries[k];
             a0 + sigma * a1 - if r == c { shift } else { 0.0 }
         };
-        let lu = match self.structure.sparse_pattern(self.dim()) {
-            Some(pattern) => pattern.factor(value, -shift),
-            None => {
-                let entries: Vec<(usize, usize, f64)> = (0..entries.len())
-                    .map(|k| (entries[k].0, entries[k].1, value(k)))
-                    .collect();
-                self.sparse(&with_diagonal(entries, self.dim(), -shift))?.sp_lu()
-            }
-        };
-        lu.map_err(|e| Error::LinearAlgebra(format!("{} real LU at shift {shift}: {e:?}", self.name())))
+        self.sparse_lu(value, -shift, format_args!("real LU at shift {shift}"))
     }
 
     /// Two-sided inverse iteration with `A - g I` from seeded vectors, with faer's
