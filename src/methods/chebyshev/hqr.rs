@@ -12,6 +12,7 @@
 //! 256-bit reference (`tests/cheb_accuracy.rs`). Above [`SMALL`] rows faer's
 //! blocked algorithm is used instead.
 
+use super::wide::dispatch;
 use num_complex::Complex64 as C64;
 
 /// Order up to which [`eigenvalues`] is used for `M` (N <= 40: the default N = 24,
@@ -26,16 +27,22 @@ pub(super) const SMALL: usize = 41;
 /// Iterations allowed per eigenvalue (EISPACK: 30, with exceptional shifts at 10 and 20).
 const MAX_ITERATIONS: usize = 30;
 
-/// The eigenvalues of the row-major `n x n` matrix `a` (overwritten), unsorted, or
-/// `None` if the QR iteration did not converge. Conjugate pairs come out as exact
-/// conjugates, the upper member first.
-pub(super) fn eigenvalues(n: usize, a: &mut [f64]) -> Option<Vec<C64>> {
+dispatch! {
+    /// The eigenvalues of the row-major `n x n` matrix `a` (overwritten), unsorted, or
+    /// `None` if the QR iteration did not converge. Conjugate pairs come out as exact
+    /// conjugates, the upper member first.
+    pub(super) fn eigenvalues(n: usize, a: &mut [f64]) -> Option<Vec<C64>> => eigenvalues_body
+}
+
+#[inline(always)]
+fn eigenvalues_body(n: usize, a: &mut [f64]) -> Option<Vec<C64>> {
     debug_assert_eq!(a.len(), n * n);
     hessenberg(n, a);
     francis(n, a)
 }
 
 /// `a <- Q^T a Q` upper Hessenberg, `Q` a product of Householder reflectors.
+#[inline(always)]
 fn hessenberg(n: usize, a: &mut [f64]) {
     let mut v = vec![0.0; n];
     let mut f = vec![0.0; n];
@@ -94,6 +101,7 @@ fn hessenberg(n: usize, a: &mut [f64]) {
 /// The Francis double-shift QR iteration on the Hessenberg matrix `h` (EISPACK
 /// `hqr`): deflation when a subdiagonal entry is negligible next to its two
 /// diagonal neighbours, 1 x 1 and 2 x 2 blocks solved in closed form.
+#[inline(always)]
 fn francis(n: usize, h: &mut [f64]) -> Option<Vec<C64>> {
     let at = |i: usize, j: usize| i * n + j;
     let norm: f64 = (0..n)
@@ -166,6 +174,7 @@ fn francis(n: usize, h: &mut [f64]) -> Option<Vec<C64>> {
 /// neighbours in a way that keeps small eigenvalues of graded matrices relatively
 /// accurate (EISPACK's `|h[k][k-1]| + s == s` alone lost up to a factor 5 on the
 /// non-leading eigenvalues of `M`, measured with `tests/cheb_accuracy.rs`).
+#[inline(always)]
 fn negligible(n: usize, h: &[f64], k: usize, top: usize, norm: f64) -> bool {
     let at = |i: usize, j: usize| i * n + j;
     let ulp = f64::EPSILON;
@@ -202,6 +211,7 @@ fn negligible(n: usize, h: &[f64], k: usize, top: usize, norm: f64) -> bool {
 /// eigenvalues of the trailing 2 x 2 block (`x`, `y` its diagonal, `w` the product
 /// of its off-diagonal entries): look for two consecutive small subdiagonal
 /// entries to start at row `m`, then chase the 3 x 3 bulge with reflectors.
+#[inline(always)]
 fn double_shift_sweep(n: usize, h: &mut [f64], l: usize, top: usize, [x, y, w]: [f64; 3]) {
     let at = |i: usize, j: usize| i * n + j;
     let (mut p, mut q, mut r);

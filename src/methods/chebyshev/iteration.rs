@@ -15,6 +15,7 @@
 //! `||A|| + |eta| ||B||`.
 
 use super::lu::Lu;
+use super::wide::dispatch;
 use super::Pencil;
 use crate::problem::{Error, Result};
 use num_complex::Complex64 as C64;
@@ -280,8 +281,13 @@ impl Pencil {
     }
 }
 
-/// `y = M x` (`transpose`: `M^T x`), `M` real row-major and square.
-fn real_times(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
+dispatch! {
+    /// `y = M x` (`transpose`: `M^T x`), `M` real row-major and square.
+    fn real_times(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) => real_times_body
+}
+
+#[inline(always)]
+fn real_times_body(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
     let m = x.len();
     if transpose {
         y.fill(ZERO);

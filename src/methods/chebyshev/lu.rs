@@ -11,6 +11,7 @@
 //! `|dK| <= p(m) eps |L| |U|`; tested against faer's factorisation in the module's
 //! tests. Above [`SMALL`] rows faer's blocked LU is used.
 
+use super::wide::dispatch;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::Mat;
 use num_complex::Complex64 as C64;
@@ -55,37 +56,7 @@ impl Lu {
             return Lu::Large(mat.partial_piv_lu());
         }
         let mut perm: Vec<usize> = (0..m).collect();
-        for c in 0..m {
-            let size = |r: usize| re[r * m + c].abs() + im[r * m + c].abs();
-            let pivot = (c..m).max_by(|&a, &b| size(a).total_cmp(&size(b))).unwrap_or(c);
-            if pivot != c {
-                for j in 0..m {
-                    re.swap(c * m + j, pivot * m + j);
-                    im.swap(c * m + j, pivot * m + j);
-                }
-                perm.swap(c, pivot);
-            }
-            let d = C64::new(re[c * m + c], im[c * m + c]);
-            if d == C64::new(0.0, 0.0) {
-                continue; // singular: the solves return non-finite values
-            }
-            let inv = d.inv();
-            let (top_re, rest_re) = re.split_at_mut((c + 1) * m);
-            let (top_im, rest_im) = im.split_at_mut((c + 1) * m);
-            let (u_re, u_im) = (&top_re[c * m + c + 1..(c + 1) * m], &top_im[c * m + c + 1..(c + 1) * m]);
-            for (row_re, row_im) in rest_re.chunks_exact_mut(m).zip(rest_im.chunks_exact_mut(m)) {
-                let f = C64::new(row_re[c], row_im[c]) * inv;
-                (row_re[c], row_im[c]) = (f.re, f.im);
-                if f != C64::new(0.0, 0.0) {
-                    // x -= f u, as num_complex computes f u.
-                    let (xr, xi) = (&mut row_re[c + 1..], &mut row_im[c + 1..]);
-                    for ((xr, xi), (ur, ui)) in xr.iter_mut().zip(xi.iter_mut()).zip(u_re.iter().zip(u_im)) {
-                        *xr -= f.re * ur - f.im * ui;
-                        *xi -= f.re * ui + f.im * ur;
-                    }
-                }
-            }
-        }
+        factor_small(m, &mut re, &mut im, &mut perm);
         Lu::Small { m, re, im, perm }
     }
 
@@ -93,25 +64,7 @@ impl Lu {
     pub(super) fn solve(&self, x: &mut [C64]) {
         match self {
             Lu::Small { m, re, im, perm } => {
-                let m = *m;
-                let (mut sr, mut si) = ([0.0; SMALL], [0.0; SMALL]);
-                for ((r, i), &p) in sr.iter_mut().zip(si.iter_mut()).zip(perm) {
-                    (*r, *i) = (x[p].re, x[p].im);
-                }
-                for i in 0..m {
-                    let (dr, di) = dot_parts(&re[i * m..i * m + i], &im[i * m..i * m + i], &sr[..i], &si[..i]);
-                    sr[i] -= dr;
-                    si[i] -= di;
-                }
-                for i in (0..m).rev() {
-                    let row = i * m + i + 1..(i + 1) * m;
-                    let (dr, di) = dot_parts(&re[row.clone()], &im[row], &sr[i + 1..m], &si[i + 1..m]);
-                    let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
-                    (sr[i], si[i]) = (z.re, z.im);
-                }
-                for ((z, r), i) in x.iter_mut().zip(&sr).zip(&si) {
-                    *z = C64::new(*r, *i);
-                }
+                solve_small(*m, re, im, perm, x);
             }
             Lu::Large(lu) => {
                 let mut b = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
@@ -134,74 +87,14 @@ impl Lu {
             self.solve_adjoint(y);
             return;
         };
-        let m = *m;
-        let (mut sr, mut si) = ([0.0; SMALL], [0.0; SMALL]);
-        let (mut yr, mut yi) = ([0.0; SMALL], [0.0; SMALL]);
-        for ((r, i), &p) in sr.iter_mut().zip(si.iter_mut()).zip(perm) {
-            (*r, *i) = (x[p].re, x[p].im);
-        }
-        for ((r, i), z) in yr.iter_mut().zip(yi.iter_mut()).zip(&y[..m]) {
-            (*r, *i) = (z.re, z.im);
-        }
-        // L s = P x and U^H z = y, forward.
-        for i in 0..m {
-            let lower = i * m..i * m + i;
-            let (dr, di) = dot_parts(&re[lower.clone()], &im[lower], &sr[..i], &si[..i]);
-            sr[i] -= dr;
-            si[i] -= di;
-            let z = C64::new(yr[i], yi[i]) / C64::new(re[i * m + i], im[i * m + i]).conj();
-            (yr[i], yi[i]) = (z.re, z.im);
-            let upper = i * m + i + 1..(i + 1) * m;
-            conj_axpy(&re[upper.clone()], &im[upper], z, &mut yr[i + 1..m], &mut yi[i + 1..m]);
-        }
-        // U x = s and L^H t = z, backward.
-        for i in (0..m).rev() {
-            let upper = i * m + i + 1..(i + 1) * m;
-            let (dr, di) = dot_parts(&re[upper.clone()], &im[upper], &sr[i + 1..m], &si[i + 1..m]);
-            let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
-            (sr[i], si[i]) = (z.re, z.im);
-            let t = C64::new(yr[i], yi[i]);
-            let lower = i * m..i * m + i;
-            conj_axpy(&re[lower.clone()], &im[lower], t, &mut yr[..i], &mut yi[..i]);
-        }
-        for ((z, r), i) in x.iter_mut().zip(&sr).zip(&si) {
-            *z = C64::new(*r, *i);
-        }
-        for (i, &p) in perm.iter().enumerate() {
-            y[p] = C64::new(yr[i], yi[i]);
-        }
+        solve_both_small(*m, re, im, perm, x, y);
     }
 
     /// `x <- K^{-H} x` (`K^H = U^H L^H P`).
     pub(super) fn solve_adjoint(&self, x: &mut [C64]) {
         match self {
             Lu::Small { m, re, im, perm } => {
-                let m = *m;
-                let (mut yr, mut yi) = ([0.0; SMALL], [0.0; SMALL]);
-                for ((r, i), z) in yr.iter_mut().zip(yi.iter_mut()).zip(&x[..m]) {
-                    (*r, *i) = (z.re, z.im);
-                }
-                // U^H z = x: forward, column i of U is row i of U^H.
-                for i in 0..m {
-                    let z = C64::new(yr[i], yi[i]) / C64::new(re[i * m + i], im[i * m + i]).conj();
-                    (yr[i], yi[i]) = (z.re, z.im);
-                    let row = i * m + i + 1..(i + 1) * m;
-                    conj_axpy(&re[row.clone()], &im[row], z, &mut yr[i + 1..m], &mut yi[i + 1..m]);
-                }
-                // L^H t = z: backward.
-                for i in (0..m).rev() {
-                    let t = C64::new(yr[i], yi[i]);
-                    conj_axpy(
-                        &re[i * m..i * m + i],
-                        &im[i * m..i * m + i],
-                        t,
-                        &mut yr[..i],
-                        &mut yi[..i],
-                    );
-                }
-                for (i, &p) in perm.iter().enumerate() {
-                    x[p] = C64::new(yr[i], yi[i]);
-                }
+                solve_adjoint_small(*m, re, im, perm, x);
             }
             Lu::Large(lu) => {
                 let mut b = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
@@ -214,15 +107,165 @@ impl Lu {
     }
 }
 
-/// `X <- K^{-1} X` for the real row-major `m x m` matrix `k` (overwritten by its
-/// factors) and the real row-major `m x c` block `x`, by Gaussian elimination with
-/// partial pivoting (the largest `|k_ic|` in each column), the right-hand sides
-/// eliminated with `k` and then back-substituted row by row: every update is an axpy
-/// along a row, which the compiler vectorises. What `Pencil::eigenvalues` needs for
-/// `M = (A - tau B)^{-1} B` at the orders of its own QR, where faer's
-/// general-purpose LU and solve cost more in set-up than in arithmetic. Returns
-/// `false` (and leaves `x` undefined) if a pivot is exactly zero.
-pub(super) fn solve_real_in_place(m: usize, k: &mut [f64], x: &mut [f64]) -> bool {
+dispatch! {
+    /// The small factorisation in place (see [`Lu::Small`]).
+    fn factor_small(m: usize, re: &mut [f64], im: &mut [f64], perm: &mut [usize]) => factor_small_body
+}
+
+#[inline(always)]
+fn factor_small_body(m: usize, re: &mut [f64], im: &mut [f64], perm: &mut [usize]) {
+    for c in 0..m {
+        let size = |r: usize| re[r * m + c].abs() + im[r * m + c].abs();
+        let pivot = (c..m).max_by(|&a, &b| size(a).total_cmp(&size(b))).unwrap_or(c);
+        if pivot != c {
+            for j in 0..m {
+                re.swap(c * m + j, pivot * m + j);
+                im.swap(c * m + j, pivot * m + j);
+            }
+            perm.swap(c, pivot);
+        }
+        let d = C64::new(re[c * m + c], im[c * m + c]);
+        if d == C64::new(0.0, 0.0) {
+            continue; // singular: the solves return non-finite values
+        }
+        let inv = d.inv();
+        let (top_re, rest_re) = re.split_at_mut((c + 1) * m);
+        let (top_im, rest_im) = im.split_at_mut((c + 1) * m);
+        let (u_re, u_im) = (&top_re[c * m + c + 1..(c + 1) * m], &top_im[c * m + c + 1..(c + 1) * m]);
+        for (row_re, row_im) in rest_re.chunks_exact_mut(m).zip(rest_im.chunks_exact_mut(m)) {
+            let f = C64::new(row_re[c], row_im[c]) * inv;
+            (row_re[c], row_im[c]) = (f.re, f.im);
+            if f != C64::new(0.0, 0.0) {
+                // x -= f u, as num_complex computes f u.
+                let (xr, xi) = (&mut row_re[c + 1..], &mut row_im[c + 1..]);
+                for ((xr, xi), (ur, ui)) in xr.iter_mut().zip(xi.iter_mut()).zip(u_re.iter().zip(u_im)) {
+                    *xr -= f.re * ur - f.im * ui;
+                    *xi -= f.re * ui + f.im * ur;
+                }
+            }
+        }
+    }
+}
+
+dispatch! {
+    /// [`Lu::solve`] of [`Lu::Small`].
+    fn solve_small(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64]) => solve_small_body
+}
+
+#[inline(always)]
+fn solve_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64]) {
+    let (mut sr, mut si) = ([0.0; SMALL], [0.0; SMALL]);
+    for ((r, i), &p) in sr.iter_mut().zip(si.iter_mut()).zip(perm) {
+        (*r, *i) = (x[p].re, x[p].im);
+    }
+    for i in 0..m {
+        let (dr, di) = dot_parts(&re[i * m..i * m + i], &im[i * m..i * m + i], &sr[..i], &si[..i]);
+        sr[i] -= dr;
+        si[i] -= di;
+    }
+    for i in (0..m).rev() {
+        let row = i * m + i + 1..(i + 1) * m;
+        let (dr, di) = dot_parts(&re[row.clone()], &im[row], &sr[i + 1..m], &si[i + 1..m]);
+        let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
+        (sr[i], si[i]) = (z.re, z.im);
+    }
+    for ((z, r), i) in x.iter_mut().zip(&sr).zip(&si) {
+        *z = C64::new(*r, *i);
+    }
+}
+
+dispatch! {
+    /// [`Lu::solve_adjoint`] of [`Lu::Small`].
+    fn solve_adjoint_small(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64]) => solve_adjoint_small_body
+}
+
+#[inline(always)]
+fn solve_adjoint_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64]) {
+    let (mut yr, mut yi) = ([0.0; SMALL], [0.0; SMALL]);
+    for ((r, i), z) in yr.iter_mut().zip(yi.iter_mut()).zip(&x[..m]) {
+        (*r, *i) = (z.re, z.im);
+    }
+    // U^H z = x: forward, column i of U is row i of U^H.
+    for i in 0..m {
+        let z = C64::new(yr[i], yi[i]) / C64::new(re[i * m + i], im[i * m + i]).conj();
+        (yr[i], yi[i]) = (z.re, z.im);
+        let row = i * m + i + 1..(i + 1) * m;
+        conj_axpy(&re[row.clone()], &im[row], z, &mut yr[i + 1..m], &mut yi[i + 1..m]);
+    }
+    // L^H t = z: backward.
+    for i in (0..m).rev() {
+        let t = C64::new(yr[i], yi[i]);
+        conj_axpy(
+            &re[i * m..i * m + i],
+            &im[i * m..i * m + i],
+            t,
+            &mut yr[..i],
+            &mut yi[..i],
+        );
+    }
+    for (i, &p) in perm.iter().enumerate() {
+        x[p] = C64::new(yr[i], yi[i]);
+    }
+}
+
+dispatch! {
+    /// [`Lu::solve_both`] of [`Lu::Small`].
+    fn solve_both_small(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64], y: &mut [C64]) => solve_both_small_body
+}
+
+#[inline(always)]
+fn solve_both_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64], y: &mut [C64]) {
+    let (mut sr, mut si) = ([0.0; SMALL], [0.0; SMALL]);
+    let (mut yr, mut yi) = ([0.0; SMALL], [0.0; SMALL]);
+    for ((r, i), &p) in sr.iter_mut().zip(si.iter_mut()).zip(perm) {
+        (*r, *i) = (x[p].re, x[p].im);
+    }
+    for ((r, i), z) in yr.iter_mut().zip(yi.iter_mut()).zip(&y[..m]) {
+        (*r, *i) = (z.re, z.im);
+    }
+    // L s = P x and U^H z = y, forward.
+    for i in 0..m {
+        let lower = i * m..i * m + i;
+        let (dr, di) = dot_parts(&re[lower.clone()], &im[lower], &sr[..i], &si[..i]);
+        sr[i] -= dr;
+        si[i] -= di;
+        let z = C64::new(yr[i], yi[i]) / C64::new(re[i * m + i], im[i * m + i]).conj();
+        (yr[i], yi[i]) = (z.re, z.im);
+        let upper = i * m + i + 1..(i + 1) * m;
+        conj_axpy(&re[upper.clone()], &im[upper], z, &mut yr[i + 1..m], &mut yi[i + 1..m]);
+    }
+    // U x = s and L^H t = z, backward.
+    for i in (0..m).rev() {
+        let upper = i * m + i + 1..(i + 1) * m;
+        let (dr, di) = dot_parts(&re[upper.clone()], &im[upper], &sr[i + 1..m], &si[i + 1..m]);
+        let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
+        (sr[i], si[i]) = (z.re, z.im);
+        let t = C64::new(yr[i], yi[i]);
+        let lower = i * m..i * m + i;
+        conj_axpy(&re[lower.clone()], &im[lower], t, &mut yr[..i], &mut yi[..i]);
+    }
+    for ((z, r), i) in x.iter_mut().zip(&sr).zip(&si) {
+        *z = C64::new(*r, *i);
+    }
+    for (i, &p) in perm.iter().enumerate() {
+        y[p] = C64::new(yr[i], yi[i]);
+    }
+}
+
+dispatch! {
+    /// `X <- K^{-1} X` for the real row-major `m x m` matrix `k` (overwritten by its
+    /// factors) and the real row-major `m x c` block `x`, by Gaussian elimination with
+    /// partial pivoting (the largest `|k_ic|` in each column), the right-hand sides
+    /// eliminated with `k` and then back-substituted row by row: every update is an axpy
+    /// along a row, which the compiler vectorises. What `Pencil::eigenvalues` needs for
+    /// `M = (A - tau B)^{-1} B` at the orders of its own QR, where faer's
+    /// general-purpose LU and solve cost more in set-up than in arithmetic. Returns
+    /// `false` (and leaves `x` undefined) if a pivot is exactly zero.
+    pub(super) fn solve_real_in_place(m: usize, k: &mut [f64], x: &mut [f64]) -> bool => solve_real_in_place_body
+}
+
+#[inline(always)]
+fn solve_real_in_place_body(m: usize, k: &mut [f64], x: &mut [f64]) -> bool {
     debug_assert_eq!(k.len(), m * m);
     let c = x.len() / m.max(1);
     debug_assert_eq!(x.len(), m * c);
@@ -281,6 +324,7 @@ pub(super) fn solve_real_in_place(m: usize, k: &mut [f64], x: &mut [f64]) -> boo
 /// `sum a_j b_j` for `a = ar + i ai`, `b = br + i bi`, with four partial sums (the
 /// triangular solves are chains of these; one accumulator would serialise them on
 /// the adder's latency); each product as `num_complex` forms it.
+#[inline(always)]
 fn dot_parts(ar: &[f64], ai: &[f64], br: &[f64], bi: &[f64]) -> (f64, f64) {
     let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
     let n4 = ar.len() / 4 * 4;
@@ -298,6 +342,7 @@ fn dot_parts(ar: &[f64], ai: &[f64], br: &[f64], bi: &[f64]) -> (f64, f64) {
 }
 
 /// `y -= conj(u) z` for the row `u = ur + i ui` (as `num_complex` forms `conj(u) z`).
+#[inline(always)]
 fn conj_axpy(ur: &[f64], ui: &[f64], z: C64, yr: &mut [f64], yi: &mut [f64]) {
     for ((yr, yi), (ur, ui)) in yr.iter_mut().zip(yi.iter_mut()).zip(ur.iter().zip(ui)) {
         *yr -= ur * z.re - (-ui) * z.im;

@@ -196,6 +196,7 @@
 mod hqr;
 mod iteration;
 mod lu;
+mod wide;
 
 use iteration::{dot, Sides};
 
