@@ -271,25 +271,46 @@ fn double_shift_sweep(n: usize, h: &mut [f64], l: usize, top: usize, [x, y, w]: 
         let (xk, yk, zk) = (p / s, q / s, r / s);
         q /= p;
         r /= p;
-        // Rows k, k+1 (, k+2), columns k..=top (the active window only).
-        for j in k..=top {
-            let mut pj = h[at(k, j)] + q * h[at(k + 1, j)];
-            if k != top - 1 {
-                pj += r * h[at(k + 2, j)];
-                h[at(k + 2, j)] -= pj * zk;
+        // Rows k, k+1 (, k+2), columns k..=top (the active window only), as slices of
+        // the rows so that the independent columns run without bounds checks, several
+        // to a vector (each entry's operations as before, in the same order).
+        let (row_k, below) = h[k * n..].split_at_mut(n);
+        let (row_k1, below) = below.split_at_mut(n);
+        let (hk, hk1) = (&mut row_k[k..=top], &mut row_k1[k..=top]);
+        if k != top - 1 {
+            let hk2 = &mut below[k..=top];
+            for ((a, b), c) in hk.iter_mut().zip(hk1.iter_mut()).zip(hk2.iter_mut()) {
+                let pj = *a + q * *b + r * *c;
+                *c -= pj * zk;
+                *b -= pj * yk;
+                *a -= pj * xk;
             }
-            h[at(k + 1, j)] -= pj * yk;
-            h[at(k, j)] -= pj * xk;
+        } else {
+            for (a, b) in hk.iter_mut().zip(hk1.iter_mut()) {
+                let pj = *a + q * *b;
+                *b -= pj * yk;
+                *a -= pj * xk;
+            }
         }
         // Columns k, k+1 (, k+2), rows l..=min(top, k+3).
-        for i in l..=top.min(k + 3) {
-            let mut pi = xk * h[at(i, k)] + yk * h[at(i, k + 1)];
-            if k != top - 1 {
-                pi += zk * h[at(i, k + 2)];
-                h[at(i, k + 2)] -= pi * r;
+        let rows = &mut h[l * n..(top.min(k + 3) + 1) * n];
+        if k != top - 1 {
+            for row in rows.chunks_exact_mut(n) {
+                if let [a, b, c] = &mut row[k..k + 3] {
+                    let pi = xk * *a + yk * *b + zk * *c;
+                    *c -= pi * r;
+                    *b -= pi * q;
+                    *a -= pi;
+                }
             }
-            h[at(i, k + 1)] -= pi * q;
-            h[at(i, k)] -= pi;
+        } else {
+            for row in rows.chunks_exact_mut(n) {
+                if let [a, b] = &mut row[k..k + 2] {
+                    let pi = xk * *a + yk * *b;
+                    *b -= pi * q;
+                    *a -= pi;
+                }
+            }
         }
     }
 }
