@@ -10,7 +10,8 @@
 //! eigenvalues agree to the conditioning of each;
 //! tested against faer in this module's tests and, through `spectrum`, against the
 //! 256-bit reference (`tests/cheb_accuracy.rs`). Above [`SMALL`] rows faer's
-//! blocked algorithm is used instead.
+//! blocked algorithm is used instead. [`eigenvalues`] runs the AVX2 copy of itself
+//! where the CPU has it (`super::wide`, the same bits).
 
 use super::wide::dispatch;
 use num_complex::Complex64 as C64;

@@ -9,7 +9,8 @@
 //! against 1.2e-5). Same algorithm (row interchanges to the largest modulus in the
 //! column, Doolittle elimination), so the same backward error
 //! `|dK| <= p(m) eps |L| |U|`; tested against faer's factorisation in the module's
-//! tests. Above [`SMALL`] rows faer's blocked LU is used.
+//! tests. Above [`SMALL`] rows faer's blocked LU is used. The small kernels run the
+//! AVX2 copy of themselves where the CPU has it (`super::wide`, the same bits).
 
 use super::wide::dispatch;
 use faer::linalg::solvers::{PartialPivLu, Solve};

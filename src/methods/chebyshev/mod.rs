@@ -192,6 +192,20 @@
 //! fused, same bits): their cost is the LUs and sweeps of the
 //! iteration (4 sweeps and 2 LUs from `1 + 190i` at N = 16; residuals 1e-3, 1.5e-8,
 //! 2.3e-13, then below `BACKWARD_TOL`: `tests::measure_dense_orders`).
+//!
+//! Fourth round (2026-12-23, same machine): the small kernels (both LUs, the solves,
+//! the QR, the real-times-complex products) run a copy of themselves compiled for AVX2
+//! when the CPU has it (private module `wide`: runtime dispatch of the same source;
+//! no fused multiply-adds and no reassociation, so the same bits), the QR's
+//! bulge-chase updates run on row slices (same operations), and
+//! [`Method::values_near`] confirms only the two values an exceptional-point polish
+//! step asks for on the companion instead of the companion's whole spectrum (the same
+//! values, bit for bit). `follower critical --method cheb` writes byte-identical
+//! output on the four problems at N = 24, 30, 40; see the commit messages for the
+//! medians. The third sweep's residual from `1 + 190i` (2.3e-13, just above
+//! `BACKWARD_TOL`) is the vectors' own error, not rounding: it fell by 1.5e-5 from the
+//! second, and `eta'`, first order in the vectors' error, would carry it; the
+//! stopping rule was kept.
 
 mod hqr;
 mod iteration;
