@@ -855,6 +855,7 @@ impl Method for Chebyshev {
     /// all `count` at its grid points).
     fn values_near(&self, sigma: f64, target: f64, k: usize, count: usize) -> Result<Vec<C64>> {
         validate_sigma(sigma)?;
+        finite("target", target)?;
         if k == 0 || k > count {
             return super::nearest_in_spectrum(self, sigma, target, k, count);
         }
