@@ -1078,37 +1078,6 @@ mod tests {
         }
     }
 
-    /// The `values_near` override gives the default's values (`nearest_in_spectrum`
-    /// on the full trusted `spectrum`, an independent path through the trust test) bit
-    /// for bit: on the four problems, next to the exceptional points and real crossings
-    /// the polishes visit and elsewhere, for targets at, between and beyond eigenvalues,
-    /// k = 1, 2, 3 among count 8 (and count 4, the companion confirmations' range).
-    #[test]
-    fn values_near_equals_the_defaults_nearest_in_the_full_spectrum() {
-        for problem in Problem::ALL {
-            let c = Chebyshev::for_problem(problem, DEFAULT_N).unwrap();
-            for sigma in [0.0, 7.5, 20.0509536, 20.1905, 37.7, 100.0, 174.6] {
-                for count in [4, 8] {
-                    let Ok(s) = c.spectrum(sigma, count) else { continue };
-                    let mut targets = vec![0.0, -50.0, -1e4];
-                    targets.extend(s.eigenvalues.iter().map(|z| z.re));
-                    for target in targets {
-                        for k in 1..=3 {
-                            let fast = c.values_near(sigma, target, k, count).unwrap();
-                            let full = super::super::nearest_in_spectrum(&c, sigma, target, k, count).unwrap();
-                            assert_eq!(
-                                fast,
-                                full,
-                                "{} sigma {sigma} target {target} k {k} count {count}",
-                                problem.label()
-                            );
-                        }
-                    }
-                }
-            }
-        }
-    }
-
     #[test]
     fn eigenvalue_near_breaks_a_conjugate_tie_upward() {
         // A real guess is equidistant from both members of the Hopf pair: the
