@@ -656,8 +656,9 @@ impl Chebyshev {
         // Past N ~ 300 rounding leaves a few discrete eigenvalues with a real part above
         // what L allows; leading the sort, they stopped the trusted prefix at 0 (the
         // atlas: "resolves only 0" at N = 300-500 while eta_1 agreed to 2e-15).
-        let admissible = admissible_at(sigma);
-        let fine: Vec<C64> = self.fine.eigenvalues(sigma)?.into_iter().filter(&admissible).collect();
+        let bound = crate::problem::max_real_part(sigma);
+        let admissible = |z: &C64| z.re <= bound + 1e-8 * bound.max(1.0);
+        let fine: Vec<C64> = self.fine.eigenvalues(sigma)?.into_iter().filter(admissible).collect();
         let sorted = sort_leading(fine.clone());
         // Values near 0 of a pinned base carry the shifted problem's absolute rounding
         // (~ eps tau, amplified next to a real crossing, where 0 is a Jordan block):
@@ -669,7 +670,7 @@ impl Chebyshev {
                 .coarse()
                 .eigenvalues(sigma)?
                 .into_iter()
-                .filter(&admissible)
+                .filter(admissible)
                 .collect())
         };
         let mut coarse: Option<Vec<C64>> = None;
@@ -716,13 +717,6 @@ impl Chebyshev {
             _ => false,
         }
     }
-}
-
-/// Whether a discrete eigenvalue at `sigma` lies where `L`'s can (`Re eta <=
-/// max_real_part(sigma)`, to 1e-8 relative): see [`Chebyshev::trusted`].
-fn admissible_at(sigma: f64) -> impl Fn(&C64) -> bool {
-    let bound = crate::problem::max_real_part(sigma);
-    move |z: &C64| z.re <= bound + 1e-8 * bound.max(1.0)
 }
 
 /// The full agreement test of one fine eigenvalue `z` against the whole companion
@@ -837,44 +831,6 @@ impl Method for Chebyshev {
         let eta = dot(&w, &av) / wbv;
         let deta_dsigma = -dot(&w, &j2v) / wbv;
         Ok(Tracked { eta, deta_dsigma })
-    }
-
-    /// The `k` eigenvalues nearest `target` among the `count` leading trusted ones, as
-    /// the default ([`super::nearest_in_spectrum`] on [`Method::spectrum`]) finds them:
-    /// the same dense fine eigenvalues in the same leading order, the first `count` of
-    /// them, the same stable sort by distance, so the same values to the last bit. Only
-    /// the `k` chosen values are put to the trust test, each by a companion confirmation
-    /// ([`Chebyshev::companion_confirms`], one small LU; the lower member of a chosen
-    /// conjugate pair by symmetry, as `trusted` does), instead of all `count` by the
-    /// companion's whole spectrum (what `spectrum` does past `FAST_CHECKS`, the cost of
-    /// each step of an exceptional-point polish); a chosen value the confirmation cannot
-    /// confirm (a coalescing pair at the exceptional point itself, where only the pair's
-    /// mean agrees between resolutions) is judged by the default instead. The one
-    /// difference: an unresolved value among the leading `count` that is not among the
-    /// `k` does not refuse the call here (the scan that bracketed the point checked
-    /// all `count` at its grid points).
-    fn values_near(&self, sigma: f64, target: f64, k: usize, count: usize) -> Result<Vec<C64>> {
-        validate_sigma(sigma)?;
-        finite("target", target)?;
-        if k == 0 || k > count {
-            return super::nearest_in_spectrum(self, sigma, target, k, count);
-        }
-        let admissible = admissible_at(sigma);
-        let mut chosen = sort_leading(self.fine.eigenvalues(sigma)?.into_iter().filter(&admissible).collect());
-        if chosen.len() < count {
-            return super::nearest_in_spectrum(self, sigma, target, k, count);
-        }
-        chosen.truncate(count);
-        chosen.sort_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()));
-        chosen.truncate(k);
-        let floor = self.fine.shift(sigma).max(1.0);
-        for z in &chosen {
-            let mirror = z.im < 0.0 && chosen.contains(&z.conj());
-            if !(mirror || self.companion_confirms(sigma, *z, z.norm().max(floor), &admissible)) {
-                return super::nearest_in_spectrum(self, sigma, target, k, count);
-            }
-        }
-        Ok(chosen)
     }
 
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
