@@ -196,13 +196,16 @@
 //! Fourth round (2026-12-23, same machine): the small kernels (both LUs, the solves,
 //! the QR, the real-times-complex products) run a copy of themselves compiled for AVX2
 //! when the CPU has it (private module `wide`: runtime dispatch of the same source;
-//! no fused multiply-adds and no reassociation, so the same bits), the QR's
-//! bulge-chase updates run on row slices (same operations), and
-//! [`Method::values_near`] confirms only the two values an exceptional-point polish
-//! step asks for on the companion instead of the companion's whole spectrum (the same
-//! values, bit for bit). `follower critical --method cheb` writes byte-identical
-//! output on the four problems at N = 24, 30, 40; see the commit messages for the
-//! medians. The third sweep's residual from `1 + 190i` (2.3e-13, just above
+//! no fused multiply-adds and no reassociation, so the same bits), and the QR's
+//! bulge-chase updates run on row slices (same operations): `follower spectrum` and
+//! `follower critical --method cheb` write byte-identical output (four problems,
+//! N = 16 .. 60); `critical` over [0, 200] took x0.79 of its time (CLI, best of three
+//! alternations of 15 runs), `spectrum` at N = 16 x0.9 from the row slices alone. A
+//! `values_near` override that confirmed only the two values an exceptional-point step
+//! asks for (x0.92 more on `critical`, the same values) was withdrawn: where the default
+//! refuses because another of the leading `count` is unresolved (N = 8 .. 12 in
+//! `follower verify`'s exceptional-point study) it went on, which changed that study's
+//! messages. The third sweep's residual from `1 + 190i` (2.3e-13, just above
 //! `BACKWARD_TOL`) is the vectors' own error, not rounding: it fell by 1.5e-5 from the
 //! second, and `eta'`, first order in the vectors' error, would carry it; the
 //! stopping rule was kept.
