@@ -199,8 +199,12 @@
 //! no fused multiply-adds and no reassociation, so the same bits), and the QR's
 //! bulge-chase updates run on row slices (same operations): `follower spectrum` and
 //! `follower critical --method cheb` write byte-identical output (four problems,
-//! N = 16 .. 60); `critical` over [0, 200] took x0.79 of its time (CLI, best of three
-//! alternations of 15 runs), `spectrum` at N = 16 x0.9 from the row slices alone. A
+//! N = 16 .. 60). Medians of `benches/cheb_speed.rs`, the previous and this code's
+//! binaries alternately, three rounds at load 1.3, middle round: `spectrum(37.7, 2)` at
+//! N = 16 40 / 32 us, `eigenvalue_near` 21 / 17 us, `polish_hopf` 52 / 39 us (N = 16)
+//! and 105 / 77 us (N = 24), `spectrum(37.7, 8)` at N = 24 131 .. 141 / 98 .. 108 us on
+//! the four problems; `follower critical --method cheb` 34 / 27 ms (`perf stat -r 15`,
+//! three alternations). The row slices alone gave `spectrum` at N = 16 x0.9. A
 //! `values_near` override that confirmed only the two values an exceptional-point step
 //! asks for (x0.92 more on `critical`, the same values) was withdrawn: where the default
 //! refuses because another of the leading `count` is unresolved (N = 8 .. 12 in
