@@ -10,8 +10,10 @@
 //! eigenvalues agree to the conditioning of each;
 //! tested against faer in this module's tests and, through `spectrum`, against the
 //! 256-bit reference (`tests/cheb_accuracy.rs`). Above [`SMALL`] rows faer's
-//! blocked algorithm is used instead.
+//! blocked algorithm is used instead. [`eigenvalues`] runs the AVX2 copy of itself
+//! where the CPU has it (`super::wide`, the same bits).
 
+use super::wide::dispatch;
 use num_complex::Complex64 as C64;
 
 /// Order up to which [`eigenvalues`] is used for `M` (N <= 40: the default N = 24,
@@ -26,16 +28,22 @@ pub(super) const SMALL: usize = 41;
 /// Iterations allowed per eigenvalue (EISPACK: 30, with exceptional shifts at 10 and 20).
 const MAX_ITERATIONS: usize = 30;
 
-/// The eigenvalues of the row-major `n x n` matrix `a` (overwritten), unsorted, or
-/// `None` if the QR iteration did not converge. Conjugate pairs come out as exact
-/// conjugates, the upper member first.
-pub(super) fn eigenvalues(n: usize, a: &mut [f64]) -> Option<Vec<C64>> {
+dispatch! {
+    /// The eigenvalues of the row-major `n x n` matrix `a` (overwritten), unsorted, or
+    /// `None` if the QR iteration did not converge. Conjugate pairs come out as exact
+    /// conjugates, the upper member first.
+    pub(super) fn eigenvalues(n: usize, a: &mut [f64]) -> Option<Vec<C64>> => eigenvalues_body
+}
+
+#[inline(always)]
+fn eigenvalues_body(n: usize, a: &mut [f64]) -> Option<Vec<C64>> {
     debug_assert_eq!(a.len(), n * n);
     hessenberg(n, a);
     francis(n, a)
 }
 
 /// `a <- Q^T a Q` upper Hessenberg, `Q` a product of Householder reflectors.
+#[inline(always)]
 fn hessenberg(n: usize, a: &mut [f64]) {
     let mut v = vec![0.0; n];
     let mut f = vec![0.0; n];
@@ -94,6 +102,7 @@ fn hessenberg(n: usize, a: &mut [f64]) {
 /// The Francis double-shift QR iteration on the Hessenberg matrix `h` (EISPACK
 /// `hqr`): deflation when a subdiagonal entry is negligible next to its two
 /// diagonal neighbours, 1 x 1 and 2 x 2 blocks solved in closed form.
+#[inline(always)]
 fn francis(n: usize, h: &mut [f64]) -> Option<Vec<C64>> {
     let at = |i: usize, j: usize| i * n + j;
     let norm: f64 = (0..n)
@@ -166,6 +175,7 @@ fn francis(n: usize, h: &mut [f64]) -> Option<Vec<C64>> {
 /// neighbours in a way that keeps small eigenvalues of graded matrices relatively
 /// accurate (EISPACK's `|h[k][k-1]| + s == s` alone lost up to a factor 5 on the
 /// non-leading eigenvalues of `M`, measured with `tests/cheb_accuracy.rs`).
+#[inline(always)]
 fn negligible(n: usize, h: &[f64], k: usize, top: usize, norm: f64) -> bool {
     let at = |i: usize, j: usize| i * n + j;
     let ulp = f64::EPSILON;
@@ -202,6 +212,7 @@ fn negligible(n: usize, h: &[f64], k: usize, top: usize, norm: f64) -> bool {
 /// eigenvalues of the trailing 2 x 2 block (`x`, `y` its diagonal, `w` the product
 /// of its off-diagonal entries): look for two consecutive small subdiagonal
 /// entries to start at row `m`, then chase the 3 x 3 bulge with reflectors.
+#[inline(always)]
 fn double_shift_sweep(n: usize, h: &mut [f64], l: usize, top: usize, [x, y, w]: [f64; 3]) {
     let at = |i: usize, j: usize| i * n + j;
     let (mut p, mut q, mut r);
@@ -261,25 +272,46 @@ fn double_shift_sweep(n: usize, h: &mut [f64], l: usize, top: usize, [x, y, w]: 
         let (xk, yk, zk) = (p / s, q / s, r / s);
         q /= p;
         r /= p;
-        // Rows k, k+1 (, k+2), columns k..=top (the active window only).
-        for j in k..=top {
-            let mut pj = h[at(k, j)] + q * h[at(k + 1, j)];
-            if k != top - 1 {
-                pj += r * h[at(k + 2, j)];
-                h[at(k + 2, j)] -= pj * zk;
+        // Rows k, k+1 (, k+2), columns k..=top (the active window only), as slices of
+        // the rows so that the independent columns run without bounds checks, several
+        // to a vector (each entry's operations as before, in the same order).
+        let (row_k, below) = h[k * n..].split_at_mut(n);
+        let (row_k1, below) = below.split_at_mut(n);
+        let (hk, hk1) = (&mut row_k[k..=top], &mut row_k1[k..=top]);
+        if k != top - 1 {
+            let hk2 = &mut below[k..=top];
+            for ((a, b), c) in hk.iter_mut().zip(hk1.iter_mut()).zip(hk2.iter_mut()) {
+                let pj = *a + q * *b + r * *c;
+                *c -= pj * zk;
+                *b -= pj * yk;
+                *a -= pj * xk;
             }
-            h[at(k + 1, j)] -= pj * yk;
-            h[at(k, j)] -= pj * xk;
+        } else {
+            for (a, b) in hk.iter_mut().zip(hk1.iter_mut()) {
+                let pj = *a + q * *b;
+                *b -= pj * yk;
+                *a -= pj * xk;
+            }
         }
         // Columns k, k+1 (, k+2), rows l..=min(top, k+3).
-        for i in l..=top.min(k + 3) {
-            let mut pi = xk * h[at(i, k)] + yk * h[at(i, k + 1)];
-            if k != top - 1 {
-                pi += zk * h[at(i, k + 2)];
-                h[at(i, k + 2)] -= pi * r;
+        let rows = &mut h[l * n..(top.min(k + 3) + 1) * n];
+        if k != top - 1 {
+            for row in rows.chunks_exact_mut(n) {
+                if let [a, b, c] = &mut row[k..k + 3] {
+                    let pi = xk * *a + yk * *b + zk * *c;
+                    *c -= pi * r;
+                    *b -= pi * q;
+                    *a -= pi;
+                }
             }
-            h[at(i, k + 1)] -= pi * q;
-            h[at(i, k)] -= pi;
+        } else {
+            for row in rows.chunks_exact_mut(n) {
+                if let [a, b] = &mut row[k..k + 2] {
+                    let pi = xk * *a + yk * *b;
+                    *b -= pi * q;
+                    *a -= pi;
+                }
+            }
         }
     }
 }

@@ -192,10 +192,32 @@
 //! fused, same bits): their cost is the LUs and sweeps of the
 //! iteration (4 sweeps and 2 LUs from `1 + 190i` at N = 16; residuals 1e-3, 1.5e-8,
 //! 2.3e-13, then below `BACKWARD_TOL`: `tests::measure_dense_orders`).
+//!
+//! Fourth round (2026-12-23, same machine): the small kernels (both LUs, the solves,
+//! the QR, the real-times-complex products) run a copy of themselves compiled for AVX2
+//! when the CPU has it (private module `wide`: runtime dispatch of the same source;
+//! no fused multiply-adds and no reassociation, so the same bits), and the QR's
+//! bulge-chase updates run on row slices (same operations): `follower spectrum` and
+//! `follower critical --method cheb` write byte-identical output (four problems,
+//! N = 16 .. 60). Medians of `benches/cheb_speed.rs`, the previous and this code's
+//! binaries alternately, three rounds at load 1.3, middle round: `spectrum(37.7, 2)` at
+//! N = 16 40 / 32 us, `eigenvalue_near` 21 / 17 us, `polish_hopf` 52 / 39 us (N = 16)
+//! and 105 / 77 us (N = 24), `spectrum(37.7, 8)` at N = 24 131 .. 141 / 98 .. 108 us on
+//! the four problems; `follower critical --method cheb` 34 / 27 ms (`perf stat -r 15`,
+//! three alternations). The row slices alone gave `spectrum` at N = 16 x0.9. A
+//! `values_near` override that confirmed only the two values an exceptional-point step
+//! asks for (x0.92 more on `critical`, the same values) was withdrawn: where the default
+//! refuses because another of the leading `count` is unresolved (N = 8 .. 12 in
+//! `follower verify`'s exceptional-point study) it went on, which changed that study's
+//! messages. The third sweep's residual from `1 + 190i` (2.3e-13, just above
+//! `BACKWARD_TOL`) is the vectors' own error, not rounding: it fell by 1.5e-5 from the
+//! second, and `eta'`, first order in the vectors' error, would carry it; the
+//! stopping rule was kept.
 
 mod hqr;
 mod iteration;
 mod lu;
+mod wide;
 
 use iteration::{dot, Sides};
 
