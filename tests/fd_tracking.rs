@@ -9,46 +9,60 @@ use follower::methods::{Method, Tracked};
 use follower::problem::{Problem, Result};
 use follower::spectrum::Spectrum;
 use follower::C64;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-/// Forwards to a method and times each kind of call (development measurement only).
-struct Timed<'a> {
-    inner: &'a dyn Method,
-    /// (calls, time) of spectrum, eigenvalue_near, scan.
-    stats: Mutex<[(usize, Duration); 3]>,
+/// Kinds of call [`Timed`] records, in slot order.
+const CALLS: [&str; 5] = [
+    "spectrum",
+    "eigenvalue_near",
+    "scan",
+    "values_near (exceptional)",
+    "values_near (crossing)",
+];
+
+/// (calls, time) per kind of call: the method's own, then its companion's.
+type Stats = Arc<Mutex<[[(usize, Duration); 5]; 2]>>;
+
+/// Forwards to a method and times each kind of call (development measurement only);
+/// `with_resolution` wraps the companion too, recorded in its own row.
+struct Timed {
+    inner: Box<dyn Method>,
+    row: usize,
+    stats: Stats,
 }
 
-impl<'a> Timed<'a> {
-    fn new(inner: &'a dyn Method) -> Self {
+impl Timed {
+    fn new(inner: Box<dyn Method>) -> Self {
         Timed {
             inner,
-            stats: Mutex::new([(0, Duration::ZERO); 3]),
+            row: 0,
+            stats: Arc::new(Mutex::new([[(0, Duration::ZERO); 5]; 2])),
         }
     }
     fn record<T>(&self, k: usize, f: impl FnOnce() -> T) -> T {
         let t = Instant::now();
         let out = f();
         let mut s = self.stats.lock().unwrap();
-        s[k].0 += 1;
-        s[k].1 += t.elapsed();
+        s[self.row][k].0 += 1;
+        s[self.row][k].1 += t.elapsed();
         out
     }
     fn report(&self, what: &str) {
         let s = self.stats.lock().unwrap();
-        println!(
-            "{what}: spectrum {} calls {:.3} s, eigenvalue_near {} calls {:.3} s, scan {} calls {:.3} s",
-            s[0].0,
-            s[0].1.as_secs_f64(),
-            s[1].0,
-            s[1].1.as_secs_f64(),
-            s[2].0,
-            s[2].1.as_secs_f64()
-        );
+        for (row, who) in ["own", "companion N/2"].iter().enumerate() {
+            let parts: Vec<String> = CALLS
+                .iter()
+                .zip(s[row].iter())
+                .filter(|(_, (calls, _))| *calls > 0)
+                .map(|(name, (calls, time))| format!("{name} {calls} calls {:.3} s", time.as_secs_f64()))
+                .collect();
+            println!("{what} [{who}]: {}", parts.join(", "));
+        }
     }
 }
 
-impl Method for Timed<'_> {
+impl Method for Timed {
     fn name(&self) -> &'static str {
         self.inner.name()
     }
@@ -68,10 +82,18 @@ impl Method for Timed<'_> {
         self.record(1, || self.inner.eigenvalue_near(sigma, guess))
     }
     fn with_resolution(&self, n: usize) -> Result<Box<dyn Method>> {
-        self.inner.with_resolution(n)
+        Ok(Box::new(Timed {
+            inner: self.inner.with_resolution(n)?,
+            row: 1,
+            stats: self.stats.clone(),
+        }))
     }
     fn scan(&self, sigmas: &[f64], count: usize, progress: &dyn Progress) -> Result<Vec<Vec<C64>>> {
         self.record(2, || self.inner.scan(sigmas, count, progress))
+    }
+    fn values_near(&self, sigma: f64, target: f64, k: usize, count: usize) -> Result<Vec<C64>> {
+        let slot = if target == 0.0 { 4 } else { 3 };
+        self.record(slot, || self.inner.values_near(sigma, target, k, count))
     }
     fn scan_estimate(&self, points: usize, each: f64) -> f64 {
         self.inner.scan_estimate(points, each)
@@ -79,8 +101,10 @@ impl Method for Timed<'_> {
 }
 
 /// Development measurement (not a check): the time of `critical`'s scan, its polish
-/// and the error estimate at N/2, by call kind.
-/// `cargo test --release --test fd_tracking measure -- --ignored --nocapture`
+/// (by call kind: Hopf points by `eigenvalue_near`, exceptional points and real
+/// crossings by `values_near`) and the error estimate at the companion N/2.
+/// `FD_ORDER=2` for fd2; `FD_PROBLEM=clamped/tip` for one problem.
+/// `cargo test --release --test fd_tracking measure_where -- --ignored --nocapture`
 #[test]
 #[ignore]
 fn measure_where_critical_spends_its_time() {
@@ -88,27 +112,29 @@ fn measure_where_critical_spends_its_time() {
         Ok("2") => Order::Second,
         _ => Order::Fourth,
     };
+    let only = std::env::var("FD_PROBLEM").ok();
     for problem in Problem::ALL {
+        if only.as_deref().is_some_and(|p| p != problem.label()) {
+            continue;
+        }
         let n = match order {
             Order::Second if problem.has_rigid_mode() => 3200,
             Order::Second => 6400,
             Order::Fourth => 1400,
         };
         let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
-        let timed = Timed::new(&fd);
+        let timed = Timed::new(Box::new(fd.clone()));
         let t = Instant::now();
         let mut points = find_critical(&timed, &ScanOptions::default()).unwrap();
-        let found = t.elapsed();
+        let found = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        estimate_errors(&timed, &mut points).unwrap();
+        let estimated = t.elapsed().as_secs_f64();
         timed.report(&format!(
-            "{} {} find_critical {:.3} s",
+            "{} {} N {n} find_critical {found:.3} s, estimate_errors {estimated:.3} s",
             problem.label(),
             fd.name(),
-            found.as_secs_f64()
         ));
-        let t = Instant::now();
-        // estimate_errors builds its own companion at N/2: timed whole.
-        estimate_errors(&fd, &mut points).unwrap();
-        println!("  estimate_errors {:.3} s", t.elapsed().as_secs_f64());
     }
 }
 

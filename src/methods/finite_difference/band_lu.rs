@@ -21,16 +21,34 @@
 
 use crate::problem::{Error, Result};
 use num_complex::Complex64 as C64;
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
-/// The arithmetic the factorisation needs, for `f64` and `C64`.
+/// The arithmetic the factorisation (and the tracking's inverse iteration) needs,
+/// for `f64` and `C64`.
 pub(crate) trait Scalar:
-    Copy + PartialEq + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+    Copy
+    + PartialEq
+    + std::fmt::Display
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
 {
     const ZERO: Self;
     /// `|re| + |im|`, LAPACK's pivoting magnitude for complex entries.
     fn abs1(self) -> f64;
     fn is_finite(self) -> bool;
+    /// `|z|`.
+    fn modulus(self) -> f64;
+    /// `|z|²`.
+    fn norm_sqr(self) -> f64;
+    /// The value as a complex number.
+    fn complex(self) -> C64;
+    /// A real number as this type.
+    fn real(x: f64) -> Self;
 }
 
 impl Scalar for f64 {
@@ -41,6 +59,18 @@ impl Scalar for f64 {
     fn is_finite(self) -> bool {
         f64::is_finite(self)
     }
+    fn modulus(self) -> f64 {
+        self.abs()
+    }
+    fn norm_sqr(self) -> f64 {
+        self * self
+    }
+    fn complex(self) -> C64 {
+        C64::new(self, 0.0)
+    }
+    fn real(x: f64) -> f64 {
+        x
+    }
 }
 
 impl Scalar for C64 {
@@ -50,6 +80,18 @@ impl Scalar for C64 {
     }
     fn is_finite(self) -> bool {
         self.re.is_finite() && self.im.is_finite()
+    }
+    fn modulus(self) -> f64 {
+        self.norm()
+    }
+    fn norm_sqr(self) -> f64 {
+        C64::norm_sqr(&self)
+    }
+    fn complex(self) -> C64 {
+        self
+    }
+    fn real(x: f64) -> C64 {
+        C64::new(x, 0.0)
     }
 }
 

@@ -95,7 +95,7 @@
 //!   polished by two-sided inverse iteration;
 //! - larger `N`: Krylov–Schur ([`partial_eigen`]) on `(A - s I)^{-1}` with a real
 //!   sparse LU, then the same polishing with a complex sparse LU of `A - eta I`
-//!   (faer's general one: see `POLISH_SOLVER` and
+//!   (faer's general one: see `FiniteDifference::polish_one` and
 //!   `FiniteDifference::inverse_iteration` for why not the band LU there), so
 //!   `spectrum` and `eigenvalue_near` are bit for bit what they were before the band LU.
 //! - [`Method::scan`] follows the leading values from point to point (the
@@ -201,14 +201,6 @@ pub fn spectrum_seconds(n: usize, count: usize) -> f64 {
 /// Time of a tracked scan point relative to a certified spectrum's (measured, see
 /// the `tracking` module; re-certification and fallbacks included).
 const TRACKING_FRACTION: f64 = 0.3;
-
-/// The LU of a spectrum's polish. The band LU would make `critical --method fd4` ~1.7x
-/// faster (3.9 s against 6.8 s under load ~8-10), but near an exceptional point, where
-/// the pair is nearly defective and the Rayleigh quotient is no longer second order
-/// in the vectors, its noisier vectors raised the measured noise of the exceptional
-/// point at sigma = 20.05 from 1e-5 to 2.4e-4 (its error against shooting from 9e-6
-/// to 2e-5): a lost digit, so the polish keeps the sparse LU.
-const POLISH_SOLVER: Solver = Solver::Sparse;
 
 /// Inverse-iteration steps before giving up.
 const MAX_INVERSE_ITERATIONS: usize = 60;
@@ -547,36 +539,36 @@ impl FiniteDifference {
     /// `(A_0 v, A_1 v)` by nested differences of the ghost-extended vector: each
     /// level `δ²` subtracts neighbours of nearly equal size, which is exact in
     /// floating point, so the result is accurate relative to `|A v|`, not `|A||v|`.
-    fn apply(&self, v: &[C64]) -> (Vec<C64>, Vec<C64>) {
+    fn apply<T: Scalar>(&self, v: &[T]) -> (Vec<T>, Vec<T>) {
         let n = self.n;
         let w = self.width;
         let gl = self.left.len();
         // First differences dd[p] = y_{p+1-gl} - y_{p-gl}, p = 0 .. gl + n + gr - 1.
-        let mut y = vec![C64::new(0.0, 0.0); gl + n + 1];
+        let mut y = vec![T::ZERO; gl + n + 1];
         y[gl + 1..].copy_from_slice(v);
         for (g, rowc) in self.left.iter().enumerate() {
-            y[gl - 1 - g] = rowc.iter().map(|&(k, c)| v[k - 1] * c).sum();
+            y[gl - 1 - g] = rowc.iter().fold(T::ZERO, |acc, &(k, c)| acc + v[k - 1] * c);
         }
-        let dd: Vec<C64> = y.windows(2).map(|p| p[1] - p[0]).collect();
-        let delta1 = |x: &[C64]| -> Vec<C64> { x.windows(2).map(|p| p[1] - p[0]).collect() };
+        let dd: Vec<T> = y.windows(2).map(|p| p[1] - p[0]).collect();
+        let delta1 = |x: &[T]| -> Vec<T> { x.windows(2).map(|p| p[1] - p[0]).collect() };
         // s2[q] = δ² y at index q + 1 - gl; the interior part first.
         let mut s2 = delta1(&dd);
         // Right ghosts through their departure from the line through y_{N-1}, y_N,
         // `Z_g = y_{N+g} - y_N - g (y_N - y_{N-1}) = sum_i gamma_i δ²y_{N-i}`: only
         // O(h²|y''|) quantities enter, never the O(|y|) ghost values, so the
         // boundary rows are as accurate as the interior ones.
-        let at = |s2: &[C64], j: usize| s2[j + gl - 1];
-        let z: Vec<C64> = self
+        let at = |s2: &[T], j: usize| s2[j + gl - 1];
+        let z: Vec<T> = self
             .right_curvature
             .iter()
-            .map(|row| row.iter().map(|&(i, g)| at(&s2, n - i) * g).sum())
+            .map(|row| row.iter().fold(T::ZERO, |acc, &(i, g)| acc + at(&s2, n - i) * g))
             .collect();
         for g in 0..z.len() {
-            let zm = if g >= 1 { z[g - 1] } else { C64::new(0.0, 0.0) };
-            let zmm = if g >= 2 { z[g - 2] } else { C64::new(0.0, 0.0) };
+            let zm = if g >= 1 { z[g - 1] } else { T::ZERO };
+            let zmm = if g >= 2 { z[g - 2] } else { T::ZERO };
             s2.push(z[g] - zm * 2.0 + zmm);
         }
-        let delta2 = |x: &[C64]| -> Vec<C64> { delta1(&delta1(x)) };
+        let delta2 = |x: &[T]| -> Vec<T> { delta1(&delta1(x)) };
         // s2[i] is δ² at y-index i+1, s4[i] at i+2, s6[i] at i+3.
         let s4 = delta2(&s2);
         let s6 = if w == 3 { delta2(&s4) } else { Vec::new() };
@@ -641,21 +633,21 @@ impl FiniteDifference {
     /// `(A_0 v, A_1 v)` for the matrix the eigensolvers see, by nested differences
     /// ([`Self::apply`]); on a pinned base `B x = (A x~)_i - s_i (A x~)_N` with
     /// `x~ = (x, 0)`, the grid function `y - y(1) s` of the eigenfunction `y`.
-    fn operator_apply(&self, v: &[C64]) -> (Vec<C64>, Vec<C64>) {
+    fn operator_apply<T: Scalar>(&self, v: &[T]) -> (Vec<T>, Vec<T>) {
         if !self.problem.has_rigid_mode() {
             return self.apply(v);
         }
         let n = self.n;
         let mut extended = v.to_vec();
-        extended.push(C64::new(0.0, 0.0));
+        extended.push(T::ZERO);
         let (mut a0v, mut a1v) = self.apply(&extended);
         let (tip0, tip1) = (a0v[n - 1], a1v[n - 1]);
         a0v.truncate(n - 1);
         a1v.truncate(n - 1);
         for (i, (b0, b1)) in a0v.iter_mut().zip(a1v.iter_mut()).enumerate() {
             let s = (i + 1) as f64 / n as f64;
-            *b0 -= tip0 * s;
-            *b1 -= tip1 * s;
+            *b0 = *b0 - tip0 * s;
+            *b1 = *b1 - tip1 * s;
         }
         (a0v, a1v)
     }
@@ -734,7 +726,8 @@ impl FiniteDifference {
             .map_err(|e| Error::LinearAlgebra(format!("{} LU of A - sI at sigma = {sigma}: {e}", self.name())))
     }
 
-    /// Complex band LU of `A(sigma) - shift I`.
+    /// Complex band LU of `A(sigma) - shift I` (the tests hold it against the sparse one).
+    #[cfg(test)]
     fn complex_lu(&self, sigma: f64, shift: C64) -> Result<BandLu<C64>> {
         self.band_lu(sigma, shift, |x| C64::new(x, 0.0))
     }
@@ -766,44 +759,29 @@ impl FiniteDifference {
         let n = self.dim();
         let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
         let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
-        self.iterate(sigma, guess, Solver::Sparse, v, u, Steps::POLISH)
+        self.iterate(sigma, guess, v, u, Steps::POLISH)
             .map(|found| found.tracked)
     }
 
-    /// A spectrum's polish of one value: [`Self::inverse_iteration`] with the
-    /// `POLISH_SOLVER` LU (the eigenvalue only is kept, second order in the vectors).
+    /// A spectrum's polish of one value: [`Self::inverse_iteration`] (the eigenvalue
+    /// only is kept, second order in the vectors). With the band LU `critical --method
+    /// fd4` was ~1.7x faster (3.9 s against 6.8 s under load ~8-10), but near an
+    /// exceptional point, where the pair is nearly defective and the Rayleigh quotient
+    /// is no longer second order in the vectors, its noisier vectors raised the measured
+    /// noise of the exceptional point at sigma = 20.05 from 1e-5 to 2.4e-4 (its error
+    /// against shooting from 9e-6 to 2e-5): a lost digit, so the polish keeps the sparse LU.
     fn polish_one(&self, sigma: f64, guess: C64) -> Result<Tracked> {
-        let n = self.dim();
-        let v = seed_vector(n, 0x9e37_79b9_7f4a_7c15);
-        let u = seed_vector(n, 0xd1b5_4a32_d192_ed03);
-        self.iterate(sigma, guess, POLISH_SOLVER, v, u, Steps::POLISH)
-            .map(|found| found.tracked)
-    }
-
-    /// The LU of `A(sigma) - shift I` by `solver`.
-    fn factor(&self, sigma: f64, shift: C64, solver: Solver) -> Result<Factored> {
-        Ok(match solver {
-            Solver::Band => Factored::Band(self.complex_lu(sigma, shift)?),
-            Solver::Sparse => Factored::Sparse(self.sparse_complex_lu(sigma, shift)?),
-        })
+        self.inverse_iteration(sigma, guess)
     }
 
     /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
     /// Rayleigh quotient if convergence is slow) from `v` and `u`: `v <- (A - gI)^{-1} v`,
     /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
     /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
-    fn iterate(
-        &self,
-        sigma: f64,
-        guess: C64,
-        solver: Solver,
-        mut v: Vec<C64>,
-        mut u: Vec<C64>,
-        steps: Steps,
-    ) -> Result<Found> {
+    fn iterate(&self, sigma: f64, guess: C64, mut v: Vec<C64>, mut u: Vec<C64>, steps: Steps) -> Result<Found> {
         let max_iterations = steps.max;
         let mut shift = guess;
-        let mut lu = self.factor(sigma, shift, solver)?;
+        let mut lu = self.sparse_complex_lu(sigma, shift)?;
         // ||A||_inf, wanted only by the stagnation test (computed on first use).
         let mut norm_a = None;
         let mut eta = guess;
@@ -811,8 +789,8 @@ impl FiniteDifference {
         let mut refactors = 0;
         let mut step = f64::INFINITY;
         for iteration in 1..=max_iterations {
-            lu.solve(&mut v, false)?;
-            lu.solve(&mut u, true)?;
+            sparse_solve(&lu, &mut v, false)?;
+            sparse_solve(&lu, &mut u, true)?;
             let (a0v, a1v) = self.operator_apply(&v);
             let uv = dot(&u, &v);
             let ua1v = dot(&u, &a1v);
@@ -858,7 +836,7 @@ impl FiniteDifference {
             }
             if iteration % REFACTOR_EVERY == 0 && refactors < 2 {
                 shift = eta;
-                lu = self.factor(sigma, shift, solver)?;
+                lu = self.sparse_complex_lu(sigma, shift)?;
                 refactors += 1;
             }
             previous_step = step;
@@ -1186,60 +1164,36 @@ impl LinOp<f64> for ShiftInvert {
     }
 }
 
-/// Which LU the inverse iteration solves with (`FiniteDifference::inverse_iteration`
-/// says why both).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Solver {
-    /// [`BandLu`]: the scan's tracking (eigenvalues only).
-    Band,
-    /// faer's sparse LU: the polish and `eigenvalue_near` (`eta'` too).
-    Sparse,
-}
-
-/// A factorisation of `A - shift I`.
-enum Factored {
-    Band(BandLu<C64>),
-    Sparse(Lu<usize, C64>),
-}
-
-impl Factored {
-    /// `x <- M^{-1} x` (or `M^{-T} x`), then `x <- x/||x||`.
-    fn solve(&self, x: &mut [C64], transpose: bool) -> Result<()> {
-        match self {
-            Factored::Band(lu) if transpose => lu.solve_transpose(x),
-            Factored::Band(lu) => lu.solve(x),
-            Factored::Sparse(lu) => {
-                let mut m = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
-                if transpose {
-                    lu.solve_transpose_in_place(m.as_mut());
-                } else {
-                    lu.solve_in_place(m.as_mut());
-                }
-                x.iter_mut().enumerate().for_each(|(i, z)| *z = m[(i, 0)]);
-            }
-        }
-        let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        if !(norm.is_finite() && norm > 0.0) {
-            return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
-        }
-        x.iter_mut().for_each(|z| *z /= norm);
-        Ok(())
+/// `x <- M^{-1} x` (or `M^{-T} x`) with a sparse LU, then `x <- x/||x||`.
+fn sparse_solve(lu: &Lu<usize, C64>, x: &mut [C64], transpose: bool) -> Result<()> {
+    let mut m = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
+    if transpose {
+        lu.solve_transpose_in_place(m.as_mut());
+    } else {
+        lu.solve_in_place(m.as_mut());
     }
+    x.iter_mut().enumerate().for_each(|(i, z)| *z = m[(i, 0)]);
+    let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
+    }
+    x.iter_mut().for_each(|z| *z /= norm);
+    Ok(())
 }
 
 /// A converged inverse iteration: the eigenvalue, its right and (transposed) left
-/// vectors, and the steps it took.
+/// vectors (real for a real shift in the tracking), and the steps it took.
 #[derive(Debug, Clone)]
-struct Found {
+struct Found<T = C64> {
     tracked: Tracked,
-    v: Vec<C64>,
-    u: Vec<C64>,
+    v: Vec<T>,
+    u: Vec<T>,
     iterations: usize,
 }
 
 /// Bilinear `u^T v` (no conjugation).
-fn dot(u: &[C64], v: &[C64]) -> C64 {
-    u.iter().zip(v).map(|(a, b)| a * b).sum()
+fn dot<T: Scalar>(u: &[T], v: &[T]) -> T {
+    u.iter().zip(v).fold(T::ZERO, |acc, (&a, &b)| acc + a * b)
 }
 
 /// Deterministic pseudo-random entry in `[-1, 1)` (splitmix64 of `i` and `seed`).

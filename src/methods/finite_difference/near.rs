@@ -91,9 +91,8 @@ impl FiniteDifference {
         let av: Block = v
             .iter()
             .map(|x| {
-                let z: Vec<C64> = x.iter().map(|&r| C64::new(r, 0.0)).collect();
-                let (a0, a1) = self.operator_apply(&z);
-                a0.iter().zip(&a1).map(|(p, q)| p.re + sigma * q.re).collect()
+                let (a0, a1) = self.operator_apply(x);
+                a0.iter().zip(&a1).map(|(p, q)| p + sigma * q).collect()
             })
             .collect();
         let m = v.len();

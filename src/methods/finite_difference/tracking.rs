@@ -4,8 +4,10 @@
 //!
 //! Each tracked eigenvalue (upper member of its pair) is predicted at the next point,
 //! `eta + h eta'` (`eta' = u^T A_1 v / u^T v`), and converged there by two-sided
-//! inverse iteration with a complex band LU of `A(sigma) - pred I` from its previous
-//! vectors (two or three steps). Nothing is seeded from another method: every value
+//! inverse iteration with a band LU of `A(sigma) - pred I` from its previous vectors
+//! (two or three steps): in real arithmetic for a real value (most of them below
+//! sigma = 200: the matrix and the shift are real, and so are the vectors), complex
+//! for a pair. Nothing is seeded from another method: every value
 //! is fd's own, from fd's own certified spectrum at the first point.
 //!
 //! Completeness (each list must be the `count` leading values that
@@ -18,10 +20,12 @@
 //! certified one and, if they differ, the points since the last certified one are
 //! recomputed by full spectra. The counts are in [`ScanStats`].
 
-use super::{FiniteDifference, Solver, Steps};
+use super::band_lu::Scalar;
+use super::{dot, FiniteDifference, Found, Steps};
 use crate::budget::Progress;
 use crate::methods::Method;
-use crate::problem::Result;
+use crate::methods::Tracked;
+use crate::problem::{Error, Result};
 use crate::spectrum::{close_under_conjugation, is_real, Spectrum};
 use num_complex::Complex64 as C64;
 
@@ -56,13 +60,21 @@ pub struct ScanStats {
     pub iterations: usize,
 }
 
+/// The right and transposed-left vectors of a followed eigenvalue: real for a real
+/// one (a real shift keeps `A - gI` real, so its LU and solves are real arithmetic,
+/// about a quarter of the complex work), complex for the upper member of a pair.
+#[derive(Debug, Clone)]
+enum Vectors {
+    Real(Vec<f64>, Vec<f64>),
+    Complex(Vec<C64>, Vec<C64>),
+}
+
 /// One followed eigenvalue with its right and transposed-left vectors.
 #[derive(Debug, Clone)]
 struct Track {
     eta: C64,
     slope: C64,
-    v: Vec<C64>,
-    u: Vec<C64>,
+    vectors: Vectors,
     /// `(sigma, eta, slope)` at the previous point, if tracked there too.
     before: Option<(f64, C64, C64)>,
 }
@@ -159,17 +171,24 @@ impl FiniteDifference {
             if Some(k) == rigid || z.im < 0.0 {
                 continue;
             }
-            let v = super::seed_vector(n, 0x9e37_79b9_7f4a_7c15);
-            let u = super::seed_vector(n, 0xd1b5_4a32_d192_ed03);
             // The polished value itself can make `A - zI` singular to the last bit
             // (an exactly zero pivot, seen on pinned fd2 at N = 400): shift off it.
             let guess = z * (1.0 + 1e-12) + 1e-12;
-            let found = self.iterate(sigma, guess, Solver::Band, v, u, Steps::POLISH)?;
+            let (slope, vectors) = if is_real(z) {
+                let v = (0..n).map(|i| super::seed_real(i, 0x9e37_79b9_7f4a_7c15)).collect();
+                let u = (0..n).map(|i| super::seed_real(i, 0xd1b5_4a32_d192_ed03)).collect();
+                let found = self.band_iterate(sigma, guess.re, v, u, Steps::POLISH)?;
+                (found.tracked.deta_dsigma, Vectors::Real(found.v, found.u))
+            } else {
+                let v = super::seed_vector(n, 0x9e37_79b9_7f4a_7c15);
+                let u = super::seed_vector(n, 0xd1b5_4a32_d192_ed03);
+                let found = self.band_iterate(sigma, guess, v, u, Steps::POLISH)?;
+                (found.tracked.deta_dsigma, Vectors::Complex(found.v, found.u))
+            };
             tracks.push(Track {
-                eta: z,
-                slope: found.tracked.deta_dsigma,
-                v: found.v,
-                u: found.u,
+                eta: if is_real(z) { C64::new(z.re, 0.0) } else { z },
+                slope,
+                vectors,
                 before: None,
             });
         }
@@ -203,17 +222,29 @@ impl FiniteDifference {
                 .cubic(from, to)
                 .filter(|c| (c - pred).norm() < 0.1 * nearest_other)
                 .unwrap_or(pred);
-            let found = self.iterate(to, shift, Solver::Band, t.v.clone(), t.u.clone(), TRACK_STEPS)?;
-            *iterations += found.iterations;
-            let mut eta = found.tracked.eta;
-            let mut slope = found.tracked.deta_dsigma;
-            let (mut v, mut u) = (found.v, found.u);
+            let (mut eta, mut slope, mut vectors) = match &t.vectors {
+                // A real track's prediction is real (its value and slope are).
+                Vectors::Real(v, u) => {
+                    let found = self.band_iterate(to, shift.re, v.clone(), u.clone(), TRACK_STEPS)?;
+                    *iterations += found.iterations;
+                    let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
+                    (eta, slope, Vectors::Real(found.v, found.u))
+                }
+                Vectors::Complex(v, u) => {
+                    let found = self.band_iterate(to, shift, v.clone(), u.clone(), TRACK_STEPS)?;
+                    *iterations += found.iterations;
+                    let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
+                    (eta, slope, Vectors::Complex(found.v, found.u))
+                }
+            };
             if eta.im < 0.0 {
                 // The conjugate pair's other member: follow the upper one.
                 eta = eta.conj();
                 slope = slope.conj();
-                v.iter_mut().for_each(|z| *z = z.conj());
-                u.iter_mut().for_each(|z| *z = z.conj());
+                if let Vectors::Complex(v, u) = &mut vectors {
+                    v.iter_mut().for_each(|z| *z = z.conj());
+                    u.iter_mut().for_each(|z| *z = z.conj());
+                }
             }
             // The value must be its own prediction's: nearer it than half the way
             // to any other track's prediction (or that one's conjugate).
@@ -225,8 +256,7 @@ impl FiniteDifference {
             next.push(Track {
                 eta,
                 slope,
-                v,
-                u,
+                vectors,
                 before: Some((from, t.eta, t.slope)),
             });
         }
@@ -245,6 +275,89 @@ impl FiniteDifference {
             return Ok(None);
         }
         Ok(Some(next))
+    }
+
+    /// Two-sided inverse iteration with the band LU of `A - g I` (`g = guess`,
+    /// re-factored at the Rayleigh quotient if convergence is slow) from `v` and `u`,
+    /// in real arithmetic for a real shift: `FiniteDifference::iterate`'s steps and
+    /// stopping rules, operation for operation (for `C64` its band path, bit for bit).
+    fn band_iterate<T: Scalar>(
+        &self,
+        sigma: f64,
+        guess: T,
+        mut v: Vec<T>,
+        mut u: Vec<T>,
+        steps: Steps,
+    ) -> Result<Found<T>> {
+        let max_iterations = steps.max;
+        let mut shift = guess;
+        let mut lu = self.band_lu(sigma, shift, T::real)?;
+        let mut norm_a = None;
+        let mut eta = guess;
+        let mut previous_step = f64::INFINITY;
+        let mut refactors = 0;
+        let mut step = f64::INFINITY;
+        for iteration in 1..=max_iterations {
+            lu.solve(&mut v);
+            normalise(&mut v)?;
+            lu.solve_transpose(&mut u);
+            normalise(&mut u)?;
+            let (a0v, a1v) = self.operator_apply(&v);
+            let uv = dot(&u, &v);
+            let ua1v = dot(&u, &a1v);
+            let next = (dot(&u, &a0v) + ua1v * sigma) / uv;
+            if !next.is_finite() {
+                return Err(Error::LinearAlgebra(format!(
+                    "{}: inverse iteration at shift {shift} produced a non-finite Rayleigh quotient (u^T v = {uv})",
+                    self.name()
+                )));
+            }
+            step = (next - eta).modulus();
+            eta = next;
+            let scale = eta.modulus().max(1.0);
+            let converged = step <= 1e-14 * scale;
+            let stagnated = !converged
+                && iteration >= steps.stagnation_from
+                && step >= 0.5 * previous_step
+                && step <= 1e-6 * scale
+                && {
+                    let residual = a0v
+                        .iter()
+                        .zip(&a1v)
+                        .zip(&v)
+                        .map(|((&a, &b), &x)| (a + b * sigma - eta * x).norm_sqr())
+                        .sum::<f64>()
+                        .sqrt();
+                    residual <= 1e3 * f64::EPSILON * *norm_a.get_or_insert_with(|| self.norm_inf(sigma))
+                };
+            if iteration >= 2 && (converged || stagnated) {
+                return Ok(Found {
+                    tracked: Tracked {
+                        eta: eta.complex(),
+                        deta_dsigma: (ua1v / uv).complex(),
+                    },
+                    v,
+                    u,
+                    iterations: iteration,
+                });
+            }
+            if iteration % super::REFACTOR_EVERY == 0 && refactors < 2 {
+                shift = eta;
+                lu = self.band_lu(sigma, shift, T::real)?;
+                refactors += 1;
+            }
+            previous_step = step;
+        }
+        Err(Error::NoConvergence {
+            what: format!(
+                "{} two-sided inverse iteration (N = {}, sigma = {sigma})",
+                self.name(),
+                self.n
+            ),
+            iterations: max_iterations,
+            residual: step / eta.modulus().max(1.0),
+            start: format!("guess {guess}, last shift {shift}"),
+        })
     }
 
     /// The `count` leading values of the tracks at `sigma`, by the post-processing of
@@ -267,4 +380,14 @@ fn truncated(s: &Spectrum, count: usize) -> Vec<C64> {
 fn same_values(a: &[C64], b: &[C64]) -> bool {
     let scale = a.iter().chain(b).map(|z| z.norm()).fold(1.0, f64::max);
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).norm() <= 1e-9 * scale)
+}
+
+/// `x <- x / ||x||` (as `sparse_solve` ends).
+fn normalise<T: Scalar>(x: &mut [T]) -> Result<()> {
+    let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
+    }
+    x.iter_mut().for_each(|z| *z = *z / norm);
+    Ok(())
 }
