@@ -95,18 +95,79 @@ impl Scalar for C64 {
     }
 }
 
+/// The positions and the values `A_0`, `A_1` of a matrix `A_0 + sigma A_1` in the band
+/// storage of [`BandLu`], built once per scheme: a factorisation then fills its band
+/// with one pass over these arrays (no zeroing, no per-entry index arithmetic), and
+/// starts from the reach the positions alone determine.
+#[derive(Debug, Clone)]
+pub(crate) struct BandPattern {
+    m: usize,
+    kl: usize,
+    ku: usize,
+    split: usize,
+    band0: Vec<f64>,
+    band1: Vec<f64>,
+    border0: Vec<f64>,
+    border1: Vec<f64>,
+    col_end: Vec<usize>,
+    row_end: Vec<usize>,
+}
+
+impl BandPattern {
+    /// The pattern of the entries `(row, col, a0, a1)` (repeated positions summed; a
+    /// band entry must satisfy `row - kl <= col <= row + ku`), the last `border`
+    /// columns dense.
+    pub fn new(
+        m: usize,
+        kl: usize,
+        ku: usize,
+        border: usize,
+        entries: impl Iterator<Item = (usize, usize, f64, f64)>,
+    ) -> Self {
+        let split = m - border.min(m);
+        let width = 2 * kl + ku + 1;
+        let nb = m - split;
+        let mut p = BandPattern {
+            m,
+            kl,
+            ku,
+            split,
+            band0: vec![0.0; m * width],
+            band1: vec![0.0; m * width],
+            border0: vec![0.0; m * nb],
+            border1: vec![0.0; m * nb],
+            col_end: (0..split).collect(),
+            row_end: (0..m).map(|i| i.min(split.saturating_sub(1))).collect(),
+        };
+        for (r, c, a0, a1) in entries {
+            if c >= split {
+                p.border0[r * nb + c - split] += a0;
+                p.border1[r * nb + c - split] += a1;
+            } else {
+                debug_assert!(c + kl >= r && c <= r + ku, "({r}, {c}) outside the band {kl}, {ku}");
+                let k = r * width + c + kl - r;
+                p.band0[k] += a0;
+                p.band1[k] += a1;
+                p.col_end[c] = p.col_end[c].max(r);
+                p.row_end[r] = p.row_end[r].max(c);
+            }
+        }
+        p
+    }
+}
+
 /// The factors of an `m x m` matrix whose entries lie within `kl` sub- and `ku`
 /// super-diagonals, except in the last `border` columns, which are dense.
 #[derive(Debug, Clone)]
 pub(crate) struct BandLu<T> {
     m: usize,
     kl: usize,
-    ku: usize,
     /// First border column, `m - border`.
     split: usize,
     /// Band columns `< split`, row-major, `2 kl + ku + 1` per row; column `c` of row
     /// `i` at `i * width + c + kl - i`.
     band: Vec<T>,
+    width: usize,
     /// Border columns `split ..`, row-major, `m - split` per row.
     border: Vec<T>,
     /// Row interchanged with row `k` at step `k`.
@@ -118,21 +179,18 @@ pub(crate) struct BandLu<T> {
 }
 
 impl<T: Scalar> BandLu<T> {
-    fn width(&self) -> usize {
-        2 * self.kl + self.ku + 1
-    }
-
     fn nb(&self) -> usize {
         self.m - self.split
     }
 
     fn band_at(&self, i: usize, c: usize) -> usize {
-        i * self.width() + c + self.kl - i
+        i * self.width + c + self.kl - i
     }
 
     /// Factorises the matrix with the given entries (`(row, col, value)`, repeated
     /// positions summed; a band entry must satisfy `row - kl <= col <= row + ku`).
     /// An exactly zero pivot is an error.
+    #[cfg(test)]
     pub fn factor(
         m: usize,
         kl: usize,
@@ -140,50 +198,87 @@ impl<T: Scalar> BandLu<T> {
         border: usize,
         entries: impl Iterator<Item = (usize, usize, T)>,
     ) -> Result<Self> {
-        let split = m - border.min(m);
-        let width = 2 * kl + ku + 1;
-        let mut lu = BandLu {
-            m,
-            kl,
-            ku,
-            split,
-            band: vec![T::ZERO; m * width],
-            border: vec![T::ZERO; m * (m - split)],
-            pivots: vec![0; m],
-            col_end: (0..split).collect(),
-            row_end: (0..m).map(|i| i.min(split.saturating_sub(1))).collect(),
-        };
-        let nb = m - split;
+        // The pattern's positions, then the values summed in the storage.
+        let entries: Vec<(usize, usize, T)> = entries.collect();
+        let pattern = BandPattern::new(m, kl, ku, border, entries.iter().map(|&(r, c, _)| (r, c, 0.0, 0.0)));
+        let zeros = |len: usize| vec![T::ZERO; len];
+        let mut lu = Self::filled(&pattern, zeros(pattern.band0.len()), zeros(pattern.border0.len()));
+        let nb = lu.nb();
         for (r, c, v) in entries {
-            if c >= split {
-                lu.border[r * nb + c - split] = lu.border[r * nb + c - split] + v;
+            if c >= lu.split {
+                lu.border[r * nb + c - lu.split] = lu.border[r * nb + c - lu.split] + v;
             } else {
-                debug_assert!(c + kl >= r && c <= r + ku, "({r}, {c}) outside the band {kl}, {ku}");
                 let k = lu.band_at(r, c);
                 lu.band[k] = lu.band[k] + v;
-                lu.col_end[c] = lu.col_end[c].max(r);
-                lu.row_end[r] = lu.row_end[r].max(c);
             }
         }
-        lu.eliminate_band()?;
-        lu.eliminate_border()?;
+        lu.eliminate()?;
         Ok(lu)
+    }
+
+    /// Factorises `A_0 + sigma A_1 - shift I` of `pattern` (as [`Self::factor`] of its
+    /// entries with the diagonal `-shift` added last, operation for operation).
+    pub fn factor_shifted(pattern: &BandPattern, sigma: f64, shift: T) -> Result<Self> {
+        let values = |a0: &[f64], a1: &[f64]| -> Vec<T> {
+            a0.iter().zip(a1).map(|(&a0, &a1)| T::real(a0 + sigma * a1)).collect()
+        };
+        let mut lu = Self::filled(
+            pattern,
+            values(&pattern.band0, &pattern.band1),
+            values(&pattern.border0, &pattern.border1),
+        );
+        let (w, kl, nb, split) = (lu.width, lu.kl, lu.nb(), lu.split);
+        let minus = T::ZERO - shift;
+        for i in 0..lu.m {
+            if i < split {
+                let k = i * w + kl;
+                lu.band[k] = lu.band[k] + minus;
+            } else {
+                let k = i * nb + i - split;
+                lu.border[k] = lu.border[k] + minus;
+            }
+        }
+        lu.eliminate()?;
+        Ok(lu)
+    }
+
+    /// The unfactored storage of `pattern` holding `band` and `border`.
+    fn filled(pattern: &BandPattern, band: Vec<T>, border: Vec<T>) -> Self {
+        let p = pattern;
+        BandLu {
+            m: p.m,
+            kl: p.kl,
+            split: p.split,
+            band,
+            width: 2 * p.kl + p.ku + 1,
+            border,
+            pivots: vec![0; p.m],
+            col_end: p.col_end.clone(),
+            row_end: p.row_end.clone(),
+        }
+    }
+
+    fn eliminate(&mut self) -> Result<()> {
+        self.eliminate_band()?;
+        self.eliminate_border()
     }
 
     /// Gaussian elimination of the band columns, tracking the reach of the fill.
     fn eliminate_band(&mut self) -> Result<()> {
-        let (w, kl, nb) = (self.width(), self.kl, self.nb());
+        let (w, kl, nb) = (self.width, self.kl, self.nb());
         for k in 0..self.split {
             let last = self.col_end[k];
-            let p = (k..=last)
-                .max_by(|&a, &b| {
-                    self.band[self.band_at(a, k)]
-                        .abs1()
-                        .total_cmp(&self.band[self.band_at(b, k)].abs1())
-                })
-                .unwrap_or(k);
+            // The last row of largest magnitude, as `Iterator::max_by` picks it.
+            let mut p = k;
+            let mut best = self.band[k * w + kl].abs1();
+            for r in k + 1..=last {
+                let a = self.band[r * w + k + kl - r].abs1();
+                if a.total_cmp(&best) != std::cmp::Ordering::Less {
+                    (p, best) = (r, a);
+                }
+            }
             self.pivots[k] = p;
-            let pivot = self.band[self.band_at(p, k)];
+            let pivot = self.band[p * w + k + kl - p];
             if pivot == T::ZERO || !pivot.is_finite() {
                 return Err(Error::LinearAlgebra(format!("band LU: pivot {k} is {}", pivot.abs1())));
             }
@@ -203,24 +298,27 @@ impl<T: Scalar> BandLu<T> {
                 self.row_end.swap(k, p);
             }
             let reach = self.row_end[k];
-            let row_k = k * w + kl;
+            let len = reach - k;
+            // Row k's entries right of the pivot, (k, k+1 ..= reach).
+            let pivot_row = k * w + kl + 1;
             for i in k + 1..=last {
-                let at_ik = self.band_at(i, k);
+                let at_ik = i * w + k + kl - i;
                 let l = self.band[at_ik] / pivot;
                 self.band[at_ik] = l;
                 if l == T::ZERO {
                     continue;
                 }
-                let row_i = i * w + kl;
-                for c in k + 1..=reach {
-                    let u = self.band[row_k + c - k];
-                    let x = &mut self.band[row_i + c - i];
+                // (i, k+1 ..= reach) follow (i, k): rows i > k do not overlap row k's.
+                let (upper, lower) = self.band.split_at_mut(at_ik + 1);
+                let source = &upper[pivot_row..pivot_row + len];
+                for (x, &u) in lower[..len].iter_mut().zip(source) {
                     *x = *x - l * u;
                 }
-                for c in 0..nb {
-                    let u = self.border[k * nb + c];
-                    let x = &mut self.border[i * nb + c];
-                    *x = *x - l * u;
+                if nb > 0 {
+                    let (upper, lower) = self.border.split_at_mut(i * nb);
+                    for (x, &u) in lower[..nb].iter_mut().zip(&upper[k * nb..k * nb + nb]) {
+                        *x = *x - l * u;
+                    }
                 }
                 self.row_end[i] = self.row_end[i].max(reach);
             }
@@ -267,51 +365,50 @@ impl<T: Scalar> BandLu<T> {
         Ok(())
     }
 
-    /// The multiplier `L[i][k]` (`i > k`).
-    fn l(&self, i: usize, k: usize) -> T {
-        if k >= self.split {
-            self.border[i * self.nb() + k - self.split]
-        } else {
-            self.band[self.band_at(i, k)]
-        }
-    }
-
-    /// Last row of `L`'s column `k`.
-    fn l_end(&self, k: usize) -> usize {
-        if k >= self.split {
-            self.m - 1
-        } else {
-            self.col_end[k]
-        }
-    }
-
     /// `x <- A^{-1} x`.
     pub fn solve(&self, x: &mut [T]) {
-        let (m, nb, split) = (self.m, self.nb(), self.split);
+        let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
+        // L: the band columns' multipliers lie at a stride of w - 1 down the storage.
         for k in 0..m {
             x.swap(k, self.pivots[k]);
             let xk = x[k];
-            if xk != T::ZERO {
-                for i in k + 1..=self.l_end(k) {
-                    x[i] = x[i] - self.l(i, k) * xk;
+            if xk == T::ZERO {
+                continue;
+            }
+            if k < split {
+                let end = self.col_end[k];
+                let mut at = (k + 1) * w + k + kl - (k + 1);
+                for xi in &mut x[k + 1..=end] {
+                    *xi = *xi - self.band[at] * xk;
+                    at += w - 1;
+                }
+            } else {
+                for (i, xi) in x.iter_mut().enumerate().skip(k + 1) {
+                    *xi = *xi - self.border[i * nb + k - split] * xk;
                 }
             }
         }
+        // U: row i's band part is contiguous from its diagonal.
         for i in (0..m).rev() {
             let mut s = x[i];
             let diagonal = if i >= split {
-                for c in i + 1..m {
-                    s = s - self.border[i * nb + c - split] * x[c];
+                let row = &self.border[i * nb..i * nb + nb];
+                for (c, &a) in (i + 1..m).zip(&row[i + 1 - split..]) {
+                    s = s - a * x[c];
                 }
-                self.border[i * nb + i - split]
+                row[i - split]
             } else {
-                for c in i + 1..=self.row_end[i] {
-                    s = s - self.band[self.band_at(i, c)] * x[c];
+                let end = self.row_end[i];
+                let row = &self.band[i * w + kl..i * w + kl + end - i + 1];
+                for (&a, &xc) in row[1..].iter().zip(&x[i + 1..=end]) {
+                    s = s - a * xc;
                 }
-                for c in split..m {
-                    s = s - self.border[i * nb + c - split] * x[c];
+                if nb > 0 {
+                    for (&a, &xc) in self.border[i * nb..i * nb + nb].iter().zip(&x[split..]) {
+                        s = s - a * xc;
+                    }
                 }
-                self.band[self.band_at(i, i)]
+                row[0]
             };
             x[i] = s / diagonal;
         }
@@ -319,13 +416,13 @@ impl<T: Scalar> BandLu<T> {
 
     /// `x <- A^{-T} x` (the transpose, not the conjugate transpose).
     pub fn solve_transpose(&self, x: &mut [T]) {
-        let (m, nb, split) = (self.m, self.nb(), self.split);
+        let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
         // U^T z = x, by columns of U^T (rows of U).
         for i in 0..m {
             let diagonal = if i >= split {
                 self.border[i * nb + i - split]
             } else {
-                self.band[self.band_at(i, i)]
+                self.band[i * w + kl]
             };
             let zi = x[i] / diagonal;
             x[i] = zi;
@@ -333,19 +430,34 @@ impl<T: Scalar> BandLu<T> {
                 continue;
             }
             if i < split {
-                for c in i + 1..=self.row_end[i] {
-                    x[c] = x[c] - self.band[self.band_at(i, c)] * zi;
+                let end = self.row_end[i];
+                let row = &self.band[i * w + kl + 1..i * w + kl + end - i + 1];
+                for (xc, &a) in x[i + 1..=end].iter_mut().zip(row) {
+                    *xc = *xc - a * zi;
                 }
             }
-            for c in split.max(i + 1)..m {
-                x[c] = x[c] - self.border[i * nb + c - split] * zi;
+            let from = split.max(i + 1);
+            if from < m {
+                let row = &self.border[i * nb + from - split..i * nb + nb];
+                for (xc, &a) in x[from..].iter_mut().zip(row) {
+                    *xc = *xc - a * zi;
+                }
             }
         }
         // Then the elementary factors of L and the interchanges, last first.
         for k in (0..m).rev() {
             let mut s = x[k];
-            for i in k + 1..=self.l_end(k) {
-                s = s - self.l(i, k) * x[i];
+            if k < split {
+                let end = self.col_end[k];
+                let mut at = (k + 1) * w + k + kl - (k + 1);
+                for &xi in &x[k + 1..=end] {
+                    s = s - self.band[at] * xi;
+                    at += w - 1;
+                }
+            } else {
+                for (i, &xi) in x.iter().enumerate().skip(k + 1) {
+                    s = s - self.border[i * nb + k - split] * xi;
+                }
             }
             x[k] = s;
             x.swap(k, self.pivots[k]);

@@ -142,7 +142,7 @@ use super::{nearest_in_spectrum, validate_count, Convergence, Method, Tracked};
 use crate::budget::{Progress, TimeLimit};
 use crate::problem::{validate_sigma, Base, Error, Problem, Result};
 use crate::spectrum::{close_under_conjugation, sort_leading, Spectrum, RIGID_TOLERANCE};
-use band_lu::{BandLu, Scalar};
+use band_lu::{BandLu, BandPattern, Scalar};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::Solve;
 use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
@@ -282,6 +282,8 @@ struct Structure {
     /// the first sparse LU, not with the scheme (a `converge` ladder constructs schemes
     /// at thousands of N only to estimate their time).
     sparse: OnceLock<Option<SparsePattern>>,
+    /// The band LU's pattern with `A_0`, `A_1` in its storage, built on first use.
+    band: OnceLock<BandPattern>,
 }
 
 impl Structure {
@@ -377,6 +379,7 @@ impl Structure {
             ku,
             border: dim - split,
             sparse: OnceLock::new(),
+            band: OnceLock::new(),
         }
     }
 }
@@ -713,23 +716,22 @@ impl FiniteDifference {
         self.sparse_lu(value, -shift, format_args!("complex LU at shift {shift}"))
     }
 
-    /// Band LU of `A(sigma) - shift I` (the pinned base's rank-one columns as its border).
-    fn band_lu<T: Scalar>(&self, sigma: f64, shift: T, real: impl Fn(f64) -> T) -> Result<BandLu<T>> {
+    /// Band LU of `A(sigma) - shift I` (the pinned base's rank-one columns as its
+    /// border), on the band pattern built on first use.
+    fn band_lu<T: Scalar>(&self, sigma: f64, shift: T) -> Result<BandLu<T>> {
         let s = &self.structure;
-        let n = self.dim();
-        let entries = s
-            .entries
-            .iter()
-            .map(|&(r, c, a0, a1)| (r, c, real(a0 + sigma * a1)))
-            .chain((0..n).map(|i| (i, i, T::ZERO - shift)));
-        BandLu::factor(n, s.kl, s.ku, s.border, entries)
+        let pattern = s.band.get_or_init(|| {
+            let entries = s.entries.iter().copied();
+            BandPattern::new(self.dim(), s.kl, s.ku, s.border, entries)
+        });
+        BandLu::factor_shifted(pattern, sigma, shift)
             .map_err(|e| Error::LinearAlgebra(format!("{} LU of A - sI at sigma = {sigma}: {e}", self.name())))
     }
 
     /// Complex band LU of `A(sigma) - shift I` (the tests hold it against the sparse one).
     #[cfg(test)]
     fn complex_lu(&self, sigma: f64, shift: C64) -> Result<BandLu<C64>> {
-        self.band_lu(sigma, shift, |x| C64::new(x, 0.0))
+        self.band_lu(sigma, shift)
     }
 
     /// Real sparse LU of `A(sigma) - shift I`: one per spectrum, so the band LU would
@@ -851,6 +853,16 @@ impl FiniteDifference {
             residual: step / eta.norm().max(1.0),
             start: format!("guess {guess}, last shift {shift}"),
         })
+    }
+
+    /// At least the `count` leading eigenvalues before their polish: all of them
+    /// densely (`N <= 150`), or the certified set of shift-invert Krylov–Schur.
+    fn certified_values(&self, sigma: f64, count: usize) -> Result<Vec<C64>> {
+        if self.n <= DENSE_MAX_N {
+            self.dense_eigenvalues(sigma)
+        } else {
+            self.shift_invert_eigenvalues(sigma, count)
+        }
     }
 
     /// All eigenvalues by a dense eigensolver (small N only).
@@ -1248,11 +1260,7 @@ impl Method for FiniteDifference {
             ),
             &format!("lower --count or --n (N <= {DENSE_MAX_N} computes all N/4 densely)"),
         )?;
-        let values = if self.n <= DENSE_MAX_N {
-            self.dense_eigenvalues(sigma)?
-        } else {
-            self.shift_invert_eigenvalues(sigma, count)?
-        };
+        let values = self.certified_values(sigma, count)?;
         let values = self.polished(sigma, values, count);
         Ok(Spectrum::new(
             self.problem,
@@ -1879,6 +1887,70 @@ mod tests {
                 );
                 prev = Some(e);
             }
+        }
+    }
+}
+#[cfg(test)]
+mod scratch_timing {
+    use super::*;
+    fn median(mut t: Vec<f64>) -> f64 {
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 10]
+    }
+    fn time(f: &mut dyn FnMut()) -> f64 {
+        median(
+            (0..201)
+                .map(|_| {
+                    let t = std::time::Instant::now();
+                    f();
+                    t.elapsed().as_secs_f64()
+                })
+                .collect(),
+        )
+    }
+    #[test]
+    #[ignore]
+    fn time_band() {
+        for (order, n) in [(Order::Fourth, 1400), (Order::Second, 6400)] {
+            let fd = FiniteDifference::new(order, n).unwrap();
+            let sigma = 100.0;
+            let rf = time(&mut || {
+                fd.band_lu(sigma, -480.3).unwrap();
+            });
+            let cf = time(&mut || {
+                fd.band_lu(sigma, C64::new(-480.3, 20.0)).unwrap();
+            });
+            let rl = fd.band_lu(sigma, -480.3).unwrap();
+            let cl = fd.band_lu(sigma, C64::new(-480.3, 20.0)).unwrap();
+            let mut xr: Vec<f64> = (0..fd.dim()).map(|i| seed_real(i, 3)).collect();
+            let mut xc = seed_vector(fd.dim(), 3);
+            let rs = time(&mut || {
+                rl.solve(&mut xr);
+                let s: f64 = xr.iter().map(|x| x.abs()).sum();
+                xr.iter_mut().for_each(|x| *x /= s);
+            });
+            let rt = time(&mut || {
+                rl.solve_transpose(&mut xr);
+                let s: f64 = xr.iter().map(|x| x.abs()).sum();
+                xr.iter_mut().for_each(|x| *x /= s);
+            });
+            let cs = time(&mut || {
+                cl.solve(&mut xc);
+                let s: f64 = xc.iter().map(|x| x.norm()).sum();
+                xc.iter_mut().for_each(|x| *x /= s);
+            });
+            let ct = time(&mut || {
+                cl.solve_transpose(&mut xc);
+                let s: f64 = xc.iter().map(|x| x.norm()).sum();
+                xc.iter_mut().for_each(|x| *x /= s);
+            });
+            let ap = time(&mut || {
+                fd.operator_apply(&xr);
+            });
+            let apc = time(&mut || {
+                fd.operator_apply(&xc);
+            });
+            println!("{order:?} N {n}: real factor {:.1} us solve {:.1} us transpose {:.1} us | complex factor {:.1} us solve {:.1} transpose {:.1} | apply real {:.1} complex {:.1}", rf*1e6, rs*1e6, rt*1e6, cf*1e6, cs*1e6, ct*1e6, ap*1e6, apc*1e6);
         }
     }
 }

@@ -82,7 +82,7 @@ impl FiniteDifference {
 
     /// Real band LU of `A(sigma) - g I`.
     fn real_band_lu(&self, sigma: f64, g: f64) -> Result<BandLu<f64>> {
-        self.band_lu(sigma, g, |x| x)
+        self.band_lu(sigma, g)
     }
 
     /// `M = (U^T V)^{-1} U^T A V` (for `m = 1` the Rayleigh quotient) and the

@@ -58,7 +58,15 @@ pub struct ScanStats {
     pub misses: usize,
     /// Inverse-iteration steps of the tracked points, all values together.
     pub iterations: usize,
+    /// Re-certifications settled by the unpolished certified set (the rest by the
+    /// polished spectrum).
+    pub recertified_unpolished: usize,
 }
+
+/// How near, in units of `eps ||A||_inf`, a tracked value must lie to an unpolished
+/// certified one to be taken as the same eigenvalue (40 times the largest distance
+/// measured between the unpolished and the polished values).
+const KRYLOV_AGREEMENT: f64 = 10.0;
 
 /// The right and transposed-left vectors of a followed eigenvalue: real for a real
 /// one (a real shift keeps `A - gI` real, so its LU and solves are real arithmetic,
@@ -134,11 +142,17 @@ impl FiniteDifference {
                     tracks = Some(next);
                     values
                 }
+                Some(next) if self.agrees_with_certified(sigma, &next, count, watch, &mut stats)? => {
+                    // Re-certified by the unpolished certified set: tracking goes on.
+                    let values = self.listed(sigma, &next, count);
+                    tracks = Some(next);
+                    certified_at = k;
+                    values
+                }
                 _ => {
                     let full = self.spectrum(sigma, watch)?;
                     let certified = truncated(&full, count);
                     if let (true, Some(next)) = (due, &stepped) {
-                        stats.recertified += 1;
                         if !same_values(&self.listed(sigma, next, count), &certified) {
                             stats.misses += 1;
                             for (j, s) in sigmas.iter().enumerate().take(k).skip(certified_at + 1) {
@@ -159,6 +173,55 @@ impl FiniteDifference {
             progress.advance(1);
         }
         Ok((out, stats))
+    }
+
+    /// The periodic re-certification's first test: the tracked list against the
+    /// certified set of Krylov–Schur values before their polish (the certificate of
+    /// [`Method::spectrum`], `leading_set_is_certified`), value by value within
+    /// [`KRYLOV_AGREEMENT`] `eps ||A||`, a bijection. The unpolished values carry the LU's
+    /// rounding, measured up to 0.25 `eps ||A||_inf` (fd4 N = 1400, fd2 N = 6400, sigma
+    /// in [0, 200]); the tracked ones are converged to their own rounding, so this
+    /// tells which eigenvalues are listed, the question the re-certification asks. Where
+    /// it fails (an ordering within that distance, or a true miss) the polished
+    /// spectrum decides as before. Counts the re-certification.
+    fn agrees_with_certified(
+        &self,
+        sigma: f64,
+        tracks: &[Track],
+        count: usize,
+        watch: usize,
+        stats: &mut ScanStats,
+    ) -> Result<bool> {
+        stats.recertified += 1;
+        let certified = Spectrum::new(
+            self.problem,
+            sigma,
+            self.name(),
+            Some(self.n),
+            self.certified_values(sigma, watch)?,
+            count,
+        )
+        .eigenvalues;
+        let tolerance = KRYLOV_AGREEMENT * f64::EPSILON * self.norm_inf(sigma);
+        let listed = self.listed(sigma, tracks, count);
+        let mut used = vec![false; certified.len()];
+        let matched = listed.len() == certified.len()
+            && listed.iter().all(|z| {
+                let nearest = (0..certified.len())
+                    .filter(|&j| !used[j])
+                    .min_by(|&a, &b| (certified[a] - z).norm().total_cmp(&(certified[b] - z).norm()));
+                match nearest {
+                    Some(j) if (certified[j] - z).norm() <= tolerance => {
+                        used[j] = true;
+                        true
+                    }
+                    _ => false,
+                }
+            });
+        if matched {
+            stats.recertified_unpolished += 1;
+        }
+        Ok(matched)
     }
 
     /// Tracks from a certified spectrum: each non-rigid upper value converged with
@@ -291,7 +354,7 @@ impl FiniteDifference {
     ) -> Result<Found<T>> {
         let max_iterations = steps.max;
         let mut shift = guess;
-        let mut lu = self.band_lu(sigma, shift, T::real)?;
+        let mut lu = self.band_lu(sigma, shift)?;
         let mut norm_a = None;
         let mut eta = guess;
         let mut previous_step = f64::INFINITY;
@@ -343,7 +406,7 @@ impl FiniteDifference {
             }
             if iteration % super::REFACTOR_EVERY == 0 && refactors < 2 {
                 shift = eta;
-                lu = self.band_lu(sigma, shift, T::real)?;
+                lu = self.band_lu(sigma, shift)?;
                 refactors += 1;
             }
             previous_step = step;
