@@ -2,7 +2,7 @@
 //! the scheme of LAPACK's `gbtrf`/`gbtrs`, real or complex.
 //!
 //! The finite-difference operator is banded (`±2` or `±3` in the interior, up to
-//! `±9` in the ghost-closure rows at the ends); on a pinned base the deflated matrix
+//! `±5` in fd4's ghost-closure rows at the ends); on a pinned base the deflated matrix
 //! `B_ij = A_ij - s_i A_Nj` (module doc of [`super`]) adds a rank-one term whose
 //! columns are those where the last row of `A` is non-zero, the last few: they are
 //! stored as a dense border, so the factorisation is exact (no Sherman–Morrison
@@ -10,8 +10,10 @@
 //!
 //! The band is uniform only in its storage: each column keeps the last row it can
 //! reach and each row the last column, updated as pivoting spreads fill, so the work
-//! is that of the narrow interior stencil (fd4 at N = 1400: ~25 k multiply-adds for
-//! a factorisation where the uniform `±9` band would take ~250 k). faer's general
+//! is that of the narrow interior stencil. The values of `A_0` and `A_1` are kept in
+//! the band storage ([`BandPattern`], once per scheme), so a factorisation fills its
+//! band in one pass; the tracking's inverse iteration solves with `A` and `A^T` in one
+//! pair of interleaved sweeps ([`BandLu::solve_pair`]). faer's general
 //! sparse LU spends most of its time on the symbolic reach of each column (the
 //! simulation's band LU, `simulate::band_lu`, measured the same); the timings are in
 //! the [`super`] module doc.
@@ -366,102 +368,141 @@ impl<T: Scalar> BandLu<T> {
     }
 
     /// `x <- A^{-1} x`.
+    #[cfg(test)]
     pub fn solve(&self, x: &mut [T]) {
-        let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
-        // L: the band columns' multipliers lie at a stride of w - 1 down the storage.
-        for k in 0..m {
-            x.swap(k, self.pivots[k]);
-            let xk = x[k];
-            if xk == T::ZERO {
-                continue;
-            }
-            if k < split {
-                let end = self.col_end[k];
-                let mut at = (k + 1) * w + k + kl - (k + 1);
-                for xi in &mut x[k + 1..=end] {
-                    *xi = *xi - self.band[at] * xk;
-                    at += w - 1;
-                }
-            } else {
-                for (i, xi) in x.iter_mut().enumerate().skip(k + 1) {
-                    *xi = *xi - self.border[i * nb + k - split] * xk;
-                }
-            }
+        for k in 0..self.m {
+            self.forward(x, k);
         }
-        // U: row i's band part is contiguous from its diagonal.
-        for i in (0..m).rev() {
-            let mut s = x[i];
-            let diagonal = if i >= split {
-                let row = &self.border[i * nb..i * nb + nb];
-                for (c, &a) in (i + 1..m).zip(&row[i + 1 - split..]) {
-                    s = s - a * x[c];
-                }
-                row[i - split]
-            } else {
-                let end = self.row_end[i];
-                let row = &self.band[i * w + kl..i * w + kl + end - i + 1];
-                for (&a, &xc) in row[1..].iter().zip(&x[i + 1..=end]) {
-                    s = s - a * xc;
-                }
-                if nb > 0 {
-                    for (&a, &xc) in self.border[i * nb..i * nb + nb].iter().zip(&x[split..]) {
-                        s = s - a * xc;
-                    }
-                }
-                row[0]
-            };
-            x[i] = s / diagonal;
+        for i in (0..self.m).rev() {
+            self.backward(x, i);
         }
     }
 
     /// `x <- A^{-T} x` (the transpose, not the conjugate transpose).
+    #[cfg(test)]
     pub fn solve_transpose(&self, x: &mut [T]) {
+        for i in 0..self.m {
+            self.forward_transpose(x, i);
+        }
+        for k in (0..self.m).rev() {
+            self.backward_transpose(x, k);
+        }
+    }
+
+    /// `v <- A^{-1} v` and `u <- A^{-T} u` in one pair of sweeps: each is
+    /// [`Self::solve`] and [`Self::solve_transpose`] operation for operation (the same
+    /// bits), interleaved so that the two chains of dependent operations overlap.
+    pub fn solve_pair(&self, v: &mut [T], u: &mut [T]) {
+        for k in 0..self.m {
+            self.forward(v, k);
+            self.forward_transpose(u, k);
+        }
+        for i in (0..self.m).rev() {
+            self.backward(v, i);
+            self.backward_transpose(u, i);
+        }
+    }
+
+    /// Step `k` of `L^{-1} P`: the interchange, then column `k` of `L` (the band
+    /// columns' multipliers lie at a stride of `width - 1` down the storage).
+    #[inline(always)]
+    fn forward(&self, x: &mut [T], k: usize) {
+        let (nb, split, w, kl) = (self.nb(), self.split, self.width, self.kl);
+        x.swap(k, self.pivots[k]);
+        let xk = x[k];
+        if xk == T::ZERO {
+            return;
+        }
+        if k < split {
+            let end = self.col_end[k];
+            let mut at = (k + 1) * w + k + kl - (k + 1);
+            for xi in &mut x[k + 1..=end] {
+                *xi = *xi - self.band[at] * xk;
+                at += w - 1;
+            }
+        } else {
+            for (i, xi) in x.iter_mut().enumerate().skip(k + 1) {
+                *xi = *xi - self.border[i * nb + k - split] * xk;
+            }
+        }
+    }
+
+    /// Row `i` of `U`'s back substitution (its band part contiguous from the diagonal).
+    #[inline(always)]
+    fn backward(&self, x: &mut [T], i: usize) {
         let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
-        // U^T z = x, by columns of U^T (rows of U).
-        for i in 0..m {
-            let diagonal = if i >= split {
-                self.border[i * nb + i - split]
-            } else {
-                self.band[i * w + kl]
-            };
-            let zi = x[i] / diagonal;
-            x[i] = zi;
-            if zi == T::ZERO {
-                continue;
+        let mut s = x[i];
+        let diagonal = if i >= split {
+            let row = &self.border[i * nb..i * nb + nb];
+            for (c, &a) in (i + 1..m).zip(&row[i + 1 - split..]) {
+                s = s - a * x[c];
             }
-            if i < split {
-                let end = self.row_end[i];
-                let row = &self.band[i * w + kl + 1..i * w + kl + end - i + 1];
-                for (xc, &a) in x[i + 1..=end].iter_mut().zip(row) {
-                    *xc = *xc - a * zi;
+            row[i - split]
+        } else {
+            let end = self.row_end[i];
+            let row = &self.band[i * w + kl..i * w + kl + end - i + 1];
+            for (&a, &xc) in row[1..].iter().zip(&x[i + 1..=end]) {
+                s = s - a * xc;
+            }
+            if nb > 0 {
+                for (&a, &xc) in self.border[i * nb..i * nb + nb].iter().zip(&x[split..]) {
+                    s = s - a * xc;
                 }
             }
-            let from = split.max(i + 1);
-            if from < m {
-                let row = &self.border[i * nb + from - split..i * nb + nb];
-                for (xc, &a) in x[from..].iter_mut().zip(row) {
-                    *xc = *xc - a * zi;
-                }
+            row[0]
+        };
+        x[i] = s / diagonal;
+    }
+
+    /// Step `i` of `U^{-T}`, by columns of `U^T` (rows of `U`).
+    #[inline(always)]
+    fn forward_transpose(&self, x: &mut [T], i: usize) {
+        let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
+        let diagonal = if i >= split {
+            self.border[i * nb + i - split]
+        } else {
+            self.band[i * w + kl]
+        };
+        let zi = x[i] / diagonal;
+        x[i] = zi;
+        if zi == T::ZERO {
+            return;
+        }
+        if i < split {
+            let end = self.row_end[i];
+            let row = &self.band[i * w + kl + 1..i * w + kl + end - i + 1];
+            for (xc, &a) in x[i + 1..=end].iter_mut().zip(row) {
+                *xc = *xc - a * zi;
             }
         }
-        // Then the elementary factors of L and the interchanges, last first.
-        for k in (0..m).rev() {
-            let mut s = x[k];
-            if k < split {
-                let end = self.col_end[k];
-                let mut at = (k + 1) * w + k + kl - (k + 1);
-                for &xi in &x[k + 1..=end] {
-                    s = s - self.band[at] * xi;
-                    at += w - 1;
-                }
-            } else {
-                for (i, &xi) in x.iter().enumerate().skip(k + 1) {
-                    s = s - self.border[i * nb + k - split] * xi;
-                }
+        let from = split.max(i + 1);
+        if from < m {
+            let row = &self.border[i * nb + from - split..i * nb + nb];
+            for (xc, &a) in x[from..].iter_mut().zip(row) {
+                *xc = *xc - a * zi;
             }
-            x[k] = s;
-            x.swap(k, self.pivots[k]);
         }
+    }
+
+    /// Step `k` of `P^T L^{-T}`, last first: column `k` of `L`, then the interchange.
+    #[inline(always)]
+    fn backward_transpose(&self, x: &mut [T], k: usize) {
+        let (nb, split, w, kl) = (self.nb(), self.split, self.width, self.kl);
+        let mut s = x[k];
+        if k < split {
+            let end = self.col_end[k];
+            let mut at = (k + 1) * w + k + kl - (k + 1);
+            for &xi in &x[k + 1..=end] {
+                s = s - self.band[at] * xi;
+                at += w - 1;
+            }
+        } else {
+            for (i, &xi) in x.iter().enumerate().skip(k + 1) {
+                s = s - self.border[i * nb + k - split] * xi;
+            }
+        }
+        x[k] = s;
+        x.swap(k, self.pivots[k]);
     }
 }
 
@@ -544,6 +585,25 @@ mod tests {
                     "m {m} kl {kl} ku {ku} border {border} transpose {transpose}: residual {residual:e}, scale {scale:e}"
                 );
             }
+        }
+    }
+
+    /// The fused sweeps give the separate solves' results bit for bit.
+    #[test]
+    fn the_paired_solve_is_the_two_solves() {
+        for (m, kl, ku, border) in [(30, 3, 3, 0), (40, 3, 9, 8), (60, 4, 2, 5)] {
+            let (entries, _) = random_matrix(m, kl, ku, border, 17 + m as u64);
+            let lu = BandLu::factor(m, kl, ku, border, entries.into_iter()).unwrap();
+            let b: Vec<C64> = (0..m)
+                .map(|i| C64::new(random(3, i as u64), random(5, i as u64)))
+                .collect();
+            let c: Vec<C64> = b.iter().rev().copied().collect();
+            let (mut x, mut y) = (b.clone(), c.clone());
+            lu.solve(&mut x);
+            lu.solve_transpose(&mut y);
+            let (mut v, mut u) = (b, c);
+            lu.solve_pair(&mut v, &mut u);
+            assert_eq!((x, y), (v, u), "m {m} kl {kl} ku {ku} border {border}");
         }
     }
 

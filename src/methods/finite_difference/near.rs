@@ -59,8 +59,7 @@ impl FiniteDifference {
         let mut last: Option<Projected> = None;
         let mut previous = f64::INFINITY;
         for iteration in 1..=BLOCK_ITERATIONS {
-            v.iter_mut().for_each(|x| lu.solve(x));
-            u.iter_mut().for_each(|x| lu.solve_transpose(x));
+            v.iter_mut().zip(u.iter_mut()).for_each(|(x, y)| lu.solve_pair(x, y));
             orthonormalise(&mut v)?;
             orthonormalise(&mut u)?;
             let (now, residual) = self.projected(sigma, &v, &u)?;

@@ -18,7 +18,11 @@
 //! values beyond the `count`-th would no longer guard the window; and every
 //! [`RECERTIFY_EVERY`] points regardless, where the tracked list is compared with the
 //! certified one and, if they differ, the points since the last certified one are
-//! recomputed by full spectra. The counts are in [`ScanStats`].
+//! recomputed by full spectra. The re-certification first holds the tracked values
+//! against the certified set before its polish (the same Krylov–Schur values and
+//! energy-bound certificate, without the sparse polish that costs as much again), and
+//! keeps tracking where they agree to the unpolished values' rounding; the polished
+//! spectrum decides otherwise. The counts are in [`ScanStats`].
 
 use super::band_lu::Scalar;
 use super::{dot, FiniteDifference, Found, Steps};
@@ -361,9 +365,8 @@ impl FiniteDifference {
         let mut refactors = 0;
         let mut step = f64::INFINITY;
         for iteration in 1..=max_iterations {
-            lu.solve(&mut v);
+            lu.solve_pair(&mut v, &mut u);
             normalise(&mut v)?;
-            lu.solve_transpose(&mut u);
             normalise(&mut u)?;
             let (a0v, a1v) = self.operator_apply(&v);
             let uv = dot(&u, &v);
