@@ -2,7 +2,7 @@
 //! the scheme of LAPACK's `gbtrf`/`gbtrs`, real or complex.
 //!
 //! The finite-difference operator is banded (`±2` or `±3` in the interior, up to
-//! `±9` in the ghost-closure rows at the ends); on a pinned base the deflated matrix
+//! `±5` in fd4's ghost-closure rows at the ends); on a pinned base the deflated matrix
 //! `B_ij = A_ij - s_i A_Nj` (module doc of [`super`]) adds a rank-one term whose
 //! columns are those where the last row of `A` is non-zero, the last few: they are
 //! stored as a dense border, so the factorisation is exact (no Sherman–Morrison
@@ -10,8 +10,10 @@
 //!
 //! The band is uniform only in its storage: each column keeps the last row it can
 //! reach and each row the last column, updated as pivoting spreads fill, so the work
-//! is that of the narrow interior stencil (fd4 at N = 1400: ~25 k multiply-adds for
-//! a factorisation where the uniform `±9` band would take ~250 k). faer's general
+//! is that of the narrow interior stencil. The values of `A_0` and `A_1` are kept in
+//! the band storage ([`BandPattern`], once per scheme), so a factorisation fills its
+//! band in one pass; the tracking's inverse iteration solves with `A` and `A^T` in one
+//! pair of interleaved sweeps ([`BandLu::solve_pair`]). faer's general
 //! sparse LU spends most of its time on the symbolic reach of each column (the
 //! simulation's band LU, `simulate::band_lu`, measured the same); the timings are in
 //! the [`super`] module doc.
@@ -21,16 +23,34 @@
 
 use crate::problem::{Error, Result};
 use num_complex::Complex64 as C64;
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
-/// The arithmetic the factorisation needs, for `f64` and `C64`.
+/// The arithmetic the factorisation (and the tracking's inverse iteration) needs,
+/// for `f64` and `C64`.
 pub(crate) trait Scalar:
-    Copy + PartialEq + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+    Copy
+    + PartialEq
+    + std::fmt::Display
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
 {
     const ZERO: Self;
     /// `|re| + |im|`, LAPACK's pivoting magnitude for complex entries.
     fn abs1(self) -> f64;
     fn is_finite(self) -> bool;
+    /// `|z|`.
+    fn modulus(self) -> f64;
+    /// `|z|²`.
+    fn norm_sqr(self) -> f64;
+    /// The value as a complex number.
+    fn complex(self) -> C64;
+    /// A real number as this type.
+    fn real(x: f64) -> Self;
 }
 
 impl Scalar for f64 {
@@ -40,6 +60,18 @@ impl Scalar for f64 {
     }
     fn is_finite(self) -> bool {
         f64::is_finite(self)
+    }
+    fn modulus(self) -> f64 {
+        self.abs()
+    }
+    fn norm_sqr(self) -> f64 {
+        self * self
+    }
+    fn complex(self) -> C64 {
+        C64::new(self, 0.0)
+    }
+    fn real(x: f64) -> f64 {
+        x
     }
 }
 
@@ -51,6 +83,79 @@ impl Scalar for C64 {
     fn is_finite(self) -> bool {
         self.re.is_finite() && self.im.is_finite()
     }
+    fn modulus(self) -> f64 {
+        self.norm()
+    }
+    fn norm_sqr(self) -> f64 {
+        C64::norm_sqr(&self)
+    }
+    fn complex(self) -> C64 {
+        self
+    }
+    fn real(x: f64) -> C64 {
+        C64::new(x, 0.0)
+    }
+}
+
+/// The positions and the values `A_0`, `A_1` of a matrix `A_0 + sigma A_1` in the band
+/// storage of [`BandLu`], built once per scheme: a factorisation then fills its band
+/// with one pass over these arrays (no zeroing, no per-entry index arithmetic), and
+/// starts from the reach the positions alone determine.
+#[derive(Debug, Clone)]
+pub(crate) struct BandPattern {
+    m: usize,
+    kl: usize,
+    ku: usize,
+    split: usize,
+    band0: Vec<f64>,
+    band1: Vec<f64>,
+    border0: Vec<f64>,
+    border1: Vec<f64>,
+    col_end: Vec<usize>,
+    row_end: Vec<usize>,
+}
+
+impl BandPattern {
+    /// The pattern of the entries `(row, col, a0, a1)` (repeated positions summed; a
+    /// band entry must satisfy `row - kl <= col <= row + ku`), the last `border`
+    /// columns dense.
+    pub fn new(
+        m: usize,
+        kl: usize,
+        ku: usize,
+        border: usize,
+        entries: impl Iterator<Item = (usize, usize, f64, f64)>,
+    ) -> Self {
+        let split = m - border.min(m);
+        let width = 2 * kl + ku + 1;
+        let nb = m - split;
+        let mut p = BandPattern {
+            m,
+            kl,
+            ku,
+            split,
+            band0: vec![0.0; m * width],
+            band1: vec![0.0; m * width],
+            border0: vec![0.0; m * nb],
+            border1: vec![0.0; m * nb],
+            col_end: (0..split).collect(),
+            row_end: (0..m).map(|i| i.min(split.saturating_sub(1))).collect(),
+        };
+        for (r, c, a0, a1) in entries {
+            if c >= split {
+                p.border0[r * nb + c - split] += a0;
+                p.border1[r * nb + c - split] += a1;
+            } else {
+                debug_assert!(c + kl >= r && c <= r + ku, "({r}, {c}) outside the band {kl}, {ku}");
+                let k = r * width + c + kl - r;
+                p.band0[k] += a0;
+                p.band1[k] += a1;
+                p.col_end[c] = p.col_end[c].max(r);
+                p.row_end[r] = p.row_end[r].max(c);
+            }
+        }
+        p
+    }
 }
 
 /// The factors of an `m x m` matrix whose entries lie within `kl` sub- and `ku`
@@ -59,12 +164,12 @@ impl Scalar for C64 {
 pub(crate) struct BandLu<T> {
     m: usize,
     kl: usize,
-    ku: usize,
     /// First border column, `m - border`.
     split: usize,
     /// Band columns `< split`, row-major, `2 kl + ku + 1` per row; column `c` of row
     /// `i` at `i * width + c + kl - i`.
     band: Vec<T>,
+    width: usize,
     /// Border columns `split ..`, row-major, `m - split` per row.
     border: Vec<T>,
     /// Row interchanged with row `k` at step `k`.
@@ -76,21 +181,18 @@ pub(crate) struct BandLu<T> {
 }
 
 impl<T: Scalar> BandLu<T> {
-    fn width(&self) -> usize {
-        2 * self.kl + self.ku + 1
-    }
-
     fn nb(&self) -> usize {
         self.m - self.split
     }
 
     fn band_at(&self, i: usize, c: usize) -> usize {
-        i * self.width() + c + self.kl - i
+        i * self.width + c + self.kl - i
     }
 
     /// Factorises the matrix with the given entries (`(row, col, value)`, repeated
     /// positions summed; a band entry must satisfy `row - kl <= col <= row + ku`).
     /// An exactly zero pivot is an error.
+    #[cfg(test)]
     pub fn factor(
         m: usize,
         kl: usize,
@@ -98,50 +200,87 @@ impl<T: Scalar> BandLu<T> {
         border: usize,
         entries: impl Iterator<Item = (usize, usize, T)>,
     ) -> Result<Self> {
-        let split = m - border.min(m);
-        let width = 2 * kl + ku + 1;
-        let mut lu = BandLu {
-            m,
-            kl,
-            ku,
-            split,
-            band: vec![T::ZERO; m * width],
-            border: vec![T::ZERO; m * (m - split)],
-            pivots: vec![0; m],
-            col_end: (0..split).collect(),
-            row_end: (0..m).map(|i| i.min(split.saturating_sub(1))).collect(),
-        };
-        let nb = m - split;
+        // The pattern's positions, then the values summed in the storage.
+        let entries: Vec<(usize, usize, T)> = entries.collect();
+        let pattern = BandPattern::new(m, kl, ku, border, entries.iter().map(|&(r, c, _)| (r, c, 0.0, 0.0)));
+        let zeros = |len: usize| vec![T::ZERO; len];
+        let mut lu = Self::filled(&pattern, zeros(pattern.band0.len()), zeros(pattern.border0.len()));
+        let nb = lu.nb();
         for (r, c, v) in entries {
-            if c >= split {
-                lu.border[r * nb + c - split] = lu.border[r * nb + c - split] + v;
+            if c >= lu.split {
+                lu.border[r * nb + c - lu.split] = lu.border[r * nb + c - lu.split] + v;
             } else {
-                debug_assert!(c + kl >= r && c <= r + ku, "({r}, {c}) outside the band {kl}, {ku}");
                 let k = lu.band_at(r, c);
                 lu.band[k] = lu.band[k] + v;
-                lu.col_end[c] = lu.col_end[c].max(r);
-                lu.row_end[r] = lu.row_end[r].max(c);
             }
         }
-        lu.eliminate_band()?;
-        lu.eliminate_border()?;
+        lu.eliminate()?;
         Ok(lu)
+    }
+
+    /// Factorises `A_0 + sigma A_1 - shift I` of `pattern` (as [`Self::factor`] of its
+    /// entries with the diagonal `-shift` added last, operation for operation).
+    pub fn factor_shifted(pattern: &BandPattern, sigma: f64, shift: T) -> Result<Self> {
+        let values = |a0: &[f64], a1: &[f64]| -> Vec<T> {
+            a0.iter().zip(a1).map(|(&a0, &a1)| T::real(a0 + sigma * a1)).collect()
+        };
+        let mut lu = Self::filled(
+            pattern,
+            values(&pattern.band0, &pattern.band1),
+            values(&pattern.border0, &pattern.border1),
+        );
+        let (w, kl, nb, split) = (lu.width, lu.kl, lu.nb(), lu.split);
+        let minus = T::ZERO - shift;
+        for i in 0..lu.m {
+            if i < split {
+                let k = i * w + kl;
+                lu.band[k] = lu.band[k] + minus;
+            } else {
+                let k = i * nb + i - split;
+                lu.border[k] = lu.border[k] + minus;
+            }
+        }
+        lu.eliminate()?;
+        Ok(lu)
+    }
+
+    /// The unfactored storage of `pattern` holding `band` and `border`.
+    fn filled(pattern: &BandPattern, band: Vec<T>, border: Vec<T>) -> Self {
+        let p = pattern;
+        BandLu {
+            m: p.m,
+            kl: p.kl,
+            split: p.split,
+            band,
+            width: 2 * p.kl + p.ku + 1,
+            border,
+            pivots: vec![0; p.m],
+            col_end: p.col_end.clone(),
+            row_end: p.row_end.clone(),
+        }
+    }
+
+    fn eliminate(&mut self) -> Result<()> {
+        self.eliminate_band()?;
+        self.eliminate_border()
     }
 
     /// Gaussian elimination of the band columns, tracking the reach of the fill.
     fn eliminate_band(&mut self) -> Result<()> {
-        let (w, kl, nb) = (self.width(), self.kl, self.nb());
+        let (w, kl, nb) = (self.width, self.kl, self.nb());
         for k in 0..self.split {
             let last = self.col_end[k];
-            let p = (k..=last)
-                .max_by(|&a, &b| {
-                    self.band[self.band_at(a, k)]
-                        .abs1()
-                        .total_cmp(&self.band[self.band_at(b, k)].abs1())
-                })
-                .unwrap_or(k);
+            // The last row of largest magnitude, as `Iterator::max_by` picks it.
+            let mut p = k;
+            let mut best = self.band[k * w + kl].abs1();
+            for r in k + 1..=last {
+                let a = self.band[r * w + k + kl - r].abs1();
+                if a.total_cmp(&best) != std::cmp::Ordering::Less {
+                    (p, best) = (r, a);
+                }
+            }
             self.pivots[k] = p;
-            let pivot = self.band[self.band_at(p, k)];
+            let pivot = self.band[p * w + k + kl - p];
             if pivot == T::ZERO || !pivot.is_finite() {
                 return Err(Error::LinearAlgebra(format!("band LU: pivot {k} is {}", pivot.abs1())));
             }
@@ -161,24 +300,27 @@ impl<T: Scalar> BandLu<T> {
                 self.row_end.swap(k, p);
             }
             let reach = self.row_end[k];
-            let row_k = k * w + kl;
+            let len = reach - k;
+            // Row k's entries right of the pivot, (k, k+1 ..= reach).
+            let pivot_row = k * w + kl + 1;
             for i in k + 1..=last {
-                let at_ik = self.band_at(i, k);
+                let at_ik = i * w + k + kl - i;
                 let l = self.band[at_ik] / pivot;
                 self.band[at_ik] = l;
                 if l == T::ZERO {
                     continue;
                 }
-                let row_i = i * w + kl;
-                for c in k + 1..=reach {
-                    let u = self.band[row_k + c - k];
-                    let x = &mut self.band[row_i + c - i];
+                // (i, k+1 ..= reach) follow (i, k): rows i > k do not overlap row k's.
+                let (upper, lower) = self.band.split_at_mut(at_ik + 1);
+                let source = &upper[pivot_row..pivot_row + len];
+                for (x, &u) in lower[..len].iter_mut().zip(source) {
                     *x = *x - l * u;
                 }
-                for c in 0..nb {
-                    let u = self.border[k * nb + c];
-                    let x = &mut self.border[i * nb + c];
-                    *x = *x - l * u;
+                if nb > 0 {
+                    let (upper, lower) = self.border.split_at_mut(i * nb);
+                    for (x, &u) in lower[..nb].iter_mut().zip(&upper[k * nb..k * nb + nb]) {
+                        *x = *x - l * u;
+                    }
                 }
                 self.row_end[i] = self.row_end[i].max(reach);
             }
@@ -225,89 +367,142 @@ impl<T: Scalar> BandLu<T> {
         Ok(())
     }
 
-    /// The multiplier `L[i][k]` (`i > k`).
-    fn l(&self, i: usize, k: usize) -> T {
-        if k >= self.split {
-            self.border[i * self.nb() + k - self.split]
-        } else {
-            self.band[self.band_at(i, k)]
-        }
-    }
-
-    /// Last row of `L`'s column `k`.
-    fn l_end(&self, k: usize) -> usize {
-        if k >= self.split {
-            self.m - 1
-        } else {
-            self.col_end[k]
-        }
-    }
-
     /// `x <- A^{-1} x`.
+    #[cfg(test)]
     pub fn solve(&self, x: &mut [T]) {
-        let (m, nb, split) = (self.m, self.nb(), self.split);
-        for k in 0..m {
-            x.swap(k, self.pivots[k]);
-            let xk = x[k];
-            if xk != T::ZERO {
-                for i in k + 1..=self.l_end(k) {
-                    x[i] = x[i] - self.l(i, k) * xk;
-                }
-            }
+        for k in 0..self.m {
+            self.forward(x, k);
         }
-        for i in (0..m).rev() {
-            let mut s = x[i];
-            let diagonal = if i >= split {
-                for c in i + 1..m {
-                    s = s - self.border[i * nb + c - split] * x[c];
-                }
-                self.border[i * nb + i - split]
-            } else {
-                for c in i + 1..=self.row_end[i] {
-                    s = s - self.band[self.band_at(i, c)] * x[c];
-                }
-                for c in split..m {
-                    s = s - self.border[i * nb + c - split] * x[c];
-                }
-                self.band[self.band_at(i, i)]
-            };
-            x[i] = s / diagonal;
+        for i in (0..self.m).rev() {
+            self.backward(x, i);
         }
     }
 
     /// `x <- A^{-T} x` (the transpose, not the conjugate transpose).
+    #[cfg(test)]
     pub fn solve_transpose(&self, x: &mut [T]) {
-        let (m, nb, split) = (self.m, self.nb(), self.split);
-        // U^T z = x, by columns of U^T (rows of U).
-        for i in 0..m {
-            let diagonal = if i >= split {
-                self.border[i * nb + i - split]
-            } else {
-                self.band[self.band_at(i, i)]
-            };
-            let zi = x[i] / diagonal;
-            x[i] = zi;
-            if zi == T::ZERO {
-                continue;
+        for i in 0..self.m {
+            self.forward_transpose(x, i);
+        }
+        for k in (0..self.m).rev() {
+            self.backward_transpose(x, k);
+        }
+    }
+
+    /// `v <- A^{-1} v` and `u <- A^{-T} u` in one pair of sweeps: each is
+    /// [`Self::solve`] and [`Self::solve_transpose`] operation for operation (the same
+    /// bits), interleaved so that the two chains of dependent operations overlap.
+    pub fn solve_pair(&self, v: &mut [T], u: &mut [T]) {
+        for k in 0..self.m {
+            self.forward(v, k);
+            self.forward_transpose(u, k);
+        }
+        for i in (0..self.m).rev() {
+            self.backward(v, i);
+            self.backward_transpose(u, i);
+        }
+    }
+
+    /// Step `k` of `L^{-1} P`: the interchange, then column `k` of `L` (the band
+    /// columns' multipliers lie at a stride of `width - 1` down the storage).
+    #[inline(always)]
+    fn forward(&self, x: &mut [T], k: usize) {
+        let (nb, split, w, kl) = (self.nb(), self.split, self.width, self.kl);
+        x.swap(k, self.pivots[k]);
+        let xk = x[k];
+        if xk == T::ZERO {
+            return;
+        }
+        if k < split {
+            let end = self.col_end[k];
+            let mut at = (k + 1) * w + k + kl - (k + 1);
+            for xi in &mut x[k + 1..=end] {
+                *xi = *xi - self.band[at] * xk;
+                at += w - 1;
             }
-            if i < split {
-                for c in i + 1..=self.row_end[i] {
-                    x[c] = x[c] - self.band[self.band_at(i, c)] * zi;
+        } else {
+            for (i, xi) in x.iter_mut().enumerate().skip(k + 1) {
+                *xi = *xi - self.border[i * nb + k - split] * xk;
+            }
+        }
+    }
+
+    /// Row `i` of `U`'s back substitution (its band part contiguous from the diagonal).
+    #[inline(always)]
+    fn backward(&self, x: &mut [T], i: usize) {
+        let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
+        let mut s = x[i];
+        let diagonal = if i >= split {
+            let row = &self.border[i * nb..i * nb + nb];
+            for (c, &a) in (i + 1..m).zip(&row[i + 1 - split..]) {
+                s = s - a * x[c];
+            }
+            row[i - split]
+        } else {
+            let end = self.row_end[i];
+            let row = &self.band[i * w + kl..i * w + kl + end - i + 1];
+            for (&a, &xc) in row[1..].iter().zip(&x[i + 1..=end]) {
+                s = s - a * xc;
+            }
+            if nb > 0 {
+                for (&a, &xc) in self.border[i * nb..i * nb + nb].iter().zip(&x[split..]) {
+                    s = s - a * xc;
                 }
             }
-            for c in split.max(i + 1)..m {
-                x[c] = x[c] - self.border[i * nb + c - split] * zi;
+            row[0]
+        };
+        x[i] = s / diagonal;
+    }
+
+    /// Step `i` of `U^{-T}`, by columns of `U^T` (rows of `U`).
+    #[inline(always)]
+    fn forward_transpose(&self, x: &mut [T], i: usize) {
+        let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
+        let diagonal = if i >= split {
+            self.border[i * nb + i - split]
+        } else {
+            self.band[i * w + kl]
+        };
+        let zi = x[i] / diagonal;
+        x[i] = zi;
+        if zi == T::ZERO {
+            return;
+        }
+        if i < split {
+            let end = self.row_end[i];
+            let row = &self.band[i * w + kl + 1..i * w + kl + end - i + 1];
+            for (xc, &a) in x[i + 1..=end].iter_mut().zip(row) {
+                *xc = *xc - a * zi;
             }
         }
-        // Then the elementary factors of L and the interchanges, last first.
-        for k in (0..m).rev() {
-            let mut s = x[k];
-            for i in k + 1..=self.l_end(k) {
-                s = s - self.l(i, k) * x[i];
+        let from = split.max(i + 1);
+        if from < m {
+            let row = &self.border[i * nb + from - split..i * nb + nb];
+            for (xc, &a) in x[from..].iter_mut().zip(row) {
+                *xc = *xc - a * zi;
             }
-            x[k] = s;
-            x.swap(k, self.pivots[k]);
         }
+    }
+
+    /// Step `k` of `P^T L^{-T}`, last first: column `k` of `L`, then the interchange.
+    #[inline(always)]
+    fn backward_transpose(&self, x: &mut [T], k: usize) {
+        let (nb, split, w, kl) = (self.nb(), self.split, self.width, self.kl);
+        let mut s = x[k];
+        if k < split {
+            let end = self.col_end[k];
+            let mut at = (k + 1) * w + k + kl - (k + 1);
+            for &xi in &x[k + 1..=end] {
+                s = s - self.band[at] * xi;
+                at += w - 1;
+            }
+        } else {
+            for (i, &xi) in x.iter().enumerate().skip(k + 1) {
+                s = s - self.border[i * nb + k - split] * xi;
+            }
+        }
+        x[k] = s;
+        x.swap(k, self.pivots[k]);
     }
 }
 
@@ -390,6 +585,25 @@ mod tests {
                     "m {m} kl {kl} ku {ku} border {border} transpose {transpose}: residual {residual:e}, scale {scale:e}"
                 );
             }
+        }
+    }
+
+    /// The fused sweeps give the separate solves' results bit for bit.
+    #[test]
+    fn the_paired_solve_is_the_two_solves() {
+        for (m, kl, ku, border) in [(30, 3, 3, 0), (40, 3, 9, 8), (60, 4, 2, 5)] {
+            let (entries, _) = random_matrix(m, kl, ku, border, 17 + m as u64);
+            let lu = BandLu::factor(m, kl, ku, border, entries.into_iter()).unwrap();
+            let b: Vec<C64> = (0..m)
+                .map(|i| C64::new(random(3, i as u64), random(5, i as u64)))
+                .collect();
+            let c: Vec<C64> = b.iter().rev().copied().collect();
+            let (mut x, mut y) = (b.clone(), c.clone());
+            lu.solve(&mut x);
+            lu.solve_transpose(&mut y);
+            let (mut v, mut u) = (b, c);
+            lu.solve_pair(&mut v, &mut u);
+            assert_eq!((x, y), (v, u), "m {m} kl {kl} ku {ku} border {border}");
         }
     }
 

@@ -59,8 +59,7 @@ impl FiniteDifference {
         let mut last: Option<Projected> = None;
         let mut previous = f64::INFINITY;
         for iteration in 1..=BLOCK_ITERATIONS {
-            v.iter_mut().for_each(|x| lu.solve(x));
-            u.iter_mut().for_each(|x| lu.solve_transpose(x));
+            v.iter_mut().zip(u.iter_mut()).for_each(|(x, y)| lu.solve_pair(x, y));
             orthonormalise(&mut v)?;
             orthonormalise(&mut u)?;
             let (now, residual) = self.projected(sigma, &v, &u)?;
@@ -82,7 +81,7 @@ impl FiniteDifference {
 
     /// Real band LU of `A(sigma) - g I`.
     fn real_band_lu(&self, sigma: f64, g: f64) -> Result<BandLu<f64>> {
-        self.band_lu(sigma, g, |x| x)
+        self.band_lu(sigma, g)
     }
 
     /// `M = (U^T V)^{-1} U^T A V` (for `m = 1` the Rayleigh quotient) and the
@@ -91,9 +90,8 @@ impl FiniteDifference {
         let av: Block = v
             .iter()
             .map(|x| {
-                let z: Vec<C64> = x.iter().map(|&r| C64::new(r, 0.0)).collect();
-                let (a0, a1) = self.operator_apply(&z);
-                a0.iter().zip(&a1).map(|(p, q)| p.re + sigma * q.re).collect()
+                let (a0, a1) = self.operator_apply(x);
+                a0.iter().zip(&a1).map(|(p, q)| p + sigma * q).collect()
             })
             .collect();
         let m = v.len();
