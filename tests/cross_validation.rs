@@ -63,6 +63,38 @@ fn hopf_points_agree_with_the_reference_within_each_methods_error_estimate() {
     }
 }
 
+/// `a + b i` against the reference's (256-bit `-D_sigma / D_eta`): every matrix
+/// method's estimate covers its error, without the factor 2 of `covered` (fd's slope
+/// is first order in its vectors' rounding, which Richardson over N does not see;
+/// the estimate adds its distance from the eigenvalue's own slope). Shooting has no
+/// estimate of its slope; it is held to 1e-12 relative.
+#[test]
+fn hopf_slopes_agree_with_the_reference_within_each_methods_error_estimate() {
+    let refs = embedded().unwrap();
+    for c in all() {
+        for (h, r) in c.hopf.iter().zip(&refs.hopf) {
+            let truth = follower::C64::new(r.a.approx, r.b.approx);
+            let error = (h.deta_dsigma - truth).norm();
+            let allowed = match h.deta_error {
+                Some(estimate) => estimate + 1e-13 * truth.norm(),
+                None => {
+                    assert_eq!(c.method, "shoot", "{}: a + b i without an estimate", c.method);
+                    1e-12 * truth.norm()
+                }
+            };
+            assert!(
+                error <= allowed,
+                "{}: a + b i = {} ± {:?} vs {} + {}i (error {error:.2e})",
+                c.method,
+                h.deta_dsigma,
+                h.deta_error,
+                r.a.decimal,
+                r.b.decimal
+            );
+        }
+    }
+}
+
 #[test]
 fn exceptional_points_agree_with_the_reference_within_each_methods_error_estimate() {
     let refs = embedded().unwrap();

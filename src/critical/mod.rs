@@ -57,6 +57,12 @@ pub struct HopfPoint {
     pub sigma_error: Option<f64>,
     /// Absolute error estimate of `omega`; `None` until estimated.
     pub omega_error: Option<f64>,
+    /// Absolute error estimate of `d eta / d sigma` (the modulus of its complex
+    /// error): a matrix method's difference from its companion resolution plus its
+    /// distance from the slope of the eigenvalue along sigma ([`estimate_errors`]);
+    /// `None` for shooting, whose quotient `-D_sigma / D_eta` at the polished point
+    /// has no estimate of its own, and where the estimate could not be formed.
+    pub deta_error: Option<f64>,
 }
 
 /// Direction of an exceptional point as sigma increases.
@@ -263,6 +269,7 @@ pub fn hopf_on_characteristic(ch: &dyn Characteristic, sigma_seed: f64, omega_se
         deta_dsigma: -d.d_sigma / d.d_eta,
         sigma_error: Some(solution.uncertainty[0]),
         omega_error: Some(solution.uncertainty[1]),
+        deta_error: None,
     })
 }
 
@@ -353,20 +360,26 @@ pub fn polish_hopf_by_tracking(method: &dyn Method, sigma_seed: f64, omega_seed:
         let converged = step.abs() <= 1e-14 * scale;
         let stagnated = step.abs() <= 1e-4 * scale && step.abs() >= 0.5 * previous;
         if converged || stagnated {
-            let t = method.eigenvalue_near(sigma, guess)?;
-            // At a noise floor the last step is the size of the noise: keep it as
-            // an error term (estimate_errors adds the discretisation estimate).
+            // Converged, the last step is at roundoff and Newton's own linear
+            // prediction `eta - eta' step` is the eigenvalue at the new sigma to
+            // O(step^2) ~ 1e-26 relative, so no further solve is needed (a fifth of a
+            // cheb polish). At a noise floor the step is the size of the noise: the
+            // point is solved again there, and the step kept as an error term
+            // (estimate_errors adds the discretisation estimate).
+            let (eta, deta) = if converged {
+                (guess, t.deta_dsigma)
+            } else {
+                let t = method.eigenvalue_near(sigma, guess)?;
+                (t.eta, t.deta_dsigma)
+            };
             let noise = if converged { None } else { Some(step.abs()) };
             return Ok(HopfPoint {
                 sigma,
-                omega: t.eta.im.abs(),
-                deta_dsigma: if t.eta.im < 0.0 {
-                    t.deta_dsigma.conj()
-                } else {
-                    t.deta_dsigma
-                },
+                omega: eta.im.abs(),
+                deta_dsigma: if eta.im < 0.0 { deta.conj() } else { deta },
                 sigma_error: noise,
-                omega_error: noise.map(|n| n * t.deta_dsigma.im.abs()),
+                omega_error: noise.map(|n| n * deta.im.abs()),
+                deta_error: None,
             });
         }
         previous = step.abs();
@@ -988,7 +1001,7 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     let geometric = matches!(method.convergence(), Convergence::Geometric);
     for h in points.hopf.iter_mut() {
         let Ok(c) = polish_hopf(coarse.as_ref(), h.sigma, h.omega) else {
-            (h.sigma_error, h.omega_error) = (None, None);
+            (h.sigma_error, h.omega_error, h.deta_error) = (None, None, None);
             continue;
         };
         // A geometric method's difference from its companion can fall below its
@@ -1005,6 +1018,18 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         };
         h.sigma_error = Some((factor * (h.sigma - c.sigma).abs()).max(sigma_floor) + h.sigma_error.unwrap_or(0.0));
         h.omega_error = Some((factor * (h.omega - c.omega).abs()).max(omega_floor) + h.omega_error.unwrap_or(0.0));
+        // The slope's difference from its companion, plus its distance from the slope
+        // of the eigenvalue itself (`slope_of_eigenvalue`). The quotient
+        // `w^H A_1 v / w^H v` is first order in its vectors' rounding, which grows with
+        // N and which a companion does not see: fd4's a + b i at sigma0 was 4e-8 off
+        // shooting at N = 350, 3e-6 at 1400 and 5e-5 at 2800 (fd2 at 6400: 3e-4)
+        // against a companion difference of 3e-7, and textbook's at 174.6 9.08e-6
+        // against 9.04e-6. The eigenvalue is second order in the vectors, so its
+        // differences along sigma are not (cheb's estimate rises from ~1e-14 to the
+        // differences' own ~1e-11, still below the 1e-10 the table prints).
+        let companion = factor * (h.deta_dsigma - c.deta_dsigma).norm();
+        h.deta_error =
+            slope_of_eigenvalue(method, h).map(|(slope, spread)| companion + (h.deta_dsigma - slope).norm() + spread);
     }
     for e in points.exceptional.iter_mut() {
         let width = 1e-3 * e.sigma.abs().max(1.0);
@@ -1029,12 +1054,36 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         c.sigma_error = crossing_companion(coarse.as_ref(), c.sigma)
             .map(|other| factor * (c.sigma - other).abs() + c.sigma_error.unwrap_or(0.0));
     }
+    let slope =
+        "a + b i: the same difference plus its distance from the slope of eta along sigma (central differences)";
     points.error_estimate = if geometric {
-        format!("{how}; Hopf points at least the rounding level eps |eta|^1.5 carried by d eta/d sigma")
+        format!("{how}; Hopf points at least the rounding level eps |eta|^1.5 carried by d eta/d sigma; {slope}")
     } else {
-        how
+        format!("{how}; {slope}")
     };
     Ok(())
+}
+
+/// `d eta / d sigma` of the Hopf pair by differences of its eigenvalue along sigma,
+/// with how far two step sizes disagree: the fourth-order central difference
+/// `(8 (eta(s + d) - eta(s - d)) - (eta(s + 2d) - eta(s - 2d))) / 12 d` at
+/// `d = 1e-3 max(sigma, 1)` and at `d / 2` (truncation ~ d^4, the eigenvalues'
+/// rounding divided by d). `None` where a neighbouring eigenvalue is not found.
+fn slope_of_eigenvalue(method: &dyn Method, h: &HopfPoint) -> Option<(C64, f64)> {
+    let eta = C64::new(0.0, h.omega);
+    let at = |offset: f64| {
+        method
+            .eigenvalue_near(h.sigma + offset, eta + h.deta_dsigma * offset)
+            .ok()
+            .map(|t| if t.eta.im < 0.0 { t.eta.conj() } else { t.eta })
+    };
+    let fourth_order = |d: f64| -> Option<C64> {
+        let (p1, m1, p2, m2) = (at(d)?, at(-d)?, at(2.0 * d)?, at(-2.0 * d)?);
+        Some((8.0 * (p1 - m1) - (p2 - m2)) / (12.0 * d))
+    };
+    let d = 1e-3 * h.sigma.abs().max(1.0);
+    let (coarse, fine) = (fourth_order(d)?, fourth_order(0.5 * d)?);
+    Some((fine, (coarse - fine).norm()))
 }
 
 /// The critical points of every method: shooting and Chebyshev scan the sigma range

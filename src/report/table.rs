@@ -126,7 +126,14 @@ fn problem_label(p: crate::problem::Problem) -> String {
 
 /// Hopf, exceptional points and real crossings with their error estimates.
 pub fn critical_table(c: &CriticalPoints) -> String {
-    let mut h = table(vec!["Hopf sigma", "err", "omega", "err", "d eta/d sigma = a + b i"]);
+    let mut h = table(vec![
+        "Hopf sigma",
+        "err",
+        "omega",
+        "err",
+        "d eta/d sigma = a + b i",
+        "err",
+    ]);
     for p in &c.hopf {
         h.add_row(vec![
             format!("{:.14}", p.sigma),
@@ -134,6 +141,7 @@ pub fn critical_table(c: &CriticalPoints) -> String {
             format!("{:.14}", p.omega),
             or_dash(p.omega_error),
             format!("{:.10} {:+.10} i", p.deta_dsigma.re, p.deta_dsigma.im),
+            or_dash(p.deta_error),
         ]);
     }
     let mut e = table(vec!["exceptional sigma", "err", "eta", "err", "merge"]);
