@@ -776,14 +776,29 @@ impl FiniteDifference {
         self.inverse_iteration(sigma, guess)
     }
 
-    /// Two-sided inverse iteration with `A - g I` (`g = guess`, re-factored at the
-    /// Rayleigh quotient if convergence is slow) from `v` and `u`: `v <- (A - gI)^{-1} v`,
-    /// `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`, `eta' = u^T A_1 v / u^T v`
-    /// (`u` is the conjugate of the left eigenvector `w`, so this is `w^H A_1 v / w^H v`).
-    fn iterate(&self, sigma: f64, guess: C64, mut v: Vec<C64>, mut u: Vec<C64>, steps: Steps) -> Result<Found> {
+    /// [`Self::inverse_iterate`] with the sparse LU of `A - g I` (the polish).
+    fn iterate(&self, sigma: f64, guess: C64, v: Vec<C64>, u: Vec<C64>, steps: Steps) -> Result<Found> {
+        self.inverse_iterate(sigma, guess, v, u, steps, |shift| self.sparse_complex_lu(sigma, shift))
+    }
+
+    /// Two-sided inverse iteration with `A - g I` (`g = guess`, factored by `factor`
+    /// and re-factored at the Rayleigh quotient if convergence is slow) from `v` and
+    /// `u`: `v <- (A - gI)^{-1} v`, `u <- (A - gI)^{-T} u`, `eta = u^T A v / u^T v`,
+    /// `eta' = u^T A_1 v / u^T v` (`u` is the conjugate of the left eigenvector `w`,
+    /// so this is `w^H A_1 v / w^H v`). One loop for the polish's sparse LU and the
+    /// tracking's band LU, real or complex ([`ShiftedSolve`]).
+    fn inverse_iterate<T: Scalar, L: ShiftedSolve<T>>(
+        &self,
+        sigma: f64,
+        guess: T,
+        mut v: Vec<T>,
+        mut u: Vec<T>,
+        steps: Steps,
+        factor: impl Fn(T) -> Result<L>,
+    ) -> Result<Found<T>> {
         let max_iterations = steps.max;
         let mut shift = guess;
-        let mut lu = self.sparse_complex_lu(sigma, shift)?;
+        let mut lu = factor(shift)?;
         // ||A||_inf, wanted only by the stagnation test (computed on first use).
         let mut norm_a = None;
         let mut eta = guess;
@@ -791,21 +806,20 @@ impl FiniteDifference {
         let mut refactors = 0;
         let mut step = f64::INFINITY;
         for iteration in 1..=max_iterations {
-            sparse_solve(&lu, &mut v, false)?;
-            sparse_solve(&lu, &mut u, true)?;
+            lu.solve_pair(&mut v, &mut u)?;
             let (a0v, a1v) = self.operator_apply(&v);
             let uv = dot(&u, &v);
             let ua1v = dot(&u, &a1v);
             let next = (dot(&u, &a0v) + ua1v * sigma) / uv;
-            if !(next.re.is_finite() && next.im.is_finite()) {
+            if !next.is_finite() {
                 return Err(Error::LinearAlgebra(format!(
                     "{}: inverse iteration at shift {shift} produced a non-finite Rayleigh quotient (u^T v = {uv})",
                     self.name()
                 )));
             }
-            step = (next - eta).norm();
+            step = (next - eta).modulus();
             eta = next;
-            let scale = eta.norm().max(1.0);
+            let scale = eta.modulus().max(1.0);
             let converged = step <= 1e-14 * scale;
             // Fixed point of the rounded iteration: steps stop shrinking while the
             // residual is at the LU's backward error (~eps ||A||); a slow but genuine
@@ -820,7 +834,7 @@ impl FiniteDifference {
                         .iter()
                         .zip(&a1v)
                         .zip(&v)
-                        .map(|((a, b), x)| (a + b * sigma - eta * x).norm_sqr())
+                        .map(|((&a, &b), &x)| (a + b * sigma - eta * x).norm_sqr())
                         .sum::<f64>()
                         .sqrt();
                     residual <= 1e3 * f64::EPSILON * *norm_a.get_or_insert_with(|| self.norm_inf(sigma))
@@ -828,8 +842,8 @@ impl FiniteDifference {
             if iteration >= 2 && (converged || stagnated) {
                 return Ok(Found {
                     tracked: Tracked {
-                        eta,
-                        deta_dsigma: ua1v / uv,
+                        eta: eta.complex(),
+                        deta_dsigma: (ua1v / uv).complex(),
                     },
                     v,
                     u,
@@ -838,7 +852,7 @@ impl FiniteDifference {
             }
             if iteration % REFACTOR_EVERY == 0 && refactors < 2 {
                 shift = eta;
-                lu = self.sparse_complex_lu(sigma, shift)?;
+                lu = factor(shift)?;
                 refactors += 1;
             }
             previous_step = step;
@@ -850,7 +864,7 @@ impl FiniteDifference {
                 self.n
             ),
             iterations: max_iterations,
-            residual: step / eta.norm().max(1.0),
+            residual: step / eta.modulus().max(1.0),
             start: format!("guess {guess}, last shift {shift}"),
         })
     }
@@ -1185,12 +1199,40 @@ fn sparse_solve(lu: &Lu<usize, C64>, x: &mut [C64], transpose: bool) -> Result<(
         lu.solve_in_place(m.as_mut());
     }
     x.iter_mut().enumerate().for_each(|(i, z)| *z = m[(i, 0)]);
+    normalise(x)
+}
+
+/// `x <- x / ||x||`.
+fn normalise<T: Scalar>(x: &mut [T]) -> Result<()> {
     let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
     if !(norm.is_finite() && norm > 0.0) {
         return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
     }
-    x.iter_mut().for_each(|z| *z /= norm);
+    x.iter_mut().for_each(|z| *z = *z / norm);
     Ok(())
+}
+
+/// A factored `A - g I` as inverse iteration uses it: the polish's sparse LU or the
+/// tracking's band LU.
+trait ShiftedSolve<T> {
+    /// `v <- (A - gI)^{-1} v / ||.||` and `u <- (A - gI)^{-T} u / ||.||`.
+    fn solve_pair(&self, v: &mut [T], u: &mut [T]) -> Result<()>;
+}
+
+impl ShiftedSolve<C64> for Lu<usize, C64> {
+    fn solve_pair(&self, v: &mut [C64], u: &mut [C64]) -> Result<()> {
+        sparse_solve(self, v, false)?;
+        sparse_solve(self, u, true)
+    }
+}
+
+impl<T: Scalar> ShiftedSolve<T> for BandLu<T> {
+    /// Both solves in one pair of interleaved sweeps ([`BandLu::solve_pair`]).
+    fn solve_pair(&self, v: &mut [T], u: &mut [T]) -> Result<()> {
+        BandLu::solve_pair(self, v, u);
+        normalise(v)?;
+        normalise(u)
+    }
 }
 
 /// A converged inverse iteration: the eigenvalue, its right and (transposed) left

@@ -25,11 +25,10 @@
 //! spectrum decides otherwise. The counts are in [`ScanStats`].
 
 use super::band_lu::Scalar;
-use super::{dot, FiniteDifference, Found, Steps};
+use super::{FiniteDifference, Found, Steps};
 use crate::budget::Progress;
 use crate::methods::Method;
-use crate::methods::Tracked;
-use crate::problem::{Error, Result};
+use crate::problem::Result;
 use crate::spectrum::{close_under_conjugation, is_real, Spectrum};
 use num_complex::Complex64 as C64;
 
@@ -344,86 +343,10 @@ impl FiniteDifference {
         Ok(Some(next))
     }
 
-    /// Two-sided inverse iteration with the band LU of `A - g I` (`g = guess`,
-    /// re-factored at the Rayleigh quotient if convergence is slow) from `v` and `u`,
-    /// in real arithmetic for a real shift: `FiniteDifference::iterate`'s steps and
-    /// stopping rules, operation for operation (for `C64` its band path, bit for bit).
-    fn band_iterate<T: Scalar>(
-        &self,
-        sigma: f64,
-        guess: T,
-        mut v: Vec<T>,
-        mut u: Vec<T>,
-        steps: Steps,
-    ) -> Result<Found<T>> {
-        let max_iterations = steps.max;
-        let mut shift = guess;
-        let mut lu = self.band_lu(sigma, shift)?;
-        let mut norm_a = None;
-        let mut eta = guess;
-        let mut previous_step = f64::INFINITY;
-        let mut refactors = 0;
-        let mut step = f64::INFINITY;
-        for iteration in 1..=max_iterations {
-            lu.solve_pair(&mut v, &mut u);
-            normalise(&mut v)?;
-            normalise(&mut u)?;
-            let (a0v, a1v) = self.operator_apply(&v);
-            let uv = dot(&u, &v);
-            let ua1v = dot(&u, &a1v);
-            let next = (dot(&u, &a0v) + ua1v * sigma) / uv;
-            if !next.is_finite() {
-                return Err(Error::LinearAlgebra(format!(
-                    "{}: inverse iteration at shift {shift} produced a non-finite Rayleigh quotient (u^T v = {uv})",
-                    self.name()
-                )));
-            }
-            step = (next - eta).modulus();
-            eta = next;
-            let scale = eta.modulus().max(1.0);
-            let converged = step <= 1e-14 * scale;
-            let stagnated = !converged
-                && iteration >= steps.stagnation_from
-                && step >= 0.5 * previous_step
-                && step <= 1e-6 * scale
-                && {
-                    let residual = a0v
-                        .iter()
-                        .zip(&a1v)
-                        .zip(&v)
-                        .map(|((&a, &b), &x)| (a + b * sigma - eta * x).norm_sqr())
-                        .sum::<f64>()
-                        .sqrt();
-                    residual <= 1e3 * f64::EPSILON * *norm_a.get_or_insert_with(|| self.norm_inf(sigma))
-                };
-            if iteration >= 2 && (converged || stagnated) {
-                return Ok(Found {
-                    tracked: Tracked {
-                        eta: eta.complex(),
-                        deta_dsigma: (ua1v / uv).complex(),
-                    },
-                    v,
-                    u,
-                    iterations: iteration,
-                });
-            }
-            if iteration % super::REFACTOR_EVERY == 0 && refactors < 2 {
-                shift = eta;
-                lu = self.band_lu(sigma, shift)?;
-                refactors += 1;
-            }
-            previous_step = step;
-        }
-        Err(Error::NoConvergence {
-            what: format!(
-                "{} two-sided inverse iteration (N = {}, sigma = {sigma})",
-                self.name(),
-                self.n
-            ),
-            iterations: max_iterations,
-            residual: step / eta.modulus().max(1.0),
-            start: format!("guess {guess}, last shift {shift}"),
-        })
+    /// Two-sided inverse iteration with the band LU of `A - g I`, in real arithmetic
+    /// for a real shift: `FiniteDifference::inverse_iterate`, the polish's loop.
+    fn band_iterate<T: Scalar>(&self, sigma: f64, guess: T, v: Vec<T>, u: Vec<T>, steps: Steps) -> Result<Found<T>> {
+        self.inverse_iterate(sigma, guess, v, u, steps, |shift| self.band_lu(sigma, shift))
     }
 
     /// The `count` leading values of the tracks at `sigma`, by the post-processing of
@@ -446,14 +369,4 @@ fn truncated(s: &Spectrum, count: usize) -> Vec<C64> {
 fn same_values(a: &[C64], b: &[C64]) -> bool {
     let scale = a.iter().chain(b).map(|z| z.norm()).fold(1.0, f64::max);
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).norm() <= 1e-9 * scale)
-}
-
-/// `x <- x / ||x||` (as `sparse_solve` ends).
-fn normalise<T: Scalar>(x: &mut [T]) -> Result<()> {
-    let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-    if !(norm.is_finite() && norm > 0.0) {
-        return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
-    }
-    x.iter_mut().for_each(|z| *z = *z / norm);
-    Ok(())
 }
