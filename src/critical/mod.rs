@@ -1077,12 +1077,14 @@ fn slope_of_eigenvalue(method: &dyn Method, h: &HopfPoint) -> Option<(C64, f64)>
             .ok()
             .map(|t| if t.eta.im < 0.0 { t.eta.conj() } else { t.eta })
     };
-    let fourth_order = |d: f64| -> Option<C64> {
-        let (p1, m1, p2, m2) = (at(d)?, at(-d)?, at(2.0 * d)?, at(-2.0 * d)?);
-        Some((8.0 * (p1 - m1) - (p2 - m2)) / (12.0 * d))
-    };
     let d = 1e-3 * h.sigma.abs().max(1.0);
-    let (coarse, fine) = (fourth_order(d)?, fourth_order(0.5 * d)?);
+    // eta at sigma + k d/2, k = +-1, +-2, +-4: the step d/2 uses k = 1, 2, the step d
+    // k = 2, 4 (six solves, the one at +-d shared).
+    let [p1, m1, p2, m2, p4, m4] = [0.5, -0.5, 1.0, -1.0, 2.0, -2.0].map(|k| at(k * d));
+    let (p1, m1, p2, m2, p4, m4) = (p1?, m1?, p2?, m2?, p4?, m4?);
+    let fourth_order = |h: f64, (p1, m1): (C64, C64), (p2, m2): (C64, C64)| (8.0 * (p1 - m1) - (p2 - m2)) / (12.0 * h);
+    let fine = fourth_order(0.5 * d, (p1, m1), (p2, m2));
+    let coarse = fourth_order(d, (p2, m2), (p4, m4));
     Some((fine, (coarse - fine).norm()))
 }
 
