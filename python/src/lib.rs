@@ -73,14 +73,49 @@ fn problem_of(base: &str, load: &str) -> Result<Problem, Error> {
     Ok(Problem::new(base, load))
 }
 
-/// A count or resolution from a Python int (a negative one is bad input, not an
-/// `OverflowError`).
-fn whole(name: &'static str, value: i64) -> Result<usize, Error> {
-    usize::try_from(value).map_err(|_| Error::InvalidParameter {
-        name,
-        value: value as f64,
-        reason: "must be a non-negative integer".into(),
-    })
+/// A Python int of any size, as a function argument: pyo3's own `i64` would raise an
+/// `OverflowError` naming no argument for `10**30`, so the size is judged by
+/// [`whole`], which names it (a non-int is still pyo3's `TypeError` naming the argument).
+struct AnyInt {
+    /// The value, `None` beyond `i64`.
+    exact: Option<i64>,
+    /// The value as a float, for the error message.
+    approx: f64,
+}
+
+impl AnyInt {
+    /// A default value in a `#[pyo3(signature)]`.
+    const fn of(value: i64) -> Self {
+        AnyInt {
+            exact: Some(value),
+            approx: value as f64,
+        }
+    }
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for AnyInt {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        let int = obj.cast::<pyo3::types::PyInt>()?;
+        Ok(AnyInt {
+            exact: int.extract::<i64>().ok(),
+            approx: int.extract::<f64>().unwrap_or(f64::INFINITY),
+        })
+    }
+}
+
+/// A count or resolution from a Python int (a negative or oversized one is bad input
+/// naming the argument, not an `OverflowError`).
+fn whole(name: &'static str, value: AnyInt) -> Result<usize, Error> {
+    value
+        .exact
+        .and_then(|v| usize::try_from(v).ok())
+        .ok_or_else(|| Error::InvalidParameter {
+            name,
+            value: value.approx,
+            reason: "must be a non-negative integer that fits in 64 bits".into(),
+        })
 }
 
 /// The CLI's `--json` text of `value` (pretty, as `follower ... --json` prints it).
@@ -262,14 +297,17 @@ impl Spectrum {
 /// B/(zeta L^4)), `errors` (float64, absolute, NaN where none), `condition`, `method`, `n`.
 /// Raises ValueError on bad input, NotConverged when a solve does not converge.
 #[pyfunction]
-#[pyo3(signature = (sigma, method="cheb", n=None, count=6, base="clamped", load="tip", tol=None, no_time_limit=false))]
+#[pyo3(
+    signature = (sigma, method="cheb", n=None, count=AnyInt::of(6), base="clamped", load="tip", tol=None, no_time_limit=false),
+    text_signature = "(sigma, method='cheb', n=None, count=6, base='clamped', load='tip', tol=None, no_time_limit=False)"
+)]
 #[allow(clippy::too_many_arguments)]
 fn spectrum(
     py: Python<'_>,
     sigma: f64,
     method: &str,
-    n: Option<i64>,
-    count: i64,
+    n: Option<AnyInt>,
+    count: AnyInt,
     base: &str,
     load: &str,
     tol: Option<f64>,
@@ -425,7 +463,7 @@ fn critical(
     sigma_max: f64,
     base: &str,
     load: &str,
-    n: Option<i64>,
+    n: Option<AnyInt>,
     step: f64,
     no_time_limit: bool,
 ) -> PyResult<Critical> {
@@ -567,12 +605,15 @@ impl Bifurcation {
 /// `sigma_over_sigma0`, `omega_over_omega0`, `de`, ...), `peak`, `folds`.
 /// Raises ValueError on bad input, NotConverged when a solve does not converge.
 #[pyfunction]
-#[pyo3(signature = (beta, lam_w0_max=10.0, points=200, base="clamped", load="tip"))]
+#[pyo3(
+    signature = (beta, lam_w0_max=10.0, points=AnyInt::of(200), base="clamped", load="tip"),
+    text_signature = "(beta, lam_w0_max=10.0, points=200, base='clamped', load='tip')"
+)]
 fn bifurcation(
     py: Python<'_>,
     beta: f64,
     lam_w0_max: f64,
-    points: i64,
+    points: AnyInt,
     base: &str,
     load: &str,
 ) -> PyResult<Bifurcation> {

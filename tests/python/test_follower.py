@@ -134,6 +134,12 @@ def test_bad_input_is_a_value_error_with_the_clis_message(call, flags):
         (lambda: follower.spectrum(40.0, base="hinged"), "--base"),
         (lambda: follower.spectrum(40.0, load="everywhere"), "--load"),
         (lambda: follower.spectrum(40.0, count=-1), "--count"),
+        # Once pyo3's OverflowError ("Python int too large to convert to C long"),
+        # which named no argument (issue 13's fourth note).
+        (lambda: follower.spectrum(40.0, count=10**30), "--count"),
+        (lambda: follower.spectrum(40.0, n=10**30), "--n"),
+        (lambda: follower.critical(n=2**64), "--n"),
+        (lambda: follower.bifurcation(0.5, points=10**30), "--points"),
         (lambda: follower.bifurcation(0.5, points=-5), "--points"),
         (lambda: follower.bifurcation(0.5, points=3), "--points"),
         # Once only the CLI's parser bounded it: Python took 1e13 (issue 14's note).
@@ -273,3 +279,17 @@ def test_stubs_and_marker_are_installed_beside_the_module():
     for name in follower.__all__:
         if not name.startswith("__"):
             assert name in stub, name
+
+
+def test_a_count_that_is_not_an_int_is_a_type_error_naming_the_argument():
+    # pyo3's own message for a wrong type, kept when counts became ints of any size.
+    with pytest.raises(TypeError, match="count"):
+        follower.spectrum(40.0, count="6")
+    with pytest.raises(TypeError, match="count"):
+        follower.spectrum(40.0, count=6.0)
+
+
+def test_signatures_show_the_integer_defaults():
+    # The counts are taken as ints of any size; their defaults still read as ints.
+    assert "count=6," in follower.spectrum.__text_signature__
+    assert "points=200," in follower.bifurcation.__text_signature__
