@@ -3,7 +3,7 @@
 //! sigma = 200, and on the closed-form cantilever spectrum at sigma = 0.
 
 use follower::critical::critical_points_all_methods;
-use follower::critical::CriticalPoints;
+use follower::critical::{CriticalPoints, SlopeSource};
 use follower::methods::shooting::cantilever_wavenumbers;
 use follower::methods::MethodKind;
 use follower::reference::embedded;
@@ -258,6 +258,40 @@ fn cheb_at_large_n_lists_the_leading_eigenvalues() {
             assert!(
                 (c - s).norm() <= 1e-11 * s.norm(),
                 "N = {n}, sigma = {sigma}: {c} vs {s}"
+            );
+        }
+    }
+}
+
+/// fd's quotient `w^H A_1 v / w^H v` is first order in its vectors' rounding (fd4's
+/// a + b i 3.0e-6 off the 256-bit reference at sigma0, 8.7e-6 at 174.6; fd2's 2.8e-4
+/// and 5.9e-4): the slope of the eigenvalue itself replaces it there, and is reported
+/// as such, ten times closer at least (measured 2.7e-8 and 5.6e-9 for fd4, 2.3e-5 and
+/// 7.9e-6 for fd2).
+#[test]
+fn fd_reports_the_eigenvalues_slope_where_its_quotient_is_rounding_limited() {
+    let refs = embedded().unwrap();
+    for c in all().iter().filter(|c| c.method.starts_with("fd")) {
+        let quotient_error = if c.method == "fd4" {
+            [3.0e-6, 8.7e-6]
+        } else {
+            [2.8e-4, 5.9e-4]
+        };
+        for ((h, r), old) in c.hopf.iter().zip(&refs.hopf).zip(quotient_error) {
+            let truth = follower::C64::new(r.a.approx, r.b.approx);
+            let error = (h.deta_dsigma - truth).norm();
+            assert_eq!(
+                h.deta_source,
+                SlopeSource::EigenvalueDifferences,
+                "{} at {}",
+                c.method,
+                h.sigma
+            );
+            assert!(
+                error <= old / 10.0,
+                "{} at {}: a + b i {error:.2e} off",
+                c.method,
+                h.sigma
             );
         }
     }

@@ -63,6 +63,34 @@ pub struct HopfPoint {
     /// `None` for shooting, whose quotient `-D_sigma / D_eta` at the polished point
     /// has no estimate of its own, and where the estimate could not be formed.
     pub deta_error: Option<f64>,
+    /// How `deta_dsigma` was obtained.
+    pub deta_source: SlopeSource,
+}
+
+/// How a Hopf point's `d eta / d sigma` was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SlopeSource {
+    /// `-D_sigma / D_eta` of the characteristic function at the polished point
+    /// (shooting).
+    Characteristic,
+    /// The two-sided Rayleigh quotient `w^H A_1 v / w^H B v` of the eigenvectors at
+    /// the polished point (a matrix method's polish).
+    RayleighQuotient,
+    /// Fourth-order central differences of the eigenvalue along sigma: a matrix
+    /// method's slope where its estimate is below the quotient's ([`estimate_errors`]).
+    EigenvalueDifferences,
+}
+
+impl SlopeSource {
+    /// The name as in the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            SlopeSource::Characteristic => "characteristic",
+            SlopeSource::RayleighQuotient => "rayleigh_quotient",
+            SlopeSource::EigenvalueDifferences => "eigenvalue_differences",
+        }
+    }
 }
 
 /// Direction of an exceptional point as sigma increases.
@@ -270,6 +298,7 @@ pub fn hopf_on_characteristic(ch: &dyn Characteristic, sigma_seed: f64, omega_se
         sigma_error: Some(solution.uncertainty[0]),
         omega_error: Some(solution.uncertainty[1]),
         deta_error: None,
+        deta_source: SlopeSource::Characteristic,
     })
 }
 
@@ -380,6 +409,7 @@ pub fn polish_hopf_by_tracking(method: &dyn Method, sigma_seed: f64, omega_seed:
                 sigma_error: noise,
                 omega_error: noise.map(|n| n * deta.im.abs()),
                 deta_error: None,
+                deta_source: SlopeSource::RayleighQuotient,
             });
         }
         previous = step.abs();
@@ -1027,9 +1057,29 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         // against 9.04e-6. The eigenvalue is second order in the vectors, so its
         // differences along sigma are not (cheb's estimate rises from ~1e-14 to the
         // differences' own ~1e-11, still below the 1e-10 the table prints).
+        //
+        // Those differences are a slope of their own, with their own estimate: their
+        // difference from the companion's differences plus both spreads. Where the
+        // quotient lies farther from them than that, the differences show it off and
+        // are the reported slope (fd4's a + b i at sigma0: 2.7e-8 from shooting's,
+        // estimated 8.0e-8, against the quotient's 3.0e-6; fd2's 2.3e-5 against
+        // 2.8e-4); elsewhere (cheb: the quotient 1e-14 off, the differences 3e-11) the
+        // quotient stays, with the estimate above.
         let companion = factor * (h.deta_dsigma - c.deta_dsigma).norm();
-        h.deta_error =
-            slope_of_eigenvalue(method, h).map(|(slope, spread)| companion + (h.deta_dsigma - slope).norm() + spread);
+        let Some((slope, spread)) = slope_of_eigenvalue(method, h) else {
+            h.deta_error = None;
+            continue;
+        };
+        let quotient_error = companion + (h.deta_dsigma - slope).norm() + spread;
+        let differences_error = slope_of_eigenvalue(coarse.as_ref(), &c)
+            .map(|(coarse_slope, coarse_spread)| factor * (slope - coarse_slope).norm() + spread + coarse_spread);
+        match differences_error {
+            Some(error) if (h.deta_dsigma - slope).norm() > error => {
+                (h.deta_dsigma, h.deta_error) = (slope, Some(error));
+                h.deta_source = SlopeSource::EigenvalueDifferences;
+            }
+            _ => h.deta_error = Some(quotient_error),
+        }
     }
     for e in points.exceptional.iter_mut() {
         let width = 1e-3 * e.sigma.abs().max(1.0);
@@ -1054,8 +1104,18 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         c.sigma_error = crossing_companion(coarse.as_ref(), c.sigma)
             .map(|other| factor * (c.sigma - other).abs() + c.sigma_error.unwrap_or(0.0));
     }
-    let slope =
-        "a + b i: the same difference plus its distance from the slope of eta along sigma (central differences)";
+    let by_differences: Vec<String> = (points.hopf.iter())
+        .filter(|h| h.deta_source == SlopeSource::EigenvalueDifferences)
+        .map(|h| format!("{:.1}", h.sigma))
+        .collect();
+    let mut slope = String::from(
+        "a + b i: the Rayleigh quotient's same difference plus its distance from the slope of eta along sigma \
+         (central differences), or those differences themselves where their own estimate (their companion \
+         difference and spreads) is smaller",
+    );
+    if !by_differences.is_empty() {
+        slope += &format!(" (by differences at sigma = {})", by_differences.join(", "));
+    }
     points.error_estimate = if geometric {
         format!("{how}; Hopf points at least the rounding level eps |eta|^1.5 carried by d eta/d sigma; {slope}")
     } else {
@@ -1067,8 +1127,12 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
 /// `d eta / d sigma` of the Hopf pair by differences of its eigenvalue along sigma,
 /// with how far two step sizes disagree: the fourth-order central difference
 /// `(8 (eta(s + d) - eta(s - d)) - (eta(s + 2d) - eta(s - 2d))) / 12 d` at
-/// `d = 1e-3 max(sigma, 1)` and at `d / 2` (truncation ~ d^4, the eigenvalues'
-/// rounding divided by d). `None` where a neighbouring eigenvalue is not found.
+/// `d = 1e-3 max(sigma, 1)`, and its distance from the same at `d / 2` as its error:
+/// the half step's truncation is 16 times smaller (~ d^4) and its rounding (the
+/// eigenvalues' divided by the step) twice as large, so the distance is at least the
+/// step d's error in either regime (fd2 at sigma0: 2.3e-5 off, distance 3.0e-5; the
+/// half step's own error, 6.6e-6 against 7.8e-8 for fd4, was once not covered).
+/// `None` where a neighbouring eigenvalue is not found.
 fn slope_of_eigenvalue(method: &dyn Method, h: &HopfPoint) -> Option<(C64, f64)> {
     let eta = C64::new(0.0, h.omega);
     let at = |offset: f64| {
@@ -1085,7 +1149,7 @@ fn slope_of_eigenvalue(method: &dyn Method, h: &HopfPoint) -> Option<(C64, f64)>
     let fourth_order = |h: f64, (p1, m1): (C64, C64), (p2, m2): (C64, C64)| (8.0 * (p1 - m1) - (p2 - m2)) / (12.0 * h);
     let fine = fourth_order(0.5 * d, (p1, m1), (p2, m2));
     let coarse = fourth_order(d, (p2, m2), (p4, m4));
-    Some((fine, (coarse - fine).norm()))
+    Some((coarse, (coarse - fine).norm()))
 }
 
 /// The critical points of every method: shooting and Chebyshev scan the sigma range
