@@ -100,7 +100,13 @@ pub trait Method: Send + Sync {
     /// pair of an exceptional point, `k = 2`; the values nearest 0 of a real crossing).
     /// The default takes them from a full [`Method::spectrum`]; a method may find them
     /// more cheaply (finite differences: block shift-invert at `target`), provided they
-    /// are the same values to the method's accuracy.
+    /// are the same values to the method's accuracy, and provided it refuses wherever
+    /// the default does: bad input, and a spectrum the method itself would refuse at
+    /// that `(sigma, count)` (cheb's unresolved leading values at a coarse N), so that
+    /// a polish or a study never gets values from an override that its
+    /// [`Method::spectrum`] would not have given. (A cheaper cheb override that
+    /// confirmed only the chosen values went on where the default refused, at N = 8-12
+    /// in verify's exceptional-point study, and was withdrawn.)
     fn values_near(&self, sigma: f64, target: f64, k: usize, count: usize) -> Result<Vec<C64>> {
         nearest_in_spectrum(self, sigma, target, k, count)
     }
