@@ -576,6 +576,25 @@ fn huge_integers_are_rejected() {
     bad_input(&ladder, &["--ladder '999999999999'"]);
 }
 
+/// Once the summary and the not-reproduced message pointed to paper_checks/REPORT.md
+/// (the committed report) when `--report` had written this run's elsewhere.
+#[test]
+fn check_points_to_the_report_it_wrote() {
+    let only = "sigma0,simulation_peak_curvatures";
+    let out = output(&["check", "--only", only, "--report", "own/checks.md"]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    // The simulated peak curvatures are the one claim not reproduced: exit 1.
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stdout.contains("(details: own/checks.md)"), "{stdout}");
+    assert!(stderr.contains("(details: own/checks.md)"), "{stderr}");
+    assert!(workdir().join("own/checks.md").is_file());
+    let (_, stdout, _) = follower(&["check", "--only", "sigma0"]);
+    assert!(stdout.contains("(details: paper_checks/REPORT.md)"), "{stdout}");
+}
+
 /// An output path that cannot be written is an I/O error with the path, exit 2, and
 /// it comes before the computation, not after it.
 #[test]

@@ -166,20 +166,25 @@ impl Check {
         if let Some(path) = &self.report {
             problem::write_file(path, report.to_markdown())?;
         }
+        // The summary points to the report this run wrote, else to the committed one.
+        let details = match &self.report {
+            Some(path) => path.display().to_string(),
+            None => report::table::COMMITTED_REPORT.to_string(),
+        };
         if self.json {
             emit_json(&report)?;
         } else {
             let width = terminal_width();
             let mut text = String::new();
             if !report.claims.is_empty() {
-                text.push_str(&report::table::claims_table_fitted(&report.paper(), width));
+                text.push_str(&report::table::claims_table_fitted(&report.paper(), width, &details));
             }
             if !report.literature.claims.is_empty() {
                 if !text.is_empty() {
                     text.push('\n');
                 }
                 text.push_str("The literature (paper_checks/literature.toml):\n");
-                text.push_str(&report::table::claims_table_fitted(&report.literature, width));
+                text.push_str(&report::table::claims_table_fitted(&report.literature, width, &details));
             }
             emit(&text)?;
         }
@@ -188,7 +193,7 @@ impl Check {
             return Ok(ExitCode::SUCCESS);
         }
         eprintln!(
-            "{} claim(s) not reproduced: {} (details: paper_checks/REPORT.md)",
+            "{} claim(s) not reproduced: {} (details: {details})",
             failed.len(),
             failed.join(", ")
         );

@@ -192,12 +192,17 @@ pub const VERDICT_LEGEND: &str = "reproduced: meets the printed value; erratum: 
 
 /// Claim, printed, computed (short form), verdict, in full width.
 pub fn claims_table(report: &crate::claims::Report) -> String {
-    claims_table_fitted(report, None)
+    claims_table_fitted(report, None, COMMITTED_REPORT)
 }
 
+/// The committed report of `follower check`, which the summary line points to unless
+/// the run wrote its own.
+pub const COMMITTED_REPORT: &str = "paper_checks/REPORT.md";
+
 /// [`claims_table`] with its columns wrapped (at word boundaries) to fit `width`
-/// characters; `None` prints every column in full.
-pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>) -> String {
+/// characters (`None` prints every column in full), its summary pointing to the
+/// report at `details`.
+pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>, details: &str) -> String {
     let mut t = table(vec!["id", "printed", "computed", "verdict"]);
     if let Some(w) = width {
         t.set_content_arrangement(ContentArrangement::Dynamic).set_width(w);
@@ -218,7 +223,7 @@ pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>) -
     }
     let s = report.summary;
     format!(
-        "{t}\n{VERDICT_LEGEND}\n{} reproduced, {} errata, {} not reproduced, {} pending (details: paper_checks/REPORT.md)\n",
+        "{t}\n{VERDICT_LEGEND}\n{} reproduced, {} errata, {} not reproduced, {} pending (details: {details})\n",
         s.reproduced, s.erratum, s.not_reproduced, s.pending
     )
 }
@@ -343,7 +348,7 @@ mod tests {
                 pending: 0,
             },
         };
-        let text = claims_table_fitted(&report, Some(80));
+        let text = claims_table_fitted(&report, Some(80), COMMITTED_REPORT);
         let table_lines: Vec<&str> = text.lines().take_while(|l| !l.starts_with("reproduced:")).collect();
         assert!(table_lines.len() > 4, "{text}");
         for line in &table_lines {
