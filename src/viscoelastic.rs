@@ -376,16 +376,23 @@ impl ViscousBranch {
         Ok((r, dr, eta, d))
     }
 
-    /// The sigma where `r(sigma) = target`, by safeguarded Newton on `[lo, hi]`.
-    fn sigma_for_ratio(&self, target: f64) -> Result<f64> {
+    /// The sigma of the bifurcation point at `(beta, de)`: where `r(sigma) = g(beta, de)`,
+    /// by safeguarded Newton on `[lo, hi]`. Out of reach, the error names the user's
+    /// `beta` (not the ratio it implies).
+    fn sigma_for_ratio(&self, beta: f64, de: f64) -> Result<f64> {
+        let target = g(beta, de).0;
         let (r_hi, _, _, _) = self.ratio(self.hi)?;
         if !(0.0..=r_hi).contains(&target) {
+            // g peaks at De = 1/sqrt(beta) with (1 - beta)/(2 sqrt(beta)), which stays
+            // within r_hi for sqrt(beta) >= sqrt(r_hi^2 + 1) - r_hi.
+            let least = (r_hi.hypot(1.0) - r_hi).powi(2);
             return Err(Error::InvalidParameter {
                 name: "beta",
-                value: target,
+                value: beta,
                 reason: format!(
-                    "the bifurcation would need Re/Im eta_v = {target:.4}, beyond {r_hi:.4} reached at the second \
-                     crossing sigma = {:.4}: outside the single-unstable-pair range",
+                    "the bifurcation at De = {de:.4} would need Re/Im eta_v = {target:.4}, beyond {r_hi:.4} reached \
+                     at the second crossing sigma = {:.4}: outside the single-unstable-pair range (the whole curve \
+                     stays within it for beta >= {least:.4})",
                     self.hi
                 ),
             });
@@ -477,7 +484,7 @@ impl ViscousBranch {
                 reason: "a bifurcation curve needs De > 0 and beta < 1".into(),
             });
         }
-        let sigma = self.sigma_for_ratio(g(beta, de).0)?;
+        let sigma = self.sigma_for_ratio(beta, de)?;
         let (eta, _) = self.eval(sigma)?;
         let omega = eta.im / h(beta, de).0;
         Ok(self.point(sigma, omega, de))
@@ -506,7 +513,7 @@ impl ViscousBranch {
 
     /// `omega` and `d omega/d De` along the curve.
     fn omega_along(&self, beta: f64, de: f64) -> Result<(f64, f64)> {
-        let sigma = self.sigma_for_ratio(g(beta, de).0)?;
+        let sigma = self.sigma_for_ratio(beta, de)?;
         let (_, dr, eta, d) = self.ratio(sigma)?;
         let ds = g(beta, de).1 / dr;
         let (hv, hd) = h(beta, de);
@@ -522,7 +529,7 @@ impl ViscousBranch {
             if let Some((d0, f0)) = prev {
                 if f0 > 0.0 && f <= 0.0 {
                     let root = bisect_secant(|x| Ok(self.omega_along(beta, x)?.1), d0, de, f0, f)?;
-                    let sigma = self.sigma_for_ratio(g(beta, root).0)?;
+                    let sigma = self.sigma_for_ratio(beta, root)?;
                     let omega = self.eval(sigma)?.0.im / h(beta, root).0;
                     return Ok(Some(self.point(sigma, omega, root)));
                 }
@@ -568,7 +575,7 @@ impl ViscousBranch {
             if let Some((d0, f0)) = prev {
                 if f0 * f < 0.0 {
                     let root = bisect_secant(|x| self.dlam_dde(beta, x), d0, de, f0, f)?;
-                    let sigma = self.sigma_for_ratio(g(beta, root).0)?;
+                    let sigma = self.sigma_for_ratio(beta, root)?;
                     let omega = self.eval(sigma)?.0.im / h(beta, root).0;
                     out.push(self.point(sigma, omega, root));
                 }

@@ -451,6 +451,26 @@ fn messages_name_the_flag_and_value_as_typed() {
     ];
     let err = bad_input(&lam, &["'-1'", "--lam-w0"]);
     assert!(!err.contains("0.0052"), "the converted lambda leaks: {err}");
+    // Once "invalid --beta 4.95": the ratio (1 - beta)/(2 sqrt(beta)) the curve's peak
+    // needs, not the beta typed. The least beta whose whole curve stays below the
+    // second crossing's ratio 4.4546 solves (1 - beta)/(2 sqrt(beta)) = 4.4546: 0.0123.
+    let err = bad_input(&["bifurcation", "--beta", "0.01"], &["--beta 0.01:", "beta >= 0.0123"]);
+    assert!(!err.contains("--beta 4.95"), "the converted ratio leaks: {err}");
+    assert!(
+        follower(&["bifurcation", "--beta", "0.0124"]).0,
+        "beta = 0.0124 is within the range"
+    );
+    // Once a rung of 10^-20 failed in the Newton and the message named the rung left.
+    let ladder = [
+        "converge",
+        "--method",
+        "shoot",
+        "--quantity",
+        "sigma0",
+        "--ladder",
+        "10,20",
+    ];
+    bad_input(&ladder, &["--ladder '20'", "[3, 16]"]);
     bad_input(&["simulate", "--sigma", "40", "--lam-w0", "-1"], &["'-1'", "--lam-w0"]);
     bad_input(&["simulate", "--sigma", "40", "--lam", "-1"], &["'-1'", "--lam <"]);
     bad_input(&["simulate", "--sigma", "40", "--dt", "1e300"], &["'1e300'", "--dt"]);

@@ -84,7 +84,19 @@ pub fn converge(
         }
         progress();
     }
-    let mut study = analyse(kind.name(), &quantity.to_string(), &rungs, reference, kind_hint(kind))?;
+    let mut study = match analyse(kind.name(), &quantity.to_string(), &rungs, reference, kind_hint(kind)) {
+        // Too few rungs left: the ladder as typed, and why the others gave no value.
+        Err(Error::InvalidText {
+            name: "ladder", reason, ..
+        }) if !failed.is_empty() => {
+            return Err(Error::InvalidText {
+                name: "ladder",
+                value: ladder.iter().map(usize::to_string).collect::<Vec<_>>().join(","),
+                reason: format!("{reason}; {}", failed.join("; ")),
+            })
+        }
+        other => other?,
+    };
     study.problem = cache.problem();
     study.notes.extend(failed);
     Ok(study)

@@ -404,16 +404,19 @@ pub fn method_at(kind: MethodKind, n: usize) -> Result<Box<dyn Method>> {
 pub fn method_at_for(problem: Problem, kind: MethodKind, n: usize) -> Result<Box<dyn Method>> {
     match kind {
         MethodKind::Shoot => {
-            let tolerance = 10f64.powi(-(n.min(300) as i32));
-            let shooting = Shooting::new(ShootingOptions::default().with_tolerance(tolerance)).map_err(|_| {
-                Error::InvalidText {
-                    name: "ladder",
-                    value: n.to_string(),
-                    reason: format!(
-                        "shooting's rungs are Newton tolerance exponents (10^-{n}); each must be at least 3"
-                    ),
-                }
-            })?;
+            let refuse = || Error::InvalidText {
+                name: "ladder",
+                value: n.to_string(),
+                reason: format!(
+                    "shooting's rungs are Newton tolerance exponents (10^-{n}); each must lie in [3, 16] \
+                     (below 1e-16 is below double rounding: the Newton cannot meet it)"
+                ),
+            };
+            if n > 16 {
+                return Err(refuse());
+            }
+            let tolerance = 10f64.powi(-(n as i32));
+            let shooting = Shooting::new(ShootingOptions::default().with_tolerance(tolerance)).map_err(|_| refuse())?;
             // The options are the rung; the problem is checked by `for_problem`.
             let for_problem = Shooting::for_problem(problem)?;
             Ok(Box::new(Shooting {
