@@ -185,6 +185,41 @@ fn critical_json_follows_the_contract() {
     assert!(ep[0]["sigma"].is_f64() && ep[0]["eta"].is_f64());
 }
 
+/// Once `critical --method cheb --sigma-max 1000` refused its default N = 24 and sent
+/// the user to `spectrum` for one: without `--n` it now chooses as `spectrum` does at
+/// the top of the range, and says so. The third Hopf point (near 402.4) against
+/// shooting's (exact characteristic equation) within both estimates.
+#[test]
+fn critical_chooses_its_resolution_where_the_default_is_too_coarse() {
+    let range = ["--sigma-min", "390", "--sigma-max", "410", "--json"];
+    let run = |method: &str| {
+        let (ok, out, err) = follower(&[&["critical", "--method", method], &range[..]].concat());
+        assert!(ok, "{method}: {err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let (cheb, shoot) = (run("cheb"), run("shoot"));
+    assert!(cheb["n"].as_u64().unwrap() > 24, "{}", cheb["n"]);
+    assert!(cheb["resolution_choice"].as_str().unwrap().starts_with("chosen"));
+    assert!(
+        shoot.get("resolution_choice").is_none(),
+        "shooting has no resolution to choose"
+    );
+    let (c, s) = (&cheb["hopf"][0], &shoot["hopf"][0]);
+    let difference = (c["sigma"].as_f64().unwrap() - s["sigma"].as_f64().unwrap()).abs();
+    let allowed = c["sigma_error"].as_f64().unwrap() + s["sigma_error"].as_f64().unwrap();
+    assert!(
+        difference <= allowed,
+        "cheb {} vs shoot {}: {difference:.1e} > {allowed:.1e}",
+        c["sigma"],
+        s["sigma"]
+    );
+    // A fixed --n too coarse is still refused, naming it.
+    bad_input(
+        &["critical", "--method", "cheb", "--n", "24", "--sigma-max", "1000"],
+        &["--n '24'"],
+    );
+}
+
 #[test]
 fn converge_json_follows_the_contract() {
     let (ok, out, err) = follower(&[

@@ -369,6 +369,10 @@ pub struct Critical {
     /// How the error estimates were obtained.
     #[pyo3(get)]
     error_estimate: String,
+    /// How `n` was chosen where the method's default was too coarse for the range
+    /// (`None`: the default or the `n` given).
+    #[pyo3(get)]
+    resolution_choice: Option<String>,
     json: String,
 }
 
@@ -405,6 +409,7 @@ impl Critical {
             sigma_max: points.sigma_max,
             scan_step: points.scan_step,
             error_estimate: points.error_estimate.clone(),
+            resolution_choice: points.resolution_choice.clone(),
             json: json_text(points)?,
         })
     }
@@ -445,8 +450,10 @@ impl Critical {
 ///     characteristic function, rounding-level estimates), "fd2", "fd4", "textbook".
 /// sigma_min, sigma_max: the range of follower forces, in [0, 10000], min < max.
 /// base: "clamped" or "pinned"; load: "tip" or "distributed".
-/// n: resolution (default per method); step: scan step in sigma, > 0 (events
-///     closer than this may be missed).
+/// n: resolution (default per method; where that default cannot list the scan's
+///     eigenvalues in the range, chosen as `spectrum` chooses it at sigma_max, and
+///     `resolution_choice` says so); step: scan step in sigma, > 0 (events closer
+///     than this may be missed).
 /// no_time_limit: run scans estimated to take more than a few minutes.
 ///
 /// Returns a Critical: `hopf`, `exceptional`, `real_crossings` as lists of dicts

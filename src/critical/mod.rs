@@ -24,6 +24,7 @@ pub mod crossing;
 
 pub use crossing::polish_real_crossing;
 
+use crate::accuracy;
 use crate::budget::{Progress, Silent, TimeLimit};
 use crate::methods::{Characteristic, Convergence, Method, MethodKind};
 use crate::problem::{
@@ -231,6 +232,11 @@ pub struct CriticalPoints {
     pub scan_step: f64,
     /// How the error estimates were obtained.
     pub error_estimate: String,
+    /// How `n` was chosen where the method's default could not list the scan's
+    /// eigenvalues and [`find_critical_for`] chose it (absent otherwise: the default
+    /// or the user's `--n`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub resolution_choice: Option<String>,
 }
 
 /// The Hopf point near the seed `(sigma, omega)`, polished with the method's own
@@ -813,6 +819,7 @@ pub fn find_critical_observed(
         sigma_max: hi,
         scan_step: options.step,
         error_estimate: own_estimate(method),
+        resolution_choice: None,
     })
 }
 
@@ -901,7 +908,10 @@ fn polish_events(
 /// options' time limit, the scan and polish of [`find_critical_observed`], then the
 /// error estimates at a companion resolution ([`estimate_errors`]). A method that
 /// resolves too few eigenvalues somewhere in the range is told by its resolution, not
-/// by a `--count` the user never typed.
+/// by a `--count` the user never typed. Without `n`, where the default resolution
+/// cannot list them (cheb's N = 24 above sigma ~ 300), the resolution is chosen as
+/// `follower spectrum` chooses it at the top of the range ([`accuracy::automatic`] for
+/// the scan's count of eigenvalues), and [`CriticalPoints::resolution_choice`] says so.
 pub fn find_critical_for(
     kind: MethodKind,
     problem: Problem,
@@ -910,7 +920,28 @@ pub fn find_critical_for(
     progress: &dyn Progress,
 ) -> Result<CriticalPoints> {
     let method = kind.build_for(problem, n, options.time_limit)?;
-    let mut points = find_critical_observed(method.as_ref(), options, progress).map_err(|e| scan_hint(e, n))?;
+    let (method, mut points) = match find_critical_observed(method.as_ref(), options, progress) {
+        Err(Error::TooManyEigenvalues { requested, .. }) if n.is_none() && !accuracy::ladder(kind).is_empty() => {
+            let top = options.sigma_max;
+            let chosen = accuracy::automatic(kind, problem, top, requested, None, options.time_limit)
+                .map_err(|e| scan_hint(e, None))?;
+            let chosen_n = chosen.spectrum.n;
+            let method = kind.build_for(problem, chosen_n, options.time_limit)?;
+            let mut points =
+                find_critical_observed(method.as_ref(), options, progress).map_err(|e| scan_hint(e, chosen_n))?;
+            let tried: Vec<String> = chosen.tried.iter().map(usize::to_string).collect();
+            points.resolution_choice = Some(format!(
+                "chosen: the default N resolves fewer than the scan's {requested} eigenvalues in the range; N = {} \
+                 is where {kind}'s ladder (tried {}) met its tolerance {:e} at sigma = {top} or stopped falling, as \
+                 `follower spectrum --sigma {top} --method {kind} --count {requested}` chooses",
+                chosen_n.map_or("-".into(), |n| n.to_string()),
+                tried.join(", "),
+                accuracy::default_tolerance(kind),
+            ));
+            (method, points)
+        }
+        other => (method, other.map_err(|e| scan_hint(e, n))?),
+    };
     estimate_errors(method.as_ref(), &mut points)?;
     Ok(points)
 }
@@ -1238,6 +1269,7 @@ pub fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<Critic
         exceptional,
         real_crossings,
         error_estimate: own_estimate(method),
+        resolution_choice: None,
         ..seeds.clone()
     })
 }

@@ -172,8 +172,12 @@ pub fn critical_table(c: &CriticalPoints) -> String {
     } else {
         ""
     };
+    let choice = c
+        .resolution_choice
+        .as_ref()
+        .map_or(String::new(), |how| format!("\nresolution {how}"));
     format!(
-        "method {}{}, sigma in [{}, {}], scan step {}{rigid}\nerror estimates: {}\n{h}\n{e}\n{crossings}",
+        "method {}{}, sigma in [{}, {}], scan step {}{rigid}{choice}\nerror estimates: {}\n{h}\n{e}\n{crossings}",
         method_label(&c.method, c.n),
         problem_label(c.problem),
         c.sigma_min,

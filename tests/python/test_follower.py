@@ -293,3 +293,12 @@ def test_signatures_show_the_integer_defaults():
     # The counts are taken as ints of any size; their defaults still read as ints.
     assert "count=6," in follower.spectrum.__text_signature__
     assert "points=200," in follower.bifurcation.__text_signature__
+
+
+def test_critical_chooses_its_resolution_where_the_default_is_too_coarse():
+    # cheb's default N = 24 cannot list the scan's eigenvalues near sigma = 400.
+    chosen = follower.critical(sigma_min=390.0, sigma_max=410.0)
+    assert chosen.n > 24 and chosen.resolution_choice.startswith("chosen")
+    assert follower.critical(sigma_max=60.0).resolution_choice is None
+    # d eta / d sigma says how it was obtained.
+    assert chosen.hopf[0]["deta_source"] in ("rayleigh_quotient", "eigenvalue_differences")
