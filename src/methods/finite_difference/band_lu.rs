@@ -265,10 +265,132 @@ impl<T: Scalar> BandLu<T> {
         self.eliminate_border()
     }
 
-    /// Gaussian elimination of the band columns, tracking the reach of the fill.
+    /// Gaussian elimination of the band columns, tracking the reach of the fill: the
+    /// interior's columns by [`Self::eliminate_column_in_window`], monomorphised on the
+    /// interior stencil's lower reach, the rest (the wide closure columns at the ends,
+    /// or any other stencil) by [`Self::eliminate_column`]; both give the same bits.
     fn eliminate_band(&mut self) -> Result<()> {
-        let (w, kl, nb) = (self.width, self.kl, self.nb());
+        // The interior stencil: the middle column's lower reach in the unfactored pattern.
+        let middle = self.split / 2;
+        let interior_kl = if self.split > 0 {
+            self.col_end[middle] - middle
+        } else {
+            0
+        };
+        match interior_kl {
+            2 if self.kl + self.ku() >= 4 => self.eliminate_band_with::<2, 4>(),
+            3 if self.kl + self.ku() >= 6 => self.eliminate_band_with::<3, 6>(),
+            _ => (0..self.split).try_for_each(|k| self.eliminate_column(k)),
+        }
+    }
+
+    /// The upper bandwidth of the storage, `width - 2 kl - 1`.
+    fn ku(&self) -> usize {
+        self.width - 2 * self.kl - 1
+    }
+
+    /// The band columns, each by the fixed window `KL` rows by `R` columns where it holds
+    /// all of the column's work ([`Self::eliminate_column_in_window`]), by the general
+    /// step elsewhere.
+    fn eliminate_band_with<const KL: usize, const R: usize>(&mut self) -> Result<()> {
         for k in 0..self.split {
+            let fits = self.col_end[k] == k + KL
+                && k + R < self.split
+                && self.row_end[k..=k + KL].iter().all(|&end| end <= k + R);
+            if fits {
+                self.eliminate_column_in_window::<KL, R>(k)?;
+            } else {
+                self.eliminate_column(k)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Self::eliminate_column`] where column `k` reaches exactly `KL` rows down and
+    /// rows `k ..= k + KL` reach at most `R` columns right (`R <= kl + ku`, `k + R <
+    /// split`): the same operations on loops of fixed length, so that they unroll.
+    /// The window's extra entries beyond a row's reach are `+0` in storage (no
+    /// operation ever wrote them), and stay so: a swap exchanges two of them, and
+    /// `x - l u` with `x = +0`, `u = +0` and a finite `l` is `+0` again (U's entries
+    /// are never `-0`: they start as sums of `+0` and non-zero values, and a rounded
+    /// difference is `-0` only from `-0` operands). The reach bookkeeping is the
+    /// general step's, value for value.
+    #[inline(always)]
+    fn eliminate_column_in_window<const KL: usize, const R: usize>(&mut self, k: usize) -> Result<()> {
+        let (w, kl, nb) = (self.width, self.kl, self.nb());
+        let diagonal = k * w + kl;
+        // (k + j, k) lies at diagonal + j (w - 1).
+        let mut p = 0;
+        let mut best = self.band[diagonal].abs1();
+        for j in 1..=KL {
+            let a = self.band[diagonal + j * (w - 1)].abs1();
+            if a.total_cmp(&best) != std::cmp::Ordering::Less {
+                (p, best) = (j, a);
+            }
+        }
+        self.pivots[k] = k + p;
+        let pivot = self.band[diagonal + p * (w - 1)];
+        if pivot == T::ZERO || !pivot.is_finite() {
+            return Err(Error::LinearAlgebra(format!("band LU: pivot {k} is {}", pivot.abs1())));
+        }
+        if p != 0 {
+            // Rows k and k + p over columns k ..= k + R (beyond their reach both +0).
+            let (a, b) = (diagonal, diagonal + p * (w - 1));
+            let (upper, lower) = self.band.split_at_mut(b);
+            let (row_k, row_p) = (&mut upper[a..a + R + 1], &mut lower[..R + 1]);
+            for j in 0..=R {
+                std::mem::swap(&mut row_k[j], &mut row_p[j]);
+            }
+            for c in 0..nb {
+                self.border.swap(k * nb + c, (k + p) * nb + c);
+            }
+            let end_k = self.row_end[k];
+            for c in k + 1..=k + R {
+                if c <= end_k {
+                    self.col_end[c] = self.col_end[c].max(k + p);
+                }
+            }
+            self.row_end.swap(k, k + p);
+        }
+        let reach = self.row_end[k];
+        let last = k + KL;
+        let mut pivot_row = [T::ZERO; R];
+        pivot_row.copy_from_slice(&self.band[diagonal + 1..diagonal + 1 + R]);
+        for j in 1..=KL {
+            // (k + j, k) and then (k + j, k + 1 ..= k + R).
+            let at = diagonal + j * (w - 1);
+            let l = self.band[at] / pivot;
+            self.band[at] = l;
+            if l == T::ZERO {
+                continue;
+            }
+            let row: &mut [T; R] = (&mut self.band[at + 1..at + 1 + R]).try_into().expect("R entries");
+            for (x, &u) in row.iter_mut().zip(&pivot_row) {
+                *x = *x - l * u;
+            }
+            if nb > 0 {
+                let i = k + j;
+                let (upper, lower) = self.border.split_at_mut(i * nb);
+                for (x, &u) in lower[..nb].iter_mut().zip(&upper[k * nb..k * nb + nb]) {
+                    *x = *x - l * u;
+                }
+            }
+            self.row_end[k + j] = self.row_end[k + j].max(reach);
+        }
+        for c in k + 1..=k + R {
+            if c <= reach {
+                self.col_end[c] = self.col_end[c].max(last);
+            }
+        }
+        Ok(())
+    }
+
+    /// Column `k` of the Gaussian elimination in general: the pivot among rows
+    /// `k ..= col_end[k]`, the interchange, the multipliers and the update of the rows
+    /// below over the pivot row's reach, and the reach of the fill.
+    fn eliminate_column(&mut self, k: usize) -> Result<()> {
+        let (w, kl, nb) = (self.width, self.kl, self.nb());
+        {
             let last = self.col_end[k];
             // The last row of largest magnitude, as `Iterator::max_by` picks it.
             let mut p = k;

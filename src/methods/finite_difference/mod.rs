@@ -1742,6 +1742,70 @@ mod tests {
         }
     }
 
+    /// Development measurement (not a check): the tracking's band kernels, real and
+    /// complex, factor and paired solve, at the defaults of `critical`.
+    /// `cargo test --release --lib finite_difference::tests::measure_tracking_kernels -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_tracking_kernels() {
+        let best = |f: &mut dyn FnMut()| {
+            (0..31)
+                .map(|_| {
+                    let t = std::time::Instant::now();
+                    for _ in 0..10 {
+                        f();
+                    }
+                    t.elapsed().as_secs_f64() / 10.0
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        for (problem, order, n) in [
+            (Problem::PAPER, Order::Fourth, 1400),
+            (Problem::PAPER, Order::Second, 6400),
+            (
+                Problem::new(Base::Pinned, crate::problem::Load::Tip),
+                Order::Fourth,
+                1400,
+            ),
+        ] {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let sigma = 37.7;
+            let real_factor = best(&mut || {
+                std::hint::black_box(fd.band_lu(sigma, -120.0f64).unwrap());
+            });
+            let complex_factor = best(&mut || {
+                std::hint::black_box(fd.band_lu(sigma, C64::new(3.0, 191.0)).unwrap());
+            });
+            let lu = fd.band_lu(sigma, -120.0f64).unwrap();
+            let (mut v, mut u): (Vec<f64>, Vec<f64>) = (
+                (0..fd.dim()).map(|i| seed_real(i, 1)).collect(),
+                (0..fd.dim()).map(|i| seed_real(i, 2)).collect(),
+            );
+            let real_solve = best(&mut || {
+                lu.solve_pair(&mut v, &mut u);
+                v.iter_mut().chain(u.iter_mut()).for_each(|x| *x *= 1e-3);
+            });
+            let lu = fd.band_lu(sigma, C64::new(3.0, 191.0)).unwrap();
+            let (mut v, mut u) = (seed_vector(fd.dim(), 1), seed_vector(fd.dim(), 2));
+            let complex_solve = best(&mut || {
+                lu.solve_pair(&mut v, &mut u);
+                v.iter_mut().chain(u.iter_mut()).for_each(|x| *x *= 1e-3);
+            });
+            println!(
+                "{} {} N {n} (kl {} ku {} border {}): factor real {:.1} us complex {:.1} us; solve pair real {:.1} us complex {:.1} us",
+                problem.label(),
+                fd.name(),
+                fd.structure.kl,
+                fd.structure.ku,
+                fd.structure.border,
+                real_factor * 1e6,
+                complex_factor * 1e6,
+                real_solve * 1e6,
+                complex_solve * 1e6
+            );
+        }
+    }
+
     #[test]
     fn bad_inputs_are_errors_not_panics() {
         use Error::*;
