@@ -31,6 +31,7 @@ use crate::methods::Method;
 use crate::problem::Result;
 use crate::spectrum::{close_under_conjugation, is_real, Spectrum};
 use num_complex::Complex64 as C64;
+use rayon::prelude::*;
 
 /// Values followed beyond the `count` a scan asks for: the guard band of the window.
 pub const TRACK_EXTRA: usize = 4;
@@ -114,6 +115,14 @@ impl Track {
         let x = to - from;
         Some(self.eta + x * (self.slope + x * (c2 + x * c3)))
     }
+}
+
+/// One track after its step: the converged track, the inverse-iteration steps it
+/// took, and whether the guards keep it.
+struct Moved {
+    track: Track,
+    iterations: usize,
+    kept: bool,
 }
 
 impl FiniteDifference {
@@ -232,31 +241,40 @@ impl FiniteDifference {
     fn start_tracks(&self, sigma: f64, full: &Spectrum) -> Result<Vec<Track>> {
         let rigid = full.rigid_mode();
         let n = self.dim();
+        // Each start depends only on its value: on the cores (rayon), in order.
+        let starts: Vec<Result<Option<Track>>> = full
+            .eigenvalues
+            .par_iter()
+            .enumerate()
+            .map(|(k, &z)| {
+                if Some(k) == rigid || z.im < 0.0 {
+                    return Ok(None);
+                }
+                // The polished value itself can make `A - zI` singular to the last bit
+                // (an exactly zero pivot, seen on pinned fd2 at N = 400): shift off it.
+                let guess = z * (1.0 + 1e-12) + 1e-12;
+                let (slope, vectors) = if is_real(z) {
+                    let v = (0..n).map(|i| super::seed_real(i, 0x9e37_79b9_7f4a_7c15)).collect();
+                    let u = (0..n).map(|i| super::seed_real(i, 0xd1b5_4a32_d192_ed03)).collect();
+                    let found = self.band_iterate(sigma, guess.re, v, u, Steps::POLISH)?;
+                    (found.tracked.deta_dsigma, Vectors::Real(found.v, found.u))
+                } else {
+                    let v = super::seed_vector(n, 0x9e37_79b9_7f4a_7c15);
+                    let u = super::seed_vector(n, 0xd1b5_4a32_d192_ed03);
+                    let found = self.band_iterate(sigma, guess, v, u, Steps::POLISH)?;
+                    (found.tracked.deta_dsigma, Vectors::Complex(found.v, found.u))
+                };
+                Ok(Some(Track {
+                    eta: if is_real(z) { C64::new(z.re, 0.0) } else { z },
+                    slope,
+                    vectors,
+                    before: None,
+                }))
+            })
+            .collect();
         let mut tracks = Vec::new();
-        for (k, &z) in full.eigenvalues.iter().enumerate() {
-            if Some(k) == rigid || z.im < 0.0 {
-                continue;
-            }
-            // The polished value itself can make `A - zI` singular to the last bit
-            // (an exactly zero pivot, seen on pinned fd2 at N = 400): shift off it.
-            let guess = z * (1.0 + 1e-12) + 1e-12;
-            let (slope, vectors) = if is_real(z) {
-                let v = (0..n).map(|i| super::seed_real(i, 0x9e37_79b9_7f4a_7c15)).collect();
-                let u = (0..n).map(|i| super::seed_real(i, 0xd1b5_4a32_d192_ed03)).collect();
-                let found = self.band_iterate(sigma, guess.re, v, u, Steps::POLISH)?;
-                (found.tracked.deta_dsigma, Vectors::Real(found.v, found.u))
-            } else {
-                let v = super::seed_vector(n, 0x9e37_79b9_7f4a_7c15);
-                let u = super::seed_vector(n, 0xd1b5_4a32_d192_ed03);
-                let found = self.band_iterate(sigma, guess, v, u, Steps::POLISH)?;
-                (found.tracked.deta_dsigma, Vectors::Complex(found.v, found.u))
-            };
-            tracks.push(Track {
-                eta: if is_real(z) { C64::new(z.re, 0.0) } else { z },
-                slope,
-                vectors,
-                before: None,
-            });
+        for start in starts {
+            tracks.extend(start?);
         }
         Ok(tracks)
     }
@@ -271,60 +289,27 @@ impl FiniteDifference {
         iterations: &mut usize,
     ) -> Result<Option<Vec<Track>>> {
         let predicted: Vec<C64> = tracks.iter().map(|t| t.linear(from, to)).collect();
+        // Each track's inverse iteration depends only on its own track and the
+        // predictions: computed on the cores (rayon) as each would be alone, then judged
+        // in order, so that the first failure decides as in a sequential loop (and the
+        // iteration count is that loop's).
+        let moved: Vec<Result<Moved>> = tracks
+            .par_iter()
+            .enumerate()
+            .map(|(i, t)| self.move_track(t, i, &predicted, from, to))
+            .collect();
         let mut next = Vec::with_capacity(tracks.len());
-        for (i, t) in tracks.iter().enumerate() {
-            let pred = predicted[i];
-            let nearest_other = predicted
-                .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != i)
-                .flat_map(|(_, p)| [*p, p.conj()])
-                .map(|p| (p - pred).norm())
-                .fold(f64::INFINITY, f64::min);
-            // The cubic shift where it stays well inside the linear prediction's
-            // neighbourhood (near an exceptional point the higher derivatives blow up);
-            // the guards below judge the value against the linear prediction as before.
-            let shift = t
-                .cubic(from, to)
-                .filter(|c| (c - pred).norm() < 0.1 * nearest_other)
-                .unwrap_or(pred);
-            let (mut eta, mut slope, mut vectors) = match &t.vectors {
-                // A real track's prediction is real (its value and slope are).
-                Vectors::Real(v, u) => {
-                    let found = self.band_iterate(to, shift.re, v.clone(), u.clone(), TRACK_STEPS)?;
-                    *iterations += found.iterations;
-                    let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
-                    (eta, slope, Vectors::Real(found.v, found.u))
-                }
-                Vectors::Complex(v, u) => {
-                    let found = self.band_iterate(to, shift, v.clone(), u.clone(), TRACK_STEPS)?;
-                    *iterations += found.iterations;
-                    let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
-                    (eta, slope, Vectors::Complex(found.v, found.u))
-                }
-            };
-            if eta.im < 0.0 {
-                // The conjugate pair's other member: follow the upper one.
-                eta = eta.conj();
-                slope = slope.conj();
-                if let Vectors::Complex(v, u) = &mut vectors {
-                    v.iter_mut().for_each(|z| *z = z.conj());
-                    u.iter_mut().for_each(|z| *z = z.conj());
-                }
-            }
-            // The value must be its own prediction's: nearer it than half the way
-            // to any other track's prediction (or that one's conjugate).
-            let moved = (eta - pred).norm();
-            let changed_kind = is_real(eta) != is_real(t.eta);
-            if moved >= 0.25 * nearest_other || changed_kind {
+        for result in moved {
+            let Moved {
+                track,
+                iterations: taken,
+                kept,
+            } = result?;
+            *iterations += taken;
+            if !kept {
                 return Ok(None);
             }
-            next.push(Track {
-                eta,
-                slope,
-                vectors,
-                before: Some((from, t.eta, t.slope)),
-            });
+            next.push(track);
         }
         let scale = next.iter().map(|t| t.eta.norm()).fold(1.0, f64::max);
         for i in 0..next.len() {
@@ -341,6 +326,63 @@ impl FiniteDifference {
             return Ok(None);
         }
         Ok(Some(next))
+    }
+
+    /// Track `i` converged at `to` from its shift (the cubic extrapolation, or the
+    /// linear prediction), the upper member of a pair kept, and whether it stays its
+    /// own prediction's value of the same kind (module doc).
+    fn move_track(&self, t: &Track, i: usize, predicted: &[C64], from: f64, to: f64) -> Result<Moved> {
+        let pred = predicted[i];
+        let nearest_other = predicted
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != i)
+            .flat_map(|(_, p)| [*p, p.conj()])
+            .map(|p| (p - pred).norm())
+            .fold(f64::INFINITY, f64::min);
+        // The cubic shift where it stays well inside the linear prediction's
+        // neighbourhood (near an exceptional point the higher derivatives blow up);
+        // the guards below judge the value against the linear prediction as before.
+        let shift = t
+            .cubic(from, to)
+            .filter(|c| (c - pred).norm() < 0.1 * nearest_other)
+            .unwrap_or(pred);
+        let (mut eta, mut slope, mut vectors, iterations) = match &t.vectors {
+            // A real track's prediction is real (its value and slope are).
+            Vectors::Real(v, u) => {
+                let found = self.band_iterate(to, shift.re, v.clone(), u.clone(), TRACK_STEPS)?;
+                let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
+                (eta, slope, Vectors::Real(found.v, found.u), found.iterations)
+            }
+            Vectors::Complex(v, u) => {
+                let found = self.band_iterate(to, shift, v.clone(), u.clone(), TRACK_STEPS)?;
+                let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
+                (eta, slope, Vectors::Complex(found.v, found.u), found.iterations)
+            }
+        };
+        if eta.im < 0.0 {
+            // The conjugate pair's other member: follow the upper one.
+            eta = eta.conj();
+            slope = slope.conj();
+            if let Vectors::Complex(v, u) = &mut vectors {
+                v.iter_mut().for_each(|z| *z = z.conj());
+                u.iter_mut().for_each(|z| *z = z.conj());
+            }
+        }
+        // The value must be its own prediction's: nearer it than half the way
+        // to any other track's prediction (or that one's conjugate).
+        let moved = (eta - pred).norm();
+        let changed_kind = is_real(eta) != is_real(t.eta);
+        Ok(Moved {
+            track: Track {
+                eta,
+                slope,
+                vectors,
+                before: Some((from, t.eta, t.slope)),
+            },
+            iterations,
+            kept: !(moved >= 0.25 * nearest_other || changed_kind),
+        })
     }
 
     /// Two-sided inverse iteration with the band LU of `A - g I`, in real arithmetic
