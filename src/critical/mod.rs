@@ -32,6 +32,7 @@ use crate::problem::{
 use crate::roots::{newton2, Newton2Options, Residual2};
 use crate::spectrum::{is_real, serialize_complex};
 use num_complex::Complex64 as C64;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// The paper's printed Hopf points as Newton seeds `(sigma, omega)`: sigma0 ~ 37.7
@@ -751,16 +752,21 @@ pub fn find_critical_observed(
         progress,
     )?;
     let (lo, hi) = (options.sigma_min, options.sigma_max);
+    // The scan steps' polishes are independent: on the cores (rayon), each step's
+    // as alone, joined in order (the first failure in order decides, as in a
+    // sequential loop).
+    let steps: Vec<_> = scan.points().zip(scan.points().skip(1)).collect();
+    let per_step: Vec<Result<Found>> = steps
+        .par_iter()
+        .map(|&(w0, w1)| {
+            let mut found = Found::default();
+            polish_events(method, w0, w1, options.count, REFINE_DEPTH, &mut found)?;
+            Ok(found)
+        })
+        .collect();
     let mut found = Found::default();
-    for (w0, w1) in scan.points().zip(scan.points().skip(1)) {
-        polish_events(
-            method,
-            (w0.0, w0.1),
-            (w1.0, w1.1),
-            options.count,
-            REFINE_DEPTH,
-            &mut found,
-        )?;
+    for step in per_step {
+        found.append(step?);
     }
     let Found {
         mut hopf,
@@ -796,6 +802,16 @@ fn own_estimate(method: &dyn Method) -> String {
             .into()
     } else {
         "none".into()
+    }
+}
+
+impl Found {
+    /// `other`'s points after these.
+    fn append(&mut self, mut other: Found) {
+        self.hopf.append(&mut other.hopf);
+        self.exceptional.append(&mut other.exceptional);
+        self.real_crossings.append(&mut other.real_crossings);
+        self.unpolished.append(&mut other.unpolished);
     }
 }
 
@@ -1031,7 +1047,8 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         h.deta_error =
             slope_of_eigenvalue(method, h).map(|(slope, spread)| companion + (h.deta_dsigma - slope).norm() + spread);
     }
-    for e in points.exceptional.iter_mut() {
+    // Each exceptional point's companion polish is independent: on the cores (rayon).
+    points.exceptional.par_iter_mut().for_each(|e| {
         let width = 1e-3 * e.sigma.abs().max(1.0);
         let mut bracket = (e.sigma - width, e.sigma + width);
         let mut c = polish_exceptional(coarse.as_ref(), bracket, e.eta, EXCEPTIONAL_COUNT);
@@ -1044,12 +1061,12 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         }
         let Ok(c) = c else {
             (e.sigma_error, e.eta_error) = (None, None);
-            continue;
+            return;
         };
         // The discretisation estimate plus the noise measured at the point itself.
         e.sigma_error = Some(factor * (e.sigma - c.sigma).abs() + e.sigma_error.unwrap_or(0.0));
         e.eta_error = Some(factor * (e.eta - c.eta).abs() + e.eta_error.unwrap_or(0.0));
-    }
+    });
     for c in points.real_crossings.iter_mut() {
         c.sigma_error = crossing_companion(coarse.as_ref(), c.sigma)
             .map(|other| factor * (c.sigma - other).abs() + c.sigma_error.unwrap_or(0.0));
