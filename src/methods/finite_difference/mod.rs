@@ -808,9 +808,8 @@ impl FiniteDifference {
         for iteration in 1..=max_iterations {
             lu.solve_pair(&mut v, &mut u)?;
             let (a0v, a1v) = self.operator_apply(&v);
-            let uv = dot(&u, &v);
-            let ua1v = dot(&u, &a1v);
-            let next = (dot(&u, &a0v) + ua1v * sigma) / uv;
+            let [uv, ua1v, ua0v] = dots(&u, [&v, &a1v, &a0v]);
+            let next = (ua0v + ua1v * sigma) / uv;
             if !next.is_finite() {
                 return Err(Error::LinearAlgebra(format!(
                     "{}: inverse iteration at shift {shift} produced a non-finite Rayleigh quotient (u^T v = {uv})",
@@ -1212,6 +1211,28 @@ fn normalise<T: Scalar>(x: &mut [T]) -> Result<()> {
     Ok(())
 }
 
+/// [`normalise`] of `v`, then of `u` (the same error first), their sums of squares
+/// in one pass: two independent chains, each [`normalise`]'s operation for operation.
+fn normalise_pair<T: Scalar>(v: &mut [T], u: &mut [T]) -> Result<()> {
+    let (mut sv, mut su) = (0.0f64, 0.0f64);
+    for (a, b) in v.iter().zip(u.iter()) {
+        sv += a.norm_sqr();
+        su += b.norm_sqr();
+    }
+    // Lengths differ only by a caller's mistake: the rest of the longer, in order.
+    sv += v.iter().skip(u.len()).map(|z| z.norm_sqr()).sum::<f64>();
+    su += u.iter().skip(v.len()).map(|z| z.norm_sqr()).sum::<f64>();
+    let (nv, nu) = (sv.sqrt(), su.sqrt());
+    for norm in [nv, nu] {
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
+        }
+    }
+    v.iter_mut().for_each(|z| *z = *z / nv);
+    u.iter_mut().for_each(|z| *z = *z / nu);
+    Ok(())
+}
+
 /// A factored `A - g I` as inverse iteration uses it: the polish's sparse LU or the
 /// tracking's band LU.
 trait ShiftedSolve<T> {
@@ -1230,8 +1251,7 @@ impl<T: Scalar> ShiftedSolve<T> for BandLu<T> {
     /// Both solves in one pair of interleaved sweeps ([`BandLu::solve_pair`]).
     fn solve_pair(&self, v: &mut [T], u: &mut [T]) -> Result<()> {
         BandLu::solve_pair(self, v, u);
-        normalise(v)?;
-        normalise(u)
+        normalise_pair(v, u)
     }
 }
 
@@ -1248,6 +1268,18 @@ struct Found<T = C64> {
 /// Bilinear `u^T v` (no conjugation).
 fn dot<T: Scalar>(u: &[T], v: &[T]) -> T {
     u.iter().zip(v).fold(T::ZERO, |acc, (&a, &b)| acc + a * b)
+}
+
+/// `[dot(u, x_0), dot(u, x_1), dot(u, x_2)]` in one pass: three independent chains,
+/// each [`dot`]'s operation for operation (the same bits, overlapped).
+fn dots<T: Scalar>(u: &[T], xs: [&[T]; 3]) -> [T; 3] {
+    let mut acc = [T::ZERO; 3];
+    for (i, &a) in u.iter().enumerate().take(xs.iter().map(|x| x.len()).min().unwrap_or(0)) {
+        for (s, x) in acc.iter_mut().zip(xs) {
+            *s = *s + a * x[i];
+        }
+    }
+    acc
 }
 
 /// Deterministic pseudo-random entry in `[-1, 1)` (splitmix64 of `i` and `seed`).

@@ -140,7 +140,8 @@ impl FiniteDifference {
         let mut certified_at = 0;
         for (k, &sigma) in sigmas.iter().enumerate() {
             let due = k > 0 && k - certified_at >= RECERTIFY_EVERY;
-            let stepped = match (&tracks, k) {
+            // Every branch below replaces the tracks: the step may consume them.
+            let stepped = match (tracks.take(), k) {
                 (Some(t), k) if k > 0 => self
                     .step(t, sigmas[k - 1], sigma, watch, &mut stats.iterations)
                     .ok()
@@ -282,7 +283,7 @@ impl FiniteDifference {
     /// The tracks moved from `from` to `to`, or `None` where a guard fires (module doc).
     fn step(
         &self,
-        tracks: &[Track],
+        tracks: Vec<Track>,
         from: f64,
         to: f64,
         watch: usize,
@@ -294,11 +295,11 @@ impl FiniteDifference {
         // in order, so that the first failure decides as in a sequential loop (and the
         // iteration count is that loop's).
         let moved: Vec<Result<Moved>> = tracks
-            .par_iter()
+            .into_par_iter()
             .enumerate()
             .map(|(i, t)| self.move_track(t, i, &predicted, from, to))
             .collect();
-        let mut next = Vec::with_capacity(tracks.len());
+        let mut next = Vec::with_capacity(moved.len());
         for result in moved {
             let Moved {
                 track,
@@ -331,7 +332,7 @@ impl FiniteDifference {
     /// Track `i` converged at `to` from its shift (the cubic extrapolation, or the
     /// linear prediction), the upper member of a pair kept, and whether it stays its
     /// own prediction's value of the same kind (module doc).
-    fn move_track(&self, t: &Track, i: usize, predicted: &[C64], from: f64, to: f64) -> Result<Moved> {
+    fn move_track(&self, t: Track, i: usize, predicted: &[C64], from: f64, to: f64) -> Result<Moved> {
         let pred = predicted[i];
         let nearest_other = predicted
             .iter()
@@ -347,15 +348,15 @@ impl FiniteDifference {
             .cubic(from, to)
             .filter(|c| (c - pred).norm() < 0.1 * nearest_other)
             .unwrap_or(pred);
-        let (mut eta, mut slope, mut vectors, iterations) = match &t.vectors {
+        let (mut eta, mut slope, mut vectors, iterations) = match t.vectors {
             // A real track's prediction is real (its value and slope are).
             Vectors::Real(v, u) => {
-                let found = self.band_iterate(to, shift.re, v.clone(), u.clone(), TRACK_STEPS)?;
+                let found = self.band_iterate(to, shift.re, v, u, TRACK_STEPS)?;
                 let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
                 (eta, slope, Vectors::Real(found.v, found.u), found.iterations)
             }
             Vectors::Complex(v, u) => {
-                let found = self.band_iterate(to, shift, v.clone(), u.clone(), TRACK_STEPS)?;
+                let found = self.band_iterate(to, shift, v, u, TRACK_STEPS)?;
                 let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
                 (eta, slope, Vectors::Complex(found.v, found.u), found.iterations)
             }
