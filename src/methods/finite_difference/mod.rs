@@ -151,6 +151,7 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet};
 use faer::{Mat, MatMut, MatRef, Par};
 use num_complex::Complex64 as C64;
+use rayon::prelude::*;
 use std::sync::OnceLock;
 
 /// fd2 resolution. Relative error of the Hopf eigenvalue at `sigma0` is `6.65/N²`
@@ -1003,8 +1004,9 @@ impl FiniteDifference {
                 .map(|w| (w - z).norm())
                 .fold(f64::INFINITY, f64::min)
         };
+        // Each value's polish is its own inverse iteration: on the cores (rayon), in order.
         let mut refined: Vec<C64> = upper
-            .iter()
+            .par_iter()
             .map(|&z| match self.polish_one(sigma, z) {
                 Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
                 _ => z,
