@@ -141,12 +141,23 @@ impl FiniteDifference {
         for (k, &sigma) in sigmas.iter().enumerate() {
             let due = k > 0 && k - certified_at >= RECERTIFY_EVERY;
             // Every branch below replaces the tracks: the step may consume them.
-            let stepped = match (tracks.take(), k) {
-                (Some(t), k) if k > 0 => self
-                    .step(t, sigmas[k - 1], sigma, watch, &mut stats.iterations)
-                    .ok()
-                    .flatten(),
-                _ => None,
+            // At a re-certification the certified set (Krylov–Schur, one core) is
+            // computed beside the step (the tracks, the other cores): independent, so
+            // each as alone; it is consulted, as before, only where the step succeeded.
+            let (stepped, certified) = match (tracks.take(), k) {
+                (Some(t), k) if k > 0 => {
+                    let mut taken = 0;
+                    let step = || self.step(t, sigmas[k - 1], sigma, watch, &mut taken).ok().flatten();
+                    let (stepped, certified) = if due {
+                        let (stepped, certified) = rayon::join(step, || self.certified_values(sigma, watch));
+                        (stepped, Some(certified))
+                    } else {
+                        (step(), None)
+                    };
+                    stats.iterations += taken;
+                    (stepped, certified)
+                }
+                _ => (None, None),
             };
             let values = match stepped {
                 Some(next) if !due => {
@@ -155,7 +166,15 @@ impl FiniteDifference {
                     tracks = Some(next);
                     values
                 }
-                Some(next) if self.agrees_with_certified(sigma, &next, count, watch, &mut stats)? => {
+                Some(next)
+                    if self.agrees_with_certified(
+                        sigma,
+                        &next,
+                        count,
+                        certified.expect("computed where due")?,
+                        &mut stats,
+                    ) =>
+                {
                     // Re-certified by the unpolished certified set: tracking goes on.
                     let values = self.listed(sigma, &next, count);
                     tracks = Some(next);
@@ -202,19 +221,11 @@ impl FiniteDifference {
         sigma: f64,
         tracks: &[Track],
         count: usize,
-        watch: usize,
+        certified: Vec<C64>,
         stats: &mut ScanStats,
-    ) -> Result<bool> {
+    ) -> bool {
         stats.recertified += 1;
-        let certified = Spectrum::new(
-            self.problem,
-            sigma,
-            self.name(),
-            Some(self.n),
-            self.certified_values(sigma, watch)?,
-            count,
-        )
-        .eigenvalues;
+        let certified = Spectrum::new(self.problem, sigma, self.name(), Some(self.n), certified, count).eigenvalues;
         let tolerance = KRYLOV_AGREEMENT * f64::EPSILON * self.norm_inf(sigma);
         let listed = self.listed(sigma, tracks, count);
         let mut used = vec![false; certified.len()];
@@ -234,7 +245,7 @@ impl FiniteDifference {
         if matched {
             stats.recertified_unpolished += 1;
         }
-        Ok(matched)
+        matched
     }
 
     /// Tracks from a certified spectrum: each non-rigid upper value converged with
