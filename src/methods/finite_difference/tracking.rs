@@ -23,6 +23,12 @@
 //! energy-bound certificate, without the sparse polish that costs as much again), and
 //! keeps tracking where they agree to the unpolished values' rounding; the polished
 //! spectrum decides otherwise. The counts are in [`ScanStats`].
+//!
+//! The tracked values of one step, the starts from a certified spectrum, and a
+//! re-certification's Krylov–Schur set beside its step run on the cores (rayon): each
+//! is computed as it would be alone and the results are judged in the sequential
+//! order, so the output is the same with any number of threads (`RAYON_NUM_THREADS=1`
+//! and the default give the same bytes).
 
 use super::band_lu::Scalar;
 use super::{FiniteDifference, Found, Steps};
