@@ -151,6 +151,7 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet};
 use faer::{Mat, MatMut, MatRef, Par};
 use num_complex::Complex64 as C64;
+use rayon::prelude::*;
 use std::sync::OnceLock;
 
 /// fd2 resolution. Relative error of the Hopf eigenvalue at `sigma0` is `6.65/N²`
@@ -808,9 +809,8 @@ impl FiniteDifference {
         for iteration in 1..=max_iterations {
             lu.solve_pair(&mut v, &mut u)?;
             let (a0v, a1v) = self.operator_apply(&v);
-            let uv = dot(&u, &v);
-            let ua1v = dot(&u, &a1v);
-            let next = (dot(&u, &a0v) + ua1v * sigma) / uv;
+            let [uv, ua1v, ua0v] = dots(&u, [&v, &a1v, &a0v]);
+            let next = (ua0v + ua1v * sigma) / uv;
             if !next.is_finite() {
                 return Err(Error::LinearAlgebra(format!(
                     "{}: inverse iteration at shift {shift} produced a non-finite Rayleigh quotient (u^T v = {uv})",
@@ -1004,8 +1004,9 @@ impl FiniteDifference {
                 .map(|w| (w - z).norm())
                 .fold(f64::INFINITY, f64::min)
         };
+        // Each value's polish is its own inverse iteration: on the cores (rayon), in order.
         let mut refined: Vec<C64> = upper
-            .iter()
+            .par_iter()
             .map(|&z| match self.polish_one(sigma, z) {
                 Ok(t) if (t.eta - z).norm() < 0.5 * separation(z) => C64::new(t.eta.re, t.eta.im.abs()),
                 _ => z,
@@ -1212,6 +1213,28 @@ fn normalise<T: Scalar>(x: &mut [T]) -> Result<()> {
     Ok(())
 }
 
+/// [`normalise`] of `v`, then of `u` (the same error first), their sums of squares
+/// in one pass: two independent chains, each [`normalise`]'s operation for operation.
+fn normalise_pair<T: Scalar>(v: &mut [T], u: &mut [T]) -> Result<()> {
+    let (mut sv, mut su) = (0.0f64, 0.0f64);
+    for (a, b) in v.iter().zip(u.iter()) {
+        sv += a.norm_sqr();
+        su += b.norm_sqr();
+    }
+    // Lengths differ only by a caller's mistake: the rest of the longer, in order.
+    sv += v.iter().skip(u.len()).map(|z| z.norm_sqr()).sum::<f64>();
+    su += u.iter().skip(v.len()).map(|z| z.norm_sqr()).sum::<f64>();
+    let (nv, nu) = (sv.sqrt(), su.sqrt());
+    for norm in [nv, nu] {
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(Error::LinearAlgebra(format!("LU solve gave a vector of norm {norm}")));
+        }
+    }
+    v.iter_mut().for_each(|z| *z = *z / nv);
+    u.iter_mut().for_each(|z| *z = *z / nu);
+    Ok(())
+}
+
 /// A factored `A - g I` as inverse iteration uses it: the polish's sparse LU or the
 /// tracking's band LU.
 trait ShiftedSolve<T> {
@@ -1230,8 +1253,7 @@ impl<T: Scalar> ShiftedSolve<T> for BandLu<T> {
     /// Both solves in one pair of interleaved sweeps ([`BandLu::solve_pair`]).
     fn solve_pair(&self, v: &mut [T], u: &mut [T]) -> Result<()> {
         BandLu::solve_pair(self, v, u);
-        normalise(v)?;
-        normalise(u)
+        normalise_pair(v, u)
     }
 }
 
@@ -1248,6 +1270,18 @@ struct Found<T = C64> {
 /// Bilinear `u^T v` (no conjugation).
 fn dot<T: Scalar>(u: &[T], v: &[T]) -> T {
     u.iter().zip(v).fold(T::ZERO, |acc, (&a, &b)| acc + a * b)
+}
+
+/// `[dot(u, x_0), dot(u, x_1), dot(u, x_2)]` in one pass: three independent chains,
+/// each [`dot`]'s operation for operation (the same bits, overlapped).
+fn dots<T: Scalar>(u: &[T], xs: [&[T]; 3]) -> [T; 3] {
+    let mut acc = [T::ZERO; 3];
+    for (i, &a) in u.iter().enumerate().take(xs.iter().map(|x| x.len()).min().unwrap_or(0)) {
+        for (s, x) in acc.iter_mut().zip(xs) {
+            *s = *s + a * x[i];
+        }
+    }
+    acc
 }
 
 /// Deterministic pseudo-random entry in `[-1, 1)` (splitmix64 of `i` and `seed`).
@@ -1738,6 +1772,70 @@ mod tests {
                 fd.structure.kl,
                 fd.structure.ku,
                 fd.structure.border
+            );
+        }
+    }
+
+    /// Development measurement (not a check): the tracking's band kernels, real and
+    /// complex, factor and paired solve, at the defaults of `critical`.
+    /// `cargo test --release --lib finite_difference::tests::measure_tracking_kernels -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_tracking_kernels() {
+        let best = |f: &mut dyn FnMut()| {
+            (0..31)
+                .map(|_| {
+                    let t = std::time::Instant::now();
+                    for _ in 0..10 {
+                        f();
+                    }
+                    t.elapsed().as_secs_f64() / 10.0
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        for (problem, order, n) in [
+            (Problem::PAPER, Order::Fourth, 1400),
+            (Problem::PAPER, Order::Second, 6400),
+            (
+                Problem::new(Base::Pinned, crate::problem::Load::Tip),
+                Order::Fourth,
+                1400,
+            ),
+        ] {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            let sigma = 37.7;
+            let real_factor = best(&mut || {
+                std::hint::black_box(fd.band_lu(sigma, -120.0f64).unwrap());
+            });
+            let complex_factor = best(&mut || {
+                std::hint::black_box(fd.band_lu(sigma, C64::new(3.0, 191.0)).unwrap());
+            });
+            let lu = fd.band_lu(sigma, -120.0f64).unwrap();
+            let (mut v, mut u): (Vec<f64>, Vec<f64>) = (
+                (0..fd.dim()).map(|i| seed_real(i, 1)).collect(),
+                (0..fd.dim()).map(|i| seed_real(i, 2)).collect(),
+            );
+            let real_solve = best(&mut || {
+                lu.solve_pair(&mut v, &mut u);
+                v.iter_mut().chain(u.iter_mut()).for_each(|x| *x *= 1e-3);
+            });
+            let lu = fd.band_lu(sigma, C64::new(3.0, 191.0)).unwrap();
+            let (mut v, mut u) = (seed_vector(fd.dim(), 1), seed_vector(fd.dim(), 2));
+            let complex_solve = best(&mut || {
+                lu.solve_pair(&mut v, &mut u);
+                v.iter_mut().chain(u.iter_mut()).for_each(|x| *x *= 1e-3);
+            });
+            println!(
+                "{} {} N {n} (kl {} ku {} border {}): factor real {:.1} us complex {:.1} us; solve pair real {:.1} us complex {:.1} us",
+                problem.label(),
+                fd.name(),
+                fd.structure.kl,
+                fd.structure.ku,
+                fd.structure.border,
+                real_factor * 1e6,
+                complex_factor * 1e6,
+                real_solve * 1e6,
+                complex_solve * 1e6
             );
         }
     }
