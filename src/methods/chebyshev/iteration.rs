@@ -43,32 +43,22 @@ pub(super) struct Triple {
     pub(super) factorisations: usize,
 }
 
+#[cfg(test)]
 const ZERO: C64 = C64::new(0.0, 0.0);
 
 impl Pencil {
-    /// `y = B x` (`transpose`: `B^T x`) for the real row-major `B` and complex `x`.
+    /// `y = B x` (`transpose`: `B^T x`) for the real row-major `B` and complex `x`
+    /// (the development measurements; the iteration works on split vectors).
+    #[cfg(test)]
     pub(super) fn b_times(&self, x: &[C64], y: &mut [C64], transpose: bool) {
         real_times(&self.rows.j0, x, y, transpose);
     }
 
-    /// `A x = A0 x - sigma J2 x` (`A0 = -I` clamped), given `j2x = J2 x`.
-    pub(super) fn a_times_given_j2(&self, sigma: f64, x: &[C64], j2x: &[C64]) -> Vec<C64> {
-        match &self.rows.a0 {
-            None => x.iter().zip(j2x).map(|(x, j)| -x - sigma * j).collect(),
-            Some(a0) => {
-                let mut y = vec![ZERO; x.len()];
-                real_times(a0, x, &mut y, false);
-                y.iter_mut().zip(j2x).for_each(|(y, j)| *y -= sigma * j);
-                y
-            }
-        }
-    }
-
-    /// `J2 x`.
-    pub(super) fn j2_times(&self, x: &[C64]) -> Vec<C64> {
-        let mut y = vec![ZERO; x.len()];
-        real_times(&self.rows.j2, x, &mut y, false);
-        y
+    /// `(w^H B v, w^H A v, w^H J2 v)` for `A = A0 - sigma J2` (`A0 = -I` clamped):
+    /// the two-sided Rayleigh quotient and `d eta/d sigma`'s numerator, each entry
+    /// of `A v` formed as `-v - sigma (J2 v)` (clamped) or `A0 v - sigma (J2 v)`.
+    pub(super) fn quotient_dots(&self, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64, C64) {
+        quotient_dots_split(self, sigma, v, w)
     }
 
     /// The row-major `K = A(sigma) - g B` (the development measurements).
@@ -118,67 +108,101 @@ impl Pencil {
         sides: Sides,
         needed: usize,
     ) -> Result<std::result::Result<Triple, f64>> {
-        let m = self.n + 1;
-        let both = sides == Sides::Both;
-        let lu = self.factor_shifted(sigma, shift);
-        let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
-        // Deterministic complex start vectors with components along every mode.
-        let mut v: Vec<C64> = (0..m).map(|j| C64::new(1.0, 0.3 + j as f64 / m as f64)).collect();
-        normalise(&mut v);
-        let mut w = if both { v.clone() } else { Vec::new() };
-        let (mut bv, mut bv_next) = (vec![ZERO; m], vec![ZERO; m]);
-        let (mut btw, mut btw_next) = (vec![ZERO; w.len()], vec![ZERO; w.len()]);
-        let (mut x, mut y) = (vec![ZERO; m], vec![ZERO; w.len()]);
-        self.b_times(&v, &mut bv, false);
-        if both {
-            self.b_times(&w, &mut btw, true);
-        }
-        let mut converged_sweeps = 0;
-        let mut residual = f64::INFINITY;
-        for sweep in 1..=sweeps {
-            x.copy_from_slice(&bv);
-            if both {
-                y.copy_from_slice(&btw);
-                lu.solve_both(&mut x, &mut y);
-            } else {
-                lu.solve(&mut x);
-            }
-            if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
-                return Err(Error::LinearAlgebra(format!(
-                    "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
-                )));
-            }
-            let eta = shift + dot(&v, &x).inv();
-            let d = eta - shift;
-            let nx = normalise_into(&x, &mut v);
-            self.b_times(&v, &mut bv_next, false);
-            let right = norm(bv.iter().zip(&bv_next).map(|(old, new)| old / nx - d * new));
-            let mut left = 0.0;
-            if both {
-                let ny = normalise_into(&y, &mut w);
-                self.b_times(&w, &mut btw_next, true);
-                left = norm(btw.iter().zip(&btw_next).map(|(old, new)| old / ny - d.conj() * new));
-                std::mem::swap(&mut btw, &mut btw_next);
-            }
-            std::mem::swap(&mut bv, &mut bv_next);
-            residual = right.max(left) / (a_norm + eta.norm() * self.j0_norm);
-            if residual <= super::BACKWARD_TOL {
-                converged_sweeps += 1;
-                if converged_sweeps == needed {
-                    return Ok(Ok(Triple {
-                        v,
-                        w,
-                        eta,
-                        sweeps: sweep,
-                        factorisations: 1,
-                    }));
-                }
-            } else {
-                converged_sweeps = 0;
-            }
-        }
-        Ok(Err(residual))
+        inverse_iteration_split(self, sigma, shift, sweeps, sides, needed)
     }
+}
+
+dispatch! {
+    /// [`Pencil::inverse_iteration`] on vectors kept as real and imaginary parts.
+    fn inverse_iteration_split(p: &Pencil, sigma: f64, shift: C64, sweeps: usize, sides: Sides, needed: usize) -> Result<std::result::Result<Triple, f64>> => inverse_iteration_body
+}
+
+/// [`Pencil::inverse_iteration`]: every operation as `num_complex` performs it on
+/// `Complex64` vectors, in the same order (so the same bits), on split vectors.
+#[inline(always)]
+fn inverse_iteration_body(
+    p: &Pencil,
+    sigma: f64,
+    shift: C64,
+    sweeps: usize,
+    sides: Sides,
+    needed: usize,
+) -> Result<std::result::Result<Triple, f64>> {
+    let m = p.n + 1;
+    let both = sides == Sides::Both;
+    let lu = p.factor_shifted(sigma, shift);
+    let a_norm = ((m as f64).sqrt() + sigma * p.j2_norm).max(1.0);
+    let j0 = &p.rows.j0[..];
+    let mut buf = vec![0.0; 12 * m];
+    let [vr, vi, wr, wi, bvr0, bvi0, btwr0, btwi0, bvr1, bvi1, btwr1, btwi1] = parts(&mut buf, m);
+    let (mut bvr, mut bvi, mut btwr, mut btwi) = (bvr0, bvi0, btwr0, btwi0);
+    let (mut bvr_next, mut bvi_next, mut btwr_next, mut btwi_next) = (bvr1, bvi1, btwr1, btwi1);
+    let mut sbuf = vec![0.0; 4 * m];
+    let [xr, xi, yr, yi] = parts(&mut sbuf, m);
+    // Deterministic complex start vectors with components along every mode.
+    start_vector(vr, vi);
+    real_times_split(j0, vr, vi, bvr, bvi, false);
+    if both {
+        wr.copy_from_slice(vr);
+        wi.copy_from_slice(vi);
+        real_times_split(j0, wr, wi, btwr, btwi, true);
+    }
+    let mut converged_sweeps = 0;
+    let mut residual = f64::INFINITY;
+    for sweep in 1..=sweeps {
+        xr.copy_from_slice(bvr);
+        xi.copy_from_slice(bvi);
+        if both {
+            yr.copy_from_slice(btwr);
+            yi.copy_from_slice(btwi);
+            lu.solve_both_split(xr, xi, yr, yi);
+        } else {
+            lu.solve_split(xr, xi);
+        }
+        let finite = if both {
+            all_finite(xr, xi) && all_finite(yr, yi)
+        } else {
+            all_finite(xr, xi)
+        };
+        if !finite {
+            return Err(Error::LinearAlgebra(format!(
+                "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
+            )));
+        }
+        let eta = shift + dot_split(vr, vi, xr, xi).inv();
+        let d = eta - shift;
+        let nx = norm_split(xr, xi);
+        scale_into(xr, xi, nx, vr, vi);
+        real_times_split(j0, vr, vi, bvr_next, bvi_next, false);
+        let right = residual_norm(bvr, bvi, nx, bvr_next, bvi_next, d);
+        let mut left = 0.0;
+        if both {
+            let ny = norm_split(yr, yi);
+            scale_into(yr, yi, ny, wr, wi);
+            real_times_split(j0, wr, wi, btwr_next, btwi_next, true);
+            left = residual_norm(btwr, btwi, ny, btwr_next, btwi_next, d.conj());
+            std::mem::swap(&mut btwr, &mut btwr_next);
+            std::mem::swap(&mut btwi, &mut btwi_next);
+        }
+        std::mem::swap(&mut bvr, &mut bvr_next);
+        std::mem::swap(&mut bvi, &mut bvi_next);
+        residual = right.max(left) / (a_norm + eta.norm() * p.j0_norm);
+        if residual <= super::BACKWARD_TOL {
+            converged_sweeps += 1;
+            if converged_sweeps == needed {
+                return Ok(Ok(Triple {
+                    v: joined(vr, vi),
+                    w: if both { joined(wr, wi) } else { Vec::new() },
+                    eta,
+                    sweeps: sweep,
+                    factorisations: 1,
+                }));
+            }
+        } else {
+            converged_sweeps = 0;
+        }
+    }
+    Ok(Err(residual))
 }
 
 /// When [`Pencil::rayleigh_iteration`] moves its shift to the Rayleigh quotient.
@@ -217,75 +241,93 @@ impl Pencil {
         sweeps: usize,
         policy: ShiftPolicy,
     ) -> Result<std::result::Result<Triple, f64>> {
-        let m = self.n + 1;
-        let a_norm = ((m as f64).sqrt() + sigma * self.j2_norm).max(1.0);
-        let mut shift = guess;
-        let mut lu = self.factor_shifted(sigma, shift);
-        let mut v: Vec<C64> = (0..m).map(|j| C64::new(1.0, 0.3 + j as f64 / m as f64)).collect();
-        normalise(&mut v);
-        let mut w = v.clone();
-        let (mut bv, mut bx) = (vec![ZERO; m], vec![ZERO; m]);
-        let (mut btw, mut bty) = (vec![ZERO; m], vec![ZERO; m]);
-        let (mut x, mut y) = (vec![ZERO; m], vec![ZERO; m]);
-        self.b_times(&v, &mut bv, false);
-        self.b_times(&w, &mut btw, true);
-        let mut residual = f64::INFINITY;
-        let mut factorisations = 1;
-        for sweep in 1..=sweeps {
-            x.copy_from_slice(&bv);
-            y.copy_from_slice(&btw);
-            lu.solve_both(&mut x, &mut y);
-            if x.iter().chain(&y).any(|z| !(z.re.is_finite() && z.im.is_finite())) {
-                return Err(Error::LinearAlgebra(format!(
-                    "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
-                )));
-            }
-            self.b_times(&x, &mut bx, false);
-            self.b_times(&y, &mut bty, true);
-            let ybx = dot(&y, &bx);
-            let mut d = dot(&y, &bv) / ybx;
-            if !(d.re.is_finite() && d.im.is_finite()) {
-                // y ⟂ B x (a defective pair, or a start with no left component):
-                // the right vector's own estimate, x ~ v / (eta - g).
-                d = dot(&v, &x).inv();
-            }
-            let eta = shift + d;
-            let (nx, ny) = (norm(x.iter().copied()), norm(y.iter().copied()));
-            let right = norm(bv.iter().zip(&bx).map(|(old, new)| old - d * new)) / nx;
-            let left = norm(btw.iter().zip(&bty).map(|(old, new)| old - d.conj() * new)) / ny;
-            for ((vi, bvi), (xi, bxi)) in v.iter_mut().zip(bv.iter_mut()).zip(x.iter().zip(&bx)) {
-                *vi = xi / nx;
-                *bvi = bxi / nx;
-            }
-            for ((wi, btwi), (yi, btyi)) in w.iter_mut().zip(btw.iter_mut()).zip(y.iter().zip(&bty)) {
-                *wi = yi / ny;
-                *btwi = btyi / ny;
-            }
-            residual = right.max(left) / (a_norm + eta.norm() * self.j0_norm);
-            if residual <= super::BACKWARD_TOL {
-                return Ok(Ok(Triple {
-                    v,
-                    w,
-                    eta,
-                    sweeps: sweep,
-                    factorisations,
-                }));
-            }
-            if residual <= policy.switch_below && residual > policy.refactor_above && eta != shift {
-                shift = eta;
-                lu = self.factor_shifted(sigma, shift);
-                factorisations += 1;
-            }
-        }
-        Ok(Err(residual))
+        rayleigh_split(self, sigma, guess, sweeps, policy)
     }
 }
 
+dispatch! {
+    /// [`Pencil::rayleigh_iteration`] on vectors kept as real and imaginary parts.
+    fn rayleigh_split(p: &Pencil, sigma: f64, guess: C64, sweeps: usize, policy: ShiftPolicy) -> Result<std::result::Result<Triple, f64>> => rayleigh_body
+}
+
+/// [`Pencil::rayleigh_iteration`]: every operation as `num_complex` performs it on
+/// `Complex64` vectors, in the same order (so the same bits), on split vectors.
+#[inline(always)]
+fn rayleigh_body(
+    p: &Pencil,
+    sigma: f64,
+    guess: C64,
+    sweeps: usize,
+    policy: ShiftPolicy,
+) -> Result<std::result::Result<Triple, f64>> {
+    let m = p.n + 1;
+    let a_norm = ((m as f64).sqrt() + sigma * p.j2_norm).max(1.0);
+    let j0 = &p.rows.j0[..];
+    let mut shift = guess;
+    let mut lu = p.factor_shifted(sigma, shift);
+    let mut buf = vec![0.0; 16 * m];
+    let [vr, vi, wr, wi, bvr, bvi, btwr, btwi, xr, xi, yr, yi, bxr, bxi, btyr, btyi] = parts(&mut buf, m);
+    start_vector(vr, vi);
+    wr.copy_from_slice(vr);
+    wi.copy_from_slice(vi);
+    real_times_split(j0, vr, vi, bvr, bvi, false);
+    real_times_split(j0, wr, wi, btwr, btwi, true);
+    let mut residual = f64::INFINITY;
+    let mut factorisations = 1;
+    for sweep in 1..=sweeps {
+        xr.copy_from_slice(bvr);
+        xi.copy_from_slice(bvi);
+        yr.copy_from_slice(btwr);
+        yi.copy_from_slice(btwi);
+        lu.solve_both_split(xr, xi, yr, yi);
+        if !(all_finite(xr, xi) && all_finite(yr, yi)) {
+            return Err(Error::LinearAlgebra(format!(
+                "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
+            )));
+        }
+        real_times_split(j0, xr, xi, bxr, bxi, false);
+        real_times_split(j0, yr, yi, btyr, btyi, true);
+        let (ybx, ybv) = two_dots(yr, yi, bxr, bxi, bvr, bvi);
+        let mut d = ybv / ybx;
+        if !(d.re.is_finite() && d.im.is_finite()) {
+            // y ⟂ B x (a defective pair, or a start with no left component):
+            // the right vector's own estimate, x ~ v / (eta - g).
+            d = dot_split(vr, vi, xr, xi).inv();
+        }
+        let eta = shift + d;
+        let (nx, ny) = (norm_split(xr, xi), norm_split(yr, yi));
+        let right = residual_norm(bvr, bvi, 1.0, bxr, bxi, d) / nx;
+        let left = residual_norm(btwr, btwi, 1.0, btyr, btyi, d.conj()) / ny;
+        scale_into(xr, xi, nx, vr, vi);
+        scale_into(bxr, bxi, nx, bvr, bvi);
+        scale_into(yr, yi, ny, wr, wi);
+        scale_into(btyr, btyi, ny, btwr, btwi);
+        residual = right.max(left) / (a_norm + eta.norm() * p.j0_norm);
+        if residual <= super::BACKWARD_TOL {
+            return Ok(Ok(Triple {
+                v: joined(vr, vi),
+                w: joined(wr, wi),
+                eta,
+                sweeps: sweep,
+                factorisations,
+            }));
+        }
+        if residual <= policy.switch_below && residual > policy.refactor_above && eta != shift {
+            shift = eta;
+            lu = p.factor_shifted(sigma, shift);
+            factorisations += 1;
+        }
+    }
+    Ok(Err(residual))
+}
+
+#[cfg(test)]
 dispatch! {
     /// `y = M x` (`transpose`: `M^T x`), `M` real row-major and square.
     fn real_times(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) => real_times_body
 }
 
+#[cfg(test)]
 #[inline(always)]
 fn real_times_body(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
     let m = x.len();
@@ -315,28 +357,182 @@ fn real_times_body(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
     }
 }
 
-/// Euclidean norm.
-fn norm(x: impl Iterator<Item = C64>) -> f64 {
-    x.map(|z| z.norm_sqr()).sum::<f64>().sqrt()
-}
-
 /// `x^H y`.
+#[cfg(test)]
 pub(super) fn dot(x: &[C64], y: &[C64]) -> C64 {
     x.iter().zip(y).map(|(a, b)| a.conj() * b).sum()
 }
 
-fn normalise(x: &mut [C64]) {
-    let n = norm(x.iter().copied());
-    for z in x.iter_mut() {
-        *z /= n;
+/// `K` consecutive `m`-long slices of `buf` (which holds at least `K m`).
+fn parts<const K: usize>(buf: &mut [f64], m: usize) -> [&mut [f64]; K] {
+    let mut chunks = buf.chunks_exact_mut(m);
+    std::array::from_fn(|_| chunks.next().expect("the buffer holds K parts"))
+}
+
+/// The split vector as `Complex64`s.
+fn joined(re: &[f64], im: &[f64]) -> Vec<C64> {
+    re.iter().zip(im).map(|(&r, &i)| C64::new(r, i)).collect()
+}
+
+/// The deterministic start `v_j = 1 + (0.3 + j/m) i`, unit 2-norm (components along
+/// every mode).
+#[inline(always)]
+fn start_vector(vr: &mut [f64], vi: &mut [f64]) {
+    let m = vr.len();
+    for (j, (r, i)) in vr.iter_mut().zip(vi.iter_mut()).enumerate() {
+        (*r, *i) = (1.0, 0.3 + j as f64 / m as f64);
+    }
+    let n = norm_split(vr, vi);
+    for (r, i) in vr.iter_mut().zip(vi.iter_mut()) {
+        *r /= n;
+        *i /= n;
     }
 }
 
-/// `out = x / ||x||`; returns `||x||`.
-fn normalise_into(x: &[C64], out: &mut [C64]) -> f64 {
-    let n = norm(x.iter().copied());
-    for (o, z) in out.iter_mut().zip(x) {
-        *o = z / n;
+/// Whether every part is finite (`0 x` is `NaN` exactly for a non-finite `x`; four
+/// lanes so that the test vectorises).
+#[inline(always)]
+fn all_finite(re: &[f64], im: &[f64]) -> bool {
+    let mut lanes = [0.0; 4];
+    for (r4, i4) in re.chunks(4).zip(im.chunks(4)) {
+        for (k, (r, i)) in r4.iter().zip(i4).enumerate() {
+            lanes[k] += r * 0.0 + i * 0.0;
+        }
     }
-    n
+    lanes.iter().all(|l| *l == 0.0)
+}
+
+dispatch! {
+    /// [`Pencil::quotient_dots`] on split vectors.
+    fn quotient_dots_split(p: &Pencil, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64, C64) => quotient_dots_body
+}
+
+/// [`Pencil::quotient_dots`], with `num_complex`'s operations part by part.
+#[inline(always)]
+fn quotient_dots_body(p: &Pencil, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64, C64) {
+    let m = v.len();
+    let mut buf = vec![0.0; 10 * m];
+    let [vr, vi, wr, wi, bvr, bvi, jr, ji, ar, ai] = parts(&mut buf, m);
+    for (j, z) in v.iter().enumerate() {
+        (vr[j], vi[j]) = (z.re, z.im);
+    }
+    for (j, z) in w.iter().enumerate() {
+        (wr[j], wi[j]) = (z.re, z.im);
+    }
+    real_times_split(&p.rows.j0, vr, vi, bvr, bvi, false);
+    real_times_split(&p.rows.j2, vr, vi, jr, ji, false);
+    match &p.rows.a0 {
+        None => {
+            for j in 0..m {
+                ar[j] = -vr[j] - sigma * jr[j];
+                ai[j] = -vi[j] - sigma * ji[j];
+            }
+        }
+        Some(a0) => {
+            real_times_split(a0, vr, vi, ar, ai, false);
+            for j in 0..m {
+                ar[j] -= sigma * jr[j];
+                ai[j] -= sigma * ji[j];
+            }
+        }
+    }
+    (
+        dot_split(wr, wi, bvr, bvi),
+        dot_split(wr, wi, ar, ai),
+        dot_split(wr, wi, jr, ji),
+    )
+}
+
+/// `y = M x` (`transpose`: `M^T x`) on split vectors: [`real_times`]' operations
+/// (`Complex64 * f64` is `(re a, im a)`), part by part.
+#[inline(always)]
+fn real_times_split(mat: &[f64], xr: &[f64], xi: &[f64], yr: &mut [f64], yi: &mut [f64], transpose: bool) {
+    let m = xr.len();
+    if transpose {
+        yr.fill(0.0);
+        yi.fill(0.0);
+        for ((row, &zr), &zi) in mat.chunks_exact(m).zip(xr).zip(xi) {
+            for ((yr, yi), &a) in yr.iter_mut().zip(yi.iter_mut()).zip(row) {
+                *yr += zr * a;
+                *yi += zi * a;
+            }
+        }
+    } else {
+        // Four partial sums per row (see `lu::dot_parts`).
+        for (row, (yr, yi)) in mat.chunks_exact(m).zip(yr.iter_mut().zip(yi.iter_mut())) {
+            let (mut ar, mut ai) = ([0.0; 4], [0.0; 4]);
+            let (r4, xr4, xi4) = (row.chunks_exact(4), xr.chunks_exact(4), xi.chunks_exact(4));
+            let (rr, rxr, rxi) = (r4.remainder(), xr4.remainder(), xi4.remainder());
+            for ((a, zr), zi) in r4.zip(xr4).zip(xi4) {
+                for k in 0..4 {
+                    ar[k] += zr[k] * a[k];
+                    ai[k] += zi[k] * a[k];
+                }
+            }
+            for ((&a, zr), zi) in rr.iter().zip(rxr).zip(rxi) {
+                ar[0] += zr * a;
+                ai[0] += zi * a;
+            }
+            *yr = (ar[0] + ar[1]) + (ar[2] + ar[3]);
+            *yi = (ai[0] + ai[1]) + (ai[2] + ai[3]);
+        }
+    }
+}
+
+/// `x^H y` as [`dot`] forms it (`conj(x_j) y_j` summed in order from zero).
+#[inline(always)]
+fn dot_split(xr: &[f64], xi: &[f64], yr: &[f64], yi: &[f64]) -> C64 {
+    let (mut re, mut im) = (0.0, 0.0);
+    for ((ar, ai), (br, bi)) in xr.iter().zip(xi).zip(yr.iter().zip(yi)) {
+        let ci = -ai;
+        re += ar * br - ci * bi;
+        im += ar * bi + ci * br;
+    }
+    C64::new(re, im)
+}
+
+/// `(y^H a, y^H b)`: two [`dot_split`]s in one pass (two independent chains).
+#[inline(always)]
+fn two_dots(yr: &[f64], yi: &[f64], ar: &[f64], ai: &[f64], br: &[f64], bi: &[f64]) -> (C64, C64) {
+    let (mut a_re, mut a_im, mut b_re, mut b_im) = (0.0, 0.0, 0.0, 0.0);
+    for j in 0..yr.len() {
+        let (cr, ci) = (yr[j], -yi[j]);
+        a_re += cr * ar[j] - ci * ai[j];
+        a_im += cr * ai[j] + ci * ar[j];
+        b_re += cr * br[j] - ci * bi[j];
+        b_im += cr * bi[j] + ci * br[j];
+    }
+    (C64::new(a_re, a_im), C64::new(b_re, b_im))
+}
+
+/// Euclidean norm as [`norm`] forms it (`re^2 + im^2` summed in order).
+#[inline(always)]
+fn norm_split(re: &[f64], im: &[f64]) -> f64 {
+    let mut sum = 0.0;
+    for (r, i) in re.iter().zip(im) {
+        sum += r * r + i * i;
+    }
+    sum.sqrt()
+}
+
+/// `||old / divisor - c new||` with `Complex64`'s operations (`c new` as
+/// `num_complex` multiplies; `old / 1.0` is `old` exactly).
+#[inline(always)]
+fn residual_norm(old_r: &[f64], old_i: &[f64], divisor: f64, new_r: &[f64], new_i: &[f64], c: C64) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..old_r.len() {
+        let (pr, pi) = (c.re * new_r[j] - c.im * new_i[j], c.re * new_i[j] + c.im * new_r[j]);
+        let (r, i) = (old_r[j] / divisor - pr, old_i[j] / divisor - pi);
+        sum += r * r + i * i;
+    }
+    sum.sqrt()
+}
+
+/// `out = x / s` part by part (`Complex64 / f64`).
+#[inline(always)]
+fn scale_into(xr: &[f64], xi: &[f64], s: f64, out_r: &mut [f64], out_i: &mut [f64]) {
+    for ((o, x), (p, y)) in out_r.iter_mut().zip(xr).zip(out_i.iter_mut().zip(xi)) {
+        *o = x / s;
+        *p = y / s;
+    }
 }

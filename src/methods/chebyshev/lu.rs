@@ -77,11 +77,39 @@ impl Lu {
         }
     }
 
+    /// [`Lu::solve`] on `x = xr + i xi` kept as its parts.
+    pub(super) fn solve_split(&self, xr: &mut [f64], xi: &mut [f64]) {
+        match self {
+            Lu::Small { m, re, im, perm } => solve_split_small(*m, re, im, perm, xr, xi),
+            Lu::Large(_) => {
+                let mut x: Vec<C64> = xr.iter().zip(&*xi).map(|(&r, &i)| C64::new(r, i)).collect();
+                self.solve(&mut x);
+                split_into(&x, xr, xi);
+            }
+        }
+    }
+
+    /// [`Lu::solve_both`] on `x = xr + i xi` and `y = yr + i yi` kept as their parts.
+    pub(super) fn solve_both_split(&self, xr: &mut [f64], xi: &mut [f64], yr: &mut [f64], yi: &mut [f64]) {
+        match self {
+            Lu::Small { m, re, im, perm } => solve_both_split_small(*m, re, im, perm, xr, xi, yr, yi),
+            Lu::Large(_) => {
+                let mut x: Vec<C64> = xr.iter().zip(&*xi).map(|(&r, &i)| C64::new(r, i)).collect();
+                let mut y: Vec<C64> = yr.iter().zip(&*yi).map(|(&r, &i)| C64::new(r, i)).collect();
+                self.solve(&mut x);
+                self.solve_adjoint(&mut y);
+                split_into(&x, xr, xi);
+                split_into(&y, yr, yi);
+            }
+        }
+    }
+
     /// `x <- K^{-1} x` and `y <- K^{-H} y` together: the same arithmetic as
     /// [`Lu::solve`] and [`Lu::solve_adjoint`] in the same order (so the same bits),
     /// with the two forward and the two backward substitutions in one loop each, so
     /// that the two independent chains overlap (what each sweep of the two-sided
-    /// iteration asks for).
+    /// iteration asks for). The tests' (the iteration calls [`Lu::solve_both_split`]).
+    #[cfg(test)]
     pub(super) fn solve_both(&self, x: &mut [C64], y: &mut [C64]) {
         let Lu::Small { m, re, im, perm } = self else {
             self.solve(x);
@@ -116,8 +144,14 @@ dispatch! {
 #[inline(always)]
 fn factor_small_body(m: usize, re: &mut [f64], im: &mut [f64], perm: &mut [usize]) {
     for c in 0..m {
-        let size = |r: usize| re[r * m + c].abs() + im[r * m + c].abs();
-        let pivot = (c..m).max_by(|&a, &b| size(a).total_cmp(&size(b))).unwrap_or(c);
+        // The last row of largest |re| + |im| (as `max_by` with `total_cmp` picks it).
+        let (mut pivot, mut largest) = (c, re[c * m + c].abs() + im[c * m + c].abs());
+        for r in c + 1..m {
+            let size = re[r * m + c].abs() + im[r * m + c].abs();
+            if size.total_cmp(&largest).is_ge() {
+                (pivot, largest) = (r, size);
+            }
+        }
         if pivot != c {
             for j in 0..m {
                 re.swap(c * m + j, pivot * m + j);
@@ -155,9 +189,24 @@ dispatch! {
 
 #[inline(always)]
 fn solve_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64]) {
+    let (mut xr, mut xi) = ([0.0; SMALL], [0.0; SMALL]);
+    split_into(x, &mut xr[..m], &mut xi[..m]);
+    solve_split_small_body(m, re, im, perm, &mut xr[..m], &mut xi[..m]);
+    for ((z, r), i) in x.iter_mut().zip(&xr).zip(&xi) {
+        *z = C64::new(*r, *i);
+    }
+}
+
+dispatch! {
+    /// [`Lu::solve_split`] of [`Lu::Small`].
+    fn solve_split_small(m: usize, re: &[f64], im: &[f64], perm: &[usize], xr: &mut [f64], xi: &mut [f64]) => solve_split_small_body
+}
+
+#[inline(always)]
+fn solve_split_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], xr: &mut [f64], xi: &mut [f64]) {
     let (mut sr, mut si) = ([0.0; SMALL], [0.0; SMALL]);
     for ((r, i), &p) in sr.iter_mut().zip(si.iter_mut()).zip(perm) {
-        (*r, *i) = (x[p].re, x[p].im);
+        (*r, *i) = (xr[p], xi[p]);
     }
     for i in 0..m {
         let (dr, di) = dot_parts(&re[i * m..i * m + i], &im[i * m..i * m + i], &sr[..i], &si[..i]);
@@ -170,8 +219,14 @@ fn solve_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C
         let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
         (sr[i], si[i]) = (z.re, z.im);
     }
-    for ((z, r), i) in x.iter_mut().zip(&sr).zip(&si) {
-        *z = C64::new(*r, *i);
+    xr.copy_from_slice(&sr[..m]);
+    xi.copy_from_slice(&si[..m]);
+}
+
+/// The parts of `x` into `re`, `im`.
+fn split_into(x: &[C64], re: &mut [f64], im: &mut [f64]) {
+    for ((z, r), i) in x.iter().zip(re.iter_mut()).zip(im.iter_mut()) {
+        (*r, *i) = (z.re, z.im);
     }
 }
 
@@ -209,21 +264,53 @@ fn solve_adjoint_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x:
     }
 }
 
+#[cfg(test)]
 dispatch! {
     /// [`Lu::solve_both`] of [`Lu::Small`].
     fn solve_both_small(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64], y: &mut [C64]) => solve_both_small_body
 }
 
+#[cfg(test)]
 #[inline(always)]
 fn solve_both_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &mut [C64], y: &mut [C64]) {
+    let (mut xr, mut xi) = ([0.0; SMALL], [0.0; SMALL]);
+    let (mut yr, mut yi) = ([0.0; SMALL], [0.0; SMALL]);
+    split_into(x, &mut xr[..m], &mut xi[..m]);
+    split_into(y, &mut yr[..m], &mut yi[..m]);
+    solve_both_split_small_body(m, re, im, perm, &mut xr[..m], &mut xi[..m], &mut yr[..m], &mut yi[..m]);
+    for ((z, r), i) in x.iter_mut().zip(&xr).zip(&xi) {
+        *z = C64::new(*r, *i);
+    }
+    for ((z, r), i) in y.iter_mut().zip(&yr).zip(&yi) {
+        *z = C64::new(*r, *i);
+    }
+}
+
+dispatch! {
+    /// [`Lu::solve_both_split`] of [`Lu::Small`].
+    #[allow(clippy::too_many_arguments)]
+    fn solve_both_split_small(m: usize, re: &[f64], im: &[f64], perm: &[usize], xr: &mut [f64], xi: &mut [f64], yr: &mut [f64], yi: &mut [f64]) => solve_both_split_small_body
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn solve_both_split_small_body(
+    m: usize,
+    re: &[f64],
+    im: &[f64],
+    perm: &[usize],
+    xr: &mut [f64],
+    xi: &mut [f64],
+    y_re: &mut [f64],
+    y_im: &mut [f64],
+) {
     let (mut sr, mut si) = ([0.0; SMALL], [0.0; SMALL]);
     let (mut yr, mut yi) = ([0.0; SMALL], [0.0; SMALL]);
     for ((r, i), &p) in sr.iter_mut().zip(si.iter_mut()).zip(perm) {
-        (*r, *i) = (x[p].re, x[p].im);
+        (*r, *i) = (xr[p], xi[p]);
     }
-    for ((r, i), z) in yr.iter_mut().zip(yi.iter_mut()).zip(&y[..m]) {
-        (*r, *i) = (z.re, z.im);
-    }
+    yr[..m].copy_from_slice(&y_re[..m]);
+    yi[..m].copy_from_slice(&y_im[..m]);
     // L s = P x and U^H z = y, forward.
     for i in 0..m {
         let lower = i * m..i * m + i;
@@ -245,11 +332,10 @@ fn solve_both_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x: &m
         let lower = i * m..i * m + i;
         conj_axpy(&re[lower.clone()], &im[lower], t, &mut yr[..i], &mut yi[..i]);
     }
-    for ((z, r), i) in x.iter_mut().zip(&sr).zip(&si) {
-        *z = C64::new(*r, *i);
-    }
+    xr.copy_from_slice(&sr[..m]);
+    xi.copy_from_slice(&si[..m]);
     for (i, &p) in perm.iter().enumerate() {
-        y[p] = C64::new(yr[i], yi[i]);
+        (y_re[p], y_im[p]) = (yr[i], yi[i]);
     }
 }
 
@@ -397,6 +483,25 @@ mod tests {
                 "m = {m}: adjoint {:e}",
                 norm(&khy)
             );
+        }
+    }
+
+    /// The fused solve of both sides (split parts, what the iteration runs) gives the
+    /// separate solves' bits, on both sides of [`SMALL`].
+    #[test]
+    fn fused_solves_equal_separate_ones_bit_for_bit() {
+        for m in [2, 9, 17, SMALL, SMALL + 3] {
+            let lu = Lu::new(m, matrix(m, 3 + m as u64));
+            let b: Vec<C64> = (0..m)
+                .map(|i| C64::new(0.5 - i as f64, 1.0 / (1.0 + i as f64)))
+                .collect();
+            let (mut x, mut y) = (b.clone(), b.clone());
+            lu.solve(&mut x);
+            lu.solve_adjoint(&mut y);
+            let (mut both_x, mut both_y) = (b.clone(), b.clone());
+            lu.solve_both(&mut both_x, &mut both_y);
+            assert_eq!(x, both_x, "m = {m}: K^-1");
+            assert_eq!(y, both_y, "m = {m}: K^-H");
         }
     }
 

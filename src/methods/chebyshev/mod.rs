@@ -219,7 +219,7 @@ mod iteration;
 mod lu;
 mod wide;
 
-use iteration::{dot, Sides};
+use iteration::Sides;
 
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::problem::{finite, max_real_part, validate_sigma, Base, Error, Load, Problem, Result};
@@ -824,19 +824,15 @@ impl Method for Chebyshev {
             residual,
             start: format!("{start}"),
         })?;
-        let mut bv = vec![C64::new(0.0, 0.0); v.len()];
-        p.b_times(&v, &mut bv, false);
-        let j2v = p.j2_times(&v);
-        let av = p.a_times_given_j2(sigma, &v, &j2v);
-        let wbv = dot(&w, &bv);
+        let (wbv, wav, wj2v) = p.quotient_dots(sigma, &v, &w);
         if wbv.norm() <= 1e3 * f64::EPSILON * p.j0_norm {
             return Err(Error::LinearAlgebra(format!(
                 "cheb: w^H B v = {wbv:e} at sigma = {sigma}: defective eigenvalue (exceptional point), \
                  d eta/d sigma is unbounded"
             )));
         }
-        let eta = dot(&w, &av) / wbv;
-        let deta_dsigma = -dot(&w, &j2v) / wbv;
+        let eta = wav / wbv;
+        let deta_dsigma = -wj2v / wbv;
         Ok(Tracked { eta, deta_dsigma })
     }
 
