@@ -71,22 +71,7 @@ impl Pencil {
     /// `K = A(sigma) - g B` as its real and imaginary parts (row-major), entry by
     /// entry `(a0 - sigma j2 - g.re j0, 0 - g.im j0)`.
     fn shifted_parts(&self, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) {
-        let m = self.n + 1;
-        let r = &self.rows;
-        let mut re: Vec<f64> = match &r.a0 {
-            Some(a0) => a0.iter().zip(&r.j2).map(|(a, j)| a - sigma * j).collect(),
-            None => r.j2.iter().map(|j| 0.0 - sigma * j).collect(),
-        };
-        if r.a0.is_none() {
-            for i in 0..m {
-                re[i * (m + 1)] = -1.0 - sigma * r.j2[i * (m + 1)];
-            }
-        }
-        for (x, j) in re.iter_mut().zip(&r.j0) {
-            *x -= g.re * j;
-        }
-        let im = r.j0.iter().map(|j| 0.0 - g.im * j).collect();
-        (re, im)
+        shifted_parts_split(&self.rows, self.n + 1, sigma, g)
     }
 
     /// The LU of `K = A(sigma) - g B`.
@@ -361,6 +346,29 @@ fn real_times_body(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
 #[cfg(test)]
 pub(super) fn dot(x: &[C64], y: &[C64]) -> C64 {
     x.iter().zip(y).map(|(a, b)| a.conj() * b).sum()
+}
+
+dispatch! {
+    /// [`Pencil::shifted_parts`] of the rows `r` of order `m`.
+    fn shifted_parts_split(r: &super::RowMajor, m: usize, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) => shifted_parts_body
+}
+
+#[inline(always)]
+fn shifted_parts_body(r: &super::RowMajor, m: usize, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) {
+    let mut re: Vec<f64> = match &r.a0 {
+        Some(a0) => a0.iter().zip(&r.j2).map(|(a, j)| a - sigma * j).collect(),
+        None => r.j2.iter().map(|j| 0.0 - sigma * j).collect(),
+    };
+    if r.a0.is_none() {
+        for i in 0..m {
+            re[i * (m + 1)] = -1.0 - sigma * r.j2[i * (m + 1)];
+        }
+    }
+    for (x, j) in re.iter_mut().zip(&r.j0) {
+        *x -= g.re * j;
+    }
+    let im = r.j0.iter().map(|j| 0.0 - g.im * j).collect();
+    (re, im)
 }
 
 /// `K` consecutive `m`-long slices of `buf` (which holds at least `K m`).

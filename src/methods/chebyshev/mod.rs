@@ -1322,6 +1322,108 @@ mod tests {
         }
     }
 
+    /// Development measurement (not a test): sweeps and LUs of the Rayleigh iteration
+    /// under several shift policies, and the largest error of `eta` and `eta'` against
+    /// shooting (exact) over guesses at several distances, four problems, N = 16 and 24.
+    /// `cargo test --release --lib chebyshev::tests::measure_policies -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_policies() {
+        use crate::methods::shooting::Shooting;
+        faer::set_global_parallelism(faer::Par::Seq);
+        let policies = [
+            ("current 1e-2/1e-6", RAYLEIGH),
+            (
+                "1e-4/1e-8",
+                iteration::ShiftPolicy {
+                    switch_below: 1e-4,
+                    refactor_above: 1e-8,
+                },
+            ),
+            (
+                "1e-4/1e-9",
+                iteration::ShiftPolicy {
+                    switch_below: 1e-4,
+                    refactor_above: 1e-9,
+                },
+            ),
+            (
+                "3e-4/1e-8",
+                iteration::ShiftPolicy {
+                    switch_below: 3e-4,
+                    refactor_above: 1e-8,
+                },
+            ),
+            (
+                "1e-5/1e-9",
+                iteration::ShiftPolicy {
+                    switch_below: 1e-5,
+                    refactor_above: 1e-9,
+                },
+            ),
+            (
+                "1e-2/1e-9",
+                iteration::ShiftPolicy {
+                    switch_below: 1e-2,
+                    refactor_above: 1e-9,
+                },
+            ),
+        ];
+        for problem in Problem::ALL {
+            let shoot = Shooting::for_problem(problem).unwrap();
+            for n in [16, 24] {
+                let p = Pencil::new(problem, n);
+                let c = Chebyshev::for_problem(problem, n).unwrap();
+                let mut totals = vec![(0usize, 0usize, 0.0f64, 0.0f64, 0usize); policies.len()];
+                for sigma in [0.0, 5.0, 20.0, 37.7, 60.0, 120.0, 174.6] {
+                    let lead = c.spectrum(sigma, 2).unwrap().eigenvalues;
+                    let mut guesses = vec![C64::new(1.0, 190.0), C64::new(-5.0, 0.0), C64::new(-100.0, 30.0)];
+                    for z in &lead {
+                        for d in [3e-2, 1e-2, 1e-3, 1e-5, 1e-7, 1e-9] {
+                            guesses.push(z * C64::new(1.0 + d, d));
+                        }
+                    }
+                    for g in guesses {
+                        for (k, (_, policy)) in policies.iter().enumerate() {
+                            let Ok(Ok(t)) = p.rayleigh_iteration(sigma, g, MAX_SWEEPS, *policy) else {
+                                totals[k].4 += 1;
+                                continue;
+                            };
+                            let (wbv, wav, wj2v) = p.quotient_dots(sigma, &t.v, &t.w);
+                            let (eta, deta) = (wav / wbv, -wj2v / wbv);
+                            let exact = shoot.eigenvalue_near(sigma, eta).unwrap();
+                            totals[k].0 += t.sweeps;
+                            totals[k].1 += t.factorisations;
+                            totals[k].2 = totals[k].2.max((eta - exact.eta).norm() / exact.eta.norm().max(1.0));
+                            totals[k].3 = totals[k]
+                                .3
+                                .max((deta - exact.deta_dsigma).norm() / exact.deta_dsigma.norm().max(1.0));
+                        }
+                    }
+                    if n == 16 && sigma == 37.7 {
+                        for (label, policy) in &policies {
+                            let trace: Vec<String> = (1..=5)
+                                .map(
+                                    |k| match p.rayleigh_iteration(37.7, C64::new(1.0, 190.0), k, *policy).unwrap() {
+                                        Ok(t) => format!("done ({} sweeps, {} LUs)", t.sweeps, t.factorisations),
+                                        Err(r) => format!("{r:.1e}"),
+                                    },
+                                )
+                                .collect();
+                            println!("  {label}: from 1 + 190i: {}", trace.join(", "));
+                        }
+                    }
+                }
+                for ((label, _), (sweeps, lus, e, de, failed)) in policies.iter().zip(&totals) {
+                    println!(
+                        "{} N = {n} {label}: sweeps {sweeps}, LUs {lus}, worst |eta| err {e:.1e}, worst |eta'| err {de:.1e}, not converged {failed}",
+                        problem.label()
+                    );
+                }
+            }
+        }
+    }
+
     /// Development measurement (not a test): sweeps, factorisations and time of
     /// `eigenvalue_near`'s iteration, fixed shift against Rayleigh-quotient shifts,
     /// and the Hopf polish.
