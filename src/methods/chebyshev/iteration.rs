@@ -280,9 +280,8 @@ fn rayleigh_body(
             d = dot_split(vr, vi, xr, xi).inv();
         }
         let eta = shift + d;
-        let (nx, ny) = (norm_split(xr, xi), norm_split(yr, yi));
-        let right = residual_norm(bvr, bvi, 1.0, bxr, bxi, d) / nx;
-        let left = residual_norm(btwr, btwi, 1.0, btyr, btyi, d.conj()) / ny;
+        let [nx, ny, right, left] = sweep_norms([xr, xi, yr, yi], [bvr, bvi, bxr, bxi], [btwr, btwi, btyr, btyi], d);
+        let (right, left) = (right / nx, left / ny);
         scale_into(xr, xi, nx, vr, vi);
         scale_into(bxr, bxi, nx, bvr, bvi);
         scale_into(yr, yi, ny, wr, wi);
@@ -340,12 +339,6 @@ fn real_times_body(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
             *yi = (acc[0] + acc[1]) + (acc[2] + acc[3]);
         }
     }
-}
-
-/// `x^H y`.
-#[cfg(test)]
-pub(super) fn dot(x: &[C64], y: &[C64]) -> C64 {
-    x.iter().zip(y).map(|(a, b)| a.conj() * b).sum()
 }
 
 dispatch! {
@@ -534,6 +527,28 @@ fn residual_norm(old_r: &[f64], old_i: &[f64], divisor: f64, new_r: &[f64], new_
         sum += r * r + i * i;
     }
     sum.sqrt()
+}
+
+/// `[||x||, ||y||, ||bv - d bx||, ||btw - conj(d) bty||]` as [`norm_split`] and
+/// [`residual_norm`] form them, the four sums in one pass (four independent chains).
+#[inline(always)]
+fn sweep_norms(xy: [&[f64]; 4], right: [&[f64]; 4], left: [&[f64]; 4], d: C64) -> [f64; 4] {
+    let [xr, xi, yr, yi] = xy;
+    let [bvr, bvi, bxr, bxi] = right;
+    let [btwr, btwi, btyr, btyi] = left;
+    let c = d.conj();
+    let mut sums = [0.0; 4];
+    for j in 0..xr.len() {
+        sums[0] += xr[j] * xr[j] + xi[j] * xi[j];
+        sums[1] += yr[j] * yr[j] + yi[j] * yi[j];
+        let (pr, pi) = (d.re * bxr[j] - d.im * bxi[j], d.re * bxi[j] + d.im * bxr[j]);
+        let (r, i) = (bvr[j] - pr, bvi[j] - pi);
+        sums[2] += r * r + i * i;
+        let (pr, pi) = (c.re * btyr[j] - c.im * btyi[j], c.re * btyi[j] + c.im * btyr[j]);
+        let (r, i) = (btwr[j] - pr, btwi[j] - pi);
+        sums[3] += r * r + i * i;
+    }
+    sums.map(f64::sqrt)
 }
 
 /// `out = x / s` part by part (`Complex64 / f64`).

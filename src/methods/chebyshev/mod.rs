@@ -213,6 +213,24 @@
 //! `BACKWARD_TOL`) is the vectors' own error, not rounding: it fell by 1.5e-5 from the
 //! second, and `eta'`, first order in the vectors' error, would carry it; the
 //! stopping rule was kept.
+//!
+//! Fifth round (2026-12-23, same machine, load 4.5-5.8 from the other builds): the
+//! inverse and Rayleigh iterations keep their vectors as real and imaginary parts in
+//! one buffer, and each runs as one AVX2-dispatched body (products, dots, norms and
+//! normalisations on `f64` slices; the LU solves take and give the parts), as does
+//! the build of `K = A - g B`'s parts; the LU's pivot search is a plain loop. Every
+//! operation is `num_complex`'s in the same order: 6624 `eigenvalue_near` results
+//! (four problems, N = 8 .. 60, 11 sigmas, guesses near and far) and the CLI's
+//! `spectrum`/`critical --json` are bit-identical. Gain x0.94 on `eigenvalue_near`
+//! (fastest of 3000 batches, old and new alternately: 9.9 .. 10.4 / 9.4 .. 9.6 us); the
+//! criterion medians moved within their noise at that load. Per `perf record` the call
+//! is now the small LU (two, ~35%), the fused solves (four sweeps, ~30%) and the
+//! sweeps' vector work (~25%). Tried and dropped: elimination by pairs of columns
+//! (same bits, 1.3x slower). `tests::measure_policies` compares shift policies against
+//! shooting: switching at 1e-4 and refactoring down to 1e-8 finishes from `1 + 190i` in
+//! 3 sweeps and 2 LUs (now 4 and 2) at the same accuracy, but over guesses 3e-2 .. 1e-9
+//! off the leading values it costs ~12% more sweeps for ~7% fewer LUs and leaves more
+//! guesses to the dense fallback, so `RAYLEIGH` was kept.
 
 mod hqr;
 mod iteration;
