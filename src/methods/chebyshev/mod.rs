@@ -213,13 +213,31 @@
 //! `BACKWARD_TOL`) is the vectors' own error, not rounding: it fell by 1.5e-5 from the
 //! second, and `eta'`, first order in the vectors' error, would carry it; the
 //! stopping rule was kept.
+//!
+//! Fifth round (2026-12-23, same machine, load 4.5-5.8 from the other builds): the
+//! inverse and Rayleigh iterations keep their vectors as real and imaginary parts in
+//! one buffer, and each runs as one AVX2-dispatched body (products, dots, norms and
+//! normalisations on `f64` slices; the LU solves take and give the parts), as does
+//! the build of `K = A - g B`'s parts; the LU's pivot search is a plain loop. Every
+//! operation is `num_complex`'s in the same order: 6624 `eigenvalue_near` results
+//! (four problems, N = 8 .. 60, 11 sigmas, guesses near and far) and the CLI's
+//! `spectrum`/`critical --json` are bit-identical. Gain x0.94 on `eigenvalue_near`
+//! (fastest of 3000 batches, old and new alternately: 9.9 .. 10.4 / 9.4 .. 9.6 us); the
+//! criterion medians moved within their noise at that load. Per `perf record` the call
+//! is now the small LU (two, ~35%), the fused solves (four sweeps, ~30%) and the
+//! sweeps' vector work (~25%). Tried and dropped: elimination by pairs of columns
+//! (same bits, 1.3x slower). `tests::measure_policies` compares shift policies against
+//! shooting: switching at 1e-4 and refactoring down to 1e-8 finishes from `1 + 190i` in
+//! 3 sweeps and 2 LUs (now 4 and 2) at the same accuracy, but over guesses 3e-2 .. 1e-9
+//! off the leading values it costs ~12% more sweeps for ~7% fewer LUs and leaves more
+//! guesses to the dense fallback, so `RAYLEIGH` was kept.
 
 mod hqr;
 mod iteration;
 mod lu;
 mod wide;
 
-use iteration::{dot, Sides};
+use iteration::Sides;
 
 use super::{validate_count, Convergence, Method, Tracked};
 use crate::problem::{finite, max_real_part, validate_sigma, Base, Error, Load, Problem, Result};
@@ -824,19 +842,15 @@ impl Method for Chebyshev {
             residual,
             start: format!("{start}"),
         })?;
-        let mut bv = vec![C64::new(0.0, 0.0); v.len()];
-        p.b_times(&v, &mut bv, false);
-        let j2v = p.j2_times(&v);
-        let av = p.a_times_given_j2(sigma, &v, &j2v);
-        let wbv = dot(&w, &bv);
+        let (wbv, wav, wj2v) = p.quotient_dots(sigma, &v, &w);
         if wbv.norm() <= 1e3 * f64::EPSILON * p.j0_norm {
             return Err(Error::LinearAlgebra(format!(
                 "cheb: w^H B v = {wbv:e} at sigma = {sigma}: defective eigenvalue (exceptional point), \
                  d eta/d sigma is unbounded"
             )));
         }
-        let eta = dot(&w, &av) / wbv;
-        let deta_dsigma = -dot(&w, &j2v) / wbv;
+        let eta = wav / wbv;
+        let deta_dsigma = -wj2v / wbv;
         Ok(Tracked { eta, deta_dsigma })
     }
 
@@ -1323,6 +1337,108 @@ mod tests {
                 "N = {n}: residuals after 1..5 sweeps from 1 + 190i: {}",
                 trace.join(", ")
             );
+        }
+    }
+
+    /// Development measurement (not a test): sweeps and LUs of the Rayleigh iteration
+    /// under several shift policies, and the largest error of `eta` and `eta'` against
+    /// shooting (exact) over guesses at several distances, four problems, N = 16 and 24.
+    /// `cargo test --release --lib chebyshev::tests::measure_policies -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_policies() {
+        use crate::methods::shooting::Shooting;
+        faer::set_global_parallelism(faer::Par::Seq);
+        let policies = [
+            ("current 1e-2/1e-6", RAYLEIGH),
+            (
+                "1e-4/1e-8",
+                iteration::ShiftPolicy {
+                    switch_below: 1e-4,
+                    refactor_above: 1e-8,
+                },
+            ),
+            (
+                "1e-4/1e-9",
+                iteration::ShiftPolicy {
+                    switch_below: 1e-4,
+                    refactor_above: 1e-9,
+                },
+            ),
+            (
+                "3e-4/1e-8",
+                iteration::ShiftPolicy {
+                    switch_below: 3e-4,
+                    refactor_above: 1e-8,
+                },
+            ),
+            (
+                "1e-5/1e-9",
+                iteration::ShiftPolicy {
+                    switch_below: 1e-5,
+                    refactor_above: 1e-9,
+                },
+            ),
+            (
+                "1e-2/1e-9",
+                iteration::ShiftPolicy {
+                    switch_below: 1e-2,
+                    refactor_above: 1e-9,
+                },
+            ),
+        ];
+        for problem in Problem::ALL {
+            let shoot = Shooting::for_problem(problem).unwrap();
+            for n in [16, 24] {
+                let p = Pencil::new(problem, n);
+                let c = Chebyshev::for_problem(problem, n).unwrap();
+                let mut totals = vec![(0usize, 0usize, 0.0f64, 0.0f64, 0usize); policies.len()];
+                for sigma in [0.0, 5.0, 20.0, 37.7, 60.0, 120.0, 174.6] {
+                    let lead = c.spectrum(sigma, 2).unwrap().eigenvalues;
+                    let mut guesses = vec![C64::new(1.0, 190.0), C64::new(-5.0, 0.0), C64::new(-100.0, 30.0)];
+                    for z in &lead {
+                        for d in [3e-2, 1e-2, 1e-3, 1e-5, 1e-7, 1e-9] {
+                            guesses.push(z * C64::new(1.0 + d, d));
+                        }
+                    }
+                    for g in guesses {
+                        for (k, (_, policy)) in policies.iter().enumerate() {
+                            let Ok(Ok(t)) = p.rayleigh_iteration(sigma, g, MAX_SWEEPS, *policy) else {
+                                totals[k].4 += 1;
+                                continue;
+                            };
+                            let (wbv, wav, wj2v) = p.quotient_dots(sigma, &t.v, &t.w);
+                            let (eta, deta) = (wav / wbv, -wj2v / wbv);
+                            let exact = shoot.eigenvalue_near(sigma, eta).unwrap();
+                            totals[k].0 += t.sweeps;
+                            totals[k].1 += t.factorisations;
+                            totals[k].2 = totals[k].2.max((eta - exact.eta).norm() / exact.eta.norm().max(1.0));
+                            totals[k].3 = totals[k]
+                                .3
+                                .max((deta - exact.deta_dsigma).norm() / exact.deta_dsigma.norm().max(1.0));
+                        }
+                    }
+                    if n == 16 && sigma == 37.7 {
+                        for (label, policy) in &policies {
+                            let trace: Vec<String> = (1..=5)
+                                .map(
+                                    |k| match p.rayleigh_iteration(37.7, C64::new(1.0, 190.0), k, *policy).unwrap() {
+                                        Ok(t) => format!("done ({} sweeps, {} LUs)", t.sweeps, t.factorisations),
+                                        Err(r) => format!("{r:.1e}"),
+                                    },
+                                )
+                                .collect();
+                            println!("  {label}: from 1 + 190i: {}", trace.join(", "));
+                        }
+                    }
+                }
+                for ((label, _), (sweeps, lus, e, de, failed)) in policies.iter().zip(&totals) {
+                    println!(
+                        "{} N = {n} {label}: sweeps {sweeps}, LUs {lus}, worst |eta| err {e:.1e}, worst |eta'| err {de:.1e}, not converged {failed}",
+                        problem.label()
+                    );
+                }
+            }
         }
     }
 
