@@ -1123,12 +1123,13 @@ fn a_converge_ladder_past_the_time_limit_is_refused() {
 }
 
 /// Issue 11: `critical --method cheb --sigma-max 1000` said "--count 8: ... resolves
-/// only 2", naming a flag the user never typed. It now names --n and says how to find
-/// an N that resolves the range.
+/// only 2", naming a flag the user never typed. A fixed --n too coarse is named, with
+/// how to find an N that resolves the range; without --n the scan now chooses one
+/// (`critical_chooses_its_resolution_where_the_default_is_too_coarse`).
 #[test]
 fn a_scan_past_the_resolution_names_n() {
     bad_input(
-        &["critical", "--method", "cheb", "--sigma-max", "1000"],
+        &["critical", "--method", "cheb", "--n", "24", "--sigma-max", "1000"],
         &["--n", "resolves only", "follower spectrum --sigma SIGMA_MAX"],
     );
 }
