@@ -1076,58 +1076,8 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     // Where the companion cannot polish a point (too coarse for it: at large sigma a
     // coarser grid may not resolve that pair at all) the point has no estimate.
     let geometric = matches!(method.convergence(), Convergence::Geometric);
-    for h in points.hopf.iter_mut() {
-        let Ok(c) = polish_hopf(coarse.as_ref(), h.sigma, h.omega) else {
-            (h.sigma_error, h.omega_error, h.deta_error) = (None, None, None);
-            continue;
-        };
-        // A geometric method's difference from its companion can fall below its
-        // rounding (cheb at the second crossing: 2.7e-13 true, 1.1e-13 estimated): at
-        // least the eigenvalue's rounding level eps |eta|^1.5 (`accuracy`'s floor
-        // without its margin of 10; 6.9e-13 there), carried to the Hopf point by the
-        // slope, d sigma = d(Re eta)/a and d omega = d(Im eta) + b d sigma.
-        let (sigma_floor, omega_floor) = if geometric {
-            let floor = crate::accuracy::geometric_rounding(C64::new(0.0, h.omega)) / 10.0;
-            let ratio = h.deta_dsigma.im.abs() / h.deta_dsigma.re.abs();
-            (floor / h.deta_dsigma.re.abs(), floor * (1.0 + ratio))
-        } else {
-            (0.0, 0.0)
-        };
-        h.sigma_error = Some((factor * (h.sigma - c.sigma).abs()).max(sigma_floor) + h.sigma_error.unwrap_or(0.0));
-        h.omega_error = Some((factor * (h.omega - c.omega).abs()).max(omega_floor) + h.omega_error.unwrap_or(0.0));
-        // The slope's difference from its companion, plus its distance from the slope
-        // of the eigenvalue itself (`slope_of_eigenvalue`). The quotient
-        // `w^H A_1 v / w^H v` is first order in its vectors' rounding, which grows with
-        // N and which a companion does not see: fd4's a + b i at sigma0 was 4e-8 off
-        // shooting at N = 350, 3e-6 at 1400 and 5e-5 at 2800 (fd2 at 6400: 3e-4)
-        // against a companion difference of 3e-7, and textbook's at 174.6 9.08e-6
-        // against 9.04e-6. The eigenvalue is second order in the vectors, so its
-        // differences along sigma are not (cheb's estimate rises from ~1e-14 to the
-        // differences' own ~1e-11, still below the 1e-10 the table prints).
-        //
-        // Those differences are a slope of their own, with their own estimate: their
-        // difference from the companion's differences plus both spreads. Where the
-        // quotient lies farther from them than that, the differences show it off and
-        // are the reported slope (fd4's a + b i at sigma0: 2.7e-8 from shooting's,
-        // estimated 8.0e-8, against the quotient's 3.0e-6; fd2's 2.3e-5 against
-        // 2.8e-4); elsewhere (cheb: the quotient 1e-14 off, the differences 3e-11) the
-        // quotient stays, with the estimate above.
-        let companion = factor * (h.deta_dsigma - c.deta_dsigma).norm();
-        let Some((slope, spread)) = slope_of_eigenvalue(method, h) else {
-            h.deta_error = None;
-            continue;
-        };
-        let quotient_error = companion + (h.deta_dsigma - slope).norm() + spread;
-        let differences_error = slope_of_eigenvalue(coarse.as_ref(), &c)
-            .map(|(coarse_slope, coarse_spread)| factor * (slope - coarse_slope).norm() + spread + coarse_spread);
-        match differences_error {
-            Some(error) if (h.deta_dsigma - slope).norm() > error => {
-                (h.deta_dsigma, h.deta_error) = (slope, Some(error));
-                h.deta_source = SlopeSource::EigenvalueDifferences;
-            }
-            _ => h.deta_error = Some(quotient_error),
-        }
-    }
+    // Each Hopf point's estimates are independent: on the cores (rayon), each as alone.
+    (points.hopf.par_iter_mut()).for_each(|h| estimate_hopf(method, coarse.as_ref(), factor, geometric, h));
     // Each exceptional point's companion polish is independent: on the cores (rayon).
     points.exceptional.par_iter_mut().for_each(|e| {
         let width = 1e-3 * e.sigma.abs().max(1.0);
@@ -1172,6 +1122,61 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     Ok(())
 }
 
+/// A Hopf point's estimates ([`estimate_errors`]): its companion polish at `coarse`,
+/// the geometric rounding floor, and `a + b i` against the eigenvalue's differences.
+fn estimate_hopf(method: &dyn Method, coarse: &dyn Method, factor: f64, geometric: bool, h: &mut HopfPoint) {
+    let Ok(c) = polish_hopf(coarse, h.sigma, h.omega) else {
+        (h.sigma_error, h.omega_error, h.deta_error) = (None, None, None);
+        return;
+    };
+    // A geometric method's difference from its companion can fall below its
+    // rounding (cheb at the second crossing: 2.7e-13 true, 1.1e-13 estimated): at
+    // least the eigenvalue's rounding level eps |eta|^1.5 (`accuracy`'s floor
+    // without its margin of 10; 6.9e-13 there), carried to the Hopf point by the
+    // slope, d sigma = d(Re eta)/a and d omega = d(Im eta) + b d sigma.
+    let (sigma_floor, omega_floor) = if geometric {
+        let floor = crate::accuracy::geometric_rounding(C64::new(0.0, h.omega)) / 10.0;
+        let ratio = h.deta_dsigma.im.abs() / h.deta_dsigma.re.abs();
+        (floor / h.deta_dsigma.re.abs(), floor * (1.0 + ratio))
+    } else {
+        (0.0, 0.0)
+    };
+    h.sigma_error = Some((factor * (h.sigma - c.sigma).abs()).max(sigma_floor) + h.sigma_error.unwrap_or(0.0));
+    h.omega_error = Some((factor * (h.omega - c.omega).abs()).max(omega_floor) + h.omega_error.unwrap_or(0.0));
+    // The slope's difference from its companion, plus its distance from the slope
+    // of the eigenvalue itself (`slope_of_eigenvalue`). The quotient
+    // `w^H A_1 v / w^H v` is first order in its vectors' rounding, which grows with
+    // N and which a companion does not see: fd4's a + b i at sigma0 was 4e-8 off
+    // shooting at N = 350, 3e-6 at 1400 and 5e-5 at 2800 (fd2 at 6400: 3e-4)
+    // against a companion difference of 3e-7, and textbook's at 174.6 9.08e-6
+    // against 9.04e-6. The eigenvalue is second order in the vectors, so its
+    // differences along sigma are not (cheb's estimate rises from ~1e-14 to the
+    // differences' own ~1e-11, still below the 1e-10 the table prints).
+    //
+    // Those differences are a slope of their own, with their own estimate: their
+    // difference from the companion's differences plus both spreads. Where the
+    // quotient lies farther from them than that, the differences show it off and
+    // are the reported slope (fd4's a + b i at sigma0: 2.7e-8 from shooting's,
+    // estimated 8.0e-8, against the quotient's 3.0e-6; fd2's 2.3e-5 against
+    // 2.8e-4); elsewhere (cheb: the quotient 1e-14 off, the differences 3e-11) the
+    // quotient stays, with the estimate above.
+    let companion = factor * (h.deta_dsigma - c.deta_dsigma).norm();
+    let Some((slope, spread)) = slope_of_eigenvalue(method, h) else {
+        h.deta_error = None;
+        return;
+    };
+    let quotient_error = companion + (h.deta_dsigma - slope).norm() + spread;
+    let differences_error = slope_of_eigenvalue(coarse, &c)
+        .map(|(coarse_slope, coarse_spread)| factor * (slope - coarse_slope).norm() + spread + coarse_spread);
+    match differences_error {
+        Some(error) if (h.deta_dsigma - slope).norm() > error => {
+            (h.deta_dsigma, h.deta_error) = (slope, Some(error));
+            h.deta_source = SlopeSource::EigenvalueDifferences;
+        }
+        _ => h.deta_error = Some(quotient_error),
+    }
+}
+
 /// `d eta / d sigma` of the Hopf pair by differences of its eigenvalue along sigma,
 /// with how far two step sizes disagree: the fourth-order central difference
 /// `(8 (eta(s + d) - eta(s - d)) - (eta(s + 2d) - eta(s - 2d))) / 12 d` at
@@ -1192,7 +1197,12 @@ fn slope_of_eigenvalue(method: &dyn Method, h: &HopfPoint) -> Option<(C64, f64)>
     let d = 1e-3 * h.sigma.abs().max(1.0);
     // eta at sigma + k d/2, k = +-1, +-2, +-4: the step d/2 uses k = 1, 2, the step d
     // k = 2, 4 (six solves, the one at +-d shared).
-    let [p1, m1, p2, m2, p4, m4] = [0.5, -0.5, 1.0, -1.0, 2.0, -2.0].map(|k| at(k * d));
+    // The six solves are independent: on the cores (rayon), each as alone, in order.
+    let offsets = [0.5, -0.5, 1.0, -1.0, 2.0, -2.0];
+    let values: Vec<Option<C64>> = offsets.par_iter().map(|&k| at(k * d)).collect();
+    let [p1, m1, p2, m2, p4, m4] = values[..] else {
+        return None;
+    };
     let (p1, m1, p2, m2, p4, m4) = (p1?, m1?, p2?, m2?, p4?, m4?);
     let fourth_order = |h: f64, (p1, m1): (C64, C64), (p2, m2): (C64, C64)| (8.0 * (p1 - m1) - (p2 - m2)) / (12.0 * h);
     let fine = fourth_order(0.5 * d, (p1, m1), (p2, m2));
