@@ -55,7 +55,10 @@ pub enum Error {
         reason: String,
     },
     /// More eigenvalues asked for than the discretisation has.
-    #[error("--count {requested}: method {method} at this resolution resolves only {available} eigenvalues")]
+    #[error(
+        "--count {requested}: method {method} {} only {available} eigenvalues",
+        resolves(method)
+    )]
     TooManyEigenvalues {
         /// The method's name.
         method: &'static str,
@@ -184,6 +187,16 @@ pub fn create_dir(dir: impl AsRef<Path>) -> Result<()> {
         return Err(Error::io(dir, e));
     }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
+}
+
+/// How a method's eigenvalue limit is worded: shooting has no resolution, only the
+/// count its certificate covers.
+fn resolves(method: &str) -> &'static str {
+    if method == "shoot" {
+        "certifies"
+    } else {
+        "at this resolution resolves"
+    }
 }
 
 /// The crate's result type: [`Error`](enum@Error) says what failed.

@@ -495,6 +495,10 @@ fn messages_name_the_flag_and_value_as_typed() {
         follower(&["bifurcation", "--beta", "0.0124"]).0,
         "beta = 0.0124 is within the range"
     );
+    // Once "method shoot at this resolution resolves only 60": shooting has no resolution.
+    let count = ["spectrum", "--sigma", "40", "--method", "shoot", "--count", "5000"];
+    let err = bad_input(&count, &["--count 5000", "shoot certifies only"]);
+    assert!(!err.contains("resolution"), "{err}");
     // Once a rung of 10^-20 failed in the Newton and the message named the rung left.
     let ladder = [
         "converge",
