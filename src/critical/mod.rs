@@ -1108,8 +1108,8 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         .collect();
     let mut slope = String::from(
         "a + b i: the Rayleigh quotient's same difference plus its distance from the slope of eta along sigma \
-         (central differences), or those differences themselves where their own estimate (their companion \
-         difference and spreads) is smaller",
+         (central differences), or those differences themselves where the quotient lies outside their own \
+         estimate (their companion difference and spreads)",
     );
     if !by_differences.is_empty() {
         slope += &format!(" (by differences at sigma = {})", by_differences.join(", "));
