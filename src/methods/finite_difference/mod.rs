@@ -1709,6 +1709,16 @@ mod tests {
         }
     }
 
+    /// The pinned base with the tip load.
+    const PINNED: Problem = Problem::new(Base::Pinned, crate::problem::Load::Tip);
+
+    /// The development measurements' cases: the defaults of `critical`, and fd4 pinned.
+    const MEASURED: [(Problem, Order, usize); 3] = [
+        (Problem::PAPER, Order::Fourth, 1400),
+        (Problem::PAPER, Order::Second, 6400),
+        (PINNED, Order::Fourth, 1400),
+    ];
+
     /// Development measurement (not a check): band against sparse LU, factor and solve.
     /// `cargo test --release --lib finite_difference::tests::measure_band -- --ignored --nocapture`
     #[test]
@@ -1718,20 +1728,7 @@ mod tests {
             t.sort_by(f64::total_cmp);
             t[t.len() / 2]
         };
-        for (problem, order, n) in [
-            (Problem::PAPER, Order::Fourth, 1400),
-            (Problem::PAPER, Order::Second, 6400),
-            (
-                Problem::new(Base::Pinned, crate::problem::Load::Tip),
-                Order::Fourth,
-                1400,
-            ),
-            (
-                Problem::new(Base::Pinned, crate::problem::Load::Tip),
-                Order::Second,
-                3200,
-            ),
-        ] {
+        for (problem, order, n) in MEASURED.into_iter().chain([(PINNED, Order::Second, 3200)]) {
             let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
             let (sigma, shift) = (37.7, C64::new(3.0, 191.0));
             let time = |f: &mut dyn FnMut()| {
@@ -1793,15 +1790,7 @@ mod tests {
                 })
                 .fold(f64::INFINITY, f64::min)
         };
-        for (problem, order, n) in [
-            (Problem::PAPER, Order::Fourth, 1400),
-            (Problem::PAPER, Order::Second, 6400),
-            (
-                Problem::new(Base::Pinned, crate::problem::Load::Tip),
-                Order::Fourth,
-                1400,
-            ),
-        ] {
+        for (problem, order, n) in MEASURED {
             let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
             let sigma = 37.7;
             let real_factor = best(&mut || {
