@@ -230,10 +230,15 @@ pub fn finite(name: &'static str, value: f64) -> Result<f64> {
 /// Negative sigma (a tensile tip force) is outside the paper's model
 /// ("since the force is compressive, sigma is always positive").
 pub fn validate_sigma(sigma: f64) -> Result<f64> {
-    finite("sigma", sigma)?;
+    validate_sigma_named("sigma", sigma)
+}
+
+/// [`validate_sigma`] of the parameter `name` (`sigma-min`, ...).
+fn validate_sigma_named(name: &'static str, sigma: f64) -> Result<f64> {
+    finite(name, sigma)?;
     if !(0.0..=SIGMA_MAX).contains(&sigma) {
         return Err(Error::InvalidParameter {
-            name: "sigma",
+            name,
             value: sigma,
             reason: format!("must lie in [0, {SIGMA_MAX}] (compressive follower force)"),
         });
@@ -241,10 +246,11 @@ pub fn validate_sigma(sigma: f64) -> Result<f64> {
     Ok(sigma)
 }
 
-/// Validates a closed range `[lo, hi]` of follower forces.
+/// Validates a closed range `[lo, hi]` of follower forces (named as the CLI's
+/// `--sigma-min`, `--sigma-max`).
 pub fn validate_sigma_range(lo: f64, hi: f64) -> Result<(f64, f64)> {
-    validate_sigma(lo)?;
-    validate_sigma(hi)?;
+    validate_sigma_named("sigma-min", lo)?;
+    validate_sigma_named("sigma-max", hi)?;
     if hi <= lo {
         return Err(Error::InvalidParameter {
             name: "sigma-max",
