@@ -296,3 +296,50 @@ fn fd_reports_the_eigenvalues_slope_where_its_quotient_is_rounding_limited() {
         }
     }
 }
+
+/// cheb's Hopf estimates at every resolution from the default to far past its floor
+/// cover the 256-bit truth, with no factor 2 (the estimate is a resolution difference
+/// or the rounding floor, not Richardson) and no slack but the truth's rounding to
+/// double: the first two Hopf points (verification/references.toml) and the third,
+/// at sigma 402.39 (|eta| = 4428, where the rounding is largest), solved at 256 bits
+/// here from shooting's polish. There, before the floor grew like `eps |eta|^2`,
+/// N = 64 (`critical --sigma-max 2000`'s automatic choice) was 5.2e-12 off against an
+/// estimate of 3.7e-12, and N = 40 9.5e-12 against 4.7e-12.
+#[test]
+fn cheb_hopf_estimates_cover_the_truth_at_every_resolution_up_to_the_third_hopf_point() {
+    use follower::budget::Silent;
+    use follower::critical::{find_critical_for, polish_hopf, ScanOptions};
+    use follower::methods::shooting::Shooting;
+    use follower::problem::Problem;
+    use follower::reference::{hopf, ReferenceOptions};
+    let refs = embedded().unwrap();
+    let seed = polish_hopf(&Shooting::default(), 402.39, 4427.9).unwrap();
+    let third = hopf(seed.sigma, seed.omega, &ReferenceOptions::default()).unwrap();
+    let every: &[usize] = &[24, 32, 40, 48, 56, 64, 80, 96, 128];
+    let cases = [
+        (refs.hopf[0].sigma.approx, refs.hopf[0].omega.approx, every),
+        (refs.hopf[1].sigma.approx, refs.hopf[1].omega.approx, every),
+        // N = 24 does not resolve the scan's eight eigenvalues at 404.
+        (third.sigma.approx, third.omega.approx, &every[1..]),
+    ];
+    let mut failures = Vec::new();
+    for (sigma, omega, ns) in cases {
+        for &n in ns {
+            let options = ScanOptions::default().with_range(sigma - 2.0, sigma + 2.0);
+            let points = find_critical_for(MethodKind::Cheb, Problem::PAPER, Some(n), &options, &Silent).unwrap();
+            let h = (points.hopf.iter())
+                .find(|h| (h.sigma - sigma).abs() < 0.5)
+                .unwrap_or_else(|| panic!("N = {n}: no Hopf point near {sigma} in {:?}", points.hopf));
+            let (es, eo) = ((h.sigma - sigma).abs(), (h.omega - omega).abs());
+            let (ss, so) = (f64::EPSILON * sigma, f64::EPSILON * omega);
+            if es > h.sigma_error.unwrap() + ss || eo > h.omega_error.unwrap() + so {
+                failures.push(format!(
+                    "N = {n} at {sigma}: sigma off {es:.2e} (estimate {:.2e}), omega off {eo:.2e} (estimate {:.2e})",
+                    h.sigma_error.unwrap(),
+                    h.omega_error.unwrap()
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}

@@ -1019,6 +1019,19 @@ impl std::fmt::Display for UnpolishedEvent {
     }
 }
 
+/// The rounding level of a geometric method's eigenvalue at a Hopf point, as a
+/// multiple of `eps |eta|^2` (`|eta| = omega`): the floor of its Hopf estimates.
+/// Measured for cheb at N = 24, 32, ..., 160 against 256-bit references (the paper's
+/// problem: 37.70, 174.62, 402.39) and shooting (the distributed load: 76.10,
+/// 346.81): the errors of `Re eta` (`a` times sigma's) and of `Im eta` reach 0.046
+/// and 0.067 `eps |eta|^2` against the references, 0.051 and 0.093 against shooting
+/// (whose own error is part of that), and do not grow with N. The rounding grows
+/// like `|eta|^2`, faster than the spectrum's `eps |eta|^1.5` law
+/// (`accuracy::geometric_rounding`): with that law and no margin the estimate at
+/// 402.39 was 3.7e-12 against a true 5.2e-12 (N = 64) and 9.5e-12 (N = 40). The
+/// factor 0.2 is three times the largest ratio measured against the references.
+const HOPF_ROUNDING: f64 = 0.2;
+
 /// Roache's safety factor of the grid convergence index where the observed order
 /// matches the formal one (P. J. Roache, Verification and Validation in Computational
 /// Science and Engineering, 1998).
@@ -1115,7 +1128,7 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
         slope += &format!(" (by differences at sigma = {})", by_differences.join(", "));
     }
     points.error_estimate = if geometric {
-        format!("{how}; Hopf points at least the rounding level eps |eta|^1.5 carried by d eta/d sigma; {slope}")
+        format!("{how}; Hopf points at least the rounding level {HOPF_ROUNDING} eps |eta|^2 carried by d eta/d sigma; {slope}")
     } else {
         format!("{how}; {slope}")
     };
@@ -1130,12 +1143,11 @@ fn estimate_hopf(method: &dyn Method, coarse: &dyn Method, factor: f64, geometri
         return;
     };
     // A geometric method's difference from its companion can fall below its
-    // rounding (cheb at the second crossing: 2.7e-13 true, 1.1e-13 estimated): at
-    // least the eigenvalue's rounding level eps |eta|^1.5 (`accuracy`'s floor
-    // without its margin of 10; 6.9e-13 there), carried to the Hopf point by the
-    // slope, d sigma = d(Re eta)/a and d omega = d(Im eta) + b d sigma.
+    // rounding (both values are draws of it): at least the Hopf eigenvalue's rounding
+    // level [`HOPF_ROUNDING`] `eps |eta|^2`, carried to the Hopf point by the slope,
+    // d sigma = d(Re eta)/a and d omega = d(Im eta) + b d sigma.
     let (sigma_floor, omega_floor) = if geometric {
-        let floor = crate::accuracy::geometric_rounding(C64::new(0.0, h.omega)) / 10.0;
+        let floor = HOPF_ROUNDING * f64::EPSILON * h.omega * h.omega;
         let ratio = h.deta_dsigma.im.abs() / h.deta_dsigma.re.abs();
         (floor / h.deta_dsigma.re.abs(), floor * (1.0 + ratio))
     } else {
