@@ -133,6 +133,33 @@ fn bad_critical_range_is_rejected() {
     fails_cleanly(&["critical", "--step", "0"], "step");
 }
 
+/// A range narrower than the default step of 1 is scanned as one interval: it was
+/// refused as "invalid --step 1", a flag the user had not typed, with a bound printed
+/// as 0.010000000000005116. The least step is shown rounded.
+#[test]
+fn a_range_narrower_than_the_default_step_is_scanned_as_one_interval() {
+    let (ok, out, err) = follower(&[
+        "critical",
+        "--method",
+        "shoot",
+        "--sigma-min",
+        "37.69",
+        "--sigma-max",
+        "37.70",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // The paper's sigma0 = 37.69 (its printed precision) lies in the range.
+    let hopf = v["hopf"].as_array().unwrap();
+    assert_eq!(hopf.len(), 1, "{out}");
+    assert!((hopf[0]["sigma"].as_f64().unwrap() - 37.695).abs() < 5e-3);
+    assert!((v["scan_step"].as_f64().unwrap() - 0.01).abs() < 1e-12);
+    let (ok, _, err) = follower(&["critical", "--step", "1e-9"]);
+    assert!(!ok);
+    assert!(err.contains("invalid --step 1e-9: must be at least 0.002 "), "{err}");
+}
+
 #[test]
 fn spectrum_json_follows_the_contract() {
     let (ok, out, err) = follower(&[

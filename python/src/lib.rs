@@ -453,7 +453,7 @@ impl Critical {
 /// n: resolution (default per method; where that default cannot list the scan's
 ///     eigenvalues in the range, chosen as `spectrum` chooses it at sigma_max, and
 ///     `resolution_choice` says so); step: scan step in sigma, > 0 (events closer
-///     than this may be missed).
+///     than this may be missed; a range narrower than the step is one interval).
 /// no_time_limit: run scans estimated to take more than a few minutes.
 ///
 /// Returns a Critical: `hopf`, `exceptional`, `real_crossings` as lists of dicts

@@ -109,7 +109,7 @@ pub struct Critical {
     #[arg(long, default_value_t = 200.0, allow_hyphen_values = true, value_parser = args::sigma)]
     sigma_max: f64,
     /// Scan step in sigma, > 0 (events closer than this may be missed); at most 1e5
-    /// scan points over the range.
+    /// scan points over the range; a range narrower than the step is one interval.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true, value_parser = args::positive)]
     step: f64,
     /// Print JSON instead of tables.

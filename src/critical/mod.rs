@@ -594,6 +594,30 @@ impl SymmetricParabola {
     }
 }
 
+/// The grid step a scan of `[lo, hi]` takes for the `step` asked: that step, or the
+/// range's width where the step is wider (a range narrower than the default step of 1
+/// is scanned as one interval); at most [`MAX_SCAN_POINTS`] steps.
+fn scan_step(lo: f64, hi: f64, step: f64) -> Result<f64> {
+    // The bound is computed, and its last bits are noise (1e-7 came out as
+    // 1.0000000000005116e-7): it is met to 1e-9 relative and shown rounded up to four
+    // significant digits, so that the value shown is accepted.
+    let smallest = (hi - lo) / MAX_SCAN_POINTS * (1.0 - 1e-9);
+    if !(step.is_finite() && step >= smallest) {
+        let unit = 10f64.powi(smallest.log10().floor() as i32 - 3);
+        let up = (smallest / unit).ceil() * unit;
+        let shown = format!("{up:.3e}").parse::<f64>().unwrap_or(up);
+        return Err(Error::InvalidParameter {
+            name: "step",
+            value: step,
+            reason: format!(
+                "must be at least {} (the range in at most {MAX_SCAN_POINTS:e} steps)",
+                fmt_number(shown)
+            ),
+        });
+    }
+    Ok(step.min(hi - lo))
+}
+
 /// A method's leading spectra on a uniform sigma grid: the one scan behind the
 /// critical-point search, the figures of the viscous spectrum and the claims about it.
 #[derive(Debug, Clone)]
@@ -639,18 +663,7 @@ impl SpectrumScan {
         progress: &dyn Progress,
     ) -> Result<SpectrumScan> {
         let (lo, hi) = validate_sigma_range(lo, hi)?;
-        let smallest = (hi - lo) / MAX_SCAN_POINTS;
-        if !(step.is_finite() && step >= smallest && step <= hi - lo) {
-            return Err(Error::InvalidParameter {
-                name: "step",
-                value: step,
-                reason: format!(
-                    "must lie in [{}, {}] (the range in at most {MAX_SCAN_POINTS:e} steps)",
-                    fmt_number(smallest),
-                    fmt_number(hi - lo)
-                ),
-            });
-        }
+        let step = scan_step(lo, hi, step)?;
         let steps = ((hi - lo) / step).ceil() as usize;
         let sigmas: Vec<f64> = (0..=steps).map(|i| (lo + i as f64 * step).min(hi)).collect();
         progress.plan(sigmas.len() as u64);
@@ -823,7 +836,7 @@ pub fn find_critical_observed(
         unpolished,
         sigma_min: lo,
         sigma_max: hi,
-        scan_step: options.step,
+        scan_step: scan_step(lo, hi, options.step)?,
         error_estimate: own_estimate(method),
         resolution_choice: None,
     })
@@ -1392,6 +1405,29 @@ mod tests {
         assert_eq!((h.sigma * 10.0).round() / 10.0, 37.7);
         assert_eq!(h.omega.round(), 191.0);
         assert!(polish_hopf(&Shooting::default(), f64::INFINITY, 191.0).is_err());
+    }
+
+    #[test]
+    fn a_step_wider_than_the_range_scans_one_interval_and_the_least_step_shown_is_accepted() {
+        assert_eq!(scan_step(37.69, 37.70, 1.0).unwrap(), 37.70 - 37.69);
+        assert_eq!(scan_step(0.0, 200.0, 0.5).unwrap(), 0.5);
+        for (lo, hi) in [(37.69, 37.70), (0.0, 200.0), (0.0, 1e4), (1.0, 3.0)] {
+            let Err(Error::InvalidParameter { reason, .. }) = scan_step(lo, hi, 1e-12) else {
+                panic!("a step of 1e-12 over [{lo}, {hi}] was accepted");
+            };
+            let shown: f64 = reason
+                .trim_start_matches("must be at least ")
+                .split(' ')
+                .next()
+                .and_then(|t| t.parse().ok())
+                .unwrap_or_else(|| panic!("no bound in {reason:?}"));
+            let mantissa = format!("{shown:e}");
+            assert!(
+                mantissa.split('e').next().unwrap().len() <= 5,
+                "four digits at most: {reason}"
+            );
+            assert!(scan_step(lo, hi, shown).is_ok(), "{reason}");
+        }
     }
 
     #[test]

@@ -182,7 +182,9 @@ pub fn critical_table(c: &CriticalPoints) -> String {
         problem_label(c.problem),
         c.sigma_min,
         c.sigma_max,
-        c.scan_step,
+        // Twelve digits: a step of one interval is the range's width, whose last bits
+        // are the subtraction's (37.70 - 37.69 = 0.010000000000005116).
+        format!("{:.11e}", c.scan_step).parse::<f64>().unwrap_or(c.scan_step),
         c.error_estimate
     )
 }
