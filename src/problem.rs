@@ -160,6 +160,15 @@ pub fn fmt_number(value: f64) -> String {
     }
 }
 
+/// `value` rounded to `digits` significant digits, written as [`fmt_number`] writes it
+/// (`1e150` rather than 151 digits of `{:.4}`).
+pub fn fmt_significant(value: f64, digits: usize) -> String {
+    let rounded = format!("{value:.*e}", digits.max(1) - 1)
+        .parse::<f64>()
+        .unwrap_or(value);
+    fmt_number(rounded)
+}
+
 /// "last residual r, " when the iteration had one (a NaN residual means none was measured).
 fn residual_text(residual: f64) -> String {
     if residual.is_nan() {

@@ -24,7 +24,7 @@
 
 use crate::methods::shooting::Shooting;
 use crate::methods::{Method, MethodKind};
-use crate::problem::{finite, no_convergence, validate_sigma, Error, Problem, Result};
+use crate::problem::{finite, fmt_significant, no_convergence, validate_sigma, Error, Problem, Result};
 use crate::reference;
 use crate::roots::{newton2, Newton2Options, Residual2};
 use num_complex::Complex64 as C64;
@@ -390,10 +390,14 @@ impl ViscousBranch {
                 name: "beta",
                 value: beta,
                 reason: format!(
-                    "the bifurcation at De = {de:.4} would need Re/Im eta_v = {target:.4}, beyond {r_hi:.4} reached \
-                     at the second crossing sigma = {:.4}: outside the single-unstable-pair range (the whole curve \
-                     stays within it for beta >= {least:.4})",
-                    self.hi
+                    "the bifurcation at De = {} would need Re/Im eta_v = {}, beyond {} reached at the second \
+                     crossing sigma = {}: outside the single-unstable-pair range (the whole curve stays within it \
+                     for beta >= {})",
+                    fmt_significant(de, 5),
+                    fmt_significant(target, 5),
+                    fmt_significant(r_hi, 5),
+                    fmt_significant(self.hi, 7),
+                    fmt_significant(least, 3),
                 ),
             });
         }

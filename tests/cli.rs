@@ -518,6 +518,23 @@ fn messages_name_the_flag_and_value_as_typed() {
     // second crossing's ratio 4.4546 solves (1 - beta)/(2 sqrt(beta)) = 4.4546: 0.0123.
     let err = bad_input(&["bifurcation", "--beta", "0.01"], &["--beta 0.01:", "beta >= 0.0123"]);
     assert!(!err.contains("--beta 4.95"), "the converted ratio leaks: {err}");
+    // Once "invalid --n 16" (a flag not typed), after running every rung.
+    let err = bad_input(
+        &[
+            "converge",
+            "--method",
+            "cheb",
+            "--quantity",
+            "sigma0",
+            "--ladder",
+            "16,16,24",
+        ],
+        &["--ladder '16,16,24'", "increase strictly: 16 follows 16"],
+    );
+    assert!(!err.contains("--n"), "{err}");
+    // Once 151 digits of De = 1/sqrt(beta) = 1e150 (and 150 of the ratio), by `{:.4}`.
+    let err = bad_input(&["asymptotics", "--beta", "1e-300"], &["--beta 1e-300:", "De = 1e150 "]);
+    assert!(err.len() < 400, "{err}");
     assert!(
         follower(&["bifurcation", "--beta", "0.0124"]).0,
         "beta = 0.0124 is within the range"

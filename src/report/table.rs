@@ -3,6 +3,7 @@
 use crate::accuracy::{Assessed, Choice, Stop};
 use crate::claims::clamp_words;
 use crate::critical::CriticalPoints;
+use crate::problem::fmt_significant;
 use crate::spectrum::Spectrum;
 use comfy_table::{presets::UTF8_BORDERS_ONLY, ColumnConstraint, ContentArrangement, Table};
 
@@ -184,7 +185,7 @@ pub fn critical_table(c: &CriticalPoints) -> String {
         c.sigma_max,
         // Twelve digits: a step of one interval is the range's width, whose last bits
         // are the subtraction's (37.70 - 37.69 = 0.010000000000005116).
-        format!("{:.11e}", c.scan_step).parse::<f64>().unwrap_or(c.scan_step),
+        fmt_significant(c.scan_step, 12),
         c.error_estimate
     )
 }

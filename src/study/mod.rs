@@ -61,7 +61,16 @@ pub fn converge(
     mut progress: impl FnMut(),
 ) -> Result<ConvergenceStudy> {
     // Every rung is checked before any runs (and before the time estimate, which would
-    // otherwise speak of a rung the method cannot build).
+    // otherwise speak of a rung the method cannot build), the order first (the analysis
+    // checks it too, but after the runs, and as resolutions `n`).
+    let typed = || ladder.iter().map(usize::to_string).collect::<Vec<_>>().join(",");
+    if let Some(w) = ladder.windows(2).find(|w| w[1] <= w[0]) {
+        return Err(Error::InvalidText {
+            name: "ladder",
+            value: typed(),
+            reason: format!("rungs must increase strictly: {} follows {}", w[1], w[0]),
+        });
+    }
     for &n in ladder {
         quantity::method_at_for(cache.problem(), kind, n).map_err(as_ladder_error)?;
     }
@@ -91,7 +100,7 @@ pub fn converge(
         }) if !failed.is_empty() => {
             return Err(Error::InvalidText {
                 name: "ladder",
-                value: ladder.iter().map(usize::to_string).collect::<Vec<_>>().join(","),
+                value: typed(),
                 reason: format!("{reason}; {}", failed.join("; ")),
             })
         }
