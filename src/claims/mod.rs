@@ -355,8 +355,16 @@ pub fn check(only: Option<&[String]>) -> Result<CheckReport> {
     })
 }
 
-/// An id of `only` that no file has is an error naming it (`--only`).
+/// An id of `only` that no file has is an error naming it (`--only`), and so is an
+/// empty `only` (Python's `check(only=[])` checked nothing and reported no failure).
 fn unknown_ids(files: &[&Claims], only: Option<&[String]>) -> Result<()> {
+    if only.is_some_and(|ids| ids.is_empty()) {
+        return Err(Error::InvalidText {
+            name: "only",
+            value: String::new(),
+            reason: "no claim id given (omit it to check every claim)".into(),
+        });
+    }
     for id in only.unwrap_or_default() {
         if !files.iter().flat_map(|f| &f.claims).any(|s| &s.id == id) {
             return Err(Error::InvalidText {

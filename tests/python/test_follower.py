@@ -137,6 +137,8 @@ def test_bad_input_is_a_value_error_with_the_clis_message(call, flags):
         # Once "invalid --sigma inf": the range's ends are named as the CLI's flags.
         (lambda: follower.critical(sigma_min=math.inf), "--sigma-min"),
         (lambda: follower.critical(sigma_max=1e5), "--sigma-max"),
+        # Once an empty report with no failure: nothing was checked.
+        (lambda: follower.check(only=[]), "--only"),
         # Once pyo3's OverflowError ("Python int too large to convert to C long"),
         # which named no argument (issue 13's fourth note).
         (lambda: follower.spectrum(40.0, count=10**30), "--count"),
