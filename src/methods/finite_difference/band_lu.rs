@@ -490,7 +490,6 @@ impl<T: Scalar> BandLu<T> {
     }
 
     /// `x <- A^{-1} x`.
-    #[cfg(test)]
     pub fn solve(&self, x: &mut [T]) {
         for k in 0..self.m {
             self.forward(x, k);

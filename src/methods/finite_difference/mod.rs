@@ -870,12 +870,16 @@ impl FiniteDifference {
     }
 
     /// At least the `count` leading eigenvalues before their polish: all of them
-    /// densely (`N <= 150`), or the certified set of shift-invert Krylov–Schur.
-    fn certified_values(&self, sigma: f64, count: usize) -> Result<Vec<C64>> {
+    /// densely (`N <= 150`), or the certified set of shift-invert Krylov–Schur with
+    /// the LU `lu` names.
+    fn certified_values(&self, sigma: f64, count: usize, lu: KrylovLu) -> Result<Vec<C64>> {
         if self.n <= DENSE_MAX_N {
             self.dense_eigenvalues(sigma)
         } else {
-            self.shift_invert_eigenvalues(sigma, count)
+            match lu {
+                KrylovLu::Sparse => self.shift_invert_eigenvalues(sigma, count, |s| self.real_lu(sigma, s)),
+                KrylovLu::Band => self.shift_invert_eigenvalues(sigma, count, |s| self.band_lu(sigma, s)),
+            }
         }
     }
 
@@ -901,12 +905,17 @@ impl FiniteDifference {
     /// At least the `count` leading eigenvalues by shift-invert Krylov–Schur around
     /// `s = sigma²/4` (the largest real part any eigenvalue can have), enlarging the
     /// computed set until `leading_set_is_certified` holds.
-    fn shift_invert_eigenvalues(&self, sigma: f64, count: usize) -> Result<Vec<C64>> {
+    fn shift_invert_eigenvalues<L: RealSolve>(
+        &self,
+        sigma: f64,
+        count: usize,
+        factor: impl Fn(f64) -> Result<L>,
+    ) -> Result<Vec<C64>> {
         let n = self.dim();
         let mut shift = sigma * sigma / 4.0;
         let mut lu = None;
         for _ in 0..3 {
-            match self.real_lu(sigma, shift) {
+            match factor(shift) {
                 Ok(f) => {
                     lu = Some(f);
                     break;
@@ -926,7 +935,7 @@ impl FiniteDifference {
         for _ in 0..3 {
             let nrm = x.norm_l2();
             x = Mat::from_fn(n, 1, |i, _| x[(i, 0)] / nrm);
-            op.lu.solve_in_place(x.as_mut());
+            op.lu.solve(x.as_mut());
         }
         let mu_scale = x.norm_l2();
         let cap = n / 2;
@@ -1165,14 +1174,53 @@ fn with_diagonal<T: Copy>(mut entries: Vec<(usize, usize, T)>, n: usize, value: 
     entries
 }
 
+/// Solves by the Krylov–Schur operator (the development measurements count them).
+#[cfg(test)]
+static SOLVES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// Which LU of `A - sI` a Krylov–Schur set uses: faer's sparse one, whose Ritz values
+/// [`Method::spectrum`] polishes (the polish starts from their bits, which the
+/// committed atlas pins), or the band LU ([`BandLu`], ~8x cheaper to factor and solve
+/// at fd2 N = 6400), for the scan's re-certification, which only asks which
+/// eigenvalues are leading (`tracking::agrees_with_certified`: the tracked values
+/// against these to `10 eps ||A||`; the band LU's Ritz values lie within 0.25 `eps
+/// ||A||` of the polished ones, as the sparse LU's).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum KrylovLu {
+    Sparse,
+    Band,
+}
+
+/// A real LU as the Krylov–Schur operator applies it: `x <- (A - sI)^{-1} x` per column.
+trait RealSolve: Sync + std::fmt::Debug {
+    fn solve(&self, x: MatMut<'_, f64>);
+}
+
+impl RealSolve for Lu<usize, f64> {
+    fn solve(&self, x: MatMut<'_, f64>) {
+        self.solve_in_place(x);
+    }
+}
+
+impl RealSolve for BandLu<f64> {
+    fn solve(&self, mut x: MatMut<'_, f64>) {
+        let mut column = vec![0.0; x.nrows()];
+        for j in 0..x.ncols() {
+            column.iter_mut().enumerate().for_each(|(i, c)| *c = x[(i, j)]);
+            BandLu::solve(self, &mut column);
+            column.iter().enumerate().for_each(|(i, &c)| x[(i, j)] = c);
+        }
+    }
+}
+
 /// `(A - sI)^{-1}` as an operator for the Krylov–Schur eigensolver.
 #[derive(Debug)]
-struct ShiftInvert {
-    lu: Lu<usize, f64>,
+struct ShiftInvert<L> {
+    lu: L,
     n: usize,
 }
 
-impl LinOp<f64> for ShiftInvert {
+impl<L: RealSolve> LinOp<f64> for ShiftInvert<L> {
     fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
         StackReq::EMPTY
     }
@@ -1183,8 +1231,10 @@ impl LinOp<f64> for ShiftInvert {
         self.n
     }
     fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        #[cfg(test)]
+        SOLVES.fetch_add(rhs.ncols(), std::sync::atomic::Ordering::Relaxed);
         out.copy_from(rhs);
-        self.lu.solve_in_place(out);
+        self.lu.solve(out);
     }
     fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
         self.apply(out, rhs, par, stack);
@@ -1336,7 +1386,7 @@ impl Method for FiniteDifference {
             ),
             &format!("lower --count or --n (N <= {DENSE_MAX_N} computes all N/4 densely)"),
         )?;
-        let values = self.certified_values(sigma, count)?;
+        let values = self.certified_values(sigma, count, KrylovLu::Sparse)?;
         let values = self.polished(sigma, values, count);
         Ok(Spectrum::new(
             self.problem,
@@ -1564,7 +1614,7 @@ mod tests {
             let fd = FiniteDifference::new(order, 120).unwrap();
             for sigma in [0.0, 20.0, 40.0, 175.0, 1000.0] {
                 let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
-                let sparse = fd.polished(sigma, fd.shift_invert_eigenvalues(sigma, 6).unwrap(), 6);
+                let sparse = fd.polished(sigma, fd.certified_values(sigma, 6, KrylovLu::Sparse).unwrap(), 6);
                 for k in 0..6 {
                     let tol = 1e-10 * dense[k].norm().max(1.0);
                     assert!(
@@ -1608,7 +1658,7 @@ mod tests {
                         );
                     }
                     let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
-                    let sparse = fd.polished(sigma, fd.shift_invert_eigenvalues(sigma, 6).unwrap(), 6);
+                    let sparse = fd.polished(sigma, fd.certified_values(sigma, 6, KrylovLu::Sparse).unwrap(), 6);
                     for k in 0..6 {
                         assert!(
                             (dense[k] - sparse[k]).norm() <= 1e-10 * dense[k].norm().max(1.0),
@@ -1826,6 +1876,69 @@ mod tests {
                 real_solve * 1e6,
                 complex_solve * 1e6
             );
+        }
+    }
+
+    /// Development measurement (not a check): a certified spectrum's phases (the
+    /// Krylov–Schur set, its polish) and the operator's solves, at the defaults of
+    /// `critical` (count 12, the scan's watch, and 8 at the top of the range).
+    /// `cargo test --release --lib finite_difference::tests::measure_spectrum_phases -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn measure_spectrum_phases() {
+        for (problem, order, n) in MEASURED {
+            let fd = FiniteDifference::for_problem(problem, order, n).unwrap();
+            for (sigma, count) in [(0.0, 12), (37.7, 12), (200.0, 8), (200.0, 12)] {
+                let best = |f: &mut dyn FnMut()| {
+                    (0..5)
+                        .map(|_| {
+                            let t = std::time::Instant::now();
+                            f();
+                            t.elapsed().as_secs_f64()
+                        })
+                        .fold(f64::INFINITY, f64::min)
+                };
+                SOLVES.store(0, std::sync::atomic::Ordering::Relaxed);
+                let values = fd.certified_values(sigma, count, KrylovLu::Sparse).unwrap();
+                let solves = SOLVES.load(std::sync::atomic::Ordering::Relaxed);
+                let krylov = best(&mut || {
+                    std::hint::black_box(fd.certified_values(sigma, count, KrylovLu::Sparse).unwrap());
+                });
+                let band_values = fd.certified_values(sigma, count, KrylovLu::Band).unwrap();
+                let band_krylov = best(&mut || {
+                    std::hint::black_box(fd.certified_values(sigma, count, KrylovLu::Band).unwrap());
+                });
+                let polish = best(&mut || {
+                    std::hint::black_box(fd.polished(sigma, values.clone(), count));
+                });
+                let polished = fd.polished(sigma, values.clone(), count);
+                let lu = best(&mut || {
+                    std::hint::black_box(fd.real_lu(sigma, sigma * sigma / 4.0).unwrap());
+                });
+                // Distance of each listed (polished) value to the nearest Ritz value, in eps ||A||.
+                let unit = f64::EPSILON * fd.norm_inf(sigma);
+                let worst = |ritz: &[C64]| {
+                    polished
+                        .iter()
+                        .map(|z| ritz.iter().map(|w| (w - z).norm()).fold(f64::INFINITY, f64::min))
+                        .fold(0.0, f64::max)
+                        / unit
+                };
+                println!(
+                    "{} {} N {n} sigma {sigma} count {count}: krylov sparse {:.2} ms ({} solves, {} values, real LU {:.2} ms, Ritz off {:.3} eps||A||), band {:.2} ms ({} values, Ritz off {:.3}), polish {:.2} ms",
+                    problem.label(),
+                    fd.name(),
+                    krylov * 1e3,
+                    solves,
+                    values.len(),
+                    lu * 1e3,
+                    worst(&values),
+                    band_krylov * 1e3,
+                    band_values.len(),
+                    worst(&band_values),
+                    polish * 1e3
+                );
+            }
         }
     }
 

@@ -31,13 +31,14 @@
 //! and the default give the same bytes).
 
 use super::band_lu::Scalar;
-use super::{FiniteDifference, Found, Steps};
+use super::{FiniteDifference, Found, KrylovLu, Steps};
 use crate::budget::Progress;
 use crate::methods::Method;
 use crate::problem::Result;
 use crate::spectrum::{close_under_conjugation, is_real, Spectrum};
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;
+use std::collections::VecDeque;
 
 /// Values followed beyond the `count` a scan asks for: the guard band of the window.
 pub const TRACK_EXTRA: usize = 4;
@@ -143,25 +144,40 @@ impl FiniteDifference {
         let mut stats = ScanStats::default();
         let mut out: Vec<Vec<C64>> = Vec::with_capacity(sigmas.len());
         let mut tracks: Option<Vec<Track>> = None;
+        // The steps computed beside the last re-certification, for the points after
+        // it: `(inverse-iteration steps, the moved tracks or None where a guard fired)`.
+        let mut ahead: VecDeque<(usize, Option<Vec<Track>>)> = VecDeque::new();
         let mut certified_at = 0;
         for (k, &sigma) in sigmas.iter().enumerate() {
             let due = k > 0 && k - certified_at >= RECERTIFY_EVERY;
             // Every branch below replaces the tracks: the step may consume them.
             // At a re-certification the certified set (Krylov–Schur, one core) is
-            // computed beside the step (the tracks, the other cores): independent, so
-            // each as alone; it is consulted, as before, only where the step succeeded.
-            let (stepped, certified) = match (tracks.take(), k) {
-                (Some(t), k) if k > 0 => {
-                    let mut taken = 0;
-                    let step = || self.step(t, sigmas[k - 1], sigma, watch, &mut taken).ok().flatten();
-                    let (stepped, certified) = if due {
-                        let (stepped, certified) = rayon::join(step, || self.certified_values(sigma, watch));
-                        (stepped, Some(certified))
-                    } else {
-                        (step(), None)
-                    };
+            // computed beside the steps up to the next one (the tracks, the other
+            // cores, `steps_ahead`): independent, so each as alone; the set is
+            // consulted, as before, only where the step succeeded, and the steps ahead
+            // are used only where tracking goes on from this point's tracks, as it
+            // would have computed them.
+            let (stepped, certified) = match (ahead.pop_front(), tracks.take(), k) {
+                (Some((taken, stepped)), _, _) => {
                     stats.iterations += taken;
-                    (stepped, certified)
+                    (stepped, None)
+                }
+                (None, Some(t), k) if k > 0 && due => {
+                    let until = (k + RECERTIFY_EVERY).min(sigmas.len());
+                    let (chain, certified) = rayon::join(
+                        || self.steps_ahead(t, sigmas, k..until, watch),
+                        || self.certified_values(sigma, watch, KrylovLu::Band),
+                    );
+                    ahead = chain.into();
+                    let (taken, stepped) = ahead.pop_front().expect("a step at the re-certified point");
+                    stats.iterations += taken;
+                    (stepped, Some(certified))
+                }
+                (None, Some(t), k) if k > 0 => {
+                    let mut taken = 0;
+                    let stepped = self.step(t, sigmas[k - 1], sigma, watch, &mut taken).ok().flatten();
+                    stats.iterations += taken;
+                    (stepped, None)
                 }
                 _ => (None, None),
             };
@@ -188,6 +204,8 @@ impl FiniteDifference {
                     values
                 }
                 _ => {
+                    // The steps ahead continued the tracks this point replaces.
+                    ahead.clear();
                     let full = self.spectrum(sigma, watch)?;
                     let certified = truncated(&full, count);
                     if let (true, Some(next)) = (due, &stepped) {
@@ -295,6 +313,40 @@ impl FiniteDifference {
             tracks.extend(start?);
         }
         Ok(tracks)
+    }
+
+    /// The steps to the points `points` of `sigmas` in turn (`points.start > 0`), from
+    /// `tracks` at the point before: each as [`Self::step`] computes it in the scan's
+    /// loop, with its inverse-iteration steps, up to and including the first whose
+    /// guard fires (the scan takes a full spectrum there, and the tracks from it).
+    fn steps_ahead(
+        &self,
+        tracks: Vec<Track>,
+        sigmas: &[f64],
+        points: std::ops::Range<usize>,
+        watch: usize,
+    ) -> Vec<(usize, Option<Vec<Track>>)> {
+        let mut out = Vec::with_capacity(points.len());
+        let mut current = tracks;
+        let last = points.end.saturating_sub(1);
+        for j in points {
+            let mut taken = 0;
+            let Some(next) = self
+                .step(current, sigmas[j - 1], sigmas[j], watch, &mut taken)
+                .ok()
+                .flatten()
+            else {
+                out.push((taken, None));
+                break;
+            };
+            if j == last {
+                out.push((taken, Some(next)));
+                break;
+            }
+            out.push((taken, Some(next.clone())));
+            current = next;
+        }
+        out
     }
 
     /// The tracks moved from `from` to `to`, or `None` where a guard fires (module doc).
