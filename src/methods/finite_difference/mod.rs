@@ -285,6 +285,18 @@ struct Structure {
     sparse: OnceLock<Option<SparsePattern>>,
     /// The band LU's pattern with `A_0`, `A_1` in its storage, built on first use.
     band: OnceLock<BandPattern>,
+    /// The last `||A(sigma)||_inf` ([`FiniteDifference::norm_inf`]).
+    norm: NormCache,
+}
+
+/// `(sigma bits, ||A(sigma)||_inf)` of the last sigma asked for; a clone starts empty.
+#[derive(Debug, Default)]
+struct NormCache(std::sync::Mutex<Option<(u64, f64)>>);
+
+impl Clone for NormCache {
+    fn clone(&self) -> Self {
+        NormCache::default()
+    }
 }
 
 impl Structure {
@@ -381,6 +393,7 @@ impl Structure {
             border: dim - split,
             sparse: OnceLock::new(),
             band: OnceLock::new(),
+            norm: NormCache::default(),
         }
     }
 }
@@ -531,13 +544,22 @@ impl FiniteDifference {
         self.inverse_iteration(sigma, guess)
     }
 
-    /// `||A(sigma)||_inf`, the scale of the LU's backward error.
+    /// `||A(sigma)||_inf`, the scale of the LU's backward error: computed once per
+    /// sigma (the last one is kept: a tracking step asks for it from every track).
     fn norm_inf(&self, sigma: f64) -> f64 {
-        let mut rows = vec![0.0f64; self.dim()];
-        for &(r, _, a0, a1) in &self.structure.entries {
-            rows[r] += (a0 + sigma * a1).abs();
+        let mut last = self.structure.norm.0.lock().unwrap_or_else(|e| e.into_inner());
+        match *last {
+            Some((bits, norm)) if bits == sigma.to_bits() => norm,
+            _ => {
+                let mut rows = vec![0.0f64; self.dim()];
+                for &(r, _, a0, a1) in &self.structure.entries {
+                    rows[r] += (a0 + sigma * a1).abs();
+                }
+                let norm = rows.into_iter().fold(0.0, f64::max);
+                *last = Some((sigma.to_bits(), norm));
+                norm
+            }
         }
-        rows.into_iter().fold(0.0, f64::max)
     }
 
     /// `(A_0 v, A_1 v)` by nested differences of the ghost-extended vector: each
