@@ -205,8 +205,9 @@ fn cheb(c: &mut Criterion) {
     group.finish();
 }
 
-/// fd4 and fd2: `critical` over [0, 200] at the default N; fd2 also one eigenvalue
-/// near the guess at N = 1600 and 6400, beside SciPy's sparse shift-invert.
+/// fd4 and fd2: `critical` over [0, 200] at the default N, and the certified spectrum
+/// (count 8, Krylov–Schur and its polish) at the Hopf point there; fd2 also one
+/// eigenvalue near the guess at N = 1600 and 6400, beside SciPy's sparse shift-invert.
 fn finite_differences(c: &mut Criterion) {
     let hopf = hopf_point();
     for kind in [MethodKind::Fd4, MethodKind::Fd2] {
@@ -218,6 +219,7 @@ fn finite_differences(c: &mut Criterion) {
                 bench_eigenvalue_near(&mut group, &format!("eigenvalue_near_n{n}"), mn.as_ref(), hopf.0);
             }
         }
+        bench_spectrum(&mut group, "spectrum_count8", m.as_ref(), hopf, 8);
         slow(&mut group);
         bench_critical(&mut group, "critical_0_200", m.as_ref(), 200.0);
         group.finish();
