@@ -323,3 +323,37 @@ fn measure_crossing_smoothness() {
         }
     }
 }
+
+/// Development measurement (not a check): `values_near` where the block settles (4-6
+/// steps) against where it does not within its step limit and falls back to a full
+/// spectrum: fd2 N = 6400 next to the exceptional points at 20.05 and 127.81, the
+/// (sigma, target) pairs `critical --method fd2` asked for (six such calls there).
+/// `cargo test --release --test fd_polish measure_block_fallbacks -- --ignored --nocapture`
+#[test]
+#[ignore]
+fn measure_block_fallbacks() {
+    let fd = FiniteDifference::new(Order::Second, 6400).unwrap();
+    let cases = [
+        ("falls back", 20.050951424419832, -121.34249179486999),
+        ("falls back", 127.81092266292204, -1373.0809153560936),
+        ("settles", 20.0, -121.3),
+        ("settles", 127.0, -1373.0),
+    ];
+    for (what, sigma, target) in cases {
+        let best = (0..3)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                std::hint::black_box(fd.values_near(sigma, target, 2, 8).unwrap());
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min);
+        let full = nearest_in_spectrum(&fd, sigma, target, 2, 8).unwrap();
+        let block = fd.values_near(sigma, target, 2, 8).unwrap();
+        println!(
+            "{what}: sigma {sigma} target {target}: values_near {:.1} ms, {:?} (full spectrum {:?})",
+            best * 1e3,
+            block,
+            full
+        );
+    }
+}
