@@ -25,16 +25,23 @@
 //! spectrum decides otherwise. The counts are in [`ScanStats`].
 //!
 //! The tracked values of one step, the starts from a certified spectrum, and a
-//! re-certification's Krylov–Schur set beside its step run on the cores (rayon): each
-//! is computed as it would be alone and the results are judged in the sequential
-//! order, so the output is the same with any number of threads (`RAYON_NUM_THREADS=1`
-//! and the default give the same bytes).
+//! re-certification's Krylov–Schur set beside the steps up to the next
+//! re-certification run on the cores (rayon): each is computed as it would be alone
+//! and the results are judged in the sequential order, so the output is the same with
+//! any number of threads (`RAYON_NUM_THREADS=1` and the default give the same bytes).
+//! The steps ahead are what the loop would compute where the set agrees (the tracks go
+//! on from the re-certified point); where it does not, they are dropped. The set
+//! (sequential, ~30 ms at fd2 N = 6400, ~7 ms at fd4 N = 1400) was joined with one
+//! step (~5 and ~1.5 ms on two cores), leaving a core idle for the difference at
+//! each re-certification; beside up to 20 steps it is hidden. Its Krylov–Schur
+//! operator is the band LU ([`super::KrylovLu`]): these Ritz values only decide which
+//! values are leading, never polished or listed.
 
 use super::band_lu::Scalar;
 use super::{FiniteDifference, Found, KrylovLu, Steps};
 use crate::budget::Progress;
 use crate::methods::Method;
-use crate::problem::Result;
+use crate::problem::{Error, Result};
 use crate::spectrum::{close_under_conjugation, is_real, Spectrum};
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;
@@ -86,6 +93,9 @@ const KRYLOV_AGREEMENT: f64 = 10.0;
 enum Vectors {
     Real(Vec<f64>, Vec<f64>),
     Complex(Vec<C64>, Vec<C64>),
+    /// Not kept: a step ahead's point before the last (`steps_ahead`), whose tracks
+    /// only list their values; a step from it fails (then a full spectrum is taken).
+    Dropped,
 }
 
 /// One followed eigenvalue with its right and transposed-left vectors.
@@ -343,7 +353,17 @@ impl FiniteDifference {
                 out.push((taken, Some(next)));
                 break;
             }
-            out.push((taken, Some(next.clone())));
+            // The points before the last list values only: their vectors moved on.
+            let listed = next
+                .iter()
+                .map(|t| Track {
+                    eta: t.eta,
+                    slope: t.slope,
+                    vectors: Vectors::Dropped,
+                    before: t.before,
+                })
+                .collect();
+            out.push((taken, Some(listed)));
             current = next;
         }
         out
@@ -428,6 +448,12 @@ impl FiniteDifference {
                 let found = self.band_iterate(to, shift, v, u, TRACK_STEPS)?;
                 let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
                 (eta, slope, Vectors::Complex(found.v, found.u), found.iterations)
+            }
+            Vectors::Dropped => {
+                return Err(Error::LinearAlgebra(format!(
+                    "{}: a track without its vectors cannot be stepped",
+                    self.name()
+                )))
             }
         };
         if eta.im < 0.0 {
