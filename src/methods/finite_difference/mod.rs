@@ -1202,11 +1202,15 @@ static SOLVES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::
 
 /// Which LU of `A - sI` a Krylov–Schur set uses: faer's sparse one, whose Ritz values
 /// [`Method::spectrum`] polishes (the polish starts from their bits, which the
-/// committed atlas pins), or the band LU ([`BandLu`], ~8x cheaper to factor and solve
-/// at fd2 N = 6400), for the scan's re-certification, which only asks which
-/// eigenvalues are leading (`tracking::agrees_with_certified`: the tracked values
-/// against these to `10 eps ||A||`; the band LU's Ritz values lie within 0.25 `eps
-/// ||A||` of the polished ones, as the sparse LU's).
+/// committed atlas pins), or the band LU ([`BandLu`]), for the scan's
+/// re-certification, which only asks which eigenvalues are leading
+/// (`tracking::agrees_with_certified`: the tracked values against these to `10 eps
+/// ||A||`). Measured (`measure_spectrum_phases`, count 8 and 12, sigma 0 .. 200): the
+/// band LU's Ritz values lie as near the polished ones as the sparse LU's (0.002-0.19
+/// `eps ||A||_inf` against 0.002-0.16 on clamped/tip fd4 and fd2; 0.09-7.2 against
+/// 0.2-11.8 on pinned/tip fd4), and the set costs ~10% less (fd2 N = 6400: 27-30 ms
+/// against 29-31 ms; the real factor 0.2 against 0.9 ms): faer's Arnoldi
+/// orthogonalisation of its 64 vectors, not the 64 solves, is most of a set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum KrylovLu {
     Sparse,
@@ -1636,14 +1640,25 @@ mod tests {
             let fd = FiniteDifference::new(order, 120).unwrap();
             for sigma in [0.0, 20.0, 40.0, 175.0, 1000.0] {
                 let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
-                let sparse = fd.polished(sigma, fd.certified_values(sigma, 6, KrylovLu::Sparse).unwrap(), 6);
+                let sparse = fd.polished(
+                    sigma,
+                    fd.shift_invert_eigenvalues(sigma, 6, |s| fd.real_lu(sigma, s)).unwrap(),
+                    6,
+                );
+                // The re-certification's set (band LU), polished as a spectrum would be.
+                let band = fd.polished(
+                    sigma,
+                    fd.shift_invert_eigenvalues(sigma, 6, |s| fd.band_lu(sigma, s)).unwrap(),
+                    6,
+                );
                 for k in 0..6 {
                     let tol = 1e-10 * dense[k].norm().max(1.0);
                     assert!(
-                        (dense[k] - sparse[k]).norm() <= tol,
-                        "{order:?} sigma {sigma} #{k}: dense {} shift-invert {}",
+                        (dense[k] - sparse[k]).norm() <= tol && (dense[k] - band[k]).norm() <= tol,
+                        "{order:?} sigma {sigma} #{k}: dense {} shift-invert {} (band LU {})",
                         dense[k],
-                        sparse[k]
+                        sparse[k],
+                        band[k]
                     );
                 }
             }
@@ -1680,14 +1695,26 @@ mod tests {
                         );
                     }
                     let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
-                    let sparse = fd.polished(sigma, fd.certified_values(sigma, 6, KrylovLu::Sparse).unwrap(), 6);
+                    let sparse = fd.polished(
+                        sigma,
+                        fd.shift_invert_eigenvalues(sigma, 6, |s| fd.real_lu(sigma, s)).unwrap(),
+                        6,
+                    );
+                    // The re-certification's set (band LU with its dense border).
+                    let band = fd.polished(
+                        sigma,
+                        fd.shift_invert_eigenvalues(sigma, 6, |s| fd.band_lu(sigma, s)).unwrap(),
+                        6,
+                    );
                     for k in 0..6 {
+                        let tol = 1e-10 * dense[k].norm().max(1.0);
                         assert!(
-                            (dense[k] - sparse[k]).norm() <= 1e-10 * dense[k].norm().max(1.0),
-                            "{} {order:?} sigma {sigma} #{k}: dense {} shift-invert {}",
+                            (dense[k] - sparse[k]).norm() <= tol && (dense[k] - band[k]).norm() <= tol,
+                            "{} {order:?} sigma {sigma} #{k}: dense {} shift-invert {} (band LU {})",
                             problem.label(),
                             dense[k],
-                            sparse[k]
+                            sparse[k],
+                            band[k]
                         );
                     }
                 }
