@@ -25,19 +25,27 @@
 //! spectrum decides otherwise. The counts are in [`ScanStats`].
 //!
 //! The tracked values of one step, the starts from a certified spectrum, and a
-//! re-certification's Krylov–Schur set beside its step run on the cores (rayon): each
-//! is computed as it would be alone and the results are judged in the sequential
-//! order, so the output is the same with any number of threads (`RAYON_NUM_THREADS=1`
-//! and the default give the same bytes).
+//! re-certification's Krylov–Schur set beside the steps up to the next
+//! re-certification run on the cores (rayon): each is computed as it would be alone
+//! and the results are judged in the sequential order, so the output is the same with
+//! any number of threads (`RAYON_NUM_THREADS=1` and the default give the same bytes).
+//! The steps ahead are what the loop would compute where the set agrees (the tracks go
+//! on from the re-certified point); where it does not, they are dropped. The set
+//! (sequential, ~30 ms at fd2 N = 6400, ~7 ms at fd4 N = 1400) was joined with one
+//! step (~5 and ~1.5 ms on two cores), leaving a core idle for the difference at
+//! each re-certification; beside up to 20 steps it is hidden. Its Krylov–Schur
+//! operator is the band LU ([`super::KrylovLu`]): these Ritz values only decide which
+//! values are leading, never polished or listed.
 
 use super::band_lu::Scalar;
-use super::{FiniteDifference, Found, Steps};
+use super::{FiniteDifference, Found, KrylovLu, Steps};
 use crate::budget::Progress;
 use crate::methods::Method;
-use crate::problem::Result;
+use crate::problem::{Error, Result};
 use crate::spectrum::{close_under_conjugation, is_real, Spectrum};
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;
+use std::collections::VecDeque;
 
 /// Values followed beyond the `count` a scan asks for: the guard band of the window.
 pub const TRACK_EXTRA: usize = 4;
@@ -85,6 +93,9 @@ const KRYLOV_AGREEMENT: f64 = 10.0;
 enum Vectors {
     Real(Vec<f64>, Vec<f64>),
     Complex(Vec<C64>, Vec<C64>),
+    /// Not kept: a step ahead's point before the last (`steps_ahead`), whose tracks
+    /// only list their values; a step from it fails (then a full spectrum is taken).
+    Dropped,
 }
 
 /// One followed eigenvalue with its right and transposed-left vectors.
@@ -143,25 +154,40 @@ impl FiniteDifference {
         let mut stats = ScanStats::default();
         let mut out: Vec<Vec<C64>> = Vec::with_capacity(sigmas.len());
         let mut tracks: Option<Vec<Track>> = None;
+        // The steps computed beside the last re-certification, for the points after
+        // it: `(inverse-iteration steps, the moved tracks or None where a guard fired)`.
+        let mut ahead: VecDeque<(usize, Option<Vec<Track>>)> = VecDeque::new();
         let mut certified_at = 0;
         for (k, &sigma) in sigmas.iter().enumerate() {
             let due = k > 0 && k - certified_at >= RECERTIFY_EVERY;
             // Every branch below replaces the tracks: the step may consume them.
             // At a re-certification the certified set (Krylov–Schur, one core) is
-            // computed beside the step (the tracks, the other cores): independent, so
-            // each as alone; it is consulted, as before, only where the step succeeded.
-            let (stepped, certified) = match (tracks.take(), k) {
-                (Some(t), k) if k > 0 => {
-                    let mut taken = 0;
-                    let step = || self.step(t, sigmas[k - 1], sigma, watch, &mut taken).ok().flatten();
-                    let (stepped, certified) = if due {
-                        let (stepped, certified) = rayon::join(step, || self.certified_values(sigma, watch));
-                        (stepped, Some(certified))
-                    } else {
-                        (step(), None)
-                    };
+            // computed beside the steps up to the next one (the tracks, the other
+            // cores, `steps_ahead`): independent, so each as alone; the set is
+            // consulted, as before, only where the step succeeded, and the steps ahead
+            // are used only where tracking goes on from this point's tracks, as it
+            // would have computed them.
+            let (stepped, certified) = match (ahead.pop_front(), tracks.take(), k) {
+                (Some((taken, stepped)), _, _) => {
                     stats.iterations += taken;
-                    (stepped, certified)
+                    (stepped, None)
+                }
+                (None, Some(t), k) if k > 0 && due => {
+                    let until = (k + RECERTIFY_EVERY).min(sigmas.len());
+                    let (chain, certified) = rayon::join(
+                        || self.steps_ahead(t, sigmas, k..until, watch),
+                        || self.certified_values(sigma, watch, KrylovLu::Band),
+                    );
+                    ahead = chain.into();
+                    let (taken, stepped) = ahead.pop_front().expect("a step at the re-certified point");
+                    stats.iterations += taken;
+                    (stepped, Some(certified))
+                }
+                (None, Some(t), k) if k > 0 => {
+                    let mut taken = 0;
+                    let stepped = self.step(t, sigmas[k - 1], sigma, watch, &mut taken).ok().flatten();
+                    stats.iterations += taken;
+                    (stepped, None)
                 }
                 _ => (None, None),
             };
@@ -188,6 +214,8 @@ impl FiniteDifference {
                     values
                 }
                 _ => {
+                    // The steps ahead continued the tracks this point replaces.
+                    ahead.clear();
                     let full = self.spectrum(sigma, watch)?;
                     let certified = truncated(&full, count);
                     if let (true, Some(next)) = (due, &stepped) {
@@ -297,6 +325,50 @@ impl FiniteDifference {
         Ok(tracks)
     }
 
+    /// The steps to the points `points` of `sigmas` in turn (`points.start > 0`), from
+    /// `tracks` at the point before: each as [`Self::step`] computes it in the scan's
+    /// loop, with its inverse-iteration steps, up to and including the first whose
+    /// guard fires (the scan takes a full spectrum there, and the tracks from it).
+    fn steps_ahead(
+        &self,
+        tracks: Vec<Track>,
+        sigmas: &[f64],
+        points: std::ops::Range<usize>,
+        watch: usize,
+    ) -> Vec<(usize, Option<Vec<Track>>)> {
+        let mut out = Vec::with_capacity(points.len());
+        let mut current = tracks;
+        let last = points.end.saturating_sub(1);
+        for j in points {
+            let mut taken = 0;
+            let Some(next) = self
+                .step(current, sigmas[j - 1], sigmas[j], watch, &mut taken)
+                .ok()
+                .flatten()
+            else {
+                out.push((taken, None));
+                break;
+            };
+            if j == last {
+                out.push((taken, Some(next)));
+                break;
+            }
+            // The points before the last list values only: their vectors moved on.
+            let listed = next
+                .iter()
+                .map(|t| Track {
+                    eta: t.eta,
+                    slope: t.slope,
+                    vectors: Vectors::Dropped,
+                    before: t.before,
+                })
+                .collect();
+            out.push((taken, Some(listed)));
+            current = next;
+        }
+        out
+    }
+
     /// The tracks moved from `from` to `to`, or `None` where a guard fires (module doc).
     fn step(
         &self,
@@ -376,6 +448,12 @@ impl FiniteDifference {
                 let found = self.band_iterate(to, shift, v, u, TRACK_STEPS)?;
                 let (eta, slope) = (found.tracked.eta, found.tracked.deta_dsigma);
                 (eta, slope, Vectors::Complex(found.v, found.u), found.iterations)
+            }
+            Vectors::Dropped => {
+                return Err(Error::LinearAlgebra(format!(
+                    "{}: a track without its vectors cannot be stepped",
+                    self.name()
+                )))
             }
         };
         if eta.im < 0.0 {
