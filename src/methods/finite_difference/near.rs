@@ -26,6 +26,16 @@ use num_complex::Complex64 as C64;
 /// Block inverse-iteration steps before the caller falls back to a full spectrum.
 pub(super) const BLOCK_ITERATIONS: usize = 40;
 
+/// The residual `||A V - V M||_F`, in `eps ||A||_inf`, below which steps that stopped
+/// shrinking are the rounded iteration's fixed point. Next to an exceptional point
+/// (fd2 N = 6400 at 20.05 and 127.81) the block's residual stays flat at ~8.6e3 from
+/// its third step, its values already at their noise (~2e-10): with a bound of 1e3 all
+/// 40 steps ran and a full spectrum followed (110 ms against 3-5 ms, six calls of
+/// `critical --method fd2`). A slow genuine convergence is far above: its values move
+/// by the square of the subspaces' error (module doc), so a value step near 1e-6 leaves
+/// a residual near 1e-3 `||A||`.
+const STAGNATION_RESIDUAL: f64 = 1e5;
+
 /// A real `dim x m` block, by columns.
 type Block = Vec<Vec<f64>>;
 
@@ -69,8 +79,10 @@ impl FiniteDifference {
             // Fixed point of the rounded iteration, as in `iterate`: the steps stop
             // shrinking while the residual `||A V - V M||` is at the LU's backward
             // error (a slow but genuine convergence keeps a large residual).
-            let stagnated =
-                iteration >= 4 && step >= 0.5 * previous && step <= 1e-6 && residual <= 1e3 * f64::EPSILON * norm_a;
+            let stagnated = iteration >= 4
+                && step >= 0.5 * previous
+                && step <= 1e-6
+                && residual <= STAGNATION_RESIDUAL * f64::EPSILON * norm_a;
             if iteration >= 2 && (converged || stagnated) {
                 return Ok(Some(now.eigenvalues()));
             }
