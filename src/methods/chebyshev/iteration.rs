@@ -69,15 +69,16 @@ impl Pencil {
     }
 
     /// `K = A(sigma) - g B` as its real and imaginary parts (row-major), entry by
-    /// entry `(a0 - sigma j2 - g.re j0, 0 - g.im j0)`.
+    /// entry `(a0 - sigma j2 - g.re j0, 0 - g.im j0)` (the development measurements).
+    #[cfg(test)]
     fn shifted_parts(&self, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) {
         shifted_parts_split(&self.rows, self.n + 1, sigma, g)
     }
 
-    /// The LU of `K = A(sigma) - g B`.
-    fn factor_shifted(&self, sigma: f64, g: C64) -> Lu {
-        let (re, im) = self.shifted_parts(sigma, g);
-        Lu::from_parts(self.n + 1, re, im)
+    /// The LU of `K = A(sigma) - g B`, in `recycled`'s storage if it has the room.
+    fn factor_shifted(&self, sigma: f64, g: C64, recycled: Option<Lu>) -> Lu {
+        let m = self.n + 1;
+        Lu::factor_with(m, recycled, |re, im| shifted_into(&self.rows, m, sigma, g, re, im))
     }
 
     /// Inverse iteration with one LU of `A - g B` (`g = shift`) until the backward
@@ -115,7 +116,7 @@ fn inverse_iteration_body(
 ) -> Result<std::result::Result<Triple, f64>> {
     let m = p.n + 1;
     let both = sides == Sides::Both;
-    let lu = p.factor_shifted(sigma, shift);
+    let lu = p.factor_shifted(sigma, shift, None);
     let a_norm = ((m as f64).sqrt() + sigma * p.j2_norm).max(1.0);
     let j0 = &p.rows.j0[..];
     let mut buf = vec![0.0; 12 * m];
@@ -249,7 +250,7 @@ fn rayleigh_body(
     let a_norm = ((m as f64).sqrt() + sigma * p.j2_norm).max(1.0);
     let j0 = &p.rows.j0[..];
     let mut shift = guess;
-    let mut lu = p.factor_shifted(sigma, shift);
+    let mut lu = p.factor_shifted(sigma, shift, None);
     let mut buf = vec![0.0; 16 * m];
     let [vr, vi, wr, wi, bvr, bvi, btwr, btwi, xr, xi, yr, yi, bxr, bxi, btyr, btyi] = parts(&mut buf, m);
     start_vector(vr, vi);
@@ -298,7 +299,7 @@ fn rayleigh_body(
         }
         if residual <= policy.switch_below && residual > policy.refactor_above && eta != shift {
             shift = eta;
-            lu = p.factor_shifted(sigma, shift);
+            lu = p.factor_shifted(sigma, shift, Some(lu));
             factorisations += 1;
         }
     }
@@ -341,27 +342,54 @@ fn real_times_body(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
     }
 }
 
+#[cfg(test)]
 dispatch! {
     /// [`Pencil::shifted_parts`] of the rows `r` of order `m`.
     fn shifted_parts_split(r: &super::RowMajor, m: usize, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) => shifted_parts_body
 }
 
+#[cfg(test)]
 #[inline(always)]
 fn shifted_parts_body(r: &super::RowMajor, m: usize, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) {
-    let mut re: Vec<f64> = match &r.a0 {
-        Some(a0) => a0.iter().zip(&r.j2).map(|(a, j)| a - sigma * j).collect(),
-        None => r.j2.iter().map(|j| 0.0 - sigma * j).collect(),
-    };
-    if r.a0.is_none() {
-        for i in 0..m {
-            re[i * (m + 1)] = -1.0 - sigma * r.j2[i * (m + 1)];
-        }
-    }
-    for (x, j) in re.iter_mut().zip(&r.j0) {
-        *x -= g.re * j;
-    }
-    let im = r.j0.iter().map(|j| 0.0 - g.im * j).collect();
+    let (mut re, mut im) = (vec![0.0; m * m], vec![0.0; m * m]);
+    shifted_into_body(r, m, sigma, g, &mut re, &mut im, m);
     (re, im)
+}
+
+dispatch! {
+    /// `K = A(sigma) - g B` of the rows `r` of order `m` into `re`, `im` (row-major).
+    fn shifted_into(r: &super::RowMajor, m: usize, sigma: f64, g: C64, re: &mut [f64], im: &mut [f64]) => shifted_into_rows
+}
+
+#[inline(always)]
+fn shifted_into_rows(r: &super::RowMajor, m: usize, sigma: f64, g: C64, re: &mut [f64], im: &mut [f64]) {
+    shifted_into_body(r, m, sigma, g, re, im, m);
+}
+
+/// `K`'s entries `(a0 - sigma j2 - g.re j0, 0 - g.im j0)` (clamped: `a0 = -I`), rows
+/// `s` apart in `re`, `im`, the `s - m` padding entries of each row zero.
+#[inline(always)]
+fn shifted_into_body(r: &super::RowMajor, m: usize, sigma: f64, g: C64, re: &mut [f64], im: &mut [f64], s: usize) {
+    for i in 0..m {
+        let (out_re, out_im) = (&mut re[i * s..(i + 1) * s], &mut im[i * s..(i + 1) * s]);
+        let (j2, j0) = (&r.j2[i * m..(i + 1) * m], &r.j0[i * m..(i + 1) * m]);
+        match &r.a0 {
+            Some(a0) => {
+                let a0 = &a0[i * m..(i + 1) * m];
+                for ((((x, y), a), j2), j0) in out_re.iter_mut().zip(out_im.iter_mut()).zip(a0).zip(j2).zip(j0) {
+                    (*x, *y) = ((a - sigma * j2) - g.re * j0, 0.0 - g.im * j0);
+                }
+            }
+            None => {
+                for (((x, y), j2), j0) in out_re.iter_mut().zip(out_im.iter_mut()).zip(j2).zip(j0) {
+                    (*x, *y) = ((0.0 - sigma * j2) - g.re * j0, 0.0 - g.im * j0);
+                }
+                out_re[i] = (-1.0 - sigma * j2[i]) - g.re * j0[i];
+            }
+        }
+        out_re[m..].fill(0.0);
+        out_im[m..].fill(0.0);
+    }
 }
 
 /// `K` consecutive `m`-long slices of `buf` (which holds at least `K m`).
@@ -551,11 +579,14 @@ fn sweep_norms(xy: [&[f64]; 4], right: [&[f64]; 4], left: [&[f64]; 4], d: C64) -
     sums.map(f64::sqrt)
 }
 
-/// `out = x / s` part by part (`Complex64 / f64`).
+/// `out = x / s` part by part, as `x (1 / s)` (one division; the rounding of `1 / s`
+/// scales the vector by `1 + O(eps)`, which neither the unit norm's use nor the
+/// residuals' can see).
 #[inline(always)]
 fn scale_into(xr: &[f64], xi: &[f64], s: f64, out_r: &mut [f64], out_i: &mut [f64]) {
+    let inv = 1.0 / s;
     for ((o, x), (p, y)) in out_r.iter_mut().zip(xr).zip(out_i.iter_mut().zip(xi)) {
-        *o = x / s;
-        *p = y / s;
+        *o = x * inv;
+        *p = y * inv;
     }
 }

@@ -11,6 +11,15 @@
 //! `|dK| <= p(m) eps |L| |U|`; tested against faer's factorisation in the module's
 //! tests. Above [`SMALL`] rows faer's blocked LU is used. The small kernels run the
 //! AVX2 copy of themselves where the CPU has it (`super::wide`, the same bits).
+//!
+//! Sixth round: the factorisation keeps `1 / u_ii` in place of `U`'s diagonal (it
+//! computes the reciprocal for its multipliers anyway), so the triangular solves
+//! multiply where they divided: a complex division per row was the largest single
+//! cost of their dependency chains. The factors are unchanged; the solves round
+//! through the reciprocal, so their results move in the last bits (the accuracy study
+//! is in the commit that made the change). The storage of the last small
+//! factorisation dropped is kept for the next (a thread-local spare), so that the
+//! steady state allocates nothing here.
 
 use super::wide::dispatch;
 use faer::linalg::solvers::{PartialPivLu, Solve};
@@ -32,11 +41,13 @@ pub(super) enum Lu {
     /// 1.03 before); `perm[i]`
     /// is the row of `K` that became row `i`. The arithmetic is `num_complex`'s, term
     /// for term, so the factors are those of the same elimination on `Complex64`.
+    /// The diagonal holds `1 / u_ii` (`(inf, 0)` for an exactly zero pivot, so that
+    /// the solves return non-finite values as a division by zero did).
     Small {
         m: usize,
         re: Vec<f64>,
         im: Vec<f64>,
-        perm: Vec<usize>,
+        perm: [usize; SMALL],
     },
     Large(PartialPivLu<C64>),
 }
@@ -56,16 +67,42 @@ impl Lu {
             let mat = Mat::<C64>::from_fn(m, m, |i, j| C64::new(re[i * m + j], im[i * m + j]));
             return Lu::Large(mat.partial_piv_lu());
         }
-        let mut perm: Vec<usize> = (0..m).collect();
-        factor_small(m, &mut re, &mut im, &mut perm);
+        let mut perm = [0; SMALL];
+        for (i, p) in perm.iter_mut().enumerate() {
+            *p = i;
+        }
+        factor_small(m, &mut re, &mut im, &mut perm[..m]);
         Lu::Small { m, re, im, perm }
+    }
+
+    /// Factors the row-major `m x m` matrix that `fill(re, im)` writes (every entry)
+    /// into `m^2`-long parts: `recycled`'s storage when it has it, else the
+    /// thread's spare (see [`SPARE`]), else new.
+    pub(super) fn factor_with(m: usize, recycled: Option<Lu>, fill: impl FnOnce(&mut [f64], &mut [f64])) -> Lu {
+        let (mut re, mut im) = match recycled {
+            Some(mut lu) => lu.take_storage(),
+            None => SPARE.with(|spare| spare.take()),
+        };
+        if re.len() != m * m || im.len() != m * m {
+            (re, im) = (vec![0.0; m * m], vec![0.0; m * m]);
+        }
+        fill(&mut re, &mut im);
+        Lu::from_parts(m, re, im)
+    }
+
+    /// The small factorisation's parts (empty for a large one), leaving it empty.
+    fn take_storage(&mut self) -> (Vec<f64>, Vec<f64>) {
+        match self {
+            Lu::Small { re, im, .. } => (std::mem::take(re), std::mem::take(im)),
+            Lu::Large(_) => (Vec::new(), Vec::new()),
+        }
     }
 
     /// `x <- K^{-1} x`.
     pub(super) fn solve(&self, x: &mut [C64]) {
         match self {
             Lu::Small { m, re, im, perm } => {
-                solve_small(*m, re, im, perm, x);
+                solve_small(*m, re, im, &perm[..*m], x);
             }
             Lu::Large(lu) => {
                 let mut b = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
@@ -80,7 +117,7 @@ impl Lu {
     /// [`Lu::solve`] on `x = xr + i xi` kept as its parts.
     pub(super) fn solve_split(&self, xr: &mut [f64], xi: &mut [f64]) {
         match self {
-            Lu::Small { m, re, im, perm } => solve_split_small(*m, re, im, perm, xr, xi),
+            Lu::Small { m, re, im, perm } => solve_split_small(*m, re, im, &perm[..*m], xr, xi),
             Lu::Large(_) => {
                 let mut x: Vec<C64> = xr.iter().zip(&*xi).map(|(&r, &i)| C64::new(r, i)).collect();
                 self.solve(&mut x);
@@ -92,7 +129,7 @@ impl Lu {
     /// [`Lu::solve_both`] on `x = xr + i xi` and `y = yr + i yi` kept as their parts.
     pub(super) fn solve_both_split(&self, xr: &mut [f64], xi: &mut [f64], yr: &mut [f64], yi: &mut [f64]) {
         match self {
-            Lu::Small { m, re, im, perm } => solve_both_split_small(*m, re, im, perm, xr, xi, yr, yi),
+            Lu::Small { m, re, im, perm } => solve_both_split_small(*m, re, im, &perm[..*m], xr, xi, yr, yi),
             Lu::Large(_) => {
                 let mut x: Vec<C64> = xr.iter().zip(&*xi).map(|(&r, &i)| C64::new(r, i)).collect();
                 let mut y: Vec<C64> = yr.iter().zip(&*yi).map(|(&r, &i)| C64::new(r, i)).collect();
@@ -116,14 +153,14 @@ impl Lu {
             self.solve_adjoint(y);
             return;
         };
-        solve_both_small(*m, re, im, perm, x, y);
+        solve_both_small(*m, re, im, &perm[..*m], x, y);
     }
 
     /// `x <- K^{-H} x` (`K^H = U^H L^H P`).
     pub(super) fn solve_adjoint(&self, x: &mut [C64]) {
         match self {
             Lu::Small { m, re, im, perm } => {
-                solve_adjoint_small(*m, re, im, perm, x);
+                solve_adjoint_small(*m, re, im, &perm[..*m], x);
             }
             Lu::Large(lu) => {
                 let mut b = Mat::<C64>::from_fn(x.len(), 1, |i, _| x[i]);
@@ -132,6 +169,21 @@ impl Lu {
                     *z = b[(i, 0)];
                 }
             }
+        }
+    }
+}
+
+thread_local! {
+    /// The parts of the last small factorisation dropped on this thread, for the next
+    /// one (so that `eigenvalue_near` allocates no LU storage in steady state).
+    static SPARE: std::cell::Cell<(Vec<f64>, Vec<f64>)> = const { std::cell::Cell::new((Vec::new(), Vec::new())) };
+}
+
+impl Drop for Lu {
+    fn drop(&mut self) {
+        let parts = self.take_storage();
+        if !parts.0.is_empty() {
+            SPARE.with(|spare| spare.set(parts));
         }
     }
 }
@@ -161,9 +213,12 @@ fn factor_small_body(m: usize, re: &mut [f64], im: &mut [f64], perm: &mut [usize
         }
         let d = C64::new(re[c * m + c], im[c * m + c]);
         if d == C64::new(0.0, 0.0) {
-            continue; // singular: the solves return non-finite values
+            // Singular: the solves return non-finite values.
+            (re[c * m + c], im[c * m + c]) = (f64::INFINITY, 0.0);
+            continue;
         }
         let inv = d.inv();
+        (re[c * m + c], im[c * m + c]) = (inv.re, inv.im);
         let (top_re, rest_re) = re.split_at_mut((c + 1) * m);
         let (top_im, rest_im) = im.split_at_mut((c + 1) * m);
         let (u_re, u_im) = (&top_re[c * m + c + 1..(c + 1) * m], &top_im[c * m + c + 1..(c + 1) * m]);
@@ -216,7 +271,7 @@ fn solve_split_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], xr: 
     for i in (0..m).rev() {
         let row = i * m + i + 1..(i + 1) * m;
         let (dr, di) = dot_parts(&re[row.clone()], &im[row], &sr[i + 1..m], &si[i + 1..m]);
-        let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
+        let z = C64::new(sr[i] - dr, si[i] - di) * C64::new(re[i * m + i], im[i * m + i]);
         (sr[i], si[i]) = (z.re, z.im);
     }
     xr.copy_from_slice(&sr[..m]);
@@ -243,7 +298,7 @@ fn solve_adjoint_small_body(m: usize, re: &[f64], im: &[f64], perm: &[usize], x:
     }
     // U^H z = x: forward, column i of U is row i of U^H.
     for i in 0..m {
-        let z = C64::new(yr[i], yi[i]) / C64::new(re[i * m + i], im[i * m + i]).conj();
+        let z = C64::new(yr[i], yi[i]) * C64::new(re[i * m + i], im[i * m + i]).conj();
         (yr[i], yi[i]) = (z.re, z.im);
         let row = i * m + i + 1..(i + 1) * m;
         conj_axpy(&re[row.clone()], &im[row], z, &mut yr[i + 1..m], &mut yi[i + 1..m]);
@@ -317,7 +372,7 @@ fn solve_both_split_small_body(
         let (dr, di) = dot_parts(&re[lower.clone()], &im[lower], &sr[..i], &si[..i]);
         sr[i] -= dr;
         si[i] -= di;
-        let z = C64::new(yr[i], yi[i]) / C64::new(re[i * m + i], im[i * m + i]).conj();
+        let z = C64::new(yr[i], yi[i]) * C64::new(re[i * m + i], im[i * m + i]).conj();
         (yr[i], yi[i]) = (z.re, z.im);
         let upper = i * m + i + 1..(i + 1) * m;
         conj_axpy(&re[upper.clone()], &im[upper], z, &mut yr[i + 1..m], &mut yi[i + 1..m]);
@@ -326,7 +381,7 @@ fn solve_both_split_small_body(
     for i in (0..m).rev() {
         let upper = i * m + i + 1..(i + 1) * m;
         let (dr, di) = dot_parts(&re[upper.clone()], &im[upper], &sr[i + 1..m], &si[i + 1..m]);
-        let z = C64::new(sr[i] - dr, si[i] - di) / C64::new(re[i * m + i], im[i * m + i]);
+        let z = C64::new(sr[i] - dr, si[i] - di) * C64::new(re[i * m + i], im[i * m + i]);
         (sr[i], si[i]) = (z.re, z.im);
         let t = C64::new(yr[i], yi[i]);
         let lower = i * m..i * m + i;
