@@ -126,12 +126,12 @@ fn inverse_iteration_body(
     let mut sbuf = vec![0.0; 4 * m];
     let [xr, xi, yr, yi] = parts(&mut sbuf, m);
     // Deterministic complex start vectors with components along every mode.
-    start_vector(vr, vi);
-    real_times_split(j0, vr, vi, bvr, bvi, false);
+    let [v0r, v0i, bv0r, bv0i, btv0r, btv0i] = start_views(&p.rows.start, m);
+    (vr.copy_from_slice(v0r), vi.copy_from_slice(v0i));
+    (bvr.copy_from_slice(bv0r), bvi.copy_from_slice(bv0i));
     if both {
-        wr.copy_from_slice(vr);
-        wi.copy_from_slice(vi);
-        real_times_split(j0, wr, wi, btwr, btwi, true);
+        (wr.copy_from_slice(v0r), wi.copy_from_slice(v0i));
+        (btwr.copy_from_slice(btv0r), btwi.copy_from_slice(btv0i));
     }
     let mut converged_sweeps = 0;
     let mut residual = f64::INFINITY;
@@ -253,11 +253,11 @@ fn rayleigh_body(
     let mut lu = p.factor_shifted(sigma, shift, None);
     let mut buf = vec![0.0; 16 * m];
     let [vr, vi, wr, wi, bvr, bvi, btwr, btwi, xr, xi, yr, yi, bxr, bxi, btyr, btyi] = parts(&mut buf, m);
-    start_vector(vr, vi);
-    wr.copy_from_slice(vr);
-    wi.copy_from_slice(vi);
-    real_times_split(j0, vr, vi, bvr, bvi, false);
-    real_times_split(j0, wr, wi, btwr, btwi, true);
+    let [v0r, v0i, bv0r, bv0i, btv0r, btv0i] = start_views(&p.rows.start, m);
+    (vr.copy_from_slice(v0r), vi.copy_from_slice(v0i));
+    (wr.copy_from_slice(v0r), wi.copy_from_slice(v0i));
+    (bvr.copy_from_slice(bv0r), bvi.copy_from_slice(bv0i));
+    (btwr.copy_from_slice(btv0r), btwi.copy_from_slice(btv0i));
     let mut residual = f64::INFINITY;
     let mut factorisations = 1;
     for sweep in 1..=sweeps {
@@ -401,6 +401,24 @@ fn parts<const K: usize>(buf: &mut [f64], m: usize) -> [&mut [f64]; K] {
 /// The split vector as `Complex64`s.
 fn joined(re: &[f64], im: &[f64]) -> Vec<C64> {
     re.iter().zip(im).map(|(&r, &i)| C64::new(r, i)).collect()
+}
+
+/// The iterations' start `v0` ([`start_vector`]) with `B v0` and `B^T v0`, for
+/// `B = j0` (row-major, order `m`): `[re v0 | im v0 | B v0 | B^T v0]`, parts apart,
+/// computed as the iterations computed them per call before (so the same bits).
+pub(super) fn start_parts(j0: &[f64], m: usize) -> Vec<f64> {
+    let mut buf = vec![0.0; 6 * m];
+    let [vr, vi, bvr, bvi, btvr, btvi] = parts(&mut buf, m);
+    start_vector(vr, vi);
+    real_times_split(j0, vr, vi, bvr, bvi, false);
+    real_times_split(j0, vr, vi, btvr, btvi, true);
+    buf
+}
+
+/// The six parts of [`start_parts`]' buffer.
+fn start_views(buf: &[f64], m: usize) -> [&[f64]; 6] {
+    let mut chunks = buf.chunks_exact(m);
+    std::array::from_fn(|_| chunks.next().expect("the start holds six parts"))
 }
 
 /// The deterministic start `v_j = 1 + (0.3 + j/m) i`, unit 2-norm (components along

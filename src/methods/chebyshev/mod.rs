@@ -366,6 +366,10 @@ struct RowMajor {
     j0: Vec<f64>,
     j2: Vec<f64>,
     a0: Option<Vec<f64>>,
+    /// The iterations' fixed start vector `v0` and its products, `[re v0 | im v0 |
+    /// B v0 (re, im) | B^T v0 (re, im)]`, `N + 1` each (see
+    /// [`iteration::start_parts`]; built once, as the iterations built them per call).
+    start: Vec<f64>,
 }
 
 fn row_major(x: &Mat<f64>) -> Vec<f64> {
@@ -509,8 +513,10 @@ impl Pencil {
             ));
         }
         let (j0_norm, j2_norm) = (j0.norm_l2(), j2.norm_l2());
+        let j0_rows = row_major(&j0);
         let rows = RowMajor {
-            j0: row_major(&j0),
+            start: iteration::start_parts(&j0_rows, n + 1),
+            j0: j0_rows,
             j2: row_major(&j2),
             a0: a0.as_ref().map(row_major),
         };
