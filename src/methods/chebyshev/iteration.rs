@@ -127,11 +127,15 @@ fn inverse_iteration_body(
     let [xr, xi, yr, yi] = parts(&mut sbuf, m);
     // Deterministic complex start vectors with components along every mode.
     let [v0r, v0i, bv0r, bv0i, btv0r, btv0i] = start_views(&p.rows.start, m);
-    (vr.copy_from_slice(v0r), vi.copy_from_slice(v0i));
-    (bvr.copy_from_slice(bv0r), bvi.copy_from_slice(bv0i));
+    vr.copy_from_slice(v0r);
+    vi.copy_from_slice(v0i);
+    bvr.copy_from_slice(bv0r);
+    bvi.copy_from_slice(bv0i);
     if both {
-        (wr.copy_from_slice(v0r), wi.copy_from_slice(v0i));
-        (btwr.copy_from_slice(btv0r), btwi.copy_from_slice(btv0i));
+        wr.copy_from_slice(v0r);
+        wi.copy_from_slice(v0i);
+        btwr.copy_from_slice(btv0r);
+        btwi.copy_from_slice(btv0i);
     }
     let mut converged_sweeps = 0;
     let mut residual = f64::INFINITY;
@@ -254,10 +258,14 @@ fn rayleigh_body(
     let mut buf = vec![0.0; 16 * m];
     let [vr, vi, wr, wi, bvr, bvi, btwr, btwi, xr, xi, yr, yi, bxr, bxi, btyr, btyi] = parts(&mut buf, m);
     let [v0r, v0i, bv0r, bv0i, btv0r, btv0i] = start_views(&p.rows.start, m);
-    (vr.copy_from_slice(v0r), vi.copy_from_slice(v0i));
-    (wr.copy_from_slice(v0r), wi.copy_from_slice(v0i));
-    (bvr.copy_from_slice(bv0r), bvi.copy_from_slice(bv0i));
-    (btwr.copy_from_slice(btv0r), btwi.copy_from_slice(btv0i));
+    vr.copy_from_slice(v0r);
+    vi.copy_from_slice(v0i);
+    wr.copy_from_slice(v0r);
+    wi.copy_from_slice(v0i);
+    bvr.copy_from_slice(bv0r);
+    bvi.copy_from_slice(bv0i);
+    btwr.copy_from_slice(btv0r);
+    btwi.copy_from_slice(btv0i);
     let mut residual = f64::INFINITY;
     let mut factorisations = 1;
     for sweep in 1..=sweeps {
