@@ -232,26 +232,29 @@
 //! off the leading values it costs ~12% more sweeps for ~7% fewer LUs and leaves more
 //! guesses to the dense fallback, so `RAYLEIGH` was kept.
 //!
-//! Sixth round (2026-12-23, same machine, load 2.5-2.8; criterion `--quick` medians
+//! Sixth round (2026-12-23, same machine, load 3.8-4.3; criterion `--quick` medians
 //! of `benches/targets.rs`, the previous and this code's binaries alternated eight
 //! times, min / median of the eight): the small LU keeps `1 / u_ii` in place of
 //! `U`'s diagonal and the triangular solves multiply by it (a complex division per
 //! row was their largest single cost), `K` is written in one pass into the LU's
 //! storage, which is recycled (the second shift's LU reuses the first's, and a
-//! thread-local spare serves the next call: no LU allocation in steady state), and
-//! the normalisations multiply by `1 / ||x||`. `eigenvalue_near` 9.14 / 10.44 ->
-//! 8.32 / 9.01 us (x0.91 / x0.86), `polish_hopf` at N = 16 17.6 / 19.3 -> 15.9 /
-//! 16.5 us, at N = 24 33.7 / 35.8 -> 31.2 / 34.3 us; `spectrum` at N = 16 and
-//! `critical` over [0, 200] unchanged within the noise (x0.99 and x1.02; `critical`
-//! is the QR's). Bits move in the solves: over 1392 `eigenvalue_near` results against
-//! shooting (`tests/cheb_accuracy.rs`, `near_and_polish_against_shooting`: four
-//! problems, N = 16 .. 64, sigma 0 .. 1000, guesses 3e-2 .. 1e-9 off) the largest and
-//! median errors of `eta` and `eta'` are those of before to two digits, and the Hopf
-//! polish stays at 2e-16 .. 6e-16 in sigma0 at N = 24 .. 64. Tried and dropped:
-//! rows padded to a multiple of four with `L` and `U` apart (zeros outside their
-//! triangles, so every loop runs whole 4-wide chunks): the solves gained ~0.4 us a
-//! call but the factorisation lost more (the longer rows, the extraction, and
-//! LLVM's alias checks on the separate parts), x1.04 overall.
+//! thread-local spare serves the next call: no LU allocation in steady state), the
+//! normalisations multiply by `1 / ||x||`, and the fixed start vector's products
+//! `B v0`, `B^T v0` are built once per pencil (`RowMajor::start`, same bits).
+//! `eigenvalue_near` 9.09 / 9.50 -> 7.94 / 8.23 us (x0.87), `polish_hopf` at N = 16
+//! 17.2 / 17.9 -> 14.6 / 15.3 us (x0.85), at N = 24 33.1 / 34.5 -> 28.6 / 29.9 us
+//! (x0.86); `spectrum` at N = 16 and `critical` over [0, 200] unchanged within the
+//! noise (x1.01 and x1.00 .. 1.015; `critical` is the QR's). Bits move in the solves:
+//! over 1392 `eigenvalue_near` results against shooting (`tests/cheb_accuracy.rs`,
+//! `near_and_polish_against_shooting`: four problems, N = 16 .. 64, sigma 0 .. 1000,
+//! guesses 3e-2 .. 1e-9 off) the largest and median errors of `eta` and `eta'` are
+//! those of before to two digits, and the Hopf polish stays at 2e-16 .. 6e-16 in
+//! sigma0 at N = 24 .. 64. The sweeps are unchanged (4 sweeps and 2 LUs from
+//! `1 + 190i`, residuals 1.1e-3, 1.5e-8, 2.3e-13). Tried and dropped: rows padded to a
+//! multiple of four with `L` and `U` apart (zeros outside their triangles, so every
+//! loop runs whole 4-wide chunks): the solves gained ~0.4 us a call but the
+//! factorisation lost more (the longer rows, the extraction, and LLVM's alias checks
+//! on the separate parts), x1.04 overall.
 
 mod hqr;
 mod iteration;
