@@ -255,8 +255,8 @@ fn rayleigh_body(
     let j0 = &p.rows.j0[..];
     let mut shift = guess;
     let mut lu = p.factor_shifted(sigma, shift, None);
-    let mut buf = vec![0.0; 16 * m];
-    let [vr, vi, wr, wi, bvr, bvi, btwr, btwi, xr, xi, yr, yi, bxr, bxi, btyr, btyi] = parts(&mut buf, m);
+    let mut buf = Scratch::zeroed(16 * m);
+    let [vr, vi, wr, wi, bvr, bvi, btwr, btwi, xr, xi, yr, yi, bxr, bxi, btyr, btyi] = parts(&mut buf.0, m);
     let [v0r, v0i, bv0r, bv0i, btv0r, btv0i] = start_views(&p.rows.start, m);
     vr.copy_from_slice(v0r);
     vi.copy_from_slice(v0i);
@@ -400,6 +400,32 @@ fn shifted_into_body(r: &super::RowMajor, m: usize, sigma: f64, g: C64, re: &mut
     }
 }
 
+thread_local! {
+    /// The work vectors of the last [`Scratch`] dropped on this thread.
+    static SCRATCH: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
+/// Zeroed work vectors taken from the thread's spare and given back on drop, so that
+/// `eigenvalue_near`'s iteration and quotient allocate none in steady state (a second
+/// one alive at the same time allocates its own).
+struct Scratch(Vec<f64>);
+
+impl Scratch {
+    fn zeroed(len: usize) -> Scratch {
+        let mut v = SCRATCH.with(|spare| spare.take());
+        v.clear();
+        v.resize(len, 0.0);
+        Scratch(v)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let v = std::mem::take(&mut self.0);
+        SCRATCH.with(|spare| spare.set(v));
+    }
+}
+
 /// `K` consecutive `m`-long slices of `buf` (which holds at least `K m`).
 fn parts<const K: usize>(buf: &mut [f64], m: usize) -> [&mut [f64]; K] {
     let mut chunks = buf.chunks_exact_mut(m);
@@ -466,8 +492,8 @@ dispatch! {
 #[inline(always)]
 fn quotient_dots_body(p: &Pencil, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64, C64) {
     let m = v.len();
-    let mut buf = vec![0.0; 10 * m];
-    let [vr, vi, wr, wi, bvr, bvi, jr, ji, ar, ai] = parts(&mut buf, m);
+    let mut buf = Scratch::zeroed(10 * m);
+    let [vr, vi, wr, wi, bvr, bvi, jr, ji, ar, ai] = parts(&mut buf.0, m);
     for (j, z) in v.iter().enumerate() {
         (vr[j], vi[j]) = (z.re, z.im);
     }
