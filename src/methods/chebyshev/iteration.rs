@@ -69,15 +69,16 @@ impl Pencil {
     }
 
     /// `K = A(sigma) - g B` as its real and imaginary parts (row-major), entry by
-    /// entry `(a0 - sigma j2 - g.re j0, 0 - g.im j0)`.
+    /// entry `(a0 - sigma j2 - g.re j0, 0 - g.im j0)` (the development measurements).
+    #[cfg(test)]
     fn shifted_parts(&self, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) {
         shifted_parts_split(&self.rows, self.n + 1, sigma, g)
     }
 
-    /// The LU of `K = A(sigma) - g B`.
-    fn factor_shifted(&self, sigma: f64, g: C64) -> Lu {
-        let (re, im) = self.shifted_parts(sigma, g);
-        Lu::from_parts(self.n + 1, re, im)
+    /// The LU of `K = A(sigma) - g B`, in `recycled`'s storage if it has the room.
+    fn factor_shifted(&self, sigma: f64, g: C64, recycled: Option<Lu>) -> Lu {
+        let m = self.n + 1;
+        Lu::factor_with(m, recycled, |re, im| shifted_into(&self.rows, m, sigma, g, re, im))
     }
 
     /// Inverse iteration with one LU of `A - g B` (`g = shift`) until the backward
@@ -115,7 +116,7 @@ fn inverse_iteration_body(
 ) -> Result<std::result::Result<Triple, f64>> {
     let m = p.n + 1;
     let both = sides == Sides::Both;
-    let lu = p.factor_shifted(sigma, shift);
+    let lu = p.factor_shifted(sigma, shift, None);
     let a_norm = ((m as f64).sqrt() + sigma * p.j2_norm).max(1.0);
     let j0 = &p.rows.j0[..];
     let mut buf = vec![0.0; 12 * m];
@@ -125,12 +126,16 @@ fn inverse_iteration_body(
     let mut sbuf = vec![0.0; 4 * m];
     let [xr, xi, yr, yi] = parts(&mut sbuf, m);
     // Deterministic complex start vectors with components along every mode.
-    start_vector(vr, vi);
-    real_times_split(j0, vr, vi, bvr, bvi, false);
+    let [v0r, v0i, bv0r, bv0i, btv0r, btv0i] = start_views(&p.rows.start, m);
+    vr.copy_from_slice(v0r);
+    vi.copy_from_slice(v0i);
+    bvr.copy_from_slice(bv0r);
+    bvi.copy_from_slice(bv0i);
     if both {
-        wr.copy_from_slice(vr);
-        wi.copy_from_slice(vi);
-        real_times_split(j0, wr, wi, btwr, btwi, true);
+        wr.copy_from_slice(v0r);
+        wi.copy_from_slice(v0i);
+        btwr.copy_from_slice(btv0r);
+        btwi.copy_from_slice(btv0i);
     }
     let mut converged_sweeps = 0;
     let mut residual = f64::INFINITY;
@@ -249,14 +254,18 @@ fn rayleigh_body(
     let a_norm = ((m as f64).sqrt() + sigma * p.j2_norm).max(1.0);
     let j0 = &p.rows.j0[..];
     let mut shift = guess;
-    let mut lu = p.factor_shifted(sigma, shift);
-    let mut buf = vec![0.0; 16 * m];
-    let [vr, vi, wr, wi, bvr, bvi, btwr, btwi, xr, xi, yr, yi, bxr, bxi, btyr, btyi] = parts(&mut buf, m);
-    start_vector(vr, vi);
-    wr.copy_from_slice(vr);
-    wi.copy_from_slice(vi);
-    real_times_split(j0, vr, vi, bvr, bvi, false);
-    real_times_split(j0, wr, wi, btwr, btwi, true);
+    let mut lu = p.factor_shifted(sigma, shift, None);
+    let mut buf = Scratch::zeroed(16 * m);
+    let [vr, vi, wr, wi, bvr, bvi, btwr, btwi, xr, xi, yr, yi, bxr, bxi, btyr, btyi] = parts(&mut buf.0, m);
+    let [v0r, v0i, bv0r, bv0i, btv0r, btv0i] = start_views(&p.rows.start, m);
+    vr.copy_from_slice(v0r);
+    vi.copy_from_slice(v0i);
+    wr.copy_from_slice(v0r);
+    wi.copy_from_slice(v0i);
+    bvr.copy_from_slice(bv0r);
+    bvi.copy_from_slice(bv0i);
+    btwr.copy_from_slice(btv0r);
+    btwi.copy_from_slice(btv0i);
     let mut residual = f64::INFINITY;
     let mut factorisations = 1;
     for sweep in 1..=sweeps {
@@ -298,7 +307,7 @@ fn rayleigh_body(
         }
         if residual <= policy.switch_below && residual > policy.refactor_above && eta != shift {
             shift = eta;
-            lu = p.factor_shifted(sigma, shift);
+            lu = p.factor_shifted(sigma, shift, Some(lu));
             factorisations += 1;
         }
     }
@@ -341,27 +350,80 @@ fn real_times_body(mat: &[f64], x: &[C64], y: &mut [C64], transpose: bool) {
     }
 }
 
+#[cfg(test)]
 dispatch! {
     /// [`Pencil::shifted_parts`] of the rows `r` of order `m`.
     fn shifted_parts_split(r: &super::RowMajor, m: usize, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) => shifted_parts_body
 }
 
+#[cfg(test)]
 #[inline(always)]
 fn shifted_parts_body(r: &super::RowMajor, m: usize, sigma: f64, g: C64) -> (Vec<f64>, Vec<f64>) {
-    let mut re: Vec<f64> = match &r.a0 {
-        Some(a0) => a0.iter().zip(&r.j2).map(|(a, j)| a - sigma * j).collect(),
-        None => r.j2.iter().map(|j| 0.0 - sigma * j).collect(),
-    };
-    if r.a0.is_none() {
-        for i in 0..m {
-            re[i * (m + 1)] = -1.0 - sigma * r.j2[i * (m + 1)];
-        }
-    }
-    for (x, j) in re.iter_mut().zip(&r.j0) {
-        *x -= g.re * j;
-    }
-    let im = r.j0.iter().map(|j| 0.0 - g.im * j).collect();
+    let (mut re, mut im) = (vec![0.0; m * m], vec![0.0; m * m]);
+    shifted_into_body(r, m, sigma, g, &mut re, &mut im, m);
     (re, im)
+}
+
+dispatch! {
+    /// `K = A(sigma) - g B` of the rows `r` of order `m` into `re`, `im` (row-major).
+    fn shifted_into(r: &super::RowMajor, m: usize, sigma: f64, g: C64, re: &mut [f64], im: &mut [f64]) => shifted_into_rows
+}
+
+#[inline(always)]
+fn shifted_into_rows(r: &super::RowMajor, m: usize, sigma: f64, g: C64, re: &mut [f64], im: &mut [f64]) {
+    shifted_into_body(r, m, sigma, g, re, im, m);
+}
+
+/// `K`'s entries `(a0 - sigma j2 - g.re j0, 0 - g.im j0)` (clamped: `a0 = -I`), rows
+/// `s` apart in `re`, `im`, the `s - m` padding entries of each row zero.
+#[inline(always)]
+fn shifted_into_body(r: &super::RowMajor, m: usize, sigma: f64, g: C64, re: &mut [f64], im: &mut [f64], s: usize) {
+    for i in 0..m {
+        let (out_re, out_im) = (&mut re[i * s..(i + 1) * s], &mut im[i * s..(i + 1) * s]);
+        let (j2, j0) = (&r.j2[i * m..(i + 1) * m], &r.j0[i * m..(i + 1) * m]);
+        match &r.a0 {
+            Some(a0) => {
+                let a0 = &a0[i * m..(i + 1) * m];
+                for ((((x, y), a), j2), j0) in out_re.iter_mut().zip(out_im.iter_mut()).zip(a0).zip(j2).zip(j0) {
+                    (*x, *y) = ((a - sigma * j2) - g.re * j0, 0.0 - g.im * j0);
+                }
+            }
+            None => {
+                for (((x, y), j2), j0) in out_re.iter_mut().zip(out_im.iter_mut()).zip(j2).zip(j0) {
+                    (*x, *y) = ((0.0 - sigma * j2) - g.re * j0, 0.0 - g.im * j0);
+                }
+                out_re[i] = (-1.0 - sigma * j2[i]) - g.re * j0[i];
+            }
+        }
+        out_re[m..].fill(0.0);
+        out_im[m..].fill(0.0);
+    }
+}
+
+thread_local! {
+    /// The work vectors of the last [`Scratch`] dropped on this thread.
+    static SCRATCH: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
+/// Zeroed work vectors taken from the thread's spare and given back on drop, so that
+/// `eigenvalue_near`'s iteration and quotient allocate none in steady state (a second
+/// one alive at the same time allocates its own).
+struct Scratch(Vec<f64>);
+
+impl Scratch {
+    fn zeroed(len: usize) -> Scratch {
+        let mut v = SCRATCH.with(|spare| spare.take());
+        v.clear();
+        v.resize(len, 0.0);
+        Scratch(v)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let v = std::mem::take(&mut self.0);
+        SCRATCH.with(|spare| spare.set(v));
+    }
 }
 
 /// `K` consecutive `m`-long slices of `buf` (which holds at least `K m`).
@@ -373,6 +435,24 @@ fn parts<const K: usize>(buf: &mut [f64], m: usize) -> [&mut [f64]; K] {
 /// The split vector as `Complex64`s.
 fn joined(re: &[f64], im: &[f64]) -> Vec<C64> {
     re.iter().zip(im).map(|(&r, &i)| C64::new(r, i)).collect()
+}
+
+/// The iterations' start `v0` ([`start_vector`]) with `B v0` and `B^T v0`, for
+/// `B = j0` (row-major, order `m`): `[re v0 | im v0 | B v0 | B^T v0]`, parts apart,
+/// computed as the iterations computed them per call before (so the same bits).
+pub(super) fn start_parts(j0: &[f64], m: usize) -> Vec<f64> {
+    let mut buf = vec![0.0; 6 * m];
+    let [vr, vi, bvr, bvi, btvr, btvi] = parts(&mut buf, m);
+    start_vector(vr, vi);
+    real_times_split(j0, vr, vi, bvr, bvi, false);
+    real_times_split(j0, vr, vi, btvr, btvi, true);
+    buf
+}
+
+/// The six parts of [`start_parts`]' buffer.
+fn start_views(buf: &[f64], m: usize) -> [&[f64]; 6] {
+    let mut chunks = buf.chunks_exact(m);
+    std::array::from_fn(|_| chunks.next().expect("the start holds six parts"))
 }
 
 /// The deterministic start `v_j = 1 + (0.3 + j/m) i`, unit 2-norm (components along
@@ -412,8 +492,8 @@ dispatch! {
 #[inline(always)]
 fn quotient_dots_body(p: &Pencil, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64, C64) {
     let m = v.len();
-    let mut buf = vec![0.0; 10 * m];
-    let [vr, vi, wr, wi, bvr, bvi, jr, ji, ar, ai] = parts(&mut buf, m);
+    let mut buf = Scratch::zeroed(10 * m);
+    let [vr, vi, wr, wi, bvr, bvi, jr, ji, ar, ai] = parts(&mut buf.0, m);
     for (j, z) in v.iter().enumerate() {
         (vr[j], vi[j]) = (z.re, z.im);
     }
@@ -551,11 +631,14 @@ fn sweep_norms(xy: [&[f64]; 4], right: [&[f64]; 4], left: [&[f64]; 4], d: C64) -
     sums.map(f64::sqrt)
 }
 
-/// `out = x / s` part by part (`Complex64 / f64`).
+/// `out = x / s` part by part, as `x (1 / s)` (one division; the rounding of `1 / s`
+/// scales the vector by `1 + O(eps)`, which neither the unit norm's use nor the
+/// residuals' can see).
 #[inline(always)]
 fn scale_into(xr: &[f64], xi: &[f64], s: f64, out_r: &mut [f64], out_i: &mut [f64]) {
+    let inv = 1.0 / s;
     for ((o, x), (p, y)) in out_r.iter_mut().zip(xr).zip(out_i.iter_mut().zip(xi)) {
-        *o = x / s;
-        *p = y / s;
+        *o = x * inv;
+        *p = y * inv;
     }
 }
