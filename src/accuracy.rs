@@ -324,7 +324,9 @@ pub fn automatic(
                     break;
                 }
             }
-            Err(e @ (Error::TooManyEigenvalues { .. } | Error::NoConvergence { .. })) => last_error = Some(e),
+            Err(e @ (Error::TooManyEigenvalues { .. } | Error::NoConvergence { .. } | Error::NotCertified { .. })) => {
+                last_error = Some(e)
+            }
             Err(e) => return Err(e),
         }
     }

@@ -79,6 +79,17 @@ pub enum Error {
         /// Where the iteration started (a guess, a bracket).
         start: String,
     },
+    /// A spectrum whose completeness certificate did not hold: fewer eigenvalues
+    /// certified than asked.
+    #[error("{what}: only {found} of the leading {count} eigenvalues certified")]
+    NotCertified {
+        /// What was computed, and where.
+        what: String,
+        /// The eigenvalues certified.
+        found: usize,
+        /// The eigenvalues asked for.
+        count: usize,
+    },
     /// A linear-algebra backend failure (singular factorisation, eigen failure).
     #[error("linear algebra failure in {0}")]
     LinearAlgebra(String),
@@ -141,6 +152,7 @@ impl Error {
             | Error::Data { .. }
             | Error::Io { .. } => 2,
             Error::NoConvergence { .. }
+            | Error::NotCertified { .. }
             | Error::LinearAlgebra(_)
             | Error::Overflow(_)
             | Error::BlowUp(_)

@@ -111,6 +111,9 @@ impl Workprecision {
                 r.repeats
             ));
         }
+        for note in &w.notes {
+            text.push_str(&format!("- {note}\n"));
+        }
         emit(&text)?;
         Ok(ExitCode::SUCCESS)
     }

@@ -907,7 +907,9 @@ fn polish_events(
         };
         match outcome {
             Ok(()) => {}
-            Err(e @ (Error::NoConvergence { .. } | Error::LinearAlgebra(_))) => failure = Some((*event, e)),
+            Err(e @ (Error::NoConvergence { .. } | Error::NotCertified { .. } | Error::LinearAlgebra(_))) => {
+                failure = Some((*event, e))
+            }
             Err(e) => return Err(e),
         }
     }

@@ -466,6 +466,7 @@ fn classify(e: &Error) -> Result<Outcome> {
         | Error::InvalidResolution { .. }
         | Error::TooManyEigenvalues { .. } => Ok(Outcome::Refused),
         Error::NoConvergence { .. }
+        | Error::NotCertified { .. }
         | Error::LinearAlgebra(_)
         | Error::Overflow(_)
         | Error::BlowUp(_)
@@ -482,6 +483,7 @@ pub fn error_kind(e: &Error) -> &'static str {
         Error::InvalidResolution { .. } => "InvalidResolution",
         Error::TooManyEigenvalues { .. } => "TooManyEigenvalues",
         Error::NoConvergence { .. } => "NoConvergence",
+        Error::NotCertified { .. } => "NotCertified",
         Error::LinearAlgebra(_) => "LinearAlgebra",
         Error::Overflow(_) => "Overflow",
         Error::BlowUp(_) => "BlowUp",

@@ -390,6 +390,12 @@ fn work_section(md: &mut String, w: &WorkPrecision, figures: &Path) -> Result<()
             r.repeats
         );
     }
+    if !w.notes.is_empty() {
+        let _ = writeln!(md, "\nRungs without a value:\n");
+        for note in &w.notes {
+            let _ = writeln!(md, "- {note}");
+        }
+    }
     let _ = writeln!(
         md,
         "\nCheapest computation reaching a relative error on {}:\n",

@@ -7,7 +7,7 @@
 //! machine and its load: they are labelled with the machine wherever they are written.
 
 use crate::methods::MethodKind;
-use crate::problem::Result;
+use crate::problem::{Error, Result};
 use crate::report::chart::{work_precision_chart, Chart, Series};
 use crate::report::table::method_label;
 use crate::study::quantity::{method_at_for, Quantity};
@@ -65,8 +65,13 @@ pub struct WorkPrecision {
     pub reference: f64,
     /// The machine the timings were taken on ([`machine`]).
     pub machine: String,
-    /// One row per `(method, n)`, in the plan's order.
+    /// One row per `(method, n)` that gave a value, in the plan's order.
     pub rows: Vec<WorkRow>,
+    /// The rungs that gave no value, and why: a resolution too coarse for the quantity
+    /// (cheb's N = 8 at sigma = 1e4), or a computation that did not succeed there
+    /// (shooting at a loose Newton tolerance at large sigma). Bad input still fails the
+    /// study.
+    pub notes: Vec<String>,
 }
 
 impl WorkPrecision {
@@ -160,14 +165,26 @@ pub fn run_against(
     mut progress: impl FnMut(),
 ) -> Result<WorkPrecision> {
     let mut rows = Vec::new();
+    let mut notes = Vec::new();
     for (kind, ladder) in plan {
         for &n in ladder {
             // The value is the timed runs' own (each run computes the same number).
             let mut value = f64::NAN;
-            let (seconds, spread, repeats) = time_median(|| {
+            let timed = time_median(|| {
                 value = quantity.compute(method_at_for(problem, *kind, n)?.as_ref())?;
                 Ok(value)
-            })?;
+            });
+            // A rung of the plan (the study's own, not the user's) that cannot resolve the
+            // quantity, or a computation that did not succeed there, is a note.
+            let (seconds, spread, repeats) = match timed {
+                Ok(t) => t,
+                Err(e) if e.exit_code() == 2 && !matches!(e, Error::TooManyEigenvalues { .. }) => return Err(e),
+                Err(e) => {
+                    notes.push(format!("{} n = {n}: no value ({e})", kind.name()));
+                    progress();
+                    continue;
+                }
+            };
             rows.push(WorkRow {
                 method: kind.name().into(),
                 // For shooting the rung is the Newton tolerance exponent (10^-n).
@@ -187,6 +204,7 @@ pub fn run_against(
         reference,
         machine: machine(),
         rows,
+        notes,
     })
 }
 
@@ -204,5 +222,26 @@ mod tests {
         .unwrap();
         assert!(repeats >= MIN_REPEATS && calls == repeats);
         assert!(median >= 0.0 && spread.is_finite());
+    }
+
+    /// Once the whole study failed (exit 1) on its first rung without a value:
+    /// shooting at Newton tolerance 1e-4 does not certify the leading eigenvalue at
+    /// sigma = 1e4, and cheb's N = 24 does not resolve it (`converge` noted such rungs).
+    #[test]
+    fn rungs_without_a_value_are_notes_and_the_others_rows() {
+        let quantity: Quantity = "eigenvalue-1-re@10000".parse().unwrap();
+        let plan = [(MethodKind::Shoot, vec![4, 16]), (MethodKind::Cheb, vec![24, 96])];
+        let w = run(quantity, &plan, || {}).unwrap();
+        let rows: Vec<(&str, Option<usize>)> = w.rows.iter().map(|r| (r.method.as_str(), r.n)).collect();
+        assert_eq!(rows, [("shoot", Some(16)), ("cheb", Some(96))]);
+        assert_eq!(w.notes.len(), 2, "{:?}", w.notes);
+        assert!(
+            w.notes[0].starts_with("shoot n = 4: no value") && w.notes[0].contains("certified"),
+            "{:?}",
+            w.notes
+        );
+        assert!(w.notes[1].starts_with("cheb n = 24: no value"), "{:?}", w.notes);
+        // Shooting's value at 1e-16 is the reference's to rounding (256 bits, 2.48e7).
+        assert!(w.rows[0].error <= 1e-8 * w.reference.abs(), "{:?}", w.rows[0]);
     }
 }

@@ -532,12 +532,14 @@ impl Method for Shooting {
             None => self.certified_roots(sigma, count, true)?.unwrap_or_default(),
         };
         if roots.len() < count {
-            return Err(no_convergence(
-                &format!("shooting spectrum at sigma = {sigma}: could not certify the leading {count} eigenvalues"),
-                0,
-                f64::NAN,
-                C64::new(0.0, 0.0),
-            ));
+            return Err(Error::NotCertified {
+                what: format!(
+                    "shooting spectrum at sigma = {sigma} (Newton tolerance {:e}; the argument principle's count)",
+                    self.options.tolerance
+                ),
+                found: roots.len(),
+                count,
+            });
         }
         Ok(Spectrum::new(self.problem, sigma, "shoot", None, roots, count))
     }
