@@ -1634,23 +1634,23 @@ mod tests {
         }
     }
 
+    /// The six leading values, polished as a spectrum polishes them, from the dense
+    /// eigenvalues, from shift-invert Krylov–Schur with the sparse LU (a spectrum's), and
+    /// with the band LU (with its dense border on a pinned base: the re-certification's).
+    fn six_polished_three_ways(fd: &FiniteDifference, sigma: f64) -> (Vec<C64>, Vec<C64>, Vec<C64>) {
+        let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
+        let krylov = |values: Vec<C64>| fd.polished(sigma, values, 6);
+        let sparse = krylov(fd.shift_invert_eigenvalues(sigma, 6, |s| fd.real_lu(sigma, s)).unwrap());
+        let band = krylov(fd.shift_invert_eigenvalues(sigma, 6, |s| fd.band_lu(sigma, s)).unwrap());
+        (dense, sparse, band)
+    }
+
     #[test]
     fn shift_invert_agrees_with_the_dense_spectrum() {
         for order in [Order::Second, Order::Fourth] {
             let fd = FiniteDifference::new(order, 120).unwrap();
             for sigma in [0.0, 20.0, 40.0, 175.0, 1000.0] {
-                let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
-                let sparse = fd.polished(
-                    sigma,
-                    fd.shift_invert_eigenvalues(sigma, 6, |s| fd.real_lu(sigma, s)).unwrap(),
-                    6,
-                );
-                // The re-certification's set (band LU), polished as a spectrum would be.
-                let band = fd.polished(
-                    sigma,
-                    fd.shift_invert_eigenvalues(sigma, 6, |s| fd.band_lu(sigma, s)).unwrap(),
-                    6,
-                );
+                let (dense, sparse, band) = six_polished_three_ways(&fd, sigma);
                 for k in 0..6 {
                     let tol = 1e-10 * dense[k].norm().max(1.0);
                     assert!(
@@ -1694,18 +1694,7 @@ mod tests {
                             deflated[k]
                         );
                     }
-                    let dense = fd.polished(sigma, fd.dense_eigenvalues(sigma).unwrap(), 6);
-                    let sparse = fd.polished(
-                        sigma,
-                        fd.shift_invert_eigenvalues(sigma, 6, |s| fd.real_lu(sigma, s)).unwrap(),
-                        6,
-                    );
-                    // The re-certification's set (band LU with its dense border).
-                    let band = fd.polished(
-                        sigma,
-                        fd.shift_invert_eigenvalues(sigma, 6, |s| fd.band_lu(sigma, s)).unwrap(),
-                        6,
-                    );
+                    let (dense, sparse, band) = six_polished_three_ways(&fd, sigma);
                     for k in 0..6 {
                         let tol = 1e-10 * dense[k].norm().max(1.0);
                         assert!(
