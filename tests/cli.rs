@@ -1147,7 +1147,10 @@ fn pseudospectra_at_an_exceptional_point_says_why_not() {
 /// A converge ladder estimated past the time limit (its dearest rung timed, the others
 /// scaled linearly in N for fd) is refused at once, naming --ladder and
 /// --no-time-limit: 2000 rungs near N = 31000 would run for ~10 minutes (400 of them
-/// took 136 s here).
+/// took 136 s here). The quantity is the leading eigenvalue at sigma = 1000, whose top
+/// rung takes ~1 s: the estimate (~2000 s) stays far past the limit as fd gets faster.
+/// With sigma0 (0.17 s, then 0.10 s after issue 13's sixth round) it came to 198 s, and
+/// a faster timing of the top rung put it under the 180 s limit: the whole ladder ran.
 #[test]
 fn a_converge_ladder_past_the_time_limit_is_refused() {
     let ladder: Vec<String> = std::iter::once("25".to_string())
@@ -1161,7 +1164,7 @@ fn a_converge_ladder_past_the_time_limit_is_refused() {
             "--method",
             "fd2",
             "--quantity",
-            "sigma0",
+            "eigenvalue-1-re@1000",
             "--ladder",
             &ladder,
         ],
