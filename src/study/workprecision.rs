@@ -176,25 +176,20 @@ pub fn run_against(
             });
             // A rung of the plan (the study's own, not the user's) that cannot resolve the
             // quantity, or a computation that did not succeed there, is a note.
-            let (seconds, spread, repeats) = match timed {
-                Ok(t) => t,
+            match timed {
+                Ok((seconds, spread, repeats)) => rows.push(WorkRow {
+                    method: kind.name().into(),
+                    // For shooting the rung is the Newton tolerance exponent (10^-n).
+                    n: Some(n),
+                    value,
+                    error: (value - reference).abs(),
+                    seconds,
+                    spread,
+                    repeats,
+                }),
                 Err(e) if e.exit_code() == 2 && !matches!(e, Error::TooManyEigenvalues { .. }) => return Err(e),
-                Err(e) => {
-                    notes.push(format!("{} n = {n}: no value ({e})", kind.name()));
-                    progress();
-                    continue;
-                }
-            };
-            rows.push(WorkRow {
-                method: kind.name().into(),
-                // For shooting the rung is the Newton tolerance exponent (10^-n).
-                n: Some(n),
-                value,
-                error: (value - reference).abs(),
-                seconds,
-                spread,
-                repeats,
-            });
+                Err(e) => notes.push(format!("{} n = {n}: no value ({e})", kind.name())),
+            }
             progress();
         }
     }

@@ -67,10 +67,7 @@ impl Lu {
             let mat = Mat::<C64>::from_fn(m, m, |i, j| C64::new(re[i * m + j], im[i * m + j]));
             return Lu::Large(mat.partial_piv_lu());
         }
-        let mut perm = [0; SMALL];
-        for (i, p) in perm.iter_mut().enumerate() {
-            *p = i;
-        }
+        let mut perm: [usize; SMALL] = std::array::from_fn(|i| i);
         factor_small(m, &mut re, &mut im, &mut perm[..m]);
         Lu::Small { m, re, im, perm }
     }
