@@ -345,3 +345,45 @@ fn cheb_hopf_estimates_cover_the_truth_at_every_resolution_up_to_the_third_hopf_
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// The paper's third exceptional point (sigma 317.98, the fifth and sixth eigenvalues
+/// merging) gets an error estimate at every cheb resolution, and it covers the
+/// distance from shooting's point (plus shooting's own estimate). The companion polish
+/// once searched only the leading four eigenvalues, found no sign change of the
+/// squared gap there, and the point was listed with no estimate (`critical --method
+/// cheb --sigma-max 1000`, N = 96; the textbook method too).
+#[test]
+fn cheb_estimates_the_third_exceptional_point_and_covers_shooting() {
+    use follower::budget::Silent;
+    use follower::critical::{find_critical_for, ScanOptions};
+    use follower::problem::Problem;
+    let options = ScanOptions::default().with_range(316.0, 320.0);
+    let exact = find_critical_for(MethodKind::Shoot, Problem::PAPER, None, &options, &Silent).unwrap();
+    let [truth] = exact.exceptional[..] else {
+        panic!(
+            "shooting: one exceptional point in [316, 320], found {:?}",
+            exact.exceptional
+        )
+    };
+    let mut failures = Vec::new();
+    for n in [48, 64, 96] {
+        let points = find_critical_for(MethodKind::Cheb, Problem::PAPER, Some(n), &options, &Silent).unwrap();
+        let [e] = points.exceptional[..] else {
+            panic!(
+                "N = {n}: one exceptional point in [316, 320], found {:?}",
+                points.exceptional
+            )
+        };
+        let (Some(se), Some(ee)) = (e.sigma_error, e.eta_error) else {
+            failures.push(format!("N = {n}: no estimate at sigma = {}", e.sigma));
+            continue;
+        };
+        let (ds, de) = ((e.sigma - truth.sigma).abs(), (e.eta - truth.eta).abs());
+        if ds > se + truth.sigma_error.unwrap() || de > ee + truth.eta_error.unwrap() {
+            failures.push(format!(
+                "N = {n}: sigma off {ds:.2e} (estimate {se:.2e}), eta off {de:.2e} ({ee:.2e})"
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}

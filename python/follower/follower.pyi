@@ -67,6 +67,8 @@ class Critical:
     sigma_min: float
     sigma_max: float
     scan_step: float
+    count: int
+    """Eigenvalues followed at each grid point."""
     error_estimate: str
     def to_json(self) -> str:
         """The result as `follower critical --json` prints it."""

@@ -366,6 +366,9 @@ pub struct Critical {
     sigma_max: f64,
     #[pyo3(get)]
     scan_step: f64,
+    /// Eigenvalues followed at each grid point.
+    #[pyo3(get)]
+    count: usize,
     /// How the error estimates were obtained.
     #[pyo3(get)]
     error_estimate: String,
@@ -408,6 +411,7 @@ impl Critical {
             sigma_min: points.sigma_min,
             sigma_max: points.sigma_max,
             scan_step: points.scan_step,
+            count: points.count,
             error_estimate: points.error_estimate.clone(),
             resolution_choice: points.resolution_choice.clone(),
             json: json_text(points)?,

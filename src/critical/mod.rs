@@ -231,6 +231,9 @@ pub struct CriticalPoints {
     pub sigma_max: f64,
     /// The scan's grid step.
     pub scan_step: f64,
+    /// Eigenvalues followed at each grid point ([`ScanOptions::count`]); the error
+    /// estimates' companion polishes search as many for the merging or crossing value.
+    pub count: usize,
     /// How the error estimates were obtained.
     pub error_estimate: String,
     /// How `n` was chosen where the method's default could not list the scan's
@@ -837,6 +840,7 @@ pub fn find_critical_observed(
         sigma_min: lo,
         sigma_max: hi,
         scan_step: scan_step(lo, hi, options.step)?,
+        count: options.count,
         error_estimate: own_estimate(method),
         resolution_choice: None,
     })
@@ -1089,8 +1093,12 @@ fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
     }
 }
 
-/// Eigenvalues searched for the merging pair when re-polishing an exceptional point:
-/// in [0, 200] both mergers happen among the leading four.
+/// Eigenvalues searched for the merging pair when re-polishing an exceptional point
+/// at least: in [0, 200] both mergers happen among the leading four. Beyond, the
+/// pair lies deeper (the paper's third, at 317.98, is the fifth and sixth values), so
+/// the companion searches the scan's own count where that is more: with four, cheb's
+/// companion found no sign change of the squared gap there and the point was listed
+/// without an estimate.
 const EXCEPTIONAL_COUNT: usize = 4;
 
 /// Fills in the error estimates of matrix methods by re-polishing each point at a
@@ -1104,19 +1112,20 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     // Where the companion cannot polish a point (too coarse for it: at large sigma a
     // coarser grid may not resolve that pair at all) the point has no estimate.
     let geometric = matches!(method.convergence(), Convergence::Geometric);
+    let count = points.count.max(EXCEPTIONAL_COUNT);
     // Each Hopf point's estimates are independent: on the cores (rayon), each as alone.
     (points.hopf.par_iter_mut()).for_each(|h| estimate_hopf(method, coarse.as_ref(), factor, geometric, h));
     // Each exceptional point's companion polish is independent: on the cores (rayon).
     points.exceptional.par_iter_mut().for_each(|e| {
         let width = 1e-3 * e.sigma.abs().max(1.0);
         let mut bracket = (e.sigma - width, e.sigma + width);
-        let mut c = polish_exceptional(coarse.as_ref(), bracket, e.eta, EXCEPTIONAL_COUNT);
+        let mut c = polish_exceptional(coarse.as_ref(), bracket, e.eta, count);
         for _ in 0..6 {
             if c.is_ok() {
                 break;
             }
             bracket = (bracket.0 - 4.0 * width, bracket.1 + 4.0 * width);
-            c = polish_exceptional(coarse.as_ref(), bracket, e.eta, EXCEPTIONAL_COUNT);
+            c = polish_exceptional(coarse.as_ref(), bracket, e.eta, count);
         }
         let Ok(c) = c else {
             (e.sigma_error, e.eta_error) = (None, None);
@@ -1147,6 +1156,24 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     } else {
         format!("{how}; {slope}")
     };
+    let missing: Vec<String> = (points.hopf.iter())
+        .filter(|h| h.sigma_error.is_none())
+        .map(|h| format!("Hopf point at sigma = {:.4}", h.sigma))
+        .chain(
+            (points.exceptional.iter().filter(|e| e.sigma_error.is_none()))
+                .map(|e| format!("exceptional point at sigma = {:.4}", e.sigma)),
+        )
+        .chain(
+            (points.real_crossings.iter().filter(|c| c.sigma_error.is_none()))
+                .map(|c| format!("real crossing at sigma = {:.4}", c.sigma)),
+        )
+        .collect();
+    if !missing.is_empty() {
+        points.error_estimate += &format!(
+            "; no estimate (the companion at N = {companion_n} could not polish it): {}",
+            missing.join(", ")
+        );
+    }
     Ok(())
 }
 
@@ -1307,7 +1334,12 @@ pub fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<Critic
         .iter()
         .map(|e| {
             let w = 0.5;
-            polish_exceptional(method, (e.sigma - w, e.sigma + w), e.eta, 4)
+            polish_exceptional(
+                method,
+                (e.sigma - w, e.sigma + w),
+                e.eta,
+                seeds.count.max(EXCEPTIONAL_COUNT),
+            )
         })
         .collect::<Result<Vec<_>>>()?;
     let real_crossings = seeds
