@@ -20,6 +20,14 @@
 //! is in the commit that made the change). The storage of the last small
 //! factorisation dropped is kept for the next (a thread-local spare), so that the
 //! steady state allocates nothing here.
+//!
+//! Tried in the seventh round and dropped (criterion's `cheb/eigenvalue_near_n16`,
+//! 7.9 us on the AMD EPYC of 2026-12-24, the factorisation 35% of it and the fused
+//! solves 30%): the order made a compile-time constant for m = 17 and 25 (every
+//! stride and trip count known to the compiler) changed nothing (+0.3%, within the
+//! noise); fused multiply-adds in the elimination's update, the solves' dot products
+//! and the adjoint's axpys were 3.5% slower. The kernels are bound by their short rows'
+//! loop overheads and the solves' dependency chains, not by the arithmetic.
 
 use super::wide::dispatch;
 use faer::linalg::solvers::{PartialPivLu, Solve};
