@@ -186,6 +186,7 @@ def test_critical_matches_the_cli(method):
         assert got["sigma_error"] == want["sigma_error"]
     assert [e["sigma"] for e in c.exceptional] == [e["sigma"] for e in expected["exceptional"]]
     assert c.real_crossings == expected["real_crossings"]
+    assert c.count == expected["count"] and c.scan_step == expected["scan_step"]
     # The paper's Hopf point sigma0 ~ 37.7, omega0 ~ 191 (Sec. 3.2, printed digits).
     assert round(c.hopf[0]["sigma"], 1) == 37.7 and round(c.hopf[0]["omega"]) == 191
 
