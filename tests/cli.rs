@@ -930,8 +930,7 @@ fn work_past_its_bound_is_refused_at_once() {
         (&["sweep-sim", "vcc", "--ns", "100000", "--out", "sw"], "--ns 100000"),
         // A scan estimated from one timed spectrum (~0.6 s at N = 32768 on an idle
         // machine): 2001 points, tracked at ~0.3 of a spectrum each (issue 13), and as
-        // many fresh spectra again to polish are past the limit. (At --step 1 the
-        // tracked scan's estimate, ~157 s, now lies under it.)
+        // much again to polish (~720 s) are past the limit. (At --step 1, ~72 s, under it.)
         (
             &["critical", "--method", "fd2", "--n", "32768", "--step", "0.1"],
             "--step 0.1",
@@ -989,6 +988,41 @@ fn no_time_limit_starts_what_the_bound_refuses() {
         child.kill().unwrap();
         child.wait().unwrap();
     }
+}
+
+/// A tracked scan of fifteen seconds is not refused as minutes: fd2's `critical --load
+/// distributed --sigma-max 1000` was estimated at ~417 s (its polish modelled as one
+/// full spectrum per grid point, and the process's first, cold spectrum timed: 0.32 s
+/// against 0.09 s warm) and refused; it takes ~15 s. It must still be running after
+/// the seconds a refusal takes, or have finished (killed then).
+#[test]
+fn a_tracked_scan_of_seconds_is_not_refused_as_minutes() {
+    let args = [
+        "critical",
+        "--method",
+        "fd2",
+        "--load",
+        "distributed",
+        "--sigma-max",
+        "1000",
+    ];
+    let mut child = command(&args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(4) {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+            assert!(status.success(), "{args:?} ended ({status}) instead of running: {err}");
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
 }
 
 /// The progress bar draws only on a terminal: a run of several seconds with stderr

@@ -168,8 +168,9 @@ pub struct ScanOptions {
     /// Eigenvalues followed at each grid point (events among the leading
     /// `count - 2` are reported; the last two guard the window's edge).
     pub count: usize,
-    /// Bounds the scan and its polish, estimated as twice the scan's spectra (the
-    /// polish and the CLI's error estimate at a companion resolution add about as much).
+    /// Bounds the scan and its polish, estimated as twice the scan's own estimate (its
+    /// points' spectra, a tracked point at a fraction of one; the polish and the CLI's
+    /// error estimate at a companion resolution add about as much).
     pub time_limit: TimeLimit,
 }
 
@@ -674,11 +675,25 @@ impl SpectrumScan {
         // estimate of the whole scan before it starts.
         let clock = std::time::Instant::now();
         let top = method.spectrum(hi, count)?.eigenvalues;
-        let each = clock.elapsed().as_secs_f64();
+        let mut each = clock.elapsed().as_secs_f64();
         progress.advance(1);
-        // The polish (`factor - 1` times the scan's fresh spectra) takes full spectra
-        // even where the scan itself follows its eigenvalues more cheaply.
-        let estimate = method.scan_estimate(sigmas.len(), each) + (factor - 1.0) * sigmas.len() as f64 * each;
+        // The polish takes `factor - 1` times the scan's own time. It was modelled as
+        // that many full spectra per grid point, also where the scan follows its
+        // eigenvalues for a fraction of one: fd2's `critical --load distributed
+        // --sigma-max 1000` was refused as ~417 s and takes 15 s. Measured for fd4 and
+        // fd2 on both loads over [0, 200] and [0, 1000] (default N, 2026-12-24), the
+        // scan with its polish took 0.10-0.37 of one spectrum per point; this model
+        // says 0.6.
+        let mut estimate = factor * method.scan_estimate(sigmas.len(), each);
+        if limit.seconds().is_some_and(|bound| estimate > bound) {
+            // The process's first spectrum of this size also pays for its cold start
+            // (fd2 at N = 6400: 0.32 s against 0.09 s once warm): timed once more before
+            // the scan is refused.
+            let clock = std::time::Instant::now();
+            method.spectrum(hi, count)?;
+            each = each.min(clock.elapsed().as_secs_f64());
+            estimate = factor * method.scan_estimate(sigmas.len(), each);
+        }
         limit.check(
             estimate,
             "step",
@@ -1081,12 +1096,19 @@ fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
         }
         Convergence::Geometric => {
             // With geometric convergence the finer value is far more accurate, so the
-            // difference estimates the error of the value at N itself.
+            // difference estimates the error of the value at N itself, short by the
+            // finer value's own error: Roache's factor covers that up to a fifth of the
+            // difference. Without it the textbook method's third exceptional point (N =
+            // 22 against 27, sigma 317.98, where N = 22 is under-resolved) was 5.879e-3
+            // off shooting against an estimate of 5.874e-3.
             let finer = n + (n / 4).max(4);
             Some((
                 finer,
-                1.0,
-                format!("|v(N) - v({finer})| with N = {n} (geometric convergence: the difference is the error at N)"),
+                GCI_SAFETY,
+                format!(
+                    "{GCI_SAFETY} |v(N) - v({finer})| with N = {n} (geometric convergence: the difference is the error \
+                     at N but for the finer value's own, which Roache's safety factor covers)"
+                ),
             ))
         }
         Convergence::Exact => None,
