@@ -351,9 +351,11 @@ fn cheb_hopf_estimates_cover_the_truth_at_every_resolution_up_to_the_third_hopf_
 /// distance from shooting's point (plus shooting's own estimate). The companion polish
 /// once searched only the leading four eigenvalues, found no sign change of the
 /// squared gap there, and the point was listed with no estimate (`critical --method
-/// cheb --sigma-max 1000`, N = 96; the textbook method too).
+/// cheb --sigma-max 1000`, N = 96; the textbook method too). The textbook method at its
+/// default N = 22, under-resolved there, is 5.9e-3 off: its companion difference
+/// (against N = 27) fell short of that by N = 27's own error until Roache's factor.
 #[test]
-fn cheb_estimates_the_third_exceptional_point_and_covers_shooting() {
+fn geometric_methods_estimate_the_third_exceptional_point_and_cover_shooting() {
     use follower::budget::Silent;
     use follower::critical::{find_critical_for, ScanOptions};
     use follower::problem::Problem;
@@ -366,8 +368,14 @@ fn cheb_estimates_the_third_exceptional_point_and_covers_shooting() {
         )
     };
     let mut failures = Vec::new();
-    for n in [48, 64, 96] {
-        let points = find_critical_for(MethodKind::Cheb, Problem::PAPER, Some(n), &options, &Silent).unwrap();
+    let runs = [
+        (MethodKind::Cheb, 48),
+        (MethodKind::Cheb, 64),
+        (MethodKind::Cheb, 96),
+        (MethodKind::Textbook, 22),
+    ];
+    for (kind, n) in runs {
+        let points = find_critical_for(kind, Problem::PAPER, Some(n), &options, &Silent).unwrap();
         let [e] = points.exceptional[..] else {
             panic!(
                 "N = {n}: one exceptional point in [316, 320], found {:?}",
@@ -375,13 +383,13 @@ fn cheb_estimates_the_third_exceptional_point_and_covers_shooting() {
             )
         };
         let (Some(se), Some(ee)) = (e.sigma_error, e.eta_error) else {
-            failures.push(format!("N = {n}: no estimate at sigma = {}", e.sigma));
+            failures.push(format!("{kind} N = {n}: no estimate at sigma = {}", e.sigma));
             continue;
         };
         let (ds, de) = ((e.sigma - truth.sigma).abs(), (e.eta - truth.eta).abs());
         if ds > se + truth.sigma_error.unwrap() || de > ee + truth.eta_error.unwrap() {
             failures.push(format!(
-                "N = {n}: sigma off {ds:.2e} (estimate {se:.2e}), eta off {de:.2e} ({ee:.2e})"
+                "{kind} N = {n}: sigma off {ds:.2e} (estimate {se:.2e}), eta off {de:.2e} ({ee:.2e})"
             ));
         }
     }
