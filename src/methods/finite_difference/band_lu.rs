@@ -17,6 +17,19 @@
 //! sparse LU spends most of its time on the symbolic reach of each column (the
 //! simulation's band LU, `simulate::band_lu`, measured the same); the timings are in
 //! the [`super`] module doc.
+//!
+//! The solves are chains of dependent operations, one row's result feeding the next
+//! row: they keep each pivot's reciprocal `1 / u_kk` (computed at the end of its
+//! column's elimination, where the division overlaps the next column's work) and
+//! multiply by it instead of dividing (a complex division is a chain of its own); the
+//! back substitutions subtract their terms farthest first, so the value just produced
+//! enters last, and the forward interchange keeps `x_k` in a register. `L` and `U`
+//! are those of plain division, bit for bit; the solves move in their last bits
+//! (`s (1 / u)` rounds twice, as LAPACK's `getf2` scaling does). Measured on the
+//! 2-core EPYC (`measure_tracking_kernels`, best of 10 runs, old and new alternated,
+//! load ~3): the paired solve 0.74-0.82 of its old time (fd2 N = 6400: real 114 -> 94
+//! us, complex 173 -> 131 us), the factorisation 1.01-1.10 (the extra division);
+//! `critical --method fd2` / `fd4` single-threaded ~0.89 of the old task-clock.
 // The triangular sweeps read and write `x` at indices set by the band's reach: index
 // loops say that more plainly than iterator chains.
 #![allow(clippy::needless_range_loop)]
@@ -174,6 +187,10 @@ pub(crate) struct BandLu<T> {
     border: Vec<T>,
     /// Row interchanged with row `k` at step `k`.
     pivots: Vec<usize>,
+    /// `1 / u_kk`, the reciprocal of each pivot, computed once ([`Self::invert_pivot`]): the
+    /// multipliers `l = a (1 / u_kk)` and the solves' `x_k = s (1 / u_kk)` multiply
+    /// instead of dividing inside their chains of dependent operations.
+    inverse_pivots: Vec<T>,
     /// Last row that can be non-zero in band column `k` (the reach of `L`'s column).
     col_end: Vec<usize>,
     /// Last band column that can be non-zero in row `i` (the reach of `U`'s row).
@@ -255,6 +272,7 @@ impl<T: Scalar> BandLu<T> {
             width: 2 * p.kl + p.ku + 1,
             border,
             pivots: vec![0; p.m],
+            inverse_pivots: vec![T::ZERO; p.m],
             col_end: p.col_end.clone(),
             row_end: p.row_end.clone(),
         }
@@ -263,6 +281,26 @@ impl<T: Scalar> BandLu<T> {
     fn eliminate(&mut self) -> Result<()> {
         self.eliminate_band()?;
         self.eliminate_border()
+    }
+
+    /// Stores `1 / u_kk`, at the end of column `k`'s elimination: its division then
+    /// overlaps the next column's work instead of lengthening the chain from one pivot
+    /// to the next (computed with the multipliers, or in a pass after the elimination,
+    /// it made the factorisation 10-20% slower). A pivot whose reciprocal overflows
+    /// (`|u_kk|` below `2^-1024 ~ 5.6e-309`, or `~1e-162` complex, where `|u_kk|^2`
+    /// underflows: singular to working precision, the entries being `O(1)` or larger)
+    /// is an error, as an exactly zero or non-finite pivot is.
+    #[inline(always)]
+    fn invert_pivot(&mut self, k: usize, pivot: T) -> Result<()> {
+        let inverse = T::real(1.0) / pivot;
+        if !inverse.is_finite() {
+            return Err(Error::LinearAlgebra(format!(
+                "band LU: pivot {k} is {} (no finite reciprocal)",
+                pivot.abs1()
+            )));
+        }
+        self.inverse_pivots[k] = inverse;
+        Ok(())
     }
 
     /// Gaussian elimination of the band columns, tracking the reach of the fill: the
@@ -382,7 +420,7 @@ impl<T: Scalar> BandLu<T> {
                 self.col_end[c] = self.col_end[c].max(last);
             }
         }
-        Ok(())
+        self.invert_pivot(k, pivot)
     }
 
     /// Column `k` of the Gaussian elimination in general: the pivot among rows
@@ -449,8 +487,8 @@ impl<T: Scalar> BandLu<T> {
             for c in k + 1..=reach {
                 self.col_end[c] = self.col_end[c].max(last);
             }
+            self.invert_pivot(k, pivot)
         }
-        Ok(())
     }
 
     /// Dense elimination of the border block (rows and columns `split ..`), whose
@@ -485,6 +523,7 @@ impl<T: Scalar> BandLu<T> {
                     *x = *x - l * u;
                 }
             }
+            self.invert_pivot(k, pivot)?;
         }
         Ok(())
     }
@@ -526,11 +565,16 @@ impl<T: Scalar> BandLu<T> {
 
     /// Step `k` of `L^{-1} P`: the interchange, then column `k` of `L` (the band
     /// columns' multipliers lie at a stride of `width - 1` down the storage).
+    // A manual swap: `x_k` stays in a register, `slice::swap` would re-read it.
+    #[allow(clippy::manual_swap)]
     #[inline(always)]
     fn forward(&self, x: &mut [T], k: usize) {
         let (nb, split, w, kl) = (self.nb(), self.split, self.width, self.kl);
-        x.swap(k, self.pivots[k]);
-        let xk = x[k];
+        // The interchange, `x_k` kept in a register (not re-read after the swap).
+        let p = self.pivots[k];
+        let xk = x[p];
+        x[p] = x[k];
+        x[k] = xk;
         if xk == T::ZERO {
             return;
         }
@@ -548,43 +592,40 @@ impl<T: Scalar> BandLu<T> {
         }
     }
 
-    /// Row `i` of `U`'s back substitution (its band part contiguous from the diagonal).
+    /// Row `i` of `U`'s back substitution (its band part contiguous from the diagonal):
+    /// `x_i = (x_i - sum_c u_ic x_c) (1 / u_ii)`, the terms subtracted farthest first,
+    /// so that `x_{i+1}`, the value the previous row has just produced, enters last and
+    /// the chain from one row to the next is one product, one difference and the
+    /// reciprocal's product.
     #[inline(always)]
     fn backward(&self, x: &mut [T], i: usize) {
         let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
         let mut s = x[i];
-        let diagonal = if i >= split {
+        if i >= split {
             let row = &self.border[i * nb..i * nb + nb];
-            for (c, &a) in (i + 1..m).zip(&row[i + 1 - split..]) {
+            for (c, &a) in (i + 1..m).zip(&row[i + 1 - split..]).rev() {
                 s = s - a * x[c];
             }
-            row[i - split]
         } else {
-            let end = self.row_end[i];
-            let row = &self.band[i * w + kl..i * w + kl + end - i + 1];
-            for (&a, &xc) in row[1..].iter().zip(&x[i + 1..=end]) {
-                s = s - a * xc;
-            }
             if nb > 0 {
-                for (&a, &xc) in self.border[i * nb..i * nb + nb].iter().zip(&x[split..]) {
+                for (&a, &xc) in self.border[i * nb..i * nb + nb].iter().zip(&x[split..]).rev() {
                     s = s - a * xc;
                 }
             }
-            row[0]
-        };
-        x[i] = s / diagonal;
+            let end = self.row_end[i];
+            let row = &self.band[i * w + kl + 1..i * w + kl + end - i + 1];
+            for (&a, &xc) in row.iter().zip(&x[i + 1..=end]).rev() {
+                s = s - a * xc;
+            }
+        }
+        x[i] = s * self.inverse_pivots[i];
     }
 
     /// Step `i` of `U^{-T}`, by columns of `U^T` (rows of `U`).
     #[inline(always)]
     fn forward_transpose(&self, x: &mut [T], i: usize) {
         let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
-        let diagonal = if i >= split {
-            self.border[i * nb + i - split]
-        } else {
-            self.band[i * w + kl]
-        };
-        let zi = x[i] / diagonal;
+        let zi = x[i] * self.inverse_pivots[i];
         x[i] = zi;
         if zi == T::ZERO {
             return;
@@ -605,25 +646,26 @@ impl<T: Scalar> BandLu<T> {
         }
     }
 
-    /// Step `k` of `P^T L^{-T}`, last first: column `k` of `L`, then the interchange.
+    /// Step `k` of `P^T L^{-T}`, last first: column `k` of `L` (its terms farthest
+    /// first, as in [`Self::backward`], `x_{k+1}` last), then the interchange.
     #[inline(always)]
     fn backward_transpose(&self, x: &mut [T], k: usize) {
-        let (nb, split, w, kl) = (self.nb(), self.split, self.width, self.kl);
+        let (m, nb, split, w, kl) = (self.m, self.nb(), self.split, self.width, self.kl);
         let mut s = x[k];
         if k < split {
-            let end = self.col_end[k];
-            let mut at = (k + 1) * w + k + kl - (k + 1);
-            for &xi in &x[k + 1..=end] {
-                s = s - self.band[at] * xi;
-                at += w - 1;
+            // (k + j, k) lies at k w + kl + j (w - 1).
+            let diagonal = k * w + kl;
+            for j in (1..=self.col_end[k] - k).rev() {
+                s = s - self.band[diagonal + j * (w - 1)] * x[k + j];
             }
         } else {
-            for (i, &xi) in x.iter().enumerate().skip(k + 1) {
-                s = s - self.border[i * nb + k - split] * xi;
+            for i in (k + 1..m).rev() {
+                s = s - self.border[i * nb + k - split] * x[i];
             }
         }
-        x[k] = s;
-        x.swap(k, self.pivots[k]);
+        let p = self.pivots[k];
+        x[k] = x[p];
+        x[p] = s;
     }
 }
 
@@ -732,5 +774,26 @@ mod tests {
     fn a_singular_matrix_is_an_error() {
         let entries = vec![(0, 0, 1.0), (0, 1, 2.0), (1, 0, 2.0), (1, 1, 4.0)];
         assert!(BandLu::<f64>::factor(2, 1, 1, 0, entries.into_iter()).is_err());
+    }
+
+    /// A pivot without a finite reciprocal (`1 / 1e-310` overflows; `|1e-200 i|^2`
+    /// underflows to 0) is an error naming it, in the band and in the border.
+    #[test]
+    fn a_pivot_without_a_finite_reciprocal_is_an_error() {
+        let real = vec![(0, 0, 1.0), (1, 1, 1e-310)];
+        for border in [0, 1] {
+            let error = BandLu::<f64>::factor(2, 1, 1, border, real.clone().into_iter()).unwrap_err();
+            assert!(error.to_string().contains("pivot 1"), "border {border}: {error}");
+        }
+        let complex = vec![(0, 0, C64::new(0.0, 1e-200)), (1, 1, C64::new(1.0, 0.0))];
+        let error = BandLu::<C64>::factor(2, 1, 1, 0, complex.into_iter()).unwrap_err();
+        assert!(error.to_string().contains("pivot 0"), "{error}");
+        // Just above the threshold (2^-1024) the reciprocal is finite: 2^-1020 and its
+        // reciprocal are exact, so the solve is.
+        let tiny = 2f64.powi(-1020);
+        let lu = BandLu::<f64>::factor(1, 0, 0, 0, [(0, 0, tiny)].into_iter()).unwrap();
+        let mut x = [3.0 * tiny];
+        lu.solve(&mut x);
+        assert_eq!(x, [3.0]);
     }
 }
