@@ -187,9 +187,9 @@ pub(crate) struct BandLu<T> {
     border: Vec<T>,
     /// Row interchanged with row `k` at step `k`.
     pivots: Vec<usize>,
-    /// `1 / u_kk`, the reciprocal of each pivot, computed once ([`Self::invert_pivot`]): the
-    /// multipliers `l = a (1 / u_kk)` and the solves' `x_k = s (1 / u_kk)` multiply
-    /// instead of dividing inside their chains of dependent operations.
+    /// `1 / u_kk`, the reciprocal of each pivot, computed once ([`Self::invert_pivot`]):
+    /// the solves' `x_k = s (1 / u_kk)` multiply instead of dividing inside their
+    /// chains of dependent operations (the multipliers of `L` still divide).
     inverse_pivots: Vec<T>,
     /// Last row that can be non-zero in band column `k` (the reach of `L`'s column).
     col_end: Vec<usize>,
@@ -287,7 +287,7 @@ impl<T: Scalar> BandLu<T> {
     /// overlaps the next column's work instead of lengthening the chain from one pivot
     /// to the next (computed with the multipliers, or in a pass after the elimination,
     /// it made the factorisation 10-20% slower). A pivot whose reciprocal overflows
-    /// (`|u_kk|` below `2^-1024 ~ 5.6e-309`, or `~1e-162` complex, where `|u_kk|^2`
+    /// (`|u_kk|` below `2^-1024 ~ 5.6e-309`, or `~1.6e-162` complex, where `|u_kk|^2`
     /// underflows: singular to working precision, the entries being `O(1)` or larger)
     /// is an error, as an exactly zero or non-finite pivot is.
     #[inline(always)]
