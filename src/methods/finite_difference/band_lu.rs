@@ -19,17 +19,21 @@
 //! the [`super`] module doc.
 //!
 //! The solves are chains of dependent operations, one row's result feeding the next
-//! row: they keep each pivot's reciprocal `1 / u_kk` (computed at the end of its
-//! column's elimination, where the division overlaps the next column's work) and
-//! multiply by it instead of dividing (a complex division is a chain of its own); the
-//! back substitutions subtract their terms farthest first, so the value just produced
-//! enters last, and the forward interchange keeps `x_k` in a register. `L` and `U`
-//! are those of plain division, bit for bit; the solves move in their last bits
-//! (`s (1 / u)` rounds twice, as LAPACK's `getf2` scaling does). Measured on the
-//! 2-core EPYC (`measure_tracking_kernels`, best of 10 runs, old and new alternated,
-//! load ~3): the paired solve 0.74-0.82 of its old time (fd2 N = 6400: real 114 -> 94
-//! us, complex 173 -> 131 us), the factorisation 1.01-1.10 (the extra division);
-//! `critical --method fd2` / `fd4` single-threaded ~0.89 of the old task-clock.
+//! row: they keep each pivot's reciprocal `1 / u_kk` (computed once the pivot is
+//! chosen; the multipliers `l = a (1 / u_kk)` use it too, as LAPACK's `getf2` does)
+//! and multiply by it instead of dividing (a complex division is a chain of its own);
+//! the back substitutions subtract their terms farthest first, so the value just
+//! produced enters last, and the forward interchange keeps `x_k` in a register. The
+//! results move in their last bits (`a (1 / u)` rounds twice). Measured on the 2-core
+//! EPYC (`measure_tracking_kernels`, best of 20 runs, old and new alternated, load
+//! ~1.5): the paired solve 0.75-0.86 of its old time (fd2 N = 6400: real 117 -> 96 us,
+//! complex 178 -> 134 us), the factorisation real 1.02-1.04 (the reciprocal's
+//! division), complex 0.95-0.97; `critical --method fd2` / `fd4` 0.95 / 0.97 of the
+//! old task-clock single-threaded (6 alternated runs), 0.96 of the old wall time on
+//! 2 threads (fd2 1.63 -> 1.57 s). Computing the reciprocal without using it for the
+//! multipliers (after each column, or in a pass after the elimination) made the
+//! factorisation 5-10% slower.
+
 // The triangular sweeps read and write `x` at indices set by the band's reach: index
 // loops say that more plainly than iterator chains.
 #![allow(clippy::needless_range_loop)]
@@ -187,9 +191,9 @@ pub(crate) struct BandLu<T> {
     border: Vec<T>,
     /// Row interchanged with row `k` at step `k`.
     pivots: Vec<usize>,
-    /// `1 / u_kk`, the reciprocal of each pivot, computed once ([`Self::invert_pivot`]):
-    /// the solves' `x_k = s (1 / u_kk)` multiply instead of dividing inside their
-    /// chains of dependent operations (the multipliers of `L` still divide).
+    /// `1 / u_kk`, the reciprocal of each pivot, computed once ([`Self::store_inverse_pivot`]):
+    /// the multipliers `l = a (1 / u_kk)` and the solves' `x_k = s (1 / u_kk)` multiply
+    /// instead of dividing inside their chains of dependent operations.
     inverse_pivots: Vec<T>,
     /// Last row that can be non-zero in band column `k` (the reach of `L`'s column).
     col_end: Vec<usize>,
@@ -283,16 +287,14 @@ impl<T: Scalar> BandLu<T> {
         self.eliminate_border()
     }
 
-    /// Stores `1 / u_kk`, at the end of column `k`'s elimination: its division then
-    /// overlaps the next column's work instead of lengthening the chain from one pivot
-    /// to the next (computed with the multipliers, or in a pass after the elimination,
-    /// it made the factorisation 10-20% slower). A pivot whose reciprocal overflows
-    /// (`|u_kk|` below `2^-1024 ~ 5.6e-309`, or `~1.6e-162` complex, where `|u_kk|^2`
-    /// underflows: singular to working precision, the entries being `O(1)` or larger)
-    /// is an error, as an exactly zero or non-finite pivot is.
+    /// Stores `inverse = 1 / u_kk` (computed once the pivot is chosen, the
+    /// multipliers `l = a (1 / u_kk)` use it) at the end of column `k`'s elimination,
+    /// so that its check stays off the chain from one pivot to the next. A pivot whose
+    /// reciprocal overflows (`|u_kk|` below `2^-1024 ~ 5.6e-309`, or `~1.6e-162`
+    /// complex, where `|u_kk|^2` underflows: singular to working precision, the entries
+    /// being `O(1)` or larger) is an error, as an exactly zero or non-finite pivot is.
     #[inline(always)]
-    fn invert_pivot(&mut self, k: usize, pivot: T) -> Result<()> {
-        let inverse = T::real(1.0) / pivot;
+    fn store_inverse_pivot(&mut self, k: usize, pivot: T, inverse: T) -> Result<()> {
         if !inverse.is_finite() {
             return Err(Error::LinearAlgebra(format!(
                 "band LU: pivot {k} is {} (no finite reciprocal)",
@@ -371,6 +373,7 @@ impl<T: Scalar> BandLu<T> {
         if pivot == T::ZERO || !pivot.is_finite() {
             return Err(Error::LinearAlgebra(format!("band LU: pivot {k} is {}", pivot.abs1())));
         }
+        let inverse = T::real(1.0) / pivot;
         if p != 0 {
             // Rows k and k + p over columns k ..= k + R (beyond their reach both +0).
             let (a, b) = (diagonal, diagonal + p * (w - 1));
@@ -397,7 +400,7 @@ impl<T: Scalar> BandLu<T> {
         for j in 1..=KL {
             // (k + j, k) and then (k + j, k + 1 ..= k + R).
             let at = diagonal + j * (w - 1);
-            let l = self.band[at] / pivot;
+            let l = self.band[at] * inverse;
             self.band[at] = l;
             if l == T::ZERO {
                 continue;
@@ -420,7 +423,7 @@ impl<T: Scalar> BandLu<T> {
                 self.col_end[c] = self.col_end[c].max(last);
             }
         }
-        self.invert_pivot(k, pivot)
+        self.store_inverse_pivot(k, pivot, inverse)
     }
 
     /// Column `k` of the Gaussian elimination in general: the pivot among rows
@@ -444,6 +447,7 @@ impl<T: Scalar> BandLu<T> {
             if pivot == T::ZERO || !pivot.is_finite() {
                 return Err(Error::LinearAlgebra(format!("band LU: pivot {k} is {}", pivot.abs1())));
             }
+            let inverse = T::real(1.0) / pivot;
             if p != k {
                 let reach = self.row_end[k].max(self.row_end[p]);
                 for c in k..=reach {
@@ -465,7 +469,7 @@ impl<T: Scalar> BandLu<T> {
             let pivot_row = k * w + kl + 1;
             for i in k + 1..=last {
                 let at_ik = i * w + k + kl - i;
-                let l = self.band[at_ik] / pivot;
+                let l = self.band[at_ik] * inverse;
                 self.band[at_ik] = l;
                 if l == T::ZERO {
                     continue;
@@ -487,7 +491,7 @@ impl<T: Scalar> BandLu<T> {
             for c in k + 1..=reach {
                 self.col_end[c] = self.col_end[c].max(last);
             }
-            self.invert_pivot(k, pivot)
+            self.store_inverse_pivot(k, pivot, inverse)
         }
     }
 
@@ -514,8 +518,9 @@ impl<T: Scalar> BandLu<T> {
             if pivot == T::ZERO || !pivot.is_finite() {
                 return Err(Error::LinearAlgebra(format!("band LU: pivot {k} is {}", pivot.abs1())));
             }
+            let inverse = T::real(1.0) / pivot;
             for i in k + 1..self.m {
-                let l = self.border[i * nb + kc] / pivot;
+                let l = self.border[i * nb + kc] * inverse;
                 self.border[i * nb + kc] = l;
                 for c in kc + 1..nb {
                     let u = self.border[k * nb + c];
@@ -523,7 +528,7 @@ impl<T: Scalar> BandLu<T> {
                     *x = *x - l * u;
                 }
             }
-            self.invert_pivot(k, pivot)?;
+            self.store_inverse_pivot(k, pivot, inverse)?;
         }
         Ok(())
     }
