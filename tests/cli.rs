@@ -971,23 +971,32 @@ fn no_time_limit_starts_what_the_bound_refuses() {
         &["critical", "--method", "fd2", "--n", "32768", "--no-time-limit"],
     ];
     for args in cases {
-        let mut child = command(args)
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(4) {
-            if let Some(status) = child.try_wait().unwrap() {
-                let mut err = String::new();
-                std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
-                panic!("{args:?} ended ({status}) instead of running: {err}");
-            }
-            std::thread::sleep(Duration::from_millis(50));
+        if let Some((status, err)) = ended_within(args, Duration::from_secs(4)) {
+            panic!("{args:?} ended ({status}) instead of running: {err}");
         }
-        child.kill().unwrap();
-        child.wait().unwrap();
     }
+}
+
+/// The exit status and stderr of `follower args` if it ends within `wait`; `None`
+/// (killed then) if it is still running.
+fn ended_within(args: &[&str], wait: Duration) -> Option<(std::process::ExitStatus, String)> {
+    let mut child = command(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while start.elapsed() < wait {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+            return Some((status, err));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    None
 }
 
 /// A tracked scan of fifteen seconds is not refused as minutes: fd2's `critical --load
@@ -1006,23 +1015,9 @@ fn a_tracked_scan_of_seconds_is_not_refused_as_minutes() {
         "--sigma-max",
         "1000",
     ];
-    let mut child = command(&args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while start.elapsed() < Duration::from_secs(4) {
-        if let Some(status) = child.try_wait().unwrap() {
-            let mut err = String::new();
-            std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
-            assert!(status.success(), "{args:?} ended ({status}) instead of running: {err}");
-            return;
-        }
-        std::thread::sleep(Duration::from_millis(50));
+    if let Some((status, err)) = ended_within(&args, Duration::from_secs(4)) {
+        assert!(status.success(), "{args:?} ended ({status}) instead of running: {err}");
     }
-    child.kill().unwrap();
-    child.wait().unwrap();
 }
 
 /// The progress bar draws only on a terminal: a run of several seconds with stderr
