@@ -232,8 +232,9 @@ pub struct CriticalPoints {
     pub sigma_max: f64,
     /// The scan's grid step.
     pub scan_step: f64,
-    /// Eigenvalues followed at each grid point ([`ScanOptions::count`]); the error
-    /// estimates' companion polishes search as many for the merging or crossing value.
+    /// Eigenvalues followed at each grid point ([`ScanOptions::count`]); the
+    /// re-polish of an exceptional point searches as many for the merging pair
+    /// ([`CriticalPoints::merge_count`]).
     pub count: usize,
     /// How the error estimates were obtained.
     pub error_estimate: String,
@@ -1123,6 +1124,14 @@ fn companion_resolution(method: &dyn Method) -> Option<(usize, f64, String)> {
 /// without an estimate.
 const EXCEPTIONAL_COUNT: usize = 4;
 
+impl CriticalPoints {
+    /// Eigenvalues a re-polish of these exceptional points searches for the merging
+    /// pair: the scan's count, at least [`EXCEPTIONAL_COUNT`].
+    pub fn merge_count(&self) -> usize {
+        self.count.max(EXCEPTIONAL_COUNT)
+    }
+}
+
 /// Fills in the error estimates of matrix methods by re-polishing each point at a
 /// companion resolution from the point found (no second scan), added to any noise
 /// estimate the polish measured. Shooting keeps its rounding-level estimates.
@@ -1134,7 +1143,7 @@ pub fn estimate_errors(method: &dyn Method, points: &mut CriticalPoints) -> Resu
     // Where the companion cannot polish a point (too coarse for it: at large sigma a
     // coarser grid may not resolve that pair at all) the point has no estimate.
     let geometric = matches!(method.convergence(), Convergence::Geometric);
-    let count = points.count.max(EXCEPTIONAL_COUNT);
+    let count = points.merge_count();
     // Each Hopf point's estimates are independent: on the cores (rayon), each as alone.
     (points.hopf.par_iter_mut()).for_each(|h| estimate_hopf(method, coarse.as_ref(), factor, geometric, h));
     // Each exceptional point's companion polish is independent: on the cores (rayon).
@@ -1356,12 +1365,7 @@ pub fn polish_from(method: &dyn Method, seeds: &CriticalPoints) -> Result<Critic
         .iter()
         .map(|e| {
             let w = 0.5;
-            polish_exceptional(
-                method,
-                (e.sigma - w, e.sigma + w),
-                e.eta,
-                seeds.count.max(EXCEPTIONAL_COUNT),
-            )
+            polish_exceptional(method, (e.sigma - w, e.sigma + w), e.eta, seeds.merge_count())
         })
         .collect::<Result<Vec<_>>>()?;
     let real_crossings = seeds
