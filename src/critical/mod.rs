@@ -1126,7 +1126,7 @@ const EXCEPTIONAL_COUNT: usize = 4;
 
 impl CriticalPoints {
     /// Eigenvalues a re-polish of these exceptional points searches for the merging
-    /// pair: the scan's count, at least [`EXCEPTIONAL_COUNT`].
+    /// pair: the scan's count, at least four (the leading four hold both mergers in [0, 200]).
     pub fn merge_count(&self) -> usize {
         self.count.max(EXCEPTIONAL_COUNT)
     }
