@@ -41,6 +41,10 @@ pub(super) struct Triple {
     /// LU factorisations used (as `sweeps`).
     #[cfg_attr(not(test), allow(dead_code))]
     pub(super) factorisations: usize,
+    /// [`Pencil::quotient_dots`] of `v` and `w`, where the iteration had them at hand
+    /// ([`Pencil::rayleigh_iteration`]: `B v` is its last product, so one matrix
+    /// product fewer).
+    pub(super) quotient: Option<(C64, C64, C64)>,
 }
 
 #[cfg(test)]
@@ -58,7 +62,7 @@ impl Pencil {
     /// the two-sided Rayleigh quotient and `d eta/d sigma`'s numerator, each entry
     /// of `A v` formed as `-v - sigma (J2 v)` (clamped) or `A0 v - sigma (J2 v)`.
     pub(super) fn quotient_dots(&self, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64, C64) {
-        quotient_dots_split(self, sigma, v, w)
+        quotient_dots_split(self, sigma, v, w, None)
     }
 
     /// The row-major `K = A(sigma) - g B` (the development measurements).
@@ -186,6 +190,7 @@ fn inverse_iteration_body(
                     eta,
                     sweeps: sweep,
                     factorisations: 1,
+                    quotient: None,
                 }));
             }
         } else {
@@ -206,6 +211,12 @@ pub(super) struct ShiftPolicy {
     /// ... and only while it is above this: below, one or two more sweeps at the old
     /// shift finish the job for less than a new factorisation.
     pub(super) refactor_above: f64,
+    /// ... and only once a sweep at the current shift has lowered the backward error
+    /// below the previous sweep's at that shift (so never on a shift's first sweep):
+    /// a residual under `switch_below` after one sweep may still be a mixture, whose
+    /// quotient is poor for a non-normal pencil and can carry the iteration to another
+    /// eigenvalue; a decrease shows the iteration converging to one.
+    pub(super) after_decrease: bool,
 }
 
 impl Pencil {
@@ -267,6 +278,8 @@ fn rayleigh_body(
     btwr.copy_from_slice(btv0r);
     btwi.copy_from_slice(btv0i);
     let mut residual = f64::INFINITY;
+    // The backward error of the last sweep at the current shift (none yet).
+    let mut previous = f64::INFINITY;
     let mut factorisations = 1;
     for sweep in 1..=sweeps {
         xr.copy_from_slice(bvr);
@@ -297,18 +310,27 @@ fn rayleigh_body(
         scale_into(btyr, btyi, ny, btwr, btwi);
         residual = right.max(left) / (a_norm + eta.norm() * p.j0_norm);
         if residual <= super::BACKWARD_TOL {
+            // `B v` is the last product, scaled with `v`.
+            let wbv = dot_split(wr, wi, bvr, bvi);
+            let (v, w) = (joined(vr, vi), joined(wr, wi));
+            drop(buf); // so that the quotient's scratch is the thread's spare
+            let quotient = Some(quotient_dots_split(p, sigma, &v, &w, Some(wbv)));
             return Ok(Ok(Triple {
-                v: joined(vr, vi),
-                w: joined(wr, wi),
+                v,
+                w,
                 eta,
                 sweeps: sweep,
                 factorisations,
+                quotient,
             }));
         }
-        if residual <= policy.switch_below && residual > policy.refactor_above && eta != shift {
+        let converging = !policy.after_decrease || (previous.is_finite() && residual < previous);
+        previous = residual;
+        if residual <= policy.switch_below && residual > policy.refactor_above && eta != shift && converging {
             shift = eta;
             lu = p.factor_shifted(sigma, shift, Some(lu));
             factorisations += 1;
+            previous = f64::INFINITY;
         }
     }
     Ok(Err(residual))
@@ -485,12 +507,13 @@ fn all_finite(re: &[f64], im: &[f64]) -> bool {
 
 dispatch! {
     /// [`Pencil::quotient_dots`] on split vectors.
-    fn quotient_dots_split(p: &Pencil, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64, C64) => quotient_dots_body
+    fn quotient_dots_split(p: &Pencil, sigma: f64, v: &[C64], w: &[C64], wbv: Option<C64>) -> (C64, C64, C64) => quotient_dots_body
 }
 
-/// [`Pencil::quotient_dots`], with `num_complex`'s operations part by part.
+/// [`Pencil::quotient_dots`], with `num_complex`'s operations part by part; `wbv`,
+/// when given, is `w^H B v` (and `B v` is not formed).
 #[inline(always)]
-fn quotient_dots_body(p: &Pencil, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64, C64) {
+fn quotient_dots_body(p: &Pencil, sigma: f64, v: &[C64], w: &[C64], wbv: Option<C64>) -> (C64, C64, C64) {
     let m = v.len();
     let mut buf = Scratch::zeroed(10 * m);
     let [vr, vi, wr, wi, bvr, bvi, jr, ji, ar, ai] = parts(&mut buf.0, m);
@@ -500,7 +523,9 @@ fn quotient_dots_body(p: &Pencil, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64
     for (j, z) in w.iter().enumerate() {
         (wr[j], wi[j]) = (z.re, z.im);
     }
-    real_times_split(&p.rows.j0, vr, vi, bvr, bvi, false);
+    if wbv.is_none() {
+        real_times_split(&p.rows.j0, vr, vi, bvr, bvi, false);
+    }
     real_times_split(&p.rows.j2, vr, vi, jr, ji, false);
     match &p.rows.a0 {
         None => {
@@ -518,7 +543,7 @@ fn quotient_dots_body(p: &Pencil, sigma: f64, v: &[C64], w: &[C64]) -> (C64, C64
         }
     }
     (
-        dot_split(wr, wi, bvr, bvi),
+        wbv.unwrap_or_else(|| dot_split(wr, wi, bvr, bvi)),
         dot_split(wr, wi, ar, ai),
         dot_split(wr, wi, jr, ji),
     )

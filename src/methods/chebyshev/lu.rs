@@ -28,6 +28,15 @@
 //! noise); fused multiply-adds in the elimination's update, the solves' dot products
 //! and the adjoint's axpys were 3.5% slower. The kernels are bound by their short rows'
 //! loop overheads and the solves' dependency chains, not by the arithmetic.
+//!
+//! Tried in the eighth round and dropped (a stand-alone copy of the factorisation,
+//! fastest of 5 x 200000, same bits checked): rows padded to a stride of 20 with every
+//! row update over whole aligned 4-wide chunks (the pivot row copied with zeros left
+//! of the column, so the extra lanes subtract zero) ran 1.4x slower until the
+//! multiplier's store was moved after the update (a scalar store read back by the
+//! next vector load stalls store forwarding), and then equal (1.65 against 1.62 us);
+//! the pivot search on `step_by` column iterators was 1.1x slower; order 16 instead of
+//! 17 cost the same within the noise.
 
 use super::wide::dispatch;
 use faer::linalg::solvers::{PartialPivLu, Solve};

@@ -255,6 +255,26 @@
 //! loop runs whole 4-wide chunks): the solves gained ~0.4 us a call but the
 //! factorisation lost more (the longer rows, the extraction, and LLVM's alias checks
 //! on the separate parts), x1.04 overall.
+//!
+//! Eighth round (2026-12-24, same machine; old and new builds alternated, best batch
+//! mean of 10 x 5000 calls, the minimum over 10 alternations): the shift moves only
+//! after a sweep at the current one has lowered the backward error
+//! (`ShiftPolicy::after_decrease`), and the converged iteration hands the quotient its
+//! `w^H B v` (one matrix product fewer). From `1 + 190i`: residuals 1.1e-3, 4.2e-6,
+//! then done, 3 sweeps and 2 LUs (before: 1.1e-3, 1.5e-8, 2.3e-13, done, 4 and 2);
+//! `eigenvalue_near` 8.55 -> 7.41 us (x0.87), `polish_hopf` at N = 16 15.8 -> 14.6 us
+//! (x0.93). Over `tests::measure_policies`' guesses it costs fewer LUs and a few more
+//! sweeps (clamped/tip N = 16: 153 LUs and 431 sweeps against 197 and 391; at
+//! 1.3 us an LU and 1.0 us a sweep 2-5% less on each problem), with the same largest
+//! errors of `eta` against shooting and the same failures to the dense fallback. The
+//! rule is for robustness first: with a different start vector the old rule moved the
+//! shift after one sweep from a guess 1% off `-31266.6` (clamped/distributed,
+//! sigma = 100, N = 24) to a quotient near `-15632 - 3952i` and ended on `-9572`; a
+//! residual below 1e-2 after one sweep can still be a mixture of modes. Tried and
+//! dropped: eliminating `B`'s zero row and one unknown (column pivoting on the
+//! constraint row of `A`, order 16 at N = 16): x0.94 instead of x0.87, because the
+//! LU at order 16 cost what it costs at 17 (1.3 us) and building the reduced pencil
+//! and its start products per call (~0.5 us) ate the smaller solves' gain.
 
 mod hqr;
 mod iteration;
@@ -317,10 +337,13 @@ const MAX_SWEEPS: usize = 60;
 /// Measured with the bound at 1e-9 instead (N = 16 .. 40, paper's problem): from the
 /// cold guess `1 + 190i` 3 sweeps and 3 LUs (fixed shift: 6 sweeps), from a guess
 /// 1e-5 off 2 and 2 (fixed: 3 sweeps), from 1e-9 off 2 and 1 (fixed: 2); 1e-6 was
-/// chosen to keep the fixed shift in the middle case (not re-measured).
+/// chosen to keep the fixed shift in the middle case (not re-measured). The shift moves
+/// only after a sweep at the current one has lowered the backward error (eighth round,
+/// in the module's `# Cost`).
 const RAYLEIGH: iteration::ShiftPolicy = iteration::ShiftPolicy {
     switch_below: 1e-2,
     refactor_above: 1e-6,
+    after_decrease: true,
 };
 
 /// Backward-error tolerance of inverse iteration, relative to
@@ -866,13 +889,13 @@ impl Method for Chebyshev {
             start = nearest + C64::new(1e-10, 1e-10) * nearest.norm().max(1.0);
             outcome = p.inverse_iteration(sigma, start, MAX_SWEEPS, Sides::Both, 2)?;
         }
-        let iteration::Triple { v, w, .. } = outcome.map_err(|residual| Error::NoConvergence {
+        let iteration::Triple { v, w, quotient, .. } = outcome.map_err(|residual| Error::NoConvergence {
             what: format!("cheb two-sided inverse iteration (N = {}, sigma = {sigma})", self.n),
             iterations: MAX_SWEEPS,
             residual,
             start: format!("{start}"),
         })?;
-        let (wbv, wav, wj2v) = p.quotient_dots(sigma, &v, &w);
+        let (wbv, wav, wj2v) = quotient.unwrap_or_else(|| p.quotient_dots(sigma, &v, &w));
         if wbv.norm() <= 1e3 * f64::EPSILON * p.j0_norm {
             return Err(Error::LinearAlgebra(format!(
                 "cheb: w^H B v = {wbv:e} at sigma = {sigma}: defective eigenvalue (exceptional point), \
@@ -1380,12 +1403,20 @@ mod tests {
         use crate::methods::shooting::Shooting;
         faer::set_global_parallelism(faer::Par::Seq);
         let policies = [
-            ("current 1e-2/1e-6", RAYLEIGH),
+            ("current 1e-2/1e-6 after a decrease", RAYLEIGH),
+            (
+                "1e-2/1e-6 (the seventh round's)",
+                iteration::ShiftPolicy {
+                    after_decrease: false,
+                    ..RAYLEIGH
+                },
+            ),
             (
                 "1e-4/1e-8",
                 iteration::ShiftPolicy {
                     switch_below: 1e-4,
                     refactor_above: 1e-8,
+                    after_decrease: false,
                 },
             ),
             (
@@ -1393,6 +1424,7 @@ mod tests {
                 iteration::ShiftPolicy {
                     switch_below: 1e-4,
                     refactor_above: 1e-9,
+                    after_decrease: false,
                 },
             ),
             (
@@ -1400,6 +1432,7 @@ mod tests {
                 iteration::ShiftPolicy {
                     switch_below: 3e-4,
                     refactor_above: 1e-8,
+                    after_decrease: false,
                 },
             ),
             (
@@ -1407,6 +1440,7 @@ mod tests {
                 iteration::ShiftPolicy {
                     switch_below: 1e-5,
                     refactor_above: 1e-9,
+                    after_decrease: false,
                 },
             ),
             (
@@ -1414,6 +1448,7 @@ mod tests {
                 iteration::ShiftPolicy {
                     switch_below: 1e-2,
                     refactor_above: 1e-9,
+                    after_decrease: false,
                 },
             ),
         ];
@@ -1496,6 +1531,7 @@ mod tests {
                     let fixed = iteration::ShiftPolicy {
                         switch_below: 0.0,
                         refactor_above: 0.0,
+                        after_decrease: false,
                     };
                     let once = p.rayleigh_iteration(37.7, g, MAX_SWEEPS, fixed).unwrap().ok();
                     let t_once = fastest(301, || {
