@@ -292,8 +292,7 @@ fn rayleigh_body(
                 "cheb: A - g B singular at g = {shift}, sigma = {sigma}"
             )));
         }
-        real_times_split(j0, xr, xi, bxr, bxi, false);
-        real_times_split(j0, yr, yi, btyr, btyi, true);
+        real_times_both_split(j0, [xr, xi, yr, yi], [bxr, bxi, btyr, btyi]);
         let (ybx, ybv) = two_dots(yr, yi, bxr, bxi, bvr, bvi);
         let mut d = ybv / ybx;
         if !(d.re.is_finite() && d.im.is_finite()) {
@@ -581,6 +580,41 @@ fn real_times_split(mat: &[f64], xr: &[f64], xi: &[f64], yr: &mut [f64], yi: &mu
             }
             *yr = (ar[0] + ar[1]) + (ar[2] + ar[3]);
             *yi = (ai[0] + ai[1]) + (ai[2] + ai[3]);
+        }
+    }
+}
+
+/// `B x` and `B^T y` in one pass over the rows of `B` (`mat`, row-major and square):
+/// [`real_times_split`]'s operations for each, in the same order (so the same bits).
+#[inline(always)]
+fn real_times_both_split(mat: &[f64], xy: [&[f64]; 4], out: [&mut [f64]; 4]) {
+    let [xr, xi, yr, yi] = xy;
+    let [bxr, bxi, btyr, btyi] = out;
+    let m = xr.len();
+    btyr.fill(0.0);
+    btyi.fill(0.0);
+    for (row, ((bxr, bxi), (&zr, &zi))) in mat
+        .chunks_exact(m)
+        .zip(bxr.iter_mut().zip(bxi.iter_mut()).zip(yr.iter().zip(yi)))
+    {
+        let (mut ar, mut ai) = ([0.0; 4], [0.0; 4]);
+        let (r4, xr4, xi4) = (row.chunks_exact(4), xr.chunks_exact(4), xi.chunks_exact(4));
+        let (rr, rxr, rxi) = (r4.remainder(), xr4.remainder(), xi4.remainder());
+        for ((a, pr), pi) in r4.zip(xr4).zip(xi4) {
+            for k in 0..4 {
+                ar[k] += pr[k] * a[k];
+                ai[k] += pi[k] * a[k];
+            }
+        }
+        for ((&a, pr), pi) in rr.iter().zip(rxr).zip(rxi) {
+            ar[0] += pr * a;
+            ai[0] += pi * a;
+        }
+        *bxr = (ar[0] + ar[1]) + (ar[2] + ar[3]);
+        *bxi = (ai[0] + ai[1]) + (ai[2] + ai[3]);
+        for ((tr, ti), &a) in btyr.iter_mut().zip(btyi.iter_mut()).zip(row) {
+            *tr += zr * a;
+            *ti += zi * a;
         }
     }
 }

@@ -259,11 +259,14 @@
 //! Eighth round (2026-12-24, same machine; old and new builds alternated, best batch
 //! mean of 10 x 5000 calls, the minimum over 10 alternations): the shift moves only
 //! after a sweep at the current one has lowered the backward error
-//! (`ShiftPolicy::after_decrease`), and the converged iteration hands the quotient its
-//! `w^H B v` (one matrix product fewer). From `1 + 190i`: residuals 1.1e-3, 4.2e-6,
+//! (`ShiftPolicy::after_decrease`), the converged iteration hands the quotient its
+//! `w^H B v` (one matrix product fewer), and each sweep forms `B x` and `B^T y` in one
+//! pass over `B` (the same operations in the same order: 1416 `eigenvalue_near`
+//! results, four problems, N = 16 .. 40, seven sigmas, guesses cold and 3e-2 .. 1e-9
+//! off, bit-identical with and without it). From `1 + 190i`: residuals 1.1e-3, 4.2e-6,
 //! then done, 3 sweeps and 2 LUs (before: 1.1e-3, 1.5e-8, 2.3e-13, done, 4 and 2);
-//! `eigenvalue_near` 8.55 -> 7.41 us (x0.87), `polish_hopf` at N = 16 15.8 -> 14.6 us
-//! (x0.93). Over `tests::measure_policies`' guesses it costs fewer LUs and a few more
+//! `eigenvalue_near` 8.3 .. 8.8 -> 6.9 .. 7.6 us (x0.83 .. 0.86 in three alternations),
+//! `polish_hopf` at N = 16 15.7 -> 14.4 us (x0.92). Over `tests::measure_policies`' guesses it costs fewer LUs and a few more
 //! sweeps (clamped/tip N = 16: 153 LUs and 431 sweeps against 197 and 391; at
 //! 1.3 us an LU and 1.0 us a sweep 2-5% less on each problem), with the same largest
 //! errors of `eta` against shooting and the same failures to the dense fallback. The
