@@ -212,10 +212,11 @@ pub(super) struct ShiftPolicy {
     /// shift finish the job for less than a new factorisation.
     pub(super) refactor_above: f64,
     /// ... and only once a sweep at the current shift has lowered the backward error
-    /// below the previous sweep's at that shift (so never on a shift's first sweep):
-    /// a residual under `switch_below` after one sweep may still be a mixture, whose
-    /// quotient is poor for a non-normal pencil and can carry the iteration to another
-    /// eigenvalue; a decrease shows the iteration converging to one.
+    /// below the previous sweep's at that shift (so never on a shift's first sweep)
+    /// and the two-sided correction `eta - g` agrees with the right vector's own,
+    /// `1 / (v^H x)`, to 10%: a residual under `switch_below` may still be a mixture,
+    /// whose quotient is poor for a non-normal pencil and can carry the iteration to
+    /// another eigenvalue; a decrease and agreeing estimates show it converging to one.
     pub(super) after_decrease: bool,
 }
 
@@ -294,11 +295,12 @@ fn rayleigh_body(
         }
         real_times_both_split(j0, [xr, xi, yr, yi], [bxr, bxi, btyr, btyi]);
         let (ybx, ybv) = two_dots(yr, yi, bxr, bxi, bvr, bvi);
+        // The right vector's own estimate: x ~ v / (eta - g) for an eigenvector v.
+        let one_sided = dot_split(vr, vi, xr, xi).inv();
         let mut d = ybv / ybx;
         if !(d.re.is_finite() && d.im.is_finite()) {
-            // y ⟂ B x (a defective pair, or a start with no left component):
-            // the right vector's own estimate, x ~ v / (eta - g).
-            d = dot_split(vr, vi, xr, xi).inv();
+            // y ⟂ B x (a defective pair, or a start with no left component).
+            d = one_sided;
         }
         let eta = shift + d;
         let [nx, ny, right, left] = sweep_norms([xr, xi, yr, yi], [bvr, bvi, bxr, bxi], [btwr, btwi, btyr, btyi], d);
@@ -323,7 +325,12 @@ fn rayleigh_body(
                 quotient,
             }));
         }
-        let converging = !policy.after_decrease || (previous.is_finite() && residual < previous);
+        // Converging to one eigenvector: a lower backward error than the last sweep's
+        // at this shift, and the two-sided correction within 10% of the right vector's
+        // own (they differ to first order in the vectors' error; a mixture's differ
+        // wildly).
+        let converging = !policy.after_decrease
+            || (previous.is_finite() && residual < previous && (d - one_sided).norm() <= 0.1 * d.norm());
         previous = residual;
         if residual <= policy.switch_below && residual > policy.refactor_above && eta != shift && converging {
             shift = eta;
@@ -563,25 +570,29 @@ fn real_times_split(mat: &[f64], xr: &[f64], xi: &[f64], yr: &mut [f64], yi: &mu
             }
         }
     } else {
-        // Four partial sums per row (see `lu::dot_parts`).
         for (row, (yr, yi)) in mat.chunks_exact(m).zip(yr.iter_mut().zip(yi.iter_mut())) {
-            let (mut ar, mut ai) = ([0.0; 4], [0.0; 4]);
-            let (r4, xr4, xi4) = (row.chunks_exact(4), xr.chunks_exact(4), xi.chunks_exact(4));
-            let (rr, rxr, rxi) = (r4.remainder(), xr4.remainder(), xi4.remainder());
-            for ((a, zr), zi) in r4.zip(xr4).zip(xi4) {
-                for k in 0..4 {
-                    ar[k] += zr[k] * a[k];
-                    ai[k] += zi[k] * a[k];
-                }
-            }
-            for ((&a, zr), zi) in rr.iter().zip(rxr).zip(rxi) {
-                ar[0] += zr * a;
-                ai[0] += zi * a;
-            }
-            *yr = (ar[0] + ar[1]) + (ar[2] + ar[3]);
-            *yi = (ai[0] + ai[1]) + (ai[2] + ai[3]);
+            (*yr, *yi) = row_times_split(row, xr, xi);
         }
     }
+}
+
+/// `row . (xr + i xi)` for a real row, with four partial sums (see `lu::dot_parts`).
+#[inline(always)]
+fn row_times_split(row: &[f64], xr: &[f64], xi: &[f64]) -> (f64, f64) {
+    let (mut ar, mut ai) = ([0.0; 4], [0.0; 4]);
+    let (r4, xr4, xi4) = (row.chunks_exact(4), xr.chunks_exact(4), xi.chunks_exact(4));
+    let (rr, rxr, rxi) = (r4.remainder(), xr4.remainder(), xi4.remainder());
+    for ((a, zr), zi) in r4.zip(xr4).zip(xi4) {
+        for k in 0..4 {
+            ar[k] += zr[k] * a[k];
+            ai[k] += zi[k] * a[k];
+        }
+    }
+    for ((&a, zr), zi) in rr.iter().zip(rxr).zip(rxi) {
+        ar[0] += zr * a;
+        ai[0] += zi * a;
+    }
+    ((ar[0] + ar[1]) + (ar[2] + ar[3]), (ai[0] + ai[1]) + (ai[2] + ai[3]))
 }
 
 /// `B x` and `B^T y` in one pass over the rows of `B` (`mat`, row-major and square):
@@ -597,21 +608,7 @@ fn real_times_both_split(mat: &[f64], xy: [&[f64]; 4], out: [&mut [f64]; 4]) {
         .chunks_exact(m)
         .zip(bxr.iter_mut().zip(bxi.iter_mut()).zip(yr.iter().zip(yi)))
     {
-        let (mut ar, mut ai) = ([0.0; 4], [0.0; 4]);
-        let (r4, xr4, xi4) = (row.chunks_exact(4), xr.chunks_exact(4), xi.chunks_exact(4));
-        let (rr, rxr, rxi) = (r4.remainder(), xr4.remainder(), xi4.remainder());
-        for ((a, pr), pi) in r4.zip(xr4).zip(xi4) {
-            for k in 0..4 {
-                ar[k] += pr[k] * a[k];
-                ai[k] += pi[k] * a[k];
-            }
-        }
-        for ((&a, pr), pi) in rr.iter().zip(rxr).zip(rxi) {
-            ar[0] += pr * a;
-            ai[0] += pi * a;
-        }
-        *bxr = (ar[0] + ar[1]) + (ar[2] + ar[3]);
-        *bxi = (ai[0] + ai[1]) + (ai[2] + ai[3]);
+        (*bxr, *bxi) = row_times_split(row, xr, xi);
         for ((tr, ti), &a) in btyr.iter_mut().zip(btyi.iter_mut()).zip(row) {
             *tr += zr * a;
             *ti += zi * a;

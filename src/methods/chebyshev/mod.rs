@@ -258,8 +258,10 @@
 //!
 //! Eighth round (2026-12-24, same machine; old and new builds alternated, best batch
 //! mean of 10 x 5000 calls, the minimum over 10 alternations): the shift moves only
-//! after a sweep at the current one has lowered the backward error
-//! (`ShiftPolicy::after_decrease`), the converged iteration hands the quotient its
+//! after a sweep at the current one has lowered the backward error and the two-sided
+//! correction agrees with the right vector's own to 10% (`ShiftPolicy::after_decrease`;
+//! `tests::eigenvalue_near_from_a_few_percent_off_returns_the_nearest`: the old rule
+//! returned another eigenvalue than the nearest in 135 of its guesses), the converged iteration hands the quotient its
 //! `w^H B v` (one matrix product fewer), and each sweep forms `B x` and `B^T y` in one
 //! pass over `B` (the same operations in the same order: 1416 `eigenvalue_near`
 //! results, four problems, N = 16 .. 40, seven sigmas, guesses cold and 3e-2 .. 1e-9
@@ -269,11 +271,12 @@
 //! `polish_hopf` at N = 16 15.7 -> 14.4 us (x0.92). Over `tests::measure_policies`' guesses it costs fewer LUs and a few more
 //! sweeps (clamped/tip N = 16: 153 LUs and 431 sweeps against 197 and 391; at
 //! 1.3 us an LU and 1.0 us a sweep 2-5% less on each problem), with the same largest
-//! errors of `eta` against shooting and the same failures to the dense fallback. The
-//! rule is for robustness first: with a different start vector the old rule moved the
-//! shift after one sweep from a guess 1% off `-31266.6` (clamped/distributed,
-//! sigma = 100, N = 24) to a quotient near `-15632 - 3952i` and ended on `-9572`; a
-//! residual below 1e-2 after one sweep can still be a mixture of modes. Tried and
+//! errors of `eta` against shooting and the same failures to the dense fallback; the
+//! largest error of `eta'` at N = 24 is 8.1e-12 against 1.6e-12 (sigma = 20, 0.05 from
+//! the exceptional point, where `|w^H B v| ~ 3e-4` and `eta'` is that ill-conditioned;
+//! both at the same backward error). The rule is for robustness first (the test
+//! above): a residual below 1e-2 after one sweep can still be a mixture of modes,
+//! whose two-sided quotient is far off for the non-normal high modes. Tried and
 //! dropped: eliminating `B`'s zero row and one unknown (column pivoting on the
 //! constraint row of `A`, order 16 at N = 16): x0.94 instead of x0.87, because the
 //! LU at order 16 cost what it costs at 17 (1.3 us) and building the reduced pencil
@@ -1080,6 +1083,15 @@ mod tests {
     /// `eps |eta_j / eta_1|` and more (1.1e-12 measured at `eta = -7.6e4`,
     /// clamped/distributed, sigma = 100), while a wrong eigenvalue is off by at least
     /// the relative gap, >= 1e-2 here.
+    /// The member of `spectrum` nearest `g`, if the next is at least twice as far (a
+    /// guess that inverse iteration must resolve).
+    fn isolated_nearest(spectrum: &[C64], g: C64) -> Option<C64> {
+        let mut by_distance = spectrum.to_vec();
+        by_distance.sort_by(|a, b| (a - g).norm().total_cmp(&(b - g).norm()));
+        let (first, second) = (by_distance[0], by_distance[1]);
+        ((second - g).norm() >= 2.0 * (first - g).norm()).then_some(first)
+    }
+
     #[test]
     fn eigenvalue_near_returns_the_dense_spectrums_nearest_eigenvalue() {
         for problem in Problem::ALL {
@@ -1094,12 +1106,9 @@ mod tests {
                     }
                 }
                 for g in guesses {
-                    let mut by_distance = dense.clone();
-                    by_distance.sort_by(|a, b| (a - g).norm().total_cmp(&(b - g).norm()));
-                    let (first, second) = (by_distance[0], by_distance[1]);
-                    if (second - g).norm() < 2.0 * (first - g).norm() {
+                    let Some(first) = isolated_nearest(&dense, g) else {
                         continue;
-                    }
+                    };
                     let eta = c.eigenvalue_near(sigma, g).unwrap().eta;
                     assert!(
                         (eta - first).norm() <= 1e-9 * first.norm().max(c.fine.shift(sigma)).max(1.0),
@@ -1120,6 +1129,46 @@ mod tests {
         let lead = c.spectrum(37.7, 2).unwrap().leading().unwrap();
         assert!(t.eta.im > 0.0);
         assert!(rel(t.eta, lead) < 1e-13, "{} vs {lead}", t.eta);
+    }
+
+    /// From guesses 0.3% .. 3% off each of the six leading eigenvalues, in six
+    /// directions, wherever the nearest eigenvalue is at least twice as near as the
+    /// next: `eigenvalue_near` returns the nearest. With the seventh round's shift rule
+    /// (move to the quotient once the backward error is below 1e-2) it did not in 135
+    /// of these (e.g. pinned/tip, N = 24, sigma = 0: -10867.6 from 0.3% off -31780.1):
+    /// a quotient after one or two sweeps can still be a mixture's (near the pinned
+    /// rigid mode's 0), and the moved shift ended on another eigenvalue. Reference: the
+    /// dense spectrum of the same pencil.
+    #[test]
+    fn eigenvalue_near_from_a_few_percent_off_returns_the_nearest() {
+        let mut wrong = Vec::new();
+        for problem in Problem::ALL {
+            for n in [24, 32] {
+                let c = Chebyshev::for_problem(problem, n).unwrap();
+                for sigma in [0.0, 10.0, 20.0, 37.7, 100.0, 174.6] {
+                    let dense = c.fine.eigenvalues(sigma).unwrap();
+                    let lead = c.spectrum(sigma, 6).unwrap().eigenvalues;
+                    for z in &lead {
+                        for off in [3e-2, 1e-2, 3e-3] {
+                            for angle in [0.0, 0.7, 1.5, 2.5, -1.0, 3.0] {
+                                let g = z + C64::from_polar(off * z.norm().max(1.0), angle);
+                                let Some(first) = isolated_nearest(&dense, g) else {
+                                    continue;
+                                };
+                                let eta = c.eigenvalue_near(sigma, g).unwrap().eta;
+                                if (eta - first).norm() > 1e-9 * first.norm().max(1.0) {
+                                    wrong.push(format!(
+                                        "{} N = {n} sigma = {sigma}, guess {g}: {eta} vs {first}",
+                                        problem.label()
+                                    ));
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(wrong.is_empty(), "{} not the nearest, e.g. {}", wrong.len(), wrong[0]);
     }
 
     #[test]
