@@ -37,6 +37,22 @@
 //! next vector load stalls store forwarding), and then equal (1.65 against 1.62 us);
 //! the pivot search on `step_by` column iterators was 1.1x slower; order 16 instead of
 //! 17 cost the same within the noise.
+//!
+//! Tried in the ninth round and dropped (the same stand-alone copy, random 17 x 17 and
+//! 25 x 25 matrices, fastest of 10 x 200000, alternated, same bits checked on 2000
+//! matrices): the next column's pivot found during the current column's row updates
+//! (a look-ahead, so that the search's compare chain overlaps the updates, with the
+//! sizes compared as the bits of non-negative floats) ran 1.06-1.14x *slower*; the
+//! elimination fully unrolled for m = 17 (order and column compile-time constants in
+//! every loop, one instance per column) 0.84-0.91 of the time, and 1.0-1.03 once the
+//! zero-multiplier test was dropped: at most ~0.25 us of the ~1.65 us, two
+//! factorisations a call, ~7% of `eigenvalue_near` (still ~6.5 us, not 5), for 17
+//! specialised copies of the kernel serving one order.
+//! The factorisation runs at ~8-9 GFlop/s (13k flops in 1.4-1.7 us at 3.1 GHz, measured
+//! by a dependent `imul` chain), about a sixth of the core's AVX2 peak: the short rows'
+//! loop overheads and the chain from one column to the next (its pivot, reciprocal and
+//! multipliers wait for the previous column's updates) bound it, not the arithmetic.
+//! faer's LU is slower at this order (above).
 
 use super::wide::dispatch;
 use faer::linalg::solvers::{PartialPivLu, Solve};
