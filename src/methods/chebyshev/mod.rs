@@ -281,6 +281,18 @@
 //! constraint row of `A`, order 16 at N = 16): x0.94 instead of x0.87, because the
 //! LU at order 16 cost what it costs at 17 (1.3 us) and building the reduced pencil
 //! and its start products per call (~0.5 us) ate the smaller solves' gain.
+//!
+//! Ninth round (2026-12-24, a NumPy model of the same pencil, N = 16, counting
+//! factorisations and solves, not timing): one LU at the guess and a two-sided
+//! Krylov space (`K^{-1} B` on the right, `K^{-H} B^T` on the left, each with its
+//! conjugate, since a real pencil's conjugate mode is the nearest competitor of a
+//! complex one), the eigenvalue taken from the projected pencil, reaches the backward
+//! tolerance from `1 + 190i` in 3 solves and 1 LU (against 3 sweeps and 2 LUs here);
+//! over 120 guesses (six leading values at five sigmas, 3e-2 .. 1e-9 off) it takes
+//! 120 LUs and 360 solves against this iteration's 165 and 420, which at 1.4 us an LU,
+//! 1.0 us a sweep and ~0.4 us for the projection's products and small eigenproblem is
+//! the same cost. Not built: it would gain only on cold guesses, and not reach 5 us
+//! there (~5.1 us modelled). The kernels' own limits are in the private `lu` module.
 
 mod hqr;
 mod iteration;
