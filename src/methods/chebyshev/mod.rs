@@ -292,7 +292,7 @@
 //! 120 LUs and 360 solves against this iteration's 165 and 420, which at 1.4 us an LU,
 //! 1.0 us a sweep and ~0.4 us for the projection's products and small eigenproblem is
 //! the same cost. Not built: it would gain only on cold guesses, and not reach 5 us
-//! there (~5.1 us modelled). The kernels' own limits are in the private `lu` module.
+//! there (~5.6 us modelled). The kernels' own limits are in the private `lu` module.
 
 mod hqr;
 mod iteration;
