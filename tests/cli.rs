@@ -247,6 +247,75 @@ fn critical_chooses_its_resolution_where_the_default_is_too_coarse() {
     );
 }
 
+/// The sigmas of `critical --json`'s Hopf points, exceptional points and real
+/// crossings, and its unpolished events.
+fn critical_points(args: &[&str]) -> [Vec<f64>; 3] {
+    let (ok, out, err) = follower(&[&["critical", "--json"], args].concat());
+    assert!(ok, "{args:?}: {err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(
+        json["unpolished"].as_array().unwrap().len(),
+        0,
+        "{args:?}: {}",
+        json["unpolished"]
+    );
+    ["hopf", "exceptional", "real_crossings"].map(|key| {
+        json[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["sigma"].as_f64().unwrap())
+            .collect()
+    })
+}
+
+/// A coarse `--step` once missed events silently or blamed a flag never typed:
+/// `critical --step 100` listed no Hopf point of [0, 200] (cheb, fd4: the pair forms
+/// and crosses within one step), `--step 50` listed an exceptional point at the grid
+/// point 100 that is none (a jump between pairs), and shooting's Newton left the force
+/// range and was reported as "invalid --sigma -73.48" (exit 2). At any step every
+/// method lists the paper's two Hopf points (sigma0 = 37.7, the second crossing at
+/// 174.6, as printed) and Beck's exceptional point 20.05 with the second at 127.81
+/// (shooting's default scan, exact characteristic equation), and nothing else.
+#[test]
+fn a_coarse_step_finds_every_event_of_the_range() {
+    for method in ["shoot", "cheb", "fd4"] {
+        for step in ["50", "100"] {
+            let [hopf, exceptional, crossings] = critical_points(&["--method", method, "--step", step]);
+            let rounded = |v: &[f64], scale: f64| v.iter().map(|s| (s * scale).round() / scale).collect::<Vec<_>>();
+            assert_eq!(rounded(&hopf, 10.0), [37.7, 174.6], "{method} --step {step}");
+            assert_eq!(rounded(&exceptional, 100.0), [20.05, 127.81], "{method} --step {step}");
+            assert!(crossings.is_empty(), "{method} --step {step}: {crossings:?}");
+        }
+    }
+}
+
+/// With a fixed count of 8 the scan's window filled with eigenvalues of `Re eta > 0`
+/// past sigma ~ 500 and `critical --sigma-max 1000` missed every event beyond: the
+/// paper's problem has 8 such values at sigma = 1000, and its fourth Hopf point (near
+/// 736.1) and exceptional points near 588.7 and 939.4 were not listed, nor the pinned
+/// base's real crossings past 296.6. Two independent methods, shooting (exact
+/// characteristic equation) and cheb (collocation, its resolution chosen for the
+/// range), now list the same points, to 1e-6 relative; the counts are what the
+/// spectra say (`follower spectrum --sigma 1000 --count 12`: 4 pairs with
+/// `Re eta > 0` on the clamped base, 9 real values and the rigid mode on the pinned).
+#[test]
+fn a_wide_range_scans_past_the_eighth_eigenvalue() {
+    for (base, hopf_count, exceptional_count, crossing_count) in [("clamped", 4, 5, 0), ("pinned", 0, 0, 9)] {
+        let range = ["--base", base, "--sigma-max", "1000"];
+        let shoot = critical_points(&[&["--method", "shoot"], &range[..]].concat());
+        let cheb = critical_points(&[&["--method", "cheb"], &range[..]].concat());
+        let counts = [hopf_count, exceptional_count, crossing_count];
+        for (kind, ((s, c), count)) in shoot.iter().zip(&cheb).zip(counts).enumerate() {
+            assert_eq!(s.len(), count, "{base}: shoot's {kind}: {s:?}");
+            assert_eq!(c.len(), count, "{base}: cheb's {kind}: {c:?}");
+            for (a, b) in s.iter().zip(c) {
+                assert!((a - b).abs() <= 1e-6 * a, "{base}: shoot {a} vs cheb {b}");
+            }
+        }
+    }
+}
+
 #[test]
 fn converge_json_follows_the_contract() {
     let (ok, out, err) = follower(&[

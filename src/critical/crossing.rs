@@ -164,8 +164,9 @@ fn crossing_noise(method: &dyn Method, sigma: f64, count: usize) -> Result<f64> 
 
 /// Real crossings between two consecutive spectra: a real eigenvalue (the rigid mode
 /// of a pinned base removed first) whose nearest neighbour one step earlier is real
-/// with the other sign.
-pub(super) fn crossings_between(s0: f64, u0: &[C64], s1: f64, u1: &[C64]) -> Vec<Event> {
+/// with the other sign; each with the change it makes to the count of eigenvalues
+/// with `Re eta > 0` (`+1` into the right half-plane, `-1` out).
+pub(super) fn crossings_between(s0: f64, u0: &[C64], s1: f64, u1: &[C64]) -> Vec<(Event, i64)> {
     let mut events = Vec::new();
     for &z1 in u1.iter().filter(|z| crate::spectrum::is_real(**z)) {
         let Some(z0) = u0
@@ -176,7 +177,10 @@ pub(super) fn crossings_between(s0: f64, u0: &[C64], s1: f64, u1: &[C64]) -> Vec
             continue;
         };
         if crate::spectrum::is_real(z0) && (z0.re > 0.0) != (z1.re > 0.0) {
-            events.push(Event::RealCrossing { bracket: (s0, s1) });
+            events.push((
+                Event::RealCrossing { bracket: (s0, s1) },
+                if z1.re > 0.0 { 1 } else { -1 },
+            ));
         }
     }
     events

@@ -163,10 +163,13 @@ pub struct ScanOptions {
     pub sigma_min: f64,
     /// Upper end of the force range scanned (<= 1e4).
     pub sigma_max: f64,
-    /// Grid step; events closer together than this can be missed.
+    /// Grid step; a step whose events do not account for the change in the number of
+    /// eigenvalues with `Re eta > 0` across it is cut finer (and listed unpolished
+    /// where that does not settle it).
     pub step: f64,
-    /// Eigenvalues followed at each grid point (events among the leading
-    /// `count - 2` are reported; the last two guard the window's edge).
+    /// Eigenvalues followed at each grid point, at least (events among the leading
+    /// `count - 2` are reported; the last two guard the window's edge): the search
+    /// widens it to the number with `Re eta > 0` plus three where a grid point needs more.
     pub count: usize,
     /// Bounds the scan and its polish, estimated as twice the scan's own estimate (its
     /// points' spectra, a tracked point at a fraction of one; the polish and the CLI's
@@ -232,7 +235,8 @@ pub struct CriticalPoints {
     pub sigma_max: f64,
     /// The scan's grid step.
     pub scan_step: f64,
-    /// Eigenvalues followed at each grid point ([`ScanOptions::count`]); the
+    /// Eigenvalues followed at each grid point ([`ScanOptions::count`], widened where
+    /// the range needs more); the
     /// re-polish of an exceptional point searches as many for the merging pair
     /// ([`CriticalPoints::merge_count`]).
     pub count: usize,
@@ -279,8 +283,12 @@ pub fn polish_exceptional(
 pub fn hopf_on_characteristic(ch: &dyn Characteristic, sigma_seed: f64, omega_seed: f64) -> Result<HopfPoint> {
     validate_sigma(sigma_seed)?;
     finite("omega", omega_seed)?;
+    let what = "Hopf Newton on D(i omega, sigma) = 0";
+    let evaluations = std::cell::Cell::new(0);
     let residual = |x: [f64; 2]| -> Result<Residual2> {
-        validate_sigma(x[0])?;
+        evaluations.set(evaluations.get() + 1);
+        let start = || format!("sigma = {sigma_seed}, omega = {omega_seed}");
+        iterate_in_range(what, x[0], evaluations.get() - 1, start)?;
         let d = ch.first_derivatives(C64::new(0.0, x[1]), x[0])?;
         let i_de = C64::i() * d.d_eta;
         Ok((
@@ -295,12 +303,7 @@ pub fn hopf_on_characteristic(ch: &dyn Characteristic, sigma_seed: f64, omega_se
         stop_at_noise: false,
         stagnation: 0.0,
     };
-    let solution = newton2(
-        [sigma_seed, omega_seed],
-        options,
-        "Hopf Newton on D(i omega, sigma) = 0",
-        residual,
-    )?;
+    let solution = newton2([sigma_seed, omega_seed], options, what, residual)?;
     let [sigma, omega] = solution.x;
     let d = ch.first_derivatives(C64::new(0.0, omega), sigma)?;
     Ok(HopfPoint {
@@ -327,8 +330,12 @@ pub fn exceptional_on_characteristic(
 ) -> Result<ExceptionalPoint> {
     validate_sigma(sigma_seed)?;
     finite("eta", eta_seed)?;
+    let what = "exceptional-point Newton on D = D_eta = 0";
+    let evaluations = std::cell::Cell::new(0);
     let residual = |x: [f64; 2]| -> Result<Residual2> {
-        validate_sigma(x[1])?;
+        evaluations.set(evaluations.get() + 1);
+        let start = || format!("sigma = {sigma_seed}, eta = {eta_seed}");
+        iterate_in_range(what, x[1], evaluations.get() - 1, start)?;
         let d = ch.derivatives(C64::new(x[0], 0.0), x[1])?;
         Ok((
             [d.d.re, d.d_eta.re],
@@ -342,12 +349,7 @@ pub fn exceptional_on_characteristic(
         stop_at_noise: false,
         stagnation: 0.0,
     };
-    let solution = newton2(
-        [eta_seed, sigma_seed],
-        options,
-        "exceptional-point Newton on D = D_eta = 0",
-        residual,
-    )?;
+    let solution = newton2([eta_seed, sigma_seed], options, what, residual)?;
     let [eta, sigma] = solution.x;
     let d = ch.derivatives(C64::new(eta, 0.0), sigma)?;
     let merge = if (d.d_sigma * d.d_eta_eta.conj()).re > 0.0 {
@@ -362,6 +364,22 @@ pub fn exceptional_on_characteristic(
         sigma_error: Some(solution.uncertainty[1]),
         eta_error: Some(solution.uncertainty[0]),
     })
+}
+
+/// A Newton iterate outside the force range `[0, 1e4]`: a seed too far from the point
+/// (a coarse scan step) or a method too coarse or noisy for it sends Newton there, a
+/// failure to converge (exit 1, and the scan cuts its step finer), not the caller's
+/// bad input (the seed itself is validated as input).
+fn iterate_in_range(what: &str, sigma: f64, iterations: usize, start: impl FnOnce() -> String) -> Result<()> {
+    if validate_sigma(sigma).is_ok() {
+        return Ok(());
+    }
+    Err(no_convergence(
+        &format!("{what} (the iterate left the force range [0, 1e4])"),
+        iterations,
+        f64::NAN,
+        format!("{}; iterate sigma = {sigma}", start()),
+    ))
 }
 
 /// Newton on `Re eta(sigma) = 0`, following the eigenvalue near `i omega_seed`.
@@ -386,16 +404,9 @@ pub fn polish_hopf_by_tracking(method: &dyn Method, sigma_seed: f64, omega_seed:
         }
         let step = t.eta.re / slope;
         sigma -= step;
-        // A method too coarse (or too noisy) for this crossing can send Newton out of
-        // the force range: that is a failure to converge, not the caller's bad input.
-        if validate_sigma(sigma).is_err() {
-            return Err(no_convergence(
-                "Hopf Newton on Re eta(sigma) (the iterate left the force range [0, 1e4])",
-                it,
-                t.eta.re,
-                format!("sigma = {sigma_seed}, omega = {omega_seed}; iterate sigma = {sigma}"),
-            ));
-        }
+        iterate_in_range("Hopf Newton on Re eta(sigma)", sigma, it, || {
+            format!("sigma = {sigma_seed}, omega = {omega_seed}")
+        })?;
         guess = t.eta - t.deta_dsigma * step;
         let scale = sigma.abs().max(1.0);
         let converged = step.abs() <= 1e-14 * scale;
@@ -482,18 +493,34 @@ pub fn polish_exceptional_by_discriminant(
         Merge::ComplexToReal
     };
     let mut eta = 0.5 * (e_lo + e_hi);
-    let (sigma, eta) = crate::roots::illinois(
+    let (sigma, (gap, eta)) = crate::roots::illinois(
         |sigma| {
             let (f, e) = gap2(sigma, eta)?;
             eta = e;
-            Ok((f, e))
+            Ok((f, (f, e)))
         },
         (lo, hi),
         (f_lo, f_hi),
         1e-12,
-        |f, e| f.abs() <= 1e-12 * e * e,
+        |f, &(_, e)| f.abs() <= 1e-12 * e * e,
         "exceptional point (regula falsi on the squared gap)",
     )?;
+    // A sign change seen only between the bracket's ends, because at the far end the
+    // pair nearest the guess is another pair, draws the regula falsi onto that end with
+    // the squared gap of the near end's pair, of the order of |eta|^2: `critical
+    // --step 50` listed such a "point" at the grid point sigma = 100 (eta = 1160, the
+    // real part of a pair that merges nowhere near). A merging pair's squared gap falls
+    // to its noise (the stopping test's 1e-12 |eta|^2) before the iterate reaches an end.
+    let at_end = (sigma - lo).abs().min((sigma - hi).abs()) <= 1e-9 * sigma.abs().max(1.0);
+    if at_end && gap.abs() > 1e-6 * eta * eta {
+        return Err(no_convergence(
+            "exceptional point: the squared gap changes sign only between the bracket's ends (another pair \
+             nearest the guess at one end), not at a merging pair",
+            0,
+            gap,
+            format!("[{lo}, {hi}], ending at sigma = {sigma}"),
+        ));
+    }
     let at_root = noise_at_root(&gap2, sigma, eta)?;
     // The parabola's root averages the noise of five samples; where the regula falsi
     // stopped on a zero of the noise away from it, their distance is error too.
@@ -635,6 +662,9 @@ pub struct SpectrumScan {
     pub sigmas: Vec<f64>,
     /// The `count` leading eigenvalues at each grid point ([`crate::spectrum`] order).
     pub eigenvalues: Vec<Vec<C64>>,
+    /// That `count` (the critical-point search's may exceed the one asked for: it
+    /// widens it to hold every value with `Re eta > 0` and the next to cross).
+    pub count: usize,
 }
 
 impl SpectrumScan {
@@ -654,17 +684,20 @@ impl SpectrumScan {
         limit: TimeLimit,
         progress: &dyn Progress,
     ) -> Result<SpectrumScan> {
-        Self::compute_inner(method, range, step, count, (limit, 1.0), progress)
+        Self::compute_inner(method, range, step, count, (limit, 1.0), false, progress)
     }
 
     /// The scan; `factor` times its estimate is what `limit` bounds (the critical-point
-    /// search polishes each event with a few spectra more).
+    /// search polishes each event with a few spectra more). With `widen`, `count` is
+    /// raised until the top of the range lists what [`count_for_window`] asks for.
+    #[allow(clippy::too_many_arguments)]
     fn compute_inner(
         method: &dyn Method,
         (lo, hi): (f64, f64),
         step: f64,
-        count: usize,
+        mut count: usize,
         (limit, factor): (TimeLimit, f64),
+        widen: bool,
         progress: &dyn Progress,
     ) -> Result<SpectrumScan> {
         let (lo, hi) = validate_sigma_range(lo, hi)?;
@@ -674,9 +707,22 @@ impl SpectrumScan {
         progress.plan(sigmas.len() as u64);
         // The top of the range first, timed (shooting's spectrum is dearest there): the
         // estimate of the whole scan before it starts.
-        let clock = std::time::Instant::now();
-        let top = method.spectrum(hi, count)?.eigenvalues;
-        let mut each = clock.elapsed().as_secs_f64();
+        let asked = count;
+        let mut widenings = 0;
+        let (top, mut each) = loop {
+            widenings += 1;
+            let clock = std::time::Instant::now();
+            let top = method.spectrum(hi, count)?.eigenvalues;
+            let each = clock.elapsed().as_secs_f64();
+            // Raised to what the top needs (after a doubling, where every value listed
+            // had Re eta > 0, lowered to it again), never below the count asked for.
+            match count_for_window(&top, method.problem().has_rigid_mode()) {
+                _ if !widen || widenings > 8 => break (top, each),
+                Some(needed) if needed.max(asked) != count => count = needed.max(asked),
+                None if count < MAX_SCAN_COUNT => count = (2 * count).min(MAX_SCAN_COUNT),
+                _ => break (top, each),
+            }
+        };
         progress.advance(1);
         // The polish takes `factor - 1` times the scan's own time. It was modelled as
         // that many full spectra per grid point, also where the scan follows its
@@ -719,6 +765,7 @@ impl SpectrumScan {
             n: method.resolution(),
             sigmas,
             eigenvalues,
+            count,
         })
     }
 
@@ -750,11 +797,60 @@ fn without_rigid_mode(values: &[C64], rigid: bool) -> Vec<C64> {
     v
 }
 
+/// The events between two consecutive spectra, and whether they account for the
+/// change of the unstable count between them ([`unstable_count`]): a Hopf point moves
+/// a pair across `Re eta = 0` (`+-2`), a real crossing one value (`+-1`), an
+/// exceptional point none. A step too coarse for its events (an exceptional point and
+/// the Hopf point of the pair it forms in one step: `critical --step 100` found
+/// neither Hopf point of [0, 200]) fails the test, and is cut finer.
+struct StepEvents {
+    events: Vec<Event>,
+    /// `(change, explained)` where the events do not account for the change.
+    unaccounted: Option<(i64, i64)>,
+}
+
+/// How many of the first `watched` values (both members of a pair) have
+/// `Re eta > 0`; `None` where all of them do (more may lie beyond the window).
+fn unstable_count(values: &[C64], watched: usize) -> Option<i64> {
+    let window = &values[..watched.min(values.len())];
+    let unstable = window.iter().filter(|z| z.re > 0.0).count();
+    (unstable < window.len()).then_some(unstable as i64)
+}
+
+/// Values a critical-point scan lists beyond those with `Re eta > 0`: the next to
+/// cross (a real value, or the upper member of a pair, which the leading order lists
+/// first; `events_between` watches upper members), and the two of the guard band below
+/// the watched window (`count - 2`). A pair that crosses within a step fills the
+/// window at its far end, which then asks for more ([`find_critical_observed`]).
+const STABLE_MARGIN: usize = 3;
+
+/// The most values a critical-point scan widens its count to (beyond, the method is
+/// asked for what it lists and says what it resolves).
+const MAX_SCAN_COUNT: usize = 64;
+
+/// The count of leading values a critical-point scan must list at a grid point whose
+/// spectrum is `values` (leading order) so that its watched window holds every value
+/// with `Re eta > 0` and the next to cross: their number plus [`STABLE_MARGIN`], plus
+/// the rigid mode of a pinned base; `None` where every listed value (the rigid mode
+/// aside) has `Re eta > 0`, so that the number is not known. A fixed count of 8 missed
+/// every event past the point where the unstable values filled the window: the paper's
+/// problem has 8 with `Re eta > 0` at sigma = 1000, and `critical --sigma-max 1000`
+/// listed neither the fourth Hopf point (near 710) nor the pinned base's real crossings
+/// past ~415.
+fn count_for_window(values: &[C64], rigid: bool) -> Option<usize> {
+    let values = without_rigid_mode(values, rigid);
+    let unstable = values.iter().filter(|z| z.re > 0.0).count();
+    (unstable < values.len()).then_some(unstable + STABLE_MARGIN + usize::from(rigid))
+}
+
 /// Events between two consecutive spectra (upper representatives, sorted); with
 /// `rigid` the rigid mode is removed from both first.
-fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize, rigid: bool) -> Vec<Event> {
+fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize, rigid: bool) -> StepEvents {
     let (e0, e1) = (&without_rigid_mode(e0, rigid)[..], &without_rigid_mode(e1, rigid)[..]);
     let watched = if rigid { watched.saturating_sub(1) } else { watched };
+    let change = unstable_count(e1, watched)
+        .zip(unstable_count(e0, watched))
+        .map(|(n1, n0)| n1 - n0);
     let nearest = |z: C64, list: &[C64]| -> Option<C64> {
         list.iter()
             .copied()
@@ -763,7 +859,11 @@ fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize, rigi
     let mut events = Vec::new();
     let upper = |v: &[C64]| -> Vec<C64> { v.iter().take(watched).copied().filter(|z| z.im >= 0.0).collect() };
     let (u0, u1) = (upper(e0), upper(e1));
-    events.extend(crossing::crossings_between(s0, &u0, s1, &u1));
+    let mut explained = 0;
+    for (event, moved) in crossing::crossings_between(s0, &u0, s1, &u1) {
+        events.push(event);
+        explained += moved;
+    }
     for &z1 in &u1 {
         let Some(z0) = nearest(z1, &u0) else { continue };
         let complex = (!is_real(z0), !is_real(z1));
@@ -773,6 +873,7 @@ fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize, rigi
                 sigma: s0 + t * (s1 - s0),
                 omega: z0.im + t * (z1.im - z0.im),
             });
+            explained += if z1.re > 0.0 { 2 } else { -2 };
         }
         if complex == (false, true) {
             events.push(Event::Exceptional {
@@ -790,7 +891,12 @@ fn events_between(s0: f64, e0: &[C64], s1: f64, e1: &[C64], watched: usize, rigi
             });
         }
     }
-    events
+    StepEvents {
+        events,
+        unaccounted: change
+            .filter(|&change| change != explained)
+            .map(|change| (change, explained)),
+    }
 }
 
 /// Scans `[sigma_min, sigma_max]` and polishes every Hopf and exceptional point.
@@ -811,14 +917,37 @@ pub fn find_critical_observed(
             reason: "the scan needs at least 4 eigenvalues".into(),
         });
     }
-    let scan = SpectrumScan::compute_inner(
-        method,
-        (options.sigma_min, options.sigma_max),
-        options.step,
-        options.count,
-        (options.time_limit, 2.0),
-        progress,
-    )?;
+    let rigid = method.problem().has_rigid_mode();
+    let mut count = options.count;
+    // The count is widened at the top of the range (where the most values have
+    // Re eta > 0); a grid point below that needs more (their number is not monotone in
+    // sigma everywhere) has the scan run again with its count, once.
+    let mut rescanned = false;
+    let (scan, window) = loop {
+        let scan = SpectrumScan::compute_inner(
+            method,
+            (options.sigma_min, options.sigma_max),
+            options.step,
+            count,
+            (options.time_limit, 2.0),
+            true,
+            progress,
+        )?;
+        let short = scan.points().find_map(|(sigma, values)| {
+            let needed = count_for_window(values, rigid);
+            needed
+                .is_none_or(|needed| needed > scan.count)
+                .then_some((sigma, needed))
+        });
+        match short {
+            Some((_, needed)) if !rescanned && scan.count < MAX_SCAN_COUNT => {
+                count = needed.unwrap_or(2 * scan.count).clamp(scan.count + 1, MAX_SCAN_COUNT);
+                rescanned = true;
+            }
+            _ => break (scan, short.map(|(sigma, _)| sigma)),
+        }
+    };
+    let count = scan.count;
     let (lo, hi) = (options.sigma_min, options.sigma_max);
     // The scan steps' polishes are independent: on the cores (rayon), each step's
     // as alone, joined in order (the first failure in order decides, as in a
@@ -828,13 +957,23 @@ pub fn find_critical_observed(
         .par_iter()
         .map(|&(w0, w1)| {
             let mut found = Found::default();
-            polish_events(method, w0, w1, options.count, REFINE_DEPTH, &mut found)?;
+            polish_events(method, w0, w1, count, REFINE_DEPTH, &mut found)?;
             Ok(found)
         })
         .collect();
     let mut found = Found::default();
     for step in per_step {
         found.append(step?);
+    }
+    if let Some(sigma) = window {
+        found.unpolished.push(UnpolishedEvent {
+            kind: "scan_window",
+            sigma_bracket: (sigma, sigma),
+            reason: format!(
+                "the scan's {count} leading eigenvalues do not hold every one with Re eta > 0 and the next to cross \
+                 at sigma = {sigma}: events there may be missing (narrow the range)"
+            ),
+        });
     }
     let Found {
         mut hopf,
@@ -856,7 +995,7 @@ pub fn find_critical_observed(
         sigma_min: lo,
         sigma_max: hi,
         scan_step: scan_step(lo, hi, options.step)?,
-        count: options.count,
+        count,
         error_estimate: own_estimate(method),
         resolution_choice: None,
     })
@@ -912,18 +1051,38 @@ fn polish_events(
     depth: usize,
     found: &mut Found,
 ) -> Result<()> {
-    let events = events_between(s0, e0, s1, e1, count - 2, method.problem().has_rigid_mode());
+    let StepEvents { events, unaccounted } =
+        events_between(s0, e0, s1, e1, count - 2, method.problem().has_rigid_mode());
+    // Two events in one step share its bracket, and each polish finds one root in it:
+    // three real crossings in [0, 250] (`--step 250`) were all polished to the last.
+    if (unaccounted.is_some() || events.len() > 1) && depth > 0 {
+        return polish_finer(method, (s0, s1), count, depth, found);
+    }
     let before = (found.hopf.len(), found.exceptional.len(), found.real_crossings.len());
     let mut failure = None;
+    // A point polished outside the step is another event (Newton on the characteristic
+    // equation from a coarse seed found an exceptional point at sigma = 6826 for the
+    // step [750, 1000]), not this one.
+    let inside = |sigma: f64, what: &str| -> Result<()> {
+        let slack = 1e-9 * sigma.abs().max(1.0);
+        if sigma >= s0 - slack && sigma <= s1 + slack {
+            return Ok(());
+        }
+        Err(no_convergence(
+            &format!("{what}: polished outside the scan step it was seen in"),
+            0,
+            f64::NAN,
+            format!("[{s0}, {s1}], polished at sigma = {sigma}"),
+        ))
+    };
     for event in &events {
         let outcome = match *event {
-            Event::Hopf { sigma, omega } => polish_hopf(method, sigma, omega).map(|h| found.hopf.push(h)),
-            Event::Exceptional { bracket, eta } => {
-                polish_exceptional(method, bracket, eta, count).map(|e| found.exceptional.push(e))
-            }
-            Event::RealCrossing { bracket } => {
-                polish_real_crossing(method, bracket, count).map(|c| found.real_crossings.push(c))
-            }
+            Event::Hopf { sigma, omega } => polish_hopf(method, sigma, omega)
+                .and_then(|h| inside(h.sigma, "Hopf point").map(|()| found.hopf.push(h))),
+            Event::Exceptional { bracket, eta } => polish_exceptional(method, bracket, eta, count)
+                .and_then(|e| inside(e.sigma, "exceptional point").map(|()| found.exceptional.push(e))),
+            Event::RealCrossing { bracket } => polish_real_crossing(method, bracket, count)
+                .and_then(|c| inside(c.sigma, "real crossing").map(|()| found.real_crossings.push(c))),
         };
         match outcome {
             Ok(()) => {}
@@ -932,6 +1091,21 @@ fn polish_events(
             }
             Err(e) => return Err(e),
         }
+    }
+    if let Some((change, explained)) = unaccounted {
+        found.unpolished.push(UnpolishedEvent {
+            kind: if (change - explained) % 2 == 0 {
+                "hopf"
+            } else {
+                "real_crossing"
+            },
+            sigma_bracket: (s0, s1),
+            reason: format!(
+                "the count of eigenvalues with Re eta > 0 changes by {change} across this sub-step of the scan, \
+                 but the events seen there account for {explained}: events closer together than the scan \
+                 resolves (lower --step)"
+            ),
+        });
     }
     let Some((event, error)) = failure else { return Ok(()) };
     if depth == 0 {
@@ -942,6 +1116,17 @@ fn polish_events(
     found.hopf.truncate(before.0);
     found.exceptional.truncate(before.1);
     found.real_crossings.truncate(before.2);
+    polish_finer(method, (s0, s1), count, depth, found)
+}
+
+/// [`polish_events`] on the step `[s0, s1]` cut in eight, one level less deep.
+fn polish_finer(
+    method: &dyn Method,
+    (s0, s1): (f64, f64),
+    count: usize,
+    depth: usize,
+    found: &mut Found,
+) -> Result<()> {
     let grid: Vec<f64> = (0..=8).map(|i| s0 + (s1 - s0) * i as f64 / 8.0).collect();
     let spectra = method.scan(&grid, count, &Silent)?;
     for i in 0..8 {
@@ -1020,7 +1205,8 @@ fn scan_hint(e: Error, n: Option<usize>) -> Error {
 /// An event the scan saw but could not polish, with the reason.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct UnpolishedEvent {
-    /// `hopf` or `exceptional`.
+    /// `hopf`, `exceptional`, `real_crossing`, or `scan_window` (the scan's count
+    /// did not hold every value with `Re eta > 0` at a grid point).
     pub kind: &'static str,
     /// The finest bracket it was seen in.
     pub sigma_bracket: (f64, f64),
@@ -1402,6 +1588,37 @@ mod tests {
         assert_eq!((c.hopf[1].sigma * 10.0).round() / 10.0, 174.6);
         assert!(!c.exceptional.is_empty());
         assert_eq!((c.exceptional[0].sigma * 100.0).round() / 100.0, 20.05);
+    }
+
+    /// The window's count: the values with `Re eta > 0` plus the margin (and the rigid
+    /// mode of a pinned base); unknown where every listed value has `Re eta > 0`.
+    #[test]
+    fn the_window_holds_every_unstable_value_and_the_next_pair() {
+        let c = |re: f64, im: f64| C64::new(re, im);
+        let clamped = [c(5.0, 3.0), c(5.0, -3.0), c(-1.0, 0.0), c(-7.0, 0.0)];
+        assert_eq!(count_for_window(&clamped, false), Some(2 + STABLE_MARGIN));
+        let pinned = [c(4.0, 0.0), c(0.0, 0.0), c(-2.0, 0.0)];
+        assert_eq!(count_for_window(&pinned, true), Some(1 + STABLE_MARGIN + 1));
+        assert_eq!(count_for_window(&[c(5.0, 3.0), c(5.0, -3.0)], false), None);
+        assert_eq!(count_for_window(&[c(4.0, 0.0), c(0.0, 0.0)], true), None);
+    }
+
+    /// A step in which a pair forms (an exceptional point) and crosses into
+    /// `Re eta > 0` (a Hopf point) shows only the first at its ends: the unstable count
+    /// moves by 2 and the events seen account for 0, so the step is cut finer. A Hopf
+    /// point seen at both ends of a step accounts for its 2.
+    #[test]
+    fn a_step_whose_events_miss_the_unstable_count_is_flagged() {
+        let c = |re: f64, im: f64| C64::new(re, im);
+        let real = [c(-10.0, 0.0), c(-20.0, 0.0), c(-500.0, 0.0), c(-900.0, 0.0)];
+        let crossed = [c(3.0, 40.0), c(3.0, -40.0), c(-500.0, 0.0), c(-900.0, 0.0)];
+        let step = events_between(0.0, &real, 100.0, &crossed, 4, false);
+        assert!(step.events.iter().any(|e| matches!(e, Event::Exceptional { .. })));
+        assert_eq!(step.unaccounted, Some((2, 0)));
+        let stable = [c(-3.0, 40.0), c(-3.0, -40.0), c(-500.0, 0.0), c(-900.0, 0.0)];
+        let step = events_between(30.0, &stable, 40.0, &crossed, 4, false);
+        assert!(matches!(step.events[..], [Event::Hopf { .. }]));
+        assert_eq!(step.unaccounted, None);
     }
 
     /// `D = eta^2 + c (sigma - 1)`: a double root at (sigma, eta) = (1, 0); real roots
