@@ -343,6 +343,27 @@ fn converge_json_follows_the_contract() {
     assert!(v["fitted_order"].is_f64());
 }
 
+/// A rung too coarse for its quantity once read "no value (--count 4: ...)", a flag
+/// `converge` does not have.
+#[test]
+fn a_rung_too_coarse_names_no_flag_the_study_lacks() {
+    let (ok, out, err) = follower(&[
+        "converge",
+        "--method",
+        "fd2",
+        "--quantity",
+        "exceptional",
+        "--ladder",
+        "8,16,32",
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("n = 8: no value (method fd2 at this resolution resolves only"),
+        "{out}"
+    );
+    assert!(!out.contains("--count"), "{out}");
+}
+
 #[test]
 fn converge_rejects_bad_ladders_and_quantities() {
     fails_cleanly(

@@ -22,6 +22,22 @@ use crate::report::table::method_label;
 use convergence::{analyse, ConvergenceStudy, KindHint};
 use quantity::{Cache, Quantity};
 
+/// Why a rung gave no value, in the study's words: a rung too coarse to list the
+/// eigenvalues its quantity follows is not the user's `--count` (studies have none).
+pub(crate) fn rung_failure(e: &Error) -> String {
+    match e {
+        Error::TooManyEigenvalues {
+            method,
+            requested,
+            available,
+        } => format!(
+            "method {method} at this resolution resolves only {available} of the {requested} eigenvalues the \
+             quantity follows"
+        ),
+        e => e.to_string(),
+    }
+}
+
 /// The default ladder of a method: from coarse to past its roundoff floor (fd2's
 /// floor is near N = 12800, fd4's near 1500, cheb's reached by N = 16; textbook's
 /// optimum near N = 22, past which it grows). For shooting
@@ -89,7 +105,7 @@ pub fn converge(
             Ok(v) => rungs.push((n, v)),
             Err(e @ Error::InvalidResolution { .. }) => return Err(as_ladder_error(e)),
             Err(e @ (Error::InvalidParameter { .. } | Error::InvalidText { .. })) => return Err(e),
-            Err(e) => failed.push(format!("n = {n}: no value ({e})")),
+            Err(e) => failed.push(format!("n = {n}: no value ({})", rung_failure(&e))),
         }
         progress();
     }

@@ -188,7 +188,11 @@ pub fn run_against(
                     repeats,
                 }),
                 Err(e) if e.exit_code() == 2 && !matches!(e, Error::TooManyEigenvalues { .. }) => return Err(e),
-                Err(e) => notes.push(format!("{} n = {n}: no value ({e})", kind.name())),
+                Err(e) => notes.push(format!(
+                    "{} n = {n}: no value ({})",
+                    kind.name(),
+                    super::rung_failure(&e)
+                )),
             }
             progress();
         }
