@@ -1212,6 +1212,23 @@ fn pseudospectra_json_follows_the_contract() {
 
 /// Bad input to `pseudospectra` names the flag, exits 2, and an unwritable --plot is
 /// refused before anything is computed.
+/// `--window 0,1e-300,0,1e-300` once printed its ends with 300 digits each.
+#[test]
+fn a_tiny_pseudospectra_window_prints_in_few_digits() {
+    let (ok, out, err) = follower(&[
+        "pseudospectra",
+        "--sigma",
+        "0",
+        "--grid",
+        "8",
+        "--window",
+        "0,1e-300,0,1e-300",
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("Re [0, 1e-300]"), "{out}");
+    assert!(longest_digit_run(&out) < 30, "{out}");
+}
+
 #[test]
 fn bad_pseudospectra_input_is_rejected() {
     for sigma in ["nan", "-1", "1e5", "inf", "abc"] {
@@ -1232,6 +1249,11 @@ fn bad_pseudospectra_input_is_rejected() {
     bad_input(
         &["pseudospectra", "--sigma", "37.7", "--window", "nan,1,-1,1"],
         &["--window"],
+    );
+    // Once a grid of NaN (IM_MAX - IM_MIN overflowed) and exit 1.
+    bad_input(
+        &["pseudospectra", "--sigma", "37.7", "--window", "0,1e308,-1e308,1e308"],
+        &["--window", "1e12"],
     );
     let b = blocker();
     let start = child_cpu();

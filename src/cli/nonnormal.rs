@@ -4,6 +4,7 @@
 use super::{args, emit, emit_json};
 use clap::Args;
 use follower::nonnormality::pseudospectra::{self, Options, Window, MAX_COUNT, MAX_POINTS, MIN_COUNT, MIN_POINTS};
+use follower::problem::fmt_number;
 use follower::report::nonnormality::pseudospectra_chart;
 use follower::Error;
 use std::path::{Path, PathBuf};
@@ -91,10 +92,10 @@ impl Pseudospectra {
             "grid {} x {} on Re [{}, {}], Im [{}, {}]: log10 sigma_min from {lo:.2} to {hi:.2}\n",
             p.re.len(),
             p.im.len(),
-            p.window.re.0,
-            p.window.re.1,
-            p.window.im.0,
-            p.window.im.1
+            fmt_number(p.window.re.0),
+            fmt_number(p.window.re.1),
+            fmt_number(p.window.im.0),
+            fmt_number(p.window.im.1)
         ));
         if let Some(path) = &self.plot {
             text.push_str(&format!("wrote {}\n", path.display()));

@@ -287,6 +287,10 @@ impl Compressed {
     }
 }
 
+/// The largest |end| of a window: beyond, `sigma_min(z I - L)` is `|z|` to
+/// rounding, and `2 MAX_WINDOW` stays far from overflow.
+const MAX_WINDOW: f64 = 1e12;
+
 fn check_options(o: &Options) -> Result<()> {
     if !(MIN_COUNT..=MAX_COUNT).contains(&o.count) {
         return Err(Error::InvalidParameter {
@@ -303,12 +307,20 @@ fn check_options(o: &Options) -> Result<()> {
         });
     }
     if let Some(w) = o.window {
-        let ok = |(a, b): (f64, f64)| a.is_finite() && b.is_finite() && a < b;
+        // Ends beyond MAX_WINDOW overflowed the grid: `--window 0,1e308,-1e308,1e308`
+        // gave IM_MAX - IM_MIN = inf, a grid of NaN and "linear algebra failure at
+        // z = 0+NaNi" (exit 1) instead of this message.
+        let ok = |(a, b): (f64, f64)| a.abs() <= MAX_WINDOW && b.abs() <= MAX_WINDOW && a < b;
         if !ok(w.re) || !ok(w.im) {
             return Err(Error::InvalidText {
                 name: "window",
-                value: format!("{},{},{},{}", w.re.0, w.re.1, w.im.0, w.im.1),
-                reason: "need finite RE_MIN < RE_MAX and IM_MIN < IM_MAX".into(),
+                value: [w.re.0, w.re.1, w.im.0, w.im.1]
+                    .map(crate::problem::fmt_number)
+                    .join(","),
+                reason: format!(
+                    "need RE_MIN < RE_MAX and IM_MIN < IM_MAX, each within +-{MAX_WINDOW:e} (the leading \
+                     eigenvalues it keeps lie within +-3e8 for sigma in [0, 1e4])"
+                ),
             });
         }
     }
