@@ -316,6 +316,18 @@ fn a_wide_range_scans_past_the_eighth_eigenvalue() {
     }
 }
 
+/// cheb's trust test cannot confirm the guard values of a scan to sigma = 4000 (near
+/// the exceptional point at 3884.05 it stops at the 18th of 21): once "invalid --n
+/// '96'", a flag the user had not typed, after the N it chose itself.
+#[test]
+fn a_range_cheb_cannot_list_names_the_range_and_the_method_that_can() {
+    let err = bad_input(
+        &["critical", "--method", "cheb", "--sigma-max", "4000"],
+        &["invalid --sigma-max 4000", "--method shoot"],
+    );
+    assert!(!err.contains("invalid --n"), "{err}");
+}
+
 #[test]
 fn converge_json_follows_the_contract() {
     let (ok, out, err) = follower(&[

@@ -1155,33 +1155,66 @@ pub fn find_critical_for(
     options: &ScanOptions,
     progress: &dyn Progress,
 ) -> Result<CriticalPoints> {
-    let method = kind.build_for(problem, n, options.time_limit)?;
-    let (method, mut points) = match find_critical_observed(method.as_ref(), options, progress) {
-        Err(Error::TooManyEigenvalues { requested, .. }) if n.is_none() && !accuracy::ladder(kind).is_empty() => {
-            let top = options.sigma_max;
-            let chosen = accuracy::automatic(kind, problem, top, requested, None, options.time_limit)
-                .map_err(|e| scan_hint(e, None))?;
-            let chosen_n = chosen.spectrum.n;
-            let method = kind.build_for(problem, chosen_n, options.time_limit)?;
-            let mut points =
-                find_critical_observed(method.as_ref(), options, progress).map_err(|e| scan_hint(e, chosen_n))?;
-            let tried: Vec<String> = chosen.tried.iter().map(usize::to_string).collect();
-            points.resolution_choice = Some(format!(
-                "chosen: the default N resolves fewer than the scan's {requested} eigenvalues in the range; N = {} \
-                 is where {kind}'s ladder (tried {}) met its tolerance {:e} at sigma = {top} or stopped falling, as \
-                 `follower spectrum --sigma {top} --method {kind} --count {requested}` chooses",
-                chosen_n.map_or("-".into(), |n| n.to_string()),
-                tried.join(", "),
-                accuracy::default_tolerance(kind),
-            ));
-            (method, points)
+    // Without `--n`, a scan that needs more eigenvalues than its N resolves chooses N
+    // again for that count, as often as the count it needs grows: the count widens
+    // with the range (33 at sigma = 1e4), and cheb's N = 96, chosen for the first 8,
+    // once failed as "invalid --n '96'", a flag the user had not typed.
+    let mut chosen_n = n;
+    let mut choice: Option<(usize, Vec<usize>)> = None;
+    let (method, mut points) = loop {
+        let method = kind.build_for(problem, chosen_n, options.time_limit)?;
+        match find_critical_observed(method.as_ref(), options, progress) {
+            Err(Error::TooManyEigenvalues { requested, .. })
+                if n.is_none()
+                    && !accuracy::ladder(kind).is_empty()
+                    && choice.as_ref().is_none_or(|&(before, _)| requested > before) =>
+            {
+                let chosen = accuracy::automatic(kind, problem, options.sigma_max, requested, None, options.time_limit)
+                    .map_err(|e| scan_hint(e, None))?;
+                chosen_n = chosen.spectrum.n;
+                choice = Some((requested, chosen.tried));
+            }
+            // The N chosen for the count still lists fewer: not a resolution the user
+            // can raise, but a method that cannot confirm that many values somewhere in
+            // the range (cheb deep in the spectrum near an exceptional point: at
+            // sigma = 3884.05 its trust test stops at the 18th of the 33 values
+            // `--sigma-max 1e4` needs, at N = 96, 128 and 160 alike).
+            Err(Error::TooManyEigenvalues {
+                requested, available, ..
+            }) if n.is_none() && chosen_n.is_some() => {
+                return Err(Error::InvalidParameter {
+                    name: "sigma-max",
+                    value: options.sigma_max,
+                    reason: format!(
+                        "the scan needs {requested} eigenvalues at every sigma up to it, and {kind} confirms only \
+                         {available} somewhere in the range even at N = {}, which its ladder chose for {requested} \
+                         at the top (deep in the spectrum, near an exceptional point, the coalescing values can \
+                         fail its agreement test between resolutions); use --method shoot (exact) for this range or lower \
+                         --sigma-max",
+                        chosen_n.unwrap_or_default()
+                    ),
+                });
+            }
+            other => break (method, other.map_err(|e| scan_hint(e, n))?),
         }
-        other => (method, other.map_err(|e| scan_hint(e, n))?),
     };
+    if let Some((requested, tried)) = choice {
+        let top = options.sigma_max;
+        let tried: Vec<String> = tried.iter().map(usize::to_string).collect();
+        points.resolution_choice = Some(format!(
+            "chosen: the default N resolves fewer than the scan's {requested} eigenvalues in the range; N = {} \
+             is where {kind}'s ladder (tried {}) met its tolerance {:e} at sigma = {top} or stopped falling, as \
+             `follower spectrum --sigma {top} --method {kind} --count {requested}` chooses",
+            chosen_n.map_or("-".into(), |n| n.to_string()),
+            tried.join(", "),
+            accuracy::default_tolerance(kind),
+        ));
+    }
     estimate_errors(method.as_ref(), &mut points)?;
     Ok(points)
 }
 
+/// `TooManyEigenvalues` from a scan in the CLI's words (`n`: the `--n` given).
 fn scan_hint(e: Error, n: Option<usize>) -> Error {
     match e {
         Error::TooManyEigenvalues {
