@@ -751,6 +751,31 @@ fn messages_name_the_flag_and_value_as_typed() {
 }
 
 /// Integers too large for their type, or for the method, are exit-2 errors.
+/// Integer flags once answered `1e3` and `3.5` with clap's "invalid digit found in
+/// string".
+#[test]
+fn integers_not_in_digits_are_asked_for_in_digits() {
+    let digits = "whole number written in digits";
+    bad_input(&["spectrum", "--sigma", "40", "--count", "1e3"], &["--count", digits]);
+    bad_input(&["spectrum", "--sigma", "40", "--n", "3.5"], &["--n", digits]);
+    bad_input(
+        &["pseudospectra", "--sigma", "40", "--grid", "1e2"],
+        &["--grid", digits],
+    );
+    bad_input(
+        &["pseudospectra", "--sigma", "40", "--grid", "2"],
+        &["--grid", "[8, 400]"],
+    );
+    bad_input(
+        &["bifurcation", "--beta", "0.5", "--points", "2e2"],
+        &["--points", digits],
+    );
+    bad_input(
+        &["simulate", "--sigma", "40", "--periods", "1e9"],
+        &["--periods", digits],
+    );
+}
+
 #[test]
 fn huge_integers_are_rejected() {
     let huge = "99999999999999999999999";

@@ -35,6 +35,29 @@ fn within(s: &str, lo: f64, hi: f64, what: &str) -> Result<f64, String> {
     }
 }
 
+/// A count or a resolution, in digits: clap's own parser answered `--count 1e3` with
+/// "invalid digit found in string".
+pub fn whole(s: &str) -> Result<usize, String> {
+    use std::num::IntErrorKind;
+    s.trim().parse::<usize>().map_err(|e| match e.kind() {
+        IntErrorKind::PosOverflow => format!("too large (at most {})", usize::MAX),
+        IntErrorKind::Empty => "empty: a whole number is needed".into(),
+        _ => "must be a whole number written in digits (1000, not 1e3 or 3.5)".into(),
+    })
+}
+
+/// [`whole`], within `[lo, hi]`.
+pub fn whole_in(lo: usize, hi: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync + 'static {
+    move |s| {
+        let n = whole(s)?;
+        if (lo..=hi).contains(&n) {
+            Ok(n)
+        } else {
+            Err(format!("must lie in [{lo}, {hi}]"))
+        }
+    }
+}
+
 /// Any finite number (the library checks the model's range and names the flag).
 pub fn finite(s: &str) -> Result<f64, String> {
     number(s)

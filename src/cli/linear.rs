@@ -22,10 +22,10 @@ pub struct Spectrum {
     problem: args::ProblemArgs,
     /// Resolution: grid intervals for fd2/fd4, polynomial degree for cheb and textbook
     /// (none for shoot); without it the method chooses (see --tol) and reports its N.
-    #[arg(long)]
+    #[arg(long, value_parser = args::whole)]
     n: Option<usize>,
     /// Number of leading eigenvalues (largest real part first), at least 1.
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 6, value_parser = args::whole)]
     count: usize,
     /// Relative tolerance on every listed eigenvalue's error estimate, in [1e-16, 0.1]:
     /// without --n the resolution is raised until it is met (default near the
@@ -100,7 +100,7 @@ pub struct Critical {
     #[command(flatten)]
     problem: args::ProblemArgs,
     /// Resolution (see `spectrum --n`); default per method.
-    #[arg(long)]
+    #[arg(long, value_parser = args::whole)]
     n: Option<usize>,
     /// Lower end of the sigma range, in [0, 10000].
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = args::sigma)]

@@ -31,7 +31,7 @@ pub struct Simulate {
     #[arg(long, allow_hyphen_values = true, value_parser = args::lam_w0)]
     lam_w0: Option<f64>,
     /// Number of segments N_s, in [8, 100000].
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = args::whole)]
     ns: usize,
     /// Time step (dimensionless), in [1e-8, 1] and at most 1/16 of the beat period.
     #[arg(long, default_value_t = 1e-5, allow_hyphen_values = true, value_parser = args::dt)]
@@ -43,7 +43,7 @@ pub struct Simulate {
     #[arg(long, value_enum, default_value_t = Scheme::BackwardEuler)]
     scheme: Scheme,
     /// Periods recorded after the beat has settled (beat mode), at least 2.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = args::whole)]
     periods: usize,
     /// Linear phase: a 1e-9 perturbation, the fitted eigenvalue against the linear analysis.
     #[arg(long)]
@@ -218,7 +218,7 @@ pub struct SweepSim {
     #[arg(value_enum)]
     scene: Scene,
     /// Number of segments N_s per run, in [8, 100000].
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, value_parser = args::whole)]
     ns: usize,
     /// Time step, in [1e-8, 1] and at most 1/16 of the beat period.
     #[arg(long, default_value_t = 5e-5, allow_hyphen_values = true, value_parser = args::dt)]
@@ -230,7 +230,7 @@ pub struct SweepSim {
     #[arg(long, value_enum, default_value_t = Scheme::Bdf2)]
     scheme: Scheme,
     /// Periods recorded after each beat has settled, at least 2.
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 6, value_parser = args::whole)]
     periods: usize,
     /// Comma-separated lambda omega0 values of the shapes sweep, each in [0, 1e12] (the
     /// highlights 0, 0.75, 3.5 are added).
@@ -243,7 +243,7 @@ pub struct SweepSim {
     c: Vec<f64>,
     /// Extrapolate the shapes highlights to k_s -> infinity, ds -> 0 from N_s = N, 2N
     /// (4 runs each, plus one at the SI's defaults); 0 skips it, otherwise in [8, 50000].
-    #[arg(long, default_value_t = 80)]
+    #[arg(long, default_value_t = 80, value_parser = args::whole)]
     extrapolate_ns: usize,
     /// Run even when any run of the sweep is estimated to take more than a few minutes
     /// (time steps x N_s, see the README).

@@ -16,11 +16,11 @@ pub struct Pseudospectra {
     #[arg(long, allow_hyphen_values = true, value_parser = args::sigma)]
     sigma: f64,
     /// Grid points per axis of the z grid, in [8, 400].
-    #[arg(long, default_value_t = 81, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(MIN_POINTS as u64..=MAX_POINTS as u64))]
-    grid: u64,
+    #[arg(long, default_value_t = 81, allow_hyphen_values = true, value_parser = args::whole_in(MIN_POINTS, MAX_POINTS))]
+    grid: usize,
     /// Leading eigenpairs K the resolvent is restricted to, in [4, 40].
-    #[arg(long, default_value_t = 12, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(MIN_COUNT as u64..=MAX_COUNT as u64))]
-    count: u64,
+    #[arg(long, default_value_t = 12, allow_hyphen_values = true, value_parser = args::whole_in(MIN_COUNT, MAX_COUNT))]
+    count: usize,
     /// The window RE_MIN,RE_MAX,IM_MIN,IM_MAX (default: around the leading eigenvalues).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = args::finite)]
     window: Option<Vec<f64>>,
@@ -69,8 +69,8 @@ impl Pseudospectra {
             check_writable(path)?;
         }
         let options = Options::default()
-            .with_count(self.count as usize)
-            .with_points(self.grid as usize)
+            .with_count(self.count)
+            .with_points(self.grid)
             .with_window(self.window.as_deref().map(window).transpose()?);
         let p = pseudospectra::compute(self.sigma, &options)?;
         if let Some(path) = &self.plot {

@@ -36,8 +36,8 @@ pub struct Bifurcation {
     #[arg(long, default_value_t = 10.0, allow_hyphen_values = true, value_parser = args::lam_w0)]
     lam_w0_max: f64,
     /// Samples of the curve (log grid in De), in [8, 100000].
-    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(8..=100_000))]
-    points: u64,
+    #[arg(long, default_value_t = 200, value_parser = args::whole_in(8, 100_000))]
+    points: usize,
     /// Print JSON instead of tables.
     #[arg(long, conflicts_with = "csv")]
     json: bool,
@@ -51,7 +51,7 @@ impl Bifurcation {
         let curve = ViscousBranch::default_branch_for(self.problem.problem())?.curve(
             self.beta,
             self.lam_w0_max,
-            self.points as usize,
+            self.points,
         )?;
         if self.json {
             emit_json(&curve)?;
