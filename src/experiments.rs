@@ -21,6 +21,9 @@ use crate::problem::{finite, Error, Result};
 use crate::viscoelastic::ViscousBranch;
 use serde::{Deserialize, Serialize};
 
+/// The largest polymer concentration `c` (ppm) a prediction accepts.
+pub const C_MAX: f64 = 1e4;
+
 /// The rheology model and the mechanical parameters of Sec. 4.3: `Default` (the SI's fits),
 /// fields changed on it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -107,6 +110,18 @@ impl Rheology {
                 name: "c",
                 value: c,
                 reason: "need c >= 0 and k_b/L^4 > 0".into(),
+            });
+        }
+        // `sweep-sim vcc --c 1e300` once answered "invalid --beta 0" (beta(c) underflowed),
+        // naming a flag the user had not typed.
+        if c > C_MAX {
+            return Err(Error::InvalidParameter {
+                name: "c",
+                value: c,
+                reason: format!(
+                    "the concentration must lie in [0, {C_MAX}] ppm (the SI's rheology fits are measured to 80 ppm; \
+                     past 1e4 ppm, 1% polymer, a fit for dilute solutions means nothing)"
+                ),
             });
         }
         let mu_p = self.mu_p_linear * c + self.mu_p_quadratic * c * c;

@@ -732,6 +732,9 @@ fn messages_name_the_flag_and_value_as_typed() {
     );
     bad_input(&["reference", "--bits", "0"], &["'0'", "--bits"]);
     bad_input(&["sweep-sim", "vcc", "--c", "-1"], &["'-1'", "--c"]);
+    // Once "invalid --beta 0": beta(c) underflowed, and the message named a flag not typed.
+    let err = bad_input(&["sweep-sim", "vcc", "--c", "0,1e300"], &["--c 1e300", "ppm"]);
+    assert!(!err.contains("--beta"), "{err}");
     bad_input(&["sweep-sim", "shapes", "--lam-w0", "1,inf"], &["'inf'", "--lam-w0"]);
     bad_input(
         &["sweep-sim", "shapes", "--extrapolate-ns", "4"],

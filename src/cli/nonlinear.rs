@@ -237,7 +237,7 @@ pub struct SweepSim {
     #[arg(long, value_delimiter = ',', default_value = "0.25,0.5,1,1.5,2,2.5,3,4",
           allow_hyphen_values = true, value_parser = args::lam_w0)]
     lam_w0: Vec<f64>,
-    /// Comma-separated polymer concentrations (ppm, >= 0) of the vcc sweep; must include 0.
+    /// Comma-separated polymer concentrations (ppm, in [0, 1e4]) of the vcc sweep; must include 0.
     #[arg(long, value_delimiter = ',', default_value = "0,2.5,5,7.5,10,15,20,30,40,50,60,70,80",
           allow_hyphen_values = true, value_parser = args::non_negative)]
     c: Vec<f64>,
