@@ -44,6 +44,8 @@ class Spectrum:
     resolution_choice: Literal["fixed", "automatic"]
     stopped: Optional[Literal["tolerance", "floor", "ladder"]]
     tried: list[int]
+    """Resolutions the automatic choice tried, in order; `n` is the one that met the
+    tolerance (or the best, where the estimates stopped falling)."""
     def to_json(self) -> str:
         """The result as `follower spectrum --json` prints it."""
     def to_dict(self) -> dict[str, Any]:
@@ -57,7 +59,8 @@ class Critical:
     method: str
     n: Optional[int]
     hopf: list[dict[str, Any]]
-    """sigma, omega, deta_dsigma (complex a + b i), sigma_error, omega_error."""
+    """sigma, omega, deta_dsigma (complex a + b i), sigma_error, omega_error, deta_error,
+    deta_source (how deta_dsigma was obtained)."""
     exceptional: list[dict[str, Any]]
     """sigma, eta, merge ("real_to_complex" | "complex_to_real"), sigma_error, eta_error."""
     real_crossings: list[dict[str, Any]]
@@ -68,8 +71,11 @@ class Critical:
     sigma_max: float
     scan_step: float
     count: int
-    """Eigenvalues followed at each grid point."""
+    """Eigenvalues followed at each grid point: at least 8, widened to every one with
+    Re eta > 0 and the next three where the range needs more."""
     error_estimate: str
+    resolution_choice: Optional[str]
+    """Why n was chosen, where the default could not list the scan's eigenvalues."""
     def to_json(self) -> str:
         """The result as `follower critical --json` prints it."""
     def to_dict(self) -> dict[str, Any]:
@@ -139,7 +145,7 @@ def bifurcation(
     base: BaseName = "clamped",
     load: LoadName = "tip",
 ) -> Bifurcation:
-    """The viscoelastic bifurcation curve for a viscosity ratio beta in (0, 1], up to
+    """The viscoelastic bifurcation curve for a viscosity ratio beta in (0, 1), up to
     lambda omega0 = lam_w0_max, sampled at `points` values of De, with peak and folds."""
 
 def check(only: Optional[Sequence[str]] = None) -> Check:

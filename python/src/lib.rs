@@ -12,7 +12,7 @@ use follower::budget::{Silent, TimeLimit};
 use follower::claims::{self, CheckReport};
 use follower::critical::{find_critical_for, CriticalPoints, ScanOptions};
 use follower::methods::MethodKind;
-use follower::problem::{Base, Error, Load, Problem};
+use follower::problem::{fmt_number, Base, Error, Load, Problem};
 use follower::viscoelastic::{BifurcationCurve, ViscousBranch};
 use numpy::{Complex64, PyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -34,7 +34,13 @@ fn raise(e: Error) -> PyErr {
     if e.exit_code() == 2 {
         PyValueError::new_err(e.to_string())
     } else {
-        NotConverged::new_err(e.to_string())
+        // `result` is None where nothing was computed, as the class promises (it was
+        // missing: an AttributeError).
+        let err = NotConverged::new_err(e.to_string());
+        Python::attach(|py| match err.value(py).setattr("result", py.None()) {
+            Ok(()) => err,
+            Err(e) => e,
+        })
     }
 }
 
@@ -97,11 +103,41 @@ impl<'a, 'py> FromPyObject<'a, 'py> for AnyInt {
     type Error = PyErr;
 
     fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        let int = obj.cast::<pyo3::types::PyInt>()?;
+        reject_bool(&obj)?;
+        // `operator.index`: an int or anything with `__index__` (NumPy's integers and
+        // 0-d integer arrays, which a cast to `int` refused: "'int64' object is not an
+        // instance of 'int'"); a float is still a TypeError.
+        let index = obj.py().import("operator")?.call_method1("index", (obj,))?;
+        let int = index.cast::<pyo3::types::PyInt>()?;
         Ok(AnyInt {
             exact: int.extract::<i64>().ok(),
             approx: int.extract::<f64>().unwrap_or(f64::INFINITY),
         })
+    }
+}
+
+/// `True` and `False` are ints to Python, and were taken as 1 and 0 (`spectrum(True)`
+/// ran at sigma = 1): a number argument refuses them.
+fn reject_bool(obj: &Borrowed<'_, '_, PyAny>) -> PyResult<()> {
+    if obj.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "expected a number, got the bool {}",
+            obj.str().map(|s| s.to_string()).unwrap_or_default()
+        )));
+    }
+    Ok(())
+}
+
+/// A real number argument: anything `float()` takes but a bool.
+#[derive(Clone, Copy)]
+struct Real(f64);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Real {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        reject_bool(&obj)?;
+        Ok(Real(obj.extract::<f64>()?))
     }
 }
 
@@ -116,6 +152,11 @@ fn whole(name: &'static str, value: AnyInt) -> Result<usize, Error> {
             value: value.approx,
             reason: "must be a non-negative integer that fits in 64 bits".into(),
         })
+}
+
+/// An optional resolution as Python writes it (`None`, not Rust's `Some(32)`).
+fn optional(n: Option<usize>) -> String {
+    n.map_or("None".into(), |n| n.to_string())
 }
 
 /// The CLI's `--json` text of `value` (pretty, as `follower ... --json` prints it).
@@ -221,7 +262,8 @@ pub struct Spectrum {
     /// Why the automatic choice stopped (`tolerance`, `floor`, `ladder`), None when fixed.
     #[pyo3(get)]
     stopped: Option<String>,
-    /// Resolutions tried by the automatic choice, in order (the last is `n`).
+    /// Resolutions tried by the automatic choice, in order (`n` is the one that met the
+    /// tolerance, or the best where the estimates stopped falling; rungs past it may follow).
     #[pyo3(get)]
     tried: Vec<usize>,
     json: String,
@@ -270,8 +312,10 @@ impl Spectrum {
             .map(|r| r.to_string())
             .unwrap_or_default();
         format!(
-            "follower.Spectrum(sigma={}, method={:?}, n={:?}, eigenvalues={values})",
-            self.sigma, self.method, self.n
+            "follower.Spectrum(sigma={}, method={:?}, n={}, eigenvalues={values})",
+            fmt_number(self.sigma),
+            self.method,
+            optional(self.n)
         )
     }
 }
@@ -304,15 +348,16 @@ impl Spectrum {
 #[allow(clippy::too_many_arguments)]
 fn spectrum(
     py: Python<'_>,
-    sigma: f64,
+    sigma: Real,
     method: &str,
     n: Option<AnyInt>,
     count: AnyInt,
     base: &str,
     load: &str,
-    tol: Option<f64>,
+    tol: Option<Real>,
     no_time_limit: bool,
 ) -> PyResult<Spectrum> {
+    let (sigma, tol) = (sigma.0, tol.map(|t| t.0));
     let kind = method_kind(method).map_err(raise)?;
     let problem = problem_of(base, load).map_err(raise)?;
     let n = n.map(|n| whole("n", n)).transpose().map_err(raise)?;
@@ -434,11 +479,11 @@ impl Critical {
     fn __repr__(&self, py: Python<'_>) -> String {
         let count = |l: &Py<PyList>| l.bind(py).len();
         format!(
-            "follower.Critical(method={:?}, n={:?}, sigma in [{}, {}]: {} Hopf, {} exceptional, {} real crossings)",
+            "follower.Critical(method={:?}, n={}, sigma in [{}, {}]: {} Hopf, {} exceptional, {} real crossings)",
             self.method,
-            self.n,
-            self.sigma_min,
-            self.sigma_max,
+            optional(self.n),
+            fmt_number(self.sigma_min),
+            fmt_number(self.sigma_max),
             count(&self.hopf),
             count(&self.exceptional),
             count(&self.real_crossings)
@@ -465,19 +510,23 @@ impl Critical {
 /// Raises ValueError on bad input, NotConverged when an event could not be polished
 /// (the points found are its `.result`).
 #[pyfunction]
-#[pyo3(signature = (method="cheb", sigma_min=0.0, sigma_max=200.0, base="clamped", load="tip", n=None, step=1.0, no_time_limit=false))]
+#[pyo3(
+    signature = (method="cheb", sigma_min=Real(0.0), sigma_max=Real(200.0), base="clamped", load="tip", n=None, step=Real(1.0), no_time_limit=false),
+    text_signature = "(method='cheb', sigma_min=0.0, sigma_max=200.0, base='clamped', load='tip', n=None, step=1.0, no_time_limit=False)"
+)]
 #[allow(clippy::too_many_arguments)]
 fn critical(
     py: Python<'_>,
     method: &str,
-    sigma_min: f64,
-    sigma_max: f64,
+    sigma_min: Real,
+    sigma_max: Real,
     base: &str,
     load: &str,
     n: Option<AnyInt>,
-    step: f64,
+    step: Real,
     no_time_limit: bool,
 ) -> PyResult<Critical> {
+    let (sigma_min, sigma_max, step) = (sigma_min.0, sigma_max.0, step.0);
     let kind = method_kind(method).map_err(raise)?;
     let problem = problem_of(base, load).map_err(raise)?;
     let n = n.map(|n| whole("n", n)).transpose().map_err(raise)?;
@@ -591,7 +640,7 @@ impl Bifurcation {
     fn __repr__(&self, py: Python<'_>) -> String {
         format!(
             "follower.Bifurcation(beta={}, {} branches, peak sigma/sigma0 = {})",
-            self.beta,
+            fmt_number(self.beta),
             self.branches.bind(py).len(),
             self.peak
                 .bind(py)
@@ -607,7 +656,8 @@ impl Bifurcation {
 /// of eq. ve_eig_val over the viscous leading pair (Chebyshev-interpolated from sigma0
 /// to the second crossing), sampled on a log grid in the Deborah number.
 ///
-/// beta: viscosity ratio mu_s/(mu_s + mu_p), in (0, 1] (beta = 1 is Newtonian).
+/// beta: viscosity ratio mu_s/(mu_s + mu_p), in (0, 1) (beta = 1, a Newtonian fluid, has no
+///     curve: the bifurcation stays at sigma0).
 /// lam_w0_max: largest lambda omega0 (relaxation time in units of 1/omega0), in [1e-3, 1e12].
 /// points: samples of the curve, in [8, 100000].
 /// base: "clamped" or "pinned"; load: "tip" or "distributed".
@@ -617,17 +667,18 @@ impl Bifurcation {
 /// Raises ValueError on bad input, NotConverged when a solve does not converge.
 #[pyfunction]
 #[pyo3(
-    signature = (beta, lam_w0_max=10.0, points=AnyInt::of(200), base="clamped", load="tip"),
+    signature = (beta, lam_w0_max=Real(10.0), points=AnyInt::of(200), base="clamped", load="tip"),
     text_signature = "(beta, lam_w0_max=10.0, points=200, base='clamped', load='tip')"
 )]
 fn bifurcation(
     py: Python<'_>,
-    beta: f64,
-    lam_w0_max: f64,
+    beta: Real,
+    lam_w0_max: Real,
     points: AnyInt,
     base: &str,
     load: &str,
 ) -> PyResult<Bifurcation> {
+    let (beta, lam_w0_max) = (beta.0, lam_w0_max.0);
     let problem = problem_of(base, load).map_err(raise)?;
     let points = whole("points", points).map_err(raise)?;
     let curve = py
@@ -718,6 +769,10 @@ fn check(py: Python<'_>, only: Option<Vec<String>>) -> PyResult<Check> {
 fn follower_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // One thread in faer, as the CLI: the same inputs give the same bits.
     faer::set_global_parallelism(faer::Par::Seq);
+    // NumPy's C API loaded at import: loaded lazily by the first array a result makes,
+    // a Ctrl-C pending then (during the first computation) made the load fail and
+    // panic ("Failed to access NumPy array API capsule: KeyboardInterrupt").
+    PyArray1::<f64>::zeros(m.py(), 0, false);
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("NotConverged", m.py().get_type::<NotConverged>())?;
     m.add_class::<Spectrum>()?;

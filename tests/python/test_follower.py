@@ -308,3 +308,38 @@ def test_critical_chooses_its_resolution_where_the_default_is_too_coarse():
     assert follower.critical(sigma_max=60.0).resolution_choice is None
     # d eta / d sigma says how it was obtained.
     assert chosen.hopf[0]["deta_source"] in ("rayleigh_quotient", "eigenvalue_differences")
+
+
+def test_numpy_integers_are_counts_and_bools_are_not_numbers():
+    # NumPy's integers were refused ("'int64' object is not an instance of 'int'").
+    a = follower.spectrum(40.0, count=np.int64(3), n=np.int32(20))
+    b = follower.spectrum(40.0, count=3, n=20)
+    assert a.to_json() == b.to_json()
+    assert follower.bifurcation(0.5, points=np.int64(16)).to_json() == follower.bifurcation(0.5, points=16).to_json()
+    # Bools were taken as 1 and 0 (spectrum(True) ran at sigma = 1).
+    for call in (
+        lambda: follower.spectrum(True),
+        lambda: follower.spectrum(40.0, count=True),
+        lambda: follower.critical(sigma_min=True, sigma_max=40.0),
+        lambda: follower.bifurcation(True),
+    ):
+        with pytest.raises(TypeError, match="bool"):
+            call()
+
+
+def test_not_converged_always_has_a_result_attribute():
+    # The class promises `result` (None where nothing was computed); an error raised
+    # from the library's exit-1 errors had none (AttributeError).
+    # Shooting certifies only 8-11 values of the distributed load at sigma = 3000.
+    with pytest.raises(follower.NotConverged, match="certified") as caught:
+        follower.spectrum(3000.0, method="shoot", load="distributed", count=12)
+    assert caught.value.result is None
+
+
+def test_reprs_read_as_python():
+    # They showed Rust's `n=Some(32)` and every digit of sigma_max = 5e-324.
+    s = follower.spectrum(40.0, method="cheb", n=32)
+    assert "n=32" in repr(s) and "Some" not in repr(s)
+    assert "n=None" in repr(follower.spectrum(40.0, method="shoot"))
+    c = follower.critical(method="shoot", sigma_max=5e-324)
+    assert "Some" not in repr(c) and len(repr(c)) < 200
