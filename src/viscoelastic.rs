@@ -699,7 +699,8 @@ pub struct BifurcationCurve {
     pub beta: f64,
     /// The curve in increasing `De`, split at the folds into branches monotone in `lambda`.
     pub branches: Vec<Vec<BifurcationPoint>>,
-    /// The force maximum, at `De = 1/sqrt(beta)` exactly (polished).
+    /// The force maximum over every lambda, at `De = 1/sqrt(beta)` exactly (polished);
+    /// it may lie past the `lam_w0_max` of the branches (they hold it where it does not).
     pub peak: BifurcationPoint,
     /// The folds in `lambda omega0` (where `d lambda/d De = 0`), in increasing `De`.
     pub folds: Vec<BifurcationPoint>,

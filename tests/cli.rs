@@ -400,6 +400,21 @@ fn converge_rejects_bad_ladders_and_quantities() {
     );
 }
 
+/// `--lam-w0-max 1e-3` listed the peak at lambda omega0 = 0.717 as if the curve drawn
+/// reached it.
+#[test]
+fn a_peak_past_the_curve_drawn_says_so() {
+    let (ok, out, err) = follower(&["bifurcation", "--beta", "0.5", "--lam-w0-max", "1e-3"]);
+    assert!(ok, "{err}");
+    assert!(
+        out.lines().next().unwrap_or_default().contains("past the curve drawn"),
+        "{out}"
+    );
+    let (ok, out, err) = follower(&["bifurcation", "--beta", "0.5"]);
+    assert!(ok, "{err}");
+    assert!(!out.contains("past the curve drawn"), "{out}");
+}
+
 #[test]
 fn bifurcation_json_follows_the_contract() {
     let (ok, out, err) = follower(&["bifurcation", "--beta", "0.1", "--points", "40", "--json"]);

@@ -659,11 +659,13 @@ impl Bifurcation {
 /// beta: viscosity ratio mu_s/(mu_s + mu_p), in (0, 1) (beta = 1, a Newtonian fluid, has no
 ///     curve: the bifurcation stays at sigma0).
 /// lam_w0_max: largest lambda omega0 (relaxation time in units of 1/omega0), in [1e-3, 1e12].
-/// points: samples of the curve, in [8, 100000].
+/// points: samples of the log grid in De spanning the curve up to lam_w0_max, in
+///     [8, 100000] (those past it are dropped; the peak and folds are added).
 /// base: "clamped" or "pinned"; load: "tip" or "distributed".
 ///
 /// Returns a Bifurcation: `branches` (per branch a dict of float64 arrays `lam_w0`,
-/// `sigma_over_sigma0`, `omega_over_omega0`, `de`, ...), `peak`, `folds`.
+/// `sigma_over_sigma0`, `omega_over_omega0`, `de`, ...), `peak` (the maximum over all
+/// lambda, De = 1/sqrt(beta), also where it lies past lam_w0_max), `folds`.
 /// Raises ValueError on bad input, NotConverged when a solve does not converge.
 #[pyfunction]
 #[pyo3(

@@ -32,10 +32,12 @@ pub struct Bifurcation {
     beta: f64,
     #[command(flatten)]
     problem: args::ProblemArgs,
-    /// Largest lambda omega0 (relaxation time in units of 1/omega0) of the curve, in (0, 1e12].
+    /// Largest lambda omega0 (relaxation time in units of 1/omega0) of the curve, in [1e-3, 1e12] (the peak
+    /// reported is the maximum over all lambda, and says so where it lies past this).
     #[arg(long, default_value_t = 10.0, allow_hyphen_values = true, value_parser = args::lam_w0)]
     lam_w0_max: f64,
-    /// Samples of the curve (log grid in De), in [8, 100000].
+    /// Samples of the log grid in De that spans the curve up to --lam-w0-max, in [8, 100000] (the grid's
+    /// samples past it are dropped, so the branches list somewhat fewer; the peak and folds are added).
     #[arg(long, default_value_t = 200, value_parser = args::whole_in(8, 100_000))]
     points: usize,
     /// Print JSON instead of tables.

@@ -237,8 +237,16 @@ pub fn claims_table_fitted(report: &crate::claims::Report, width: Option<u16>, d
 
 /// The bifurcation curve: peak, folds, then every branch.
 pub fn bifurcation_table(c: &crate::viscoelastic::BifurcationCurve) -> String {
+    // The peak is the curve's maximum over every lambda; past the range drawn it is
+    // said so (`--lam-w0-max 1e-3` listed the peak at 0.717 as if within it).
+    let reach = c.branches.iter().flatten().map(|p| p.lam_w0).fold(0.0, f64::max);
+    let beyond = if c.peak.lam_w0 > reach * (1.0 + 1e-12) {
+        format!(" [past the curve drawn, which ends at lambda omega0 = {reach:.6e}: the maximum over all lambda]")
+    } else {
+        String::new()
+    };
     let mut out = format!(
-        "beta = {}: peak sigma/sigma0 = {:.10} at lambda omega0 = {:.10} (De = {:.10}, omega/omega0 = {:.10})\n",
+        "beta = {}: peak sigma/sigma0 = {:.10} at lambda omega0 = {:.10} (De = {:.10}, omega/omega0 = {:.10}){beyond}\n",
         c.beta, c.peak.sigma_over_sigma0, c.peak.lam_w0, c.peak.de, c.peak.omega_over_omega0
     );
     for f in &c.folds {
