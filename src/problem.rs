@@ -68,7 +68,7 @@ pub enum Error {
         available: usize,
     },
     /// An iterative solver stopped without meeting its tolerance.
-    #[error("{what} did not converge after {iterations} iterations ({}start {start})", residual_text(*.residual))]
+    #[error("{what}{} ({}start {start})", iterations_text(*.iterations), residual_text(*.residual, *.iterations))]
     NoConvergence {
         /// What was being solved.
         what: String,
@@ -182,11 +182,23 @@ pub fn fmt_significant(value: f64, digits: usize) -> String {
 }
 
 /// "last residual r, " when the iteration had one (a NaN residual means none was measured).
-fn residual_text(residual: f64) -> String {
+/// ` did not converge after N iterations`, or nothing for a check made before any
+/// iteration (a bracket without a sign change read "... on the bracket did not
+/// converge after 0 iterations").
+fn iterations_text(iterations: usize) -> String {
+    if iterations == 0 {
+        String::new()
+    } else {
+        format!(" did not converge after {iterations} iterations")
+    }
+}
+
+fn residual_text(residual: f64, iterations: usize) -> String {
+    let which = if iterations == 0 { "" } else { "last " };
     if residual.is_nan() {
         String::new()
     } else {
-        format!("last residual {}, ", fmt_number(residual))
+        format!("{which}residual {}, ", fmt_number(residual))
     }
 }
 

@@ -277,6 +277,20 @@ fn critical_points(args: &[&str]) -> [Vec<f64>; 3] {
 /// method lists the paper's two Hopf points (sigma0 = 37.7, the second crossing at
 /// 174.6, as printed) and Beck's exceptional point 20.05 with the second at 127.81
 /// (shooting's default scan, exact characteristic equation), and nothing else.
+/// An event the textbook method cannot polish on [0, 1000] read "a exceptional event
+/// ... did not converge after 0 iterations" (a check, not an iteration).
+#[test]
+fn an_unpolished_event_reads_as_english() {
+    let out = output(&["critical", "--method", "textbook", "--sigma-max", "1000"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("error: an exceptional point seen in sigma ["), "{err}");
+    assert!(
+        !err.contains("after 0 iterations") && !err.contains("a exceptional"),
+        "{err}"
+    );
+}
+
 #[test]
 fn a_coarse_step_finds_every_event_of_the_range() {
     for method in ["shoot", "cheb", "fd4"] {

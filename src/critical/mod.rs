@@ -1262,14 +1262,27 @@ impl UnpolishedEvent {
     }
 }
 
-/// `a hopf event in sigma [lo, hi] could not be polished: reason` (the CLI's message).
+/// `a Hopf point seen in sigma [lo, hi] could not be polished: reason` (the CLI's
+/// message; it read "a exceptional event").
 impl std::fmt::Display for UnpolishedEvent {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "a {} event in sigma [{}, {}] could not be polished: {}",
-            self.kind, self.sigma_bracket.0, self.sigma_bracket.1, self.reason
-        )
+        let (lo, hi) = (fmt_number(self.sigma_bracket.0), fmt_number(self.sigma_bracket.1));
+        match self.kind {
+            "scan_window" => write!(f, "the scan at sigma = {lo}: {}", self.reason),
+            kind => {
+                let what = match kind {
+                    "hopf" => "a Hopf point",
+                    "exceptional" => "an exceptional point",
+                    "real_crossing" => "a real crossing",
+                    other => other,
+                };
+                write!(
+                    f,
+                    "{what} seen in sigma [{lo}, {hi}] could not be polished: {}",
+                    self.reason
+                )
+            }
+        }
     }
 }
 
