@@ -616,6 +616,8 @@ fn bad_input_exits_2() {
         out.status.code() == Some(2) && err.contains("--only") && err.contains("'nosuch'"),
         "{err}"
     );
+    // The valid ids are listed (an installed Python module has no claims.toml beside it).
+    assert!(err.contains("the ids are sigma0, omega0,"), "{err}");
     bad_input(
         &["simulate", "--sigma", "40", "--scheme", "BE"],
         &["'BE'", "--scheme", "be, bdf2"],

@@ -365,12 +365,14 @@ fn unknown_ids(files: &[&Claims], only: Option<&[String]>) -> Result<()> {
             reason: "no claim id given (omit it to check every claim)".into(),
         });
     }
+    let ids = || files.iter().flat_map(|f| &f.claims).map(|s| s.id.as_str());
     for id in only.unwrap_or_default() {
-        if !files.iter().flat_map(|f| &f.claims).any(|s| &s.id == id) {
+        if !ids().any(|known| known == id) {
+            // The ids themselves: the claims files are not beside an installed module.
             return Err(Error::InvalidText {
                 name: "only",
                 value: id.clone(),
-                reason: "unknown claim id".into(),
+                reason: format!("unknown claim id; the ids are {}", ids().collect::<Vec<_>>().join(", ")),
             });
         }
     }
