@@ -125,7 +125,7 @@ def spectrum(
     NotConverged when a solve does not converge or tol is not met."""
 
 def critical(
-    method: MethodName = "cheb",
+    method: MethodName = "shoot",
     sigma_min: float = 0.0,
     sigma_max: float = 200.0,
     base: BaseName = "clamped",

@@ -154,6 +154,15 @@ fn whole(name: &'static str, value: AnyInt) -> Result<usize, Error> {
         })
 }
 
+/// `array` made read-only: a result is frozen, and `s.eigenvalues[0] = 0` left it
+/// disagreeing with its own `to_json()`.
+fn read_only<'py, T: numpy::Element>(array: Bound<'py, PyArray1<T>>) -> PyResult<Bound<'py, PyArray1<T>>> {
+    let flags = PyDict::new(array.py());
+    flags.set_item("write", false)?;
+    array.call_method("setflags", (), Some(&flags))?;
+    Ok(array)
+}
+
 /// An optional resolution as Python writes it (`None`, not Rust's `Some(32)`).
 fn optional(n: Option<usize>) -> String {
     n.map_or("None".into(), |n| n.to_string())
@@ -277,10 +286,10 @@ impl Spectrum {
             load: json_name(&a.spectrum.problem.load),
             method: a.spectrum.method.clone(),
             n: a.spectrum.n,
-            eigenvalues: PyArray1::from_slice(py, &a.spectrum.eigenvalues).unbind(),
-            errors: PyArray1::from_vec(py, with_nan(&a.errors)).unbind(),
-            condition: PyArray1::from_vec(py, with_nan(&a.condition)).unbind(),
-            resolved: PyArray1::from_slice(py, &a.resolved).unbind(),
+            eigenvalues: read_only(PyArray1::from_slice(py, &a.spectrum.eigenvalues))?.unbind(),
+            errors: read_only(PyArray1::from_vec(py, with_nan(&a.errors)))?.unbind(),
+            condition: read_only(PyArray1::from_vec(py, with_nan(&a.condition)))?.unbind(),
+            resolved: read_only(PyArray1::from_slice(py, &a.resolved))?.unbind(),
             error_method: a.error_method.clone(),
             tolerance: a.tolerance,
             tolerance_met: a.tolerance_met,
@@ -495,8 +504,10 @@ impl Critical {
 /// [sigma_min, sigma_max], polished with the method's own equations, with error
 /// estimates, as `follower critical --json` finds them.
 ///
-/// method: "cheb" (here the default), "shoot" (the CLI's default: exact
-///     characteristic function, rounding-level estimates), "fd2", "fd4", "textbook".
+/// method: "shoot" (the default, as the CLI's: the exact characteristic function,
+///     rounding-level estimates, the whole force range), "cheb" (to sigma ~ 3000),
+///     "fd2", "fd4", "textbook". (It was "cheb", unlike the CLI, and
+///     `critical(sigma_max=1e4)` failed where `follower critical --sigma-max 1e4` did not.)
 /// sigma_min, sigma_max: the range of follower forces, in [0, 10000], min < max.
 /// base: "clamped" or "pinned"; load: "tip" or "distributed".
 /// n: resolution (default per method; where that default cannot list the scan's
@@ -511,8 +522,8 @@ impl Critical {
 /// (the points found are its `.result`).
 #[pyfunction]
 #[pyo3(
-    signature = (method="cheb", sigma_min=Real(0.0), sigma_max=Real(200.0), base="clamped", load="tip", n=None, step=Real(1.0), no_time_limit=false),
-    text_signature = "(method='cheb', sigma_min=0.0, sigma_max=200.0, base='clamped', load='tip', n=None, step=1.0, no_time_limit=False)"
+    signature = (method="shoot", sigma_min=Real(0.0), sigma_max=Real(200.0), base="clamped", load="tip", n=None, step=Real(1.0), no_time_limit=false),
+    text_signature = "(method='shoot', sigma_min=0.0, sigma_max=200.0, base='clamped', load='tip', n=None, step=1.0, no_time_limit=False)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn critical(
@@ -607,7 +618,7 @@ impl Bifurcation {
             ];
             let dict = PyDict::new(py);
             for (name, column) in BRANCH_COLUMNS.iter().zip(columns) {
-                dict.set_item(name, PyArray1::from_vec(py, column))?;
+                dict.set_item(name, read_only(PyArray1::from_vec(py, column))?)?;
             }
             branches.append(dict)?;
         }

@@ -303,9 +303,9 @@ def test_signatures_show_the_integer_defaults():
 
 def test_critical_chooses_its_resolution_where_the_default_is_too_coarse():
     # cheb's default N = 24 cannot list the scan's eigenvalues near sigma = 400.
-    chosen = follower.critical(sigma_min=390.0, sigma_max=410.0)
+    chosen = follower.critical(method="cheb", sigma_min=390.0, sigma_max=410.0)
     assert chosen.n > 24 and chosen.resolution_choice.startswith("chosen")
-    assert follower.critical(sigma_max=60.0).resolution_choice is None
+    assert follower.critical(method="cheb", sigma_max=60.0).resolution_choice is None
     # d eta / d sigma says how it was obtained.
     assert chosen.hopf[0]["deta_source"] in ("rayleigh_quotient", "eigenvalue_differences")
 
@@ -343,3 +343,19 @@ def test_reprs_read_as_python():
     assert "n=None" in repr(follower.spectrum(40.0, method="shoot"))
     c = follower.critical(method="shoot", sigma_max=5e-324)
     assert "Some" not in repr(c) and len(repr(c)) < 200
+
+
+def test_result_arrays_are_read_only():
+    # A frozen result whose arrays could be written disagreed with its to_json().
+    s = follower.spectrum(40.0, method="shoot", count=2)
+    with pytest.raises(ValueError, match="read-only"):
+        s.eigenvalues[0] = 0
+    branch = follower.bifurcation(0.5, points=16).branches[0]
+    with pytest.raises(ValueError, match="read-only"):
+        branch["lam_w0"][0] = 0.0
+
+
+def test_critical_defaults_to_the_clis_method():
+    # Python's default was cheb, the CLI's shoot: the same call gave different numbers.
+    assert follower.critical().to_json() == cli_json("critical").rstrip("\n")
+    assert "method='shoot'" in follower.critical.__text_signature__
