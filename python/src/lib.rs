@@ -36,11 +36,7 @@ fn raise(e: Error) -> PyErr {
     } else {
         // `result` is None where nothing was computed, as the class promises (it was
         // missing: an AttributeError).
-        let err = NotConverged::new_err(e.to_string());
-        Python::attach(|py| match err.value(py).setattr("result", py.None()) {
-            Ok(()) => err,
-            Err(e) => e,
-        })
+        Python::attach(|py| with_result(py, e.to_string(), Ok(py.None())))
     }
 }
 
@@ -50,8 +46,13 @@ fn not_converged<T: pyo3::PyClass + Into<pyo3::PyClassInitializer<T>>>(
     message: String,
     result: T,
 ) -> PyErr {
+    with_result(py, message, Py::new(py, result).map(Py::into_any))
+}
+
+/// `NotConverged(message)` with `result` set (or the error of making it).
+fn with_result(py: Python<'_>, message: String, result: PyResult<Py<PyAny>>) -> PyErr {
     let err = NotConverged::new_err(message);
-    match Py::new(py, result).and_then(|r| err.value(py).setattr("result", r)) {
+    match result.and_then(|r| err.value(py).setattr("result", r)) {
         Ok(()) => err,
         Err(e) => e,
     }

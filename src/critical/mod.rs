@@ -812,9 +812,13 @@ struct StepEvents {
 /// How many of the first `watched` values (both members of a pair) have
 /// `Re eta > 0`; `None` where all of them do (more may lie beyond the window).
 fn unstable_count(values: &[C64], watched: usize) -> Option<i64> {
-    let window = &values[..watched.min(values.len())];
-    let unstable = window.iter().filter(|z| z.re > 0.0).count();
-    (unstable < window.len()).then_some(unstable as i64)
+    unstable_among(&values[..watched.min(values.len())]).map(|n| n as i64)
+}
+
+/// How many of `values` have `Re eta > 0`; `None` where all of them do.
+fn unstable_among(values: &[C64]) -> Option<usize> {
+    let unstable = values.iter().filter(|z| z.re > 0.0).count();
+    (unstable < values.len()).then_some(unstable)
 }
 
 /// Values a critical-point scan lists beyond those with `Re eta > 0`: the next to
@@ -838,9 +842,7 @@ const MAX_SCAN_COUNT: usize = 64;
 /// listed neither the fourth Hopf point (near 710) nor the pinned base's real crossings
 /// past ~415.
 fn count_for_window(values: &[C64], rigid: bool) -> Option<usize> {
-    let values = without_rigid_mode(values, rigid);
-    let unstable = values.iter().filter(|z| z.re > 0.0).count();
-    (unstable < values.len()).then_some(unstable + STABLE_MARGIN + usize::from(rigid))
+    unstable_among(&without_rigid_mode(values, rigid)).map(|n| n + STABLE_MARGIN + usize::from(rigid))
 }
 
 /// Events between two consecutive spectra (upper representatives, sorted); with
